@@ -1,0 +1,34 @@
+cmake_minimum_required(VERSION 3.25)
+project(alm VERSION 0.1.0 DESCRIPTION "Active learning in motor control" LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(ALM_BUILD_APP "Build the alm command line" ON)
+option(ALM_BUILD_TESTS "Build the unit tests" ON)
+option(ALM_BUILD_BENCH "Build the benchmarks" ON)
+
+# Warnings for ALM's own targets. Floating-point contraction is off so that results do not
+# depend on whether the compiler fuses multiply-adds (promise: same config and seed, same bytes).
+add_library(alm_warnings INTERFACE)
+target_compile_options(alm_warnings INTERFACE -Wall -Wextra -Wpedantic -ffp-contract=off)
+
+include(GNUInstallDirs)
+add_subdirectory(io)
+add_subdirectory(lwpr)
+
+if(ALM_BUILD_APP)
+  add_subdirectory(app)
+endif()
+if(ALM_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(ALM_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,267 @@
+#include "lwpr_commands.hpp"
+
+#include "csv.hpp"
+#include "progress.hpp"
+
+#include <alm/io/atomic_file.hpp>
+#include <alm/lwpr.hpp>
+#include <alm/lwpr_streams.hpp>
+
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <limits>
+#include <optional>
+#include <stdexcept>
+
+namespace alm::app {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using lwpr::Model;
+
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+bool ends_with(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+void apply_sets(lwpr::Params& p, const std::vector<std::string>& sets) {
+  for (const auto& kv : sets) {
+    const auto eq = kv.find('=');
+    if (eq == std::string::npos || eq == 0) throw std::runtime_error("--set '" + kv + "': expected key=value");
+    try {
+      p.set(kv.substr(0, eq), kv.substr(eq + 1));
+    } catch (const lwpr::Error& e) {
+      throw std::runtime_error("--set " + kv + ": " + e.what());
+    }
+  }
+}
+
+struct Evaluation {
+  std::vector<double> nmse;
+  double nmse_mean = 0;
+  double conf_coverage = 0;   ///< of the (row, output) pairs with a finite bound, the fraction within it
+  double conf_finite = 0;     ///< fraction of (row, output) pairs with a finite bound
+  double predict_conf_us = 0; ///< mean time of one predict with confidence
+};
+
+// nMSE (thesis eq. 5.2) per output over a table whose rows are (x, y).
+Evaluation evaluate(const Model& m, const Table& t, bool time_it) {
+  const int n = m.n_in(), M = m.n_out();
+  const std::size_t rows = t.rows();
+  Evaluation ev;
+  ev.nmse.assign(static_cast<std::size_t>(M), 0.0);
+  if (rows == 0) throw std::runtime_error("test set has no rows");
+  std::vector<double> y(static_cast<std::size_t>(M)), conf(y.size()), sse(y.size(), 0.0), mean(y.size(), 0.0),
+      var(y.size(), 0.0);
+  long finite = 0, within = 0;
+  for (std::size_t i = 0; i < rows; ++i) {
+    const double* r = t.row(i);
+    m.predict(std::span<const double>(r, static_cast<std::size_t>(n)), y, conf);
+    for (int d = 0; d < M; ++d) {
+      const double truth = r[n + d];
+      const double err = y[static_cast<std::size_t>(d)] - truth;
+      sse[static_cast<std::size_t>(d)] += err * err;
+      mean[static_cast<std::size_t>(d)] += truth;
+      if (std::isfinite(conf[static_cast<std::size_t>(d)])) {
+        ++finite;
+        if (std::abs(err) <= conf[static_cast<std::size_t>(d)]) ++within;
+      }
+    }
+  }
+  for (int d = 0; d < M; ++d) mean[static_cast<std::size_t>(d)] /= static_cast<double>(rows);
+  for (std::size_t i = 0; i < rows; ++i)
+    for (int d = 0; d < M; ++d) {
+      const double e = t.row(i)[n + d] - mean[static_cast<std::size_t>(d)];
+      var[static_cast<std::size_t>(d)] += e * e;
+    }
+  for (int d = 0; d < M; ++d) {
+    const auto k = static_cast<std::size_t>(d);
+    const double v = var[k] / static_cast<double>(rows);
+    ev.nmse[k] = v > 0 ? sse[k] / static_cast<double>(rows) / v : std::numeric_limits<double>::quiet_NaN();
+    ev.nmse_mean += ev.nmse[k] / M;
+  }
+  ev.conf_finite = static_cast<double>(finite) / static_cast<double>(rows * static_cast<std::size_t>(M));
+  ev.conf_coverage = finite > 0 ? static_cast<double>(within) / static_cast<double>(finite) : 0.0;
+
+  if (time_it) {
+    // Repeat whole passes until the total is long enough to time reliably.
+    long calls = 0;
+    const auto t0 = Clock::now();
+    double elapsed = 0;
+    do {
+      for (std::size_t i = 0; i < rows; ++i) m.predict(std::span<const double>(t.row(i), static_cast<std::size_t>(n)), y, conf);
+      calls += static_cast<long>(rows);
+      elapsed = seconds_since(t0);
+    } while (elapsed < 0.2 && calls < 50'000'000);
+    ev.predict_conf_us = 1e6 * elapsed / static_cast<double>(calls);
+  }
+  return ev;
+}
+
+Table table_of(const lwpr::streams::Stream& s) {
+  Table t;
+  t.cols = s.n_in + s.n_out;
+  for (std::size_t i = 0; i < s.rows.size(); ++i) {
+    t.values.insert(t.values.end(), s.rows[i].begin(), s.rows[i].end());
+    t.line.push_back(static_cast<int>(i + 1));
+  }
+  return t;
+}
+
+nlohmann::ordered_json to_json(const std::vector<double>& v) {
+  auto a = nlohmann::ordered_json::array();
+  for (double x : v) a.push_back(x);
+  return a;
+}
+
+}  // namespace
+
+int lwpr_fit(const FitOptions& o) {
+  if (o.inputs < 1 || o.outputs < 1) throw std::runtime_error("--inputs and --outputs must be >= 1");
+  if (o.epochs < 1) throw std::runtime_error("--epochs must be >= 1");
+  const int cols = o.inputs + o.outputs;
+  const Table train = read_csv(o.train, cols);
+  const Table test = read_csv(o.test, cols);
+  if (test.rows() == 0) throw std::runtime_error(o.test + ": no data rows");
+
+  std::optional<Model> model;
+  if (!o.load.empty()) {
+    model.emplace(Model::load_any(o.load));
+    if (model->n_in() != o.inputs || model->n_out() != o.outputs) {
+      throw std::runtime_error(o.load + ": model is " + std::to_string(model->n_in()) + " -> " +
+                               std::to_string(model->n_out()) + ", but --inputs " + std::to_string(o.inputs) +
+                               " --outputs " + std::to_string(o.outputs) + " were given");
+    }
+    lwpr::Params p = model->params();
+    apply_sets(p, o.sets);
+    try {
+      model->set_params(p);
+    } catch (const lwpr::Error& e) {
+      throw std::runtime_error(std::string("--set: ") + e.what());
+    }
+  } else {
+    lwpr::Params p(o.inputs, o.outputs);
+    apply_sets(p, o.sets);
+    try {
+      model.emplace(p);
+    } catch (const lwpr::Error& e) {
+      throw std::runtime_error(std::string("--set: ") + e.what());
+    }
+  }
+
+  const long total = static_cast<long>(train.rows()) * o.epochs;
+  Progress bar("training", total);
+  double update_s = 0;
+  long done = 0;
+  for (int e = 0; e < o.epochs; ++e) {
+    for (std::size_t i = 0; i < train.rows(); ++i) {
+      const double* r = train.row(i);
+      const auto t0 = Clock::now();
+      try {
+        model->update(std::span<const double>(r, static_cast<std::size_t>(o.inputs)),
+                      std::span<const double>(r + o.inputs, static_cast<std::size_t>(o.outputs)));
+      } catch (const lwpr::Error& err) {
+        throw std::runtime_error(o.train + ":" + std::to_string(train.line[i]) + ": " + err.what());
+      }
+      update_s += seconds_since(t0);
+      bar.set(++done);
+    }
+  }
+  bar.finish();
+
+  Evaluation ev;
+  try {
+    ev = evaluate(*model, test, true);
+  } catch (const lwpr::Error& err) {
+    throw std::runtime_error(o.test + ": " + err.what());
+  }
+  if (!o.save.empty()) {
+    if (ends_with(o.save, ".xml")) model->save_xml(o.save);
+    else model->save(o.save);
+  }
+
+  nlohmann::ordered_json j;
+  j["nmse"] = to_json(ev.nmse);
+  j["nmse_mean"] = ev.nmse_mean;
+  auto rfs = nlohmann::ordered_json::array();
+  for (int k : model->num_fields()) rfs.push_back(k);
+  j["n_rfs"] = rfs;
+  j["update_us"] = total > 0 ? 1e6 * update_s / static_cast<double>(total) : 0.0;
+  j["predict_conf_us"] = ev.predict_conf_us;
+  j["conf_coverage"] = ev.conf_coverage;
+  j["conf_finite"] = ev.conf_finite;
+  j["train_rows"] = train.rows();
+  j["test_rows"] = test.rows();
+  j["epochs"] = o.epochs;
+  std::cout << j.dump() << std::endl;
+  return 0;
+}
+
+int lwpr_demo(const DemoOptions& o) {
+  if (o.rows < 1 || o.every < 1) throw std::runtime_error("--rows and --every must be >= 1");
+  namespace st = lwpr::streams;
+  const auto train = st::make("cross", o.rows, o.seed);
+  const Table test = table_of(st::make("cross", o.rows, o.seed, true));
+
+  // The cross benchmark's settings (Vijayakumar et al. 2005; the reference library's example).
+  lwpr::Params p(2, 1);
+  p.set("init_D", "50");
+  p.set("init_alpha", "250");
+  p.set("w_gen", "0.2");
+  Model model(p);
+
+  std::printf("LWPR demo: learning y = cross(x1, x2) online from %ld noisy samples (seed %lu)\n", o.rows, o.seed);
+  std::printf("  init_D = 50 I, init_alpha = 250, w_gen = 0.2; test: noise-free 41 x 41 grid\n\n");
+  std::printf("%9s %6s %14s %10s %12s\n", "samples", "RFs", "train MSE", "test nMSE", "conf. cov.");
+  double sq = 0, update_s = 0;
+  long window = 0;
+  for (long i = 0; i < o.rows; ++i) {
+    const auto& r = train.rows[static_cast<std::size_t>(i)];
+    double yp = 0;
+    const auto t0 = Clock::now();
+    model.update(std::span<const double>(r.data(), 2), std::span<const double>(r.data() + 2, 1), std::span<double>(&yp, 1));
+    update_s += seconds_since(t0);
+    sq += (yp - r[2]) * (yp - r[2]);
+    ++window;
+    if ((i + 1) % o.every == 0 || i + 1 == o.rows) {
+      const auto ev = evaluate(model, test, false);
+      std::printf("%9ld %6d %14.6f %10.4f %12.3f\n", i + 1, model.num_fields(0), sq / static_cast<double>(window),
+                  ev.nmse[0], ev.conf_coverage);
+      std::fflush(stdout);
+      sq = 0;
+      window = 0;
+    }
+  }
+  const auto ev = evaluate(model, test, true);
+  std::printf("\nfinal: test nMSE %.4f with %d receptive fields; %.2f us per update, %.2f us per "
+              "prediction with confidence\n",
+              ev.nmse[0], model.num_fields(0), 1e6 * update_s / static_cast<double>(o.rows), ev.predict_conf_us);
+  return 0;
+}
+
+int lwpr_stream(const StreamOptions& o) {
+  lwpr::streams::Stream s;
+  try {
+    s = lwpr::streams::make(o.name, o.rows, o.seed, o.test);
+  } catch (const std::invalid_argument& e) {
+    throw std::runtime_error(e.what());
+  }
+  std::string text = "# stream " + o.name + (o.test ? " (test set)" : "") + ", seed " + std::to_string(o.seed) +
+                     ": " + std::to_string(s.n_in) + " inputs then " + std::to_string(s.n_out) + " outputs\n";
+  text += to_csv(s.rows);
+  if (o.out.empty()) {
+    std::cout << text;
+  } else {
+    io::write_atomically(o.out, text);
+  }
+  return 0;
+}
+
+}  // namespace alm::app

@@ -1,0 +1,66 @@
+// alm — the command line. It only wires modules together; see the README for the commands.
+#include "lwpr_commands.hpp"
+
+#include <alm/lwpr.hpp>
+#include <alm/lwpr_streams.hpp>
+
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <exception>
+
+int main(int argc, char** argv) {
+  CLI::App app{"ALM: active learning in motor control"};
+  app.require_subcommand(1);
+  auto* lwpr = app.add_subcommand("lwpr", "the LWPR learner on its own");
+  lwpr->require_subcommand(1);
+
+  alm::app::FitOptions fit;
+  auto* fit_cmd = lwpr->add_subcommand("fit", "train on a CSV stream, evaluate on another, print JSON");
+  fit_cmd->add_option("--train", fit.train, "training CSV: x columns then y columns, rows in time order")->required();
+  fit_cmd->add_option("--test", fit.test, "test CSV, same columns")->required();
+  fit_cmd->add_option("--inputs", fit.inputs, "number of input columns N")->required();
+  fit_cmd->add_option("--outputs", fit.outputs, "number of output columns M")->required();
+  std::string names;
+  for (const auto& n : alm::lwpr::Params::names()) names += (names.empty() ? "" : ", ") + n;
+  fit_cmd->add_option("--set", fit.sets, "learner parameter key=value (repeatable): " + names);
+  fit_cmd->add_option("--epochs", fit.epochs, "passes over TRAIN")->capture_default_str();
+  fit_cmd->add_option("--save", fit.save, "write the trained model (ALM format; .xml: reference LWPR XML)");
+  fit_cmd->add_option("--load", fit.load, "start from a saved model (ALM or reference XML)");
+
+  alm::app::DemoOptions demo;
+  auto* demo_cmd = lwpr->add_subcommand("demo", "learn the 2-D cross function online and report progress");
+  demo_cmd->add_option("--rows", demo.rows, "training samples")->capture_default_str();
+  demo_cmd->add_option("--seed", demo.seed, "random seed of the stream")->capture_default_str();
+  demo_cmd->add_option("--every", demo.every, "report every this many samples")->capture_default_str();
+
+  alm::app::StreamOptions stream;
+  auto* stream_cmd = lwpr->add_subcommand("stream", "write a demo/benchmark data stream as CSV");
+  stream_cmd->add_option("name", stream.name, "cross, joints-2 (6 -> 2) or joints-7 (21 -> 7)")->required();
+  stream_cmd->add_option("--rows", stream.rows, "training rows (or the training length the test set goes with)")
+      ->capture_default_str();
+  stream_cmd->add_option("--seed", stream.seed, "random seed")->capture_default_str();
+  stream_cmd->add_flag("--test", stream.test, "write the test set instead of the training stream");
+  stream_cmd->add_option("--out", stream.out, "output file (default: standard output)");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::fprintf(stderr, "error: %s\n(run with --help for usage)\n", e.what());
+    return 2;
+  }
+
+  try {
+    if (*fit_cmd) return alm::app::lwpr_fit(fit);
+    if (*demo_cmd) return alm::app::lwpr_demo(demo);
+    if (*stream_cmd) return alm::app::lwpr_stream(stream);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 1;
+  }
+  return 1;
+}

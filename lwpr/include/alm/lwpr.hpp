@@ -1,0 +1,177 @@
+// alm/lwpr.hpp — Locally Weighted Projection Regression with confidence bounds.
+//
+// LWPR (Vijayakumar, D'Souza & Schaal, "Incremental Online Learning in High Dimensions",
+// Neural Computation 17(12), 2005) learns y = f(x) online from a stream of samples. It keeps,
+// for every output dimension, a set of receptive fields (RFs): local linear models fitted by
+// incremental partial least squares (PLS), each weighted by a kernel
+//
+//     w_k = exp(-1/2 (x - c_k)^T D_k (x - c_k))                         (Gaussian, eq. 2.1)
+//     w_k = (1 - q/4)^2 for q = (x - c_k)^T D_k (x - c_k) < 4, else 0   (BiSquare)
+//
+// and blended as y = sum_k w_k y_k / sum_k w_k (eq. 2.2). Every field adapts its distance
+// metric D_k = M_k^T M_k by stochastic leave-one-out cross-validation, optionally with
+// second-order (IDBD) meta learning of the rates. The parameters, their names and defaults
+// follow the reference LWPR library (Klanke, Vijayakumar & Schaal, "A Library for Locally
+// Weighted Projection Regression", JMLR 9, 2008), and models read and write its XML format.
+//
+// Confidence bound (thesis eq. 4.4, the predictive variance of the blended prediction):
+//
+//     sigma^2 = sum_k w_k (y - y_k)^2 / (sum_k w_k)^2 + sum_k w_k sigma_k^2 / (sum_k w_k)^2
+//     sigma_k^2 = sum_e_cv2_k / (sum_w_k - SSp_k) * (1 + w_k sum_r s_r^2 / SSs2_r)
+//
+// over the trustworthy fields whose activation exceeds the cutoff; +infinity when there is none.
+// Prediction::conf holds sigma (one standard deviation, in output units).
+//
+// Units: inputs are divided by norm_in and outputs by norm_out before learning; everything a
+// caller passes or receives is in the caller's units. Shapes are written N = n_in, M = n_out.
+//
+// Threads: all const member functions (predict, jacobian, inspection, save) may be called from
+// several threads at once; they neither allocate (except the convenience overloads that return
+// Eigen vectors) nor write to the model. update() needs exclusive access.
+//
+// Errors: invalid parameters, vectors of the wrong size, NaN or infinite values and unreadable
+// model files throw alm::lwpr::Error with a message naming what was wrong. A refused update
+// leaves the model exactly as it was.
+#pragma once
+
+#include <Eigen/Core>
+
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace alm::lwpr {
+
+/// Every error this library reports: bad parameters, sizes, values and files.
+class Error : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+enum class Kernel { gaussian, bisquare };
+
+/// Hyper-parameters, with the reference library's defaults. Build with Params(n_in, n_out),
+/// change what you need, then hand to Model (which validates them once).
+struct Params {
+  Params(int n_in, int n_out);
+
+  int n_in;                      ///< N, input dimension (>= 1)
+  int n_out;                     ///< M, output dimension (>= 1)
+  Eigen::VectorXd norm_in;       ///< (N) inputs are divided by this; > 0. Default 1.
+  Eigen::VectorXd norm_out;      ///< (M) outputs are divided by this; > 0. Default 1.
+  Eigen::MatrixXd init_D;        ///< (N x N) distance metric of new RFs, symmetric positive definite. Default 25 I.
+  Eigen::MatrixXd init_alpha;    ///< (N x N) learning rates of the metric updates, > 0. Default 50.
+  double w_gen = 0.1;            ///< a new RF is made where no RF is activated above this, in (0, 1)
+  double w_prune = 1.0;          ///< of two RFs both activated above this, the wider is pruned, in (0, 1]
+  double penalty = 1e-6;         ///< gamma, penalty on the size of D in the cross-validation cost, >= 0
+  bool diag_only = true;         ///< adapt only the diagonal of D
+  bool update_D = true;          ///< adapt D at all
+  bool meta = false;             ///< second-order (IDBD) meta learning of init_alpha
+  double meta_rate = 250;        ///< meta learning rate, > 0
+  double init_lambda = 0.999;    ///< initial forgetting factor, in (0, 1]
+  double final_lambda = 0.99999; ///< final forgetting factor, in (0, 1]
+  double tau_lambda = 0.9999;    ///< lambda <- tau lambda + (1 - tau) final_lambda after each update, in [0, 1]
+  double init_S2 = 1e-10;        ///< initial PLS sufficient statistic SSs2, > 0
+  double add_threshold = 0.5;    ///< a PLS projection is added when the CV error falls below this ratio, > 0
+  Kernel kernel = Kernel::gaussian;
+
+  /// Throws Error naming the first parameter that is out of range.
+  void validate() const;
+
+  /// Sets one parameter from text, by its name above. Scalars take a number, flags take
+  /// 0/1/true/false, kernel takes gaussian/bisquare. norm_in/norm_out take one number (all
+  /// dimensions) or one per dimension, comma-separated. init_D and init_alpha take one number
+  /// (init_D = v I, init_alpha = v everywhere), N numbers (a diagonal) or N*N (row-major).
+  /// Throws Error naming the key for unknown keys and unparsable values; the range is checked
+  /// by validate().
+  void set(std::string_view key, std::string_view value);
+
+  /// Names set() accepts.
+  static const std::vector<std::string>& names();
+};
+
+/// One receptive field, as seen from outside (a copy; for inspection and plots).
+struct FieldInfo {
+  Eigen::VectorXd centre;  ///< (N) c, in input units
+  Eigen::MatrixXd metric;  ///< (N x N) D, in the normalised units x / norm_in
+  int pls_dim = 0;         ///< number of PLS projections R
+  double n_data = 0;       ///< (forgetting-weighted) number of samples seen by the first projection
+  bool trustworthy = false;///< has seen more than 2N samples; only such fields predict
+};
+
+class Model {
+ public:
+  /// Validates params (throws Error) and makes an empty model.
+  explicit Model(const Params& params);
+  ~Model();
+  Model(const Model&);
+  Model& operator=(const Model&);
+  Model(Model&&) noexcept;
+  Model& operator=(Model&&) noexcept;
+
+  const Params& params() const;
+  /// Replaces the hyper-parameters of a model that may already hold fields (dimensions must
+  /// match; validated). New values apply from the next update on.
+  void set_params(const Params& params);
+
+  int n_in() const;
+  int n_out() const;
+
+  /// Learns one sample. x: (N), y: (M). Writes into y_pred (M, or empty to skip) the
+  /// prediction the model made for x just before this update, that is predict(x, 0.001).
+  /// Throws Error on wrong sizes or non-finite values, leaving the model unchanged.
+  void update(std::span<const double> x, std::span<const double> y, std::span<double> y_pred = {});
+  Eigen::VectorXd update(const Eigen::VectorXd& x, const Eigen::VectorXd& y);
+
+  /// Predicts y(x) from the trustworthy fields whose activation exceeds cutoff.
+  /// y: (M). conf: (M) or empty, one standard deviation of eq. 4.4, +infinity where no field
+  /// is trustworthy and active. max_w: (M) or empty, the largest activation of any field of that
+  /// output (trustworthy or not). Outputs with no active field predict 0.
+  void predict(std::span<const double> x, std::span<double> y, std::span<double> conf = {},
+               std::span<double> max_w = {}, double cutoff = 0.001) const;
+
+  struct Prediction {
+    Eigen::VectorXd y;      ///< (M)
+    Eigen::VectorXd conf;   ///< (M) sigma of eq. 4.4
+    Eigen::VectorXd max_w;  ///< (M)
+  };
+  Prediction predict(const Eigen::VectorXd& x, double cutoff = 0.001) const;
+
+  /// Prediction with its Jacobian J = dy/dx, (M x N) column-major in J (size M*N), and
+  /// optionally the confidence and its Jacobian dconf/dx (M x N, column-major), as the
+  /// reference library's predict_J / predict_JcJ. Empty spans skip the optional outputs.
+  void predict_jacobian(std::span<const double> x, std::span<double> y, std::span<double> J,
+                        std::span<double> conf = {}, std::span<double> J_conf = {},
+                        double cutoff = 0.001) const;
+
+  // --- inspection -------------------------------------------------------------------------
+  int num_fields(int out) const;               ///< RFs of output `out`
+  std::vector<int> num_fields() const;         ///< (M) RFs per output
+  FieldInfo field(int out, int k) const;       ///< k-th RF of output `out`
+  std::int64_t n_data() const;                 ///< samples learned so far
+  int n_pruned(int out) const;                 ///< RFs pruned so far for output `out`
+  const std::string& name() const;
+  void set_name(std::string name);
+
+  // --- model files ------------------------------------------------------------------------
+  /// ALM's own text format: exact (every double round-trips), versioned and checksummed.
+  /// Written to a temporary file and renamed, so a crash never leaves a half-written model.
+  void save(const std::string& path) const;
+  static Model load(const std::string& path);
+  /// The reference library's XML format (its doc/lwpr_xml.dtd), written with full precision.
+  void save_xml(const std::string& path) const;
+  static Model load_xml(const std::string& path);
+  /// Picks the format from the content (XML or ALM).
+  static Model load_any(const std::string& path);
+
+  struct State;  // learned state and derived caches, private to the implementation
+
+ private:
+  std::unique_ptr<State> s_;
+};
+
+}  // namespace alm::lwpr

@@ -1,0 +1,168 @@
+// Distance-metric adaptation of one receptive field: a stochastic gradient step on the
+// penalised leave-one-out cross-validation cost (Vijayakumar, D'Souza & Schaal 2005, eq. 5-8
+// and Appendix A), optionally with second-order incremental delta-bar-delta meta learning of the
+// rates (Sutton 1992), and the reference library's safeguards (rate halving, clamping).
+//
+// D = M^T M with M upper triangular; only the upper triangle of M, alpha, h, b is used.
+#include "state.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace alm::lwpr::detail {
+
+namespace {
+
+// Derivatives of the kernel w and of the penalty J2 = gamma sum D_ij^2 with respect to M, and
+// their second derivatives (for meta learning). penalty2 = 2 gamma.
+void dist_derivatives(const Field& f, const Eigen::VectorXd& dx, double dwdq, double ddwdqdq,
+                      double penalty2, bool diag_only, bool meta, Workspace& ws) {
+  const int n = static_cast<int>(dx.size());
+  const auto& M = f.M;
+  const auto& D = f.D;
+  if (diag_only) {
+    for (int k = 0; k < n; ++k) {
+      const double aux = 2.0 * M(k, k);
+      const double dqdM = dx[k] * dx[k] * aux;
+      ws.dwdM(k, k) = dqdM * dwdq;
+      ws.dJ2dM(k, k) = penalty2 * D(k, k) * aux;
+      if (meta) {
+        ws.ddwdMdM(k, k) = ddwdqdq * dqdM * dqdM + 2.0 * dwdq * dx[k] * dx[k];
+        ws.ddJ2dMdM(k, k) = penalty2 * (2.0 * D(k, k) + aux * aux);
+      }
+    }
+    return;
+  }
+  for (int a = 0; a < n; ++a) {
+    for (int m = a; m < n; ++m) {
+      double dqdM = 0.0, sum_aux = 0.0, sum_aux1 = 0.0;
+      for (int i = a; i < n; ++i) {
+        const double M_ai = M(a, i);
+        dqdM += dx[i] * M_ai;
+        sum_aux += D(i, m) * M_ai;
+        if (meta) sum_aux1 += (i == m ? 2.0 : 1.0) * M_ai * M_ai;
+      }
+      dqdM *= 2.0 * dx[m];
+      ws.dwdM(a, m) = dqdM * dwdq;
+      ws.dJ2dM(a, m) = 2.0 * penalty2 * sum_aux;
+      if (meta) {
+        ws.ddwdMdM(a, m) = ddwdqdq * dqdM * dqdM + 2.0 * dwdq * dx[m] * dx[m];
+        ws.ddJ2dMdM(a, m) = 2.0 * penalty2 * (D(m, m) + sum_aux1);
+      }
+    }
+  }
+}
+
+}  // namespace
+
+void update_distance_metric(const Params& p, Field& f, double w, double dwdq, double ddwdqdq,
+                            const RegressionResult& err, const Eigen::VectorXd& xn, Workspace& ws) {
+  const int n = p.n_in;
+  const int R = f.n_reg;
+  // Gradients are only taken once the field has seen enough data for its statistics to settle.
+  auto deriv_ok = [&](int i) { return f.n_data[i] * (1.0 - f.lambda[0]) > 0.1; };
+  if (!deriv_ok(0)) return;
+
+  const double e = err.e, e_cv = err.e_cv;
+  const double e2 = e * e, e_cv2 = e_cv * e_cv;
+  double lev = 0.0;  // leverage h = w s^T S^-1 s of the sample
+  for (int i = 0; i < R; ++i)
+    if (deriv_ok(i)) lev += f.s[i] * f.s[i] / f.SSs2[i];
+  lev *= w;
+
+  const double W = f.sum_w[0];  // already includes this sample
+  double E;
+  if (R == 1) E = f.sum_e_cv2[0];
+  else E = f.n_data[R - 1] > 2.0 * n ? f.sum_e_cv2[R - 1] : f.sum_e_cv2[R - 2];
+
+  // Learning is slowed while the CV error is far above the fitting error: (sum_e2 / E)^4 <= 1.
+  double trans_mul = f.sum_e2 / (E + 1e-10);
+  trans_mul *= trans_mul;
+  trans_mul *= trans_mul;
+  trans_mul = std::min(trans_mul, 1.0);
+
+  auto& Ps = ws.Ps;
+  auto& Pse = ws.Pse;
+  double dJ1dw = -E / W + e_cv2;
+  for (int i = 0; i < R; ++i) {
+    if (deriv_ok(i)) {
+      Ps[i] = f.s[i] / f.SSs2[i];
+      Pse[i] = e * Ps[i];
+      dJ1dw -= 2.0 * Pse[i] * f.H[i] + 2.0 * Ps[i] * Ps[i] * f.r[i];
+    } else {
+      Ps[i] = Pse[i] = 0.0;
+    }
+  }
+  dJ1dw /= W;
+  const double wW = w / W;
+
+  ws.dx = xn - f.c;
+  dist_derivatives(f, ws.dx, dwdq, ddwdqdq, 2.0 * p.penalty / n, p.diag_only, p.meta, ws);
+
+  double ddJ1dwdw = 0.0;
+  if (p.meta) {
+    double sPse = 0.0;
+    for (int i = 0; i < R; ++i) sPse += f.s[i] * Pse[i];
+    ddJ1dwdw = 2.0 * (e2 * lev / w - e_cv2 / W) + E / (W * W);
+    for (int i = 0; i < R; ++i) ddJ1dwdw += 4.0 * (Pse[i] / W + Ps[i] * sPse) * f.H[i];
+    ddJ1dwdw /= W;
+  }
+
+  // Visit the upper triangle (only the diagonal when diag_only).
+  auto for_each_entry = [&](auto&& fn) {
+    for (int j = 0; j < n; ++j) {
+      if (p.diag_only) fn(j, j);
+      else
+        for (int i = 0; i <= j; ++i) fn(i, j);
+    }
+  };
+
+  double maxM = 0.0;
+  for_each_entry([&](int i, int j) { maxM = std::max(maxM, std::abs(f.M(i, j))); });
+
+  // dJ/dM = (w/W) dJ2/dM + dJ1/dw dw/dM, stored in dJ2dM.
+  auto& dJdM = ws.dJ2dM;
+  for_each_entry([&](int i, int j) { dJdM(i, j) = wW * dJdM(i, j) + ws.dwdM(i, j) * dJ1dw; });
+
+  if (p.meta) {
+    for_each_entry([&](int i, int j) {
+      const double dw = ws.dwdM(i, j);
+      const double ddJdMdM = wW * ws.ddJ2dMdM(i, j) + ws.ddwdMdM(i, j) * dJ1dw + dw * dw * ddJ1dwdw;
+      const double step = std::clamp(p.meta_rate * trans_mul * dJdM(i, j) * f.h(i, j), -0.1, 0.1);
+      const double b = std::clamp(f.b(i, j) - step, -10.0, 10.0);
+      f.b(i, j) = b;
+      const double alpha = std::exp(b);
+      f.alpha(i, j) = alpha;
+      const double decay = std::max(0.0, 1.0 - alpha * ddJdMdM * trans_mul);
+      f.h(i, j) = f.h(i, j) * decay - alpha * trans_mul * dJdM(i, j);
+    });
+  }
+
+  // Gradient step; a step larger than a tenth of M halves that rate instead.
+  for_each_entry([&](int i, int j) {
+    const double delta = f.alpha(i, j) * trans_mul * dJdM(i, j);
+    if (delta > 0.1 * maxM) f.alpha(i, j) *= 0.5;
+    else f.M(i, j) -= delta;
+  });
+
+  if (p.diag_only) {
+    for (int j = 0; j < n; ++j) f.D(j, j) = f.M(j, j) * f.M(j, j);
+  } else {
+    for (int j = 0; j < n; ++j) {
+      for (int i = j; i < n; ++i) {
+        double d = 0.0;
+        for (int k = 0; k <= j; ++k) d += f.M(k, i) * f.M(k, j);
+        f.D(i, j) = d;
+      }
+      for (int i = 0; i < j; ++i) f.D(i, j) = f.D(j, i);
+    }
+  }
+
+  for (int i = 0; i < R; ++i) {
+    if (!deriv_ok(i)) continue;
+    f.H[i] = f.lambda[i] * f.H[i] + (w / (1.0 - lev)) * f.s[i] * e_cv * trans_mul;
+    f.r[i] = f.lambda[i] * f.r[i] + (w * w * e_cv2 / (1.0 - lev)) * f.s[i] * f.s[i] * trans_mul;
+  }
+}
+
+}  // namespace alm::lwpr::detail

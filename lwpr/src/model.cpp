@@ -1,0 +1,489 @@
+// The LWPR model: the update loop over receptive fields (creation and pruning included), and
+// prediction with confidence bounds and Jacobians.
+#include "state.hpp"
+
+#include <Eigen/Cholesky>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <memory>
+
+namespace alm::lwpr {
+
+using detail::Field;
+using detail::Output;
+
+Model::State::State(const Params& p) : params(p) {
+  const int n = p.n_in;
+  init_M = p.init_D.llt().matrixU();
+  mean_x = Eigen::VectorXd::Zero(n);
+  var_x = Eigen::VectorXd::Zero(n);
+  outputs.resize(static_cast<std::size_t>(p.n_out));
+  ws.xn.resize(n);
+  ws.yn.resize(p.n_out);
+  ws.xmz.resize(n);
+  ws.xres.resize(n, n);
+  ws.xu.resize(n);
+  ws.dx.resize(n);
+  for (auto* v : {&ws.yres, &ws.ytarget, &ws.e_cv, &ws.Ps, &ws.Pse}) v->resize(n);
+  for (auto* m : {&ws.dwdM, &ws.dJ2dM, &ws.ddwdMdM, &ws.ddJ2dMdM}) m->setZero(n, n);
+}
+
+Model::Model(const Params& params) {
+  params.validate();
+  s_ = std::make_unique<State>(params);
+}
+Model::~Model() = default;
+Model::Model(const Model& o) : s_(std::make_unique<State>(*o.s_)) {}
+Model& Model::operator=(const Model& o) {
+  if (this != &o) s_ = std::make_unique<State>(*o.s_);
+  return *this;
+}
+Model::Model(Model&&) noexcept = default;
+Model& Model::operator=(Model&&) noexcept = default;
+
+const Params& Model::params() const { return s_->params; }
+int Model::n_in() const { return s_->params.n_in; }
+int Model::n_out() const { return s_->params.n_out; }
+std::int64_t Model::n_data() const { return s_->n_data; }
+const std::string& Model::name() const { return s_->name; }
+void Model::set_name(std::string name) { s_->name = std::move(name); }
+
+void Model::set_params(const Params& p) {
+  p.validate();
+  const Params& old = s_->params;
+  if (p.n_in != old.n_in || p.n_out != old.n_out) {
+    throw Error("lwpr: set_params cannot change dimensions (model is " + std::to_string(old.n_in) +
+                " -> " + std::to_string(old.n_out) + ")");
+  }
+  if (p.diag_only) {
+    for (const auto& o : s_->outputs)
+      for (const auto& f : o.fields)
+        if (!f.D.isDiagonal(0.0)) throw Error("lwpr: cannot turn diag_only on: fields have full metrics");
+  }
+  s_->params = p;
+  s_->init_M = p.init_D.llt().matrixU();
+  for (auto& o : s_->outputs) {
+    o.centres.clear();
+    o.metrics.clear();
+    for (int k = 0; k < static_cast<int>(o.fields.size()); ++k) detail::sync_geometry(o, k, p.n_in, p.diag_only);
+  }
+}
+
+namespace {
+
+void check_vector(const char* what, std::span<const double> v, int expected, bool finite) {
+  if (static_cast<int>(v.size()) != expected) {
+    throw Error(std::string("lwpr: ") + what + " has " + std::to_string(v.size()) + " entries, expected " +
+                std::to_string(expected));
+  }
+  if (finite) {
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      if (!std::isfinite(v[i])) {
+        throw Error(std::string("lwpr: ") + what + "[" + std::to_string(i) + "] is not finite (" +
+                    std::to_string(v[i]) + ")");
+      }
+    }
+  }
+}
+
+void check_optional(const char* what, std::span<double> v, std::size_t expected) {
+  if (!v.empty() && v.size() != expected) {
+    throw Error(std::string("lwpr: ") + what + " has " + std::to_string(v.size()) + " entries, expected " +
+                std::to_string(expected));
+  }
+}
+
+// Squared Mahalanobis distance q = (x - c)^T D (x - c) of field k of an output.
+inline double distance(const Output& o, std::size_t k, const double* xn, int n, bool diag_only) {
+  const double* c = o.centres.data() + k * n;
+  double q = 0.0;
+  if (diag_only) {
+    const double* d = o.metrics.data() + k * n;
+    for (int i = 0; i < n; ++i) {
+      const double dx = xn[i] - c[i];
+      q += dx * (d[i] * dx);
+    }
+    return q;
+  }
+  const double* D = o.metrics.data() + k * n * n;
+  for (int j = 0; j < n; ++j) {
+    double Ddx = 0.0;
+    for (int i = 0; i < n; ++i) Ddx += D[i + j * n] * (xn[i] - c[i]);
+    q += (xn[j] - c[j]) * Ddx;
+  }
+  return q;
+}
+
+// D (x - c) of field k, into out (N).
+inline void metric_times(const Output& o, std::size_t k, const double* xn, int n, bool diag_only, double* out) {
+  const double* c = o.centres.data() + k * n;
+  if (diag_only) {
+    const double* d = o.metrics.data() + k * n;
+    for (int i = 0; i < n; ++i) out[i] = d[i] * (xn[i] - c[i]);
+    return;
+  }
+  const double* D = o.metrics.data() + k * n * n;
+  for (int j = 0; j < n; ++j) {
+    double s = 0.0;
+    for (int i = 0; i < n; ++i) s += D[i + j * n] * (xn[i] - c[i]);
+    out[j] = s;
+  }
+}
+
+// Thresholds are compared on w itself; this margin only lets the distance pass skip the exp()
+// of fields that are certainly below them.
+inline double generous(double q) { return q * (1.0 + 1e-9) + 1e-12; }
+
+// A stack buffer for predict's scratch, so that predict never allocates for N <= 512.
+class Scratch {
+ public:
+  explicit Scratch(std::size_t n) {
+    if (n <= buf_.size()) {
+      p_ = buf_.data();
+    } else {
+      heap_ = std::make_unique<double[]>(n);
+      p_ = heap_.get();
+    }
+  }
+  double* data() { return p_; }
+
+ private:
+  std::array<double, 512> buf_;
+  std::unique_ptr<double[]> heap_;
+  double* p_;
+};
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------
+// update
+
+void Model::update(std::span<const double> x, std::span<const double> y, std::span<double> y_pred) {
+  State& m = *s_;
+  const Params& p = m.params;
+  const int n = p.n_in;
+  check_vector("update: x", x, n, true);
+  check_vector("update: y", y, p.n_out, true);
+  check_optional("update: y_pred", y_pred, static_cast<std::size_t>(p.n_out));
+
+  // Model statistics over the raw inputs (reference: lwpr_aux_update_model_stats).
+  {
+    const double cnt = static_cast<double>(m.n_data);
+    const double inv = 1.0 / static_cast<double>(++m.n_data);
+    for (int i = 0; i < n; ++i) {
+      m.mean_x[i] = (m.mean_x[i] * cnt + x[i]) * inv;
+      const double d = x[i] - m.mean_x[i];
+      m.var_x[i] = (m.var_x[i] * cnt + d * d) * inv;
+    }
+  }
+  auto& ws = m.ws;
+  for (int i = 0; i < n; ++i) ws.xn[i] = x[i] / p.norm_in[i];
+  const double q_update = generous(detail::q_limit(p.kernel, 0.001));
+
+  for (int d = 0; d < p.n_out; ++d) {
+    Output& o = m.outputs[static_cast<std::size_t>(d)];
+    const double yn = y[d] / p.norm_out[d];
+    const std::size_t K = o.fields.size();
+
+    // Distance pass: the two most activated fields decide creation and pruning.
+    if (ws.q.size() < K) ws.q.resize(K);
+    double q_max = INFINITY, q_sec = INFINITY;
+    int ind_max = -1, ind_sec = -1;
+    for (std::size_t k = 0; k < K; ++k) {
+      const double q = distance(o, k, ws.xn.data(), n, p.diag_only);
+      ws.q[k] = q;
+      if (q < q_sec) {
+        if (q < q_max) {
+          q_sec = q_max, ind_sec = ind_max;
+          q_max = q, ind_max = static_cast<int>(k);
+        } else {
+          q_sec = q, ind_sec = static_cast<int>(k);
+        }
+      }
+    }
+
+    double yp = 0.0, sum_w = 0.0;
+    for (std::size_t k = 0; k < K; ++k) {
+      Field& f = o.fields[k];
+      f.w = 0.0;
+      if (!(ws.q[k] < q_update)) continue;
+      const auto kv = detail::kernel(p.kernel, ws.q[k]);
+      if (!(kv.w > 0.001)) continue;
+      f.w = kv.w;
+      if (f.trustworthy) {  // the prediction before this update, as predict(x, 0.001) gives it
+        yp += kv.w * (f.beta0 + f.slope.dot(ws.xn - f.mean_x));
+        sum_w += kv.w;
+      }
+      const double ymz = detail::update_means(f, ws.xn, yn, kv.w, ws.xmz);
+      const auto err = detail::update_regression(f, ws.xmz, ymz, kv.w, ws);
+      if (p.update_D) {
+        detail::update_distance_metric(p, f, kv.w, kv.dwdq, kv.ddwdqdq, err, ws.xn, ws);
+        detail::sync_geometry(o, static_cast<int>(k), n, p.diag_only);
+      }
+      detail::maybe_add_projection(p, f);
+      for (int i = 0; i < f.n_reg; ++i) {
+        f.n_data[i] = f.n_data[i] * f.lambda[i] + 1.0;
+        f.lambda[i] = p.tau_lambda * f.lambda[i] + p.final_lambda * (1.0 - p.tau_lambda);
+      }
+      detail::refresh(f, n);
+    }
+    if (!y_pred.empty()) y_pred[d] = (sum_w > 0.0 ? yp / sum_w : 0.0) * p.norm_out[d];
+
+    const double w_max = ind_max >= 0 ? detail::kernel(p.kernel, q_max).w : 0.0;
+    const double w_sec = ind_sec >= 0 ? detail::kernel(p.kernel, q_sec).w : 0.0;
+    if (w_max <= p.w_gen) {
+      // No field covers x well: centre a new one on it, shaped like the nearest if that is trusted.
+      const Field* tmpl = nullptr;
+      if (ind_max >= 0 && w_max > 0.1 * p.w_gen && o.fields[static_cast<std::size_t>(ind_max)].trustworthy) {
+        tmpl = &o.fields[static_cast<std::size_t>(ind_max)];
+      }
+      Field f = detail::make_field(m, tmpl, ws.xn, yn);
+      o.fields.push_back(std::move(f));
+      detail::sync_geometry(o, static_cast<int>(K), n, p.diag_only);
+    } else if (w_sec > p.w_prune) {
+      // Two fields overlap too much: drop the one with the smaller trace of D (the wider one).
+      const Field& a = o.fields[static_cast<std::size_t>(ind_max)];
+      const Field& b = o.fields[static_cast<std::size_t>(ind_sec)];
+      const int prune = a.D.trace() < b.D.trace() ? ind_max : ind_sec;
+      const std::size_t last = K - 1;
+      if (static_cast<std::size_t>(prune) != last) {
+        o.fields[static_cast<std::size_t>(prune)] = std::move(o.fields[last]);
+        detail::sync_geometry(o, prune, n, p.diag_only);
+      }
+      o.fields.pop_back();
+      ++o.n_pruned;
+    }
+  }
+}
+
+Eigen::VectorXd Model::update(const Eigen::VectorXd& x, const Eigen::VectorXd& y) {
+  Eigen::VectorXd yp(n_out());
+  update(std::span<const double>(x.data(), static_cast<std::size_t>(x.size())),
+         std::span<const double>(y.data(), static_cast<std::size_t>(y.size())),
+         std::span<double>(yp.data(), static_cast<std::size_t>(yp.size())));
+  return yp;
+}
+
+// ---------------------------------------------------------------------------------------------
+// predict
+
+void Model::predict(std::span<const double> x, std::span<double> y, std::span<double> conf,
+                    std::span<double> max_w, double cutoff) const {
+  const State& m = *s_;
+  const Params& p = m.params;
+  const int n = p.n_in;
+  check_vector("predict: x", x, n, true);
+  check_optional("predict: y", y, static_cast<std::size_t>(p.n_out));
+  if (y.empty()) throw Error("lwpr: predict: y must have n_out entries");
+  check_optional("predict: conf", conf, static_cast<std::size_t>(p.n_out));
+  check_optional("predict: max_w", max_w, static_cast<std::size_t>(p.n_out));
+
+  Scratch scratch(static_cast<std::size_t>(n));
+  double* xn = scratch.data();
+  for (int i = 0; i < n; ++i) xn[i] = x[i] / p.norm_in[i];
+  const double q_cut = generous(detail::q_limit(p.kernel, cutoff));
+  const bool want_conf = !conf.empty();
+
+  for (int d = 0; d < p.n_out; ++d) {
+    const Output& o = m.outputs[static_cast<std::size_t>(d)];
+    const std::size_t K = o.fields.size();
+    double q_min = INFINITY;
+    // Weighted mean and spread of the local predictions, accumulated stably (West 1979):
+    // mean = sum w y_k / sum w, spread = sum w (y_k - mean)^2.
+    double sum_w = 0.0, mean = 0.0, spread = 0.0, sum_wvar = 0.0;
+    for (std::size_t k = 0; k < K; ++k) {
+      const double q = distance(o, k, xn, n, p.diag_only);
+      q_min = std::min(q_min, q);
+      if (!(q < q_cut)) continue;
+      const Field& f = o.fields[k];
+      if (!f.trustworthy) continue;
+      const double w = detail::kernel(p.kernel, q).w;
+      if (!(w > cutoff)) continue;
+      double yk = f.beta0;
+      if (want_conf) {
+        double sS2 = 0.0;
+        for (int r = 0; r < f.n_pred; ++r) {
+          double s = 0.0;
+          const double* wr = f.Wp.col(r).data();
+          for (int i = 0; i < n; ++i) s += wr[i] * (xn[i] - f.mean_x[i]);
+          yk += f.beta[r] * s;
+          sS2 += s * s / f.SSs2[r];
+        }
+        const int last = f.n_pred - 1;
+        const double var_k = f.sum_e_cv2[last] / (f.sum_w[last] - f.SSp) * (1.0 + w * sS2);
+        sum_wvar += w * var_k;
+      } else {
+        for (int i = 0; i < n; ++i) yk += f.slope[i] * (xn[i] - f.mean_x[i]);
+      }
+      sum_w += w;
+      const double delta = yk - mean;
+      mean += delta * (w / sum_w);
+      spread += w * delta * (yk - mean);
+    }
+    const double no = p.norm_out[d];
+    y[d] = (sum_w > 0.0 ? mean : 0.0) * no;
+    if (want_conf) {
+      // eq. 4.4: sigma^2 = (sum w (y - y_k)^2 + sum w sigma_k^2) / (sum w)^2
+      conf[d] = sum_w > 0.0 ? no * std::sqrt(std::abs(spread + sum_wvar)) / sum_w
+                            : std::numeric_limits<double>::infinity();
+    }
+    if (!max_w.empty()) max_w[d] = K > 0 ? detail::kernel(p.kernel, q_min).w : 0.0;
+  }
+}
+
+Model::Prediction Model::predict(const Eigen::VectorXd& x, double cutoff) const {
+  Prediction out{Eigen::VectorXd(n_out()), Eigen::VectorXd(n_out()), Eigen::VectorXd(n_out())};
+  const auto M = static_cast<std::size_t>(n_out());
+  predict(std::span<const double>(x.data(), static_cast<std::size_t>(x.size())),
+          std::span<double>(out.y.data(), M), std::span<double>(out.conf.data(), M),
+          std::span<double>(out.max_w.data(), M), cutoff);
+  return out;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Jacobians (reference: lwpr_aux_predict_one_J_T and lwpr_aux_predict_one_JcJ_T)
+//
+// y = sum w_k y_k / sum w_k with dw_k/dx = 2 (dw/dq) D_k (x - c_k) and dy_k/dx = slope_k, so
+//   dy/dx = (sum (dw_k y_k + w_k slope_k) - y sum dw_k) / sum w_k.
+// With R = sum w_k (sigma_k^2 + (y_k - y)^2) and conf = sqrt(R) / sum w:
+//   dR/dx = A1 - 2 y A2 + y^2 A3 - 2 y A4, where
+//   A1 = sum dw_k (sigma_k^2 + y_k^2) + w_k dsigma_k^2 + 2 w_k y_k slope_k,
+//   A2 = sum dw_k y_k,  A3 = sum dw_k,  A4 = sum w_k slope_k,
+//   dconf/dx = dR/dx / (2 sum w sqrt(R)) - conf A3 / sum w.
+
+void Model::predict_jacobian(std::span<const double> x, std::span<double> y, std::span<double> J,
+                             std::span<double> conf, std::span<double> J_conf, double cutoff) const {
+  const State& m = *s_;
+  const Params& p = m.params;
+  const int n = p.n_in;
+  const auto M = static_cast<std::size_t>(p.n_out);
+  check_vector("predict_jacobian: x", x, n, true);
+  if (y.size() != M) throw Error("lwpr: predict_jacobian: y must have n_out entries");
+  if (J.size() != M * static_cast<std::size_t>(n)) throw Error("lwpr: predict_jacobian: J must have n_out*n_in entries");
+  check_optional("predict_jacobian: conf", conf, M);
+  check_optional("predict_jacobian: J_conf", J_conf, M * static_cast<std::size_t>(n));
+  if (!J_conf.empty() && conf.empty()) throw Error("lwpr: predict_jacobian: J_conf needs conf");
+  const bool want_conf = !conf.empty();
+
+  const auto N = static_cast<std::size_t>(n);
+  Scratch scratch(7 * N);
+  double* xn = scratch.data();
+  double* Dx = xn + N;
+  double* A1 = Dx + N;
+  double* A2 = A1 + N;
+  double* A3 = A2 + N;
+  double* A4 = A3 + N;
+  double* ds = A4 + N;  // (N) d(sum_r s_r^2 / SSs2_r)/dx of the current field
+  for (int i = 0; i < n; ++i) xn[i] = x[i] / p.norm_in[i];
+  const double q_cut = generous(detail::q_limit(p.kernel, cutoff));
+
+  for (std::size_t d = 0; d < M; ++d) {
+    const Output& o = m.outputs[d];
+    std::fill(A1, A1 + 5 * N, 0.0);
+    double sum_w = 0.0, sum_wy = 0.0, sum_R = 0.0;
+    for (std::size_t k = 0; k < o.fields.size(); ++k) {
+      const double q = distance(o, k, xn, n, p.diag_only);
+      if (!(q < q_cut)) continue;
+      const Field& f = o.fields[k];
+      if (!f.trustworthy) continue;
+      const auto kv = detail::kernel(p.kernel, q);
+      if (!(kv.w > cutoff)) continue;
+      const double w = kv.w;
+      metric_times(o, k, xn, n, p.diag_only, Dx);
+      double yk = f.beta0, sS2 = 0.0, gamma = 0.0;
+      if (want_conf) {
+        std::fill(ds, ds + N, 0.0);
+        for (int r = 0; r < f.n_pred; ++r) {
+          const double* wr = f.Wp.col(r).data();
+          double s = 0.0;
+          for (int i = 0; i < n; ++i) s += wr[i] * (xn[i] - f.mean_x[i]);
+          yk += f.beta[r] * s;
+          sS2 += s * s / f.SSs2[r];
+          for (int i = 0; i < n; ++i) ds[i] += 2.0 * s / f.SSs2[r] * wr[i];  // d(sS2)/dx
+        }
+        const int last = f.n_pred - 1;
+        gamma = f.sum_e_cv2[last] / (f.sum_w[last] - f.SSp);
+      } else {
+        for (int i = 0; i < n; ++i) yk += f.slope[i] * (xn[i] - f.mean_x[i]);
+      }
+      const double var_k = gamma * (1.0 + w * sS2);
+      sum_w += w;
+      sum_wy += w * yk;
+      sum_R += w * (var_k + yk * yk);
+      for (int i = 0; i < n; ++i) {
+        const double dw = 2.0 * kv.dwdq * Dx[i];
+        if (want_conf) {
+          const double dvar = gamma * (dw * sS2 + w * ds[i]);  // dsigma_k^2/dx
+          A1[i] += dw * (var_k + yk * yk) + w * dvar + 2.0 * w * yk * f.slope[i];
+        }
+        A2[i] += dw * yk;
+        A3[i] += dw;
+        A4[i] += w * f.slope[i];
+      }
+    }
+    const double no = p.norm_out[d];
+    if (sum_w > 0.0) {
+      const double yh = sum_wy / sum_w;
+      y[d] = yh * no;
+      for (int i = 0; i < n; ++i) J[d + i * M] = (A2[i] + A4[i] - yh * A3[i]) / sum_w * no / p.norm_in[i];
+      if (want_conf) {
+        const double R = std::max(0.0, sum_R - sum_w * yh * yh);
+        const double c = std::sqrt(R) / sum_w;
+        conf[d] = c * no;
+        if (!J_conf.empty()) {
+          for (int i = 0; i < n; ++i) {
+            const double dR = A1[i] - 2.0 * yh * A2[i] + yh * yh * A3[i] - 2.0 * yh * A4[i];
+            const double dc = (R > 0.0 ? dR / (2.0 * sum_w * std::sqrt(R)) : 0.0) - c * A3[i] / sum_w;
+            J_conf[d + i * M] = dc * no / p.norm_in[i];
+          }
+        }
+      }
+    } else {
+      y[d] = 0.0;
+      for (int i = 0; i < n; ++i) J[d + i * M] = 0.0;
+      if (want_conf) {
+        conf[d] = std::numeric_limits<double>::infinity();
+        if (!J_conf.empty())
+          for (int i = 0; i < n; ++i) J_conf[d + i * M] = 0.0;
+      }
+    }
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// inspection
+
+int Model::num_fields(int out) const {
+  if (out < 0 || out >= n_out()) throw Error("lwpr: output index " + std::to_string(out) + " out of range");
+  return static_cast<int>(s_->outputs[static_cast<std::size_t>(out)].fields.size());
+}
+
+std::vector<int> Model::num_fields() const {
+  std::vector<int> v;
+  for (const auto& o : s_->outputs) v.push_back(static_cast<int>(o.fields.size()));
+  return v;
+}
+
+int Model::n_pruned(int out) const {
+  if (out < 0 || out >= n_out()) throw Error("lwpr: output index " + std::to_string(out) + " out of range");
+  return s_->outputs[static_cast<std::size_t>(out)].n_pruned;
+}
+
+FieldInfo Model::field(int out, int k) const {
+  if (k < 0 || k >= num_fields(out)) {
+    throw Error("lwpr: field " + std::to_string(k) + " of output " + std::to_string(out) + " out of range");
+  }
+  const Field& f = s_->outputs[static_cast<std::size_t>(out)].fields[static_cast<std::size_t>(k)];
+  FieldInfo info;
+  info.centre = f.c.cwiseProduct(s_->params.norm_in);
+  info.metric = f.D;
+  info.pls_dim = f.n_reg;
+  info.n_data = f.n_data[0];
+  info.trustworthy = f.trustworthy;
+  return info;
+}
+
+}  // namespace alm::lwpr

@@ -1,0 +1,396 @@
+// ALM's own model file: a line-oriented text format that stores every double exactly
+// (shortest round-trip decimal), names every field, and ends with a checksum line so that
+// truncated or altered files are refused.
+//
+//   alm-lwpr 1
+//   name <percent-encoded text, or ->
+//   n_in <N>
+//   n_out <M>
+//   kernel gaussian|bisquare
+//   <model fields, one per line: key value...>        (fields.hpp, matrices row by row)
+//   output <d> <K>
+//   n_pruned <count>
+//   field <R>
+//   <field fields, one per line>
+//   ...
+//   end <FNV-1a 64 of every byte before this line, hex>
+#include "fields.hpp"
+
+#include <alm/io/atomic_file.hpp>
+
+#include <Eigen/Cholesky>
+
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <system_error>
+
+namespace alm::lwpr::detail {
+
+Field blank_field(int n, int R) {
+  Field f;
+  f.n_reg = R;
+  for (auto* m : {&f.D, &f.M, &f.alpha, &f.h, &f.b}) m->setZero(n, n);
+  for (auto* v : {&f.c, &f.mean_x, &f.var_x}) v->setZero(n);
+  for (auto* m : {&f.SXresYres, &f.SSXres, &f.U, &f.P}) m->setZero(n, R);
+  for (auto* v : {&f.beta, &f.SSs2, &f.SSYres, &f.H, &f.r, &f.sum_w, &f.sum_e_cv2, &f.n_data, &f.lambda, &f.s}) {
+    v->setZero(R);
+  }
+  return f;
+}
+
+namespace {
+
+struct FiniteCheck {
+  const std::string& where;
+  std::string scope;
+  void fail(const char* name) const {
+    throw Error(where + ": " + scope + "'" + name + "' holds a value that is not finite");
+  }
+  void integer(const char*, std::int64_t&) {}
+  void flag(const char*, bool&) {}
+  void scalar(const char* name, double& v) {
+    if (!std::isfinite(v)) fail(name);
+  }
+  void vector(const char* name, Eigen::VectorXd& v, int) {
+    if (!v.allFinite()) fail(name);
+  }
+  void matrix(const char* name, Eigen::MatrixXd& v, int, int) {
+    if (!v.allFinite()) fail(name);
+  }
+};
+
+}  // namespace
+
+void finish_load(Model::State& m, const std::string& where) {
+  try {
+    m.params.validate();
+  } catch (const Error& e) {
+    throw Error(where + ": " + e.what());
+  }
+  if (m.n_data < 0) throw Error(where + ": 'n_data' is negative");
+  visit_model_fields(m, FiniteCheck{where, ""});
+  const int n = m.params.n_in;
+  for (std::size_t d = 0; d < m.outputs.size(); ++d) {
+    Output& o = m.outputs[d];
+    o.centres.clear();
+    o.metrics.clear();
+    for (std::size_t k = 0; k < o.fields.size(); ++k) {
+      Field& f = o.fields[k];
+      const std::string scope = "output " + std::to_string(d) + ", field " + std::to_string(k) + ": ";
+      visit_field_fields(f, n, FiniteCheck{where, scope});
+      if (f.n_reg < 1 || f.n_reg > n) {
+        throw Error(where + ": " + scope + "nReg = " + std::to_string(f.n_reg) + " is outside [1, " + std::to_string(n) + "]");
+      }
+      if (!(f.SSs2.array() > 0).all()) throw Error(where + ": " + scope + "'SSs2' must be positive");
+      if (!(f.lambda.array() > 0).all() || !(f.lambda.array() <= 1).all()) {
+        throw Error(where + ": " + scope + "'lambda' must be in (0, 1]");
+      }
+      if (m.params.diag_only && !f.D.isDiagonal(0.0)) {
+        throw Error(where + ": " + scope + "'D' is not diagonal but diag_only is on");
+      }
+      refresh(f, n);
+      sync_geometry(o, static_cast<int>(k), n, m.params.diag_only);
+    }
+  }
+}
+
+void write_atomically(const std::string& path, const std::string& text) {
+  try {
+    io::write_atomically(path, text);
+  } catch (const std::runtime_error& e) {
+    throw Error(e.what());
+  }
+}
+
+std::string read_file(const std::string& path) {
+  try {
+    return io::read_file(path);
+  } catch (const std::runtime_error& e) {
+    throw Error(e.what());
+  }
+}
+
+namespace {
+
+constexpr const char* kMagic = "alm-lwpr";
+constexpr int kVersion = 1;
+
+std::uint64_t fnv1a(std::string_view s) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : s) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  return h;
+}
+
+void put_double(std::string& out, double v) {
+  char buf[32];
+  auto r = std::to_chars(buf, buf + sizeof buf, v);
+  out.append(buf, r.ptr);
+}
+
+std::string encode_name(const std::string& s) {
+  if (s.empty()) return "-";
+  std::string out;
+  const char* hex = "0123456789ABCDEF";
+  for (unsigned char c : s) {
+    if (c > 32 && c < 127 && c != '%' && c != '-') out += static_cast<char>(c);
+    else if (c == '-' && !out.empty()) out += '-';
+    else {
+      out += '%';
+      out += hex[c >> 4];
+      out += hex[c & 15];
+    }
+  }
+  return out;
+}
+
+struct Writer {
+  std::string& out;
+  void key(const char* name) {
+    out += name;
+  }
+  void integer(const char* name, std::int64_t& v) {
+    key(name);
+    out += ' ';
+    out += std::to_string(v);
+    out += '\n';
+  }
+  void flag(const char* name, bool& v) {
+    key(name);
+    out += v ? " 1\n" : " 0\n";
+  }
+  void scalar(const char* name, double& v) {
+    key(name);
+    out += ' ';
+    put_double(out, v);
+    out += '\n';
+  }
+  void vector(const char* name, Eigen::VectorXd& v, int len) {
+    key(name);
+    for (int i = 0; i < len; ++i) {
+      out += ' ';
+      put_double(out, v[i]);
+    }
+    out += '\n';
+  }
+  void matrix(const char* name, Eigen::MatrixXd& m, int rows, int cols) {
+    key(name);
+    for (int i = 0; i < rows; ++i)
+      for (int j = 0; j < cols; ++j) {
+        out += ' ';
+        put_double(out, m(i, j));
+      }
+    out += '\n';
+  }
+};
+
+// Reads the format line by line; every message names the file and line.
+class Reader {
+ public:
+  Reader(std::string_view text, std::string path) : text_(text), path_(std::move(path)) {}
+
+  [[noreturn]] void fail(const std::string& why) const {
+    throw Error(path_ + ":" + std::to_string(line_no_) + ": " + why);
+  }
+
+  // Next line, split into its key and the rest.
+  void next(const char* expected_key) {
+    if (pos_ >= text_.size()) {
+      ++line_no_;
+      fail(std::string("file ends before '") + expected_key + "' (truncated?)");
+    }
+    std::size_t nl = text_.find('\n', pos_);
+    if (nl == std::string_view::npos) nl = text_.size();
+    line_start_ = pos_;
+    line_ = text_.substr(pos_, nl - pos_);
+    pos_ = nl + 1;
+    ++line_no_;
+    std::size_t sp = line_.find(' ');
+    std::string_view key = line_.substr(0, sp);
+    rest_ = sp == std::string_view::npos ? std::string_view() : line_.substr(sp + 1);
+    if (key != expected_key) {
+      fail(std::string("expected '") + expected_key + "', found '" + std::string(key.substr(0, 40)) + "'");
+    }
+  }
+
+  std::size_t line_start() const { return line_start_; }
+  std::string_view rest() const { return rest_; }
+
+  template <class T>
+  T number(const char* name) {
+    while (!rest_.empty() && rest_.front() == ' ') rest_.remove_prefix(1);
+    std::size_t end = rest_.find(' ');
+    std::string_view tok = rest_.substr(0, end);
+    T v{};
+    auto r = std::from_chars(tok.data(), tok.data() + tok.size(), v);
+    if (tok.empty() || r.ec != std::errc() || r.ptr != tok.data() + tok.size()) {
+      fail(std::string("'") + name + "': expected a number, found '" + std::string(tok.substr(0, 40)) + "'");
+    }
+    rest_ = end == std::string_view::npos ? std::string_view() : rest_.substr(end);
+    return v;
+  }
+
+  void done(const char* name) {
+    while (!rest_.empty() && rest_.front() == ' ') rest_.remove_prefix(1);
+    if (!rest_.empty()) fail(std::string("'") + name + "' has more values than expected");
+  }
+
+  // Visitor interface (fields.hpp).
+  void integer(const char* name, std::int64_t& v) {
+    next(name);
+    v = number<std::int64_t>(name);
+    done(name);
+  }
+  void flag(const char* name, bool& v) {
+    next(name);
+    const int i = number<int>(name);
+    if (i != 0 && i != 1) fail(std::string("'") + name + "' must be 0 or 1");
+    v = i == 1;
+    done(name);
+  }
+  void scalar(const char* name, double& v) {
+    next(name);
+    v = number<double>(name);
+    done(name);
+  }
+  void vector(const char* name, Eigen::VectorXd& v, int len) {
+    next(name);
+    v.resize(len);
+    for (int i = 0; i < len; ++i) v[i] = number<double>(name);
+    done(name);
+  }
+  void matrix(const char* name, Eigen::MatrixXd& m, int rows, int cols) {
+    next(name);
+    m.resize(rows, cols);
+    for (int i = 0; i < rows; ++i)
+      for (int j = 0; j < cols; ++j) m(i, j) = number<double>(name);
+    done(name);
+  }
+
+ private:
+  std::string_view text_;
+  std::string path_;
+  std::size_t pos_ = 0, line_start_ = 0;
+  int line_no_ = 0;
+  std::string_view line_, rest_;
+};
+
+std::string decode_name(const Reader& rd, std::string_view s) {
+  if (s == "-") return {};
+  std::string out;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    if (s[i] != '%') {
+      out += s[i];
+      continue;
+    }
+    unsigned v = 0;
+    if (i + 2 >= s.size()) rd.fail("'name' has a broken escape");
+    auto r = std::from_chars(s.data() + i + 1, s.data() + i + 3, v, 16);
+    if (r.ec != std::errc() || r.ptr != s.data() + i + 3) rd.fail("'name' has a broken escape");
+    out += static_cast<char>(v);
+    i += 2;
+  }
+  return out;
+}
+
+}  // namespace
+
+}  // namespace alm::lwpr::detail
+
+namespace alm::lwpr {
+
+using namespace detail;
+
+void Model::save(const std::string& path) const {
+  State& m = *s_;  // visitors take references; the writer only reads
+  std::string out;
+  out += std::string(kMagic) + " " + std::to_string(kVersion) + "\n";
+  out += "name " + encode_name(m.name) + "\n";
+  out += "n_in " + std::to_string(m.params.n_in) + "\n";
+  out += "n_out " + std::to_string(m.params.n_out) + "\n";
+  out += std::string("kernel ") + (m.params.kernel == Kernel::gaussian ? "gaussian" : "bisquare") + "\n";
+  Writer w{out};
+  visit_model_fields(m, w);
+  for (std::size_t d = 0; d < m.outputs.size(); ++d) {
+    Output& o = m.outputs[d];
+    out += "output " + std::to_string(d) + " " + std::to_string(o.fields.size()) + "\n";
+    out += "n_pruned " + std::to_string(o.n_pruned) + "\n";
+    for (Field& f : o.fields) {
+      out += "field " + std::to_string(f.n_reg) + "\n";
+      visit_field_fields(f, m.params.n_in, w);
+    }
+  }
+  char sum[32];
+  std::snprintf(sum, sizeof sum, "%016llx", static_cast<unsigned long long>(fnv1a(out)));
+  out += std::string("end ") + sum + "\n";
+  write_atomically(path, out);
+}
+
+Model Model::load(const std::string& path) {
+  const std::string text = read_file(path);
+  Reader rd(text, path);
+  rd.next(kMagic);
+  const int version = rd.number<int>("version");
+  if (version != kVersion) {
+    rd.fail("unsupported format version " + std::to_string(version) + " (this ALM reads " + std::to_string(kVersion) + ")");
+  }
+  rd.next("name");
+  const std::string name = decode_name(rd, rd.rest());
+  rd.next("n_in");
+  const int n_in = rd.number<int>("n_in");
+  rd.next("n_out");
+  const int n_out = rd.number<int>("n_out");
+  if (n_in < 1 || n_out < 1 || n_in > 100000 || n_out > 100000) rd.fail("implausible n_in/n_out");
+  rd.next("kernel");
+  Params p(n_in, n_out);
+  if (rd.rest() == "gaussian") p.kernel = Kernel::gaussian;
+  else if (rd.rest() == "bisquare") p.kernel = Kernel::bisquare;
+  else rd.fail("unknown kernel '" + std::string(rd.rest()) + "'");
+
+  auto st = std::make_unique<State>(p);
+  st->name = name;
+  visit_model_fields(*st, rd);
+  for (int d = 0; d < n_out; ++d) {
+    rd.next("output");
+    const int dd = rd.number<int>("output");
+    const long long K = rd.number<long long>("output");
+    if (dd != d || K < 0 || K > 100000000) rd.fail("bad output header");
+    rd.done("output");
+    Output& o = st->outputs[static_cast<std::size_t>(d)];
+    rd.next("n_pruned");
+    o.n_pruned = rd.number<int>("n_pruned");
+    rd.done("n_pruned");
+    for (long long k = 0; k < K; ++k) {
+      rd.next("field");
+      const int R = rd.number<int>("field");
+      rd.done("field");
+      if (R < 1 || R > n_in) rd.fail("nReg " + std::to_string(R) + " outside [1, n_in]");
+      Field f = blank_field(n_in, R);
+      visit_field_fields(f, n_in, rd);
+      o.fields.push_back(std::move(f));
+    }
+  }
+  rd.next("end");
+  const std::size_t body = rd.line_start();
+  char sum[32];
+  std::snprintf(sum, sizeof sum, "%016llx", static_cast<unsigned long long>(fnv1a(std::string_view(text).substr(0, body))));
+  if (rd.rest() != sum) rd.fail("checksum mismatch: the file was altered or damaged");
+
+  finish_load(*st, path);
+  Model model(st->params);
+  model.s_ = std::move(st);
+  return model;
+}
+
+Model Model::load_any(const std::string& path) {
+  const std::string head = read_file(path).substr(0, 64);
+  std::size_t i = 0;
+  while (i < head.size() && std::isspace(static_cast<unsigned char>(head[i]))) ++i;
+  if (head.compare(i, 1, "<") == 0) return load_xml(path);
+  return load(path);
+}
+
+}  // namespace alm::lwpr

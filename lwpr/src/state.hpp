@@ -1,0 +1,144 @@
+// Learned state of an LWPR model: receptive fields per output, model statistics, and the
+// caches that keep prediction cheap. Private to the library.
+//
+// Shapes: N = n_in, R = number of PLS projections of a field, K = number of fields of an
+// output. Matrices are column-major (Eigen's default), as in the reference library.
+#pragma once
+
+#include "alm/lwpr.hpp"
+
+#include <Eigen/Core>
+
+#include <cstdint>
+#include <vector>
+
+namespace alm::lwpr::detail {
+
+/// One receptive field: a local linear model fitted by incremental PLS (Vijayakumar et al.
+/// 2005, Table 1 and Table 3), with its own adaptive distance metric.
+struct Field {
+  int n_reg = 0;            ///< R
+  bool trustworthy = false; ///< seen more than 2N samples (n_data(0) > 2N)
+  double w = 0;             ///< activation at the last update (0 if not updated)
+  double sum_e2 = 0;        ///< forgetting-weighted sum of w e^2 (e: error after the update)
+  double beta0 = 0;         ///< weighted mean of the (normalised) output
+  double SSp = 0;           ///< sufficient statistic of the confidence bound, sum of w^2 s'S^-1 s
+
+  Eigen::MatrixXd D;        ///< (N x N) distance metric, D = M^T M
+  Eigen::MatrixXd M;        ///< (N x N) upper-triangular Cholesky factor of D
+  Eigen::MatrixXd alpha;    ///< (N x N) learning rates of M (upper triangle)
+  Eigen::MatrixXd h;        ///< (N x N) IDBD memory traces (upper triangle)
+  Eigen::MatrixXd b;        ///< (N x N) IDBD log learning rates, alpha = exp(b)
+  Eigen::VectorXd c;        ///< (N) centre (normalised input units)
+  Eigen::VectorXd mean_x;   ///< (N) weighted mean of the inputs
+  Eigen::VectorXd var_x;    ///< (N) weighted variance of the inputs
+
+  Eigen::MatrixXd SXresYres;///< (N x R) sufficient statistics of the projection directions U
+  Eigen::MatrixXd SSXres;   ///< (N x R) sufficient statistics of the input reductions P
+  Eigen::MatrixXd U;        ///< (N x R) PLS projection directions (unit columns)
+  Eigen::MatrixXd P;        ///< (N x R) PLS input reductions
+  Eigen::VectorXd beta;     ///< (R) PLS regression coefficients
+  Eigen::VectorXd SSs2;     ///< (R) sum of w s^2
+  Eigen::VectorXd SSYres;   ///< (R) sum of w s yres
+  Eigen::VectorXd H;        ///< (R) sufficient statistics of the metric gradient
+  Eigen::VectorXd r;        ///< (R) sufficient statistics of the metric gradient
+  Eigen::VectorXd sum_w;    ///< (R) forgetting-weighted sum of activations
+  Eigen::VectorXd sum_e_cv2;///< (R) forgetting-weighted sum of w e_cv^2 (leave-one-out errors)
+  Eigen::VectorXd n_data;   ///< (R) forgetting-weighted number of samples
+  Eigen::VectorXd lambda;   ///< (R) forgetting factors
+  Eigen::VectorXd s;        ///< (R) projections of the last sample
+
+  // Derived from the above by refresh(): never stored in files.
+  int n_pred = 0;           ///< projections used to predict (the last is left out until trusted)
+  Eigen::MatrixXd Wp;       ///< (N x n_pred) s = Wp^T (x - mean_x): the PLS recursion unrolled
+  Eigen::VectorXd slope;    ///< (N) dy/dx of the local model, sum_r beta_r Wp(:, r)
+};
+
+/// The fields of one output dimension, with a column-wise copy of their centres and metrics
+/// so that the distance pass over all fields reads contiguous memory.
+struct Output {
+  std::vector<Field> fields;
+  int n_pruned = 0;
+  std::vector<double> centres;  ///< (N x K) c of every field, field k at [k*N, (k+1)*N)
+  std::vector<double> metrics;  ///< diag_only: (N x K) diag(D); else (N*N x K) D column-major
+};
+
+/// Scratch for update(); sized once at construction (N) and grown with K.
+struct Workspace {
+  Eigen::VectorXd xn, yn;   ///< (N), (M) normalised sample
+  Eigen::VectorXd xmz;      ///< (N) x - mean_x
+  Eigen::MatrixXd xres;     ///< (N x N) PLS input residuals
+  Eigen::VectorXd xu;       ///< (N)
+  Eigen::VectorXd dx;       ///< (N) x - c
+  Eigen::VectorXd yres, ytarget, e_cv, Ps, Pse;  ///< (N) per projection
+  Eigen::MatrixXd dwdM, dJ2dM, ddwdMdM, ddJ2dMdM; ///< (N x N) metric derivatives
+  std::vector<double> q;    ///< (K) squared Mahalanobis distances of the sample
+};
+
+}  // namespace alm::lwpr::detail
+
+namespace alm::lwpr {
+
+struct Model::State {
+  Params params;
+  Eigen::MatrixXd init_M;   ///< (N x N) upper Cholesky factor of init_D
+  std::string name;
+  std::int64_t n_data = 0;  ///< samples learned
+  Eigen::VectorXd mean_x;   ///< (N) mean of all inputs (caller units)
+  Eigen::VectorXd var_x;    ///< (N) variance of all inputs
+  std::vector<detail::Output> outputs;  ///< (M)
+  detail::Workspace ws;
+
+  explicit State(const Params& p);
+};
+
+}  // namespace alm::lwpr
+
+namespace alm::lwpr::detail {
+
+/// A new field centred at xc (normalised), copying shape and learning rates from a template
+/// field when given (reference: lwpr_aux_init_rf).
+Field make_field(const Model::State& m, const Field* tmpl, const Eigen::VectorXd& xc, double y);
+
+/// Appends PLS projection R+1 if the CV error improved enough (Vijayakumar 2005, sec. 3.3).
+void maybe_add_projection(const Params& p, Field& f);
+
+/// Recomputes n_pred, Wp and slope after any change of U, P, beta or n_data.
+void refresh(Field& f, int n_in);
+
+/// Mean, variance and beta0 update; returns y - beta0 and writes x - mean_x into xmz.
+double update_means(Field& f, const Eigen::VectorXd& xn, double yn, double w, Eigen::VectorXd& xmz);
+
+struct RegressionResult {
+  double e_cv;  ///< leave-one-out error of the (trusted) projections, before the update
+  double e;     ///< error after the update
+};
+/// Incremental PLS step (Vijayakumar 2005, Table 3) on the centred sample (xmz, ymz).
+RegressionResult update_regression(Field& f, const Eigen::VectorXd& xmz, double ymz, double w,
+                                   Workspace& ws);
+
+/// Stochastic leave-one-out gradient step on M (Vijayakumar 2005, sec. 3.2 and appendix),
+/// with IDBD meta learning of alpha when p.meta. q-derivatives of the kernel: dwdq, ddwdqdq.
+void update_distance_metric(const Params& p, Field& f, double w, double dwdq, double ddwdqdq,
+                            const RegressionResult& err, const Eigen::VectorXd& xn, Workspace& ws);
+
+/// Kernel value and its first two derivatives with respect to q = dx^T D dx.
+struct KernelValue {
+  double w, dwdq, ddwdqdq;
+};
+inline KernelValue kernel(Kernel k, double q) {
+  if (k == Kernel::gaussian) {
+    const double w = std::exp(-0.5 * q);
+    return {w, -0.5 * w, 0.25 * w};
+  }
+  const double a = 1.0 - 0.25 * q;
+  if (a < 0) return {0, 0, 0};
+  return {a * a, -0.5 * a, 0.125};
+}
+/// Largest q with kernel(q) > cutoff (activations at or below the cutoff are ignored).
+double q_limit(Kernel k, double cutoff);
+
+/// Copies field k's centre and metric into the output's contiguous arrays.
+void sync_geometry(Output& o, int k, int n_in, bool diag_only);
+
+}  // namespace alm::lwpr::detail
