@@ -125,7 +125,9 @@ nlohmann::ordered_json to_json(const std::vector<double>& v) {
 
 int lwpr_fit(const FitOptions& o) {
   if (o.inputs < 1 || o.outputs < 1) throw std::runtime_error("--inputs and --outputs must be >= 1");
-  if (o.epochs < 1) throw std::runtime_error("--epochs must be >= 1");
+  if (o.epochs < 0 || (o.epochs == 0 && o.load.empty())) {
+    throw std::runtime_error("--epochs must be >= 1 (or 0 with --load, to evaluate a saved model)");
+  }
   const int cols = o.inputs + o.outputs;
   const Table train = read_csv(o.train, cols);
   const Table test = read_csv(o.test, cols);
@@ -158,22 +160,21 @@ int lwpr_fit(const FitOptions& o) {
 
   const long total = static_cast<long>(train.rows()) * o.epochs;
   Progress bar("training", total);
-  double update_s = 0;
   long done = 0;
+  const auto t_train = Clock::now();
   for (int e = 0; e < o.epochs; ++e) {
     for (std::size_t i = 0; i < train.rows(); ++i) {
       const double* r = train.row(i);
-      const auto t0 = Clock::now();
       try {
         model->update(std::span<const double>(r, static_cast<std::size_t>(o.inputs)),
                       std::span<const double>(r + o.inputs, static_cast<std::size_t>(o.outputs)));
       } catch (const lwpr::Error& err) {
         throw std::runtime_error(o.train + ":" + std::to_string(train.line[i]) + ": " + err.what());
       }
-      update_s += seconds_since(t0);
       bar.set(++done);
     }
   }
+  const double update_s = seconds_since(t_train);  // includes the progress bar's counter check
   bar.finish();
 
   Evaluation ev;
@@ -227,7 +228,7 @@ int lwpr_demo(const DemoOptions& o) {
     double yp = 0;
     const auto t0 = Clock::now();
     model.update(std::span<const double>(r.data(), 2), std::span<const double>(r.data() + 2, 1), std::span<double>(&yp, 1));
-    update_s += seconds_since(t0);
+    update_s += seconds_since(t0);  // includes the clock's own cost, about 20 ns
     sq += (yp - r[2]) * (yp - r[2]);
     ++window;
     if ((i + 1) % o.every == 0 || i + 1 == o.rows) {

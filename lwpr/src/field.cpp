@@ -90,14 +90,23 @@ void refresh(Field& f, int n_in) {
   if (n_pred < 1) n_pred = 1;
   f.n_pred = n_pred;
   // s_r = u_r^T x_r with x_{k+1} = (I - p_k u_k^T) x_k, so s_r = (A_0^T ... A_{r-1}^T u_r)^T x.
-  f.Wp.resize(n_in, n_pred);
+  if (f.Wp.rows() != n_in || f.Wp.cols() != n_pred) f.Wp.resize(n_in, n_pred);
+  if (f.slope.size() != n_in) f.slope.resize(n_in);
+  const double* U = f.U.data();
+  const double* P = f.P.data();
+  double* slope = f.slope.data();
+  for (int i = 0; i < n_in; ++i) slope[i] = 0.0;
   for (int r = 0; r < n_pred; ++r) {
-    auto v = f.Wp.col(r);
-    v = f.U.col(r);
-    for (int k = r - 1; k >= 0; --k) v -= f.U.col(k) * f.P.col(k).dot(v);
+    double* v = f.Wp.data() + r * n_in;
+    for (int i = 0; i < n_in; ++i) v[i] = U[r * n_in + i];
+    for (int k = r - 1; k >= 0; --k) {
+      double pv = 0.0;
+      for (int i = 0; i < n_in; ++i) pv += P[k * n_in + i] * v[i];
+      for (int i = 0; i < n_in; ++i) v[i] -= U[k * n_in + i] * pv;
+    }
+    const double b = f.beta[r];
+    for (int i = 0; i < n_in; ++i) slope[i] += b * v[i];
   }
-  f.slope.resize(n_in);
-  f.slope.noalias() = f.Wp * f.beta.head(n_pred);
 }
 
 double update_means(Field& f, const Eigen::VectorXd& xn, double yn, double w, Eigen::VectorXd& xmz) {

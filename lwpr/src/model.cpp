@@ -214,7 +214,9 @@ void Model::update(std::span<const double> x, std::span<const double> y, std::sp
       if (!(kv.w > 0.001)) continue;
       f.w = kv.w;
       if (f.trustworthy) {  // the prediction before this update, as predict(x, 0.001) gives it
-        yp += kv.w * (f.beta0 + f.slope.dot(ws.xn - f.mean_x));
+        double yk = f.beta0;
+        for (int i = 0; i < n; ++i) yk += f.slope[i] * (ws.xn[i] - f.mean_x[i]);
+        yp += kv.w * yk;
         sum_w += kv.w;
       }
       const double ymz = detail::update_means(f, ws.xn, yn, kv.w, ws.xmz);
