@@ -1,1 +1,34 @@
+find_package(GTest REQUIRED)
+find_package(pugixml REQUIRED)
+find_package(nlohmann_json REQUIRED)
+include(GoogleTest)
 
+add_library(alm_test_support INTERFACE)
+target_include_directories(alm_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(alm_test_support INTERFACE
+  ALM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  ALM_BINARY="$<TARGET_FILE:alm>")
+
+function(alm_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE alm::lwpr alm_io alm_test_support pugixml::pugixml nlohmann_json::nlohmann_json GTest::gtest_main alm_warnings)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+alm_test(lwpr_learning_test lwpr_learning_test.cpp)
+alm_test(lwpr_confidence_test lwpr_confidence_test.cpp)
+alm_test(lwpr_jacobian_test lwpr_jacobian_test.cpp)
+alm_test(lwpr_file_test lwpr_file_test.cpp)
+alm_test(lwpr_input_test lwpr_input_test.cpp)
+alm_test(lwpr_predict_test lwpr_predict_test.cpp)
+alm_test(cli_test cli_test.cpp)
+add_dependencies(cli_test alm)
+
+# find_package(alm) from an installed tree: install into a scratch prefix, build a consumer.
+add_test(NAME install_consumer
+  COMMAND ${CMAKE_COMMAND}
+    -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DBINARY_DIR=${PROJECT_BINARY_DIR}
+    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_consumer
+    -DCONSUMER_DIR=${CMAKE_CURRENT_SOURCE_DIR}/install_consumer
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/install_consumer/run.cmake)
+set_tests_properties(install_consumer PROPERTIES LABELS "slow" TIMEOUT 300)

@@ -1,0 +1,147 @@
+// The `alm lwpr` command line: output on success, clear errors and non-zero exits on bad input.
+#include <alm/io/atomic_file.hpp>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <sys/wait.h>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Result {
+  int code;
+  std::string out, err;
+};
+
+class Cli : public ::testing::Test {
+ protected:
+  fs::path dir_ = fs::temp_directory_path() / ("alm_cli_test." + std::to_string(::getpid()));
+  void SetUp() override { fs::create_directories(dir_); }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string file(const std::string& n) const { return (dir_ / n).string(); }
+
+  Result run(const std::string& args) const {
+    const std::string err = file("stderr.txt");
+    const std::string cmd = std::string(ALM_BINARY) + " " + args + " 2>" + err;
+    Result r{};
+    FILE* p = ::popen(cmd.c_str(), "r");
+    std::array<char, 4096> buf{};
+    std::size_t n;
+    while ((n = std::fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
+    const int status = ::pclose(p);
+    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    r.err = fs::exists(err) ? alm::io::read_file(err) : "";
+    return r;
+  }
+
+  void write(const std::string& name, const std::string& text) const { alm::io::write_atomically(file(name), text); }
+
+  void make_cross() const {
+    ASSERT_EQ(run("lwpr stream cross --rows 3000 --seed 2 --out " + file("train.csv")).code, 0);
+    ASSERT_EQ(run("lwpr stream cross --test --out " + file("test.csv")).code, 0);
+  }
+};
+
+TEST_F(Cli, FitPrintsTheMetricsAsJson) {
+  make_cross();
+  const auto r = run("lwpr fit --train " + file("train.csv") + " --test " + file("test.csv") +
+                     " --inputs 2 --outputs 1 --set init_D=50 --set init_alpha=250 --set w_gen=0.2 --save " +
+                     file("m.xml"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  for (const char* k : {"nmse", "nmse_mean", "n_rfs", "update_us", "predict_conf_us", "conf_coverage"}) {
+    EXPECT_TRUE(j.contains(k)) << k;
+  }
+  EXPECT_LT(j["nmse_mean"].get<double>(), 0.2);
+  EXPECT_GT(j["n_rfs"][0].get<int>(), 5);
+  EXPECT_GT(j["conf_coverage"].get<double>(), 0.5);
+  EXPECT_LE(j["conf_coverage"].get<double>(), 1.0);
+  EXPECT_GT(j["update_us"].get<double>(), 0.0);
+
+  // Evaluate the saved model again without training: same error.
+  const auto again = run("lwpr fit --train " + file("train.csv") + " --test " + file("test.csv") +
+                         " --inputs 2 --outputs 1 --epochs 0 --load " + file("m.xml"));
+  ASSERT_EQ(again.code, 0) << again.err;
+  EXPECT_DOUBLE_EQ(nlohmann::json::parse(again.out)["nmse_mean"].get<double>(), j["nmse_mean"].get<double>());
+}
+
+TEST_F(Cli, BadInputGivesAClearErrorAndANonZeroExit) {
+  make_cross();
+  const std::string common = " --test " + file("test.csv") + " --inputs 2 --outputs 1";
+  write("short.csv", "# a comment\n0.1,0.2,0.3\n\n0.4,0.5\n");
+  auto r = run("lwpr fit --train " + file("short.csv") + common);
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.err.find("error: "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("short.csv:4"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("expected 3 columns"), std::string::npos) << r.err;
+
+  write("word.csv", "0.1,abc,0.3\n");
+  r = run("lwpr fit --train " + file("word.csv") + common);
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.err.find("word.csv:1"), std::string::npos) << r.err;
+
+  write("nan.csv", "0.1,0.2,0.3\nnan,0.2,0.3\n");
+  r = run("lwpr fit --train " + file("nan.csv") + common);
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.err.find("nan.csv:2"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("not finite"), std::string::npos) << r.err;
+
+  r = run("lwpr fit --train " + file("missing.csv") + common);
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.err.find("missing.csv"), std::string::npos) << r.err;
+
+  r = run("lwpr fit --train " + file("train.csv") + common + " --set init_d=5");
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.err.find("unknown parameter 'init_d'"), std::string::npos) << r.err;
+
+  r = run("lwpr fit --train " + file("train.csv") + common + " --set init_D=-5");
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.err.find("positive definite"), std::string::npos) << r.err;
+
+  r = run("lwpr fit --train " + file("train.csv") + common + " --set w_gen");
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.err.find("key=value"), std::string::npos) << r.err;
+
+  write("corrupt.alm", "alm-lwpr 1\nname -\nn_in 2\n");
+  r = run("lwpr fit --train " + file("train.csv") + common + " --load " + file("corrupt.alm"));
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.err.find("corrupt.alm"), std::string::npos) << r.err;
+
+  r = run("lwpr fit --train " + file("train.csv") + common + " --save " + file("no/dir/m.alm"));
+  EXPECT_NE(r.code, 0);
+  EXPECT_FALSE(fs::exists(file("no/dir/m.alm")));
+
+  r = run("lwpr fit --train " + file("train.csv"));
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.err.find("error: "), std::string::npos) << r.err;
+
+  r = run("lwpr stream helix");
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.err.find("unknown stream"), std::string::npos) << r.err;
+}
+
+TEST_F(Cli, DemoReportsProgressAndTheFinalError) {
+  const auto r = run("lwpr demo --rows 4000 --every 1000");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("final: test nMSE"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("   4000 "), std::string::npos) << r.out;
+}
+
+TEST_F(Cli, StreamsAreReproducible) {
+  const auto a = run("lwpr stream joints-7 --rows 50 --seed 3");
+  const auto b = run("lwpr stream joints-7 --rows 50 --seed 3");
+  const auto c = run("lwpr stream joints-7 --rows 50 --seed 4");
+  ASSERT_EQ(a.code, 0);
+  EXPECT_EQ(a.out, b.out);
+  EXPECT_NE(a.out, c.out);
+  std::size_t lines = 0;
+  for (char ch : a.out) lines += ch == '\n';
+  EXPECT_EQ(lines, 51u);  // header comment + 50 rows
+}
+
+}  // namespace

@@ -1,0 +1,202 @@
+// Model files: ALM's format and the reference XML format round-trip exactly; a hand-written file
+// to the reference DTD reads as written; missing, truncated and corrupt files are refused.
+#include <alm/io/atomic_file.hpp>
+#include <alm/lwpr.hpp>
+#include <alm/lwpr_streams.hpp>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <random>
+
+namespace {
+
+using alm::lwpr::Error;
+using alm::lwpr::Model;
+using alm::lwpr::Params;
+namespace fs = std::filesystem;
+namespace streams = alm::lwpr::streams;
+
+class TempDir {
+ public:
+  TempDir() : path_(fs::temp_directory_path() / ("alm_file_test." + std::to_string(::getpid()))) {
+    fs::create_directories(path_);
+  }
+  ~TempDir() { fs::remove_all(path_); }
+  std::string file(const std::string& name) const { return (path_ / name).string(); }
+
+ private:
+  fs::path path_;
+};
+
+Model trained_model(bool meta, bool diag) {
+  const auto s = streams::make("joints-2", 3000, 12);
+  Params p(6, 2);
+  p.set("init_D", "1");
+  p.set("norm_in", "1,1,2,2,8,8");
+  p.meta = meta;
+  p.diag_only = diag;
+  p.kernel = meta ? alm::lwpr::Kernel::bisquare : alm::lwpr::Kernel::gaussian;
+  Model m(p);
+  m.set_name("joints & <arm> 'two'");
+  for (const auto& r : s.rows) m.update(std::span<const double>(r.data(), 6), std::span<const double>(r.data() + 6, 2));
+  return m;
+}
+
+// Predictions (value, bound, activation) at many points are identical, bit for bit.
+void expect_same_predictions(const Model& a, const Model& b) {
+  ASSERT_EQ(a.n_in(), b.n_in());
+  ASSERT_EQ(a.num_fields(), b.num_fields());
+  std::mt19937_64 g(5);
+  std::uniform_real_distribution<double> u(-2, 2);
+  for (int t = 0; t < 200; ++t) {
+    Eigen::VectorXd x(a.n_in());
+    for (int i = 0; i < a.n_in(); ++i) x[i] = u(g);
+    const auto pa = a.predict(x), pb = b.predict(x);
+    for (int d = 0; d < a.n_out(); ++d) {
+      EXPECT_EQ(pa.y[d], pb.y[d]);
+      EXPECT_EQ(pa.conf[d], pb.conf[d]);
+      EXPECT_EQ(pa.max_w[d], pb.max_w[d]);
+    }
+  }
+}
+
+TEST(LwprFile, AlmFormatRoundTripsExactly) {
+  TempDir dir;
+  for (bool meta : {false, true}) {
+    const Model m = trained_model(meta, !meta);
+    m.save(dir.file("m.alm"));
+    const Model back = Model::load(dir.file("m.alm"));
+    expect_same_predictions(m, back);
+    EXPECT_EQ(back.name(), m.name());
+    EXPECT_EQ(back.n_data(), m.n_data());
+    back.save(dir.file("again.alm"));
+    EXPECT_EQ(alm::io::read_file(dir.file("m.alm")), alm::io::read_file(dir.file("again.alm")));
+    // Learning continues identically from the loaded model.
+    Model a = m, b = back;
+    for (const auto& r : streams::make("joints-2", 500, 99).rows) {
+      a.update(std::span<const double>(r.data(), 6), std::span<const double>(r.data() + 6, 2));
+      b.update(std::span<const double>(r.data(), 6), std::span<const double>(r.data() + 6, 2));
+    }
+    expect_same_predictions(a, b);
+  }
+}
+
+TEST(LwprFile, XmlRoundTripsExactly) {
+  TempDir dir;
+  const Model m = trained_model(true, false);
+  m.save_xml(dir.file("m.xml"));
+  const Model back = Model::load_xml(dir.file("m.xml"));
+  expect_same_predictions(m, back);
+  EXPECT_EQ(back.name(), m.name());
+  back.save_xml(dir.file("again.xml"));
+  EXPECT_EQ(alm::io::read_file(dir.file("m.xml")), alm::io::read_file(dir.file("again.xml")));
+  expect_same_predictions(m, Model::load_any(dir.file("m.xml")));
+  EXPECT_EQ(back.params().meta, true);
+  EXPECT_EQ(back.params().kernel, alm::lwpr::Kernel::bisquare);
+}
+
+TEST(LwprFile, HandWrittenReferenceXmlReadsAsWritten) {
+  const Model m = Model::load_xml(std::string(ALM_TEST_DATA) + "/hand_written.xml");
+  EXPECT_EQ(m.name(), "hand written");
+  ASSERT_EQ(m.n_in(), 1);
+  ASSERT_EQ(m.num_fields(0), 1);
+  EXPECT_EQ(m.n_data(), 100);
+  EXPECT_DOUBLE_EQ(m.params().init_D(0, 0), 4.0);
+  EXPECT_DOUBLE_EQ(m.params().w_gen, 0.1);
+  const auto f = m.field(0, 0);
+  EXPECT_DOUBLE_EQ(f.centre[0], 0.5);
+  EXPECT_EQ(f.pls_dim, 1);
+  EXPECT_TRUE(f.trustworthy);
+
+  // y = beta0 + beta (x - mean_x); one field, so sigma^2 = sigma_k^2 / w with
+  // sigma_k^2 = sum_e_cv2 / (sum_w - SSp) (1 + w s^2 / SSs2), s = x - mean_x.
+  const double x = 0.6, w = std::exp(-0.5 * 4.0 * 0.1 * 0.1), s = x - 0.4;
+  const double var_k = 1.0 / (100.0 - 0.1) * (1.0 + w * s * s / 10.0);
+  const auto p = m.predict(Eigen::VectorXd::Constant(1, x));
+  EXPECT_NEAR(p.y[0], 1.5 + 2.0 * s, 1e-12);
+  EXPECT_NEAR(p.conf[0], std::sqrt(var_k / w), 1e-12);
+  EXPECT_NEAR(p.max_w[0], w, 1e-15);
+
+  // ...and writes back to the same numbers.
+  TempDir dir;
+  m.save_xml(dir.file("h.xml"));
+  expect_same_predictions(m, Model::load_xml(dir.file("h.xml")));
+}
+
+std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+TEST(LwprFile, MissingTruncatedAndCorruptFilesAreRefused) {
+  TempDir dir;
+  const Model m = trained_model(false, true);
+  m.save(dir.file("m.alm"));
+  m.save_xml(dir.file("m.xml"));
+  const std::string alm_text = alm::io::read_file(dir.file("m.alm"));
+  const std::string xml_text = alm::io::read_file(dir.file("m.xml"));
+
+  EXPECT_NE(error_of([&] { Model::load(dir.file("nope.alm")); }).find("cannot open"), std::string::npos);
+  EXPECT_NE(error_of([&] { Model::load_xml(dir.file("nope.xml")); }).find("cannot open"), std::string::npos);
+
+  auto write = [&](const std::string& name, const std::string& text) {
+    alm::io::write_atomically(dir.file(name), text);
+    return dir.file(name);
+  };
+  // Truncated anywhere: refused, never loaded half.
+  for (double frac : {0.0, 0.1, 0.5, 0.99}) {
+    const auto cut = static_cast<std::size_t>(frac * static_cast<double>(alm_text.size()));
+    const std::string p = write("cut.alm", alm_text.substr(0, cut));
+    EXPECT_THROW(Model::load(p), Error) << "cut at " << cut;
+    const std::string px = write("cut.xml", xml_text.substr(0, static_cast<std::size_t>(frac * static_cast<double>(xml_text.size()))));
+    EXPECT_THROW(Model::load_xml(px), Error) << "xml cut at " << frac;
+  }
+  // One digit changed: the checksum catches it.
+  std::string altered = alm_text;
+  const auto pos = altered.find("beta0 ");
+  ASSERT_NE(pos, std::string::npos);
+  altered[pos + 7] = altered[pos + 7] == '1' ? '2' : '1';
+  EXPECT_NE(error_of([&] { Model::load(write("alt.alm", altered)); }).find("checksum"), std::string::npos);
+  // Garbage where a number belongs: the message names file, line and field.
+  std::string garbage = alm_text;
+  garbage.replace(garbage.find("w_gen ") + 6, 3, "x.y");
+  const std::string msg = error_of([&] { Model::load(write("bad.alm", garbage)); });
+  EXPECT_NE(msg.find("bad.alm:"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("w_gen"), std::string::npos) << msg;
+  // Not a model at all.
+  EXPECT_THROW(Model::load(write("junk.alm", "hello\n")), Error);
+  EXPECT_THROW(Model::load_xml(write("junk.xml", "<html><body/></html>")), Error);
+  EXPECT_THROW(Model::load_xml(write("broken.xml", "<LWPR nIn='1' nOut='1'><scalar")), Error);
+
+  // XML with inconsistent declarations.
+  std::string wrong_len = xml_text;
+  wrong_len.replace(wrong_len.find("<vector name='norm_in' length='6'>"), 34, "<vector name='norm_in' length='5'>");
+  EXPECT_NE(error_of([&] { Model::load_xml(write("len.xml", wrong_len)); }).find("norm_in"), std::string::npos);
+  std::string missing = xml_text;
+  const auto a = missing.find("\t<scalar name='w_gen'>");
+  missing.erase(a, missing.find('\n', a) - a + 1);
+  EXPECT_NE(error_of([&] { Model::load_xml(write("miss.xml", missing)); }).find("w_gen"), std::string::npos);
+  std::string nan = xml_text;
+  const auto b = nan.find("<scalar name='beta0'>");
+  nan.replace(nan.find('>', b) + 1, 0, " nan ");
+  EXPECT_THROW(Model::load_xml(write("nan.xml", nan)), Error);
+  std::string bad_param = xml_text;
+  const auto c = bad_param.find("<scalar name='w_gen'>");
+  bad_param.replace(c, bad_param.find("</scalar>", c) - c, "<scalar name='w_gen'> 7 ");
+  EXPECT_NE(error_of([&] { Model::load_xml(write("param.xml", bad_param)); }).find("w_gen"), std::string::npos);
+}
+
+TEST(LwprFile, SavingNeverLeavesAHalfWrittenFile) {
+  TempDir dir;
+  const Model m = trained_model(false, true);
+  EXPECT_THROW(m.save(dir.file("no/such/dir/m.alm")), Error);
+  for (const auto& e : fs::directory_iterator(dir.file(""))) ADD_FAILURE() << "left behind: " << e.path();
+}
+
+}  // namespace
