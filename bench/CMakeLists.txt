@@ -1,1 +1,3 @@
-
+find_package(benchmark REQUIRED)
+add_executable(lwpr_bench lwpr_bench.cpp)
+target_link_libraries(lwpr_bench PRIVATE alm::lwpr benchmark::benchmark alm_warnings)

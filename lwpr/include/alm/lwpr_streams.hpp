@@ -9,9 +9,9 @@
 //                     tau = M(q) qddot + c(q, qdot) + g(q) + 0.2 qdot (synthetic but smooth,
 //                     coupled and nonlinear like a rigid-body model), plus U(-0.05, 0.05) noise.
 //                     joints-2 is 6 -> 2 (a two-joint arm), joints-7 is 21 -> 7 (a 7-DOF arm,
-//                     the shape of the SARCOS benchmark). Samples follow the trajectory at
-//                     10 ms steps; test rows are noise-free samples at random times of the
-//                     same movement.
+//                     the shape of the SARCOS benchmark). The movement repeats every 20 s;
+//                     samples follow it at 10 ms steps; test rows are noise-free samples at
+//                     random times of the same movement.
 //
 // Rows are (x..., y...). Every stream is a pure function of (name, rows, seed).
 #pragma once
@@ -53,7 +53,9 @@ struct Joints {
     std::mt19937_64 g(seed ^ 0x9e3779b97f4a7c15ull);
     for (int i = 0; i < 2 * J; ++i) {
       amp.push_back(uniform(g, 0.3, 0.8));
-      omega.push_back(2 * M_PI * uniform(g, 0.1, 0.5));
+      // 0.1 to 0.5 Hz in steps of 0.05 Hz: the movement repeats every 20 s, like a task
+      // practised over and over.
+      omega.push_back(2 * M_PI * 0.05 * static_cast<double>(2 + g() % 9));
       phase.push_back(uniform(g, 0, 2 * M_PI));
     }
   }

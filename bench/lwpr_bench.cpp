@@ -1,0 +1,146 @@
+// LWPR throughput on the three benchmark streams of alm/lwpr_streams.hpp (README, "Speed").
+//
+//   update       one pass of a fresh model over the 20,000-sample training stream; per sample
+//   predict_conf prediction with confidence bounds on the test set of a trained model
+//   predict      prediction alone
+//
+// Counters: us_per_sample (wall-clock microseconds per sample), nmse (mean over outputs, on the
+// test set, after one pass), rfs (receptive fields, all outputs).
+#include <alm/lwpr.hpp>
+#include <alm/lwpr_streams.hpp>
+
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <map>
+#include <optional>
+
+namespace {
+
+using alm::lwpr::Model;
+using alm::lwpr::Params;
+namespace streams = alm::lwpr::streams;
+
+constexpr long kRows = 20000;
+
+// The parameters of each stream, as in the README: the cross benchmark's settings, and for the
+// joint streams init_D = 0.5 on inputs scaled by 1 (q), 3 (qdot) and 10 (qddot).
+Params params_for(const std::string& name, int n_in, int n_out) {
+  Params p(n_in, n_out);
+  if (name == "cross") {
+    p.set("init_D", "50");
+    p.set("init_alpha", "250");
+    p.set("w_gen", "0.2");
+  } else {
+    const int J = n_out;
+    p.set("init_D", "0.5");
+    for (int j = 0; j < J; ++j) {
+      p.norm_in[j] = 1;
+      p.norm_in[J + j] = 3;
+      p.norm_in[2 * J + j] = 10;
+    }
+  }
+  return p;
+}
+
+struct Data {
+  streams::Stream train, test;
+};
+
+const Data& data(const std::string& name) {
+  static std::map<std::string, Data> cache;
+  auto it = cache.find(name);
+  if (it == cache.end()) it = cache.emplace(name, Data{streams::make(name, kRows, 1), streams::make(name, kRows, 1, true)}).first;
+  return it->second;
+}
+
+void train(Model& m, const streams::Stream& s) {
+  const auto n = static_cast<std::size_t>(s.n_in), M = static_cast<std::size_t>(s.n_out);
+  for (const auto& r : s.rows) m.update(std::span<const double>(r.data(), n), std::span<const double>(r.data() + n, M));
+}
+
+double nmse(const Model& m, const streams::Stream& t) {
+  double total = 0;
+  std::vector<double> y(static_cast<std::size_t>(t.n_out));
+  for (int d = 0; d < t.n_out; ++d) {
+    double sse = 0, mean = 0, var = 0;
+    for (const auto& r : t.rows) mean += r[static_cast<std::size_t>(t.n_in + d)];
+    mean /= static_cast<double>(t.rows.size());
+    for (const auto& r : t.rows) {
+      m.predict(std::span<const double>(r.data(), static_cast<std::size_t>(t.n_in)), y);
+      sse += std::pow(y[static_cast<std::size_t>(d)] - r[static_cast<std::size_t>(t.n_in + d)], 2);
+      var += std::pow(r[static_cast<std::size_t>(t.n_in + d)] - mean, 2);
+    }
+    total += sse / var;
+  }
+  return total / t.n_out;
+}
+
+int total_fields(const Model& m) {
+  int k = 0;
+  for (int v : m.num_fields()) k += v;
+  return k;
+}
+
+const Model& trained(const std::string& name) {
+  static std::map<std::string, Model> cache;
+  auto it = cache.find(name);
+  if (it == cache.end()) {
+    const Data& d = data(name);
+    Model m(params_for(name, d.train.n_in, d.train.n_out));
+    train(m, d.train);
+    it = cache.emplace(name, std::move(m)).first;
+  }
+  return it->second;
+}
+
+void update(benchmark::State& state, const std::string& name) {
+  const Data& d = data(name);
+  std::optional<Model> last;
+  for (auto _ : state) {
+    Model m(params_for(name, d.train.n_in, d.train.n_out));
+    train(m, d.train);
+    benchmark::DoNotOptimize(m.n_data());
+    state.PauseTiming();
+    last = std::move(m);
+    state.ResumeTiming();
+  }
+  state.SetItemsProcessed(state.iterations() * kRows);
+  state.counters["us_per_sample"] = benchmark::Counter(static_cast<double>(state.iterations() * kRows) * 1e-6,
+                                                       benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["nmse"] = nmse(*last, d.test);
+  state.counters["rfs"] = total_fields(*last);
+}
+
+void predict(benchmark::State& state, const std::string& name, bool with_conf) {
+  const Model& m = trained(name);
+  const Data& d = data(name);
+  const auto n = static_cast<std::size_t>(d.test.n_in), M = static_cast<std::size_t>(d.test.n_out);
+  std::vector<double> y(M), conf(M);
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const auto& r = d.test.rows[i];
+    if (with_conf) m.predict(std::span<const double>(r.data(), n), y, conf);
+    else m.predict(std::span<const double>(r.data(), n), y);
+    benchmark::DoNotOptimize(y.data());
+    if (++i == d.test.rows.size()) i = 0;
+  }
+  state.SetItemsProcessed(state.iterations());
+  state.counters["us_per_sample"] =
+      benchmark::Counter(static_cast<double>(state.iterations()) * 1e-6, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["rfs"] = total_fields(m);
+}
+
+}  // namespace
+
+BENCHMARK_CAPTURE(update, cross_2to1, std::string("cross"))->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK_CAPTURE(update, joints_6to2, std::string("joints-2"))->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK_CAPTURE(update, joints_21to7, std::string("joints-7"))->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK_CAPTURE(predict, conf_cross_2to1, std::string("cross"), true);
+BENCHMARK_CAPTURE(predict, conf_joints_6to2, std::string("joints-2"), true);
+BENCHMARK_CAPTURE(predict, conf_joints_21to7, std::string("joints-7"), true);
+BENCHMARK_CAPTURE(predict, cross_2to1, std::string("cross"), false);
+BENCHMARK_CAPTURE(predict, joints_6to2, std::string("joints-2"), false);
+BENCHMARK_CAPTURE(predict, joints_21to7, std::string("joints-7"), false);
+
+BENCHMARK_MAIN();
