@@ -5,8 +5,6 @@ find_package(pugixml REQUIRED)
 add_library(alm_lwpr
   src/params.cpp
   src/field.cpp
-  src/regression.cpp
-  src/distance_metric.cpp
   src/model.cpp
   src/model_file.cpp
   src/xml_file.cpp)

@@ -63,7 +63,6 @@ Field make_field(const Model::State& m, const Field* tmpl, const Eigen::VectorXd
     f.n_data[i] = 1e-10;
     f.lambda[i] = p.init_lambda;
   }
-  refresh(f, n);
   return f;
 }
 
@@ -82,43 +81,6 @@ void maybe_add_projection(const Params& p, Field& f) {
     f.lambda[R] = p.init_lambda;
     f.SSp = 0.0;
   }
-}
-
-void refresh(Field& f, int n_in) {
-  int n_pred = f.n_reg;
-  if (f.n_data[n_pred - 1] <= 2.0 * n_in) --n_pred;  // the newest projection is not trusted yet
-  if (n_pred < 1) n_pred = 1;
-  f.n_pred = n_pred;
-  // s_r = u_r^T x_r with x_{k+1} = (I - p_k u_k^T) x_k, so s_r = (A_0^T ... A_{r-1}^T u_r)^T x.
-  if (f.Wp.rows() != n_in || f.Wp.cols() != n_pred) f.Wp.resize(n_in, n_pred);
-  if (f.slope.size() != n_in) f.slope.resize(n_in);
-  const double* U = f.U.data();
-  const double* P = f.P.data();
-  double* slope = f.slope.data();
-  for (int i = 0; i < n_in; ++i) slope[i] = 0.0;
-  for (int r = 0; r < n_pred; ++r) {
-    double* v = f.Wp.data() + r * n_in;
-    for (int i = 0; i < n_in; ++i) v[i] = U[r * n_in + i];
-    for (int k = r - 1; k >= 0; --k) {
-      double pv = 0.0;
-      for (int i = 0; i < n_in; ++i) pv += P[k * n_in + i] * v[i];
-      for (int i = 0; i < n_in; ++i) v[i] -= U[k * n_in + i] * pv;
-    }
-    const double b = f.beta[r];
-    for (int i = 0; i < n_in; ++i) slope[i] += b * v[i];
-  }
-}
-
-double update_means(Field& f, const Eigen::VectorXd& xn, double yn, double w, Eigen::VectorXd& xmz) {
-  const double swl = f.sum_w[0] * f.lambda[0];
-  const double inv = 1.0 / (swl + w);
-  for (int i = 0; i < xn.size(); ++i) {
-    const double mx = f.mean_x[i] = (swl * f.mean_x[i] + w * xn[i]) * inv;
-    const double d = xmz[i] = xn[i] - mx;
-    f.var_x[i] = (swl * f.var_x[i] + w * d * d) * inv;
-  }
-  f.beta0 = (swl * f.beta0 + w * yn) * inv;
-  return yn - f.beta0;
 }
 
 double q_limit(Kernel k, double cutoff) {

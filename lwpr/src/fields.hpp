@@ -37,8 +37,9 @@ void visit_model_fields(Model::State& m, V&& v) {
   v.scalar("add_threshold", p.add_threshold);
 }
 
+/// `w` stands in for the field's activation at the last update (see Field::w).
 template <class V>
-void visit_field_fields(Field& f, int n, V&& v) {
+void visit_field_fields(Field& f, int n, double& w, V&& v) {
   const int R = f.n_reg;
   v.matrix("D", f.D, n, n);
   v.matrix("M", f.M, n, n);
@@ -65,9 +66,12 @@ void visit_field_fields(Field& f, int n, V&& v) {
   v.vector("lambda", f.lambda, R);
   v.vector("mean_x", f.mean_x, n);
   v.vector("var_x", f.var_x, n);
-  v.scalar("w", f.w);
+  v.scalar("w", w);
   v.vector("s", f.s, R);
 }
+
+/// The activation of field f at the last update, as the files store it.
+inline double last_activation(const Field& f, std::int64_t n_data) { return f.w_at == n_data ? f.w : 0.0; }
 
 /// A field with every member sized for R projections and zeroed, ready to be read into.
 Field blank_field(int n_in, int n_reg);

@@ -1,5 +1,7 @@
 // The LWPR model: the update loop over receptive fields (creation and pruning included), and
 // prediction with confidence bounds and Jacobians.
+#include "distance_metric.hpp"
+#include "regression.hpp"
 #include "state.hpp"
 
 #include <Eigen/Cholesky>
@@ -97,7 +99,9 @@ void check_optional(const char* what, std::span<double> v, std::size_t expected)
 }
 
 // Squared Mahalanobis distance q = (x - c)^T D (x - c) of field k of an output.
-inline double distance(const Output& o, std::size_t k, const double* xn, int n, bool diag_only) {
+template <int Nc = 0>
+inline double distance(const Output& o, std::size_t k, const double* xn, int n_runtime, bool diag_only) {
+  const int n = Nc > 0 ? Nc : n_runtime;
   const double* c = o.centres.data() + k * n;
   double q = 0.0;
   if (diag_only) {
@@ -161,6 +165,100 @@ class Scratch {
 // ---------------------------------------------------------------------------------------------
 // update
 
+namespace {
+
+// One output's part of an update: every field activated above 0.001 learns the sample, then a
+// field is created or pruned. Nc: the input dimension if known at compile time (0: run time).
+// Returns the prediction for x made before the update (normalised output units).
+template <int Nc>
+double update_output(Model::State& m, Output& o, double yn) {
+  const Params& p = m.params;
+  const int n = Nc > 0 ? Nc : p.n_in;
+  auto& ws = m.ws;
+  const double* xn = ws.xn.data();
+  static const double q_gaussian = generous(detail::q_limit(Kernel::gaussian, 0.001));
+  static const double q_bisquare = generous(detail::q_limit(Kernel::bisquare, 0.001));
+  const double q_update = p.kernel == Kernel::gaussian ? q_gaussian : q_bisquare;
+  const std::size_t K = o.fields.size();
+
+  // Distance pass: the two most activated fields decide creation and pruning.
+  if (ws.q.size() < K) ws.q.resize(K);
+  double q_max = INFINITY, q_sec = INFINITY;
+  int ind_max = -1, ind_sec = -1;
+  for (std::size_t k = 0; k < K; ++k) {
+    const double q = distance<Nc>(o, k, xn, n, p.diag_only);
+    ws.q[k] = q;
+    if (q < q_sec) {
+      if (q < q_max) {
+        q_sec = q_max, ind_sec = ind_max;
+        q_max = q, ind_max = static_cast<int>(k);
+      } else {
+        q_sec = q, ind_sec = static_cast<int>(k);
+      }
+    }
+  }
+
+  double yp = 0.0, sum_w = 0.0;
+  for (std::size_t k = 0; k < K; ++k) {
+    if (!(ws.q[k] < q_update)) continue;
+    const auto kv = detail::kernel(p.kernel, ws.q[k]);
+    if (!(kv.w > 0.001)) continue;
+    Field& f = o.fields[k];
+    f.w = kv.w;
+    f.w_at = m.n_data;
+    const bool trusted = f.trustworthy;
+    const double beta0_before = f.beta0;
+    const double swl = f.sum_w[0] * f.lambda[0];
+    const double ymz = detail::update_means<Nc>(f, ws.xn, yn, kv.w, ws.xmz);
+    const auto err = detail::update_regression<Nc>(f, ws.xmz, ymz, kv.w, ws);
+    if (trusted && swl > 0.0) {
+      // The prediction before this update, as predict(x, 0.001) gives it. The regression's first
+      // pass projected x - mean_new = (x - mean_old) swl / (swl + w) with the old directions,
+      // and projections are linear, so the old prediction costs nothing more.
+      const double yk = beta0_before + err.yres_before * ((swl + kv.w) / swl);
+      yp += kv.w * yk;
+      sum_w += kv.w;
+    }
+    if (p.update_D) {
+      detail::update_distance_metric<Nc>(p, f, kv.w, kv.dwdq, kv.ddwdqdq, err, ws.xn, ws);
+      detail::sync_metric<Nc>(o, k, f, n, p.diag_only);
+    }
+    detail::maybe_add_projection(p, f);
+    for (int i = 0; i < f.n_reg; ++i) {
+      f.n_data[i] = f.n_data[i] * f.lambda[i] + 1.0;
+      f.lambda[i] = p.tau_lambda * f.lambda[i] + p.final_lambda * (1.0 - p.tau_lambda);
+    }
+  }
+
+  const double w_max = ind_max >= 0 ? detail::kernel(p.kernel, q_max).w : 0.0;
+  const double w_sec = ind_sec >= 0 ? detail::kernel(p.kernel, q_sec).w : 0.0;
+  if (w_max <= p.w_gen) {
+    // No field covers x well: centre a new one on it, shaped like the nearest if that is trusted.
+    const Field* tmpl = nullptr;
+    if (ind_max >= 0 && w_max > 0.1 * p.w_gen && o.fields[static_cast<std::size_t>(ind_max)].trustworthy) {
+      tmpl = &o.fields[static_cast<std::size_t>(ind_max)];
+    }
+    Field f = detail::make_field(m, tmpl, ws.xn, yn);
+    o.fields.push_back(std::move(f));
+    detail::sync_geometry(o, static_cast<int>(K), n, p.diag_only);
+  } else if (w_sec > p.w_prune) {
+    // Two fields overlap too much: drop the one with the smaller trace of D (the wider one).
+    const Field& a = o.fields[static_cast<std::size_t>(ind_max)];
+    const Field& b = o.fields[static_cast<std::size_t>(ind_sec)];
+    const int prune = a.D.trace() < b.D.trace() ? ind_max : ind_sec;
+    const std::size_t last = K - 1;
+    if (static_cast<std::size_t>(prune) != last) {
+      o.fields[static_cast<std::size_t>(prune)] = std::move(o.fields[last]);
+      detail::sync_geometry(o, prune, n, p.diag_only);
+    }
+    o.fields.pop_back();
+    ++o.n_pruned;
+  }
+  return sum_w > 0.0 ? yp / sum_w : 0.0;
+}
+
+}  // namespace
+
 void Model::update(std::span<const double> x, std::span<const double> y, std::span<double> y_pred) {
   State& m = *s_;
   const Params& p = m.params;
@@ -170,94 +268,27 @@ void Model::update(std::span<const double> x, std::span<const double> y, std::sp
   check_optional("update: y_pred", y_pred, static_cast<std::size_t>(p.n_out));
 
   // Model statistics over the raw inputs (reference: lwpr_aux_update_model_stats).
-  {
-    const double cnt = static_cast<double>(m.n_data);
-    const double inv = 1.0 / static_cast<double>(++m.n_data);
-    for (int i = 0; i < n; ++i) {
-      m.mean_x[i] = (m.mean_x[i] * cnt + x[i]) * inv;
-      const double d = x[i] - m.mean_x[i];
-      m.var_x[i] = (m.var_x[i] * cnt + d * d) * inv;
-    }
+  const double cnt = static_cast<double>(m.n_data);
+  const double inv = 1.0 / static_cast<double>(++m.n_data);
+  for (int i = 0; i < n; ++i) {
+    m.mean_x[i] = (m.mean_x[i] * cnt + x[i]) * inv;
+    const double d = x[i] - m.mean_x[i];
+    m.var_x[i] = (m.var_x[i] * cnt + d * d) * inv;
   }
-  auto& ws = m.ws;
-  for (int i = 0; i < n; ++i) ws.xn[i] = x[i] / p.norm_in[i];
-  const double q_update = generous(detail::q_limit(p.kernel, 0.001));
+  for (int i = 0; i < n; ++i) m.ws.xn[i] = x[i] / p.norm_in[i];
 
   for (int d = 0; d < p.n_out; ++d) {
     Output& o = m.outputs[static_cast<std::size_t>(d)];
     const double yn = y[d] / p.norm_out[d];
-    const std::size_t K = o.fields.size();
-
-    // Distance pass: the two most activated fields decide creation and pruning.
-    if (ws.q.size() < K) ws.q.resize(K);
-    double q_max = INFINITY, q_sec = INFINITY;
-    int ind_max = -1, ind_sec = -1;
-    for (std::size_t k = 0; k < K; ++k) {
-      const double q = distance(o, k, ws.xn.data(), n, p.diag_only);
-      ws.q[k] = q;
-      if (q < q_sec) {
-        if (q < q_max) {
-          q_sec = q_max, ind_sec = ind_max;
-          q_max = q, ind_max = static_cast<int>(k);
-        } else {
-          q_sec = q, ind_sec = static_cast<int>(k);
-        }
-      }
+    double yp;
+    switch (n) {  // small models get loops the compiler unrolls
+      case 1: yp = update_output<1>(m, o, yn); break;
+      case 2: yp = update_output<2>(m, o, yn); break;
+      case 3: yp = update_output<3>(m, o, yn); break;
+      case 4: yp = update_output<4>(m, o, yn); break;
+      default: yp = update_output<0>(m, o, yn);
     }
-
-    double yp = 0.0, sum_w = 0.0;
-    for (std::size_t k = 0; k < K; ++k) {
-      Field& f = o.fields[k];
-      f.w = 0.0;
-      if (!(ws.q[k] < q_update)) continue;
-      const auto kv = detail::kernel(p.kernel, ws.q[k]);
-      if (!(kv.w > 0.001)) continue;
-      f.w = kv.w;
-      if (f.trustworthy) {  // the prediction before this update, as predict(x, 0.001) gives it
-        double yk = f.beta0;
-        for (int i = 0; i < n; ++i) yk += f.slope[i] * (ws.xn[i] - f.mean_x[i]);
-        yp += kv.w * yk;
-        sum_w += kv.w;
-      }
-      const double ymz = detail::update_means(f, ws.xn, yn, kv.w, ws.xmz);
-      const auto err = detail::update_regression(f, ws.xmz, ymz, kv.w, ws);
-      if (p.update_D) {
-        detail::update_distance_metric(p, f, kv.w, kv.dwdq, kv.ddwdqdq, err, ws.xn, ws);
-        detail::sync_geometry(o, static_cast<int>(k), n, p.diag_only);
-      }
-      detail::maybe_add_projection(p, f);
-      for (int i = 0; i < f.n_reg; ++i) {
-        f.n_data[i] = f.n_data[i] * f.lambda[i] + 1.0;
-        f.lambda[i] = p.tau_lambda * f.lambda[i] + p.final_lambda * (1.0 - p.tau_lambda);
-      }
-      detail::refresh(f, n);
-    }
-    if (!y_pred.empty()) y_pred[d] = (sum_w > 0.0 ? yp / sum_w : 0.0) * p.norm_out[d];
-
-    const double w_max = ind_max >= 0 ? detail::kernel(p.kernel, q_max).w : 0.0;
-    const double w_sec = ind_sec >= 0 ? detail::kernel(p.kernel, q_sec).w : 0.0;
-    if (w_max <= p.w_gen) {
-      // No field covers x well: centre a new one on it, shaped like the nearest if that is trusted.
-      const Field* tmpl = nullptr;
-      if (ind_max >= 0 && w_max > 0.1 * p.w_gen && o.fields[static_cast<std::size_t>(ind_max)].trustworthy) {
-        tmpl = &o.fields[static_cast<std::size_t>(ind_max)];
-      }
-      Field f = detail::make_field(m, tmpl, ws.xn, yn);
-      o.fields.push_back(std::move(f));
-      detail::sync_geometry(o, static_cast<int>(K), n, p.diag_only);
-    } else if (w_sec > p.w_prune) {
-      // Two fields overlap too much: drop the one with the smaller trace of D (the wider one).
-      const Field& a = o.fields[static_cast<std::size_t>(ind_max)];
-      const Field& b = o.fields[static_cast<std::size_t>(ind_sec)];
-      const int prune = a.D.trace() < b.D.trace() ? ind_max : ind_sec;
-      const std::size_t last = K - 1;
-      if (static_cast<std::size_t>(prune) != last) {
-        o.fields[static_cast<std::size_t>(prune)] = std::move(o.fields[last]);
-        detail::sync_geometry(o, prune, n, p.diag_only);
-      }
-      o.fields.pop_back();
-      ++o.n_pruned;
-    }
+    if (!y_pred.empty()) y_pred[d] = yp * p.norm_out[d];
   }
 }
 
@@ -283,8 +314,9 @@ void Model::predict(std::span<const double> x, std::span<double> y, std::span<do
   check_optional("predict: conf", conf, static_cast<std::size_t>(p.n_out));
   check_optional("predict: max_w", max_w, static_cast<std::size_t>(p.n_out));
 
-  Scratch scratch(static_cast<std::size_t>(n));
+  Scratch scratch(2 * static_cast<std::size_t>(n));
   double* xn = scratch.data();
+  double* xu = xn + n;  // PLS residual
   for (int i = 0; i < n; ++i) xn[i] = x[i] / p.norm_in[i];
   const double q_cut = generous(detail::q_limit(p.kernel, cutoff));
   const bool want_conf = !conf.empty();
@@ -304,21 +336,23 @@ void Model::predict(std::span<const double> x, std::span<double> y, std::span<do
       if (!f.trustworthy) continue;
       const double w = detail::kernel(p.kernel, q).w;
       if (!(w > cutoff)) continue;
-      double yk = f.beta0;
+      // PLS projections of x - mean_x: s_r = u_r^T x_r, x_{r+1} = x_r - p_r s_r
+      const int R = f.n_pred(n);
+      for (int i = 0; i < n; ++i) xu[i] = xn[i] - f.mean_x[i];
+      double yk = f.beta0, sS2 = 0.0;
+      for (int r = 0; r < R; ++r) {
+        const double* u = f.U.col(r).data();
+        const double* pr = f.P.col(r).data();
+        double s = 0.0;
+        for (int i = 0; i < n; ++i) s += u[i] * xu[i];
+        if (r + 1 < R)
+          for (int i = 0; i < n; ++i) xu[i] -= pr[i] * s;
+        yk += f.beta[r] * s;
+        sS2 += s * s / f.SSs2[r];
+      }
       if (want_conf) {
-        double sS2 = 0.0;
-        for (int r = 0; r < f.n_pred; ++r) {
-          double s = 0.0;
-          const double* wr = f.Wp.col(r).data();
-          for (int i = 0; i < n; ++i) s += wr[i] * (xn[i] - f.mean_x[i]);
-          yk += f.beta[r] * s;
-          sS2 += s * s / f.SSs2[r];
-        }
-        const int last = f.n_pred - 1;
-        const double var_k = f.sum_e_cv2[last] / (f.sum_w[last] - f.SSp) * (1.0 + w * sS2);
+        const double var_k = f.sum_e_cv2[R - 1] / (f.sum_w[R - 1] - f.SSp) * (1.0 + w * sS2);
         sum_wvar += w * var_k;
-      } else {
-        for (int i = 0; i < n; ++i) yk += f.slope[i] * (xn[i] - f.mean_x[i]);
       }
       sum_w += w;
       const double delta = yk - mean;
@@ -371,14 +405,17 @@ void Model::predict_jacobian(std::span<const double> x, std::span<double> y, std
   const bool want_conf = !conf.empty();
 
   const auto N = static_cast<std::size_t>(n);
-  Scratch scratch(7 * N);
+  Scratch scratch(10 * N);
   double* xn = scratch.data();
   double* Dx = xn + N;
   double* A1 = Dx + N;
   double* A2 = A1 + N;
   double* A3 = A2 + N;
   double* A4 = A3 + N;
-  double* ds = A4 + N;  // (N) d(sum_r s_r^2 / SSs2_r)/dx of the current field
+  double* ds = A4 + N;     // (N) d(sum_r s_r^2 / SSs2_r)/dx of the current field
+  double* slope = ds + N;  // (N) dy_k/dx of the current field
+  double* xu = slope + N;  // (N) PLS residual
+  double* sv = xu + N;     // (R <= N) projections of the current field
   for (int i = 0; i < n; ++i) xn[i] = x[i] / p.norm_in[i];
   const double q_cut = generous(detail::q_limit(p.kernel, cutoff));
 
@@ -395,21 +432,39 @@ void Model::predict_jacobian(std::span<const double> x, std::span<double> y, std
       if (!(kv.w > cutoff)) continue;
       const double w = kv.w;
       metric_times(o, k, xn, n, p.diag_only, Dx);
-      double yk = f.beta0, sS2 = 0.0, gamma = 0.0;
-      if (want_conf) {
-        std::fill(ds, ds + N, 0.0);
-        for (int r = 0; r < f.n_pred; ++r) {
-          const double* wr = f.Wp.col(r).data();
-          double s = 0.0;
-          for (int i = 0; i < n; ++i) s += wr[i] * (xn[i] - f.mean_x[i]);
-          yk += f.beta[r] * s;
-          sS2 += s * s / f.SSs2[r];
-          for (int i = 0; i < n; ++i) ds[i] += 2.0 * s / f.SSs2[r] * wr[i];  // d(sS2)/dx
+      // Forward: s_r = u_r^T x_r, x_{r+1} = x_r - p_r s_r, y_k = beta0 + sum beta_r s_r.
+      const int R = f.n_pred(n);
+      for (int i = 0; i < n; ++i) xu[i] = xn[i] - f.mean_x[i];
+      double yk = f.beta0, sS2 = 0.0;
+      for (int r = 0; r < R; ++r) {
+        const double* u = f.U.col(r).data();
+        const double* pr = f.P.col(r).data();
+        double sr = 0.0;
+        for (int i = 0; i < n; ++i) sr += u[i] * xu[i];
+        for (int i = 0; i < n; ++i) xu[i] -= pr[i] * sr;
+        sv[r] = sr;
+        yk += f.beta[r] * sr;
+        sS2 += sr * sr / f.SSs2[r];
+      }
+      // Reverse: the gradient of sum_r c_r s_r through the recursion is g_0, where g_R = 0,
+      // a_r = c_r - p_r^T g_{r+1}, g_r = g_{r+1} + a_r u_r. With c = beta it is the local slope,
+      // with c_r = 2 s_r / SSs2_r it is the gradient of sS2.
+      auto gradient = [&](auto&& coeff, double* g) {
+        std::fill(g, g + N, 0.0);
+        for (int r = R - 1; r >= 0; --r) {
+          const double* u = f.U.col(r).data();
+          const double* pr = f.P.col(r).data();
+          double pg = 0.0;
+          for (int i = 0; i < n; ++i) pg += pr[i] * g[i];
+          const double a = coeff(r) - pg;
+          for (int i = 0; i < n; ++i) g[i] += a * u[i];
         }
-        const int last = f.n_pred - 1;
-        gamma = f.sum_e_cv2[last] / (f.sum_w[last] - f.SSp);
-      } else {
-        for (int i = 0; i < n; ++i) yk += f.slope[i] * (xn[i] - f.mean_x[i]);
+      };
+      gradient([&](int r) { return f.beta[r]; }, slope);
+      double gamma = 0.0;
+      if (want_conf) {
+        gradient([&](int r) { return 2.0 * sv[r] / f.SSs2[r]; }, ds);
+        gamma = f.sum_e_cv2[R - 1] / (f.sum_w[R - 1] - f.SSp);
       }
       const double var_k = gamma * (1.0 + w * sS2);
       sum_w += w;
@@ -419,11 +474,11 @@ void Model::predict_jacobian(std::span<const double> x, std::span<double> y, std
         const double dw = 2.0 * kv.dwdq * Dx[i];
         if (want_conf) {
           const double dvar = gamma * (dw * sS2 + w * ds[i]);  // dsigma_k^2/dx
-          A1[i] += dw * (var_k + yk * yk) + w * dvar + 2.0 * w * yk * f.slope[i];
+          A1[i] += dw * (var_k + yk * yk) + w * dvar + 2.0 * w * yk * slope[i];
         }
         A2[i] += dw * yk;
         A3[i] += dw;
-        A4[i] += w * f.slope[i];
+        A4[i] += w * slope[i];
       }
     }
     const double no = p.norm_out[d];

@@ -78,7 +78,8 @@ void finish_load(Model::State& m, const std::string& where) {
     for (std::size_t k = 0; k < o.fields.size(); ++k) {
       Field& f = o.fields[k];
       const std::string scope = "output " + std::to_string(d) + ", field " + std::to_string(k) + ": ";
-      visit_field_fields(f, n, FiniteCheck{where, scope});
+      visit_field_fields(f, n, f.w, FiniteCheck{where, scope});
+      f.w_at = m.n_data;
       if (f.n_reg < 1 || f.n_reg > n) {
         throw Error(where + ": " + scope + "nReg = " + std::to_string(f.n_reg) + " is outside [1, " + std::to_string(n) + "]");
       }
@@ -89,7 +90,6 @@ void finish_load(Model::State& m, const std::string& where) {
       if (m.params.diag_only && !f.D.isDiagonal(0.0)) {
         throw Error(where + ": " + scope + "'D' is not diagonal but diag_only is on");
       }
-      refresh(f, n);
       sync_geometry(o, static_cast<int>(k), n, m.params.diag_only);
     }
   }
@@ -320,7 +320,8 @@ void Model::save(const std::string& path) const {
     out += "n_pruned " + std::to_string(o.n_pruned) + "\n";
     for (Field& f : o.fields) {
       out += "field " + std::to_string(f.n_reg) + "\n";
-      visit_field_fields(f, m.params.n_in, w);
+      double act = last_activation(f, m.n_data);
+      visit_field_fields(f, m.params.n_in, act, w);
     }
   }
   char sum[32];
@@ -369,7 +370,7 @@ Model Model::load(const std::string& path) {
       rd.done("field");
       if (R < 1 || R > n_in) rd.fail("nReg " + std::to_string(R) + " outside [1, n_in]");
       Field f = blank_field(n_in, R);
-      visit_field_fields(f, n_in, rd);
+      visit_field_fields(f, n_in, f.w, rd);
       o.fields.push_back(std::move(f));
     }
   }

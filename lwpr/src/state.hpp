@@ -19,7 +19,9 @@ namespace alm::lwpr::detail {
 struct Field {
   int n_reg = 0;            ///< R
   bool trustworthy = false; ///< seen more than 2N samples (n_data(0) > 2N)
-  double w = 0;             ///< activation at the last update (0 if not updated)
+  double w = 0;             ///< activation when last updated, at sample w_at (files store it as the
+                            ///< activation of the last update: w if w_at is the last sample, else 0)
+  std::int64_t w_at = -1;   ///< Model::State::n_data when w was set
   double sum_e2 = 0;        ///< forgetting-weighted sum of w e^2 (e: error after the update)
   double beta0 = 0;         ///< weighted mean of the (normalised) output
   double SSp = 0;           ///< sufficient statistic of the confidence bound, sum of w^2 s'S^-1 s
@@ -48,10 +50,8 @@ struct Field {
   Eigen::VectorXd lambda;   ///< (R) forgetting factors
   Eigen::VectorXd s;        ///< (R) projections of the last sample
 
-  // Derived from the above by refresh(): never stored in files.
-  int n_pred = 0;           ///< projections used to predict (the last is left out until trusted)
-  Eigen::MatrixXd Wp;       ///< (N x n_pred) s = Wp^T (x - mean_x): the PLS recursion unrolled
-  Eigen::VectorXd slope;    ///< (N) dy/dx of the local model, sum_r beta_r Wp(:, r)
+  /// Projections used to predict: the newest is left out until it has seen more than 2N samples.
+  int n_pred(int n_in) const { return n_reg > 1 && n_data[n_reg - 1] <= 2.0 * n_in ? n_reg - 1 : n_reg; }
 };
 
 /// The fields of one output dimension, with a column-wise copy of their centres and metrics
@@ -103,24 +103,13 @@ Field make_field(const Model::State& m, const Field* tmpl, const Eigen::VectorXd
 /// Appends PLS projection R+1 if the CV error improved enough (Vijayakumar 2005, sec. 3.3).
 void maybe_add_projection(const Params& p, Field& f);
 
-/// Recomputes n_pred, Wp and slope after any change of U, P, beta or n_data.
-void refresh(Field& f, int n_in);
-
-/// Mean, variance and beta0 update; returns y - beta0 and writes x - mean_x into xmz.
-double update_means(Field& f, const Eigen::VectorXd& xn, double yn, double w, Eigen::VectorXd& xmz);
-
 struct RegressionResult {
-  double e_cv;  ///< leave-one-out error of the (trusted) projections, before the update
-  double e;     ///< error after the update
+  double e_cv;    ///< leave-one-out error of the (trusted) projections, before the update
+  double e;       ///< error after the update
+  double yres_before;  ///< sum_r beta_r s_r over the predicting projections, before the update
 };
-/// Incremental PLS step (Vijayakumar 2005, Table 3) on the centred sample (xmz, ymz).
-RegressionResult update_regression(Field& f, const Eigen::VectorXd& xmz, double ymz, double w,
-                                   Workspace& ws);
-
-/// Stochastic leave-one-out gradient step on M (Vijayakumar 2005, sec. 3.2 and appendix),
-/// with IDBD meta learning of alpha when p.meta. q-derivatives of the kernel: dwdq, ddwdqdq.
-void update_distance_metric(const Params& p, Field& f, double w, double dwdq, double ddwdqdq,
-                            const RegressionResult& err, const Eigen::VectorXd& xn, Workspace& ws);
+// update_means and update_regression: regression.hpp; update_distance_metric:
+// distance_metric.hpp (templates on the input dimension).
 
 /// Kernel value and its first two derivatives with respect to q = dx^T D dx.
 struct KernelValue {
@@ -140,5 +129,19 @@ double q_limit(Kernel k, double cutoff);
 
 /// Copies field k's centre and metric into the output's contiguous arrays.
 void sync_geometry(Output& o, int k, int n_in, bool diag_only);
+
+/// Copies field k's metric (its centre never moves) after a metric update.
+template <int Nc>
+inline void sync_metric(Output& o, std::size_t k, const Field& f, int n_runtime, bool diag_only) {
+  const int n = Nc > 0 ? Nc : n_runtime;
+  if (diag_only) {
+    double* d = o.metrics.data() + k * static_cast<std::size_t>(n);
+    for (int i = 0; i < n; ++i) d[i] = f.D(i, i);
+  } else {
+    double* d = o.metrics.data() + k * static_cast<std::size_t>(n * n);
+    const double* D = f.D.data();
+    for (int i = 0; i < n * n; ++i) d[i] = D[i];
+  }
+}
 
 }  // namespace alm::lwpr::detail

@@ -204,7 +204,8 @@ void Model::save_xml(const std::string& path) const {
     for (Field& f : o.fields) {
       out += "\t\t<ReceptiveField nReg='" + std::to_string(f.n_reg) + "'>\n";
       XmlWriter rf{out, 3};
-      visit_field_fields(f, n, rf);
+      double act = last_activation(f, m.n_data);
+      visit_field_fields(f, n, act, rf);
       out += "\t\t</ReceptiveField>\n";
     }
     out += "\t</SubModel>\n";
@@ -259,7 +260,7 @@ Model Model::load_xml(const std::string& path) {
                          std::to_string(R) + " outside [1, nIn]");
       }
       Field f = blank_field(n_in, R);
-      visit_field_fields(f, n_in, XmlReader(rf, path + " (output " + std::to_string(d) + ", field " + std::to_string(k) + ")", text));
+      visit_field_fields(f, n_in, f.w, XmlReader(rf, path + " (output " + std::to_string(d) + ", field " + std::to_string(k) + ")", text));
       o.fields.push_back(std::move(f));
       ++k;
     }

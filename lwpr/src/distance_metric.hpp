@@ -4,6 +4,8 @@
 // rates (Sutton 1992), and the reference library's safeguards (rate halving, clamping).
 //
 // D = M^T M with M upper triangular; only the upper triangle of M, alpha, h, b is used.
+#pragma once
+
 #include "state.hpp"
 
 #include <algorithm>
@@ -11,13 +13,12 @@
 
 namespace alm::lwpr::detail {
 
-namespace {
-
 // Derivatives of the kernel w and of the penalty J2 = gamma sum D_ij^2 with respect to M, and
 // their second derivatives (for meta learning). penalty2 = 2 gamma.
+template <int Nc>
 void dist_derivatives(const Field& f, const Eigen::VectorXd& dx, double dwdq, double ddwdqdq,
                       double penalty2, bool diag_only, bool meta, Workspace& ws) {
-  const int n = static_cast<int>(dx.size());
+  const int n = Nc > 0 ? Nc : static_cast<int>(dx.size());
   const auto& M = f.M;
   const auto& D = f.D;
   if (diag_only) {
@@ -53,11 +54,10 @@ void dist_derivatives(const Field& f, const Eigen::VectorXd& dx, double dwdq, do
   }
 }
 
-}  // namespace
-
+template <int Nc>
 void update_distance_metric(const Params& p, Field& f, double w, double dwdq, double ddwdqdq,
                             const RegressionResult& err, const Eigen::VectorXd& xn, Workspace& ws) {
-  const int n = p.n_in;
+  const int n = Nc > 0 ? Nc : p.n_in;
   const int R = f.n_reg;
   // Gradients are only taken once the field has seen enough data for its statistics to settle.
   auto deriv_ok = [&](int i) { return f.n_data[i] * (1.0 - f.lambda[0]) > 0.1; };
@@ -65,12 +65,23 @@ void update_distance_metric(const Params& p, Field& f, double w, double dwdq, do
 
   const double e = err.e, e_cv = err.e_cv;
   const double e2 = e * e, e_cv2 = e_cv * e_cv;
+  double* __restrict Ps = ws.Ps.data();    // s_r / SSs2_r
+  double* __restrict Pse = ws.Pse.data();  // e s_r / SSs2_r
+  const double* __restrict s = f.s.data();
   double lev = 0.0;  // leverage h = w s^T S^-1 s of the sample
-  for (int i = 0; i < R; ++i)
-    if (deriv_ok(i)) lev += f.s[i] * f.s[i] / f.SSs2[i];
+  for (int i = 0; i < R; ++i) {
+    if (deriv_ok(i)) {
+      Ps[i] = s[i] / f.SSs2[i];
+      Pse[i] = e * Ps[i];
+      lev += s[i] * Ps[i];
+    } else {
+      Ps[i] = Pse[i] = 0.0;
+    }
+  }
   lev *= w;
 
   const double W = f.sum_w[0];  // already includes this sample
+  const double inv_W = 1.0 / W;
   double E;
   if (R == 1) E = f.sum_e_cv2[0];
   else E = f.n_data[R - 1] > 2.0 * n ? f.sum_e_cv2[R - 1] : f.sum_e_cv2[R - 2];
@@ -81,31 +92,21 @@ void update_distance_metric(const Params& p, Field& f, double w, double dwdq, do
   trans_mul *= trans_mul;
   trans_mul = std::min(trans_mul, 1.0);
 
-  auto& Ps = ws.Ps;
-  auto& Pse = ws.Pse;
-  double dJ1dw = -E / W + e_cv2;
-  for (int i = 0; i < R; ++i) {
-    if (deriv_ok(i)) {
-      Ps[i] = f.s[i] / f.SSs2[i];
-      Pse[i] = e * Ps[i];
-      dJ1dw -= 2.0 * Pse[i] * f.H[i] + 2.0 * Ps[i] * Ps[i] * f.r[i];
-    } else {
-      Ps[i] = Pse[i] = 0.0;
-    }
-  }
-  dJ1dw /= W;
-  const double wW = w / W;
+  double dJ1dw = -E * inv_W + e_cv2;
+  for (int i = 0; i < R; ++i) dJ1dw -= 2.0 * Pse[i] * f.H[i] + 2.0 * Ps[i] * Ps[i] * f.r[i];
+  dJ1dw *= inv_W;
+  const double wW = w * inv_W;
 
-  ws.dx = xn - f.c;
-  dist_derivatives(f, ws.dx, dwdq, ddwdqdq, 2.0 * p.penalty / n, p.diag_only, p.meta, ws);
+  for (int i = 0; i < n; ++i) ws.dx[i] = xn[i] - f.c[i];
+  dist_derivatives<Nc>(f, ws.dx, dwdq, ddwdqdq, 2.0 * p.penalty / n, p.diag_only, p.meta, ws);
 
   double ddJ1dwdw = 0.0;
   if (p.meta) {
     double sPse = 0.0;
-    for (int i = 0; i < R; ++i) sPse += f.s[i] * Pse[i];
-    ddJ1dwdw = 2.0 * (e2 * lev / w - e_cv2 / W) + E / (W * W);
-    for (int i = 0; i < R; ++i) ddJ1dwdw += 4.0 * (Pse[i] / W + Ps[i] * sPse) * f.H[i];
-    ddJ1dwdw /= W;
+    for (int i = 0; i < R; ++i) sPse += s[i] * Pse[i];
+    ddJ1dwdw = 2.0 * (e2 * lev / w - e_cv2 * inv_W) + E * inv_W * inv_W;
+    for (int i = 0; i < R; ++i) ddJ1dwdw += 4.0 * (Pse[i] * inv_W + Ps[i] * sPse) * f.H[i];
+    ddJ1dwdw *= inv_W;
   }
 
   // Visit the upper triangle (only the diagonal when diag_only).
@@ -158,10 +159,11 @@ void update_distance_metric(const Params& p, Field& f, double w, double dwdq, do
     }
   }
 
+  const double inv_1h = 1.0 / (1.0 - lev);
   for (int i = 0; i < R; ++i) {
     if (!deriv_ok(i)) continue;
-    f.H[i] = f.lambda[i] * f.H[i] + (w / (1.0 - lev)) * f.s[i] * e_cv * trans_mul;
-    f.r[i] = f.lambda[i] * f.r[i] + (w * w * e_cv2 / (1.0 - lev)) * f.s[i] * f.s[i] * trans_mul;
+    f.H[i] = f.lambda[i] * f.H[i] + (w * inv_1h) * s[i] * e_cv * trans_mul;
+    f.r[i] = f.lambda[i] * f.r[i] + (w * w * e_cv2 * inv_1h) * s[i] * s[i] * trans_mul;
   }
 }
 
