@@ -90,18 +90,10 @@ double q_limit(Kernel k, double cutoff) {
   return 4.0 * (1.0 - std::sqrt(cutoff));
 }
 
-void sync_geometry(Output& o, int k, int n_in, bool diag_only) {
-  const Field& f = o.fields[static_cast<std::size_t>(k)];
-  const std::size_t m = diag_only ? n_in : n_in * n_in;
-  if (o.centres.size() < (k + 1) * static_cast<std::size_t>(n_in)) o.centres.resize((k + 1) * n_in);
-  if (o.metrics.size() < (k + 1) * m) o.metrics.resize((k + 1) * m);
-  double* c = o.centres.data() + static_cast<std::size_t>(k) * n_in;
-  double* d = o.metrics.data() + static_cast<std::size_t>(k) * m;
-  for (int i = 0; i < n_in; ++i) c[i] = f.c[i];
-  if (diag_only) {
-    for (int i = 0; i < n_in; ++i) d[i] = f.D(i, i);
-  } else {
-    for (std::size_t i = 0; i < m; ++i) d[i] = f.D.data()[i];
+void rebuild_geometry(Model::State& m) {
+  for (auto& o : m.outputs) {
+    o.geo.reset(m.params.n_in, m.params.diag_only);
+    for (std::size_t k = 0; k < o.fields.size(); ++k) o.geo.set(k, o.fields[k].c, o.fields[k].D);
   }
 }
 

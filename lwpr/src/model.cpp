@@ -23,6 +23,7 @@ Model::State::State(const Params& p) : params(p) {
   mean_x = Eigen::VectorXd::Zero(n);
   var_x = Eigen::VectorXd::Zero(n);
   outputs.resize(static_cast<std::size_t>(p.n_out));
+  for (auto& o : outputs) o.geo.reset(n, p.diag_only);
   ws.xn.resize(n);
   ws.yn.resize(p.n_out);
   ws.xmz.resize(n);
@@ -67,11 +68,7 @@ void Model::set_params(const Params& p) {
   }
   s_->params = p;
   s_->init_M = p.init_D.llt().matrixU();
-  for (auto& o : s_->outputs) {
-    o.centres.clear();
-    o.metrics.clear();
-    for (int k = 0; k < static_cast<int>(o.fields.size()); ++k) detail::sync_geometry(o, k, p.n_in, p.diag_only);
-  }
+  detail::rebuild_geometry(*s_);
 }
 
 namespace {
@@ -95,45 +92,6 @@ void check_optional(const char* what, std::span<double> v, std::size_t expected)
   if (!v.empty() && v.size() != expected) {
     throw Error(std::string("lwpr: ") + what + " has " + std::to_string(v.size()) + " entries, expected " +
                 std::to_string(expected));
-  }
-}
-
-// Squared Mahalanobis distance q = (x - c)^T D (x - c) of field k of an output.
-template <int Nc = 0>
-inline double distance(const Output& o, std::size_t k, const double* xn, int n_runtime, bool diag_only) {
-  const int n = Nc > 0 ? Nc : n_runtime;
-  const double* c = o.centres.data() + k * n;
-  double q = 0.0;
-  if (diag_only) {
-    const double* d = o.metrics.data() + k * n;
-    for (int i = 0; i < n; ++i) {
-      const double dx = xn[i] - c[i];
-      q += dx * (d[i] * dx);
-    }
-    return q;
-  }
-  const double* D = o.metrics.data() + k * n * n;
-  for (int j = 0; j < n; ++j) {
-    double Ddx = 0.0;
-    for (int i = 0; i < n; ++i) Ddx += D[i + j * n] * (xn[i] - c[i]);
-    q += (xn[j] - c[j]) * Ddx;
-  }
-  return q;
-}
-
-// D (x - c) of field k, into out (N).
-inline void metric_times(const Output& o, std::size_t k, const double* xn, int n, bool diag_only, double* out) {
-  const double* c = o.centres.data() + k * n;
-  if (diag_only) {
-    const double* d = o.metrics.data() + k * n;
-    for (int i = 0; i < n; ++i) out[i] = d[i] * (xn[i] - c[i]);
-    return;
-  }
-  const double* D = o.metrics.data() + k * n * n;
-  for (int j = 0; j < n; ++j) {
-    double s = 0.0;
-    for (int i = 0; i < n; ++i) s += D[i + j * n] * (xn[i] - c[i]);
-    out[j] = s;
   }
 }
 
@@ -185,9 +143,9 @@ double update_output(Model::State& m, Output& o, double yn) {
   if (ws.q.size() < K) ws.q.resize(K);
   double q_max = INFINITY, q_sec = INFINITY;
   int ind_max = -1, ind_sec = -1;
+  o.geo.distances<Nc>(xn, 0, K, ws.q.data());
   for (std::size_t k = 0; k < K; ++k) {
-    const double q = distance<Nc>(o, k, xn, n, p.diag_only);
-    ws.q[k] = q;
+    const double q = ws.q[k];
     if (q < q_sec) {
       if (q < q_max) {
         q_sec = q_max, ind_sec = ind_max;
@@ -221,7 +179,7 @@ double update_output(Model::State& m, Output& o, double yn) {
     }
     if (p.update_D) {
       detail::update_distance_metric<Nc>(p, f, kv.w, kv.dwdq, kv.ddwdqdq, err, ws.xn, ws);
-      detail::sync_metric<Nc>(o, k, f, n, p.diag_only);
+      o.geo.set_metric<Nc>(k, f.D);
     }
     detail::maybe_add_projection(p, f);
     for (int i = 0; i < f.n_reg; ++i) {
@@ -240,7 +198,7 @@ double update_output(Model::State& m, Output& o, double yn) {
     }
     Field f = detail::make_field(m, tmpl, ws.xn, yn);
     o.fields.push_back(std::move(f));
-    detail::sync_geometry(o, static_cast<int>(K), n, p.diag_only);
+    o.geo.set(K, o.fields[K].c, o.fields[K].D);
   } else if (w_sec > p.w_prune) {
     // Two fields overlap too much: drop the one with the smaller trace of D (the wider one).
     const Field& a = o.fields[static_cast<std::size_t>(ind_max)];
@@ -249,7 +207,8 @@ double update_output(Model::State& m, Output& o, double yn) {
     const std::size_t last = K - 1;
     if (static_cast<std::size_t>(prune) != last) {
       o.fields[static_cast<std::size_t>(prune)] = std::move(o.fields[last]);
-      detail::sync_geometry(o, prune, n, p.diag_only);
+      const Field& moved = o.fields[static_cast<std::size_t>(prune)];
+      o.geo.set(static_cast<std::size_t>(prune), moved.c, moved.D);
     }
     o.fields.pop_back();
     ++o.n_pruned;
@@ -280,14 +239,7 @@ void Model::update(std::span<const double> x, std::span<const double> y, std::sp
   for (int d = 0; d < p.n_out; ++d) {
     Output& o = m.outputs[static_cast<std::size_t>(d)];
     const double yn = y[d] / p.norm_out[d];
-    double yp;
-    switch (n) {  // small models get loops the compiler unrolls
-      case 1: yp = update_output<1>(m, o, yn); break;
-      case 2: yp = update_output<2>(m, o, yn); break;
-      case 3: yp = update_output<3>(m, o, yn); break;
-      case 4: yp = update_output<4>(m, o, yn); break;
-      default: yp = update_output<0>(m, o, yn);
-    }
+    const double yp = detail::with_dimension(n, [&](auto Nc) { return update_output<Nc.value>(m, o, yn); });
     if (!y_pred.empty()) y_pred[d] = yp * p.norm_out[d];
   }
 }
@@ -328,36 +280,43 @@ void Model::predict(std::span<const double> x, std::span<double> y, std::span<do
     // Weighted mean and spread of the local predictions, accumulated stably (West 1979):
     // mean = sum w y_k / sum w, spread = sum w (y_k - mean)^2.
     double sum_w = 0.0, mean = 0.0, spread = 0.0, sum_wvar = 0.0;
-    for (std::size_t k = 0; k < K; ++k) {
-      const double q = distance(o, k, xn, n, p.diag_only);
-      q_min = std::min(q_min, q);
-      if (!(q < q_cut)) continue;
-      const Field& f = o.fields[k];
-      if (!f.trustworthy) continue;
-      const double w = detail::kernel(p.kernel, q).w;
-      if (!(w > cutoff)) continue;
-      // PLS projections of x - mean_x: s_r = u_r^T x_r, x_{r+1} = x_r - p_r s_r
-      const int R = f.n_pred(n);
-      for (int i = 0; i < n; ++i) xu[i] = xn[i] - f.mean_x[i];
-      double yk = f.beta0, sS2 = 0.0;
-      for (int r = 0; r < R; ++r) {
-        const double* u = f.U.col(r).data();
-        const double* pr = f.P.col(r).data();
-        double s = 0.0;
-        for (int i = 0; i < n; ++i) s += u[i] * xu[i];
-        if (r + 1 < R)
-          for (int i = 0; i < n; ++i) xu[i] -= pr[i] * s;
-        yk += f.beta[r] * s;
-        sS2 += s * s / f.SSs2[r];
+    // The distance pass runs over blocks of fields so that its scratch fits on the stack.
+    constexpr std::size_t kBlock = 256;
+    std::array<double, kBlock> qs;
+    for (std::size_t k0 = 0; k0 < K; k0 += kBlock) {
+      const std::size_t k1 = std::min(K, k0 + kBlock);
+      detail::with_dimension(n, [&](auto Nc) { o.geo.distances<Nc.value>(xn, k0, k1, qs.data()); });
+      for (std::size_t k = k0; k < k1; ++k) {
+        const double q = qs[k - k0];
+        q_min = std::min(q_min, q);
+        if (!(q < q_cut)) continue;
+        const Field& f = o.fields[k];
+        if (!f.trustworthy) continue;
+        const double w = detail::kernel(p.kernel, q).w;
+        if (!(w > cutoff)) continue;
+        // PLS projections of x - mean_x: s_r = u_r^T x_r, x_{r+1} = x_r - p_r s_r
+        const int R = f.n_pred(n);
+        for (int i = 0; i < n; ++i) xu[i] = xn[i] - f.mean_x[i];
+        double yk = f.beta0, sS2 = 0.0;
+        for (int r = 0; r < R; ++r) {
+          const double* u = f.U.col(r).data();
+          const double* pr = f.P.col(r).data();
+          double s = 0.0;
+          for (int i = 0; i < n; ++i) s += u[i] * xu[i];
+          if (r + 1 < R)
+            for (int i = 0; i < n; ++i) xu[i] -= pr[i] * s;
+          yk += f.beta[r] * s;
+          sS2 += s * s / f.SSs2[r];
+        }
+        if (want_conf) {
+          const double var_k = f.sum_e_cv2[R - 1] / (f.sum_w[R - 1] - f.SSp) * (1.0 + w * sS2);
+          sum_wvar += w * var_k;
+        }
+        sum_w += w;
+        const double delta = yk - mean;
+        mean += delta * (w / sum_w);
+        spread += w * delta * (yk - mean);
       }
-      if (want_conf) {
-        const double var_k = f.sum_e_cv2[R - 1] / (f.sum_w[R - 1] - f.SSp) * (1.0 + w * sS2);
-        sum_wvar += w * var_k;
-      }
-      sum_w += w;
-      const double delta = yk - mean;
-      mean += delta * (w / sum_w);
-      spread += w * delta * (yk - mean);
     }
     const double no = p.norm_out[d];
     y[d] = (sum_w > 0.0 ? mean : 0.0) * no;
@@ -424,14 +383,15 @@ void Model::predict_jacobian(std::span<const double> x, std::span<double> y, std
     std::fill(A1, A1 + 5 * N, 0.0);
     double sum_w = 0.0, sum_wy = 0.0, sum_R = 0.0;
     for (std::size_t k = 0; k < o.fields.size(); ++k) {
-      const double q = distance(o, k, xn, n, p.diag_only);
+      double q;
+      o.geo.distances<0>(xn, k, k + 1, &q);
       if (!(q < q_cut)) continue;
       const Field& f = o.fields[k];
       if (!f.trustworthy) continue;
       const auto kv = detail::kernel(p.kernel, q);
       if (!(kv.w > cutoff)) continue;
       const double w = kv.w;
-      metric_times(o, k, xn, n, p.diag_only, Dx);
+      o.geo.metric_times(k, xn, Dx);
       // Forward: s_r = u_r^T x_r, x_{r+1} = x_r - p_r s_r, y_k = beta0 + sum beta_r s_r.
       const int R = f.n_pred(n);
       for (int i = 0; i < n; ++i) xu[i] = xn[i] - f.mean_x[i];

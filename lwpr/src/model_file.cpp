@@ -73,8 +73,6 @@ void finish_load(Model::State& m, const std::string& where) {
   const int n = m.params.n_in;
   for (std::size_t d = 0; d < m.outputs.size(); ++d) {
     Output& o = m.outputs[d];
-    o.centres.clear();
-    o.metrics.clear();
     for (std::size_t k = 0; k < o.fields.size(); ++k) {
       Field& f = o.fields[k];
       const std::string scope = "output " + std::to_string(d) + ", field " + std::to_string(k) + ": ";
@@ -90,9 +88,9 @@ void finish_load(Model::State& m, const std::string& where) {
       if (m.params.diag_only && !f.D.isDiagonal(0.0)) {
         throw Error(where + ": " + scope + "'D' is not diagonal but diag_only is on");
       }
-      sync_geometry(o, static_cast<int>(k), n, m.params.diag_only);
     }
   }
+  rebuild_geometry(m);
 }
 
 void write_atomically(const std::string& path, const std::string& text) {

@@ -6,10 +6,12 @@
 #pragma once
 
 #include "alm/lwpr.hpp"
+#include "geometry.hpp"
 
 #include <Eigen/Core>
 
 #include <cstdint>
+#include <type_traits>
 #include <vector>
 
 namespace alm::lwpr::detail {
@@ -54,13 +56,12 @@ struct Field {
   int n_pred(int n_in) const { return n_reg > 1 && n_data[n_reg - 1] <= 2.0 * n_in ? n_reg - 1 : n_reg; }
 };
 
-/// The fields of one output dimension, with a column-wise copy of their centres and metrics
-/// so that the distance pass over all fields reads contiguous memory.
+/// The fields of one output dimension, with a copy of their centres and metrics laid out for
+/// the distance pass over all fields (geo.set(k, ...) after any change of field k's c or D).
 struct Output {
   std::vector<Field> fields;
   int n_pruned = 0;
-  std::vector<double> centres;  ///< (N x K) c of every field, field k at [k*N, (k+1)*N)
-  std::vector<double> metrics;  ///< diag_only: (N x K) diag(D); else (N*N x K) D column-major
+  Geometry geo;
 };
 
 /// Scratch for update(); sized once at construction (N) and grown with K.
@@ -127,20 +128,19 @@ inline KernelValue kernel(Kernel k, double q) {
 /// Largest q with kernel(q) > cutoff (activations at or below the cutoff are ignored).
 double q_limit(Kernel k, double cutoff);
 
-/// Copies field k's centre and metric into the output's contiguous arrays.
-void sync_geometry(Output& o, int k, int n_in, bool diag_only);
+/// Rebuilds the geometry of every output from its fields (after a load or a change of diag_only).
+void rebuild_geometry(Model::State& m);
 
-/// Copies field k's metric (its centre never moves) after a metric update.
-template <int Nc>
-inline void sync_metric(Output& o, std::size_t k, const Field& f, int n_runtime, bool diag_only) {
-  const int n = Nc > 0 ? Nc : n_runtime;
-  if (diag_only) {
-    double* d = o.metrics.data() + k * static_cast<std::size_t>(n);
-    for (int i = 0; i < n; ++i) d[i] = f.D(i, i);
-  } else {
-    double* d = o.metrics.data() + k * static_cast<std::size_t>(n * n);
-    const double* D = f.D.data();
-    for (int i = 0; i < n * n; ++i) d[i] = D[i];
+/// Calls f(std::integral_constant<int, N>) for small N, else f(std::integral_constant<int, 0>),
+/// so that kernels written for a compile-time N serve every model.
+template <class F>
+decltype(auto) with_dimension(int n, F&& f) {
+  switch (n) {
+    case 1: return f(std::integral_constant<int, 1>{});
+    case 2: return f(std::integral_constant<int, 2>{});
+    case 3: return f(std::integral_constant<int, 3>{});
+    case 4: return f(std::integral_constant<int, 4>{});
+    default: return f(std::integral_constant<int, 0>{});
   }
 }
 
