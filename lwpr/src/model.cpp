@@ -139,13 +139,13 @@ double update_output(Model::State& m, Output& o, double yn) {
   const double q_update = p.kernel == Kernel::gaussian ? q_gaussian : q_bisquare;
   const std::size_t K = o.fields.size();
 
-  // Distance pass: the two most activated fields decide creation and pruning.
+  // Distance pass. The two most activated fields decide creation and pruning; when two or
+  // more fields are near enough to learn, those two are among them.
   if (ws.q.size() < K) ws.q.resize(K);
-  double q_max = INFINITY, q_sec = INFINITY;
-  int ind_max = -1, ind_sec = -1;
   o.geo.distances<Nc>(xn, 0, K, ws.q.data());
-  for (std::size_t k = 0; k < K; ++k) {
-    const double q = ws.q[k];
+  double q_max = INFINITY, q_sec = INFINITY;
+  int ind_max = -1, ind_sec = -1, near = 0;
+  auto rank = [&](double q, std::size_t k) {
     if (q < q_sec) {
       if (q < q_max) {
         q_sec = q_max, ind_sec = ind_max;
@@ -154,11 +154,13 @@ double update_output(Model::State& m, Output& o, double yn) {
         q_sec = q, ind_sec = static_cast<int>(k);
       }
     }
-  }
+  };
 
   double yp = 0.0, sum_w = 0.0;
   for (std::size_t k = 0; k < K; ++k) {
     if (!(ws.q[k] < q_update)) continue;
+    rank(ws.q[k], k);
+    ++near;
     const auto kv = detail::kernel(p.kernel, ws.q[k]);
     if (!(kv.w > 0.001)) continue;
     Field& f = o.fields[k];
@@ -188,6 +190,11 @@ double update_output(Model::State& m, Output& o, double yn) {
     }
   }
 
+  if (near < 2) {
+    q_max = q_sec = INFINITY;
+    ind_max = ind_sec = -1;
+    for (std::size_t k = 0; k < K; ++k) rank(ws.q[k], k);
+  }
   const double w_max = ind_max >= 0 ? detail::kernel(p.kernel, q_max).w : 0.0;
   const double w_sec = ind_sec >= 0 ? detail::kernel(p.kernel, q_sec).w : 0.0;
   if (w_max <= p.w_gen) {
