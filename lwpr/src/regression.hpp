@@ -99,25 +99,25 @@ RegressionResult update_regression(Field& f, const Eigen::VectorXd& xmz_v, doubl
   }
   f.SSp = lambda[R - 1] * f.SSp + ws2_SSs2;
 
-  // Projections with the updated statistics.
+  // Projections with the updated statistics, and the prediction they make. The newest
+  // projection only counts once it has seen more than 2N samples.
   double* __restrict xu = ws.xu.data();
   for (int i = 0; i < n; ++i) xu[i] = xmz[i];
+  double ypred = 0.0;  // accumulated as the projections come, not reloaded from s
   for (int j = 0; j < R - 1; ++j) {
     const double sj = s[j] = dot<Nc>(U + j * n, xu, n);
+    ypred += beta[j] * sj;
     const double* pj = P + j * n;
     for (int i = 0; i < n; ++i) xu[i] -= pj[i] * sj;
   }
-  s[R - 1] = dot<Nc>(U + (R - 1) * n, xu, n);
+  const double s_last = s[R - 1] = dot<Nc>(U + (R - 1) * n, xu, n);
 
-  // The newest projection only counts once it has seen more than 2N samples.
   RegressionResult out{};
   out.yres_before = yres_before;
-  double ypred = 0.0;
   if (f.n_data[R - 1] > 2.0 * n) {
-    for (int j = 0; j < R; ++j) ypred += beta[j] * s[j];
+    ypred += beta[R - 1] * s_last;
     out.e_cv = e_cv[R - 1];
   } else {
-    for (int j = 0; j < R - 1; ++j) ypred += beta[j] * s[j];
     out.e_cv = R >= 2 ? e_cv[R - 2] : ymz;  // with no trusted projection the CV residual is y
   }
   out.e = ymz - ypred;
