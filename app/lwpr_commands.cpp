@@ -115,6 +115,26 @@ Table table_of(const lwpr::streams::Stream& s) {
   return t;
 }
 
+// One row per test row: y_pred for every output, then conf (one standard deviation, inf where
+// no trusted field is active), then the largest activation.
+void write_predictions(const Model& m, const Table& t, const std::string& path) {
+  const auto M = static_cast<std::size_t>(m.n_out());
+  std::vector<double> y(M), conf(M), w(M);
+  std::vector<std::vector<double>> rows;
+  rows.reserve(t.rows());
+  for (std::size_t i = 0; i < t.rows(); ++i) {
+    m.predict(std::span<const double>(t.row(i), static_cast<std::size_t>(m.n_in())), y, conf, w);
+    std::vector<double> r(y);
+    r.insert(r.end(), conf.begin(), conf.end());
+    r.insert(r.end(), w.begin(), w.end());
+    rows.push_back(std::move(r));
+  }
+  std::string header = "#";
+  for (const char* what : {"y", "conf", "max_w"})
+    for (std::size_t d = 0; d < M; ++d) header += std::string(header.size() > 1 ? "," : " ") + what + std::to_string(d);
+  io::write_atomically(path, header + "\n" + to_csv(rows));
+}
+
 nlohmann::ordered_json to_json(const std::vector<double>& v) {
   auto a = nlohmann::ordered_json::array();
   for (double x : v) a.push_back(x);
@@ -187,6 +207,7 @@ int lwpr_fit(const FitOptions& o) {
     if (ends_with(o.save, ".xml")) model->save_xml(o.save);
     else model->save(o.save);
   }
+  if (!o.predictions.empty()) write_predictions(*model, test, o.predictions);
 
   nlohmann::ordered_json j;
   j["nmse"] = to_json(ev.nmse);

@@ -12,6 +12,7 @@ struct FitOptions {
   std::vector<std::string> sets;  ///< key=value learner parameters
   int epochs = 1;
   std::string save, load;
+  std::string predictions;  ///< CSV of the test set's predictions and bounds
 };
 
 /// Trains on TRAIN in order, evaluates on TEST, prints one JSON object. Returns the exit code.

@@ -27,6 +27,8 @@ int main(int argc, char** argv) {
   fit_cmd->add_option("--epochs", fit.epochs, "passes over TRAIN")->capture_default_str();
   fit_cmd->add_option("--save", fit.save, "write the trained model (ALM format; .xml: reference LWPR XML)");
   fit_cmd->add_option("--load", fit.load, "start from a saved model (ALM or reference XML)");
+  fit_cmd->add_option("--predictions", fit.predictions,
+                      "write the test set's predictions as CSV: y per output, conf per output, max_w per output");
 
   alm::app::DemoOptions demo;
   auto* demo_cmd = lwpr->add_subcommand("demo", "learn the 2-D cross function online and report progress");
