@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include "test_support.hpp"
+
 #include <cmath>
 #include <filesystem>
 #include <random>
@@ -125,14 +127,7 @@ TEST(LwprFile, HandWrittenReferenceXmlReadsAsWritten) {
   expect_same_predictions(m, Model::load_xml(dir.file("h.xml")));
 }
 
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
+using alm::test::error_of;
 
 TEST(LwprFile, MissingTruncatedAndCorruptFilesAreRefused) {
   TempDir dir;

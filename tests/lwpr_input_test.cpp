@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include "test_support.hpp"
+
 #include <cmath>
 #include <filesystem>
 #include <limits>
@@ -15,14 +17,7 @@ using alm::lwpr::Error;
 using alm::lwpr::Model;
 using alm::lwpr::Params;
 
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
+using alm::test::error_of;
 
 std::string snapshot(const Model& m) {
   const auto path = (std::filesystem::temp_directory_path() / ("alm_snap." + std::to_string(::getpid()))).string();

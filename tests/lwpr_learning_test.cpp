@@ -1,11 +1,15 @@
 // Learning behaviour: accuracy on the cross benchmark, field creation and pruning, PLS
 // projections, multiple outputs, normalisation and determinism.
+#include <alm/io/atomic_file.hpp>
 #include <alm/lwpr.hpp>
 #include <alm/lwpr_streams.hpp>
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+
+#include <unistd.h>
 
 namespace {
 
@@ -193,6 +197,15 @@ TEST(LwprLearning, SameStreamSameModel) {
   ASSERT_EQ(a.num_fields(), b.num_fields());
   const Eigen::VectorXd x = Eigen::Map<const Eigen::VectorXd>(s.rows[100].data(), 6);
   EXPECT_EQ(a.predict(x).y, b.predict(x).y);
+  // byte for byte: the saved models are identical
+  const auto dir = std::filesystem::temp_directory_path();
+  const std::string pa = (dir / ("same_a." + std::to_string(::getpid()))).string();
+  const std::string pb = (dir / ("same_b." + std::to_string(::getpid()))).string();
+  a.save(pa);
+  b.save(pb);
+  EXPECT_EQ(alm::io::read_file(pa), alm::io::read_file(pb));
+  std::filesystem::remove(pa);
+  std::filesystem::remove(pb);
 }
 
 }  // namespace

@@ -99,7 +99,8 @@ void check_optional(const char* what, std::span<double> v, std::size_t expected)
 // of fields that are certainly below them.
 inline double generous(double q) { return q * (1.0 + 1e-9) + 1e-12; }
 
-// A stack buffer for predict's scratch, so that predict never allocates for N <= 512.
+// A stack buffer for predict's scratch (32 KiB), so that predict never allocates for N <= 2048
+// and predict_jacobian for N <= 409.
 class Scratch {
  public:
   explicit Scratch(std::size_t n) {
@@ -113,7 +114,7 @@ class Scratch {
   double* data() { return p_; }
 
  private:
-  std::array<double, 512> buf_;
+  std::array<double, 4096> buf_;
   std::unique_ptr<double[]> heap_;
   double* p_;
 };
@@ -131,7 +132,6 @@ namespace {
 template <int Nc>
 double update_output(Model::State& m, Output& o, double yn) {
   const Params& p = m.params;
-  const int n = Nc > 0 ? Nc : p.n_in;
   auto& ws = m.ws;
   const double* xn = ws.xn.data();
   static const double q_gaussian = generous(detail::q_limit(Kernel::gaussian, 0.001));
@@ -301,24 +301,9 @@ void Model::predict(std::span<const double> x, std::span<double> y, std::span<do
         if (!f.trustworthy) continue;
         const double w = detail::kernel(p.kernel, q).w;
         if (!(w > cutoff)) continue;
-        // PLS projections of x - mean_x: s_r = u_r^T x_r, x_{r+1} = x_r - p_r s_r
-        const int R = f.n_pred(n);
-        for (int i = 0; i < n; ++i) xu[i] = xn[i] - f.mean_x[i];
-        double yk = f.beta0, sS2 = 0.0;
-        for (int r = 0; r < R; ++r) {
-          const double* u = f.U.col(r).data();
-          const double* pr = f.P.col(r).data();
-          double s = 0.0;
-          for (int i = 0; i < n; ++i) s += u[i] * xu[i];
-          if (r + 1 < R)
-            for (int i = 0; i < n; ++i) xu[i] -= pr[i] * s;
-          yk += f.beta[r] * s;
-          sS2 += s * s / f.SSs2[r];
-        }
-        if (want_conf) {
-          const double var_k = f.sum_e_cv2[R - 1] / (f.sum_w[R - 1] - f.SSp) * (1.0 + w * sS2);
-          sum_wvar += w * var_k;
-        }
+        const auto local = f.predict_local(xn, n, xu, nullptr);
+        const double yk = local.y;
+        if (want_conf) sum_wvar += w * f.cv_variance(local.R) * (1.0 + w * local.sS2);
         sum_w += w;
         const double delta = yk - mean;
         mean += delta * (w / sum_w);
@@ -399,20 +384,9 @@ void Model::predict_jacobian(std::span<const double> x, std::span<double> y, std
       if (!(kv.w > cutoff)) continue;
       const double w = kv.w;
       o.geo.metric_times(k, xn, Dx);
-      // Forward: s_r = u_r^T x_r, x_{r+1} = x_r - p_r s_r, y_k = beta0 + sum beta_r s_r.
-      const int R = f.n_pred(n);
-      for (int i = 0; i < n; ++i) xu[i] = xn[i] - f.mean_x[i];
-      double yk = f.beta0, sS2 = 0.0;
-      for (int r = 0; r < R; ++r) {
-        const double* u = f.U.col(r).data();
-        const double* pr = f.P.col(r).data();
-        double sr = 0.0;
-        for (int i = 0; i < n; ++i) sr += u[i] * xu[i];
-        for (int i = 0; i < n; ++i) xu[i] -= pr[i] * sr;
-        sv[r] = sr;
-        yk += f.beta[r] * sr;
-        sS2 += sr * sr / f.SSs2[r];
-      }
+      const auto local = f.predict_local(xn, n, xu, sv);
+      const int R = local.R;
+      const double yk = local.y, sS2 = local.sS2;
       // Reverse: the gradient of sum_r c_r s_r through the recursion is g_0, where g_R = 0,
       // a_r = c_r - p_r^T g_{r+1}, g_r = g_{r+1} + a_r u_r. With c = beta it is the local slope,
       // with c_r = 2 s_r / SSs2_r it is the gradient of sS2.
@@ -431,7 +405,7 @@ void Model::predict_jacobian(std::span<const double> x, std::span<double> y, std
       double gamma = 0.0;
       if (want_conf) {
         gradient([&](int r) { return 2.0 * sv[r] / f.SSs2[r]; }, ds);
-        gamma = f.sum_e_cv2[R - 1] / (f.sum_w[R - 1] - f.SSp);
+        gamma = f.cv_variance(R);
       }
       const double var_k = gamma * (1.0 + w * sS2);
       sum_w += w;

@@ -342,7 +342,7 @@ Model Model::load(const std::string& path) {
   const int n_in = rd.number<int>("n_in");
   rd.next("n_out");
   const int n_out = rd.number<int>("n_out");
-  if (n_in < 1 || n_out < 1 || n_in > 100000 || n_out > 100000) rd.fail("implausible n_in/n_out");
+  if (n_in < 1 || n_out < 1 || n_in > Params::kMaxDimension || n_out > Params::kMaxDimension) rd.fail("implausible n_in/n_out");
   rd.next("kernel");
   Params p(n_in, n_out);
   if (rd.rest() == "gaussian") p.kernel = Kernel::gaussian;

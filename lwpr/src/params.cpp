@@ -10,9 +10,9 @@
 namespace alm::lwpr {
 
 Params::Params(int n_in_, int n_out_) : n_in(n_in_), n_out(n_out_) {
-  if (n_in < 1 || n_out < 1) {
-    throw Error("lwpr: n_in and n_out must be >= 1 (got n_in=" + std::to_string(n_in) +
-                ", n_out=" + std::to_string(n_out) + ")");
+  if (n_in < 1 || n_out < 1 || n_in > kMaxDimension || n_out > kMaxDimension) {
+    throw Error("lwpr: n_in and n_out must be in [1, " + std::to_string(kMaxDimension) + "] (got n_in=" +
+                std::to_string(n_in) + ", n_out=" + std::to_string(n_out) + ")");
   }
   norm_in = Eigen::VectorXd::Ones(n_in);
   norm_out = Eigen::VectorXd::Ones(n_out);

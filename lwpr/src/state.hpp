@@ -54,6 +54,36 @@ struct Field {
 
   /// Projections used to predict: the newest is left out until it has seen more than 2N samples.
   int n_pred(int n_in) const { return n_reg > 1 && n_data[n_reg - 1] <= 2.0 * n_in ? n_reg - 1 : n_reg; }
+
+  /// The field's prediction at the normalised input xn: y_k = beta0 + sum_r beta_r s_r with the
+  /// PLS projections s_r = u_r^T x_r, x_0 = xn - mean_x, x_{r+1} = x_r - p_r s_r, over the
+  /// predicting projections. Also sS2 = sum_r s_r^2 / SSs2_r, and the s_r into s (may be null).
+  /// xu: scratch (N).
+  struct Local {
+    double y, sS2;
+    int R;
+  };
+  Local predict_local(const double* xn, int n, double* xu, double* s) const {
+    const int R = n_pred(n);
+    for (int i = 0; i < n; ++i) xu[i] = xn[i] - mean_x[i];
+    double y = beta0, sS2 = 0.0;
+    for (int r = 0; r < R; ++r) {
+      const double* u = U.col(r).data();
+      const double* pr = P.col(r).data();
+      double sr = 0.0;
+      for (int i = 0; i < n; ++i) sr += u[i] * xu[i];
+      if (r + 1 < R)
+        for (int i = 0; i < n; ++i) xu[i] -= pr[i] * sr;
+      if (s) s[r] = sr;
+      y += beta[r] * sr;
+      sS2 += sr * sr / SSs2[r];
+    }
+    return {y, sS2, R};
+  }
+
+  /// Gamma = sum_e_cv2 / (sum_w - SSp) of the last predicting projection, so that the field's
+  /// predictive variance is sigma_k^2 = Gamma (1 + w sS2) (the reference library's sigma_k).
+  double cv_variance(int R) const { return sum_e_cv2[R - 1] / (sum_w[R - 1] - SSp); }
 };
 
 /// The fields of one output dimension, with a copy of their centres and metrics laid out for

@@ -227,7 +227,7 @@ Model Model::load_xml(const std::string& path) {
   if (!root) throw Error(path + ": no <LWPR> root element (not an LWPR XML model)");
   const int n_in = root.attribute("nIn").as_int(0);
   const int n_out = root.attribute("nOut").as_int(0);
-  if (n_in < 1 || n_out < 1 || n_in > 100000 || n_out > 100000) {
+  if (n_in < 1 || n_out < 1 || n_in > Params::kMaxDimension || n_out > Params::kMaxDimension) {
     throw Error(path + ": <LWPR> needs positive nIn and nOut attributes");
   }
   Params p(n_in, n_out);

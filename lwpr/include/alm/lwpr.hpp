@@ -26,8 +26,10 @@
 // caller passes or receives is in the caller's units. Shapes are written N = n_in, M = n_out.
 //
 // Threads: all const member functions (predict, jacobian, inspection, save) may be called from
-// several threads at once; they neither allocate (except the convenience overloads that return
-// Eigen vectors) nor write to the model. update() needs exclusive access.
+// several threads at once and never write to the model. predict() never allocates for
+// N <= 2048, predict_jacobian() for N <= 409 (beyond that they use one heap buffer per call);
+// the convenience overloads that return Eigen vectors do allocate. update() needs exclusive
+// access.
 //
 // Errors: invalid parameters, vectors of the wrong size, NaN or infinite values and unreadable
 // model files throw alm::lwpr::Error with a message naming what was wrong. A refused update
@@ -57,6 +59,9 @@ enum class Kernel { gaussian, bisquare };
 /// Hyper-parameters, with the reference library's defaults. Build with Params(n_in, n_out),
 /// change what you need, then hand to Model (which validates them once).
 struct Params {
+  /// Largest n_in and n_out accepted (every field stores several N x N matrices).
+  static constexpr int kMaxDimension = 10000;
+
   Params(int n_in, int n_out);
 
   int n_in;                      ///< N, input dimension (>= 1)
