@@ -54,9 +54,12 @@ void dist_derivatives(const Field& f, const Eigen::VectorXd& dx, double dwdq, do
   }
 }
 
+/// Stochastic leave-one-out gradient step on M (Vijayakumar 2005, sec. 3.2 and appendix), with
+/// IDBD meta learning of alpha when p.meta. w, dwdq, ddwdqdq: the kernel and its q-derivatives
+/// at the sample; ws.dx must hold x - c (normalised).
 template <int Nc>
 void update_distance_metric(const Params& p, Field& f, double w, double dwdq, double ddwdqdq,
-                            const RegressionResult& err, const Eigen::VectorXd& xn, Workspace& ws) {
+                            const RegressionResult& err, Workspace& ws) {
   const int n = Nc > 0 ? Nc : p.n_in;
   const int R = f.n_reg;
   // Gradients are only taken once the field has seen enough data for its statistics to settle.
@@ -97,7 +100,6 @@ void update_distance_metric(const Params& p, Field& f, double w, double dwdq, do
   dJ1dw *= inv_W;
   const double wW = w * inv_W;
 
-  for (int i = 0; i < n; ++i) ws.dx[i] = xn[i] - f.c[i];
   dist_derivatives<Nc>(f, ws.dx, dwdq, ddwdqdq, 2.0 * p.penalty / n, p.diag_only, p.meta, ws);
 
   double ddJ1dwdw = 0.0;

@@ -72,6 +72,13 @@ class Geometry {
     }
   }
 
+  /// out = x - c_k, (N), from the copy the distance pass has just read.
+  template <int Nc>
+  void offset(std::size_t k, const double* xn, double* out) const {
+    const int n = Nc > 0 ? Nc : n_;
+    for (int i = 0; i < n; ++i) out[i] = xn[i] - centres_[row(i) + k];
+  }
+
   /// out = D_k (x - c_k), (N).
   void metric_times(std::size_t k, const double* xn, double* out) const {
     if (diag_) {

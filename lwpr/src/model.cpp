@@ -180,10 +180,11 @@ double update_output(Model::State& m, Output& o, double yn) {
       sum_w += kv.w;
     }
     if (p.update_D) {
-      detail::update_distance_metric<Nc>(p, f, kv.w, kv.dwdq, kv.ddwdqdq, err, ws.xn, ws);
+      o.geo.offset<Nc>(k, xn, ws.dx.data());  // the metric step reads x - c from ws.dx
+      detail::update_distance_metric<Nc>(p, f, kv.w, kv.dwdq, kv.ddwdqdq, err, ws);
       o.geo.set_metric<Nc>(k, f.D);
     }
-    detail::maybe_add_projection(p, f);
+    if (f.n_reg < p.n_in) detail::maybe_add_projection(p, f);
     for (int i = 0; i < f.n_reg; ++i) {
       f.n_data[i] = f.n_data[i] * f.lambda[i] + 1.0;
       f.lambda[i] = p.tau_lambda * f.lambda[i] + p.final_lambda * (1.0 - p.tau_lambda);
