@@ -21,6 +21,8 @@ target_compile_options(alm_warnings INTERFACE -Wall -Wextra -Wpedantic -ffp-cont
 include(GNUInstallDirs)
 add_subdirectory(io)
 add_subdirectory(lwpr)
+add_subdirectory(sim)
+add_subdirectory(control)
 
 if(ALM_BUILD_APP)
   add_subdirectory(app)

@@ -1,0 +1,40 @@
+// alm/control/pid.hpp — PID per joint with output and integral limits (thesis section 2.1.2):
+//
+//   u = Kp e + Ki integral(e) + Kd edot,  e = q_desired - q,  edot = qdot_desired - qdot,
+//
+// with the integral clamped to +-integral_limit (anti-windup) and u to +-output_limit.
+#pragma once
+
+#include <Eigen/Core>
+
+#include <limits>
+
+namespace alm::control {
+
+struct PidGains {
+  Eigen::VectorXd kp, ki, kd;     ///< (dof), >= 0
+  Eigen::VectorXd integral_limit; ///< (dof), > 0 (+inf: none), bound on |integral(e)|
+  Eigen::VectorXd output_limit;   ///< (dof), > 0 (+inf: none), bound on |u|
+
+  /// Same gains on every joint, no limits.
+  static PidGains uniform(int dof, double kp, double ki, double kd);
+};
+
+class Pid {
+ public:
+  /// Throws std::invalid_argument for mismatched sizes, negative gains or non-positive limits.
+  explicit Pid(const PidGains& g);
+  int dof() const { return static_cast<int>(g_.kp.size()); }
+  const PidGains& gains() const { return g_; }
+
+  /// One control step of dt seconds; returns u (dof).
+  Eigen::VectorXd update(const Eigen::VectorXd& e, const Eigen::VectorXd& edot, double dt);
+  void reset() { integral_.setZero(); }
+  const Eigen::VectorXd& integral() const { return integral_; }
+
+ private:
+  PidGains g_;
+  Eigen::VectorXd integral_;
+};
+
+}  // namespace alm::control

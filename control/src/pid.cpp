@@ -1,0 +1,37 @@
+#include "alm/control/pid.hpp"
+
+#include <stdexcept>
+#include <string>
+
+namespace alm::control {
+
+PidGains PidGains::uniform(int dof, double kp, double ki, double kd) {
+  const double inf = std::numeric_limits<double>::infinity();
+  return {Eigen::VectorXd::Constant(dof, kp), Eigen::VectorXd::Constant(dof, ki), Eigen::VectorXd::Constant(dof, kd),
+          Eigen::VectorXd::Constant(dof, inf), Eigen::VectorXd::Constant(dof, inf)};
+}
+
+Pid::Pid(const PidGains& g) : g_(g) {
+  const auto n = g.kp.size();
+  if (n < 1) throw std::invalid_argument("pid: no joints");
+  for (const auto* v : {&g.ki, &g.kd, &g.integral_limit, &g.output_limit}) {
+    if (v->size() != n) throw std::invalid_argument("pid: kp, ki, kd and the limits must have one entry per joint (" + std::to_string(n) + ")");
+  }
+  for (const auto* v : {&g.kp, &g.ki, &g.kd}) {
+    if (!(v->array() >= 0).all() || v->hasNaN()) throw std::invalid_argument("pid: gains must be >= 0 and finite");
+  }
+  if (!(g.integral_limit.array() > 0).all() || !(g.output_limit.array() > 0).all()) {
+    throw std::invalid_argument("pid: limits must be positive");
+  }
+  integral_ = Eigen::VectorXd::Zero(n);
+}
+
+Eigen::VectorXd Pid::update(const Eigen::VectorXd& e, const Eigen::VectorXd& edot, double dt) {
+  if (e.size() != g_.kp.size() || edot.size() != g_.kp.size()) throw std::invalid_argument("pid: error vectors have the wrong size");
+  if (!(dt > 0)) throw std::invalid_argument("pid: dt must be positive");
+  integral_ = (integral_ + dt * e).cwiseMax(-g_.integral_limit).cwiseMin(g_.integral_limit);
+  const Eigen::VectorXd u = g_.kp.cwiseProduct(e) + g_.ki.cwiseProduct(integral_) + g_.kd.cwiseProduct(edot);
+  return u.cwiseMax(-g_.output_limit).cwiseMin(g_.output_limit);
+}
+
+}  // namespace alm::control

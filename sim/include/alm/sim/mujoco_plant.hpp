@@ -1,0 +1,67 @@
+// alm/sim/mujoco_plant.hpp — any MJCF robot on MuJoCo 2.2.2 whose hinge and slide joints are
+// each driven by one motor. Degrees of freedom = actuators, in actuator order; tau is the joint
+// force (motor force times gear). Ground truth comes from mj_inverse.
+#pragma once
+
+#include "alm/sim/plant.hpp"
+#include "alm/sim/two_link_arm.hpp"
+
+#include <optional>
+#include <string>
+
+struct mjModel_;
+struct mjData_;
+
+namespace alm::sim {
+
+struct MujocoParams {
+  std::string model;                       ///< MJCF file
+  std::optional<double> timestep;          ///< s; default: the model's (step() may override per call)
+  std::optional<std::string> integrator;   ///< "euler" or "rk4"; default: the model's
+  std::optional<double> gravity;           ///< m/s^2 along -z; default: the model's gravity vector
+  std::optional<Eigen::VectorXd> q0, qd0;  ///< initial state (dof); default: qpos0 and rest
+};
+
+class MujocoPlant final : public Plant {
+ public:
+  /// Throws Error naming the file and what is wrong: missing, does not parse, no actuators, an
+  /// actuator that is not a motor on a hinge or slide joint, joints without a motor, bad options.
+  explicit MujocoPlant(const MujocoParams& p);
+  ~MujocoPlant() override;
+  MujocoPlant(const MujocoPlant&) = delete;
+  MujocoPlant& operator=(const MujocoPlant&) = delete;
+
+  int dof() const override { return dof_; }
+  Eigen::VectorXd q() const override;
+  Eigen::VectorXd qd() const override;
+  Eigen::VectorXd torque_limit() const override { return limit_; }
+  /// mj_inverse at (q, qd, qdd). Not thread-safe (uses one scratch mjData).
+  Eigen::VectorXd inverse_dynamics(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                                   const Eigen::VectorXd& qdd) const override;
+
+  /// The model's default time step, s.
+  double model_timestep() const;
+  /// If the model is a planar two-link chain like models/arm2.xml (two hinges about parallel
+  /// axes, the second body on the first), its parameters for the closed form; else nothing.
+  std::optional<ArmParams> two_link_params() const;
+  const mjModel_* model() const { return m_; }
+  const mjData_* data() const { return d_; }
+
+ protected:
+  void do_step(const Eigen::VectorXd& tau, double dt) override;
+  void do_set_state(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) override;
+  std::string step_problem() const override { return problem_; }
+  Eigen::VectorXd initial_q() const override { return q0_; }
+  Eigen::VectorXd initial_qd() const override { return qd0_; }
+
+ private:
+  mjModel_* m_ = nullptr;
+  mjData_* d_ = nullptr;
+  mjData_* scratch_ = nullptr;
+  int dof_ = 0;
+  std::vector<int> qpos_adr_, dof_adr_;  ///< per actuator: its joint's qpos and dof address
+  Eigen::VectorXd gear_, limit_, q0_, qd0_;
+  std::string path_, problem_;
+};
+
+}  // namespace alm::sim

@@ -1,0 +1,42 @@
+// alm/sim/ode_arm.hpp — the thesis's two-joint arm on the Open Dynamics Engine 0.16, as the
+// thesis built it: two rigid bodies joined by hinges, same parameters and conventions as
+// alm/sim/two_link_arm.hpp, integrated by dWorldStep (first order, semi-implicit).
+#pragma once
+
+#include "alm/sim/plant.hpp"
+#include "alm/sim/two_link_arm.hpp"
+
+#include <memory>
+
+namespace alm::sim {
+
+class OdeArm final : public Plant {
+ public:
+  explicit OdeArm(const ArmParams& p = {});
+  ~OdeArm() override;
+  OdeArm(const OdeArm&) = delete;
+  OdeArm& operator=(const OdeArm&) = delete;
+
+  int dof() const override { return 2; }
+  Eigen::VectorXd q() const override { return q_; }
+  Eigen::VectorXd qd() const override;
+  Eigen::VectorXd torque_limit() const override { return model_.params().max_torque; }
+  /// The closed form of the same arm (ODE has no inverse dynamics).
+  Eigen::VectorXd inverse_dynamics(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                                   const Eigen::VectorXd& qdd) const override;
+  const TwoLinkArm& model() const { return model_; }
+
+ protected:
+  void do_step(const Eigen::VectorXd& tau, double dt) override;
+  void do_set_state(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) override;
+  Eigen::VectorXd initial_q() const override { return model_.params().q0; }
+  Eigen::VectorXd initial_qd() const override { return model_.params().qd0; }
+
+ private:
+  struct World;
+  TwoLinkArm model_;
+  std::unique_ptr<World> w_;
+  Eigen::Vector2d q_;  ///< unwrapped joint angles (ODE reports them in [-pi, pi])
+};
+
+}  // namespace alm::sim

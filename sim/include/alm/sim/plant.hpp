@@ -1,0 +1,76 @@
+// alm/sim/plant.hpp — the one small interface every simulated body implements.
+//
+// A plant has `dof` actuated degrees of freedom with positions q and velocities qdot (rad or m,
+// rad/s or m/s). step(tau, dt) applies generalised forces tau (N m or N) for dt seconds. What a
+// real robot would measure of the result is observed_acceleration(): the change of velocity over
+// the last step divided by dt. inverse_dynamics(q, qdot, qddot) is the true tau — ground truth,
+// used only to score a learned model, never to train it.
+#pragma once
+
+#include <Eigen/Core>
+
+#include <stdexcept>
+#include <string>
+
+namespace alm::sim {
+
+/// Bad configuration, bad input (NaN torques, non-positive time steps) and diverging simulations.
+class Error : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+class Plant {
+ public:
+  virtual ~Plant() = default;
+
+  virtual int dof() const = 0;
+  virtual Eigen::VectorXd q() const = 0;   ///< (dof)
+  virtual Eigen::VectorXd qd() const = 0;  ///< (dof)
+  double time() const { return time_; }    ///< simulated seconds since the last reset
+
+  /// Largest |tau| per degree of freedom (+inf where unlimited); step() saturates to it.
+  virtual Eigen::VectorXd torque_limit() const = 0;
+
+  /// Applies tau (dof) for dt > 0 seconds. Throws Error for a wrong size, a non-finite tau or a
+  /// non-positive dt (the state is then unchanged), and when the simulation diverges (non-finite
+  /// state or a physics engine warning): the state is then restored to what it was before the
+  /// step, so a NaN never propagates.
+  void step(const Eigen::VectorXd& tau, double dt);
+
+  /// (qd after - qd before) / dt of the last step (zero before the first).
+  const Eigen::VectorXd& observed_acceleration() const { return observed_qdd_; }
+  /// The torque actually applied in the last step (tau after saturation).
+  const Eigen::VectorXd& applied_torque() const { return applied_tau_; }
+
+  /// Back to the configured initial state, time 0.
+  void reset();
+  /// Puts the plant at (q, qd), keeping the time. Throws Error for wrong sizes or non-finite values.
+  void set_state(const Eigen::VectorXd& q, const Eigen::VectorXd& qd);
+
+  /// tau such that the plant at (q, qd) accelerates with qdd (each of size dof).
+  virtual Eigen::VectorXd inverse_dynamics(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                                           const Eigen::VectorXd& qdd) const = 0;
+
+ protected:
+  /// Integrates one step with an already validated and saturated tau.
+  virtual void do_step(const Eigen::VectorXd& tau, double dt) = 0;
+  /// Writes the state; called with validated sizes and values.
+  virtual void do_set_state(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) = 0;
+  /// Returns an empty string, or what went wrong in the last do_step (an engine warning).
+  virtual std::string step_problem() const { return {}; }
+  /// The configured initial state.
+  virtual Eigen::VectorXd initial_q() const = 0;
+  virtual Eigen::VectorXd initial_qd() const = 0;
+  /// Subclasses call this at the end of their constructor.
+  void init_common();
+
+ private:
+  double time_ = 0.0;
+  Eigen::VectorXd observed_qdd_, applied_tau_;
+};
+
+/// Checks a vector's size and finiteness; `what` names it in the message.
+void check_vector(const std::string& what, const Eigen::VectorXd& v, int size);
+
+}  // namespace alm::sim

@@ -1,0 +1,61 @@
+#include "alm/sim/plant.hpp"
+
+#include <cmath>
+#include <sstream>
+
+namespace alm::sim {
+
+void check_vector(const std::string& what, const Eigen::VectorXd& v, int size) {
+  if (v.size() != size) {
+    throw Error(what + " has " + std::to_string(v.size()) + " entries, expected " + std::to_string(size));
+  }
+  for (int i = 0; i < size; ++i) {
+    if (!std::isfinite(v[i])) {
+      std::ostringstream msg;
+      msg << what << "[" << i << "] is not finite (" << v[i] << ")";
+      throw Error(msg.str());
+    }
+  }
+}
+
+void Plant::init_common() {
+  observed_qdd_ = Eigen::VectorXd::Zero(dof());
+  applied_tau_ = Eigen::VectorXd::Zero(dof());
+  reset();
+}
+
+void Plant::reset() {
+  do_set_state(initial_q(), initial_qd());
+  time_ = 0.0;
+  observed_qdd_.setZero(dof());
+  applied_tau_.setZero(dof());
+}
+
+void Plant::set_state(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) {
+  check_vector("set_state: q", q, dof());
+  check_vector("set_state: qd", qd, dof());
+  do_set_state(q, qd);
+}
+
+void Plant::step(const Eigen::VectorXd& tau, double dt) {
+  check_vector("step: tau", tau, dof());
+  if (!(dt > 0.0) || !std::isfinite(dt)) throw Error("step: time step must be positive and finite (got " + std::to_string(dt) + ")");
+  const Eigen::VectorXd limit = torque_limit();
+  const Eigen::VectorXd applied = tau.cwiseMax(-limit).cwiseMin(limit);
+  const Eigen::VectorXd q0 = q(), qd0 = qd();
+  do_step(applied, dt);
+  const Eigen::VectorXd q1 = q(), qd1 = qd();
+  std::string problem = step_problem();
+  if (problem.empty() && (!q1.allFinite() || !qd1.allFinite())) problem = "the state is no longer finite";
+  if (!problem.empty()) {
+    do_set_state(q0, qd0);
+    std::ostringstream msg;
+    msg << "simulation diverged at t = " << time_ + dt << " s: " << problem << " (state restored to t = " << time_ << " s)";
+    throw Error(msg.str());
+  }
+  observed_qdd_ = (qd1 - qd0) / dt;
+  applied_tau_ = applied;
+  time_ += dt;
+}
+
+}  // namespace alm::sim
