@@ -25,6 +25,14 @@ alm_test(cli_test cli_test.cpp)
 add_dependencies(cli_test alm)
 
 # find_package(alm) from an installed tree: install into a scratch prefix, build a consumer.
+function(alm_sim_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE alm::sim alm::control alm_io GTest::gtest_main alm_warnings)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+alm_sim_test(sim_test sim_test.cpp)
+alm_sim_test(control_test control_test.cpp)
+
 add_test(NAME install_consumer
   COMMAND ${CMAKE_COMMAND}
     -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DBINARY_DIR=${PROJECT_BINARY_DIR}

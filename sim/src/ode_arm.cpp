@@ -82,6 +82,16 @@ void OdeArm::do_set_state(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) {
 }
 
 void OdeArm::do_step(const Eigen::VectorXd& tau, double dt) {
+  // ODE aborts the whole process (an internal assertion) once a body's state stops being finite,
+  // so a step that would jump the joint velocities by more than kMaxVelocityJump is refused as a
+  // divergence before ODE sees it; the closed form of the same arm tells what the step would do.
+  const Eigen::Vector2d qdd = model_.forward_dynamics(q_, qd(), tau);
+  const Eigen::Vector2d v_next = qd() + dt * qdd;
+  if (!qdd.allFinite() || (dt * qdd).cwiseAbs().maxCoeff() > kMaxVelocityJump || v_next.cwiseAbs().maxCoeff() > kMaxVelocity) {
+    problem_ = "the step would make the joint velocities explode (ODE cannot recover from that)";
+    return;
+  }
+  problem_.clear();
   dJointAddHingeTorque(w_->shoulder, tau[0]);
   dJointAddHingeTorque(w_->elbow, tau[1]);
   dWorldStep(w_->world, dt);

@@ -7,6 +7,7 @@
 #include "alm/sim/two_link_arm.hpp"
 
 #include <memory>
+#include <string>
 
 namespace alm::sim {
 
@@ -31,12 +32,16 @@ class OdeArm final : public Plant {
   void do_set_state(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) override;
   Eigen::VectorXd initial_q() const override { return model_.params().q0; }
   Eigen::VectorXd initial_qd() const override { return model_.params().qd0; }
+  std::string step_problem() const override { return problem_; }
 
  private:
+  static constexpr double kMaxVelocityJump = 1e4;  ///< rad/s in one step
+  static constexpr double kMaxVelocity = 1e5;      ///< rad/s
   struct World;
   TwoLinkArm model_;
   std::unique_ptr<World> w_;
   Eigen::Vector2d q_;  ///< unwrapped joint angles (ODE reports them in [-pi, pi])
+  std::string problem_;
 };
 
 }  // namespace alm::sim

@@ -1,0 +1,278 @@
+// Plants against independent oracles: MuJoCo's arm2.xml, the ODE arm and the closed-form arm
+// agree; the particle follows eq. 4.6 / 5.1; energy is conserved to the integrators' accuracy;
+// bad input and diverging simulations are reported, not propagated.
+#include <alm/io/atomic_file.hpp>
+#include <alm/sim/mujoco_plant.hpp>
+#include <alm/sim/ode_arm.hpp>
+#include <alm/sim/particle.hpp>
+#include <alm/sim/two_link_arm.hpp>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <functional>
+#include <random>
+
+namespace {
+
+using namespace alm::sim;
+namespace fs = std::filesystem;
+
+const std::string kArm2 = std::string(ALM_MODELS_DIR) + "/arm2.xml";
+
+std::string sim_error(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+MujocoParams arm2(const std::optional<std::string>& integrator = std::nullopt) {
+  MujocoParams p;
+  p.model = kArm2;
+  p.integrator = integrator;
+  p.q0 = Eigen::VectorXd(ArmParams{}.q0);
+  return p;
+}
+
+// A smooth torque sequence, held constant over each control step.
+Eigen::VectorXd torque(double t) { return Eigen::Vector2d(3 * std::sin(3 * t) + 5, 1.5 * std::cos(5 * t)); }
+
+Eigen::VectorXd run(Plant& p, double dt, double T, int substeps = 1) {
+  p.reset();
+  const long n = std::lround(T / dt);
+  for (long k = 0; k < n; ++k)
+    for (int j = 0; j < substeps; ++j) p.step(torque(k * dt), dt / substeps);
+  return p.q();
+}
+
+TEST(Arm2, MujocoModelIsTheClosedFormArm) {
+  MujocoPlant mj(arm2());
+  const auto extracted = mj.two_link_params();
+  ASSERT_TRUE(extracted.has_value()) << "arm2.xml is not recognised as a planar two-link arm";
+  const ArmParams defaults;
+  EXPECT_DOUBLE_EQ(extracted->l1, defaults.l1);
+  EXPECT_DOUBLE_EQ(extracted->lc1, defaults.lc1);
+  EXPECT_DOUBLE_EQ(extracted->lc2, defaults.lc2);
+  EXPECT_DOUBLE_EQ(extracted->m1, defaults.m1);
+  EXPECT_DOUBLE_EQ(extracted->m2, defaults.m2);
+  EXPECT_NEAR(extracted->I1, defaults.I1, 1e-15);
+  EXPECT_NEAR(extracted->I2, defaults.I2, 1e-15);
+  EXPECT_DOUBLE_EQ(extracted->gravity, defaults.gravity);
+  EXPECT_EQ(mj.dof(), 2);
+  EXPECT_DOUBLE_EQ(mj.model_timestep(), 0.001);
+}
+
+// Issue 3, item 1: mj_inverse and the closed form agree to 1e-9 N m on random states.
+TEST(Arm2, InverseDynamicsMatchesTheClosedForm) {
+  MujocoPlant mj(arm2());
+  const TwoLinkArm arm(*mj.two_link_params());
+  std::mt19937_64 g(1);
+  std::uniform_real_distribution<double> angle(-M_PI, M_PI), rate(-10, 10), acc(-50, 50);
+  double worst = 0;
+  for (int t = 0; t < 1000; ++t) {
+    const Eigen::Vector2d q(angle(g), angle(g)), qd(rate(g), rate(g)), qdd(acc(g), acc(g));
+    const Eigen::VectorXd a = mj.inverse_dynamics(q, qd, qdd);
+    const Eigen::Vector2d b = arm.inverse_dynamics(q, qd, qdd);
+    worst = std::max(worst, (a - b).cwiseAbs().maxCoeff());
+    // forward and inverse dynamics are each other's inverse
+    EXPECT_LT((arm.forward_dynamics(q, qd, b) - qdd).norm(), 1e-9);
+  }
+  EXPECT_LE(worst, 1e-9);
+  // gravity is configurable: without it a resting arm needs no torque
+  MujocoParams flat = arm2();
+  flat.gravity = 0.0;
+  MujocoPlant mj0(flat);
+  EXPECT_LT(mj0.inverse_dynamics(Eigen::Vector2d(0.3, 0.2), Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero()).norm(), 1e-12);
+}
+
+// Issue 3, item 1: the same torque sequence for 1 s. MuJoCo's integrators are the closed form's
+// integrated the same way (RK4; semi-implicit Euler), so they agree to rounding. Against the
+// exact solution of the same zero-order-hold input, the error falls as dt^4 for RK4 and as dt
+// for MuJoCo's Euler and ODE's first-order step, which is what the tolerances below say.
+TEST(Arm2, EnginesAgreeWithinTheirIntegratorsOrder) {
+  const ArmParams A;
+  const double T = 1.0;
+  for (const double dt : {1e-3, 5e-4}) {
+    MujocoPlant mj_rk4(arm2("rk4")), mj_euler(arm2("euler"));
+    AnalyticArm rk4(A, Integrator::rk4), euler(A, Integrator::semi_implicit_euler);
+    EXPECT_LT((run(mj_rk4, dt, T) - run(rk4, dt, T)).norm(), 1e-10) << "dt " << dt;
+    EXPECT_LT((run(mj_euler, dt, T) - run(euler, dt, T)).norm(), 1e-10) << "dt " << dt;
+  }
+  auto error = [&](Plant& p, double dt) {
+    AnalyticArm exact(A, Integrator::rk4);
+    return (run(p, dt, T) - run(exact, dt, T, 50)).norm();
+  };
+  OdeArm ode(A);
+  AnalyticArm rk4(A, Integrator::rk4), euler(A, Integrator::semi_implicit_euler);
+  const double ode1 = error(ode, 1e-3), ode2 = error(ode, 5e-4);
+  const double rk1 = error(rk4, 1e-3), rk2 = error(rk4, 5e-4);
+  const double eu1 = error(euler, 1e-3), eu2 = error(euler, 5e-4);
+  EXPECT_LT(ode1, 0.02);  // rad after 1 s at 1 ms: first order, C ~ 5 rad/s
+  EXPECT_NEAR(ode1 / ode2, 2.0, 0.4) << ode1 << " " << ode2;
+  EXPECT_LT(rk1, 1e-8);
+  EXPECT_NEAR(rk1 / rk2, 16.0, 6.0) << rk1 << " " << rk2;
+  EXPECT_NEAR(eu1 / eu2, 2.0, 0.4) << eu1 << " " << eu2;
+}
+
+// Issue 3, item 4: unforced and undamped, the arm keeps its energy to its integrator's accuracy.
+TEST(Arm2, UnforcedArmConservesEnergy) {
+  ArmParams A;
+  A.q0 = Eigen::Vector2d(0.3, 0.5);
+  const TwoLinkArm model(A);
+  const double E0 = model.energy(A.q0, A.qd0);
+  auto drift = [&](Plant& p, double dt) {
+    p.reset();
+    double worst = 0;
+    for (long k = 0; k < std::lround(5.0 / dt); ++k) {
+      p.step(Eigen::Vector2d::Zero(), dt);
+      worst = std::max(worst, std::abs(model.energy(p.q(), p.qd()) - E0));
+    }
+    return worst / std::abs(E0);
+  };
+  AnalyticArm rk4(A);
+  MujocoParams mp = arm2("rk4");
+  mp.q0 = Eigen::VectorXd(A.q0);
+  MujocoPlant mj(mp);
+  OdeArm ode(A);
+  EXPECT_LT(drift(rk4, 1e-3), 1e-6);
+  EXPECT_LT(drift(mj, 1e-3), 1e-6);
+  const double ode1 = drift(ode, 1e-3), ode2 = drift(ode, 5e-4);
+  EXPECT_LT(ode1, 0.1);      // first order: a few percent over 5 s at 1 ms...
+  EXPECT_LT(ode2, 0.7 * ode1);  // ...and less with a smaller step
+}
+
+TEST(Arm2, ObservedAccelerationIsTheVelocityChange) {
+  MujocoPlant mj(arm2("rk4"));
+  const Eigen::VectorXd qd0 = mj.qd();
+  mj.step(Eigen::Vector2d(1.0, -0.5), 1e-3);
+  EXPECT_LT((mj.observed_acceleration() - (mj.qd() - qd0) / 1e-3).norm(), 1e-9);
+  EXPECT_DOUBLE_EQ(mj.time(), 1e-3);
+  mj.reset();
+  EXPECT_EQ(mj.time(), 0.0);
+  EXPECT_LT((mj.q() - ArmParams{}.q0).norm(), 1e-15);
+}
+
+TEST(Arm2, TorqueLimitsSaturate) {
+  ArmParams A;
+  A.max_torque = Eigen::Vector2d(2.0, 1.0);
+  AnalyticArm arm(A);
+  arm.step(Eigen::Vector2d(10, -10), 1e-3);
+  EXPECT_EQ(arm.applied_torque(), Eigen::VectorXd(Eigen::Vector2d(2.0, -1.0)));
+}
+
+// Issue 3, item 2: the particle's inverse dynamics is eq. 5.1, its step eq. 4.6 with Euler.
+TEST(Particle, FollowsEq46AndEq51) {
+  ParticleParams p;
+  p.mass = 2.0;
+  p.drag = 0.3;
+  Particle particle(p);
+  std::mt19937_64 g(2);
+  std::uniform_real_distribution<double> x(-6, 6), v(-3, 3), a(-5, 5);
+  for (int t = 0; t < 200; ++t) {
+    const double xi = x(g), vi = v(g), ai = a(g);
+    const double slope = (8 - 8 * xi) * std::exp(-(1 - xi) * (1 - xi)) + std::cos(xi);
+    const double u = particle.inverse_dynamics(Eigen::VectorXd::Constant(1, xi), Eigen::VectorXd::Constant(1, vi),
+                                               Eigen::VectorXd::Constant(1, ai))[0];
+    EXPECT_NEAR(u, 2.0 * ai + slope + 0.3 * vi, 1e-12);
+    // stepping with that thrust produces that acceleration, as a robot would observe it
+    particle.set_state(Eigen::VectorXd::Constant(1, xi), Eigen::VectorXd::Constant(1, vi));
+    particle.step(Eigen::VectorXd::Constant(1, u), 0.01);
+    EXPECT_NEAR(particle.observed_acceleration()[0], ai, 1e-9);
+    EXPECT_NEAR(particle.q()[0], xi + 0.01 * vi, 1e-12);  // explicit Euler
+  }
+  EXPECT_EQ(Particle().q()[0], -6.0);  // the thesis's start
+}
+
+TEST(Particle, FormulaSurfacesAndTheirNumericSlopeAgreeWithTheAnalyticOne) {
+  const Surface analytic;                     // default f and f'
+  const Surface numeric(Surface::kDefault, "");  // f' by muParser's difference
+  for (double x = -7; x <= 7; x += 0.137) {
+    const double h = 4 * std::exp(-(1 - x) * (1 - x)) + std::sin(x);
+    EXPECT_NEAR(analytic.height(x), h, 1e-12);
+    EXPECT_NEAR(numeric.slope(x), analytic.slope(x), 1e-6) << "x = " << x;
+  }
+  const Surface bowl("0.5*x^2", "");
+  EXPECT_NEAR(bowl.slope(1.7), 1.7, 1e-6);
+  ParticleParams p;
+  p.surface = "0.5*x^2";
+  p.slope = "";
+  Particle other(p);
+  EXPECT_NEAR(other.inverse_dynamics(Eigen::VectorXd::Constant(1, 2.0), Eigen::VectorXd::Zero(1), Eigen::VectorXd::Zero(1))[0], 2.0, 1e-6);
+}
+
+TEST(BadInput, ClearErrorsNameTheProblem) {
+  MujocoParams missing;
+  missing.model = "/nonexistent/robot.xml";
+  EXPECT_NE(sim_error([&] { MujocoPlant p(missing); }).find("does not exist"), std::string::npos);
+
+  const fs::path dir = fs::temp_directory_path() / ("alm_sim_test." + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::string broken = (dir / "broken.xml").string(), passive = (dir / "passive.xml").string();
+  alm::io::write_atomically(broken, "<mujoco><worldbody><body><joint type='hinge'/></body></worldbody>");
+  alm::io::write_atomically(passive,
+                            "<mujoco><worldbody><body><joint type='hinge' axis='0 1 0'/>"
+                            "<inertial pos='0 0 0' mass='1' diaginertia='1 1 1'/></body></worldbody></mujoco>");
+  MujocoParams p;
+  p.model = broken;
+  EXPECT_NE(sim_error([&] { MujocoPlant x(p); }).find("cannot load"), std::string::npos);
+  p.model = passive;
+  EXPECT_NE(sim_error([&] { MujocoPlant x(p); }).find("no actuators"), std::string::npos);
+  fs::remove_all(dir);
+
+  MujocoParams bad_int = arm2("verlet");
+  EXPECT_NE(sim_error([&] { MujocoPlant x(bad_int); }).find("integrator"), std::string::npos);
+
+  ParticleParams pp;
+  pp.surface = "4*exp(-(1-x)^2";
+  EXPECT_NE(sim_error([&] { Particle x(pp); }).find("does not parse"), std::string::npos);
+  pp.surface = "sin(y)";
+  EXPECT_NE(sim_error([&] { Particle x(pp); }).find("sin(y)"), std::string::npos);
+  pp = {};
+  pp.mass = 0;
+  EXPECT_NE(sim_error([&] { Particle x(pp); }).find("mass"), std::string::npos);
+  pp = {};
+  pp.drag = -1;
+  EXPECT_NE(sim_error([&] { Particle x(pp); }).find("drag"), std::string::npos);
+  ArmParams ap;
+  ap.m2 = -1;
+  EXPECT_NE(sim_error([&] { AnalyticArm x(ap); }).find("m2"), std::string::npos);
+
+  Particle particle;
+  EXPECT_NE(sim_error([&] { particle.step(Eigen::VectorXd::Constant(1, 1.0), 0.0); }).find("time step"), std::string::npos);
+  EXPECT_NE(sim_error([&] { particle.step(Eigen::VectorXd::Constant(1, 1.0), -0.01); }).find("time step"), std::string::npos);
+  EXPECT_NE(sim_error([&] { particle.step(Eigen::VectorXd::Constant(1, NAN), 0.01); }).find("not finite"), std::string::npos);
+  EXPECT_NE(sim_error([&] { particle.step(Eigen::VectorXd::Zero(2), 0.01); }).find("entries"), std::string::npos);
+  EXPECT_EQ(particle.q()[0], -6.0);  // refused steps changed nothing
+  EXPECT_EQ(particle.time(), 0.0);
+  MujocoPlant mj(arm2());
+  EXPECT_THROW(mj.step(Eigen::Vector2d(NAN, 0), 1e-3), Error);
+  EXPECT_THROW(mj.inverse_dynamics(Eigen::Vector2d(0, 0), Eigen::Vector2d(0, 0), Eigen::VectorXd::Zero(3)), Error);
+}
+
+TEST(Divergence, IsDetectedAndTheStateRestored) {
+  // MuJoCo: a torque of 1e300 N m makes qacc non-finite; MuJoCo warns, ALM reports.
+  MujocoPlant mj(arm2());
+  const Eigen::VectorXd q0 = mj.q();
+  const std::string msg = sim_error([&] { mj.step(Eigen::Vector2d(1e300, -1e300), 1e-3); });
+  EXPECT_NE(msg.find("diverged"), std::string::npos) << msg;
+  EXPECT_TRUE(mj.q().allFinite());
+  EXPECT_EQ(mj.q(), q0);
+  // The particle on a surface with a pole: the slope is infinite at x = 1.
+  ParticleParams pp;
+  pp.surface = "1/(x-1)";
+  pp.slope = "-1/(x-1)^2";
+  pp.x0 = 1.0;
+  Particle particle(pp);
+  EXPECT_NE(sim_error([&] { particle.step(Eigen::VectorXd::Zero(1), 0.01); }).find("diverged"), std::string::npos);
+  EXPECT_EQ(particle.q()[0], 1.0);
+  // ODE: an absurd torque.
+  OdeArm ode;
+  EXPECT_NE(sim_error([&] { ode.step(Eigen::Vector2d(1e308, 1e308), 1e-3); }).find("diverged"), std::string::npos);
+  EXPECT_TRUE(ode.q().allFinite());
+}
+
+}  // namespace
