@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <functional>
 #include <random>
@@ -81,6 +82,7 @@ TEST(Arm2, InverseDynamicsMatchesTheClosedForm) {
     // forward and inverse dynamics are each other's inverse
     EXPECT_LT((arm.forward_dynamics(q, qd, b) - qdd).norm(), 1e-9);
   }
+  std::printf("mj_inverse vs closed form: worst %.2e N m over 1000 states\n", worst);
   EXPECT_LE(worst, 1e-9);
   // gravity is configurable: without it a resting arm needs no torque
   MujocoParams flat = arm2();
