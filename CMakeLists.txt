@@ -23,6 +23,7 @@ add_subdirectory(io)
 add_subdirectory(lwpr)
 add_subdirectory(sim)
 add_subdirectory(control)
+add_subdirectory(experiment)
 
 if(ALM_BUILD_APP)
   add_subdirectory(app)

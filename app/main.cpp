@@ -1,5 +1,8 @@
 // alm — the command line. It only wires modules together; see the README for the commands.
 #include "lwpr_commands.hpp"
+#include "run_commands.hpp"
+
+#include <alm/experiment/config.hpp>
 
 #include <alm/lwpr.hpp>
 #include <alm/lwpr_streams.hpp>
@@ -45,6 +48,12 @@ int main(int argc, char** argv) {
   stream_cmd->add_flag("--test", stream.test, "write the test set instead of the training stream");
   stream_cmd->add_option("--out", stream.out, "output file (default: standard output)");
 
+  alm::app::RunCommand run;
+  auto* run_cmd = app.add_subcommand("run", "run one experiment from a TOML configuration");
+  run_cmd->add_option("config", run.config, "configuration file (configs/*.toml)")->required();
+  run_cmd->add_option("--set", run.sets, "override a key: section.key=value (repeatable)");
+  run_cmd->add_option("--out", run.out, "run directory (default: runs/<config>-seed<seed>); must not exist or be empty");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -60,6 +69,7 @@ int main(int argc, char** argv) {
     if (*fit_cmd) return alm::app::lwpr_fit(fit);
     if (*demo_cmd) return alm::app::lwpr_demo(demo);
     if (*stream_cmd) return alm::app::lwpr_stream(stream);
+    if (*run_cmd) return alm::app::run_experiment(run);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return 1;

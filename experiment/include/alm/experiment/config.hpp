@@ -1,0 +1,73 @@
+// alm/experiment/config.hpp — experiment configurations: TOML files checked against one schema.
+//
+// Every key has a type, a default and a check; a file may set any of them, `--set key=value`
+// overrides any of them (key as section.name, value in TOML syntax or bare). Unknown keys, wrong
+// types and bad values are errors that name the key and where it was set (file and line, or the
+// command line). The resolved configuration (every key, final value) is written into each run
+// directory, so a run can be repeated from it alone.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <stdexcept>
+#include <string>
+#include <variant>
+#include <vector>
+
+namespace alm::experiment {
+
+class ConfigError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+using NumberList = std::vector<double>;
+using NumberTable = std::vector<std::vector<double>>;
+using Value = std::variant<std::int64_t, double, bool, std::string, NumberList, NumberTable>;
+
+class Config {
+ public:
+  /// The defaults only.
+  Config();
+  /// Reads `path`, then applies the overrides ("key=value") in order. Throws ConfigError.
+  static Config load(const std::string& path, const std::vector<std::string>& overrides = {});
+  /// Applies one override; throws ConfigError naming the key.
+  void set(const std::string& assignment);
+
+  std::int64_t integer(const std::string& key) const;
+  double number(const std::string& key) const;
+  bool flag(const std::string& key) const;
+  const std::string& text(const std::string& key) const;
+  const NumberList& numbers(const std::string& key) const;
+  const NumberTable& table(const std::string& key) const;
+  /// The learner's parameters as set (section [lwpr]): name -> value in Params::set syntax.
+  const std::map<std::string, std::string>& lwpr() const { return lwpr_; }
+
+  /// Where a key got its value: "FILE:LINE", "--set" or "default".
+  std::string origin(const std::string& key) const;
+  /// Every key with its final value, as TOML.
+  std::string to_toml() const;
+  /// The file this configuration was read from ("" for defaults only).
+  const std::string& path() const { return path_; }
+
+ private:
+  struct Entry {
+    Value value;
+    std::string origin = "default";
+  };
+  const Entry& entry(const std::string& key) const;
+  void assign(const std::string& key, const Value& v, const std::string& origin);
+  void validate_all() const;
+
+  std::map<std::string, Entry> entries_;
+  std::map<std::string, std::string> lwpr_, lwpr_origin_;
+  std::string path_;
+};
+
+/// The documented keys: name, type, default, one line of help (for README and --help).
+struct KeyDoc {
+  std::string key, type, default_value, help;
+};
+std::vector<KeyDoc> documented_keys();
+
+}  // namespace alm::experiment

@@ -1,0 +1,428 @@
+#include "alm/experiment/config.hpp"
+
+#include <alm/lwpr.hpp>
+
+#include <toml++/toml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <set>
+#include <sstream>
+
+namespace alm::experiment {
+
+namespace {
+
+enum class Type { integer, number, boolean, text, numbers, table };
+
+struct Schema {
+  std::string key;
+  Type type;
+  Value def;
+  std::string help;
+  std::function<std::string(const Value&)> check;  ///< empty string: fine, else the complaint
+};
+
+std::string type_name(Type t) {
+  switch (t) {
+    case Type::integer: return "integer";
+    case Type::number: return "number";
+    case Type::boolean: return "boolean";
+    case Type::text: return "string";
+    case Type::numbers: return "array of numbers";
+    case Type::table: return "array of arrays of numbers";
+  }
+  return "?";
+}
+
+auto positive = [](const Value& v) -> std::string {
+  const double x = std::holds_alternative<double>(v) ? std::get<double>(v) : static_cast<double>(std::get<std::int64_t>(v));
+  return x > 0 ? "" : "must be > 0";
+};
+auto non_negative = [](const Value& v) -> std::string {
+  const double x = std::holds_alternative<double>(v) ? std::get<double>(v) : static_cast<double>(std::get<std::int64_t>(v));
+  return x >= 0 ? "" : "must be >= 0";
+};
+auto finite = [](const Value& v) -> std::string { return std::isfinite(std::get<double>(v)) ? "" : "must be finite"; };
+auto one_of(std::vector<std::string> options) {
+  return [options](const Value& v) -> std::string {
+    const auto& s = std::get<std::string>(v);
+    if (std::find(options.begin(), options.end(), s) != options.end()) return "";
+    std::string all;
+    for (const auto& o : options) all += (all.empty() ? "" : ", ") + o;
+    return "must be one of " + all + " (got '" + s + "')";
+  };
+}
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+const std::vector<Schema>& schema() {
+  static const std::vector<Schema> s = {
+      {"seed", Type::integer, std::int64_t{1}, "seed of the run's random generator", non_negative},
+      {"task", Type::text, std::string("particle"), "particle (reach a goal) or arm (track a movement)", one_of({"particle", "arm"})},
+      {"strategy", Type::text, std::string("setpoint_cloud"),
+       "exploration: setpoint_cloud, pid_completion, random (baseline) or none (pure exploitation)",
+       one_of({"setpoint_cloud", "pid_completion", "random", "none"})},
+      {"theta", Type::number, 2.0, "confidence threshold: the model is trusted while its bound is below it (N or N m)", positive},
+      {"confidence", Type::text, std::string("sigma"),
+       "what is compared with theta: sigma (the one-sigma bound of eq. 4.4) or interval (its width, 2 sigma)",
+       one_of({"sigma", "interval"})},
+      {"max_trials", Type::integer, std::int64_t{10}, "trials before the run gives up", positive},
+      {"max_steps", Type::integer, std::int64_t{20000}, "control steps per trial before it is abandoned", positive},
+      {"dt", Type::number, 0.01, "control period and simulation step, s", positive},
+      {"initial_cloud", Type::integer, std::int64_t{100}, "random actions that initialise the model at the start (thesis: 100)", non_negative},
+      {"initial_std", Type::number, 1.0, "their standard deviation, N or N m (thesis: N(0, 1))", positive},
+
+      {"plant.engine", Type::text, std::string("particle"), "particle, mujoco, ode or analytic", one_of({"particle", "mujoco", "ode", "analytic"})},
+      {"plant.mass", Type::number, 1.0, "particle mass m, kg", positive},
+      {"plant.drag", Type::number, 0.5, "particle drag coefficient c, N s/m", non_negative},
+      {"plant.surface", Type::text, std::string("4*exp(-(1-x)^2)+sin(x)"), "surface f(x) (muParser formula in x; eq. 4.7)", {}},
+      {"plant.slope", Type::text, std::string("(8-8*x)*exp(-(1-x)^2)+cos(x)"), "its derivative f'(x); empty: numeric", {}},
+      {"plant.x0", Type::number, -6.0, "particle start position, m", finite},
+      {"plant.v0", Type::number, 0.0, "particle start velocity, m/s", finite},
+      {"plant.max_force", Type::number, kInf, "|tau| limit per degree of freedom, N or N m (inf: none)", positive},
+      {"plant.model", Type::text, std::string("../models/arm2.xml"), "MJCF file (mujoco), relative to the config file", {}},
+      {"plant.integrator", Type::text, std::string("model"), "mujoco: model, euler or rk4; analytic: rk4, euler or semi_implicit_euler",
+       one_of({"model", "euler", "rk4", "semi_implicit_euler"})},
+      {"plant.gravity", Type::number, 9.81, "gravity for the arms, m/s^2", finite},
+      {"plant.q0", Type::numbers, NumberList{}, "arm start angles, rad (empty: the model's / hanging down)", {}},
+
+      {"goal.x", Type::number, 6.0, "particle goal position, m", finite},
+      {"goal.v", Type::number, 0.0, "particle goal velocity, m/s", finite},
+      {"goal.tol_x", Type::number, 0.1, "reached within this distance, m", positive},
+      {"goal.tol_v", Type::number, 0.1, "and this speed difference, m/s", positive},
+      {"goal.duration", Type::number, 10.0, "bang-bang time to the goal from the start of a trial, s", positive},
+      {"goal.min_horizon", Type::number, 1.0, "the re-planned bang-bang never looks less far ahead than this, s", positive},
+
+      {"explore.cloud_size", Type::integer, std::int64_t{100}, "random actions per setpoint (thesis: 100)", positive},
+      {"explore.until_confident", Type::boolean, false, "variable cloud: stop once the bound at the setpoint is below theta", {}},
+      {"explore.cloud_max", Type::integer, std::int64_t{500}, "most actions of a variable cloud", positive},
+      {"explore.cloud_std", Type::number, 1.0, "spread of the random actions around the setpoint's torque, N or N m", positive},
+      {"explore.return", Type::text, std::string("reset"),
+       "after each action: reset (put the simulated plant back on the setpoint) or pid (drive it back)", one_of({"reset", "pid"})},
+      {"explore.return_steps", Type::integer, std::int64_t{50}, "pid return: steps per return", positive},
+      {"explore.return_kp", Type::number, 20.0, "pid return gain, N/m or N m/rad", non_negative},
+      {"explore.return_kd", Type::number, 5.0, "pid return damping, N s/m or N m s/rad", non_negative},
+      {"explore.completion_kp", Type::number, 400.0, "pid_completion: high gain, N m/rad", non_negative},
+      {"explore.completion_kd", Type::number, 40.0, "pid_completion: high damping, N m s/rad", non_negative},
+
+      {"random.every", Type::integer, std::int64_t{3}, "baseline: one random action after every this many controlled ones (thesis: 3)", positive},
+      {"random.std", Type::number, 1.0, "baseline: spread of the random actions (thesis: N(0, 1))", positive},
+      {"random.stuck_steps", Type::integer, std::int64_t{300}, "stuck: this many steps slower than stuck_speed away from the goal", positive},
+      {"random.stuck_speed", Type::number, 0.05, "stuck speed, m/s", positive},
+      {"random.retrain_points", Type::integer, std::int64_t{100}, "random actions where the particle got stuck or overshot (thesis: 100)", non_negative},
+
+      {"arm.waypoints", Type::table, NumberTable{{-M_PI / 2, 0.0}, {0.0, M_PI / 2}, {-M_PI / 2, 0.0}}, "joint-space waypoints, rad", {}},
+      {"arm.durations", Type::numbers, NumberList{1.5, 1.5}, "minimum-jerk segment durations, s", {}},
+      {"arm.kp", Type::number, 10.0, "low-gain feedback on the learned model, N m/rad", non_negative},
+      {"arm.kd", Type::number, 1.0, "low-gain damping, N m s/rad", non_negative},
+      {"arm.nmse_threshold", Type::number, 0.05, "stop once the model's nMSE on the movement is below this", positive},
+      {"arm.flail_steps", Type::integer, std::int64_t{500}, "random flailing: steps per random target", positive},
+      {"arm.flail_budget", Type::integer, std::int64_t{60000}, "random flailing: most samples", positive},
+      {"arm.eval_every", Type::integer, std::int64_t{500}, "random flailing: samples between two nMSE checks", positive},
+
+      {"output.model_format", Type::text, std::string("alm"), "final model file: alm or xml", one_of({"alm", "xml"})},
+  };
+  return s;
+}
+
+const Schema* find_key(const std::string& key) {
+  for (const auto& s : schema())
+    if (s.key == key) return &s;
+  return nullptr;
+}
+
+std::string known_near(const std::string& key) {
+  // the section's keys, to help a typo
+  const auto dot = key.find('.');
+  const std::string section = dot == std::string::npos ? "" : key.substr(0, dot + 1);
+  std::string out;
+  for (const auto& s : schema()) {
+    const bool same = section.empty() ? s.key.find('.') == std::string::npos : s.key.rfind(section, 0) == 0;
+    if (same) out += (out.empty() ? "" : ", ") + s.key;
+  }
+  return out;
+}
+
+std::string value_text(const Value& v) {
+  std::ostringstream o;
+  o.precision(17);
+  std::visit(
+      [&](const auto& x) {
+        using T = std::decay_t<decltype(x)>;
+        if constexpr (std::is_same_v<T, std::string>) {
+          o << toml::value<std::string>(x);
+        } else if constexpr (std::is_same_v<T, bool>) {
+          o << (x ? "true" : "false");
+        } else if constexpr (std::is_same_v<T, double>) {
+          if (std::isinf(x)) o << (x > 0 ? "inf" : "-inf");
+          else if (std::isnan(x)) o << "nan";
+          else {
+            o << x;
+            if (o.str().find_first_of(".eE") == std::string::npos) o << ".0";
+          }
+        } else if constexpr (std::is_same_v<T, std::int64_t>) {
+          o << x;
+        } else if constexpr (std::is_same_v<T, NumberList>) {
+          o << "[";
+          for (std::size_t i = 0; i < x.size(); ++i) o << (i ? ", " : "") << value_text(Value(x[i]));
+          o << "]";
+        } else {
+          o << "[";
+          for (std::size_t i = 0; i < x.size(); ++i) o << (i ? ", " : "") << value_text(Value(x[i]));
+          o << "]";
+        }
+      },
+      v);
+  return o.str();
+}
+
+// A TOML node as a Value of the wanted type; empty optional if the type does not fit.
+std::optional<Value> convert(const toml::node& n, Type t) {
+  switch (t) {
+    case Type::integer:
+      if (auto v = n.value_exact<std::int64_t>()) return Value(*v);
+      return std::nullopt;
+    case Type::number:
+      if (auto v = n.value_exact<double>()) return Value(*v);
+      if (auto v = n.value_exact<std::int64_t>()) return Value(static_cast<double>(*v));
+      return std::nullopt;
+    case Type::boolean:
+      if (auto v = n.value_exact<bool>()) return Value(*v);
+      return std::nullopt;
+    case Type::text:
+      if (auto v = n.value_exact<std::string>()) return Value(*v);
+      return std::nullopt;
+    case Type::numbers: {
+      const auto* a = n.as_array();
+      if (!a) return std::nullopt;
+      NumberList out;
+      for (const auto& e : *a) {
+        auto x = convert(e, Type::number);
+        if (!x) return std::nullopt;
+        out.push_back(std::get<double>(*x));
+      }
+      return Value(out);
+    }
+    case Type::table: {
+      const auto* a = n.as_array();
+      if (!a) return std::nullopt;
+      NumberTable out;
+      for (const auto& e : *a) {
+        auto row = convert(e, Type::numbers);
+        if (!row) return std::nullopt;
+        out.push_back(std::get<NumberList>(*row));
+      }
+      return Value(out);
+    }
+  }
+  return std::nullopt;
+}
+
+// An LWPR parameter from TOML: a number, a boolean, a string or an array of numbers, in the
+// syntax of alm::lwpr::Params::set.
+std::optional<std::string> lwpr_text(const toml::node& n) {
+  std::ostringstream o;
+  o.precision(17);
+  if (auto v = n.value_exact<bool>()) return std::string(*v ? "1" : "0");
+  if (auto v = n.value_exact<std::int64_t>()) return std::to_string(*v);
+  if (auto v = n.value_exact<double>()) {
+    o << *v;
+    return o.str();
+  }
+  if (auto v = n.value_exact<std::string>()) return *v;
+  if (const auto* a = n.as_array()) {
+    for (std::size_t i = 0; i < a->size(); ++i) {
+      auto x = convert((*a)[i], Type::number);
+      if (!x) return std::nullopt;
+      o << (i ? "," : "") << std::get<double>(*x);
+    }
+    return o.str();
+  }
+  return std::nullopt;
+}
+
+std::string where(const toml::source_region& r, const std::string& path) {
+  return path + ":" + std::to_string(r.begin.line);
+}
+
+}  // namespace
+
+Config::Config() {
+  for (const auto& s : schema()) entries_[s.key] = Entry{s.def, "default"};
+}
+
+const Config::Entry& Config::entry(const std::string& key) const {
+  auto it = entries_.find(key);
+  if (it == entries_.end()) throw ConfigError("config: no key '" + key + "'");
+  return it->second;
+}
+
+void Config::assign(const std::string& key, const Value& v, const std::string& origin) {
+  const Schema* s = find_key(key);
+  if (!s) throw ConfigError(origin + ": unknown key '" + key + "' (known here: " + known_near(key) + ")");
+  if (s->check) {
+    const std::string problem = s->check(v);
+    if (!problem.empty()) throw ConfigError(origin + ": key '" + key + "' " + problem);
+  }
+  entries_[key] = Entry{v, origin};
+}
+
+Config Config::load(const std::string& path, const std::vector<std::string>& overrides) {
+  Config c;
+  c.path_ = path;
+  toml::table root;
+  try {
+    root = toml::parse_file(path);
+  } catch (const toml::parse_error& e) {
+    const auto& src = e.source();
+    if (!src.begin) throw ConfigError(path + ": cannot read (" + std::string(e.description()) + ")");
+    throw ConfigError(where(src, path) + ": " + std::string(e.description()));
+  }
+  std::function<void(const toml::table&, const std::string&)> walk = [&](const toml::table& t, const std::string& prefix) {
+    for (const auto& [k, node] : t) {
+      const std::string key = prefix + std::string(k.str());
+      const std::string origin = where(node.source(), path);
+      if (prefix == "lwpr.") {
+        auto text = lwpr_text(node);
+        const auto& names = lwpr::Params::names();
+        if (std::find(names.begin(), names.end(), std::string(k.str())) == names.end()) {
+          std::string all;
+          for (const auto& n : names) all += (all.empty() ? "" : ", ") + n;
+          throw ConfigError(origin + ": unknown key '" + key + "' (LWPR parameters: " + all + ")");
+        }
+        if (!text) throw ConfigError(origin + ": key '" + key + "' must be a number, boolean, string or array of numbers");
+        c.lwpr_[std::string(k.str())] = *text;
+        c.lwpr_origin_[std::string(k.str())] = origin;
+        continue;
+      }
+      if (const auto* sub = node.as_table()) {
+        if (!prefix.empty()) throw ConfigError(origin + ": unknown section '" + key + "'");
+        walk(*sub, key + ".");
+        continue;
+      }
+      const Schema* s = find_key(key);
+      if (!s) throw ConfigError(origin + ": unknown key '" + key + "' (known here: " + known_near(key) + ")");
+      auto v = convert(node, s->type);
+      if (!v) throw ConfigError(origin + ": key '" + key + "' must be a " + type_name(s->type));
+      c.assign(key, *v, origin);
+    }
+  };
+  walk(root, "");
+  for (const auto& o : overrides) c.set(o);
+  c.validate_all();
+  return c;
+}
+
+void Config::set(const std::string& assignment) {
+  const auto eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0) throw ConfigError("--set '" + assignment + "': expected key=value");
+  const std::string key = assignment.substr(0, eq), text = assignment.substr(eq + 1);
+  const std::string origin = "--set " + key;
+  if (key.rfind("lwpr.", 0) == 0) {
+    const std::string name = key.substr(5);
+    const auto& names = lwpr::Params::names();
+    if (std::find(names.begin(), names.end(), name) == names.end()) throw ConfigError(origin + ": unknown LWPR parameter '" + name + "'");
+    std::string value = text;
+    if (value.size() >= 2 && value.front() == '[' && value.back() == ']') value = value.substr(1, value.size() - 2);
+    if (value.size() >= 2 && value.front() == '"' && value.back() == '"') value = value.substr(1, value.size() - 2);
+    lwpr_[name] = value;
+    lwpr_origin_[name] = origin;
+    validate_all();
+    return;
+  }
+  const Schema* s = find_key(key);
+  if (!s) throw ConfigError(origin + ": unknown key '" + key + "' (known here: " + known_near(key) + ")");
+  // Parse the value as TOML; a bare word is taken as a string.
+  toml::table t;
+  try {
+    t = toml::parse("v = " + text);
+  } catch (const toml::parse_error&) {
+    if (s->type != Type::text) throw ConfigError(origin + ": '" + text + "' is not a " + type_name(s->type));
+    t = toml::table{{"v", text}};
+  }
+  auto v = convert(*t.get("v"), s->type);
+  if (!v) throw ConfigError(origin + ": '" + text + "' is not a " + type_name(s->type));
+  assign(key, *v, origin);
+  validate_all();
+}
+
+void Config::validate_all() const {
+  // The learner's parameters must make a valid model for the task's dimensions.
+  const std::string task = std::get<std::string>(entry("task").value);
+  const int n_in = task == "arm" ? 6 : 3, n_out = task == "arm" ? 2 : 1;
+  lwpr::Params p(n_in, n_out);
+  for (const auto& [k, v] : lwpr_) {
+    try {
+      p.set(k, v);
+    } catch (const lwpr::Error& e) {
+      throw ConfigError(lwpr_origin_.at(k) + ": key 'lwpr." + k + "': " + e.what());
+    }
+  }
+  try {
+    p.validate();
+  } catch (const lwpr::Error& e) {
+    std::string origin = "lwpr";
+    for (const auto& [k, o] : lwpr_origin_)
+      if (std::string(e.what()).find("'" + k + "'") != std::string::npos) origin = o;
+    throw ConfigError(origin + ": " + e.what());
+  }
+  const auto& wp = std::get<NumberTable>(entry("arm.waypoints").value);
+  const auto& du = std::get<NumberList>(entry("arm.durations").value);
+  if (task == "arm") {
+    if (wp.size() < 2) throw ConfigError(entry("arm.waypoints").origin + ": key 'arm.waypoints' needs at least two waypoints");
+    for (const auto& w : wp)
+      if (w.size() != 2) throw ConfigError(entry("arm.waypoints").origin + ": key 'arm.waypoints': every waypoint has two angles");
+    if (du.size() != wp.size() - 1) throw ConfigError(entry("arm.durations").origin + ": key 'arm.durations' needs one duration per segment");
+    for (double d : du)
+      if (!(d > 0)) throw ConfigError(entry("arm.durations").origin + ": key 'arm.durations' must be positive");
+  }
+}
+
+std::int64_t Config::integer(const std::string& key) const { return std::get<std::int64_t>(entry(key).value); }
+double Config::number(const std::string& key) const { return std::get<double>(entry(key).value); }
+bool Config::flag(const std::string& key) const { return std::get<bool>(entry(key).value); }
+const std::string& Config::text(const std::string& key) const { return std::get<std::string>(entry(key).value); }
+const NumberList& Config::numbers(const std::string& key) const { return std::get<NumberList>(entry(key).value); }
+const NumberTable& Config::table(const std::string& key) const { return std::get<NumberTable>(entry(key).value); }
+std::string Config::origin(const std::string& key) const { return entry(key).origin; }
+
+std::string Config::to_toml() const {
+  std::ostringstream o;
+  o << "# resolved configuration: every key with its final value\n";
+  std::string section;
+  auto emit = [&](const std::string& key, const std::string& value) {
+    const auto dot = key.find('.');
+    const std::string sec = dot == std::string::npos ? "" : key.substr(0, dot);
+    if (sec != section) {
+      o << "\n[" << sec << "]\n";
+      section = sec;
+    }
+    o << (dot == std::string::npos ? key : key.substr(dot + 1)) << " = " << value << "\n";
+  };
+  for (const auto& s : schema())
+    if (s.key.find('.') == std::string::npos) emit(s.key, value_text(entries_.at(s.key).value));
+  for (const auto& s : schema())
+    if (s.key.find('.') != std::string::npos) emit(s.key, value_text(entries_.at(s.key).value));
+  if (!lwpr_.empty()) {
+    o << "\n[lwpr]\n";
+    for (const auto& [k, v] : lwpr_) {
+      const bool numeric = v.find_first_not_of("0123456789+-.eE,infa ") == std::string::npos;
+      if (!numeric) o << k << " = " << toml::value<std::string>(v) << "\n";
+      else if (v.find(',') != std::string::npos) o << k << " = [" << v << "]\n";
+      else o << k << " = " << v << "\n";
+    }
+  }
+  return o.str();
+}
+
+std::vector<KeyDoc> documented_keys() {
+  std::vector<KeyDoc> out;
+  for (const auto& s : schema()) out.push_back({s.key, type_name(s.type), value_text(s.def), s.help});
+  for (const auto& n : lwpr::Params::names()) out.push_back({"lwpr." + n, "as alm lwpr fit --set", "library default", "LWPR parameter"});
+  return out;
+}
+
+}  // namespace alm::experiment

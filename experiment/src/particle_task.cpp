@@ -1,0 +1,170 @@
+// The particle task (thesis sections 4.1.3, 4.2.1, 5.1): from the start, reach the goal state
+// (x_g, xdot_g) with open-loop computed torque on the learned model, tracking a bang-bang
+// trajectory re-planned at every step.
+//
+// A trial, for strategy = setpoint_cloud (thesis steps 1-6):
+//   1. (first trial) initial_cloud random thrusts N(0, initial_std) at the start;
+//   2. plan the bang-bang to the goal, look up tau = g(x, xdot, xddot_desired) and its bound;
+//   3-4. bound below theta: apply tau and learn what happened;
+//   5. otherwise the setpoint is the last trusted state: a cloud of random thrusts around its
+//      torque, each from the setpoint (explore.return = reset puts the simulated particle back;
+//      pid drives it back and learns on the way), fixed size or until the bound there is below
+//      theta; then continue from the setpoint;
+//   6. until the goal is reached.
+// strategy = random: the thesis's baseline, one N(0, random.std) thrust after every
+// random.every controlled ones, never checking the bound; when the particle is stuck or
+// overshoots, random.retrain_points random thrusts around that state and a new trial.
+// strategy = none: always trust the model (pure exploitation).
+// A trial ends at the goal or after max_steps; for the random baseline and for pure
+// exploitation also when the particle is stuck or overshoots (the active controller instead
+// re-plans from wherever it is, as in the thesis).
+#include "session.hpp"
+
+#include <alm/control/bang_bang.hpp>
+
+#include <cmath>
+#include <optional>
+
+namespace alm::experiment {
+
+namespace {
+
+struct Setpoint {
+  Eigen::VectorXd q, qd, tau;
+};
+
+Eigen::VectorXd one(double v) { return Eigen::VectorXd::Constant(1, v); }
+
+// A random data cloud around a setpoint (thesis step 5). Returns the number of actions.
+long explore_around(Session& s, const Setpoint& sp, const Eigen::VectorXd& qdd_query) {
+  const Config& c = s.config;
+  const bool reset = c.text("explore.return") == "reset";
+  const bool variable = c.flag("explore.until_confident");
+  const long n = variable ? c.integer("explore.cloud_max") : c.integer("explore.cloud_size");
+  const double spread = c.number("explore.cloud_std");
+  const double kp = c.number("explore.return_kp"), kd = c.number("explore.return_kd");
+  const Eigen::VectorXd none;
+  s.setpoint = ++s.setpoints;
+  long actions = 0;
+  for (long j = 0; j < n; ++j) {
+    if (reset) s.plant->set_state(sp.q, sp.qd);
+    Eigen::VectorXd u = sp.tau;
+    for (int i = 0; i < u.size(); ++i) u[i] += s.rng.normal(0.0, spread);
+    s.act(u, Mode::exploring, none, nullptr);
+    ++actions;
+    if (!reset) {
+      for (long r = 0; r < c.integer("explore.return_steps"); ++r) {
+        const Eigen::VectorXd back = sp.tau + kp * (sp.q - s.plant->q()) + kd * (sp.qd - s.plant->qd());
+        s.act(back, Mode::exploring, none, nullptr);
+      }
+    }
+    if (variable && s.trusted(s.predict(sp.q, sp.qd, qdd_query))) break;
+  }
+  if (reset) s.plant->set_state(sp.q, sp.qd);
+  s.setpoint = -1;
+  return actions;
+}
+
+}  // namespace
+
+void run_particle(Session& s) {
+  const Config& c = s.config;
+  const std::string strategy = c.text("strategy");
+  if (strategy == "pid_completion") {
+    throw ConfigError(c.origin("strategy") + ": key 'strategy': pid_completion is the arm's; the particle explores with setpoint_cloud");
+  }
+  const double xg = c.number("goal.x"), vg = c.number("goal.v");
+  const double tol_x = c.number("goal.tol_x"), tol_v = c.number("goal.tol_v");
+  const double duration = c.number("goal.duration"), min_horizon = c.number("goal.min_horizon");
+  const double direction = xg >= c.number("plant.x0") ? 1.0 : -1.0;
+  const long max_steps = c.integer("max_steps");
+  const long stuck_steps = c.integer("random.stuck_steps");
+  const double stuck_speed = c.number("random.stuck_speed");
+  const Eigen::VectorXd none;
+
+  for (int trial = 1; trial <= c.integer("max_trials"); ++trial) {
+    s.trial = trial;
+    s.plant->reset();
+    TrialRecord rec;
+    rec.trial = trial;
+    const long before[3] = {s.samples(Mode::initial), s.samples(Mode::controlled), s.samples(Mode::exploring)};
+    const int setpoints_before = s.setpoints;
+    if (trial == 1) {
+      for (long k = 0; k < c.integer("initial_cloud"); ++k) {
+        s.act(one(s.rng.normal(0.0, c.number("initial_std"))), Mode::initial, none, nullptr);
+      }
+    }
+    double t_task = 0.0;  // time spent on the way to the goal (exploration does not count)
+    long steps = 0, slow = 0, since_random = 0, repeats = 0;
+    std::optional<Setpoint> trusted_state;
+    rec.end = "step_limit";
+    while (steps < max_steps) {
+      const double x = s.plant->q()[0], v = s.plant->qd()[0];
+      if (std::abs(x - xg) < tol_x && std::abs(v - vg) < tol_v) {
+        rec.end = "goal";
+        rec.reached = true;
+        break;
+      }
+      const bool gives_up = strategy == "random" || strategy == "none";
+      if (gives_up && (x - xg) * direction > tol_x) {
+        rec.end = "overshoot";
+        break;
+      }
+      slow = std::abs(v) < stuck_speed ? slow + 1 : 0;
+      if (gives_up && slow >= stuck_steps) {
+        rec.end = "stuck";
+        break;
+      }
+      const auto plan = control::BangBang::plan(x, v, xg, vg, std::max(duration - t_task, min_horizon));
+      const Eigen::VectorXd qdd_d = one(plan.acceleration(0.0));
+      const Eigen::VectorXd q = s.plant->q(), qd = s.plant->qd();
+      const Prediction p = s.predict(q, qd, qdd_d);
+      ++steps;
+      if (strategy == "random") {
+        if (since_random == c.integer("random.every")) {
+          s.act(one(s.rng.normal(0.0, c.number("random.std"))), Mode::exploring, none, nullptr);
+          since_random = 0;
+        } else {
+          s.act(p.tau, Mode::controlled, qdd_d, &p);
+          ++since_random;
+          t_task += s.dt;
+        }
+        continue;
+      }
+      // A setpoint explored kExploreRepeats times in a row without the bound dropping is
+      // left behind: the controller then acts on the model as it is.
+      constexpr long kExploreRepeats = 3;
+      if (strategy == "none" || s.trusted(p) || repeats >= kExploreRepeats) {
+        s.act(p.tau, Mode::controlled, qdd_d, &p);
+        t_task += s.dt;
+        if (s.trusted(p)) {
+          trusted_state = Setpoint{q, qd, p.tau};
+          repeats = 0;
+        }
+        continue;
+      }
+      const Setpoint sp = trusted_state ? *trusted_state : Setpoint{q, qd, p.tau};
+      explore_around(s, sp, qdd_d);
+      ++repeats;
+    }
+    if (strategy == "random" && (rec.end == "stuck" || rec.end == "overshoot")) {
+      // the thesis's baseline: retrain with random points where it went wrong, then a new trial
+      const Setpoint here{s.plant->q(), s.plant->qd(), Eigen::VectorXd::Zero(1)};
+      s.setpoint = ++s.setpoints;
+      for (long k = 0; k < c.integer("random.retrain_points"); ++k) {
+        s.plant->set_state(here.q, here.qd);
+        s.act(one(s.rng.normal(0.0, c.number("random.std"))), Mode::exploring, none, nullptr);
+      }
+      s.setpoint = -1;
+    }
+    rec.initial = s.samples(Mode::initial) - before[0];
+    rec.controlled = s.samples(Mode::controlled) - before[1];
+    rec.exploring = s.samples(Mode::exploring) - before[2];
+    rec.steps = rec.initial + rec.controlled + rec.exploring;
+    rec.setpoints = s.setpoints - setpoints_before;
+    s.trials.push_back(rec);
+    if (rec.reached) break;
+  }
+}
+
+}  // namespace alm::experiment

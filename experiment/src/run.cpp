@@ -1,0 +1,122 @@
+#include "alm/experiment/run.hpp"
+
+#include "session.hpp"
+
+#include <alm/io/atomic_file.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+
+namespace alm::experiment {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+nlohmann::ordered_json number(double v) {
+  if (std::isfinite(v)) return v;
+  return nullptr;  // JSON has no NaN
+}
+
+nlohmann::ordered_json summary_of(const Session& s, double wall_seconds) {
+  nlohmann::ordered_json j;
+  bool reached = false;
+  for (const auto& t : s.trials) reached |= t.reached;
+  j["task"] = s.config.text("task");
+  j["strategy"] = s.config.text("strategy");
+  j["seed"] = s.config.integer("seed");
+  j["reached_goal"] = reached;
+  j["trials"] = s.trials.size();
+  j["samples_total"] = s.samples_total();
+  j["samples_initial"] = s.samples(Mode::initial);
+  j["samples_controlled"] = s.samples(Mode::controlled);
+  j["samples_exploration"] = s.samples(Mode::exploring);
+  j["setpoints"] = s.setpoints;
+  auto rfs = nlohmann::ordered_json::array();
+  for (int k : s.model.num_fields()) rfs.push_back(k);
+  j["n_rfs"] = rfs;
+  j["nmse_all"] = number(s.nmse_visited(false));
+  j["nmse_controlled"] = number(s.nmse_visited(true));
+  if (s.config.text("task") == "particle") {
+    j["exploration_in_x_-1_3"] = number(s.exploring_fraction_in(-1.0, 3.0));
+  } else {
+    auto rmse = nlohmann::ordered_json::array();
+    auto task = nlohmann::ordered_json::array();
+    for (const auto& t : s.trials) {
+      rmse.push_back(number(t.tracking_rmse));
+      task.push_back(number(t.nmse_task));
+    }
+    j["tracking_rmse"] = rmse;
+    j["nmse_task"] = task;
+  }
+  auto ends = nlohmann::ordered_json::array();
+  for (const auto& t : s.trials) ends.push_back(t.end);
+  j["trial_ends"] = ends;
+  const Eigen::VectorXd q = s.plant->q(), qd = s.plant->qd();
+  j["final_q"] = std::vector<double>(q.data(), q.data() + q.size());
+  j["final_qd"] = std::vector<double>(qd.data(), qd.data() + qd.size());
+  j["wall_seconds"] = wall_seconds;
+  j["complete"] = true;
+  return j;
+}
+
+}  // namespace
+
+RunResult run(const Config& config, const RunOptions& o) {
+  const auto t0 = std::chrono::steady_clock::now();
+  // Everything that can be checked is checked before the run directory is touched.
+  std::unique_ptr<sim::Plant> plant = make_plant(config);
+  const std::string task = config.text("task");
+  const std::string strategy = config.text("strategy");
+  if (task == "particle" && strategy == "pid_completion") {
+    throw ConfigError(config.origin("strategy") + ": key 'strategy': pid_completion is the arm's; the particle explores with setpoint_cloud");
+  }
+  if (task == "arm" && strategy == "setpoint_cloud") {
+    throw ConfigError(config.origin("strategy") + ": key 'strategy': the arm explores with pid_completion (or random / none)");
+  }
+  if (o.out_dir.empty()) throw std::runtime_error("run: no output directory");
+  const fs::path dir(o.out_dir);
+  if (fs::exists(dir) && !fs::is_directory(dir)) throw std::runtime_error(o.out_dir + ": exists and is not a directory");
+  if (fs::exists(dir) && !fs::is_empty(dir)) {
+    throw std::runtime_error(o.out_dir + ": exists and is not empty (choose another --out, or remove it)");
+  }
+  fs::create_directories(dir);
+  auto file = [&](const char* name) { return (dir / name).string(); };
+  io::write_atomically(file("INCOMPLETE"), "running\n");
+  io::write_atomically(file("config.toml"), config.to_toml());
+
+  Session s(config, std::move(plant), o.stop);
+  bool interrupted = false;
+  auto write_records = [&] {
+    io::write_atomically(file("steps.csv"), s.steps_csv());
+    io::write_atomically(file("trials.csv"), s.trials_csv());
+    if (config.text("output.model_format") == "xml") s.model.save_xml(file("model.xml"));
+    else s.model.save(file("model.alm"));
+  };
+  try {
+    if (task == "particle") run_particle(s);
+    else run_arm(s);
+  } catch (const Session::Interrupted&) {
+    interrupted = true;
+  } catch (const std::exception& e) {
+    write_records();
+    io::write_atomically(file("INCOMPLETE"), std::string("failed: ") + e.what() + "\n");
+    throw;
+  }
+  write_records();
+  RunResult r;
+  if (interrupted) {
+    io::write_atomically(file("INCOMPLETE"), "interrupted after " + std::to_string(s.samples_total()) + " samples\n");
+    r.complete = false;
+    return r;
+  }
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  r.summary = summary_of(s, wall);
+  r.complete = true;
+  io::write_atomically(file("summary.json"), r.summary.dump(2) + "\n");
+  fs::remove(file("INCOMPLETE"));
+  return r;
+}
+
+}  // namespace alm::experiment

@@ -1,0 +1,235 @@
+#include "session.hpp"
+
+#include <alm/sim/mujoco_plant.hpp>
+#include <alm/sim/ode_arm.hpp>
+#include <alm/sim/particle.hpp>
+#include <alm/sim/two_link_arm.hpp>
+
+#include <charconv>
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <sstream>
+
+namespace alm::experiment {
+
+const char* mode_name(Mode m) {
+  switch (m) {
+    case Mode::initial: return "initial";
+    case Mode::controlled: return "controlled";
+    case Mode::exploring: return "exploring";
+  }
+  return "?";
+}
+
+namespace {
+
+void put(std::string& out, double v) {
+  char buf[32];
+  auto r = std::to_chars(buf, buf + sizeof buf, v);
+  out.append(buf, r.ptr);
+}
+
+std::string resolve(const Config& c, const std::string& file) {
+  namespace fs = std::filesystem;
+  if (file.empty() || fs::path(file).is_absolute() || c.path().empty()) return file;
+  return (fs::path(c.path()).parent_path() / file).lexically_normal().string();
+}
+
+}  // namespace
+
+std::unique_ptr<sim::Plant> make_plant(const Config& c) {
+  const std::string engine = c.text("plant.engine");
+  const std::string task = c.text("task");
+  auto wrong = [&](const std::string& why) { throw ConfigError(c.origin("plant.engine") + ": key 'plant.engine': " + why); };
+  if (engine == "particle") {
+    if (task != "particle") wrong("the particle is the plant of task = \"particle\"");
+    sim::ParticleParams p;
+    p.mass = c.number("plant.mass");
+    p.drag = c.number("plant.drag");
+    p.surface = c.text("plant.surface");
+    p.slope = c.text("plant.slope");
+    p.x0 = c.number("plant.x0");
+    p.v0 = c.number("plant.v0");
+    p.max_thrust = c.number("plant.max_force");
+    try {
+      return std::make_unique<sim::Particle>(p);
+    } catch (const sim::Error& e) {
+      throw ConfigError(c.origin("plant.surface") + ": " + e.what());
+    }
+  }
+  if (task != "arm") wrong("'" + engine + "' is a plant of task = \"arm\"");
+  sim::ArmParams arm;
+  arm.gravity = c.number("plant.gravity");
+  arm.max_torque = Eigen::Vector2d::Constant(c.number("plant.max_force"));
+  const auto& q0 = c.numbers("plant.q0");
+  if (!q0.empty()) {
+    if (q0.size() != 2) throw ConfigError(c.origin("plant.q0") + ": key 'plant.q0' needs two angles");
+    arm.q0 = Eigen::Vector2d(q0[0], q0[1]);
+  }
+  const std::string integ = c.text("plant.integrator");
+  if (engine == "mujoco") {
+    sim::MujocoParams mp;
+    mp.model = resolve(c, c.text("plant.model"));
+    if (integ != "model") {
+      if (integ != "euler" && integ != "rk4") throw ConfigError(c.origin("plant.integrator") + ": key 'plant.integrator': MuJoCo offers model, euler or rk4");
+      mp.integrator = integ;
+    }
+    if (c.origin("plant.gravity") != "default") mp.gravity = arm.gravity;
+    if (!q0.empty()) mp.q0 = Eigen::VectorXd(arm.q0);
+    else mp.q0 = Eigen::VectorXd(sim::ArmParams{}.q0);
+    try {
+      auto p = std::make_unique<sim::MujocoPlant>(mp);
+      if (p->dof() != 2) throw ConfigError(c.origin("plant.model") + ": key 'plant.model': the arm task needs a model with two motors");
+      return p;
+    } catch (const sim::Error& e) {
+      throw ConfigError(c.origin("plant.model") + ": key 'plant.model': " + e.what());
+    }
+  }
+  if (engine == "ode") return std::make_unique<sim::OdeArm>(arm);
+  sim::Integrator i = sim::Integrator::rk4;
+  if (integ == "euler") i = sim::Integrator::euler;
+  else if (integ == "semi_implicit_euler") i = sim::Integrator::semi_implicit_euler;
+  return std::make_unique<sim::AnalyticArm>(arm, i);
+}
+
+lwpr::Params learner_params(const Config& c, int dof) {
+  lwpr::Params p(3 * dof, dof);
+  for (const auto& [k, v] : c.lwpr()) p.set(k, v);
+  return p;
+}
+
+Session::Session(const Config& c, std::unique_ptr<sim::Plant> p, const std::atomic<bool>* stop)
+    : config(c),
+      plant(std::move(p)),
+      model(learner_params(c, plant->dof())),
+      rng(static_cast<std::uint64_t>(c.integer("seed"))),
+      dt(c.number("dt")),
+      stop_(stop) {
+  const int n = plant->dof();
+  rows_ = "step,trial,time";
+  auto cols = [&](const char* name) {
+    for (int i = 0; i < n; ++i) rows_ += std::string(",") + name + std::to_string(i);
+  };
+  cols("q");
+  cols("qd");
+  cols("qdd_desired");
+  cols("qdd_observed");
+  cols("tau");
+  cols("tau_predicted");
+  cols("conf");
+  rows_ += ",mode,setpoint,rfs\n";
+}
+
+Prediction Session::predict(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, const Eigen::VectorXd& qdd) const {
+  const int n = plant->dof();
+  Eigen::VectorXd x(3 * n);
+  x << q, qd, qdd;
+  const auto p = model.predict(x);
+  return {p.y, p.conf, p.conf.allFinite()};
+}
+
+bool Session::trusted(const Prediction& p) const {
+  if (!p.finite) return false;
+  const double factor = config.text("confidence") == "interval" ? 2.0 : 1.0;
+  return (factor * p.conf.array() < config.number("theta")).all();
+}
+
+void Session::act(const Eigen::VectorXd& tau, Mode mode, const Eigen::VectorXd& qdd_desired, const Prediction* p) {
+  if (interrupted()) throw Interrupted{};
+  const int n = plant->dof();
+  const Eigen::VectorXd q = plant->q(), qd = plant->qd();
+  plant->step(tau, dt);
+  const Eigen::VectorXd& a = plant->observed_acceleration();
+  const Eigen::VectorXd& applied = plant->applied_torque();
+  Eigen::VectorXd x(3 * n);
+  x << q, qd, a;
+  model.update(x, applied);
+  samples_.push_back({x, mode});
+  ++counts_[static_cast<int>(mode)];
+
+  std::string& r = rows_;
+  r += std::to_string(step_++);
+  r += ',';
+  r += std::to_string(trial);
+  r += ',';
+  put(r, plant->time());
+  auto vec = [&](const Eigen::VectorXd& v) {
+    for (int i = 0; i < n; ++i) {
+      r += ',';
+      put(r, v[i]);
+    }
+  };
+  const Eigen::VectorXd nan = Eigen::VectorXd::Constant(n, std::numeric_limits<double>::quiet_NaN());
+  vec(q);
+  vec(qd);
+  vec(qdd_desired.size() == n ? qdd_desired : nan);
+  vec(a);
+  vec(applied);
+  vec(p ? p->tau : nan);
+  vec(p ? p->conf : nan);
+  r += ',';
+  r += mode_name(mode);
+  r += ',';
+  r += std::to_string(mode == Mode::exploring ? setpoint : -1);
+  r += ',';
+  r += std::to_string(total_fields());
+  r += '\n';
+}
+
+int Session::total_fields() const {
+  int k = 0;
+  for (int v : model.num_fields()) k += v;
+  return k;
+}
+
+double Session::nmse_visited(bool controlled_only) const {
+  const int n = plant->dof();
+  std::vector<Eigen::VectorXd> truth, pred;
+  for (const auto& s : samples_) {
+    if (controlled_only && s.mode != Mode::controlled) continue;
+    truth.push_back(plant->inverse_dynamics(s.x.head(n), s.x.segment(n, n), s.x.tail(n)));
+    pred.push_back(model.predict(s.x).y);
+  }
+  if (truth.size() < 2) return std::numeric_limits<double>::quiet_NaN();
+  double total = 0;
+  for (int d = 0; d < n; ++d) {
+    double mean = 0, var = 0, sse = 0;
+    for (const auto& t : truth) mean += t[d];
+    mean /= static_cast<double>(truth.size());
+    for (std::size_t i = 0; i < truth.size(); ++i) {
+      var += (truth[i][d] - mean) * (truth[i][d] - mean);
+      sse += (truth[i][d] - pred[i][d]) * (truth[i][d] - pred[i][d]);
+    }
+    total += var > 0 ? sse / var : std::numeric_limits<double>::quiet_NaN();
+  }
+  return total / n;
+}
+
+double Session::exploring_fraction_in(double lo, double hi) const {
+  long in = 0, all = 0;
+  for (const auto& s : samples_) {
+    if (s.mode != Mode::exploring) continue;
+    ++all;
+    if (s.x[0] >= lo && s.x[0] <= hi) ++in;
+  }
+  return all ? static_cast<double>(in) / static_cast<double>(all) : std::numeric_limits<double>::quiet_NaN();
+}
+
+std::string Session::steps_csv() const { return rows_; }
+
+std::string Session::trials_csv() const {
+  std::string out = "trial,reached,end,steps,controlled,exploring,initial,setpoints,tracking_rmse,nmse_task\n";
+  for (const auto& t : trials) {
+    out += std::to_string(t.trial) + "," + (t.reached ? "1" : "0") + "," + t.end + "," + std::to_string(t.steps) + "," +
+           std::to_string(t.controlled) + "," + std::to_string(t.exploring) + "," + std::to_string(t.initial) + "," +
+           std::to_string(t.setpoints) + ",";
+    put(out, t.tracking_rmse);
+    out += ",";
+    put(out, t.nmse_task);
+    out += "\n";
+  }
+  return out;
+}
+
+}  // namespace alm::experiment

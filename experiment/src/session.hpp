@@ -1,0 +1,100 @@
+// What every task shares during a run: the plant, the learner, the random generator, and the
+// record of every step. Private to the experiment module.
+#pragma once
+
+#include "alm/experiment/config.hpp"
+#include "random.hpp"
+
+#include <alm/lwpr.hpp>
+#include <alm/sim/plant.hpp>
+
+#include <atomic>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace alm::experiment {
+
+/// Why a step was taken (steps.csv's `mode`).
+enum class Mode { initial, controlled, exploring };
+const char* mode_name(Mode m);
+
+struct TrialRecord {
+  int trial = 0;
+  bool reached = false;
+  std::string end;  ///< goal, stuck, overshoot, step_limit, explored, tracked, interrupted
+  long steps = 0, controlled = 0, exploring = 0, initial = 0;
+  int setpoints = 0;
+  double tracking_rmse = NAN;  ///< arm: along the movement, rad
+  double nmse_task = NAN;      ///< arm: model vs truth on the movement's desired states
+};
+
+struct Prediction {
+  Eigen::VectorXd tau, conf;
+  bool finite = false;
+};
+
+class Session {
+ public:
+  Session(const Config& c, std::unique_ptr<sim::Plant> plant, const std::atomic<bool>* stop);
+
+  const Config& config;
+  std::unique_ptr<sim::Plant> plant;
+  lwpr::Model model;
+  Random rng;
+  double dt;
+
+  int trial = 0;
+  int setpoint = -1;  ///< id of the current setpoint, -1 for none
+  int setpoints = 0;
+  std::vector<TrialRecord> trials;
+
+  /// The model's torque and bound for (q, qd, qdd).
+  Prediction predict(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, const Eigen::VectorXd& qdd) const;
+  /// Whether the bound passes the threshold on every joint ("sigma" or "interval", theta).
+  bool trusted(const Prediction& p) const;
+
+  /// Applies tau for one step, learns (q, qd, observed qdd) -> applied tau, and records it.
+  /// qdd_desired and the prediction go into the record. Throws if interrupted.
+  void act(const Eigen::VectorXd& tau, Mode mode, const Eigen::VectorXd& qdd_desired, const Prediction* p);
+
+  bool interrupted() const { return stop_ && stop_->load(); }
+
+  long samples(Mode m) const { return counts_[static_cast<int>(m)]; }
+  long samples_total() const { return counts_[0] + counts_[1] + counts_[2]; }
+  int total_fields() const;
+
+  /// nMSE (thesis eq. 5.2) of the final model against the true inverse dynamics on the states
+  /// this run visited: all samples, or the controlled ones only.
+  double nmse_visited(bool controlled_only) const;
+  /// The fraction of exploring samples whose first coordinate lies in [lo, hi].
+  double exploring_fraction_in(double lo, double hi) const;
+
+  std::string steps_csv() const;
+  std::string trials_csv() const;
+
+  struct Interrupted {};
+
+ private:
+  struct Sample {
+    Eigen::VectorXd x;  ///< (q, qd, qdd observed)
+    Mode mode;
+  };
+  const std::atomic<bool>* stop_;
+  std::vector<Sample> samples_;
+  std::string rows_;
+  long counts_[3] = {0, 0, 0};
+  long step_ = 0;
+};
+
+/// The plant the configuration describes (plant.engine).
+std::unique_ptr<sim::Plant> make_plant(const Config& c);
+/// The learner's parameters for a plant with `dof` joints: inputs (q, qd, qdd), outputs tau.
+lwpr::Params learner_params(const Config& c, int dof);
+
+/// Tasks: each runs its trials on the session until done, out of trials or interrupted.
+void run_particle(Session& s);
+void run_arm(Session& s);
+
+}  // namespace alm::experiment
