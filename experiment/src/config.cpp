@@ -70,7 +70,7 @@ const std::vector<Schema>& schema() {
        "what is compared with theta: sigma (the one-sigma bound of eq. 4.4) or interval (its width, 2 sigma)",
        one_of({"sigma", "interval"})},
       {"max_trials", Type::integer, std::int64_t{10}, "trials before the run gives up", positive},
-      {"max_steps", Type::integer, std::int64_t{20000}, "control steps per trial before it is abandoned", positive},
+      {"max_steps", Type::integer, std::int64_t{20000}, "samples per trial (all modes) before it is abandoned", positive},
       {"dt", Type::number, 0.01, "control period and simulation step, s", positive},
       {"initial_cloud", Type::integer, std::int64_t{100}, "random actions that initialise the model at the start (thesis: 100)", non_negative},
       {"initial_std", Type::number, 1.0, "their standard deviation, N or N m (thesis: N(0, 1))", positive},
@@ -95,6 +95,7 @@ const std::vector<Schema>& schema() {
       {"goal.tol_v", Type::number, 0.1, "and this speed difference, m/s", positive},
       {"goal.duration", Type::number, 10.0, "bang-bang time to the goal from the start of a trial, s", positive},
       {"goal.min_horizon", Type::number, 1.0, "the re-planned bang-bang never looks less far ahead than this, s", positive},
+      {"goal.max_accel", Type::number, 2.0, "a re-planned bang-bang asking more than this acceleration is stretched in time, m/s^2", positive},
 
       {"explore.cloud_size", Type::integer, std::int64_t{100}, "random actions per setpoint (thesis: 100)", positive},
       {"explore.until_confident", Type::boolean, false, "variable cloud: stop once the bound at the setpoint is below theta", {}},

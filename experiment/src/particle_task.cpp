@@ -76,6 +76,7 @@ void run_particle(Session& s) {
   const double xg = c.number("goal.x"), vg = c.number("goal.v");
   const double tol_x = c.number("goal.tol_x"), tol_v = c.number("goal.tol_v");
   const double duration = c.number("goal.duration"), min_horizon = c.number("goal.min_horizon");
+  const double max_accel = c.number("goal.max_accel");
   const double direction = xg >= c.number("plant.x0") ? 1.0 : -1.0;
   const long max_steps = c.integer("max_steps");
   const long stuck_steps = c.integer("random.stuck_steps");
@@ -95,10 +96,11 @@ void run_particle(Session& s) {
       }
     }
     double t_task = 0.0;  // time spent on the way to the goal (exploration does not count)
-    long steps = 0, slow = 0, since_random = 0, repeats = 0;
+    const long trial_start = s.samples_total();
+    long slow = 0, since_random = 0, repeats = 0;
     std::optional<Setpoint> trusted_state;
     rec.end = "step_limit";
-    while (steps < max_steps) {
+    while (s.samples_total() - trial_start < max_steps) {
       const double x = s.plant->q()[0], v = s.plant->qd()[0];
       if (std::abs(x - xg) < tol_x && std::abs(v - vg) < tol_v) {
         rec.end = "goal";
@@ -115,11 +117,14 @@ void run_particle(Session& s) {
         rec.end = "stuck";
         break;
       }
-      const auto plan = control::BangBang::plan(x, v, xg, vg, std::max(duration - t_task, min_horizon));
+      // The bang-bang to the goal over the time left, but never asking more than max_accel: a
+      // trial that has fallen behind its schedule re-plans a longer movement instead.
+      double horizon = std::max(duration - t_task, min_horizon);
+      auto plan = control::BangBang::plan(x, v, xg, vg, horizon);
+      for (int k = 0; k < 60 && std::abs(plan.a) > max_accel; ++k) plan = control::BangBang::plan(x, v, xg, vg, horizon *= 1.25);
       const Eigen::VectorXd qdd_d = one(plan.acceleration(0.0));
       const Eigen::VectorXd q = s.plant->q(), qd = s.plant->qd();
       const Prediction p = s.predict(q, qd, qdd_d);
-      ++steps;
       if (strategy == "random") {
         if (since_random == c.integer("random.every")) {
           s.act(one(s.rng.normal(0.0, c.number("random.std"))), Mode::exploring, none, nullptr);
@@ -131,16 +136,16 @@ void run_particle(Session& s) {
         }
         continue;
       }
-      // A setpoint explored kExploreRepeats times in a row without the bound dropping is
-      // left behind: the controller then acts on the model as it is.
+      // After kExploreRepeats clouds in a row without the bound dropping below theta the
+      // controller takes one step on the model as it is, then explores again if need be.
       constexpr long kExploreRepeats = 3;
       if (strategy == "none" || s.trusted(p) || repeats >= kExploreRepeats) {
         s.act(p.tau, Mode::controlled, qdd_d, &p);
         t_task += s.dt;
-        if (s.trusted(p)) {
-          trusted_state = Setpoint{q, qd, p.tau};
-          repeats = 0;
-        }
+        // the state acted from becomes the setpoint (after a forced step too, or exploration
+        // would return to the same old state for ever)
+        trusted_state = Setpoint{q, qd, p.tau};
+        repeats = 0;
         continue;
       }
       const Setpoint sp = trusted_state ? *trusted_state : Setpoint{q, qd, p.tau};
