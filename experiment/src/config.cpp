@@ -106,8 +106,8 @@ const std::vector<Schema>& schema() {
       {"explore.return_steps", Type::integer, std::int64_t{50}, "pid return: steps per return", positive},
       {"explore.return_kp", Type::number, 20.0, "pid return gain, N/m or N m/rad", non_negative},
       {"explore.return_kd", Type::number, 5.0, "pid return damping, N s/m or N m s/rad", non_negative},
-      {"explore.completion_kp", Type::number, 400.0, "pid_completion: high gain, N m/rad", non_negative},
-      {"explore.completion_kd", Type::number, 40.0, "pid_completion: high damping, N m s/rad", non_negative},
+      {"explore.completion_kp", Type::number, 100.0, "pid_completion and flailing: high gain, N m/rad", non_negative},
+      {"explore.completion_kd", Type::number, 10.0, "pid_completion and flailing: high damping, N m s/rad (kd dt / inertia must stay below 2)", non_negative},
 
       {"random.every", Type::integer, std::int64_t{3}, "baseline: one random action after every this many controlled ones (thesis: 3)", positive},
       {"random.std", Type::number, 1.0, "baseline: spread of the random actions (thesis: N(0, 1))", positive},

@@ -49,6 +49,8 @@ nlohmann::ordered_json summary_of(const Session& s, double wall_seconds) {
     }
     j["tracking_rmse"] = rmse;
     j["nmse_task"] = task;
+    if (s.samples_to_threshold >= 0) j["samples_to_threshold"] = s.samples_to_threshold;
+    else j["samples_to_threshold"] = nullptr;
   }
   auto ends = nlohmann::ordered_json::array();
   for (const auto& t : s.trials) ends.push_back(t.end);

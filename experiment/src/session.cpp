@@ -76,6 +76,7 @@ std::unique_ptr<sim::Plant> make_plant(const Config& c) {
       mp.integrator = integ;
     }
     if (c.origin("plant.gravity") != "default") mp.gravity = arm.gravity;
+    if (std::isfinite(c.number("plant.max_force"))) mp.max_torque = c.number("plant.max_force");
     if (!q0.empty()) mp.q0 = Eigen::VectorXd(arm.q0);
     else mp.q0 = Eigen::VectorXd(sim::ArmParams{}.q0);
     try {

@@ -49,6 +49,7 @@ class Session {
   int setpoint = -1;  ///< id of the current setpoint, -1 for none
   int setpoints = 0;
   std::vector<TrialRecord> trials;
+  long samples_to_threshold = -1;  ///< arm: samples when the task nMSE first fell below the threshold
 
   /// The model's torque and bound for (q, qd, qdd).
   Prediction predict(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, const Eigen::VectorXd& qdd) const;

@@ -87,6 +87,10 @@ MujocoPlant::MujocoPlant(const MujocoParams& p) : path_(p.model) {
       m_->opt.gravity[0] = m_->opt.gravity[1] = 0;
       m_->opt.gravity[2] = -*p.gravity;
     }
+    if (p.max_torque) {
+      if (!(*p.max_torque > 0)) throw Error("mujoco: 'max_torque' must be positive");
+      limit_ = limit_.cwiseMin(*p.max_torque);
+    }
     q0_.resize(dof_);
     for (int a = 0; a < dof_; ++a) q0_[a] = m_->qpos0[qpos_adr_[static_cast<std::size_t>(a)]];
     qd0_ = Eigen::VectorXd::Zero(dof_);
@@ -131,7 +135,10 @@ Eigen::VectorXd MujocoPlant::qd() const {
 }
 
 void MujocoPlant::do_set_state(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) {
-  mj_resetData(m_, d_);
+  // Not mj_resetData: it clears MuJoCo's whole arena, which costs far more than a step.
+  for (int i = 0; i < m_->nq; ++i) d_->qpos[i] = m_->qpos0[i];
+  for (int i = 0; i < m_->nv; ++i) d_->qvel[i] = d_->qacc_warmstart[i] = 0;
+  for (int i = 0; i < m_->nu; ++i) d_->ctrl[i] = 0;
   for (int a = 0; a < dof_; ++a) {
     d_->qpos[qpos_adr_[static_cast<std::size_t>(a)]] = q[a];
     d_->qvel[dof_adr_[static_cast<std::size_t>(a)]] = qd[a];
@@ -160,8 +167,7 @@ Eigen::VectorXd MujocoPlant::inverse_dynamics(const Eigen::VectorXd& q, const Ei
   check_vector("inverse_dynamics: q", q, dof_);
   check_vector("inverse_dynamics: qd", qd, dof_);
   check_vector("inverse_dynamics: qdd", qdd, dof_);
-  mj_resetData(m_, scratch_);
-  for (int a = 0; a < dof_; ++a) {
+  for (int a = 0; a < dof_; ++a) {  // every joint has a motor, so this sets the whole state
     const auto k = static_cast<std::size_t>(a);
     scratch_->qpos[qpos_adr_[k]] = q[a];
     scratch_->qvel[dof_adr_[k]] = qd[a];

@@ -20,6 +20,7 @@ struct MujocoParams {
   std::optional<std::string> integrator;   ///< "euler" or "rk4"; default: the model's
   std::optional<double> gravity;           ///< m/s^2 along -z; default: the model's gravity vector
   std::optional<Eigen::VectorXd> q0, qd0;  ///< initial state (dof); default: qpos0 and rest
+  std::optional<double> max_torque;        ///< |tau| limit on every joint, N m or N; default: the model's ranges
 };
 
 class MujocoPlant final : public Plant {
