@@ -54,6 +54,12 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--set", run.sets, "override a key: section.key=value (repeatable)");
   run_cmd->add_option("--out", run.out, "run directory (default: runs/<config>-seed<seed>); must not exist or be empty");
 
+  alm::app::SweepCommand sweep;
+  auto* sweep_cmd = app.add_subcommand("sweep", "run a grid of experiments (seeds x groups x keys) and tabulate them");
+  sweep_cmd->add_option("sweep", sweep.sweep, "sweep file (sweeps/*.toml)")->required();
+  sweep_cmd->add_option("--out", sweep.out, "output directory (default: sweeps/<name>)");
+  sweep_cmd->add_option("--jobs", sweep.jobs, "parallel runs (default: one per core)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -70,6 +76,7 @@ int main(int argc, char** argv) {
     if (*demo_cmd) return alm::app::lwpr_demo(demo);
     if (*stream_cmd) return alm::app::lwpr_stream(stream);
     if (*run_cmd) return alm::app::run_experiment(run);
+    if (*sweep_cmd) return alm::app::run_sweep(sweep);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return 1;

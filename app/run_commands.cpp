@@ -39,3 +39,99 @@ int run_experiment(const RunCommand& o) {
 }
 
 }  // namespace alm::app
+
+#include <alm/experiment/sweep.hpp>
+#include <alm/io/atomic_file.hpp>
+
+#include <chrono>
+#include <fcntl.h>
+#include <map>
+#include <sys/wait.h>
+#include <thread>
+#include <unistd.h>
+
+namespace alm::app {
+
+namespace {
+
+// Starts `alm run` for one sweep run as a child process, its output into run.log.
+pid_t start_run(const experiment::SweepRun& r) {
+  std::filesystem::create_directories(std::filesystem::path(r.out_dir).parent_path());
+  const std::string log = r.out_dir + ".log";
+  std::vector<std::string> args = {"/proc/self/exe", "run", r.config, "--out", r.out_dir};
+  for (const auto& s : r.sets) {
+    args.push_back("--set");
+    args.push_back(s);
+  }
+  const pid_t pid = ::fork();
+  if (pid < 0) throw std::runtime_error("sweep: cannot start a process");
+  if (pid == 0) {
+    const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (fd >= 0) {
+      ::dup2(fd, 1);
+      ::dup2(fd, 2);
+    }
+    std::vector<char*> argv;
+    for (auto& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    ::execv(argv[0], argv.data());
+    ::_exit(127);
+  }
+  return pid;
+}
+
+}  // namespace
+
+int run_sweep(const SweepCommand& o) {
+  std::string out = o.out.empty() ? "sweeps/" + std::filesystem::path(o.sweep).stem().string() : o.out;
+  const auto plan = experiment::plan_sweep(o.sweep, out);
+  const int jobs = o.jobs > 0 ? o.jobs : std::max(1u, std::thread::hardware_concurrency());
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  std::fprintf(stderr, "sweep: %zu runs in %zu groups, %d at a time, into %s\n", plan.runs.size(), plan.groups.size(), jobs, out.c_str());
+  std::map<pid_t, std::size_t> running;
+  std::vector<nlohmann::json> summaries(plan.runs.size());
+  std::size_t next = 0, done = 0, failed = 0;
+  const auto t0 = std::chrono::steady_clock::now();
+  while (done < plan.runs.size()) {
+    while (!g_stop && next < plan.runs.size() && static_cast<int>(running.size()) < jobs) {
+      running[start_run(plan.runs[next])] = next;
+      ++next;
+    }
+    if (running.empty()) break;
+    int status = 0;
+    const pid_t pid = ::waitpid(-1, &status, 0);
+    if (pid < 0) {
+      if (errno == EINTR) continue;
+      break;
+    }
+    const std::size_t i = running.at(pid);
+    running.erase(pid);
+    ++done;
+    const auto& r = plan.runs[i];
+    const std::string summary = r.out_dir + "/summary.json";
+    const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 0 && std::filesystem::exists(summary);
+    if (ok) {
+      summaries[i] = nlohmann::json::parse(io::read_file(summary));
+    } else {
+      ++failed;
+    }
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::fprintf(stderr, "[%zu/%zu] %s %s: %s (%.1f s elapsed)\n", done, plan.runs.size(), r.group.c_str(), r.sets.back().c_str(),
+                 ok ? "done" : ("FAILED, see " + r.out_dir + ".log").c_str(), elapsed);
+  }
+  if (g_stop) {
+    for (const auto& [pid, i] : running) ::kill(pid, SIGINT);
+    for (std::size_t k = 0; k < running.size(); ++k) ::wait(nullptr);
+    std::fprintf(stderr, "interrupted: the sweep's table was not written\n");
+    return 130;
+  }
+  const auto table = experiment::tabulate(plan, summaries);
+  io::write_atomically(out + "/table.csv", table.csv());
+  io::write_atomically(out + "/table.md", table.markdown());
+  std::cout << table.markdown();
+  std::fprintf(stderr, "table: %s/table.md (%zu of %zu runs complete)\n", out.c_str(), plan.runs.size() - failed, plan.runs.size());
+  return failed == 0 ? 0 : 1;
+}
+
+}  // namespace alm::app

@@ -16,3 +16,16 @@ struct RunCommand {
 int run_experiment(const RunCommand& o);
 
 }  // namespace alm::app
+
+namespace alm::app {
+
+struct SweepCommand {
+  std::string sweep;
+  std::string out;  ///< empty: sweeps/<sweep name>
+  int jobs = 0;     ///< 0: one per core
+};
+
+/// Runs every run of a sweep in parallel processes, then writes table.csv and table.md.
+int run_sweep(const SweepCommand& o);
+
+}  // namespace alm::app

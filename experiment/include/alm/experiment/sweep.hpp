@@ -1,0 +1,58 @@
+// alm/experiment/sweep.hpp — a grid of runs (groups x grid points x seeds), each run its own
+// process, summarised as one table: the median and interquartile range of every metric per group.
+//
+// A sweep file:
+//   seeds = [1, 2, 3]            # or a count: seeds = 10 means 1..10
+//   [[group]]
+//   name = "active"
+//   config = "../configs/particle.toml"   # relative to the sweep file
+//   set = ["explore.cloud_size=50"]       # optional overrides
+//   [grid]                                # optional: every combination of these values
+//   "explore.cloud_std" = [0.5, 1.0]
+//
+// Output directory: one run directory per run (<group>[-<point>]/seed<k>), table.csv, table.md.
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace alm::experiment {
+
+struct SweepRun {
+  std::string group;                 ///< group name, with the grid point appended
+  std::string config;                ///< path of the configuration file
+  std::vector<std::string> sets;     ///< overrides, including seed=<k>
+  std::string out_dir;
+};
+
+struct SweepPlan {
+  std::vector<SweepRun> runs;
+  std::vector<std::string> groups;   ///< in file order
+};
+
+/// Reads a sweep file into the list of runs under out_dir. Throws ConfigError naming the key.
+SweepPlan plan_sweep(const std::string& path, const std::string& out_dir);
+
+/// The table of a finished sweep: one row per group, per metric median, q25, q75 and n (runs
+/// that have the metric). `summaries[i]` belongs to plan.runs[i] (null if the run failed).
+struct SweepTable {
+  std::vector<std::string> metrics;
+  struct Row {
+    std::string group;
+    int runs = 0, complete = 0;
+    std::vector<double> median, q25, q75, mean;
+    std::vector<int> n;
+  };
+  std::vector<Row> rows;
+  std::string csv() const;
+  std::string markdown() const;
+};
+SweepTable tabulate(const SweepPlan& plan, const std::vector<nlohmann::json>& summaries);
+
+/// Quantile q in [0, 1] of the values, linearly interpolated (NaN for none).
+double quantile(std::vector<double> values, double q);
+
+}  // namespace alm::experiment

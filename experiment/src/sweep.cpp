@@ -1,0 +1,278 @@
+#include "alm/experiment/sweep.hpp"
+
+#include "alm/experiment/config.hpp"
+
+#include <toml++/toml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <map>
+#include <sstream>
+
+namespace alm::experiment {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string at(const toml::node& n, const std::string& path) { return path + ":" + std::to_string(n.source().begin.line); }
+
+std::string toml_text(const toml::node& n) {
+  std::ostringstream o;
+  if (auto v = n.value_exact<std::string>()) return *v;
+  if (auto v = n.value_exact<bool>()) return *v ? "true" : "false";
+  if (auto v = n.value_exact<std::int64_t>()) return std::to_string(*v);
+  if (auto v = n.value_exact<double>()) {
+    o.precision(17);
+    o << *v;
+    return o.str();
+  }
+  if (const auto* a = n.as_array()) {
+    o << "[";
+    for (std::size_t i = 0; i < a->size(); ++i) o << (i ? "," : "") << toml_text((*a)[i]);
+    o << "]";
+    return o.str();
+  }
+  return "?";
+}
+
+// A safe directory name for a grid value.
+std::string slug(const std::string& s) {
+  std::string out;
+  for (char c : s) out += std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '-' ? c : '_';
+  return out;
+}
+
+}  // namespace
+
+SweepPlan plan_sweep(const std::string& path, const std::string& out_dir) {
+  toml::table root;
+  try {
+    root = toml::parse_file(path);
+  } catch (const toml::parse_error& e) {
+    if (!e.source().begin) throw ConfigError(path + ": cannot read (" + std::string(e.description()) + ")");
+    throw ConfigError(path + ":" + std::to_string(e.source().begin.line) + ": " + std::string(e.description()));
+  }
+  for (const auto& [k, v] : root) {
+    const std::string key(k.str());
+    if (key != "seeds" && key != "group" && key != "grid") {
+      throw ConfigError(at(v, path) + ": unknown key '" + key + "' (a sweep has seeds, [[group]] and [grid])");
+    }
+  }
+  std::vector<std::int64_t> seeds;
+  if (const auto* s = root.get("seeds")) {
+    if (auto count = s->value_exact<std::int64_t>()) {
+      if (*count < 1) throw ConfigError(at(*s, path) + ": key 'seeds' must be >= 1");
+      for (std::int64_t i = 1; i <= *count; ++i) seeds.push_back(i);
+    } else if (const auto* a = s->as_array()) {
+      for (const auto& e : *a) {
+        auto v = e.value_exact<std::int64_t>();
+        if (!v || *v < 0) throw ConfigError(at(e, path) + ": key 'seeds' holds non-negative integers");
+        seeds.push_back(*v);
+      }
+    } else {
+      throw ConfigError(at(*s, path) + ": key 'seeds' is a count or an array of integers");
+    }
+  } else {
+    seeds = {1};
+  }
+  if (seeds.empty()) throw ConfigError(path + ": key 'seeds' is empty");
+
+  // grid: the cartesian product of every key's values
+  std::vector<std::vector<std::string>> points = {{}};
+  if (const auto* g = root.get("grid")) {
+    const auto* t = g->as_table();
+    if (!t) throw ConfigError(at(*g, path) + ": [grid] must be a table of key = [values]");
+    for (const auto& [k, v] : *t) {
+      const auto* values = v.as_array();
+      if (!values || values->empty()) throw ConfigError(at(v, path) + ": grid key '" + std::string(k.str()) + "' needs an array of values");
+      std::vector<std::vector<std::string>> next;
+      for (const auto& p : points)
+        for (const auto& value : *values) {
+          auto q = p;
+          q.push_back(std::string(k.str()) + "=" + toml_text(value));
+          next.push_back(q);
+        }
+      points = next;
+    }
+  }
+
+  const auto* groups = root.get("group") ? root.get("group")->as_array() : nullptr;
+  if (!groups || groups->empty()) throw ConfigError(path + ": a sweep needs at least one [[group]]");
+  SweepPlan plan;
+  const fs::path base = fs::path(path).parent_path();
+  for (const auto& gnode : *groups) {
+    const auto* g = gnode.as_table();
+    if (!g) throw ConfigError(at(gnode, path) + ": [[group]] must be a table");
+    std::string name, config;
+    std::vector<std::string> sets;
+    for (const auto& [k, v] : *g) {
+      const std::string key(k.str());
+      if (key == "name") name = v.value_or<std::string>("");
+      else if (key == "config") config = v.value_or<std::string>("");
+      else if (key == "set") {
+        const auto* a = v.as_array();
+        if (!a) throw ConfigError(at(v, path) + ": group key 'set' is an array of \"key=value\" strings");
+        for (const auto& e : *a) {
+          auto s = e.value_exact<std::string>();
+          if (!s) throw ConfigError(at(e, path) + ": group key 'set' is an array of \"key=value\" strings");
+          sets.push_back(*s);
+        }
+      } else {
+        throw ConfigError(at(v, path) + ": unknown group key '" + key + "' (name, config, set)");
+      }
+    }
+    if (name.empty()) throw ConfigError(at(gnode, path) + ": every [[group]] needs a name");
+    if (config.empty()) throw ConfigError(at(gnode, path) + ": group '" + name + "' needs a config");
+    if (std::find(plan.groups.begin(), plan.groups.end(), name) != plan.groups.end()) {
+      throw ConfigError(at(gnode, path) + ": group name '" + name + "' is used twice");
+    }
+    const std::string config_path = fs::path(config).is_absolute() ? config : (base / config).lexically_normal().string();
+    for (const auto& point : points) {
+      std::string label = name;
+      for (const auto& a : point) {
+        label += '-';
+        label += slug(a);
+      }
+      plan.groups.push_back(label);
+      // Check the configuration once per group and point, before anything runs.
+      auto all = sets;
+      all.insert(all.end(), point.begin(), point.end());
+      (void)Config::load(config_path, all);
+      for (std::int64_t seed : seeds) {
+        SweepRun r;
+        r.group = label;
+        r.config = config_path;
+        r.sets = all;
+        r.sets.push_back("seed=" + std::to_string(seed));
+        r.out_dir = (fs::path(out_dir) / label / ("seed" + std::to_string(seed))).string();
+        plan.runs.push_back(r);
+      }
+    }
+  }
+  return plan;
+}
+
+double quantile(std::vector<double> v, double q) {
+  v.erase(std::remove_if(v.begin(), v.end(), [](double x) { return !std::isfinite(x); }), v.end());
+  if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
+  std::sort(v.begin(), v.end());
+  const double pos = q * static_cast<double>(v.size() - 1);
+  const auto lo = static_cast<std::size_t>(std::floor(pos));
+  const auto hi = std::min(lo + 1, v.size() - 1);
+  return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
+}
+
+namespace {
+
+// The number a summary holds for a metric (NaN if none). Arrays: n_rfs sums, the per-trial
+// ones take the last trial; booleans count as 0/1.
+double metric_of(const nlohmann::json& s, const std::string& m) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  if (m == "first_trial_success") {
+    if (!s.contains("reached_goal") || !s.contains("trials")) return nan;
+    return s["reached_goal"].get<bool>() && s["trials"].get<int>() == 1 ? 1.0 : 0.0;
+  }
+  if (!s.contains(m) || s[m].is_null()) return nan;
+  const auto& v = s[m];
+  if (v.is_boolean()) return v.get<bool>() ? 1.0 : 0.0;
+  if (v.is_number()) return v.get<double>();
+  if (v.is_array() && !v.empty()) {
+    if (m == "n_rfs") {
+      double sum = 0;
+      for (const auto& x : v) sum += x.get<double>();
+      return sum;
+    }
+    const auto& last = v.back();
+    return last.is_number() ? last.get<double>() : nan;
+  }
+  return nan;
+}
+
+std::string fmt(double v) {
+  if (!std::isfinite(v)) return "";
+  std::ostringstream o;
+  o.precision(6);
+  o << v;
+  return o.str();
+}
+
+}  // namespace
+
+SweepTable tabulate(const SweepPlan& plan, const std::vector<nlohmann::json>& summaries) {
+  SweepTable t;
+  t.metrics = {"reached_goal", "first_trial_success", "trials", "samples_total", "samples_exploration", "setpoints",
+               "n_rfs", "nmse_all", "nmse_controlled", "exploration_in_x_-1_3", "samples_to_threshold",
+               "tracking_rmse", "nmse_task", "wall_seconds"};
+  for (const auto& g : plan.groups) {
+    SweepTable::Row row;
+    row.group = g;
+    std::vector<std::vector<double>> values(t.metrics.size());
+    for (std::size_t i = 0; i < plan.runs.size(); ++i) {
+      if (plan.runs[i].group != g) continue;
+      ++row.runs;
+      if (summaries[i].is_null()) continue;
+      ++row.complete;
+      for (std::size_t m = 0; m < t.metrics.size(); ++m) values[m].push_back(metric_of(summaries[i], t.metrics[m]));
+    }
+    for (const auto& v : values) {
+      row.median.push_back(quantile(v, 0.5));
+      row.q25.push_back(quantile(v, 0.25));
+      row.q75.push_back(quantile(v, 0.75));
+      row.n.push_back(static_cast<int>(std::count_if(v.begin(), v.end(), [](double x) { return std::isfinite(x); })));
+      double sum = 0;
+      for (double x : v)
+        if (std::isfinite(x)) sum += x;
+      row.mean.push_back(row.n.back() ? sum / row.n.back() : std::numeric_limits<double>::quiet_NaN());
+    }
+    t.rows.push_back(row);
+  }
+  return t;
+}
+
+std::string SweepTable::csv() const {
+  std::string out = "group,runs,complete,metric,n,median,q25,q75,mean\n";
+  for (const auto& r : rows)
+    for (std::size_t m = 0; m < metrics.size(); ++m) {
+      if (r.n[m] == 0) continue;
+      out += r.group + "," + std::to_string(r.runs) + "," + std::to_string(r.complete) + "," + metrics[m] + "," +
+             std::to_string(r.n[m]) + "," + fmt(r.median[m]) + "," + fmt(r.q25[m]) + "," + fmt(r.q75[m]) + "," + fmt(r.mean[m]) + "\n";
+    }
+  return out;
+}
+
+std::string SweepTable::markdown() const {
+  // one column per group, one row per metric: median [q25, q75]
+  std::string out = "| metric |";
+  for (const auto& r : rows) {
+    out += ' ';
+    out += r.group;
+    out += " (" + std::to_string(r.complete) + "/" + std::to_string(r.runs) + " runs) |";
+  }
+  out += "\n|---|";
+  for (std::size_t i = 0; i < rows.size(); ++i) out += "---|";
+  out += "\n";
+  for (std::size_t m = 0; m < metrics.size(); ++m) {
+    bool any = false;
+    for (const auto& r : rows) any |= r.n[m] > 0;
+    if (!any) continue;
+    out.append("| ").append(metrics[m]).append(" |");
+    for (const auto& r : rows) {
+      const bool fraction = metrics[m] == "reached_goal" || metrics[m] == "first_trial_success";
+      std::string cell;
+      if (fraction && r.n[m] > 0) {
+        cell = std::to_string(static_cast<int>(std::lround(r.mean[m] * r.n[m]))) + "/" + std::to_string(r.n[m]);
+      } else if (r.n[m] > 0) {
+        cell = fmt(r.median[m]) + " [" + fmt(r.q25[m]) + ", " + fmt(r.q75[m]) + "]";
+      }
+      out.append(" ").append(cell).append(" |");
+    }
+    out += "\n";
+  }
+  out += "\nmedian [interquartile range] over the runs of each group; reached_goal and first_trial_success count the runs.\n";
+  return out;
+}
+
+}  // namespace alm::experiment
