@@ -7,7 +7,8 @@ add_library(alm_test_support INTERFACE)
 target_include_directories(alm_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(alm_test_support INTERFACE
   ALM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
-  ALM_BINARY="$<TARGET_FILE:alm>")
+  ALM_BINARY="$<TARGET_FILE:alm>"
+  ALM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 function(alm_test name)
   add_executable(${name} ${ARGN})
@@ -31,6 +32,11 @@ function(alm_sim_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 alm_sim_test(sim_test sim_test.cpp)
+
+add_executable(experiment_test experiment_test.cpp)
+target_link_libraries(experiment_test PRIVATE alm::experiment alm_io GTest::gtest_main alm_warnings)
+target_compile_definitions(experiment_test PRIVATE ALM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(experiment_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 alm_sim_test(control_test control_test.cpp)
 
 add_test(NAME install_consumer

@@ -25,9 +25,11 @@ class Cli : public ::testing::Test {
   void TearDown() override { fs::remove_all(dir_); }
   std::string file(const std::string& n) const { return (dir_ / n).string(); }
 
-  Result run(const std::string& args) const {
+  Result run(const std::string& args) const { return run_raw(std::string(ALM_BINARY) + " " + args); }
+
+  Result run_raw(const std::string& command) const {
     const std::string err = file("stderr.txt");
-    const std::string cmd = std::string(ALM_BINARY) + " " + args + " 2>" + err;
+    const std::string cmd = command + " 2>" + err;
     Result r{};
     FILE* p = ::popen(cmd.c_str(), "r");
     std::array<char, 4096> buf{};
@@ -130,6 +132,33 @@ TEST_F(Cli, DemoReportsProgressAndTheFinalError) {
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("final: test nMSE"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("   4000 "), std::string::npos) << r.out;
+}
+
+TEST_F(Cli, RunWritesARunDirectoryAndSigintLeavesItIncomplete) {
+  const std::string configs = std::string(ALM_SOURCE_DIR) + "/configs/";
+  auto r = run("run " + configs + "particle.toml --out " + file("run1") + " --set seed=2");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(file("run1/summary.json")));
+  EXPECT_EQ(nlohmann::json::parse(r.out)["seed"].get<int>(), 2);
+
+  r = run("run " + configs + "particle.toml --out " + file("run2") + " --set theta=0");
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.err.find("error: --set theta: key 'theta' must be > 0"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(file("run2")));
+  r = run("run " + configs + "particle.toml --out " + file("run2") + " --set strategy=lazy");
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.err.find("strategy"), std::string::npos) << r.err;
+  r = run("run " + file("none.toml"));
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.err.find("none.toml"), std::string::npos) << r.err;
+
+  // SIGINT half a second into a long run (random flailing with a large budget)
+  r = run_raw("timeout --preserve-status -s INT 0.5 " + std::string(ALM_BINARY) + " run " + configs +
+              "arm2-random.toml --set arm.flail_budget=10000000 --set arm.nmse_threshold=1e-9 --out " + file("run3"));
+  EXPECT_EQ(r.code, 130) << r.err;
+  EXPECT_TRUE(fs::exists(file("run3/INCOMPLETE")));
+  EXPECT_FALSE(fs::exists(file("run3/summary.json")));
+  EXPECT_TRUE(fs::exists(file("run3/steps.csv")));  // what was done is kept
 }
 
 TEST_F(Cli, StreamsAreReproducible) {

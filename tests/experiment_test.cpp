@@ -1,0 +1,211 @@
+// Experiments: configurations are checked by key, runs are reproducible byte for byte, the run
+// directory tells finished from unfinished, and the particle experiment reproduces the thesis's
+// qualitative result.
+#include <alm/experiment/config.hpp>
+#include <alm/experiment/run.hpp>
+#include <alm/experiment/sweep.hpp>
+#include <alm/io/atomic_file.hpp>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <functional>
+
+namespace {
+
+using namespace alm::experiment;
+namespace fs = std::filesystem;
+
+const std::string kConfigs = std::string(ALM_SOURCE_DIR) + "/configs";
+
+class Experiment : public ::testing::Test {
+ protected:
+  fs::path dir_ = fs::temp_directory_path() / ("alm_experiment_test." + std::to_string(::getpid()));
+  void SetUp() override { fs::create_directories(dir_); }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string path(const std::string& n) const { return (dir_ / n).string(); }
+  std::string write(const std::string& name, const std::string& text) const {
+    alm::io::write_atomically(path(name), text);
+    return path(name);
+  }
+};
+
+std::string config_error(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+TEST_F(Experiment, BadConfigsNameTheKeyAndLine) {
+  const auto unknown = write("unknown.toml", "seed = 1\n\n[plant]\nmas = 2.0\n");
+  std::string m = config_error([&] { Config::load(unknown); });
+  EXPECT_NE(m.find("unknown.toml:4"), std::string::npos) << m;
+  EXPECT_NE(m.find("'plant.mas'"), std::string::npos) << m;
+  EXPECT_NE(m.find("plant.mass"), std::string::npos) << m;  // suggests the section's keys
+
+  m = config_error([&] { Config::load(write("type.toml", "theta = \"high\"\n")); });
+  EXPECT_NE(m.find("type.toml:1"), std::string::npos) << m;
+  EXPECT_NE(m.find("'theta' must be a number"), std::string::npos) << m;
+
+  m = config_error([&] { Config::load(write("theta.toml", "theta = 0.0\n")); });
+  EXPECT_NE(m.find("'theta' must be > 0"), std::string::npos) << m;
+  m = config_error([&] { Config::load(write("neg.toml", "theta = -1\n")); });
+  EXPECT_NE(m.find("'theta'"), std::string::npos) << m;
+
+  m = config_error([&] { Config::load(write("strategy.toml", "strategy = \"curious\"\n")); });
+  EXPECT_NE(m.find("'strategy' must be one of"), std::string::npos) << m;
+
+  m = config_error([&] { Config::load(write("lwpr.toml", "[lwpr]\ninit_D = -2\n")); });
+  EXPECT_NE(m.find("lwpr.toml:2"), std::string::npos) << m;
+  EXPECT_NE(m.find("init_D"), std::string::npos) << m;
+  m = config_error([&] { Config::load(write("lwpr2.toml", "[lwpr]\ninit_d = 2\n")); });
+  EXPECT_NE(m.find("'lwpr.init_d'"), std::string::npos) << m;
+
+  m = config_error([&] { Config::load(write("syntax.toml", "seed = = 1\n")); });
+  EXPECT_NE(m.find("syntax.toml:1"), std::string::npos) << m;
+  m = config_error([&] { Config::load(path("missing.toml")); });
+  EXPECT_NE(m.find("missing.toml"), std::string::npos) << m;
+
+  // A missing model file is found before anything is written.
+  const auto arm = write("arm.toml", "task = \"arm\"\nstrategy = \"pid_completion\"\n[plant]\nengine = \"mujoco\"\nmodel = \"nowhere.xml\"\n");
+  RunOptions o;
+  o.out_dir = path("arm_run");
+  m = config_error([&] { run(Config::load(arm), o); });
+  EXPECT_NE(m.find("plant.model"), std::string::npos) << m;
+  EXPECT_NE(m.find("does not exist"), std::string::npos) << m;
+  EXPECT_FALSE(fs::exists(path("arm_run")));
+
+  // --set: unknown keys and bad values, named
+  Config c;
+  m = config_error([&] { c.set("explore.cloud_siz=3"); });
+  EXPECT_NE(m.find("'explore.cloud_siz'"), std::string::npos) << m;
+  m = config_error([&] { c.set("max_trials=many"); });
+  EXPECT_NE(m.find("--set max_trials"), std::string::npos) << m;
+  m = config_error([&] { c.set("theta"); });
+  EXPECT_NE(m.find("key=value"), std::string::npos) << m;
+}
+
+TEST_F(Experiment, OverridesAndTheResolvedConfigReproduceTheRun) {
+  const Config c = Config::load(kConfigs + "/particle.toml", {"seed=7", "explore.cloud_size=50", "lwpr.init_alpha=20"});
+  EXPECT_EQ(c.integer("seed"), 7);
+  EXPECT_EQ(c.integer("explore.cloud_size"), 50);
+  EXPECT_EQ(c.origin("seed"), "--set seed");
+  EXPECT_NE(c.origin("theta").find("particle.toml:"), std::string::npos);
+  EXPECT_EQ(c.lwpr().at("init_alpha"), "20");
+  RunOptions a;
+  a.out_dir = path("a");
+  run(c, a);
+  // The run directory's config.toml alone repeats the run.
+  RunOptions b;
+  b.out_dir = path("b");
+  run(Config::load(path("a/config.toml")), b);
+  EXPECT_EQ(alm::io::read_file(path("a/steps.csv")), alm::io::read_file(path("b/steps.csv")));
+}
+
+// Issue 4, item 3: same config and seed, byte-identical steps.csv; different seeds differ.
+TEST_F(Experiment, SameSeedSameStepsDifferentSeedsDiffer) {
+  for (const char* name : {"particle.toml", "particle-random.toml"}) {
+    std::vector<std::string> steps;
+    for (const char* seed : {"seed=3", "seed=3", "seed=4"}) {
+      RunOptions o;
+      o.out_dir = path(std::string(name) + "." + std::to_string(steps.size()));
+      run(Config::load(kConfigs + "/" + name, {seed}), o);
+      steps.push_back(alm::io::read_file(o.out_dir + "/steps.csv"));
+    }
+    EXPECT_EQ(steps[0], steps[1]) << name;
+    EXPECT_NE(steps[0], steps[2]) << name;
+  }
+  // the arm too, on a short movement
+  std::vector<std::string> steps;
+  for (const char* seed : {"seed=2", "seed=2", "seed=5"}) {
+    RunOptions o;
+    o.out_dir = path("arm." + std::to_string(steps.size()));
+    run(Config::load(kConfigs + "/arm2.toml", {seed, "max_trials=2", "arm.durations=[0.3, 0.3]"}), o);
+    steps.push_back(alm::io::read_file(o.out_dir + "/steps.csv"));
+  }
+  EXPECT_EQ(steps[0], steps[1]);
+  EXPECT_NE(steps[0], steps[2]);
+}
+
+TEST_F(Experiment, RunDirectoryHoldsEveryOutputAndRefusesToMix) {
+  RunOptions o;
+  o.out_dir = path("run");
+  const auto r = run(Config::load(kConfigs + "/particle.toml"), o);
+  ASSERT_TRUE(r.complete);
+  for (const char* f : {"config.toml", "steps.csv", "trials.csv", "summary.json", "model.alm"}) {
+    EXPECT_TRUE(fs::exists(path(std::string("run/") + f))) << f;
+  }
+  EXPECT_FALSE(fs::exists(path("run/INCOMPLETE")));
+  for (const char* key : {"reached_goal", "trials", "samples_total", "samples_exploration", "setpoints", "n_rfs",
+                          "nmse_all", "nmse_controlled", "wall_seconds"}) {
+    EXPECT_TRUE(r.summary.contains(key)) << key;
+  }
+  const std::string header = alm::io::read_file(path("run/steps.csv")).substr(0, 200);
+  EXPECT_EQ(header.rfind("step,trial,time,q0,qd0,qdd_desired0,qdd_observed0,tau0,tau_predicted0,conf0,mode,setpoint,rfs\n", 0), 0u);
+  // counts add up
+  EXPECT_EQ(r.summary["samples_total"].get<long>(),
+            r.summary["samples_initial"].get<long>() + r.summary["samples_controlled"].get<long>() +
+                r.summary["samples_exploration"].get<long>());
+  // a second run into the same directory is refused
+  EXPECT_THROW(run(Config::load(kConfigs + "/particle.toml"), o), std::runtime_error);
+}
+
+TEST_F(Experiment, AnInterruptedRunIsMarkedIncomplete) {
+  std::atomic<bool> stop{true};  // as if SIGINT arrived before the first step
+  RunOptions o;
+  o.out_dir = path("stopped");
+  o.stop = &stop;
+  const auto r = run(Config::load(kConfigs + "/particle.toml"), o);
+  EXPECT_FALSE(r.complete);
+  EXPECT_TRUE(fs::exists(path("stopped/INCOMPLETE")));
+  EXPECT_FALSE(fs::exists(path("stopped/summary.json")));
+  EXPECT_NE(alm::io::read_file(path("stopped/INCOMPLETE")).find("interrupted"), std::string::npos);
+}
+
+// Issue 4, item 1: over 10 seeds the active controller reaches the goal in one trial in at
+// least 8, exploring mostly where the surface is most nonlinear, x in [-1, 3].
+TEST_F(Experiment, ParticleReproducesTheThesisQualitatively) {
+  int first_trial = 0;
+  std::vector<double> in_region, random_trials;
+  for (int seed = 1; seed <= 10; ++seed) {
+    RunOptions o;
+    o.out_dir = path("p" + std::to_string(seed));
+    const auto r = run(Config::load(kConfigs + "/particle.toml", {"seed=" + std::to_string(seed)}), o);
+    first_trial += r.summary["reached_goal"].get<bool>() && r.summary["trials"].get<int>() == 1;
+    in_region.push_back(r.summary["exploration_in_x_-1_3"].get<double>());
+    RunOptions b;
+    b.out_dir = path("r" + std::to_string(seed));
+    const auto rr = run(Config::load(kConfigs + "/particle-random.toml", {"seed=" + std::to_string(seed)}), b);
+    random_trials.push_back(rr.summary["trials"].get<double>());
+  }
+  EXPECT_GE(first_trial, 8);
+  EXPECT_GE(quantile(in_region, 0.5), 0.8);
+  EXPECT_GT(quantile(random_trials, 0.5), 1.0);  // the baseline needs more trials
+}
+
+TEST_F(Experiment, SweepPlansTheGridAndTabulatesMediansAndQuartiles) {
+  const auto sweep = write("s.toml",
+                           "seeds = 3\n[[group]]\nname = \"a\"\nconfig = \"" + kConfigs +
+                               "/particle.toml\"\n[grid]\n\"explore.cloud_size\" = [50, 100]\n");
+  const auto plan = plan_sweep(sweep, path("sw"));
+  ASSERT_EQ(plan.runs.size(), 6u);
+  ASSERT_EQ(plan.groups.size(), 2u);
+  EXPECT_EQ(plan.runs[0].sets.back(), "seed=1");
+  std::vector<nlohmann::json> summaries;
+  for (int i = 0; i < 6; ++i) summaries.push_back({{"trials", i + 1}, {"reached_goal", i % 2 == 0}});
+  const auto t = tabulate(plan, summaries);
+  ASSERT_EQ(t.rows.size(), 2u);
+  const auto m = std::find(t.metrics.begin(), t.metrics.end(), "trials") - t.metrics.begin();
+  EXPECT_DOUBLE_EQ(t.rows[0].median[static_cast<std::size_t>(m)], 2.0);  // of 1, 2, 3
+  EXPECT_DOUBLE_EQ(t.rows[0].q25[static_cast<std::size_t>(m)], 1.5);
+  EXPECT_DOUBLE_EQ(t.rows[1].q75[static_cast<std::size_t>(m)], 5.5);  // of 4, 5, 6
+  EXPECT_NE(t.markdown().find("| reached_goal | 2/3 | 1/3 |"), std::string::npos) << t.markdown();
+  EXPECT_NE(config_error([&] { plan_sweep(write("bad.toml", "seeds = 2\nfoo = 1\n"), path("x")); }).find("'foo'"), std::string::npos);
+  EXPECT_NE(config_error([&] { plan_sweep(write("nogroup.toml", "seeds = 2\n"), path("x")); }).find("[[group]]"), std::string::npos);
+}
+
+}  // namespace
