@@ -57,8 +57,10 @@ int main(int argc, char** argv) {
   alm::app::SweepCommand sweep;
   auto* sweep_cmd = app.add_subcommand("sweep", "run a grid of experiments (seeds x groups x keys) and tabulate them");
   sweep_cmd->add_option("sweep", sweep.sweep, "sweep file (sweeps/*.toml)")->required();
-  sweep_cmd->add_option("--out", sweep.out, "output directory (default: sweeps/<name>)");
+  sweep_cmd->add_option("--out", sweep.out, "output directory (default: results/<name>)");
   sweep_cmd->add_option("--jobs", sweep.jobs, "parallel runs (default: one per core)");
+
+  auto* keys_cmd = app.add_subcommand("config-keys", "list every configuration key (Markdown)");
 
   try {
     app.parse(argc, argv);
@@ -77,6 +79,13 @@ int main(int argc, char** argv) {
     if (*stream_cmd) return alm::app::lwpr_stream(stream);
     if (*run_cmd) return alm::app::run_experiment(run);
     if (*sweep_cmd) return alm::app::run_sweep(sweep);
+    if (*keys_cmd) {
+      std::printf("| key | type | default | meaning |\n|---|---|---|---|\n");
+      for (const auto& k : alm::experiment::documented_keys()) {
+        std::printf("| `%s` | %s | `%s` | %s |\n", k.key.c_str(), k.type.c_str(), k.default_value.c_str(), k.help.c_str());
+      }
+      return 0;
+    }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return 1;

@@ -83,7 +83,7 @@ pid_t start_run(const experiment::SweepRun& r) {
 }  // namespace
 
 int run_sweep(const SweepCommand& o) {
-  std::string out = o.out.empty() ? "sweeps/" + std::filesystem::path(o.sweep).stem().string() : o.out;
+  std::string out = o.out.empty() ? "results/" + std::filesystem::path(o.sweep).stem().string() : o.out;
   const auto plan = experiment::plan_sweep(o.sweep, out);
   const int jobs = o.jobs > 0 ? o.jobs : std::max(1u, std::thread::hardware_concurrency());
   std::signal(SIGINT, on_signal);

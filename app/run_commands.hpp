@@ -21,7 +21,7 @@ namespace alm::app {
 
 struct SweepCommand {
   std::string sweep;
-  std::string out;  ///< empty: sweeps/<sweep name>
+  std::string out;  ///< empty: results/<sweep name>
   int jobs = 0;     ///< 0: one per core
 };
 

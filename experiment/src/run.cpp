@@ -59,6 +59,9 @@ nlohmann::ordered_json summary_of(const Session& s, double wall_seconds) {
   j["final_q"] = std::vector<double>(q.data(), q.data() + q.size());
   j["final_qd"] = std::vector<double>(qd.data(), qd.data() + qd.size());
   j["wall_seconds"] = wall_seconds;
+  const double simulated = static_cast<double>(s.samples_total()) * s.dt;
+  j["simulated_seconds"] = simulated;
+  j["x_realtime"] = wall_seconds > 0 ? number(simulated / wall_seconds) : nullptr;
   j["complete"] = true;
   return j;
 }
