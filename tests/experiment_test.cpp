@@ -187,6 +187,52 @@ TEST_F(Experiment, ParticleReproducesTheThesisQualitatively) {
   EXPECT_GT(quantile(random_trials, 0.5), 1.0);  // the baseline needs more trials
 }
 
+// Every exploration variant finishes the particle task; pure exploitation mostly does not.
+TEST_F(Experiment, StrategyVariantsOfTheParticleTask) {
+  for (const char* variant : {"explore.return=pid", "explore.until_confident=true", "confidence=interval"}) {
+    RunOptions o;
+    o.out_dir = path(std::string("v_") + variant);
+    const auto r = run(Config::load(kConfigs + "/particle.toml", {variant}), o);
+    EXPECT_TRUE(r.summary["reached_goal"].get<bool>()) << variant;
+    EXPECT_GT(r.summary["samples_exploration"].get<long>(), 0) << variant;
+  }
+  int reached = 0;
+  for (int seed = 1; seed <= 5; ++seed) {
+    RunOptions o;
+    o.out_dir = path("none" + std::to_string(seed));
+    const auto r = run(Config::load(kConfigs + "/particle.toml", {"strategy=none", "seed=" + std::to_string(seed)}), o);
+    EXPECT_EQ(r.summary["samples_exploration"].get<long>(), 0);
+    reached += r.summary["reached_goal"].get<bool>();
+  }
+  EXPECT_LE(reached, 2) << "pure exploitation should mostly overshoot or get stuck";
+  // the particle does not do pid_completion, the arm no setpoint clouds
+  RunOptions o;
+  o.out_dir = path("wrong");
+  EXPECT_NE(config_error([&] { run(Config::load(kConfigs + "/particle.toml", {"strategy=pid_completion"}), o); }).find("strategy"),
+            std::string::npos);
+  EXPECT_NE(config_error([&] { run(Config::load(kConfigs + "/arm2.toml", {"strategy=setpoint_cloud"}), o); }).find("strategy"),
+            std::string::npos);
+}
+
+// Issue 4, item 2 (a quick form; the 10-seed comparison is scripts/run's): on the arm, PID
+// completion reaches the movement's nMSE threshold, random flailing with three times its
+// samples does not.
+TEST_F(Experiment, ArmActiveExplorationNeedsFewerSamplesThanFlailing) {
+  for (int seed = 1; seed <= 2; ++seed) {
+    RunOptions a;
+    a.out_dir = path("arm_active" + std::to_string(seed));
+    const auto ra = run(Config::load(kConfigs + "/arm2.toml", {"seed=" + std::to_string(seed)}), a);
+    ASSERT_TRUE(ra.summary["reached_goal"].get<bool>()) << seed;
+    const long needed = ra.summary["samples_to_threshold"].get<long>();
+    RunOptions b;
+    b.out_dir = path("arm_random" + std::to_string(seed));
+    const auto rb = run(Config::load(kConfigs + "/arm2-random.toml",
+                                     {"seed=" + std::to_string(seed), "arm.flail_budget=" + std::to_string(3 * needed)}),
+                        b);
+    EXPECT_TRUE(rb.summary["samples_to_threshold"].is_null()) << "seed " << seed << ": flailing reached it within 3x";
+  }
+}
+
 TEST_F(Experiment, SweepPlansTheGridAndTabulatesMediansAndQuartiles) {
   const auto sweep = write("s.toml",
                            "seeds = 3\n[[group]]\nname = \"a\"\nconfig = \"" + kConfigs +
