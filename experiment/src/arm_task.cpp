@@ -13,6 +13,8 @@
 // strategy = none: always trust the model.
 #include "session.hpp"
 
+#include "nmse.hpp"
+
 #include <alm/control/min_jerk.hpp>
 
 #include <cmath>
@@ -30,24 +32,12 @@ std::vector<control::TrajectoryPoint> movement(const Config& c, double dt) {
 
 // nMSE (eq. 5.2) of the model against the truth on the movement's desired states.
 double nmse_on(const Session& s, const std::vector<control::TrajectoryPoint>& traj) {
-  const int n = s.plant->dof();
   std::vector<Eigen::VectorXd> truth, pred;
   for (const auto& p : traj) {
     truth.push_back(s.plant->inverse_dynamics(p.q, p.qd, p.qdd));
     pred.push_back(s.predict(p.q, p.qd, p.qdd).tau);
   }
-  double total = 0;
-  for (int d = 0; d < n; ++d) {
-    double mean = 0, var = 0, sse = 0;
-    for (const auto& t : truth) mean += t[d];
-    mean /= static_cast<double>(truth.size());
-    for (std::size_t i = 0; i < truth.size(); ++i) {
-      var += (truth[i][d] - mean) * (truth[i][d] - mean);
-      sse += (truth[i][d] - pred[i][d]) * (truth[i][d] - pred[i][d]);
-    }
-    total += sse / var;
-  }
-  return total / n;
+  return nmse(truth, pred);
 }
 
 }  // namespace

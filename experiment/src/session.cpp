@@ -1,5 +1,7 @@
 #include "session.hpp"
 
+#include "nmse.hpp"
+
 #include <alm/sim/mujoco_plant.hpp>
 #include <alm/sim/ode_arm.hpp>
 #include <alm/sim/particle.hpp>
@@ -192,19 +194,7 @@ double Session::nmse_visited(bool controlled_only) const {
     truth.push_back(plant->inverse_dynamics(s.x.head(n), s.x.segment(n, n), s.x.tail(n)));
     pred.push_back(model.predict(s.x).y);
   }
-  if (truth.size() < 2) return std::numeric_limits<double>::quiet_NaN();
-  double total = 0;
-  for (int d = 0; d < n; ++d) {
-    double mean = 0, var = 0, sse = 0;
-    for (const auto& t : truth) mean += t[d];
-    mean /= static_cast<double>(truth.size());
-    for (std::size_t i = 0; i < truth.size(); ++i) {
-      var += (truth[i][d] - mean) * (truth[i][d] - mean);
-      sse += (truth[i][d] - pred[i][d]) * (truth[i][d] - pred[i][d]);
-    }
-    total += var > 0 ? sse / var : std::numeric_limits<double>::quiet_NaN();
-  }
-  return total / n;
+  return nmse(truth, pred);
 }
 
 double Session::exploring_fraction_in(double lo, double hi) const {

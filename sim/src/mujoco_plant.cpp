@@ -162,11 +162,8 @@ void MujocoPlant::do_step(const Eigen::VectorXd& tau, double dt) {
   }
 }
 
-Eigen::VectorXd MujocoPlant::inverse_dynamics(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+Eigen::VectorXd MujocoPlant::compute_inverse_dynamics(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
                                               const Eigen::VectorXd& qdd) const {
-  check_vector("inverse_dynamics: q", q, dof_);
-  check_vector("inverse_dynamics: qd", qd, dof_);
-  check_vector("inverse_dynamics: qdd", qdd, dof_);
   for (int a = 0; a < dof_; ++a) {  // every joint has a motor, so this sets the whole state
     const auto k = static_cast<std::size_t>(a);
     scratch_->qpos[qpos_adr_[k]] = q[a];

@@ -99,11 +99,8 @@ void OdeArm::do_step(const Eigen::VectorXd& tau, double dt) {
   for (int i = 0; i < 2; ++i) q_[i] += wrap(measured[i] - q_[i]);  // unwrap: joints turn freely
 }
 
-Eigen::VectorXd OdeArm::inverse_dynamics(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+Eigen::VectorXd OdeArm::compute_inverse_dynamics(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
                                          const Eigen::VectorXd& qdd) const {
-  check_vector("inverse_dynamics: q", q, 2);
-  check_vector("inverse_dynamics: qd", qd, 2);
-  check_vector("inverse_dynamics: qdd", qdd, 2);
   return model_.inverse_dynamics(q, qd, qdd);
 }
 

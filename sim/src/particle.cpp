@@ -26,11 +26,8 @@ double Particle::acceleration(double x, double v, double u) const {
   return (-surface_.slope(x) - p_.drag * v + u) / p_.mass;
 }
 
-Eigen::VectorXd Particle::inverse_dynamics(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+Eigen::VectorXd Particle::compute_inverse_dynamics(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
                                            const Eigen::VectorXd& qdd) const {
-  check_vector("inverse_dynamics: q", q, 1);
-  check_vector("inverse_dynamics: qd", qd, 1);
-  check_vector("inverse_dynamics: qdd", qdd, 1);
   return Eigen::VectorXd::Constant(1, p_.mass * qdd[0] + surface_.slope(q[0]) + p_.drag * qd[0]);  // eq. 5.1
 }
 

@@ -18,6 +18,14 @@ void check_vector(const std::string& what, const Eigen::VectorXd& v, int size) {
   }
 }
 
+Eigen::VectorXd Plant::inverse_dynamics(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                                        const Eigen::VectorXd& qdd) const {
+  check_vector("inverse_dynamics: q", q, dof());
+  check_vector("inverse_dynamics: qd", qd, dof());
+  check_vector("inverse_dynamics: qdd", qdd, dof());
+  return compute_inverse_dynamics(q, qd, qdd);
+}
+
 void Plant::init_common() {
   observed_qdd_ = Eigen::VectorXd::Zero(dof());
   applied_tau_ = Eigen::VectorXd::Zero(dof());

@@ -69,11 +69,8 @@ Eigen::Vector2d TwoLinkArm::hand(const Eigen::Vector2d& q) const {
 
 AnalyticArm::AnalyticArm(const ArmParams& p, Integrator integrator) : arm_(p), integrator_(integrator) { init_common(); }
 
-Eigen::VectorXd AnalyticArm::inverse_dynamics(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+Eigen::VectorXd AnalyticArm::compute_inverse_dynamics(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
                                               const Eigen::VectorXd& qdd) const {
-  check_vector("inverse_dynamics: q", q, 2);
-  check_vector("inverse_dynamics: qd", qd, 2);
-  check_vector("inverse_dynamics: qdd", qdd, 2);
   return arm_.inverse_dynamics(q, qd, qdd);
 }
 

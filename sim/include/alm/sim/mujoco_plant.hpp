@@ -36,9 +36,6 @@ class MujocoPlant final : public Plant {
   Eigen::VectorXd q() const override;
   Eigen::VectorXd qd() const override;
   Eigen::VectorXd torque_limit() const override { return limit_; }
-  /// mj_inverse at (q, qd, qdd). Not thread-safe (uses one scratch mjData).
-  Eigen::VectorXd inverse_dynamics(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
-                                   const Eigen::VectorXd& qdd) const override;
 
   /// The model's default time step, s.
   double model_timestep() const;
@@ -49,6 +46,9 @@ class MujocoPlant final : public Plant {
   const mjData_* data() const { return d_; }
 
  protected:
+  /// mj_inverse at (q, qd, qdd). Not thread-safe (uses one scratch mjData).
+  Eigen::VectorXd compute_inverse_dynamics(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                                           const Eigen::VectorXd& qdd) const override;
   void do_step(const Eigen::VectorXd& tau, double dt) override;
   void do_set_state(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) override;
   std::string step_problem() const override { return problem_; }

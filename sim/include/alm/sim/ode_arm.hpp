@@ -22,12 +22,12 @@ class OdeArm final : public Plant {
   Eigen::VectorXd q() const override { return q_; }
   Eigen::VectorXd qd() const override;
   Eigen::VectorXd torque_limit() const override { return model_.params().max_torque; }
-  /// The closed form of the same arm (ODE has no inverse dynamics).
-  Eigen::VectorXd inverse_dynamics(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
-                                   const Eigen::VectorXd& qdd) const override;
   const TwoLinkArm& model() const { return model_; }
 
  protected:
+  /// The closed form of the same arm (ODE has no inverse dynamics).
+  Eigen::VectorXd compute_inverse_dynamics(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                                           const Eigen::VectorXd& qdd) const override;
   void do_step(const Eigen::VectorXd& tau, double dt) override;
   void do_set_state(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) override;
   Eigen::VectorXd initial_q() const override { return model_.params().q0; }

@@ -33,8 +33,6 @@ class Particle final : public Plant {
   Eigen::VectorXd q() const override { return Eigen::VectorXd::Constant(1, x_); }
   Eigen::VectorXd qd() const override { return Eigen::VectorXd::Constant(1, v_); }
   Eigen::VectorXd torque_limit() const override { return Eigen::VectorXd::Constant(1, p_.max_thrust); }
-  Eigen::VectorXd inverse_dynamics(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
-                                   const Eigen::VectorXd& qdd) const override;
 
   /// Forward dynamics, eq. 4.6: xddot for thrust u at (x, xdot).
   double acceleration(double x, double v, double u) const;
@@ -42,6 +40,8 @@ class Particle final : public Plant {
   const ParticleParams& params() const { return p_; }
 
  protected:
+  Eigen::VectorXd compute_inverse_dynamics(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                                           const Eigen::VectorXd& qdd) const override;
   void do_step(const Eigen::VectorXd& tau, double dt) override;
   void do_set_state(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) override;
   Eigen::VectorXd initial_q() const override { return Eigen::VectorXd::Constant(1, p_.x0); }

@@ -48,11 +48,14 @@ class Plant {
   /// Puts the plant at (q, qd), keeping the time. Throws Error for wrong sizes or non-finite values.
   void set_state(const Eigen::VectorXd& q, const Eigen::VectorXd& qd);
 
-  /// tau such that the plant at (q, qd) accelerates with qdd (each of size dof).
-  virtual Eigen::VectorXd inverse_dynamics(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
-                                           const Eigen::VectorXd& qdd) const = 0;
+  /// tau such that the plant at (q, qd) accelerates with qdd (each of size dof). Throws Error
+  /// for wrong sizes or non-finite values.
+  Eigen::VectorXd inverse_dynamics(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, const Eigen::VectorXd& qdd) const;
 
  protected:
+  /// The inverse dynamics for already validated arguments.
+  virtual Eigen::VectorXd compute_inverse_dynamics(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                                                   const Eigen::VectorXd& qdd) const = 0;
   /// Integrates one step with an already validated and saturated tau.
   virtual void do_step(const Eigen::VectorXd& tau, double dt) = 0;
   /// Writes the state; called with validated sizes and values.

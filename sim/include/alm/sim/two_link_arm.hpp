@@ -67,11 +67,11 @@ class AnalyticArm final : public Plant {
   Eigen::VectorXd q() const override { return q_; }
   Eigen::VectorXd qd() const override { return qd_; }
   Eigen::VectorXd torque_limit() const override { return arm_.params().max_torque; }
-  Eigen::VectorXd inverse_dynamics(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
-                                   const Eigen::VectorXd& qdd) const override;
   const TwoLinkArm& model() const { return arm_; }
 
  protected:
+  Eigen::VectorXd compute_inverse_dynamics(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                                           const Eigen::VectorXd& qdd) const override;
   void do_step(const Eigen::VectorXd& tau, double dt) override;
   void do_set_state(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) override;
   Eigen::VectorXd initial_q() const override { return arm_.params().q0; }
