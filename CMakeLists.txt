@@ -24,6 +24,7 @@ add_subdirectory(lwpr)
 add_subdirectory(sim)
 add_subdirectory(control)
 add_subdirectory(experiment)
+add_subdirectory(viewer)
 
 if(ALM_BUILD_APP)
   add_subdirectory(app)

@@ -2,6 +2,8 @@
 #include "lwpr_commands.hpp"
 #include "run_commands.hpp"
 
+#include <alm/viewer/view.hpp>
+
 #include <alm/experiment/config.hpp>
 
 #include <alm/lwpr.hpp>
@@ -11,6 +13,7 @@
 
 #include <cstdio>
 #include <exception>
+#include <filesystem>
 
 int main(int argc, char** argv) {
   CLI::App app{"ALM: active learning in motor control"};
@@ -62,6 +65,18 @@ int main(int argc, char** argv) {
 
   auto* keys_cmd = app.add_subcommand("config-keys", "list every configuration key (Markdown)");
 
+  std::string view_config, view_out, view_shot;
+  std::vector<std::string> view_sets;
+  double view_speed = 1.0, view_after = 0.0, view_close = 0.0;
+  auto* view_cmd = app.add_subcommand("view", "run an experiment in a live window");
+  view_cmd->add_option("config", view_config, "configuration file")->required();
+  view_cmd->add_option("--set", view_sets, "override a key: section.key=value (repeatable)");
+  view_cmd->add_option("--out", view_out, "run directory (default: runs/<config>-seed<seed>-view)");
+  view_cmd->add_option("--speed", view_speed, "simulated seconds per second (0: as fast as possible)")->capture_default_str();
+  view_cmd->add_option("--screenshot", view_shot, "write a PNG of the window at --after, finish the run, exit");
+  view_cmd->add_option("--after", view_after, "simulated time of the screenshot, s")->capture_default_str();
+  view_cmd->add_option("--close-after", view_close, "close the window after this many seconds (for tests and demos)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -79,6 +94,14 @@ int main(int argc, char** argv) {
     if (*stream_cmd) return alm::app::lwpr_stream(stream);
     if (*run_cmd) return alm::app::run_experiment(run);
     if (*sweep_cmd) return alm::app::run_sweep(sweep);
+    if (*view_cmd) {
+      alm::viewer::ViewOptions vo{alm::experiment::Config::load(view_config, view_sets), view_out, view_speed, view_shot, view_after,
+                                  view_close};
+      if (vo.out_dir.empty()) {
+        vo.out_dir = "runs/" + std::filesystem::path(view_config).stem().string() + "-seed" + std::to_string(vo.config.integer("seed")) + "-view";
+      }
+      return alm::viewer::view(vo);
+    }
     if (*keys_cmd) {
       std::printf("| key | type | default | meaning |\n|---|---|---|---|\n");
       for (const auto& k : alm::experiment::documented_keys()) {

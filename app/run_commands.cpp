@@ -28,6 +28,7 @@ int run_experiment(const RunCommand& o) {
   experiment::RunOptions ro;
   ro.out_dir = out;
   ro.stop = &g_stop;
+  ro.progress = [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); };
   const auto r = experiment::run(config, ro);
   if (!r.complete) {
     std::fprintf(stderr, "interrupted: %s is marked INCOMPLETE\n", out.c_str());

@@ -33,6 +33,12 @@ function(alm_sim_test name)
 endfunction()
 alm_sim_test(sim_test sim_test.cpp)
 
+add_executable(viewer_test viewer_test.cpp)
+target_link_libraries(viewer_test PRIVATE alm_io alm_test_support GTest::gtest_main stb)
+target_include_directories(viewer_test PRIVATE /usr/include/stb)
+gtest_discover_tests(viewer_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS gui TIMEOUT 300)
+add_dependencies(viewer_test alm)
+
 add_executable(experiment_test experiment_test.cpp)
 target_link_libraries(experiment_test PRIVATE alm::experiment alm_io GTest::gtest_main alm_warnings)
 target_compile_definitions(experiment_test PRIVATE ALM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

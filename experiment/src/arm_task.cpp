@@ -95,7 +95,7 @@ void run_arm(Session& s) {
     rec.exploring = flailed;
     rec.initial = s.samples(Mode::initial);
     rec.steps = rec.exploring + rec.initial;
-    s.trials.push_back(rec);
+    s.trial_done(rec);
   }
 
   const int first = strategy == "random" ? 2 : 1;
@@ -137,7 +137,7 @@ void run_arm(Session& s) {
     rec.reached = rec.nmse_task < threshold;
     rec.end = rec.reached ? "tracked" : "continue";
     if (rec.reached && s.samples_to_threshold < 0) s.samples_to_threshold = s.samples_total();
-    s.trials.push_back(rec);
+    s.trial_done(rec);
     if (rec.reached) break;
   }
 }

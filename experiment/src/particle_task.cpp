@@ -167,7 +167,7 @@ void run_particle(Session& s) {
     rec.exploring = s.samples(Mode::exploring) - before[2];
     rec.steps = rec.initial + rec.controlled + rec.exploring;
     rec.setpoints = s.setpoints - setpoints_before;
-    s.trials.push_back(rec);
+    s.trial_done(rec);
     if (rec.reached) break;
   }
 }

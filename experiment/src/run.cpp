@@ -91,7 +91,7 @@ RunResult run(const Config& config, const RunOptions& o) {
   io::write_atomically(file("INCOMPLETE"), "running\n");
   io::write_atomically(file("config.toml"), config.to_toml());
 
-  Session s(config, std::move(plant), o.stop);
+  Session s(config, std::move(plant), o);
   bool interrupted = false;
   auto write_records = [&] {
     io::write_atomically(file("steps.csv"), s.steps_csv());

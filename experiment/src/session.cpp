@@ -102,13 +102,15 @@ lwpr::Params learner_params(const Config& c, int dof) {
   return p;
 }
 
-Session::Session(const Config& c, std::unique_ptr<sim::Plant> p, const std::atomic<bool>* stop)
+Session::Session(const Config& c, std::unique_ptr<sim::Plant> p, const RunOptions& options)
     : config(c),
+      progress(options.progress),
       plant(std::move(p)),
       model(learner_params(c, plant->dof())),
       rng(static_cast<std::uint64_t>(c.integer("seed"))),
       dt(c.number("dt")),
-      stop_(stop) {
+      stop_(options.stop),
+      on_step_(options.on_step) {
   const int n = plant->dof();
   rows_ = "step,trial,time";
   auto cols = [&](const char* name) {
@@ -178,6 +180,33 @@ void Session::act(const Eigen::VectorXd& tau, Mode mode, const Eigen::VectorXd& 
   r += ',';
   r += std::to_string(total_fields());
   r += '\n';
+  if (on_step_) {
+    StepRecord rec;
+    rec.step = step_ - 1;
+    rec.trial = trial;
+    rec.time = plant->time();
+    rec.q = q;
+    rec.qd = qd;
+    rec.qdd_desired = qdd_desired.size() == n ? qdd_desired : nan;
+    rec.qdd_observed = a;
+    rec.tau = applied;
+    rec.tau_predicted = p ? p->tau : nan;
+    rec.conf = p ? p->conf : nan;
+    rec.mode = mode_name(mode);
+    rec.setpoint = mode == Mode::exploring ? setpoint : -1;
+    rec.rfs = total_fields();
+    rec.model = &model;
+    rec.plant = plant.get();
+    on_step_(rec);
+  }
+}
+
+void Session::trial_done(const TrialRecord& t) {
+  trials.push_back(t);
+  if (progress) {
+    progress("trial " + std::to_string(t.trial) + ": " + t.end + ", " + std::to_string(t.steps) + " samples (" +
+             std::to_string(t.exploring) + " exploring), " + std::to_string(total_fields()) + " fields");
+  }
 }
 
 int Session::total_fields() const {

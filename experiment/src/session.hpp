@@ -3,6 +3,7 @@
 #pragma once
 
 #include "alm/experiment/config.hpp"
+#include "alm/experiment/run.hpp"
 #include "random.hpp"
 
 #include <alm/lwpr.hpp>
@@ -37,9 +38,10 @@ struct Prediction {
 
 class Session {
  public:
-  Session(const Config& c, std::unique_ptr<sim::Plant> plant, const std::atomic<bool>* stop);
+  Session(const Config& c, std::unique_ptr<sim::Plant> plant, const RunOptions& options);
 
   const Config& config;
+  std::function<void(const std::string&)> progress;
   std::unique_ptr<sim::Plant> plant;
   lwpr::Model model;
   Random rng;
@@ -72,6 +74,8 @@ class Session {
   /// The fraction of exploring samples whose first coordinate lies in [lo, hi].
   double exploring_fraction_in(double lo, double hi) const;
 
+  /// Reports a finished trial to the run's progress callback.
+  void trial_done(const TrialRecord& t);
   std::string steps_csv() const;
   std::string trials_csv() const;
 
@@ -83,14 +87,13 @@ class Session {
     Mode mode;
   };
   const std::atomic<bool>* stop_;
+  std::function<void(const StepRecord&)> on_step_;
   std::vector<Sample> samples_;
   std::string rows_;
   long counts_[3] = {0, 0, 0};
   long step_ = 0;
 };
 
-/// The plant the configuration describes (plant.engine).
-std::unique_ptr<sim::Plant> make_plant(const Config& c);
 /// The learner's parameters for a plant with `dof` joints: inputs (q, qd, qdd), outputs tau.
 lwpr::Params learner_params(const Config& c, int dof);
 

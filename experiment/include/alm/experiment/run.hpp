@@ -12,24 +12,49 @@
 
 #include "alm/experiment/config.hpp"
 
+#include <alm/lwpr.hpp>
+#include <alm/sim/plant.hpp>
+
+#include <Eigen/Core>
+
 #include <nlohmann/json.hpp>
 
 #include <atomic>
 #include <functional>
+#include <memory>
 #include <string>
 
 namespace alm::experiment {
 
+/// One control step as it was recorded (steps.csv's row), for observers such as the viewer.
+struct StepRecord {
+  long step = 0;
+  int trial = 0;
+  double time = 0;                 ///< simulated s
+  Eigen::VectorXd q, qd, qdd_desired, qdd_observed, tau, tau_predicted, conf;  ///< (dof); NaN where none
+  const char* mode = "";           ///< initial, controlled, exploring
+  int setpoint = -1;
+  int rfs = 0;
+  const lwpr::Model* model = nullptr;  ///< the learner after this step: valid during the call only
+  const sim::Plant* plant = nullptr;   ///< the plant after this step: valid during the call only
+};
+
 struct RunOptions {
   std::string out_dir;
-  const std::atomic<bool>* stop = nullptr;          ///< set from a signal handler to interrupt
-  std::function<void(const std::string&)> progress;  ///< one line per trial, may be empty
+  const std::atomic<bool>* stop = nullptr;  ///< set (from a signal handler, a window) to interrupt
+  /// Called after every step, on the run's thread. It only observes; it may block (a viewer
+  /// pausing or pacing the run) without changing what the run computes.
+  std::function<void(const StepRecord&)> on_step;
+  std::function<void(const std::string&)> progress;  ///< one line per finished trial, may be empty
 };
 
 struct RunResult {
   bool complete = false;        ///< false: interrupted (summary.json not written)
   nlohmann::ordered_json summary;
 };
+
+/// The plant a configuration describes (plant.engine); throws ConfigError naming the key.
+std::unique_ptr<sim::Plant> make_plant(const Config& config);
 
 /// Runs the experiment the configuration describes. Throws ConfigError (bad configuration,
 /// detected before anything is written), std::runtime_error (files, diverging plants).

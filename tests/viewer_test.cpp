@@ -1,0 +1,85 @@
+// The viewer under Xvfb: a screenshot of each shipped configuration is not blank, the run's
+// steps.csv equals a headless run's, closing the window mid-run leaves a run directory marked
+// incomplete, and without a display the error says what to do.
+#include <alm/io/atomic_file.hpp>
+
+#include <gtest/gtest.h>
+#include <stb_image.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <set>
+#include <sys/wait.h>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Result {
+  int code;
+  std::string err;
+};
+
+class Viewer : public ::testing::Test {
+ protected:
+  fs::path dir_ = fs::temp_directory_path() / ("alm_viewer_test." + std::to_string(::getpid()));
+  void SetUp() override { fs::create_directories(dir_); }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string file(const std::string& n) const { return (dir_ / n).string(); }
+  Result sh(const std::string& cmd) const {
+    const std::string err = file("err.txt");
+    const int status = std::system((cmd + " >/dev/null 2>" + err).c_str());
+    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, fs::exists(err) ? alm::io::read_file(err) : ""};
+  }
+};
+
+const std::string kAlm = ALM_BINARY;
+const std::string kConfigs = std::string(ALM_SOURCE_DIR) + "/configs/";
+const std::string kXvfb = "xvfb-run -a -s '-screen 0 1600x1000x24' ";
+
+TEST_F(Viewer, ScreenshotsShowTheRunAndTheRunIsTheHeadlessOne) {
+  for (const char* config : {"particle", "particle-random", "arm2", "arm2-random"}) {
+    const std::string c = std::string(config);
+    const std::string extra = c == "arm2-random" ? " --set arm.flail_budget=3000" : "";
+    auto r = sh(kXvfb + kAlm + " view " + kConfigs + c + ".toml --screenshot " + file(c + ".png") + " --after 2 --out " +
+                file(c + "-view") + extra);
+    ASSERT_EQ(r.code, 0) << c << ": " << r.err;
+    int w = 0, h = 0, n = 0;
+    unsigned char* img = stbi_load(file(c + ".png").c_str(), &w, &h, &n, 3);
+    ASSERT_NE(img, nullptr) << c;
+    EXPECT_EQ(w, 1400);
+    EXPECT_EQ(h, 900);
+    std::set<int> colours;
+    long bright = 0;
+    for (int i = 0; i < w * h; ++i) {
+      const int rgb = img[3 * i] << 16 | img[3 * i + 1] << 8 | img[3 * i + 2];
+      colours.insert(rgb);
+      bright += img[3 * i] > 200 && img[3 * i + 1] > 200 && img[3 * i + 2] > 200;
+    }
+    stbi_image_free(img);
+    EXPECT_GT(colours.size(), 50u) << c << ": the screenshot looks blank";
+    EXPECT_GT(bright, w * h / 10) << c << ": the plots' white areas are missing";
+    r = sh(kAlm + " run " + kConfigs + c + ".toml --out " + file(c + "-headless") + extra);
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_EQ(alm::io::read_file(file(c + "-view/steps.csv")), alm::io::read_file(file(c + "-headless/steps.csv"))) << c;
+    EXPECT_TRUE(fs::exists(file(c + "-view/summary.json")));
+  }
+}
+
+TEST_F(Viewer, ClosingTheWindowMidRunLeavesAnIncompleteRunDirectory) {
+  const auto r = sh(kXvfb + kAlm + " view " + kConfigs + "arm2-random.toml --speed 1 --close-after 1.5 --out " + file("closed"));
+  EXPECT_EQ(r.code, 130) << r.err;
+  EXPECT_TRUE(fs::exists(file("closed/INCOMPLETE")));
+  EXPECT_TRUE(fs::exists(file("closed/steps.csv")));
+  EXPECT_FALSE(fs::exists(file("closed/summary.json")));
+}
+
+TEST_F(Viewer, NoDisplayGivesAClearError) {
+  const auto r = sh("env -u DISPLAY -u WAYLAND_DISPLAY " + kAlm + " view " + kConfigs + "particle.toml --out " + file("nodisplay"));
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.err.find("error: no display"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("xvfb-run"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("alm run"), std::string::npos) << r.err;
+}
+
+}  // namespace

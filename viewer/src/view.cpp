@@ -1,0 +1,446 @@
+#include "alm/viewer/view.hpp"
+
+#include "plot.hpp"
+
+#include <alm/control/min_jerk.hpp>
+#include <alm/experiment/run.hpp>
+#include <alm/sim/mujoco_plant.hpp>
+#include <alm/sim/particle.hpp>
+#include <alm/sim/two_link_arm.hpp>
+
+#include <GLFW/glfw3.h>
+#include <backends/imgui_impl_glfw.h>
+#include <backends/imgui_impl_opengl3.h>
+#include <imgui.h>
+#include <stb_image_write.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <condition_variable>
+#include <cstdio>
+#include <mutex>
+#include <optional>
+#include <stdexcept>
+#include <thread>
+
+namespace alm::viewer {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// Mode colours, shared by every panel and the legend.
+constexpr ImU32 kInitial = IM_COL32(120, 120, 120, 255);
+constexpr ImU32 kControlled = IM_COL32(40, 110, 220, 255);
+constexpr ImU32 kExploring = IM_COL32(230, 90, 30, 255);
+ImU32 mode_colour(char m) { return m == 'i' ? kInitial : m == 'c' ? kControlled : kExploring; }
+
+// What the window knows of the run: copies of the records, a model snapshot, and the controls
+// the run's thread obeys. Guarded by `m`.
+struct Shared {
+  std::mutex m;
+  std::condition_variable cv;
+  int dof = 1;
+  std::vector<double> time, q, qd, qdd, tau, tau_pred, conf;  // per step; q etc. flattened (dof)
+  std::vector<char> mode;
+  std::vector<int> trial, rfs;
+  std::optional<lwpr::Model> model;
+  Clock::time_point last_snapshot{};
+  bool paused = false;
+  int step_requests = 0;
+  double speed = 1.0;
+  bool finished = false, complete = false;
+  std::string error;
+  // screenshot handshake: the run waits at `after` until the window has drawn it
+  bool shot_pending = false, shot_done = false;
+  std::atomic<bool> stop{false};
+};
+
+void observe(Shared& s, const experiment::StepRecord& r, double after, bool want_shot, Clock::time_point start) {
+  std::unique_lock lock(s.m);
+  s.dof = static_cast<int>(r.q.size());
+  s.time.push_back(r.time);
+  for (int i = 0; i < s.dof; ++i) {
+    s.q.push_back(r.q[i]);
+    s.qd.push_back(r.qd[i]);
+    s.qdd.push_back(r.qdd_observed[i]);
+    s.tau.push_back(r.tau[i]);
+    s.tau_pred.push_back(r.tau_predicted[i]);
+    s.conf.push_back(r.conf[i]);
+  }
+  s.mode.push_back(r.mode[0]);
+  s.trial.push_back(r.trial);
+  s.rfs.push_back(r.rfs);
+  const auto now = Clock::now();
+  if (!s.model || now - s.last_snapshot > std::chrono::milliseconds(100)) {
+    s.model = *r.model;
+    s.last_snapshot = now;
+  }
+  if (want_shot && !s.shot_done && r.time >= after) {
+    s.model = *r.model;
+    s.shot_pending = true;
+    s.cv.wait(lock, [&] { return s.shot_done || s.stop.load(); });
+    return;
+  }
+  s.cv.wait(lock, [&] { return !s.paused || s.step_requests > 0 || s.stop.load(); });
+  if (s.step_requests > 0) --s.step_requests;
+  if (s.speed > 0) {  // real time times speed
+    const auto due = start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(r.time / s.speed));
+    lock.unlock();
+    std::this_thread::sleep_until(due);
+  }
+}
+
+struct Scene {
+  const experiment::Config& config;
+  std::unique_ptr<sim::Plant> truth;  // the viewer's own plant, for the true inverse dynamics
+  bool particle;
+  sim::ArmParams arm;
+  std::vector<control::TrajectoryPoint> movement;
+};
+
+void draw_particle(Shared& s, Scene& sc, float w, float h) {
+  const std::size_t n = s.time.size();
+  const double theta = sc.config.number("theta");
+  ImGui::SetNextWindowPos(ImVec2(0, 0));
+  ImGui::SetNextWindowSize(ImVec2(w * 0.5f, h * 0.5f));
+  ImGui::Begin("Particle on the surface", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
+  {
+    std::vector<double> xs, fs;
+    for (double x = -8; x <= 8; x += 0.05) {
+      xs.push_back(x);
+      fs.push_back(dynamic_cast<const sim::Particle&>(*sc.truth).surface().height(x));
+    }
+    Plot p("surface f(x) (eq. 4.7), the particle, the goal and the setpoint", "x (m)", "f (m)", Range{-8, 8}, Range::of(fs, 0.15));
+    p.line(xs, fs, IM_COL32(60, 60, 60, 255));
+    const double gx = sc.config.number("goal.x");
+    p.marker(gx, dynamic_cast<const sim::Particle&>(*sc.truth).surface().height(gx), IM_COL32(30, 160, 60, 255), 8);
+    if (n) {
+      const double x = s.q[n - 1];
+      const auto& surf = dynamic_cast<const sim::Particle&>(*sc.truth).surface();
+      p.point(x, surf.height(x), mode_colour(s.mode[n - 1]), 8);
+      if (s.mode[n - 1] == 'e') p.vline(x, kExploring);
+    }
+    p.legend("goal", IM_COL32(30, 160, 60, 255));
+    p.legend("particle (colour: mode)", kControlled);
+  }
+  ImGui::End();
+
+  ImGui::SetNextWindowPos(ImVec2(w * 0.5f, 0));
+  ImGui::SetNextWindowSize(ImVec2(w * 0.5f, h * 0.5f));
+  ImGui::Begin("Explored space", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
+  {
+    Range vx = Range::of(s.qd);
+    Plot p("visited (x, xdot) by mode (thesis Fig. 5.1a)", "x (m)", "xdot (m/s)", Range{-8, 8}, vx);
+    const std::size_t stride = std::max<std::size_t>(1, n / 6000);
+    for (std::size_t i = 0; i < n; i += stride) p.point(s.q[i], s.qd[i], mode_colour(s.mode[i]), 1.8f);
+    p.legend("initial cloud", kInitial);
+    p.legend("controlled", kControlled);
+    p.legend("exploring", kExploring);
+  }
+  ImGui::End();
+
+  ImGui::SetNextWindowPos(ImVec2(0, h * 0.5f));
+  ImGui::SetNextWindowSize(ImVec2(w * 0.5f, h * 0.5f));
+  ImGui::Begin("Learned model and confidence", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
+  {
+    std::vector<double> xs, truth, y, lo, hi, lo_t, hi_t;
+    for (double x = -8; x <= 8; x += 0.05) {
+      xs.push_back(x);
+      truth.push_back(sc.truth->inverse_dynamics(Eigen::VectorXd::Constant(1, x), Eigen::VectorXd::Zero(1), Eigen::VectorXd::Zero(1))[0]);
+      if (s.model) {
+        const auto pr = s.model->predict(Eigen::Vector3d(x, 0, 0));
+        const bool finite = std::isfinite(pr.conf[0]);
+        y.push_back(finite ? pr.y[0] : NAN);
+        lo.push_back(finite ? pr.y[0] - pr.conf[0] : NAN);
+        hi.push_back(finite ? pr.y[0] + pr.conf[0] : NAN);
+      }
+    }
+    Range yr = Range::of(truth, 0.3);
+    Plot p("g(x, xdot = 0, xddot = 0): learned +- sigma (eq. 4.4) and true (Figs. 5.2, 5.3a)", "x (m)", "u (N)", Range{-8, 8}, yr);
+    if (s.model) {
+      // the band is drawn green where sigma < theta (trusted) and orange where it is not
+      std::vector<double> trusted_lo(lo.size(), NAN), trusted_hi(hi.size(), NAN);
+      for (std::size_t i = 0; i < lo.size(); ++i)
+        if (hi[i] - lo[i] < 2 * theta) trusted_lo[i] = lo[i], trusted_hi[i] = hi[i];
+      p.band(xs, lo, hi, IM_COL32(230, 90, 30, 70));
+      p.band(xs, trusted_lo, trusted_hi, IM_COL32(40, 170, 80, 90));
+      p.line(xs, y, kControlled);
+    }
+    p.line(xs, truth, IM_COL32(20, 20, 20, 255), 1.5f);
+    p.legend("learned g", kControlled);
+    p.legend("+- sigma, sigma < theta", IM_COL32(40, 170, 80, 160));
+    p.legend("+- sigma, sigma >= theta", IM_COL32(230, 90, 30, 160));
+    p.legend("true g (eq. 5.1)", IM_COL32(20, 20, 20, 255));
+  }
+  ImGui::End();
+}
+
+void draw_arm(Shared& s, Scene& sc, float w, float h) {
+  const std::size_t n = s.time.size();
+  const int d = s.dof;
+  sim::TwoLinkArm arm(sc.arm);
+  ImGui::SetNextWindowPos(ImVec2(0, 0));
+  ImGui::SetNextWindowSize(ImVec2(w * 0.5f, h * 0.5f));
+  ImGui::Begin("Arm", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
+  {
+    const double reach = sc.arm.l1 + sc.arm.l2 + 0.1;
+    Plot p("the arm, the desired hand path (grey) and the hand's path by mode", "x (m)", "z (m)", Range{-reach, reach}, Range{-reach, reach});
+    std::vector<double> hx, hz;
+    for (const auto& t : sc.movement) {
+      const auto hand = arm.hand(t.q);
+      hx.push_back(hand[0]);
+      hz.push_back(hand[1]);
+    }
+    p.line(hx, hz, IM_COL32(150, 150, 150, 255), 3);
+    const int current = n ? s.trial[n - 1] : 0;
+    for (std::size_t i = 0; i < n; i += 5) {
+      if (s.trial[i] != current) continue;
+      const auto hand = arm.hand(Eigen::Vector2d(s.q[i * d], s.q[i * d + 1]));
+      p.point(hand[0], hand[1], mode_colour(s.mode[i]), 1.5f);
+    }
+    if (n) {
+      const Eigen::Vector2d q(s.q[(n - 1) * d], s.q[(n - 1) * d + 1]);
+      const auto e = arm.elbow(q), hand = arm.hand(q);
+      p.draw_list()->AddLine(p.at(0, 0), p.at(e[0], e[1]), IM_COL32(60, 60, 80, 255), 8);
+      p.draw_list()->AddLine(p.at(e[0], e[1]), p.at(hand[0], hand[1]), IM_COL32(60, 60, 80, 255), 8);
+      p.point(0, 0, IM_COL32(0, 0, 0, 255), 6);
+      p.point(e[0], e[1], IM_COL32(0, 0, 0, 255), 5);
+    }
+    p.legend("desired path", IM_COL32(150, 150, 150, 255));
+    p.legend("controlled (model + low-gain PID)", kControlled);
+    p.legend("exploring (PID completion / flailing)", kExploring);
+  }
+  ImGui::End();
+
+  ImGui::SetNextWindowPos(ImVec2(w * 0.5f, 0));
+  ImGui::SetNextWindowSize(ImVec2(w * 0.5f, h * 0.5f));
+  ImGui::Begin("Explored space", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
+  {
+    Plot p("visited joint angles by mode", "q1 (rad)", "q2 (rad)", Range{-M_PI, M_PI}, Range{-M_PI, M_PI});
+    std::vector<double> dx, dz;
+    for (const auto& t : sc.movement) dx.push_back(t.q[0]), dz.push_back(t.q[1]);
+    const std::size_t stride = std::max<std::size_t>(1, n / 6000);
+    for (std::size_t i = 0; i < n; i += stride) p.point(s.q[i * d], s.q[i * d + 1], mode_colour(s.mode[i]), 1.8f);
+    p.line(dx, dz, IM_COL32(20, 20, 20, 255), 2);
+    p.legend("desired movement", IM_COL32(20, 20, 20, 255));
+    p.legend("initial", kInitial);
+    p.legend("controlled", kControlled);
+    p.legend("exploring", kExploring);
+  }
+  ImGui::End();
+
+  ImGui::SetNextWindowPos(ImVec2(0, h * 0.5f));
+  ImGui::SetNextWindowSize(ImVec2(w * 0.5f, h * 0.5f));
+  ImGui::Begin("Torques along the movement", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
+  for (int j = 0; j < 2; ++j) {
+    std::vector<double> ts, truth, y, lo, hi;
+    for (const auto& t : sc.movement) {
+      ts.push_back(t.t);
+      truth.push_back(sc.truth->inverse_dynamics(t.q, t.qd, t.qdd)[j]);
+      if (s.model) {
+        Eigen::VectorXd x(6);
+        x << t.q, t.qd, t.qdd;
+        const auto pr = s.model->predict(x);
+        const bool finite = std::isfinite(pr.conf[j]);
+        y.push_back(pr.y[j]);
+        lo.push_back(finite ? pr.y[j] - pr.conf[j] : NAN);
+        hi.push_back(finite ? pr.y[j] + pr.conf[j] : NAN);
+      }
+    }
+    char title[96];
+    std::snprintf(title, sizeof title, "joint %d: learned tau +- sigma and the true tau on the desired movement", j + 1);
+    Plot p(title, "t (s)", "tau (N m)", Range::of(ts, 0), Range::of(truth, 0.4), ImGui::GetContentRegionAvail().y / (2 - j) - 4);
+    if (s.model) {
+      p.band(ts, lo, hi, IM_COL32(230, 90, 30, 70));
+      p.line(ts, y, kControlled);
+    }
+    p.line(ts, truth, IM_COL32(20, 20, 20, 255), 1.5f);
+    p.legend("learned", kControlled);
+    p.legend("+- sigma", IM_COL32(230, 90, 30, 160));
+    p.legend("true (mj_inverse)", IM_COL32(20, 20, 20, 255));
+  }
+  ImGui::End();
+}
+
+void draw_status(Shared& s, Scene& sc, float w, float h, double fps, double sim_rate) {
+  const std::size_t n = s.time.size();
+  ImGui::SetNextWindowPos(ImVec2(w * 0.5f, h * 0.5f));
+  ImGui::SetNextWindowSize(ImVec2(w * 0.5f, h * 0.5f));
+  ImGui::Begin("Run", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
+  ImGui::Text("%s, strategy %s, theta %.3g, seed %lld", sc.config.text("task").c_str(), sc.config.text("strategy").c_str(),
+              sc.config.number("theta"), static_cast<long long>(sc.config.integer("seed")));
+  long counts[3] = {0, 0, 0};
+  for (char m : s.mode) ++counts[m == 'i' ? 0 : m == 'c' ? 1 : 2];
+  ImGui::Text("t = %.2f s   trial %d   samples %zu (initial %ld, controlled %ld, exploring %ld)   fields %d", n ? s.time[n - 1] : 0.0,
+              n ? s.trial[n - 1] : 0, n, counts[0], counts[1], counts[2], n ? s.rfs[n - 1] : 0);
+  ImGui::Text("%.0f frames/s, %.0f steps/s simulated%s", fps, sim_rate, s.finished ? (s.complete ? "   run finished" : "   run stopped") : "");
+  if (!s.error.empty()) ImGui::TextColored(ImVec4(1, 0.3f, 0.3f, 1), "error: %s", s.error.c_str());
+  if (ImGui::Button(s.paused ? "Run" : "Pause")) s.paused = !s.paused;
+  ImGui::SameLine();
+  if (ImGui::Button("Step")) ++s.step_requests;
+  ImGui::SameLine();
+  float speed = static_cast<float>(s.speed);
+  ImGui::SetNextItemWidth(220);
+  if (ImGui::SliderFloat("speed (x real time, 0 = fastest)", &speed, 0.0f, 100.0f, "%.1f", ImGuiSliderFlags_Logarithmic)) s.speed = speed;
+  s.cv.notify_all();
+  // receptive fields and mode over the samples
+  std::vector<double> idx, fields;
+  const std::size_t stride = std::max<std::size_t>(1, n / 2000);
+  for (std::size_t i = 0; i < n; i += stride) idx.push_back(static_cast<double>(i)), fields.push_back(s.rfs[i]);
+  Plot p("receptive fields over samples; mode strip below (trial boundaries: lines)", "sample", "fields", Range{0, std::max(1.0, double(n))},
+         Range{0, std::max(2.0, 1.15 * (n ? double(s.rfs[n - 1]) : 1.0))});
+  for (std::size_t i = 0; i < n; i += stride) p.point(double(i), 0.04 * std::max(2.0, 1.15 * double(s.rfs[n - 1])), mode_colour(s.mode[i]), 2.5f);
+  for (std::size_t i = 1; i < n; ++i)
+    if (s.trial[i] != s.trial[i - 1]) p.vline(double(i), IM_COL32(120, 120, 120, 255));
+  p.line(idx, fields, IM_COL32(20, 20, 20, 255));
+  ImGui::End();
+}
+
+void write_png(const std::string& path, int w, int h) {
+  std::vector<unsigned char> pixels(static_cast<std::size_t>(w) * h * 4), flipped(pixels.size());
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glReadBuffer(GL_BACK);
+  glReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, pixels.data());
+  for (int y = 0; y < h; ++y) std::copy_n(&pixels[static_cast<std::size_t>(h - 1 - y) * w * 4], w * 4, &flipped[static_cast<std::size_t>(y) * w * 4]);
+  const std::string tmp = path + ".tmp.png";
+  if (!stbi_write_png(tmp.c_str(), w, h, 4, flipped.data(), w * 4) || std::rename(tmp.c_str(), path.c_str()) != 0) {
+    throw std::runtime_error(path + ": cannot write the screenshot");
+  }
+}
+
+}  // namespace
+
+int view(const ViewOptions& o) {
+  Scene scene{o.config, experiment::make_plant(o.config), o.config.text("task") == "particle", {}, {}};
+  if (!scene.particle) {
+    if (auto* mj = dynamic_cast<const sim::MujocoPlant*>(scene.truth.get()))
+      if (auto p = mj->two_link_params()) scene.arm = *p;
+    std::vector<Eigen::VectorXd> w;
+    for (const auto& p : o.config.table("arm.waypoints")) w.push_back(Eigen::Map<const Eigen::VectorXd>(p.data(), static_cast<Eigen::Index>(p.size())));
+    scene.movement = control::min_jerk(w, o.config.numbers("arm.durations"), 0.01);
+  }
+
+  if (!glfwInit()) {
+    throw std::runtime_error("no display: alm view needs a window (try: xvfb-run -a alm view ..., or alm run for no window)");
+  }
+  const bool shot = !o.screenshot.empty();
+  glfwWindowHint(GLFW_VISIBLE, GLFW_TRUE);
+  GLFWwindow* window = glfwCreateWindow(o.width, o.height, "ALM: active learning in motor control", nullptr, nullptr);
+  if (!window) {
+    glfwTerminate();
+    throw std::runtime_error("no OpenGL context: alm view needs one (try: xvfb-run -a alm view ..., or alm run for no window)");
+  }
+  glfwMakeContextCurrent(window);
+  glfwSwapInterval(shot ? 0 : 1);
+  IMGUI_CHECKVERSION();
+  ImGui::CreateContext();
+  ImGui::GetIO().IniFilename = nullptr;
+  ImGui::StyleColorsDark();
+  ImGui::GetStyle().AntiAliasedFill = false;  // bands of many quads show no seams
+  ImGui_ImplGlfw_InitForOpenGL(window, true);
+  ImGui_ImplOpenGL3_Init("#version 130");
+
+  Shared s;
+  s.speed = shot ? 0.0 : o.speed;
+  experiment::RunOptions ro;
+  ro.out_dir = o.out_dir;
+  ro.stop = &s.stop;
+  const auto start = Clock::now();
+  ro.on_step = [&](const experiment::StepRecord& r) { observe(s, r, o.after, shot, start); };
+  std::thread worker([&] {
+    try {
+      const auto result = experiment::run(o.config, ro);
+      std::lock_guard lock(s.m);
+      s.complete = result.complete;
+    } catch (const std::exception& e) {
+      std::lock_guard lock(s.m);
+      s.error = e.what();
+    }
+    std::lock_guard lock(s.m);
+    s.finished = true;
+    s.cv.notify_all();
+  });
+
+  bool shot_written = false;
+  long frames = 0;
+  auto last = Clock::now();
+  std::size_t last_steps = 0;
+  double sim_rate = 0;
+  while (!glfwWindowShouldClose(window)) {
+    glfwPollEvents();
+    if (o.close_after > 0 && std::chrono::duration<double>(Clock::now() - start).count() > o.close_after) {
+      glfwSetWindowShouldClose(window, GLFW_TRUE);
+    }
+    int w = 0, h = 0;
+    glfwGetFramebufferSize(window, &w, &h);
+    ImGui_ImplOpenGL3_NewFrame();
+    ImGui_ImplGlfw_NewFrame();
+    ImGui::NewFrame();
+    bool take = false;
+    {
+      std::lock_guard lock(s.m);
+      const auto now = Clock::now();
+      const double dt = std::chrono::duration<double>(now - last).count();
+      if (dt > 0.5) {
+        sim_rate = static_cast<double>(s.time.size() - last_steps) / dt;
+        last_steps = s.time.size();
+        last = now;
+      }
+      take = shot && !shot_written && (s.shot_pending || s.finished);
+      if (!shot || take) {
+        if (scene.particle) draw_particle(s, scene, float(w), float(h));
+        else draw_arm(s, scene, float(w), float(h));
+        draw_status(s, scene, float(w), float(h), ImGui::GetIO().Framerate, sim_rate);
+      }
+    }
+    ImGui::Render();
+    glViewport(0, 0, w, h);
+    glClearColor(0.12f, 0.12f, 0.14f, 1);
+    glClear(GL_COLOR_BUFFER_BIT);
+    ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+    if (take) {
+      write_png(o.screenshot, w, h);
+      shot_written = true;
+      std::lock_guard lock(s.m);
+      s.shot_done = true;
+      s.cv.notify_all();
+    }
+    glfwSwapBuffers(window);
+    ++frames;
+    std::lock_guard lock(s.m);
+    if (shot && shot_written) break;       // the run finishes without a window
+    if (s.finished && shot) break;
+  }
+  {
+    std::lock_guard lock(s.m);
+    if (!s.finished && !shot) s.stop = true;  // window closed mid-run: stop, the run directory is written
+    s.shot_done = true;
+    s.paused = false;
+    s.cv.notify_all();
+  }
+  const double wall = std::chrono::duration<double>(Clock::now() - start).count();
+  {
+    std::lock_guard lock(s.m);
+    const double simulated = s.time.empty() ? 0.0 : s.time.back();
+    std::fprintf(stderr, "viewer: %ld frames in %.1f s (%.1f frames/s); %zu steps, %.1f s simulated (%.2fx real time)\n", frames, wall,
+                 frames / wall, s.time.size(), simulated, simulated / wall);
+  }
+  ImGui_ImplOpenGL3_Shutdown();
+  ImGui_ImplGlfw_Shutdown();
+  ImGui::DestroyContext();
+  glfwDestroyWindow(window);
+  glfwTerminate();
+  {
+    std::unique_lock lock(s.m);
+    s.speed = 0;  // finish as fast as possible
+    s.cv.notify_all();
+  }
+  worker.join();
+  if (!s.error.empty()) throw std::runtime_error(s.error);
+  if (shot) std::fprintf(stderr, "screenshot: %s at t = %.2f s; run directory: %s\n", o.screenshot.c_str(), o.after, o.out_dir.c_str());
+  return s.complete ? 0 : 130;
+}
+
+}  // namespace alm::viewer
