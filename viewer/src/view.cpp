@@ -131,13 +131,21 @@ void draw_particle(Shared& s, Scene& sc, float w, float h) {
   ImGui::SetNextWindowSize(ImVec2(w * 0.5f, h * 0.5f));
   ImGui::Begin("Explored space", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
   {
-    Range vx = Range::of(s.qd);
-    Plot p("visited (x, xdot) by mode (thesis Fig. 5.1a)", "x (m)", "xdot (m/s)", Range{-8, 8}, vx);
+    // (x, xdot) above, (x, xddot) below; exploring samples drawn last, so that clouds around a
+    // setpoint (which all start from it) stay visible on top of the path
     const std::size_t stride = std::max<std::size_t>(1, n / 6000);
-    for (std::size_t i = 0; i < n; i += stride) p.point(s.q[i], s.qd[i], mode_colour(s.mode[i]), 1.8f);
-    p.legend("initial cloud", kInitial);
-    p.legend("controlled", kControlled);
-    p.legend("exploring", kExploring);
+    const float half = ImGui::GetContentRegionAvail().y / 2 - 4;
+    for (int panel = 0; panel < 2; ++panel) {
+      const std::vector<double>& ys = panel == 0 ? s.qd : s.qdd;
+      Plot p(panel == 0 ? "visited (x, xdot) by mode (thesis Fig. 5.1a)" : "visited (x, observed xddot) by mode",
+             "x (m)", panel == 0 ? "xdot (m/s)" : "xddot (m/s^2)", Range{-8, 8}, Range::of(ys), half);
+      for (char pass : {'i', 'c', 'e'})
+        for (std::size_t i = 0; i < n; i += (pass == 'e' ? 1 : stride))
+          if (s.mode[i] == pass) p.point(s.q[i], ys[i], mode_colour(pass), pass == 'e' ? 2.2f : 1.6f);
+      p.legend("initial cloud", kInitial);
+      p.legend("controlled", kControlled);
+      p.legend("exploring", kExploring);
+    }
   }
   ImGui::End();
 
@@ -275,7 +283,8 @@ void draw_status(Shared& s, Scene& sc, float w, float h, double fps, double sim_
   for (char m : s.mode) ++counts[m == 'i' ? 0 : m == 'c' ? 1 : 2];
   ImGui::Text("t = %.2f s   trial %d   samples %zu (initial %ld, controlled %ld, exploring %ld)   fields %d", n ? s.time[n - 1] : 0.0,
               n ? s.trial[n - 1] : 0, n, counts[0], counts[1], counts[2], n ? s.rfs[n - 1] : 0);
-  ImGui::Text("%.0f frames/s, %.0f steps/s simulated%s", fps, sim_rate, s.finished ? (s.complete ? "   run finished" : "   run stopped") : "");
+  if (sim_rate > 0) ImGui::Text("%.0f frames/s, %.0f steps/s simulated", fps, sim_rate);
+  if (s.finished) ImGui::Text("%s", s.complete ? "run finished: the run directory is written" : "run stopped: the run directory is marked INCOMPLETE");
   if (!s.error.empty()) ImGui::TextColored(ImVec4(1, 0.3f, 0.3f, 1), "error: %s", s.error.c_str());
   if (ImGui::Button(s.paused ? "Run" : "Pause")) s.paused = !s.paused;
   ImGui::SameLine();
