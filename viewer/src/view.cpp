@@ -252,7 +252,7 @@ void draw_arm(Shared& s, Scene& sc, float w, float h) {
         x << t.q, t.qd, t.qdd;
         const auto pr = s.model->predict(x);
         const bool finite = std::isfinite(pr.conf[j]);
-        y.push_back(pr.y[j]);
+        y.push_back(finite ? pr.y[j] : NAN);  // no trusted field: no prediction
         lo.push_back(finite ? pr.y[j] - pr.conf[j] : NAN);
         hi.push_back(finite ? pr.y[j] + pr.conf[j] : NAN);
       }
