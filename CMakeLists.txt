@@ -12,6 +12,8 @@ endif()
 option(ALM_BUILD_APP "Build the alm command line" ON)
 option(ALM_BUILD_TESTS "Build the unit tests" ON)
 option(ALM_BUILD_BENCH "Build the benchmarks" ON)
+option(ALM_BUILD_PYTHON "Build the alm Python module (Debian's /usr/bin/python3)" ON)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)  # the static libraries also go into the Python module
 
 # Warnings for ALM's own targets. Floating-point contraction is off so that results do not
 # depend on whether the compiler fuses multiply-adds (promise: same config and seed, same bytes).
@@ -28,6 +30,9 @@ add_subdirectory(viewer)
 
 if(ALM_BUILD_APP)
   add_subdirectory(app)
+endif()
+if(ALM_BUILD_PYTHON)
+  add_subdirectory(python)
 endif()
 if(ALM_BUILD_TESTS)
   enable_testing()

@@ -1,0 +1,153 @@
+"""Tests of the alm Python module: the learner on NumPy arrays, runs, and misuse."""
+import gc
+import json
+import math
+import os
+import resource
+import sys
+import tempfile
+import unittest
+
+import numpy as np
+
+import alm
+
+CONFIGS = os.path.join(os.path.dirname(__file__), "..", "..", "configs")
+
+
+def cross(x1, x2):
+    return np.maximum(np.maximum(np.exp(-10 * x1 ** 2), np.exp(-50 * x2 ** 2)), 1.25 * np.exp(-5 * (x1 ** 2 + x2 ** 2)))
+
+
+def cross_data(n, seed):
+    rng = np.random.default_rng(seed)
+    X = rng.uniform(-1, 1, size=(n, 2))
+    Y = (cross(X[:, 0], X[:, 1]) + rng.uniform(-0.05, 0.05, n)).reshape(-1, 1)
+    return X, Y
+
+
+class LwprTest(unittest.TestCase):
+    def test_learns_the_cross_and_batch_equals_single(self):
+        X, Y = cross_data(8000, 1)
+        a = alm.Lwpr(2, 1, init_D=50, init_alpha=250, w_gen=0.2)
+        b = alm.Lwpr(2, 1, init_D=50, init_alpha=250, w_gen=0.2)
+        pa = a.update_batch(X, Y)
+        pb = np.array([b.update(x, y) for x, y in zip(X, Y)])
+        np.testing.assert_array_equal(pa, pb)
+        g = np.linspace(-1, 1, 41)
+        G = np.array([[u, v] for v in g for u in g])
+        truth = cross(G[:, 0], G[:, 1])
+        Yp, C = a.predict_batch(G)
+        self.assertEqual(Yp.shape, (41 * 41, 1))
+        nmse = np.mean((Yp[:, 0] - truth) ** 2) / np.var(truth)
+        self.assertLess(nmse, 0.06)
+        for i in range(0, len(G), 97):
+            y, c = a.predict(G[i])
+            self.assertEqual(y[0], Yp[i, 0])
+            self.assertEqual(c[0], C[i, 0])
+        self.assertEqual(a.n_data, 8000)
+        self.assertGreater(a.num_fields()[0], 10)
+
+    def test_jacobian_matches_finite_differences(self):
+        X, Y = cross_data(3000, 2)
+        m = alm.Lwpr(2, 1, init_D=50)
+        m.update_batch(X, Y)
+        x = np.array([0.2, -0.1])
+        y, J, c, Jc = m.jacobian(x, with_conf=True, cutoff=0.0)
+        self.assertEqual(J.shape, (1, 2))
+        for i in range(2):
+            h = np.zeros(2)
+            h[i] = 1e-6
+            fd = (m.predict(x + h, cutoff=0.0)[0] - m.predict(x - h, cutoff=0.0)[0]) / 2e-6
+            self.assertAlmostEqual(J[0, i], fd[0], places=4)
+
+    def test_save_load_round_trips_and_fields_are_inspectable(self):
+        X, Y = cross_data(2000, 3)
+        m = alm.Lwpr(2, 1, init_D=30, meta=True)
+        m.update_batch(X, Y)
+        with tempfile.TemporaryDirectory() as d:
+            for name in ("m.alm", "m.xml"):
+                m.save(os.path.join(d, name))
+                back = alm.Lwpr.load(os.path.join(d, name))
+                np.testing.assert_array_equal(back.predict_batch(X[:200])[0], m.predict_batch(X[:200])[0])
+            with self.assertRaises(ValueError):
+                alm.Lwpr.load(os.path.join(d, "missing.alm"))
+            with open(os.path.join(d, "junk.alm"), "w") as f:
+                f.write("not a model\n")
+            with self.assertRaises(ValueError):
+                alm.Lwpr.load(os.path.join(d, "junk.alm"))
+        fields = m.fields(0)
+        self.assertEqual(len(fields), m.num_fields()[0])
+        self.assertEqual(fields[0]["centre"].shape, (2,))
+        self.assertEqual(fields[0]["metric"].shape, (2, 2))
+        self.assertIn(fields[0]["pls_dim"], (1, 2))
+
+    def test_misuse_raises_and_changes_nothing(self):
+        m = alm.Lwpr(2, 1)
+        m.update([0.1, 0.2], [1.0])
+        before = m.predict([0.1, 0.2])
+        for x, y in (([0.1], [1.0]), ([0.1, 0.2, 0.3], [1.0]), ([math.nan, 0.0], [1.0]), ([0.0, 0.0], [math.inf])):
+            with self.assertRaises(ValueError):
+                m.update(x, y)
+        with self.assertRaises(ValueError):
+            m.update_batch(np.zeros((3, 2)), np.zeros((2, 1)))
+        bad = np.zeros((3, 2))
+        bad[2, 1] = math.nan
+        with self.assertRaises(ValueError):
+            m.update_batch(bad, np.zeros((3, 1)))
+        with self.assertRaises(ValueError):
+            m.predict_batch(np.zeros((4, 3)))
+        with self.assertRaises(ValueError):
+            m.predict(np.zeros((2, 2)))
+        self.assertEqual(m.n_data, 1)
+        np.testing.assert_array_equal(m.predict([0.1, 0.2])[0], before[0])
+        with self.assertRaises(ValueError):
+            alm.Lwpr(2, 1, init_d=3)  # unknown parameter
+        with self.assertRaises(ValueError):
+            alm.Lwpr(2, 1, init_D=-1)
+        with self.assertRaises(ValueError):
+            alm.Lwpr(0, 1)
+
+    def test_no_leaks_over_many_calls(self):
+        m = alm.Lwpr(2, 1, init_D=50)
+        X, Y = cross_data(500, 4)
+        m.update_batch(X, Y)
+        x = np.array([0.3, 0.3])
+        refs = sys.getrefcount(x)
+        for _ in range(20000):
+            m.predict(x)
+            m.jacobian(x, with_conf=True)
+        self.assertEqual(sys.getrefcount(x), refs)
+        gc.collect()
+        rss0 = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+        for _ in range(200):
+            m.predict_batch(X)
+            try:
+                m.update([math.nan, 0.0], [0.0])
+            except ValueError:
+                pass
+        gc.collect()
+        rss1 = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+        self.assertLess(rss1 - rss0, 20000)  # KiB: no growth beyond noise
+
+
+class RunTest(unittest.TestCase):
+    def test_run_returns_the_summary_and_the_step_log(self):
+        with tempfile.TemporaryDirectory() as d:
+            summary, steps = alm.run(os.path.join(CONFIGS, "particle.toml"), os.path.join(d, "r"), seed=2, explore__cloud_size=50)
+            self.assertTrue(summary["complete"])
+            self.assertEqual(summary["seed"], 2)
+            self.assertEqual(len(steps["q0"]), summary["samples_total"])
+            self.assertIn("mode", steps)
+            with open(os.path.join(d, "r", "summary.json")) as f:
+                self.assertEqual(json.load(f)["samples_total"], summary["samples_total"])
+            with self.assertRaises(ValueError):
+                alm.run(os.path.join(CONFIGS, "particle.toml"), os.path.join(d, "bad"), theta=0)
+            with self.assertRaises(ValueError):
+                alm.run(os.path.join(CONFIGS, "particle.toml"), os.path.join(d, "bad2"), no_such_key=1)
+            summary2, _ = alm.run({"task": "particle", "seed": 4}, os.path.join(d, "dict"))
+            self.assertEqual(summary2["seed"], 4)
+
+
+if __name__ == "__main__":
+    unittest.main()
