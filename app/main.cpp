@@ -14,6 +14,10 @@
 #include <cstdio>
 #include <exception>
 #include <filesystem>
+#include <stdexcept>
+#include <vector>
+
+#include <unistd.h>
 
 int main(int argc, char** argv) {
   CLI::App app{"ALM: active learning in motor control"};
@@ -65,6 +69,10 @@ int main(int argc, char** argv) {
 
   auto* keys_cmd = app.add_subcommand("config-keys", "list every configuration key (Markdown)");
 
+  std::string plot_dir;
+  auto* plot_cmd = app.add_subcommand("plot", "figures (PNG and SVG) of a run or sweep directory, into DIR/figures");
+  plot_cmd->add_option("dir", plot_dir, "run directory or sweep directory")->required();
+
   std::string view_config, view_out, view_shot;
   std::vector<std::string> view_sets;
   double view_speed = 1.0, view_after = 0.0, view_close = 0.0;
@@ -101,6 +109,17 @@ int main(int argc, char** argv) {
         vo.out_dir = "runs/" + std::filesystem::path(view_config).stem().string() + "-seed" + std::to_string(vo.config.integer("seed")) + "-view";
       }
       return alm::viewer::view(vo);
+    }
+    if (*plot_cmd) {
+      // matplotlib under Debian's Python, with the alm module this build made
+      ::setenv("PYTHONPATH", ALM_PYTHON_MODULE_DIR, 1);
+      ::setenv("MPLBACKEND", "Agg", 1);
+      std::vector<std::string> args = {"/usr/bin/python3", ALM_PLOT_SCRIPT, plot_dir};
+      std::vector<char*> argv2;
+      for (auto& a : args) argv2.push_back(a.data());
+      argv2.push_back(nullptr);
+      ::execv(argv2[0], argv2.data());
+      throw std::runtime_error("cannot run /usr/bin/python3 for the figures (scripts/bootstrap installs it)");
     }
     if (*keys_cmd) {
       std::printf("| key | type | default | meaning |\n|---|---|---|---|\n");

@@ -233,6 +233,23 @@ py::tuple run_experiment(const py::object& config, const std::string& out_dir, c
   return py::make_tuple(summary, steps);
 }
 
+// The true inverse dynamics of a configuration's plant at the rows of Q, QD, QDD (N x dof).
+py::array_t<double> true_inverse_dynamics(const std::string& config, const Array& Q, const Array& QD, const Array& QDD) {
+  const auto c = alm::experiment::Config::load(config);
+  const auto plant = alm::experiment::make_plant(c);
+  const int d = plant->dof();
+  for (const auto* a : {&Q, &QD, &QDD}) matrix_arg(*a, d, "Q, QD and QDD");
+  if (QD.shape(0) != Q.shape(0) || QDD.shape(0) != Q.shape(0)) throw py::value_error("Q, QD and QDD must have the same rows");
+  const auto n = Q.shape(0);
+  py::array_t<double> out({n, static_cast<py::ssize_t>(d)});
+  for (py::ssize_t i = 0; i < n; ++i) {
+    const auto row = [&](const Array& a) { return Eigen::Map<const Eigen::VectorXd>(a.data() + i * d, d); };
+    const Eigen::VectorXd tau = plant->inverse_dynamics(row(Q), row(QD), row(QDD));
+    for (int j = 0; j < d; ++j) out.mutable_at(i, j) = tau[j];
+  }
+  return out;
+}
+
 }  // namespace
 
 PYBIND11_MODULE(alm, m) {
@@ -257,6 +274,8 @@ PYBIND11_MODULE(alm, m) {
       .def("save", &PyLwpr::save, py::arg("path"), "ALM's format, or the reference XML if path ends in .xml")
       .def_static("load", [](const std::string& path) { return PyLwpr(Model::load_any(path)); }, py::arg("path"));
 
+  m.def("true_inverse_dynamics", &true_inverse_dynamics, py::arg("config"), py::arg("Q"), py::arg("QD"), py::arg("QDD"),
+        "the plant's true tau at each row (for scoring and plots only)");
   m.def("run", &run_experiment, py::arg("config"), py::arg("out_dir"),
         "run(config, out_dir, **overrides) -> (summary, steps): config is a TOML path or a dict of keys; overrides "
         "use __ for dots (plant__mass=2); steps maps column names to NumPy arrays");

@@ -145,7 +145,7 @@ TEST_F(Experiment, RunDirectoryHoldsEveryOutputAndRefusesToMix) {
     EXPECT_TRUE(r.summary.contains(key)) << key;
   }
   const std::string header = alm::io::read_file(path("run/steps.csv")).substr(0, 200);
-  EXPECT_EQ(header.rfind("step,trial,time,q0,qd0,qdd_desired0,qdd_observed0,tau0,tau_predicted0,conf0,mode,setpoint,rfs\n", 0), 0u);
+  EXPECT_EQ(header.rfind("step,trial,time,q0,qd0,qdd_desired0,qdd_observed0,tau0,tau_predicted0,conf0,tau_before0,mode,setpoint,rfs\n", 0), 0u);
   // counts add up
   EXPECT_EQ(r.summary["samples_total"].get<long>(),
             r.summary["samples_initial"].get<long>() + r.summary["samples_controlled"].get<long>() +

@@ -123,6 +123,7 @@ Session::Session(const Config& c, std::unique_ptr<sim::Plant> p, const RunOption
   cols("tau");
   cols("tau_predicted");
   cols("conf");
+  cols("tau_before");
   rows_ += ",mode,setpoint,rfs\n";
 }
 
@@ -149,7 +150,7 @@ void Session::act(const Eigen::VectorXd& tau, Mode mode, const Eigen::VectorXd& 
   const Eigen::VectorXd& applied = plant->applied_torque();
   Eigen::VectorXd x(3 * n);
   x << q, qd, a;
-  model.update(x, applied);
+  const Eigen::VectorXd before = model.update(x, applied);  // the model's guess for this sample
   samples_.push_back({x, mode});
   ++counts_[static_cast<int>(mode)];
 
@@ -173,6 +174,7 @@ void Session::act(const Eigen::VectorXd& tau, Mode mode, const Eigen::VectorXd& 
   vec(applied);
   vec(p ? p->tau : nan);
   vec(p ? p->conf : nan);
+  vec(before);
   r += ',';
   r += mode_name(mode);
   r += ',';

@@ -1,0 +1,319 @@
+#!/usr/bin/python3
+"""Figures of a run directory or a sweep directory (thesis Figs. 5.1-5.3), as PNG and SVG.
+
+    alm_plot.py RUN_DIR       explored space, position and fields over time, learned vs true
+                              model, its confidence band, nMSE over time; arm: joint
+                              trajectories per trial, tracking error, torques with +-sigma
+    alm_plot.py SWEEP_DIR     every metric per group (box plots); learning curves
+
+Uses Debian's matplotlib (Agg) and the alm module (for the model and the true dynamics).
+"""
+import csv
+import json
+import math
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.colors  # noqa: E402
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+MODE_COLOURS = {"initial": "#787878", "controlled": "#286edc", "exploring": "#e65a1e"}
+
+
+class PlotError(Exception):
+    pass
+
+
+def read_steps(path):
+    with open(path) as f:
+        reader = csv.reader(f)
+        header = next(reader, None)
+        if not header or header[0] != "step":
+            raise PlotError(f"{path}: not a steps.csv of this ALM (header {header[:3] if header else 'missing'})")
+        rows = list(reader)
+    cols = {name: [] for name in header}
+    for line, row in enumerate(rows, start=2):
+        if len(row) != len(header):
+            raise PlotError(f"{path}:{line}: {len(row)} columns, the header has {len(header)} (truncated file?)")
+        for name, v in zip(header, row):
+            cols[name].append(v)
+    out = {}
+    for name, values in cols.items():
+        if name == "mode":
+            out[name] = np.array(values)
+        else:
+            out[name] = np.array([float(v) for v in values])
+    needed = ["q0", "qd0", "tau0", "tau_before0", "mode", "trial", "rfs", "time"]
+    missing = [n for n in needed if n not in out]
+    if missing:
+        raise PlotError(f"{path}: missing columns {missing}: the run was made by an older ALM; run it again")
+    return out
+
+
+def save(fig, out_dir, name, written):
+    for ext in ("png", "svg"):
+        path = os.path.join(out_dir, f"{name}.{ext}")
+        fig.savefig(path, dpi=110, bbox_inches="tight")
+        written.append(path)
+    plt.close(fig)
+
+
+def running_nmse(pred, truth, window):
+    """nMSE (thesis eq. 5.2) of the predictions over a sliding window of samples."""
+    out = np.full(len(pred), np.nan)
+    var = np.nanvar(truth)
+    if var <= 0:
+        return out
+    err = (pred - truth) ** 2
+    ok = np.isfinite(err)
+    c = np.cumsum(np.where(ok, err, 0.0))
+    n = np.cumsum(ok)
+    for i in range(window, len(pred)):
+        k = n[i] - n[i - window]
+        if k > 0:
+            out[i] = (c[i] - c[i - window]) / k / var
+    return out
+
+
+def plot_run(run_dir):
+    import alm  # the module built beside this script
+
+    for f in ("steps.csv", "config.toml"):
+        if not os.path.exists(os.path.join(run_dir, f)):
+            raise PlotError(f"{run_dir}: no {f}: not a run directory")
+    if os.path.exists(os.path.join(run_dir, "INCOMPLETE")):
+        print(f"note: {run_dir} is marked INCOMPLETE; plotting what was recorded", file=sys.stderr)
+    s = read_steps(os.path.join(run_dir, "steps.csv"))
+    model_path = next((os.path.join(run_dir, m) for m in ("model.alm", "model.xml") if os.path.exists(os.path.join(run_dir, m))), None)
+    config = os.path.join(run_dir, "config.toml")
+    summary = {}
+    if os.path.exists(os.path.join(run_dir, "summary.json")):
+        with open(os.path.join(run_dir, "summary.json")) as f:
+            summary = json.load(f)
+    dof = sum(1 for k in s if k.startswith("q") and k[1:].isdigit())
+    out_dir = os.path.join(run_dir, "figures")
+    os.makedirs(out_dir, exist_ok=True)
+    written = []
+    mode = s["mode"]
+    samples = np.arange(len(mode))
+
+    # nMSE over time, all samples vs controlled ones (Fig. 5.3b): the model's prediction for each
+    # sample before learning it, against the torque that was applied
+    fig, ax = plt.subplots(figsize=(7, 4))
+    for d in range(dof):
+        pred, truth = s[f"tau_before{d}"], s[f"tau{d}"]
+        all_n = running_nmse(pred, truth, 200)
+        # controlled actions: the window runs over the controlled samples only
+        sel = mode == "controlled"
+        ctrl_n = running_nmse(pred[sel], truth[sel], 200)
+        ax.plot(samples, all_n, color="#444444", label=f"all actions (joint {d + 1})" if dof > 1 else "all actions")
+        ax.plot(samples[sel], ctrl_n, color=MODE_COLOURS["controlled"], label=f"controlled actions (joint {d + 1})" if dof > 1 else "controlled actions")
+    ax.set_yscale("log")
+    ax.set_xlabel("sample")
+    ax.set_ylabel("nMSE over the last 200 samples (eq. 5.2)")
+    ax.set_title("nMSE of the model's predictions before each update (Fig. 5.3b)")
+    ax.legend()
+    save(fig, out_dir, "nmse_over_time", written)
+
+    if dof == 1:
+        x, v = s["q0"], s["qd0"]
+        # explored position-velocity density (Figs. 5.1a, 5.5, 5.6)
+        fig, ax = plt.subplots(figsize=(7, 4.5))
+        # log colours: the clouds put hundreds of samples on one setpoint state
+        h = ax.hist2d(x, v, bins=[80, 50], cmap="Greys", cmin=1, norm=matplotlib.colors.LogNorm())
+        fig.colorbar(h[3], ax=ax, label="samples")
+        ax.set_xlabel("x (m)")
+        ax.set_ylabel("xdot (m/s)")
+        ax.set_title("explored position-velocity space (Fig. 5.1a)")
+        save(fig, out_dir, "explored_density", written)
+
+        # position and number of local models over time, exploration shaded (Fig. 5.1b)
+        fig, ax = plt.subplots(figsize=(8, 4))
+        ax.plot(samples, x, color="black", lw=1, label="position x")
+        expl = mode == "exploring"
+        ax.fill_between(samples, x.min() - 1, x.max() + 1, where=expl, color=MODE_COLOURS["exploring"], alpha=0.25, lw=0, label="exploring")
+        ax.fill_between(samples, x.min() - 1, x.max() + 1, where=mode == "initial", color=MODE_COLOURS["initial"], alpha=0.25, lw=0, label="initial cloud")
+        ax.set_xlabel("sample")
+        ax.set_ylabel("x (m)")
+        ax2 = ax.twinx()
+        ax2.plot(samples, s["rfs"], color=MODE_COLOURS["controlled"], label="local models")
+        ax2.set_ylabel("receptive fields")
+        lines = ax.get_legend_handles_labels()[0] + ax2.get_legend_handles_labels()[0]
+        ax.legend(lines, [l.get_label() for l in lines], loc="upper left")
+        ax.set_title("position and local models over time (Fig. 5.1b)")
+        save(fig, out_dir, "position_and_models", written)
+
+        if model_path:
+            m = alm.Lwpr.load(model_path)
+            xs = np.linspace(-8, 8, 400)
+            X = np.column_stack([xs, np.zeros_like(xs), np.zeros_like(xs)])
+            Y, C = m.predict_batch(X)
+            truth = alm.true_inverse_dynamics(config, xs.reshape(-1, 1), np.zeros((len(xs), 1)), np.zeros((len(xs), 1)))[:, 0]
+            finite = np.isfinite(C[:, 0])
+            # learned vs true (Fig. 5.2)
+            fig, axs = plt.subplots(1, 2, figsize=(11, 4), sharey=True)
+            axs[0].plot(xs, np.where(finite, Y[:, 0], np.nan), color=MODE_COLOURS["controlled"], label="learned g(x, 0, 0)")
+            axs[0].set_title("learned model after the run (Fig. 5.2a)")
+            axs[1].plot(xs, truth, color="black", label="true g(x, 0, 0), eq. 5.1")
+            axs[1].set_title("true inverse dynamics (Fig. 5.2b)")
+            for a in axs:
+                a.set_xlabel("x (m)")
+                a.legend()
+            axs[0].set_ylabel("u (N)")
+            save(fig, out_dir, "learned_vs_true", written)
+            # confidence band (Fig. 5.3a)
+            fig, ax = plt.subplots(figsize=(7, 4))
+            ax.fill_between(xs, np.where(finite, Y[:, 0] - C[:, 0], np.nan), np.where(finite, Y[:, 0] + C[:, 0], np.nan),
+                            color=MODE_COLOURS["exploring"], alpha=0.3, label="+- sigma (eq. 4.4), finite where data support it")
+            ax.plot(xs, np.where(finite, Y[:, 0], np.nan), color=MODE_COLOURS["controlled"], label="learned g(x, 0, 0)")
+            ax.plot(xs, truth, color="black", lw=1, label="true g")
+            ax.set_xlabel("x (m)")
+            ax.set_ylabel("u (N)")
+            ax.set_title("confidence bounds around the learned model (Fig. 5.3a)")
+            ax.legend()
+            save(fig, out_dir, "confidence_band", written)
+    else:
+        trials = s["trial"]
+        # desired vs actual joint trajectories per trial
+        fig, axs = plt.subplots(dof, 1, figsize=(9, 2.6 * dof), sharex=True)
+        for d in range(dof):
+            for t in np.unique(trials):
+                sel = (trials == t) & np.isfinite(s[f"qdd_desired{d}"])
+                if sel.sum() < 2:
+                    continue
+                axs[d].plot(np.arange(sel.sum()) * 1.0, s[f"q{d}"][sel], lw=1, label=f"trial {int(t)}")
+            axs[d].set_ylabel(f"q{d + 1} (rad)")
+        axs[0].set_title("joint angles along the movement, per trial")
+        axs[-1].set_xlabel("step of the trial")
+        axs[0].legend(fontsize=7, ncol=4)
+        save(fig, out_dir, "joint_trajectories", written)
+        # tracking error per trial
+        if summary.get("tracking_rmse"):
+            fig, ax = plt.subplots(figsize=(6, 3.5))
+            rm = [np.nan if r is None else r for r in summary["tracking_rmse"]]
+            ax.plot(np.arange(1, len(rm) + 1), rm, "o-", color=MODE_COLOURS["controlled"], label="tracking RMSE")
+            nm = [np.nan if r is None else r for r in summary.get("nmse_task", [])]
+            ax2 = ax.twinx()
+            ax2.semilogy(np.arange(1, len(nm) + 1), nm, "s--", color="black", label="nMSE on the movement")
+            ax.set_xlabel("trial")
+            ax.set_ylabel("tracking RMSE (rad)")
+            ax2.set_ylabel("nMSE on the movement")
+            ax.set_title("tracking error and model error per trial")
+            lines = ax.get_legend_handles_labels()[0] + ax2.get_legend_handles_labels()[0]
+            ax.legend(lines, [l.get_label() for l in lines])
+            save(fig, out_dir, "tracking_per_trial", written)
+        # torque prediction vs truth with +-sigma, last trial's controlled part
+        last = trials == trials.max()
+        fig, axs = plt.subplots(dof, 1, figsize=(9, 2.6 * dof), sharex=True)
+        for d in range(dof):
+            t = np.arange(last.sum())
+            pred, conf = s[f"tau_predicted{d}"][last], s[f"conf{d}"][last]
+            ok = np.isfinite(conf)
+            axs[d].fill_between(t, np.where(ok, pred - conf, np.nan), np.where(ok, pred + conf, np.nan), color=MODE_COLOURS["exploring"], alpha=0.3, label="+- sigma")
+            axs[d].plot(t, np.where(ok, pred, np.nan), color=MODE_COLOURS["controlled"], label="predicted tau")
+            axs[d].plot(t, s[f"tau{d}"][last], color="black", lw=1, label="applied tau")
+            axs[d].set_ylabel(f"tau{d + 1} (N m)")
+        axs[0].set_title(f"torque predicted by the model vs applied, trial {int(trials.max())}")
+        axs[-1].set_xlabel("step of the trial")
+        axs[0].legend(fontsize=8)
+        save(fig, out_dir, "torques_with_confidence", written)
+    return written
+
+
+def plot_sweep(sweep_dir):
+    table = os.path.join(sweep_dir, "table.csv")
+    if not os.path.exists(table):
+        raise PlotError(f"{sweep_dir}: no table.csv: not a finished sweep directory")
+    groups = sorted(d for d in os.listdir(sweep_dir) if os.path.isdir(os.path.join(sweep_dir, d)))
+    summaries = {}
+    for g in groups:
+        runs = []
+        for r in sorted(os.listdir(os.path.join(sweep_dir, g))):
+            p = os.path.join(sweep_dir, g, r, "summary.json")
+            if os.path.exists(p):
+                with open(p) as f:
+                    runs.append((r, json.load(f)))
+        if runs:
+            summaries[g] = runs
+    if not summaries:
+        raise PlotError(f"{sweep_dir}: no finished runs")
+    out_dir = os.path.join(sweep_dir, "figures")
+    os.makedirs(out_dir, exist_ok=True)
+    written = []
+    metrics = ["trials", "samples_total", "samples_exploration", "n_rfs", "nmse_all", "nmse_controlled", "samples_to_threshold", "wall_seconds"]
+
+    def value(s, m):
+        v = s.get(m)
+        if isinstance(v, list):
+            return float(sum(v)) if m == "n_rfs" else (np.nan if not v or v[-1] is None else float(v[-1]))
+        return np.nan if v is None or isinstance(v, bool) else float(v)
+
+    present = [m for m in metrics if any(np.isfinite(value(s, m)) for runs in summaries.values() for _, s in runs)]
+    cols = 3
+    rows = math.ceil(len(present) / cols)
+    fig, axs = plt.subplots(rows, cols, figsize=(4.2 * cols, 3.2 * rows), squeeze=False)
+    for i, m in enumerate(present):
+        ax = axs[i // cols][i % cols]
+        data = [[value(s, m) for _, s in summaries[g] if np.isfinite(value(s, m))] for g in summaries]
+        ax.boxplot([d if d else [np.nan] for d in data], labels=list(summaries), showmeans=False)
+        for k, d in enumerate(data):
+            ax.plot(np.full(len(d), k + 1) + np.linspace(-0.08, 0.08, len(d)), d, "o", ms=3, color="black", alpha=0.6)
+        ax.set_title(m)
+        if m.startswith("nmse"):
+            ax.set_yscale("log")
+    for j in range(len(present), rows * cols):
+        axs[j // cols][j % cols].axis("off")
+    fig.suptitle("per group: median and interquartile range (boxes), every run (points)")
+    fig.tight_layout()
+    save(fig, out_dir, "metrics", written)
+
+    # learning curves: nMSE of the predictions before each update, by sample, median and IQR
+    fig, ax = plt.subplots(figsize=(7, 4))
+    for k, g in enumerate(summaries):
+        curves = []
+        for r, _ in summaries[g]:
+            s = read_steps(os.path.join(sweep_dir, g, r, "steps.csv"))
+            curves.append(running_nmse(s["tau_before0"], s["tau0"], 200))
+        n = max(len(c) for c in curves)
+        grid = np.full((len(curves), n), np.nan)
+        for i, c in enumerate(curves):
+            grid[i, : len(c)] = c
+        with np.errstate(all="ignore"):
+            med = np.nanmedian(grid, axis=0)
+            lo, hi = np.nanpercentile(grid, 25, axis=0), np.nanpercentile(grid, 75, axis=0)
+        x = np.arange(n)
+        colour = ["#286edc", "#e65a1e", "#2ca02c", "#9467bd"][k % 4]
+        ax.plot(x, med, color=colour, label=f"{g} (median of {len(curves)})")
+        ax.fill_between(x, lo, hi, color=colour, alpha=0.2)
+    ax.set_yscale("log")
+    ax.set_xlabel("samples")
+    ax.set_ylabel("nMSE over the last 200 samples")
+    ax.set_title("learning curves: active vs random (bands: interquartile range over seeds)")
+    ax.legend()
+    save(fig, out_dir, "learning_curves", written)
+    return written
+
+
+def main(argv):
+    if len(argv) != 2:
+        print("usage: alm plot RUN_OR_SWEEP_DIR", file=sys.stderr)
+        return 2
+    d = argv[1]
+    try:
+        if not os.path.isdir(d):
+            raise PlotError(f"{d}: no such directory")
+        written = plot_sweep(d) if os.path.exists(os.path.join(d, "table.csv")) else plot_run(d)
+    except PlotError as e:
+        print(f"error: {e}", file=sys.stderr)
+        return 1
+    for p in written:
+        print(p)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv))

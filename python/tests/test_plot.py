@@ -1,0 +1,69 @@
+"""alm_plot: every figure of a run and a sweep is written; incomplete or old directories get a clear message."""
+import contextlib
+import io
+import os
+import shutil
+import sys
+import tempfile
+import unittest
+
+sys.path.insert(0, os.path.join(os.path.dirname(__file__), ".."))
+import alm  # noqa: E402
+import alm_plot  # noqa: E402
+
+CONFIGS = os.path.join(os.path.dirname(__file__), "..", "..", "configs")
+
+
+def plot(d):
+    err = io.StringIO()
+    with contextlib.redirect_stderr(err), contextlib.redirect_stdout(io.StringIO()):
+        code = alm_plot.main(["alm_plot.py", d])
+    return code, err.getvalue()
+
+
+class PlotTest(unittest.TestCase):
+    def test_run_figures(self):
+        with tempfile.TemporaryDirectory() as d:
+            for config, names in (("particle.toml", ["explored_density", "position_and_models", "learned_vs_true", "confidence_band", "nmse_over_time"]),
+                                  ("arm2.toml", ["joint_trajectories", "tracking_per_trial", "torques_with_confidence", "nmse_over_time"])):
+                run = os.path.join(d, config)
+                alm.run(os.path.join(CONFIGS, config), run, max_trials=2)
+                code, err = plot(run)
+                self.assertEqual(code, 0, err)
+                for n in names:
+                    for ext in ("png", "svg"):
+                        path = os.path.join(run, "figures", f"{n}.{ext}")
+                        self.assertTrue(os.path.getsize(path) > 1000, path)
+
+    def test_bad_directories_get_a_clear_message(self):
+        with tempfile.TemporaryDirectory() as d:
+            code, err = plot(os.path.join(d, "nowhere"))
+            self.assertEqual(code, 1)
+            self.assertIn("no such directory", err)
+            os.makedirs(os.path.join(d, "empty"))
+            code, err = plot(os.path.join(d, "empty"))
+            self.assertIn("not a run directory", err)
+            run = os.path.join(d, "run")
+            alm.run(os.path.join(CONFIGS, "particle.toml"), run)
+            # an older run, without the tau_before columns
+            with open(os.path.join(run, "steps.csv")) as f:
+                lines = f.read().splitlines()
+            header = lines[0].split(",")
+            k = header.index("tau_before0")
+            with open(os.path.join(run, "steps.csv"), "w") as f:
+                for line in lines:
+                    cells = line.split(",")
+                    f.write(",".join(cells[:k] + cells[k + 1:]) + "\n")
+            code, err = plot(run)
+            self.assertEqual(code, 1)
+            self.assertIn("older ALM", err)
+            # a truncated one
+            with open(os.path.join(run, "steps.csv"), "w") as f:
+                f.write("\n".join(lines[:50]) + "\n1,2,3\n")
+            code, err = plot(run)
+            self.assertEqual(code, 1)
+            self.assertIn("truncated", err)
+
+
+if __name__ == "__main__":
+    unittest.main()
