@@ -13,6 +13,7 @@ import json
 import math
 import os
 import sys
+import warnings
 
 import matplotlib
 
@@ -282,7 +283,8 @@ def plot_sweep(sweep_dir):
         grid = np.full((len(curves), n), np.nan)
         for i, c in enumerate(curves):
             grid[i, : len(c)] = c
-        with np.errstate(all="ignore"):
+        with np.errstate(all="ignore"), warnings.catch_warnings():
+            warnings.simplefilter("ignore", RuntimeWarning)  # sample counts where no run has data
             med = np.nanmedian(grid, axis=0)
             lo, hi = np.nanpercentile(grid, 25, axis=0), np.nanpercentile(grid, 75, axis=0)
         x = np.arange(n)
