@@ -272,8 +272,23 @@ def plot_sweep(sweep_dir):
     fig.tight_layout()
     save(fig, out_dir, "metrics", written)
 
-    # learning curves: nMSE of the predictions before each update, by sample, median and IQR
+    # learning curves. The arm: nMSE on the movement (its desired states, against the truth)
+    # each time it was checked, per run. The particle: nMSE of the predictions before each update.
     fig, ax = plt.subplots(figsize=(7, 4))
+    if all("task_curve" in s for runs in summaries.values() for _, s in runs):
+        for k, g in enumerate(summaries):
+            colour = ["#286edc", "#e65a1e", "#2ca02c", "#9467bd"][k % 4]
+            for i, (_, s) in enumerate(summaries[g]):
+                pts = np.array([p for p in s["task_curve"] if p[1] is not None], dtype=float).reshape(-1, 2)
+                ax.plot(pts[:, 0], pts[:, 1], "o-" if len(pts) < 40 else "-", ms=3, color=colour, alpha=0.6, label=g if i == 0 else None)
+        ax.set_yscale("log")
+        ax.set_xscale("log")
+        ax.set_xlabel("samples")
+        ax.set_ylabel("nMSE on the movement (eq. 5.2)")
+        ax.set_title("learning curves on the task, every seed: active vs random")
+        ax.legend()
+        save(fig, out_dir, "learning_curves", written)
+        return written
     for k, g in enumerate(summaries):
         curves = []
         for r, _ in summaries[g]:

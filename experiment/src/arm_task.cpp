@@ -85,6 +85,7 @@ void run_arm(Session& s) {
       ++flailed;
       if (flailed % every == 0) {
         rec.nmse_task = nmse_on(s, traj);
+        s.task_curve.emplace_back(s.samples_total(), rec.nmse_task);
         if (rec.nmse_task < threshold) {
           rec.end = "explored";
           s.samples_to_threshold = s.samples_total();
@@ -129,6 +130,7 @@ void run_arm(Session& s) {
     s.setpoint = -1;
     rec.tracking_rmse = std::sqrt(sq / static_cast<double>(traj.size() - 1));
     rec.nmse_task = nmse_on(s, traj);
+    s.task_curve.emplace_back(s.samples_total(), rec.nmse_task);
     rec.initial = s.samples(Mode::initial) - before[0];
     rec.controlled = s.samples(Mode::controlled) - before[1];
     rec.exploring = s.samples(Mode::exploring) - before[2];

@@ -49,6 +49,9 @@ nlohmann::ordered_json summary_of(const Session& s, double wall_seconds) {
     }
     j["tracking_rmse"] = rmse;
     j["nmse_task"] = task;
+    auto curve = nlohmann::ordered_json::array();
+    for (const auto& [n, e] : s.task_curve) curve.push_back({n, number(e)});
+    j["task_curve"] = curve;
     if (s.samples_to_threshold >= 0) j["samples_to_threshold"] = s.samples_to_threshold;
     else j["samples_to_threshold"] = nullptr;
   }

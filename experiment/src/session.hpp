@@ -52,6 +52,7 @@ class Session {
   int setpoints = 0;
   std::vector<TrialRecord> trials;
   long samples_to_threshold = -1;  ///< arm: samples when the task nMSE first fell below the threshold
+  std::vector<std::pair<long, double>> task_curve;  ///< arm: (samples so far, nMSE on the movement) at every check
 
   /// The model's torque and bound for (q, qd, qdd).
   Prediction predict(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, const Eigen::VectorXd& qdd) const;
