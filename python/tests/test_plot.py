@@ -65,5 +65,21 @@ class PlotTest(unittest.TestCase):
             self.assertIn("truncated", err)
 
 
+class ExampleTest(unittest.TestCase):
+    def test_confidence_band_example_runs_on_a_csv(self):
+        import subprocess
+        import numpy as np
+
+        with tempfile.TemporaryDirectory() as d:
+            x = np.linspace(-2, 2, 800)
+            np.savetxt(os.path.join(d, "data.csv"), np.column_stack([x, np.cos(x)]), delimiter=",")
+            example = os.path.join(os.path.dirname(__file__), "..", "..", "examples", "confidence_band.py")
+            r = subprocess.run([sys.executable, example, os.path.join(d, "data.csv"), os.path.join(d, "band.png")],
+                               capture_output=True, text=True, env=dict(os.environ))
+            self.assertEqual(r.returncode, 0, r.stderr)
+            self.assertIn("receptive fields", r.stdout)
+            self.assertGreater(os.path.getsize(os.path.join(d, "band.png")), 5000)
+
+
 if __name__ == "__main__":
     unittest.main()
