@@ -233,6 +233,25 @@ TEST_F(Experiment, ArmActiveExplorationNeedsFewerSamplesThanFlailing) {
   }
 }
 
+// A viewer may change theta and the strategy between trials; trials.csv records what was in force.
+TEST_F(Experiment, ThetaAndStrategyCanChangeBetweenTrials) {
+  RunOptions o;
+  o.out_dir = path("switch");
+  std::vector<int> asked;
+  o.between_trials = [&](int trial) {
+    asked.push_back(trial);
+    return trial == 2 ? std::vector<std::string>{"strategy=setpoint_cloud", "theta=1.5"} : std::vector<std::string>{};
+  };
+  const auto r = run(Config::load(kConfigs + "/particle.toml", {"strategy=none"}), o);  // pure exploitation fails trial 1
+  ASSERT_GE(asked.size(), 1u);
+  EXPECT_EQ(asked.front(), 2);
+  const std::string trials = alm::io::read_file(path("switch/trials.csv"));
+  EXPECT_NE(trials.find(",2,none\n"), std::string::npos) << trials;
+  EXPECT_NE(trials.find(",1.5,setpoint_cloud\n"), std::string::npos) << trials;
+  EXPECT_TRUE(r.summary["reached_goal"].get<bool>());
+  EXPECT_GT(r.summary["samples_exploration"].get<long>(), 0);
+}
+
 TEST_F(Experiment, SweepPlansTheGridAndTabulatesMediansAndQuartiles) {
   const auto sweep = write("s.toml",
                            "seeds = 3\n[[group]]\nname = \"a\"\nconfig = \"" + kConfigs +

@@ -102,7 +102,8 @@ void run_arm(Session& s) {
   const int first = strategy == "random" ? 2 : 1;
   const int last = strategy == "random" ? 2 : static_cast<int>(c.integer("max_trials"));
   for (int trial = first; trial <= last; ++trial) {
-    s.trial = trial;
+    s.begin_trial(trial);
+    const std::string mode_now = s.config.text("strategy");  // pid_completion or none may switch
     s.plant->set_state(traj.front().q, traj.front().qd);
     TrialRecord rec;
     rec.trial = trial;
@@ -115,7 +116,7 @@ void run_arm(Session& s) {
       const Eigen::VectorXd q = s.plant->q(), qd = s.plant->qd();
       const Eigen::VectorXd e = d.q - q, edot = d.qd - qd;
       const Prediction p = s.predict(q, qd, d.qdd);
-      if (!completing && strategy == "pid_completion" && !s.trusted(p)) {
+      if (!completing && mode_now == "pid_completion" && !s.trusted(p)) {
         completing = true;  // the setpoint is the last trusted state; PID finishes from here
         s.setpoint = ++s.setpoints;
       }

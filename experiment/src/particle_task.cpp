@@ -69,10 +69,6 @@ long explore_around(Session& s, const Setpoint& sp, const Eigen::VectorXd& qdd_q
 
 void run_particle(Session& s) {
   const Config& c = s.config;
-  const std::string strategy = c.text("strategy");
-  if (strategy == "pid_completion") {
-    throw ConfigError(c.origin("strategy") + ": key 'strategy': pid_completion is the arm's; the particle explores with setpoint_cloud");
-  }
   const double xg = c.number("goal.x"), vg = c.number("goal.v");
   const double tol_x = c.number("goal.tol_x"), tol_v = c.number("goal.tol_v");
   const double duration = c.number("goal.duration"), min_horizon = c.number("goal.min_horizon");
@@ -84,7 +80,11 @@ void run_particle(Session& s) {
   const Eigen::VectorXd none;
 
   for (int trial = 1; trial <= c.integer("max_trials"); ++trial) {
-    s.trial = trial;
+    s.begin_trial(trial);
+    const std::string strategy = c.text("strategy");
+    if (strategy == "pid_completion") {
+      throw ConfigError(c.origin("strategy") + ": key 'strategy': pid_completion is the arm's; the particle explores with setpoint_cloud");
+    }
     s.plant->reset();
     TrialRecord rec;
     rec.trial = trial;

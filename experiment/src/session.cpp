@@ -110,7 +110,8 @@ Session::Session(const Config& c, std::unique_ptr<sim::Plant> p, const RunOption
       rng(static_cast<std::uint64_t>(c.integer("seed"))),
       dt(c.number("dt")),
       stop_(options.stop),
-      on_step_(options.on_step) {
+      on_step_(options.on_step),
+      between_trials_(options.between_trials) {
   const int n = plant->dof();
   rows_ = "step,trial,time";
   auto cols = [&](const char* name) {
@@ -203,7 +204,17 @@ void Session::act(const Eigen::VectorXd& tau, Mode mode, const Eigen::VectorXd& 
   }
 }
 
-void Session::trial_done(const TrialRecord& t) {
+void Session::begin_trial(int t) {
+  trial = t;
+  if (t > 1 && between_trials_) {
+    for (const auto& o : between_trials_(t)) config.set(o);
+  }
+}
+
+void Session::trial_done(const TrialRecord& rec) {
+  TrialRecord t = rec;
+  t.theta = config.number("theta");
+  t.strategy = config.text("strategy");
   trials.push_back(t);
   if (progress) {
     progress("trial " + std::to_string(t.trial) + ": " + t.end + ", " + std::to_string(t.steps) + " samples (" +
@@ -241,7 +252,7 @@ double Session::exploring_fraction_in(double lo, double hi) const {
 std::string Session::steps_csv() const { return rows_; }
 
 std::string Session::trials_csv() const {
-  std::string out = "trial,reached,end,steps,controlled,exploring,initial,setpoints,tracking_rmse,nmse_task\n";
+  std::string out = "trial,reached,end,steps,controlled,exploring,initial,setpoints,tracking_rmse,nmse_task,theta,strategy\n";
   for (const auto& t : trials) {
     out += std::to_string(t.trial) + "," + (t.reached ? "1" : "0") + "," + t.end + "," + std::to_string(t.steps) + "," +
            std::to_string(t.controlled) + "," + std::to_string(t.exploring) + "," + std::to_string(t.initial) + "," +
@@ -249,7 +260,9 @@ std::string Session::trials_csv() const {
     put(out, t.tracking_rmse);
     out += ",";
     put(out, t.nmse_task);
-    out += "\n";
+    out += ",";
+    put(out, t.theta);
+    out += "," + t.strategy + "\n";
   }
   return out;
 }

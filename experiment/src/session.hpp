@@ -29,6 +29,8 @@ struct TrialRecord {
   int setpoints = 0;
   double tracking_rmse = NAN;  ///< arm: along the movement, rad
   double nmse_task = NAN;      ///< arm: model vs truth on the movement's desired states
+  double theta = NAN;          ///< the threshold in force during the trial
+  std::string strategy;        ///< the strategy in force during the trial
 };
 
 struct Prediction {
@@ -40,7 +42,7 @@ class Session {
  public:
   Session(const Config& c, std::unique_ptr<sim::Plant> plant, const RunOptions& options);
 
-  const Config& config;
+  Config config;  ///< the run's own copy: between_trials may change theta or the strategy
   std::function<void(const std::string&)> progress;
   std::unique_ptr<sim::Plant> plant;
   lwpr::Model model;
@@ -75,6 +77,8 @@ class Session {
   /// The fraction of exploring samples whose first coordinate lies in [lo, hi].
   double exploring_fraction_in(double lo, double hi) const;
 
+  /// Applies the between-trials overrides (if any) before trial `trial`.
+  void begin_trial(int trial);
   /// Reports a finished trial to the run's progress callback.
   void trial_done(const TrialRecord& t);
   std::string steps_csv() const;
@@ -89,6 +93,7 @@ class Session {
   };
   const std::atomic<bool>* stop_;
   std::function<void(const StepRecord&)> on_step_;
+  std::function<std::vector<std::string>(int)> between_trials_;
   std::vector<Sample> samples_;
   std::string rows_;
   long counts_[3] = {0, 0, 0};

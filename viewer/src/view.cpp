@@ -55,6 +55,12 @@ struct Shared {
   // screenshot handshake: the run waits at `after` until the window has drawn it
   bool shot_pending = false, shot_done = false;
   std::atomic<bool> stop{false};
+  // controls that act between trials, and requests the window serves after drawing
+  std::vector<std::string> pending;  ///< overrides for the next trial (theta, strategy)
+  float theta = 0;
+  int strategy = 0;
+  bool save_screenshot = false, save_model = false, restart = false;
+  std::string message;
 };
 
 void observe(Shared& s, const experiment::StepRecord& r, double after, bool want_shot, Clock::time_point start) {
@@ -293,6 +299,28 @@ void draw_status(Shared& s, Scene& sc, float w, float h, double fps, double sim_
   float speed = static_cast<float>(s.speed);
   ImGui::SetNextItemWidth(220);
   if (ImGui::SliderFloat("speed (x real time, 0 = fastest)", &speed, 0.0f, 100.0f, "%.1f", ImGuiSliderFlags_Logarithmic)) s.speed = speed;
+  // theta and the strategy apply from the next trial (recorded in trials.csv)
+  const char* particle_strategies[] = {"setpoint_cloud", "random", "none"};
+  const char* arm_strategies[] = {"pid_completion", "none"};
+  const bool particle = sc.particle;
+  ImGui::SetNextItemWidth(160);
+  if (ImGui::SliderFloat("theta", &s.theta, 0.05f, 10.0f, "%.2f", ImGuiSliderFlags_Logarithmic)) {
+    s.pending.push_back("theta=" + std::to_string(s.theta));
+  }
+  ImGui::SameLine();
+  ImGui::SetNextItemWidth(160);
+  if (ImGui::Combo("strategy (next trial)", &s.strategy, particle ? particle_strategies : arm_strategies, particle ? 3 : 2)) {
+    s.pending.push_back(std::string("strategy=") + (particle ? particle_strategies : arm_strategies)[s.strategy]);
+  }
+  if (ImGui::Button("Save screenshot")) s.save_screenshot = true;
+  ImGui::SameLine();
+  if (ImGui::Button("Save model")) s.save_model = true;
+  ImGui::SameLine();
+  if (ImGui::Button("Restart with a new seed")) s.restart = true;
+  if (!s.message.empty()) {
+    ImGui::SameLine();
+    ImGui::TextUnformatted(s.message.c_str());
+  }
   s.cv.notify_all();
   // receptive fields and mode over the samples
   std::vector<double> idx, fields;
@@ -351,26 +379,60 @@ int view(const ViewOptions& o) {
   ImGui_ImplGlfw_InitForOpenGL(window, true);
   ImGui_ImplOpenGL3_Init("#version 130");
 
-  Shared s;
-  s.speed = shot ? 0.0 : o.speed;
-  experiment::RunOptions ro;
-  ro.out_dir = o.out_dir;
-  ro.stop = &s.stop;
-  const auto start = Clock::now();
-  ro.on_step = [&](const experiment::StepRecord& r) { observe(s, r, o.after, shot, start); };
-  std::thread worker([&] {
-    try {
-      const auto result = experiment::run(o.config, ro);
-      std::lock_guard lock(s.m);
-      s.complete = result.complete;
-    } catch (const std::exception& e) {
-      std::lock_guard lock(s.m);
-      s.error = e.what();
+  // One run at a time; "Restart with a new seed" replaces it. The run's thread only calls back.
+  struct Runner {
+    Shared s;
+    experiment::Config config;
+    std::string out_dir;
+    experiment::RunOptions ro;
+    Clock::time_point start;
+    std::thread thread;
+  };
+  auto launch = [&](experiment::Config config, std::string out_dir, double speed) {
+    auto r = std::make_unique<Runner>();
+    r->config = std::move(config);
+    r->out_dir = std::move(out_dir);
+    r->s.speed = speed;
+    r->s.theta = static_cast<float>(r->config.number("theta"));
+    r->ro.out_dir = r->out_dir;
+    r->ro.stop = &r->s.stop;
+    r->start = Clock::now();
+    Runner* self = r.get();
+    r->ro.on_step = [self, &o, shot](const experiment::StepRecord& rec) { observe(self->s, rec, o.after, shot, self->start); };
+    r->ro.between_trials = [self](int) {
+      std::lock_guard lock(self->s.m);
+      auto p = std::move(self->s.pending);
+      self->s.pending.clear();
+      return p;
+    };
+    r->thread = std::thread([self] {
+      try {
+        const auto result = experiment::run(self->config, self->ro);
+        std::lock_guard lock(self->s.m);
+        self->s.complete = result.complete;
+      } catch (const std::exception& e) {
+        std::lock_guard lock(self->s.m);
+        self->s.error = e.what();
+      }
+      std::lock_guard lock(self->s.m);
+      self->s.finished = true;
+      self->s.cv.notify_all();
+    });
+    return r;
+  };
+  auto finish = [](Runner& r, bool interrupt) {
+    {
+      std::lock_guard lock(r.s.m);
+      if (interrupt && !r.s.finished) r.s.stop = true;
+      r.s.shot_done = true;
+      r.s.paused = false;
+      r.s.speed = 0;  // finish as fast as possible
+      r.s.cv.notify_all();
     }
-    std::lock_guard lock(s.m);
-    s.finished = true;
-    s.cv.notify_all();
-  });
+    r.thread.join();
+  };
+  std::unique_ptr<Runner> runner = launch(o.config, o.out_dir, shot ? 0.0 : o.speed);
+  const auto start = runner->start;
 
   bool shot_written = false;
   long frames = 0;
@@ -378,6 +440,7 @@ int view(const ViewOptions& o) {
   std::size_t last_steps = 0;
   double sim_rate = 0;
   while (!glfwWindowShouldClose(window)) {
+    Shared& s = runner->s;
     glfwPollEvents();
     if (o.close_after > 0 && std::chrono::duration<double>(Clock::now() - start).count() > o.close_after) {
       glfwSetWindowShouldClose(window, GLFW_TRUE);
@@ -416,19 +479,44 @@ int view(const ViewOptions& o) {
       s.shot_done = true;
       s.cv.notify_all();
     }
+    bool restart = false;
+    {
+      std::lock_guard lock(s.m);
+      const std::size_t step = s.time.size();
+      try {
+        if (s.save_screenshot) {
+          const std::string path = runner->out_dir + "/screenshot-" + std::to_string(step) + ".png";
+          write_png(path, w, h);
+          s.message = "saved " + path;
+        }
+        if (s.save_model && s.model) {
+          const std::string path = runner->out_dir + "/model-" + std::to_string(step) + ".alm";
+          s.model->save(path);
+          s.message = "saved " + path;
+        }
+      } catch (const std::exception& e) {
+        s.message = std::string("error: ") + e.what();
+      }
+      s.save_screenshot = s.save_model = false;
+      restart = s.restart;
+      s.restart = false;
+    }
     glfwSwapBuffers(window);
     ++frames;
+    if (restart) {
+      finish(*runner, true);
+      experiment::Config next = runner->config;
+      const auto seed = next.integer("seed") + 1;
+      next.set("seed=" + std::to_string(seed));
+      const std::string out = o.out_dir + "-seed" + std::to_string(seed);
+      runner = launch(next, out, runner->s.speed);
+      continue;
+    }
     std::lock_guard lock(s.m);
     if (shot && shot_written) break;       // the run finishes without a window
     if (s.finished && shot) break;
   }
-  {
-    std::lock_guard lock(s.m);
-    if (!s.finished && !shot) s.stop = true;  // window closed mid-run: stop, the run directory is written
-    s.shot_done = true;
-    s.paused = false;
-    s.cv.notify_all();
-  }
+  Shared& s = runner->s;
   const double wall = std::chrono::duration<double>(Clock::now() - start).count();
   {
     std::lock_guard lock(s.m);
@@ -441,14 +529,9 @@ int view(const ViewOptions& o) {
   ImGui::DestroyContext();
   glfwDestroyWindow(window);
   glfwTerminate();
-  {
-    std::unique_lock lock(s.m);
-    s.speed = 0;  // finish as fast as possible
-    s.cv.notify_all();
-  }
-  worker.join();
+  finish(*runner, !shot);  // window closed mid-run: stop; the run directory is written
   if (!s.error.empty()) throw std::runtime_error(s.error);
-  if (shot) std::fprintf(stderr, "screenshot: %s at t = %.2f s; run directory: %s\n", o.screenshot.c_str(), o.after, o.out_dir.c_str());
+  if (shot) std::fprintf(stderr, "screenshot: %s at t = %.2f s; run directory: %s\n", o.screenshot.c_str(), o.after, runner->out_dir.c_str());
   return s.complete ? 0 : 130;
 }
 

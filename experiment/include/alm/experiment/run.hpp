@@ -23,6 +23,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <vector>
 
 namespace alm::experiment {
 
@@ -46,6 +47,9 @@ struct RunOptions {
   /// pausing or pacing the run) without changing what the run computes.
   std::function<void(const StepRecord&)> on_step;
   std::function<void(const std::string&)> progress;  ///< one line per finished trial, may be empty
+  /// Called before every trial after the first; returns overrides ("theta=1.5", "strategy=none")
+  /// to apply from that trial on (a viewer's controls). trials.csv records theta and strategy.
+  std::function<std::vector<std::string>(int next_trial)> between_trials;
 };
 
 struct RunResult {
