@@ -9,6 +9,7 @@
 #include <alm/sim/two_link_arm.hpp>
 
 #include <GLFW/glfw3.h>
+#include <mujoco/mujoco.h>
 #include <backends/imgui_impl_glfw.h>
 #include <backends/imgui_impl_opengl3.h>
 #include <imgui.h>
@@ -98,12 +99,54 @@ void observe(Shared& s, const experiment::StepRecord& r, double after, bool want
   }
 }
 
+// MuJoCo's own renderer for MJCF plants: the viewer's copy of the model with its own data, set to
+// the latest recorded state and drawn into the arm panel before ImGui draws over it.
+class MujocoView {
+ public:
+  explicit MujocoView(const mjModel* m) : m_(m), d_(mj_makeData(m)) {
+    mjv_defaultCamera(&cam_);
+    mjv_defaultOption(&opt_);
+    mjv_defaultScene(&scn_);
+    mjr_defaultContext(&con_);
+    mjv_makeScene(m_, &scn_, 2000);
+    mjr_makeContext(m_, &con_, mjFONTSCALE_100);
+    cam_.type = mjCAMERA_FREE;
+    cam_.lookat[0] = 0.0, cam_.lookat[1] = 0.0, cam_.lookat[2] = 0.0;
+    cam_.distance = 2.6;
+    cam_.azimuth = 90;   // looking along +y at the x-z plane of the arm
+    cam_.elevation = 0;
+  }
+  ~MujocoView() {
+    mjr_freeContext(&con_);
+    mjv_freeScene(&scn_);
+    mj_deleteData(d_);
+  }
+  MujocoView(const MujocoView&) = delete;
+  MujocoView& operator=(const MujocoView&) = delete;
+
+  void render(const double* q, int nq_given, int x, int y, int w, int h) {
+    for (int i = 0; i < m_->nq && i < nq_given; ++i) d_->qpos[i] = q[i];
+    mj_forward(m_, d_);
+    mjv_updateScene(m_, d_, &opt_, nullptr, &cam_, mjCAT_ALL, &scn_);
+    mjr_render(mjrRect{x, y, w, h}, &scn_, &con_);
+  }
+
+ private:
+  const mjModel* m_;
+  mjData* d_;
+  mjvCamera cam_;
+  mjvOption opt_;
+  mjvScene scn_;
+  mjrContext con_;
+};
+
 struct Scene {
   const experiment::Config& config;
   std::unique_ptr<sim::Plant> truth;  // the viewer's own plant, for the true inverse dynamics
   bool particle;
   sim::ArmParams arm;
   std::vector<control::TrajectoryPoint> movement;
+  std::unique_ptr<MujocoView> mujoco;  ///< MJCF plants: MuJoCo's renderer (made once there is a GL context)
 };
 
 void draw_particle(Shared& s, Scene& sc, float w, float h) {
@@ -197,6 +240,13 @@ void draw_arm(Shared& s, Scene& sc, float w, float h) {
   sim::TwoLinkArm arm(sc.arm);
   ImGui::SetNextWindowPos(ImVec2(0, 0));
   ImGui::SetNextWindowSize(ImVec2(w * 0.5f, h * 0.5f));
+  if (sc.mujoco) {
+    // MuJoCo draws the arm itself in this panel (see view()); only a caption here
+    ImGui::Begin("Arm (MuJoCo's renderer)", nullptr,
+                 ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse | ImGuiWindowFlags_NoBackground);
+    ImGui::Text("the MJCF model at the last recorded state, seen along +y; the desired movement is in the joint-space panel");
+    ImGui::End();
+  } else {
   ImGui::Begin("Arm", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
   {
     const double reach = sc.arm.l1 + sc.arm.l2 + 0.1;
@@ -227,6 +277,7 @@ void draw_arm(Shared& s, Scene& sc, float w, float h) {
     p.legend("exploring (PID completion / flailing)", kExploring);
   }
   ImGui::End();
+  }
 
   ImGui::SetNextWindowPos(ImVec2(w * 0.5f, 0));
   ImGui::SetNextWindowSize(ImVec2(w * 0.5f, h * 0.5f));
@@ -378,6 +429,7 @@ int view(const ViewOptions& o) {
   ImGui::GetStyle().AntiAliasedFill = false;  // bands of many quads show no seams
   ImGui_ImplGlfw_InitForOpenGL(window, true);
   ImGui_ImplOpenGL3_Init("#version 130");
+  if (auto* mj = dynamic_cast<const sim::MujocoPlant*>(scene.truth.get())) scene.mujoco = std::make_unique<MujocoView>(mj->model());
 
   // One run at a time; "Restart with a new seed" replaces it. The run's thread only calls back.
   struct Runner {
@@ -471,6 +523,14 @@ int view(const ViewOptions& o) {
     glViewport(0, 0, w, h);
     glClearColor(0.12f, 0.12f, 0.14f, 1);
     glClear(GL_COLOR_BUFFER_BIT);
+    if (scene.mujoco && (!shot || take)) {
+      std::lock_guard lock(s.m);
+      const std::size_t n = s.time.size();
+      std::vector<double> q = n ? std::vector<double>(s.q.end() - s.dof, s.q.end()) : std::vector<double>(2, 0.0);
+      if (!n && !scene.movement.empty()) q = {scene.movement.front().q[0], scene.movement.front().q[1]};
+      const int title = 42;  // the panel's title bar and caption, in pixels
+      scene.mujoco->render(q.data(), static_cast<int>(q.size()), 0, h / 2, w / 2, h / 2 - title);
+    }
     ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
     if (take) {
       write_png(o.screenshot, w, h);
@@ -524,6 +584,7 @@ int view(const ViewOptions& o) {
     std::fprintf(stderr, "viewer: %ld frames in %.1f s (%.1f frames/s); %zu steps, %.1f s simulated (%.2fx real time)\n", frames, wall,
                  frames / wall, s.time.size(), simulated, simulated / wall);
   }
+  scene.mujoco.reset();  // needs the GL context
   ImGui_ImplOpenGL3_Shutdown();
   ImGui_ImplGlfw_Shutdown();
   ImGui::DestroyContext();
