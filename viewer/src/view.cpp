@@ -140,6 +140,19 @@ class MujocoView {
   mjrContext con_;
 };
 
+// One of the four fixed panels: quadrant 0 top-left, 1 top-right, 2 bottom-left, 3 bottom-right.
+void begin_panel(const char* title, int quadrant, float w, float h, ImGuiWindowFlags extra = 0) {
+  ImGui::SetNextWindowPos(ImVec2(quadrant % 2 ? w * 0.5f : 0.0f, quadrant / 2 ? h * 0.5f : 0.0f));
+  ImGui::SetNextWindowSize(ImVec2(w * 0.5f, h * 0.5f));
+  ImGui::Begin(title, nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse | extra);
+}
+
+void mode_legend(Plot& p) {
+  p.legend("initial cloud", kInitial);
+  p.legend("controlled", kControlled);
+  p.legend("exploring", kExploring);
+}
+
 struct Scene {
   const experiment::Config& config;
   std::unique_ptr<sim::Plant> truth;  // the viewer's own plant, for the true inverse dynamics
@@ -152,9 +165,7 @@ struct Scene {
 void draw_particle(Shared& s, Scene& sc, float w, float h) {
   const std::size_t n = s.time.size();
   const double theta = sc.config.number("theta");
-  ImGui::SetNextWindowPos(ImVec2(0, 0));
-  ImGui::SetNextWindowSize(ImVec2(w * 0.5f, h * 0.5f));
-  ImGui::Begin("Particle on the surface", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
+  begin_panel("Particle on the surface", 0, w, h);
   {
     std::vector<double> xs, fs;
     for (double x = -8; x <= 8; x += 0.05) {
@@ -176,9 +187,7 @@ void draw_particle(Shared& s, Scene& sc, float w, float h) {
   }
   ImGui::End();
 
-  ImGui::SetNextWindowPos(ImVec2(w * 0.5f, 0));
-  ImGui::SetNextWindowSize(ImVec2(w * 0.5f, h * 0.5f));
-  ImGui::Begin("Explored space", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
+  begin_panel("Explored space", 1, w, h);
   {
     // (x, xdot) above, (x, xddot) below; exploring samples drawn last, so that clouds around a
     // setpoint (which all start from it) stay visible on top of the path
@@ -191,16 +200,12 @@ void draw_particle(Shared& s, Scene& sc, float w, float h) {
       for (char pass : {'i', 'c', 'e'})
         for (std::size_t i = 0; i < n; i += (pass == 'e' ? 1 : stride))
           if (s.mode[i] == pass) p.point(s.q[i], ys[i], mode_colour(pass), pass == 'e' ? 2.2f : 1.6f);
-      p.legend("initial cloud", kInitial);
-      p.legend("controlled", kControlled);
-      p.legend("exploring", kExploring);
+      mode_legend(p);
     }
   }
   ImGui::End();
 
-  ImGui::SetNextWindowPos(ImVec2(0, h * 0.5f));
-  ImGui::SetNextWindowSize(ImVec2(w * 0.5f, h * 0.5f));
-  ImGui::Begin("Learned model and confidence", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
+  begin_panel("Learned model and confidence", 2, w, h);
   {
     std::vector<double> xs, truth, y, lo, hi, lo_t, hi_t;
     for (double x = -8; x <= 8; x += 0.05) {
@@ -238,16 +243,13 @@ void draw_arm(Shared& s, Scene& sc, float w, float h) {
   const std::size_t n = s.time.size();
   const int d = s.dof;
   sim::TwoLinkArm arm(sc.arm);
-  ImGui::SetNextWindowPos(ImVec2(0, 0));
-  ImGui::SetNextWindowSize(ImVec2(w * 0.5f, h * 0.5f));
   if (sc.mujoco) {
     // MuJoCo draws the arm itself in this panel (see view()); only a caption here
-    ImGui::Begin("Arm (MuJoCo's renderer)", nullptr,
-                 ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse | ImGuiWindowFlags_NoBackground);
+    begin_panel("Arm (MuJoCo's renderer)", 0, w, h, ImGuiWindowFlags_NoBackground);
     ImGui::Text("the MJCF model at the last recorded state, seen along +y; the desired movement is in the joint-space panel");
     ImGui::End();
   } else {
-  ImGui::Begin("Arm", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
+  begin_panel("Arm", 0, w, h);
   {
     const double reach = sc.arm.l1 + sc.arm.l2 + 0.1;
     Plot p("the arm, the desired hand path (grey) and the hand's path by mode", "x (m)", "z (m)", Range{-reach, reach}, Range{-reach, reach});
@@ -279,9 +281,7 @@ void draw_arm(Shared& s, Scene& sc, float w, float h) {
   ImGui::End();
   }
 
-  ImGui::SetNextWindowPos(ImVec2(w * 0.5f, 0));
-  ImGui::SetNextWindowSize(ImVec2(w * 0.5f, h * 0.5f));
-  ImGui::Begin("Explored space", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
+  begin_panel("Explored space", 1, w, h);
   {
     Plot p("visited joint angles by mode", "q1 (rad)", "q2 (rad)", Range{-M_PI, M_PI}, Range{-M_PI, M_PI});
     std::vector<double> dx, dz;
@@ -290,15 +290,11 @@ void draw_arm(Shared& s, Scene& sc, float w, float h) {
     for (std::size_t i = 0; i < n; i += stride) p.point(s.q[i * d], s.q[i * d + 1], mode_colour(s.mode[i]), 1.8f);
     p.line(dx, dz, IM_COL32(20, 20, 20, 255), 2);
     p.legend("desired movement", IM_COL32(20, 20, 20, 255));
-    p.legend("initial", kInitial);
-    p.legend("controlled", kControlled);
-    p.legend("exploring", kExploring);
+    mode_legend(p);
   }
   ImGui::End();
 
-  ImGui::SetNextWindowPos(ImVec2(0, h * 0.5f));
-  ImGui::SetNextWindowSize(ImVec2(w * 0.5f, h * 0.5f));
-  ImGui::Begin("Torques along the movement", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
+  begin_panel("Torques along the movement", 2, w, h);
   for (int j = 0; j < 2; ++j) {
     std::vector<double> ts, truth, y, lo, hi;
     for (const auto& t : sc.movement) {
@@ -324,16 +320,14 @@ void draw_arm(Shared& s, Scene& sc, float w, float h) {
     p.line(ts, truth, IM_COL32(20, 20, 20, 255), 1.5f);
     p.legend("learned", kControlled);
     p.legend("+- sigma", IM_COL32(230, 90, 30, 160));
-    p.legend("true (mj_inverse)", IM_COL32(20, 20, 20, 255));
+    p.legend(sc.mujoco ? "true (mj_inverse)" : "true (closed form)", IM_COL32(20, 20, 20, 255));
   }
   ImGui::End();
 }
 
 void draw_status(Shared& s, Scene& sc, float w, float h, double fps, double sim_rate) {
   const std::size_t n = s.time.size();
-  ImGui::SetNextWindowPos(ImVec2(w * 0.5f, h * 0.5f));
-  ImGui::SetNextWindowSize(ImVec2(w * 0.5f, h * 0.5f));
-  ImGui::Begin("Run", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
+  begin_panel("Run", 3, w, h);
   ImGui::Text("%s, strategy %s, theta %.3g, seed %lld", sc.config.text("task").c_str(), sc.config.text("strategy").c_str(),
               sc.config.number("theta"), static_cast<long long>(sc.config.integer("seed")));
   long counts[3] = {0, 0, 0};
