@@ -109,6 +109,10 @@ class MujocoView {
     mjv_defaultScene(&scn_);
     mjr_defaultContext(&con_);
     mjv_makeScene(m_, &scn_, 2000);
+    // software rendering (Mesa llvmpipe under Xvfb) is slow: no shadows, reflections or skybox
+    scn_.flags[mjRND_SHADOW] = 0;
+    scn_.flags[mjRND_REFLECTION] = 0;
+    scn_.flags[mjRND_SKYBOX] = 0;
     mjr_makeContext(m_, &con_, mjFONTSCALE_100);
     cam_.type = mjCAMERA_FREE;
     cam_.lookat[0] = 0.0, cam_.lookat[1] = 0.0, cam_.lookat[2] = 0.0;
