@@ -66,7 +66,7 @@ TEST_F(Viewer, ScreenshotsShowTheRunAndTheRunIsTheHeadlessOne) {
   }
 }
 
-TEST_F(Viewer, ClosingTheWindowMidRunLeavesAnIncompleteRunDirectory) {
+TEST_F(Viewer, ResizingThenClosingTheWindowMidRunLeavesAnIncompleteRunDirectory) {
   const auto r = sh(kXvfb + kAlm + " view " + kConfigs + "arm2-random.toml --speed 1 --close-after 1.5 --out " + file("closed"));
   EXPECT_EQ(r.code, 130) << r.err;
   EXPECT_TRUE(fs::exists(file("closed/INCOMPLETE")));

@@ -322,7 +322,20 @@ void draw_arm(Shared& s, Scene& sc, float w, float h) {
       p.line(ts, y, kControlled);
     }
     p.line(ts, truth, IM_COL32(20, 20, 20, 255), 1.5f);
+    // the torque applied so far in the current trial, against the movement's clock
+    if (n) {
+      const int current = s.trial[n - 1];
+      std::size_t first = n;
+      while (first > 0 && s.trial[first - 1] == current && s.mode[first - 1] != 'i') --first;
+      std::vector<double> at, applied;
+      for (std::size_t i = first; i < n; i += 3) {
+        at.push_back(static_cast<double>(i - first) * sc.config.number("dt"));
+        applied.push_back(s.tau[i * d + j]);
+      }
+      p.line(at, applied, IM_COL32(40, 160, 70, 255), 1.0f);
+    }
     p.legend("learned", kControlled);
+    p.legend("applied (this trial)", IM_COL32(40, 160, 70, 255));
     p.legend("+- sigma", IM_COL32(230, 90, 30, 160));
     p.legend(sc.mujoco ? "true (mj_inverse)" : "true (closed form)", IM_COL32(20, 20, 20, 255));
   }
@@ -492,8 +505,14 @@ int view(const ViewOptions& o) {
   while (!glfwWindowShouldClose(window)) {
     Shared& s = runner->s;
     glfwPollEvents();
-    if (o.close_after > 0 && std::chrono::duration<double>(Clock::now() - start).count() > o.close_after) {
-      glfwSetWindowShouldClose(window, GLFW_TRUE);
+    if (o.close_after > 0) {  // a scripted user: resizes the window half-way, then closes it
+      const double since = std::chrono::duration<double>(Clock::now() - start).count();
+      static bool resized = false;
+      if (!resized && since > o.close_after / 2) {
+        glfwSetWindowSize(window, o.width * 3 / 4, o.height * 3 / 4);
+        resized = true;
+      }
+      if (since > o.close_after) glfwSetWindowShouldClose(window, GLFW_TRUE);
     }
     int w = 0, h = 0;
     glfwGetFramebufferSize(window, &w, &h);
