@@ -195,6 +195,7 @@ void Session::act(const Eigen::VectorXd& tau, Mode mode, const Eigen::VectorXd& 
     rec.tau = applied;
     rec.tau_predicted = p ? p->tau : nan;
     rec.conf = p ? p->conf : nan;
+    rec.tau_before = before;
     rec.mode = mode_name(mode);
     rec.setpoint = mode == Mode::exploring ? setpoint : -1;
     rec.rfs = total_fields();

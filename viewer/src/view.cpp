@@ -43,7 +43,7 @@ struct Shared {
   std::mutex m;
   std::condition_variable cv;
   int dof = 1;
-  std::vector<double> time, q, qd, qdd, tau, tau_pred, conf;  // per step; q etc. flattened (dof)
+  std::vector<double> time, q, qd, qdd, tau, tau_pred, conf, tau_before;  // per step; q etc. flattened (dof)
   std::vector<char> mode;
   std::vector<int> trial, rfs;
   std::optional<lwpr::Model> model;
@@ -75,6 +75,7 @@ void observe(Shared& s, const experiment::StepRecord& r, double after, bool want
     s.tau.push_back(r.tau[i]);
     s.tau_pred.push_back(r.tau_predicted[i]);
     s.conf.push_back(r.conf[i]);
+    s.tau_before.push_back(r.tau_before[i]);
   }
   s.mode.push_back(r.mode[0]);
   s.trial.push_back(r.trial);
@@ -385,15 +386,51 @@ void draw_status(Shared& s, Scene& sc, float w, float h, double fps, double sim_
   }
   s.cv.notify_all();
   // receptive fields and mode over the samples
+  const float half = ImGui::GetContentRegionAvail().y / 2 - 4;
   std::vector<double> idx, fields;
   const std::size_t stride = std::max<std::size_t>(1, n / 2000);
   for (std::size_t i = 0; i < n; i += stride) idx.push_back(static_cast<double>(i)), fields.push_back(s.rfs[i]);
-  Plot p("receptive fields over samples; mode strip below (trial boundaries: lines)", "sample", "fields", Range{0, std::max(1.0, double(n))},
-         Range{0, std::max(2.0, 1.15 * (n ? double(s.rfs[n - 1]) : 1.0))});
-  for (std::size_t i = 0; i < n; i += stride) p.point(double(i), 0.04 * std::max(2.0, 1.15 * double(s.rfs[n - 1])), mode_colour(s.mode[i]), 2.5f);
-  for (std::size_t i = 1; i < n; ++i)
-    if (s.trial[i] != s.trial[i - 1]) p.vline(double(i), IM_COL32(120, 120, 120, 255));
-  p.line(idx, fields, IM_COL32(20, 20, 20, 255));
+  {
+    const double top = std::max(2.0, 1.15 * (n ? double(s.rfs[n - 1]) : 1.0));
+    Plot p("receptive fields; the mode strip below; trial boundaries: lines", "sample", "fields", Range{0, std::max(1.0, double(n))},
+           Range{0, top}, half);
+    for (std::size_t i = 0; i < n; i += stride) p.point(double(i), 0.04 * top, mode_colour(s.mode[i]), 2.5f);
+    for (std::size_t i = 1; i < n; ++i)
+      if (s.trial[i] != s.trial[i - 1]) p.vline(double(i), IM_COL32(120, 120, 120, 255));
+    p.line(idx, fields, IM_COL32(20, 20, 20, 255));
+  }
+  // nMSE of the predictions before each update over the last 200 samples (eq. 5.2), all and
+  // controlled (first joint); tracking errors per trial are in trials.csv and alm plot
+  {
+    const int d = s.dof;
+    std::vector<double> xs, all, ctrl, track;
+    double var = 0, mean = 0;
+    for (std::size_t i = 0; i < n; ++i) mean += s.tau[i * d];
+    if (n) mean /= double(n);
+    for (std::size_t i = 0; i < n; ++i) var += (s.tau[i * d] - mean) * (s.tau[i * d] - mean);
+    var = n > 1 ? var / double(n) : 1.0;
+    const std::size_t window = 200;
+    for (std::size_t i = window; i < n; i += stride) {
+      double e_all = 0, e_ctrl = 0;
+      int k_ctrl = 0;
+      for (std::size_t j = i - window; j < i; ++j) {
+        const double e = s.tau_before[j * d] - s.tau[j * d];
+        e_all += e * e;
+        if (s.mode[j] == 'c') e_ctrl += e * e, ++k_ctrl;
+      }
+      xs.push_back(double(i));
+      all.push_back(var > 0 ? std::log10(e_all / window / var + 1e-12) : NAN);
+      ctrl.push_back(k_ctrl > 20 && var > 0 ? std::log10(e_ctrl / k_ctrl / var + 1e-12) : NAN);
+    }
+    Plot p("log10 nMSE of the predictions before each update (last 200 samples)", "sample", "log10 nMSE",
+           Range{0, std::max(1.0, double(n))}, Range{-6, 1}, half);
+    p.line(xs, all, IM_COL32(60, 60, 60, 255));
+    p.line(xs, ctrl, kControlled);
+    for (std::size_t i = 1; i < n; ++i)
+      if (s.trial[i] != s.trial[i - 1]) p.vline(double(i), IM_COL32(120, 120, 120, 255));
+    p.legend("all actions", IM_COL32(60, 60, 60, 255));
+    p.legend("controlled actions", kControlled);
+  }
   ImGui::End();
 }
 
@@ -412,7 +449,7 @@ void write_png(const std::string& path, int w, int h) {
 }  // namespace
 
 int view(const ViewOptions& o) {
-  Scene scene{o.config, experiment::make_plant(o.config), o.config.text("task") == "particle", {}, {}};
+  Scene scene{o.config, experiment::make_plant(o.config), o.config.text("task") == "particle", {}, {}, nullptr};
   if (!scene.particle) {
     if (auto* mj = dynamic_cast<const sim::MujocoPlant*>(scene.truth.get()))
       if (auto p = mj->two_link_params()) scene.arm = *p;

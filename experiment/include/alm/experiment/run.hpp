@@ -33,6 +33,7 @@ struct StepRecord {
   int trial = 0;
   double time = 0;                 ///< simulated s
   Eigen::VectorXd q, qd, qdd_desired, qdd_observed, tau, tau_predicted, conf;  ///< (dof); NaN where none
+  Eigen::VectorXd tau_before;      ///< (dof) the model's prediction of this sample before learning it
   const char* mode = "";           ///< initial, controlled, exploring
   int setpoint = -1;
   int rfs = 0;
