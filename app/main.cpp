@@ -84,6 +84,8 @@ int main(int argc, char** argv) {
   view_cmd->add_option("--screenshot", view_shot, "write a PNG of the window at --after, finish the run, exit");
   view_cmd->add_option("--after", view_after, "simulated time of the screenshot, s")->capture_default_str();
   view_cmd->add_option("--close-after", view_close, "close the window after this many seconds (for tests and demos)");
+  bool view_density = false;
+  view_cmd->add_flag("--density", view_density, "show the explored space as a density (thesis Figs. 5.1a, 5.5)");
 
   try {
     app.parse(argc, argv);
@@ -104,7 +106,7 @@ int main(int argc, char** argv) {
     if (*sweep_cmd) return alm::app::run_sweep(sweep);
     if (*view_cmd) {
       alm::viewer::ViewOptions vo{alm::experiment::Config::load(view_config, view_sets), view_out, view_speed, view_shot, view_after,
-                                  view_close};
+                                  view_close, view_density};
       if (vo.out_dir.empty()) {
         vo.out_dir = "runs/" + std::filesystem::path(view_config).stem().string() + "-seed" + std::to_string(vo.config.integer("seed")) + "-view";
       }

@@ -77,6 +77,26 @@ class Plot {
     const ImVec2 c = at(x, y);
     dl_->AddTriangleFilled(ImVec2(c.x, c.y - size), ImVec2(c.x - size, c.y + size), ImVec2(c.x + size, c.y + size), color);
   }
+  /// A density view of points (x, y): cells shaded by log(count), as the thesis's Figs. 5.1a, 5.5.
+  void density(const std::vector<double>& xs, const std::vector<double>& ys, std::size_t stride_x, int nx = 80, int ny = 50) {
+    std::vector<int> count(static_cast<std::size_t>(nx * ny), 0);
+    int most = 0;
+    for (std::size_t i = 0; i * stride_x < xs.size() && i < ys.size(); ++i) {
+      const double x = xs[i * stride_x], y = ys[i];
+      const int cx = static_cast<int>((x - x_.lo) / (x_.hi - x_.lo) * nx), cy = static_cast<int>((y - y_.lo) / (y_.hi - y_.lo) * ny);
+      if (cx < 0 || cx >= nx || cy < 0 || cy >= ny) continue;
+      most = std::max(most, ++count[static_cast<std::size_t>(cy * nx + cx)]);
+    }
+    for (int cy = 0; cy < ny; ++cy)
+      for (int cx = 0; cx < nx; ++cx) {
+        const int c = count[static_cast<std::size_t>(cy * nx + cx)];
+        if (!c) continue;
+        const double f = std::log(1.0 + c) / std::log(1.0 + most);
+        const auto g = static_cast<int>(230 - 210 * f);
+        dl_->AddRectFilled(at(x_.lo + (x_.hi - x_.lo) * cx / nx, y_.lo + (y_.hi - y_.lo) * (cy + 1) / ny),
+                           at(x_.lo + (x_.hi - x_.lo) * (cx + 1) / nx, y_.lo + (y_.hi - y_.lo) * cy / ny), IM_COL32(g, g, g, 255));
+      }
+  }
   void hline(double y, ImU32 color) { dl_->AddLine(at(x_.lo, y), at(x_.hi, y), color, 1.5f); }
   void vline(double x, ImU32 color) { dl_->AddLine(at(x, y_.lo), at(x, y_.hi), color, 1.0f); }
   void text(double x, double y, ImU32 color, const char* s) { dl_->AddText(at(x, y), color, s); }

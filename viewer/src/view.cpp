@@ -61,6 +61,7 @@ struct Shared {
   float theta = 0;
   int strategy = 0;
   bool save_screenshot = false, save_model = false, restart = false;
+  bool density = false;  ///< explored space as a density instead of points
   std::string message;
 };
 
@@ -200,8 +201,15 @@ void draw_particle(Shared& s, Scene& sc, float w, float h) {
     const float half = ImGui::GetContentRegionAvail().y / 2 - 4;
     for (int panel = 0; panel < 2; ++panel) {
       const std::vector<double>& ys = panel == 0 ? s.qd : s.qdd;
-      Plot p(panel == 0 ? "visited (x, xdot) by mode (thesis Fig. 5.1a)" : "visited (x, observed xddot) by mode",
+      const char* title = s.density ? (panel == 0 ? "density of visited (x, xdot) (thesis Figs. 5.1a, 5.5)" : "density of visited (x, observed xddot)")
+                                    : (panel == 0 ? "visited (x, xdot) by mode (thesis Fig. 5.1a)" : "visited (x, observed xddot) by mode");
+      Plot p(title,
              "x (m)", panel == 0 ? "xdot (m/s)" : "xddot (m/s^2)", Range{-8, 8}, Range::of(ys), half);
+      if (s.density) {
+        p.density(s.q, ys, 1);
+        p.legend("samples per cell (log shade)", IM_COL32(60, 60, 60, 255));
+        continue;
+      }
       for (char pass : {'i', 'c', 'e'})
         for (std::size_t i = 0; i < n; i += (pass == 'e' ? 1 : stride))
           if (s.mode[i] == pass) p.point(s.q[i], ys[i], mode_colour(pass), pass == 'e' ? 2.2f : 1.6f);
@@ -375,6 +383,8 @@ void draw_status(Shared& s, Scene& sc, float w, float h, double fps, double sim_
   if (ImGui::Combo("strategy (next trial)", &s.strategy, particle ? particle_strategies : arm_strategies, particle ? 3 : 2)) {
     s.pending.push_back(std::string("strategy=") + (particle ? particle_strategies : arm_strategies)[s.strategy]);
   }
+  ImGui::SameLine();
+  ImGui::Checkbox("density", &s.density);
   if (ImGui::Button("Save screenshot")) s.save_screenshot = true;
   ImGui::SameLine();
   if (ImGui::Button("Save model")) s.save_model = true;
@@ -494,6 +504,7 @@ int view(const ViewOptions& o) {
     r->out_dir = std::move(out_dir);
     r->s.speed = speed;
     r->s.theta = static_cast<float>(r->config.number("theta"));
+    r->s.density = o.density;
     r->ro.out_dir = r->out_dir;
     r->ro.stop = &r->s.stop;
     r->start = Clock::now();
