@@ -23,6 +23,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 MODE_COLOURS = {"initial": "#787878", "controlled": "#286edc", "exploring": "#e65a1e"}
+GROUP_COLOURS = ["#286edc", "#e65a1e", "#2ca02c", "#9467bd"]  # one per sweep group
 
 
 class PlotError(Exception):
@@ -277,7 +278,7 @@ def plot_sweep(sweep_dir):
     fig, ax = plt.subplots(figsize=(7, 4))
     if all("task_curve" in s for runs in summaries.values() for _, s in runs):
         for k, g in enumerate(summaries):
-            colour = ["#286edc", "#e65a1e", "#2ca02c", "#9467bd"][k % 4]
+            colour = GROUP_COLOURS[k % len(GROUP_COLOURS)]
             for i, (_, s) in enumerate(summaries[g]):
                 pts = np.array([p for p in s["task_curve"] if p[1] is not None], dtype=float).reshape(-1, 2)
                 ax.plot(pts[:, 0], pts[:, 1], "o-" if len(pts) < 40 else "-", ms=3, color=colour, alpha=0.6, label=g if i == 0 else None)
@@ -303,7 +304,7 @@ def plot_sweep(sweep_dir):
             med = np.nanmedian(grid, axis=0)
             lo, hi = np.nanpercentile(grid, 25, axis=0), np.nanpercentile(grid, 75, axis=0)
         x = np.arange(n)
-        colour = ["#286edc", "#e65a1e", "#2ca02c", "#9467bd"][k % 4]
+        colour = GROUP_COLOURS[k % len(GROUP_COLOURS)]
         ax.plot(x, med, color=colour, label=f"{g} (median of {len(curves)})")
         ax.fill_between(x, lo, hi, color=colour, alpha=0.2)
     ax.set_yscale("log")

@@ -224,6 +224,10 @@ TEST_F(Experiment, ArmActiveExplorationNeedsFewerSamplesThanFlailing) {
     const auto ra = run(Config::load(kConfigs + "/arm2.toml", {"seed=" + std::to_string(seed)}), a);
     ASSERT_TRUE(ra.summary["reached_goal"].get<bool>()) << seed;
     const long needed = ra.summary["samples_to_threshold"].get<long>();
+    // the learning curve on the task ends where the threshold was met
+    ASSERT_FALSE(ra.summary["task_curve"].empty());
+    EXPECT_EQ(ra.summary["task_curve"].back()[0].get<long>(), needed);
+    EXPECT_LT(ra.summary["task_curve"].back()[1].get<double>(), 0.01);
     RunOptions b;
     b.out_dir = path("arm_random" + std::to_string(seed));
     const auto rb = run(Config::load(kConfigs + "/arm2-random.toml",

@@ -181,7 +181,8 @@ void Session::act(const Eigen::VectorXd& tau, Mode mode, const Eigen::VectorXd& 
   r += ',';
   r += std::to_string(mode == Mode::exploring ? setpoint : -1);
   r += ',';
-  r += std::to_string(total_fields());
+  const int fields = total_fields();
+  r += std::to_string(fields);
   r += '\n';
   if (on_step_) {
     StepRecord rec;
@@ -198,7 +199,7 @@ void Session::act(const Eigen::VectorXd& tau, Mode mode, const Eigen::VectorXd& 
     rec.tau_before = before;
     rec.mode = mode_name(mode);
     rec.setpoint = mode == Mode::exploring ? setpoint : -1;
-    rec.rfs = total_fields();
+    rec.rfs = fields;
     rec.model = &model;
     rec.plant = plant.get();
     on_step_(rec);
@@ -225,7 +226,7 @@ void Session::trial_done(const TrialRecord& rec) {
 
 int Session::total_fields() const {
   int k = 0;
-  for (int v : model.num_fields()) k += v;
+  for (int d = 0; d < model.n_out(); ++d) k += model.num_fields(d);  // no vector per step
   return k;
 }
 

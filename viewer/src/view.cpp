@@ -546,6 +546,7 @@ int view(const ViewOptions& o) {
   const auto start = runner->start;
 
   bool shot_written = false;
+  bool resized = false;  // the scripted user (--close-after) resizes once
   long frames = 0;
   auto last = Clock::now();
   std::size_t last_steps = 0;
@@ -555,7 +556,6 @@ int view(const ViewOptions& o) {
     glfwPollEvents();
     if (o.close_after > 0) {  // a scripted user: resizes the window half-way, then closes it
       const double since = std::chrono::duration<double>(Clock::now() - start).count();
-      static bool resized = false;
       if (!resized && since > o.close_after / 2) {
         glfwSetWindowSize(window, o.width * 3 / 4, o.height * 3 / 4);
         resized = true;
