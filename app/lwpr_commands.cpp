@@ -46,6 +46,7 @@ void apply_sets(lwpr::Params& p, const std::vector<std::string>& sets) {
 struct Evaluation {
   std::vector<double> nmse;
   double nmse_mean = 0;
+  std::vector<double> coverage_1sigma, coverage_2sigma;  ///< per output: of the rows with a finite bound, the fraction with |error| <= k sigma
   double conf_coverage = 0;   ///< of the (row, output) pairs with a finite bound, the fraction within it
   double conf_finite = 0;     ///< fraction of (row, output) pairs with a finite bound
   double predict_conf_us = 0; ///< mean time of one predict with confidence
@@ -61,19 +62,28 @@ Evaluation evaluate(const Model& m, const Table& t, bool time_it) {
   std::vector<double> y(static_cast<std::size_t>(M)), conf(y.size()), sse(y.size(), 0.0), mean(y.size(), 0.0),
       var(y.size(), 0.0);
   long finite = 0, within = 0;
+  std::vector<long> finite_d(y.size(), 0), within1(y.size(), 0), within2(y.size(), 0);
   for (std::size_t i = 0; i < rows; ++i) {
     const double* r = t.row(i);
     m.predict(std::span<const double>(r, static_cast<std::size_t>(n)), y, conf);
     for (int d = 0; d < M; ++d) {
+      const auto k = static_cast<std::size_t>(d);
       const double truth = r[n + d];
-      const double err = y[static_cast<std::size_t>(d)] - truth;
-      sse[static_cast<std::size_t>(d)] += err * err;
-      mean[static_cast<std::size_t>(d)] += truth;
-      if (std::isfinite(conf[static_cast<std::size_t>(d)])) {
+      const double err = y[k] - truth;
+      sse[k] += err * err;
+      mean[k] += truth;
+      if (std::isfinite(conf[k])) {
         ++finite;
-        if (std::abs(err) <= conf[static_cast<std::size_t>(d)]) ++within;
+        ++finite_d[k];
+        if (std::abs(err) <= conf[k]) ++within, ++within1[k];
+        if (std::abs(err) <= 2.0 * conf[k]) ++within2[k];
       }
     }
+  }
+  for (std::size_t k = 0; k < y.size(); ++k) {
+    const double f = static_cast<double>(finite_d[k]);
+    ev.coverage_1sigma.push_back(finite_d[k] ? static_cast<double>(within1[k]) / f : std::numeric_limits<double>::quiet_NaN());
+    ev.coverage_2sigma.push_back(finite_d[k] ? static_cast<double>(within2[k]) / f : std::numeric_limits<double>::quiet_NaN());
   }
   for (int d = 0; d < M; ++d) mean[static_cast<std::size_t>(d)] /= static_cast<double>(rows);
   for (std::size_t i = 0; i < rows; ++i)
@@ -218,7 +228,12 @@ int lwpr_fit(const FitOptions& o) {
   j["update_us"] = total > 0 ? 1e6 * update_s / static_cast<double>(total) : 0.0;
   j["predict_conf_us"] = ev.predict_conf_us;
   j["conf_coverage"] = ev.conf_coverage;
+  j["coverage_1sigma"] = to_json(ev.coverage_1sigma);
+  j["coverage_2sigma"] = to_json(ev.coverage_2sigma);
   j["conf_finite"] = ev.conf_finite;
+  const auto diag = model->diagnostics();
+  j["rejected_updates"] = diag.rejected_updates;
+  j["conf_scale"] = to_json(std::vector<double>(diag.conf_scale.data(), diag.conf_scale.data() + diag.conf_scale.size()));
   j["train_rows"] = train.rows();
   j["test_rows"] = test.rows();
   j["epochs"] = o.epochs;
@@ -271,11 +286,12 @@ int lwpr_demo(const DemoOptions& o) {
 int lwpr_stream(const StreamOptions& o) {
   lwpr::streams::Stream s;
   try {
-    s = lwpr::streams::make(o.name, o.rows, o.seed, o.test);
+    namespace st = lwpr::streams;
+    s = st::make(o.name, o.rows, o.seed, o.test ? st::Part::test : o.held_out ? st::Part::held_out : st::Part::train);
   } catch (const std::invalid_argument& e) {
     throw std::runtime_error(e.what());
   }
-  std::string text = "# stream " + o.name + (o.test ? " (test set)" : "") + ", seed " + std::to_string(o.seed) +
+  std::string text = "# stream " + o.name + (o.test ? " (test set)" : o.held_out ? " (held-out set)" : "") + ", seed " + std::to_string(o.seed) +
                      ": " + std::to_string(s.n_in) + " inputs then " + std::to_string(s.n_out) + " outputs\n";
   text += to_csv(s.rows);
   if (o.out.empty()) {

@@ -32,6 +32,7 @@ struct StreamOptions {
   long rows = 20000;
   unsigned long seed = 1;
   bool test = false;
+  bool held_out = false;  ///< noisy held-out samples instead (for calibration)
   std::string out;  ///< empty: standard output
 };
 

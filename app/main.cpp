@@ -53,6 +53,9 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   stream_cmd->add_option("--seed", stream.seed, "random seed")->capture_default_str();
   stream_cmd->add_flag("--test", stream.test, "write the test set instead of the training stream");
+  stream_cmd->add_flag("--held-out", stream.held_out,
+                       "write 2000 noisy held-out samples drawn like the training stream (for calibration)")
+      ->excludes("--test");
   stream_cmd->add_option("--out", stream.out, "output file (default: standard output)");
 
   alm::app::RunCommand run;

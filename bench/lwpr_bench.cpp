@@ -1,7 +1,9 @@
 // LWPR throughput on the three benchmark streams of alm/lwpr_streams.hpp (README, "Speed").
 //
 //   update       one pass of a fresh model over the 20,000-sample training stream; per sample
-//   predict_conf prediction with confidence bounds on the test set of a trained model
+//   predict_conf prediction with confidence bounds on the test set of a trained model: the
+//                calibrated bound (the default), and conf_reference_*: the same model, the
+//                reference's bound (confidence_model = reference), so the two differ only in it
 //   predict      prediction alone
 //
 // Counters: us_per_sample (wall-clock microseconds per sample), nmse (mean over outputs, on the
@@ -112,8 +114,21 @@ void update(benchmark::State& state, const std::string& name) {
   state.counters["rfs"] = total_fields(*last);
 }
 
-void predict(benchmark::State& state, const std::string& name, bool with_conf) {
-  const Model& m = trained(name);
+const Model& trained_reference(const std::string& name) {
+  static std::map<std::string, Model> cache;
+  auto it = cache.find(name);
+  if (it == cache.end()) {
+    Model m = trained(name);
+    Params p = m.params();
+    p.confidence_model = alm::lwpr::ConfidenceModel::reference;
+    m.set_params(p);
+    it = cache.emplace(name, std::move(m)).first;
+  }
+  return it->second;
+}
+
+void predict(benchmark::State& state, const std::string& name, bool with_conf, bool reference = false) {
+  const Model& m = reference ? trained_reference(name) : trained(name);
   const Data& d = data(name);
   const auto n = static_cast<std::size_t>(d.test.n_in), M = static_cast<std::size_t>(d.test.n_out);
   std::vector<double> y(M), conf(M);
@@ -139,6 +154,9 @@ BENCHMARK_CAPTURE(update, joints_21to7, std::string("joints-7"))->Unit(benchmark
 BENCHMARK_CAPTURE(predict, conf_cross_2to1, std::string("cross"), true);
 BENCHMARK_CAPTURE(predict, conf_joints_6to2, std::string("joints-2"), true);
 BENCHMARK_CAPTURE(predict, conf_joints_21to7, std::string("joints-7"), true);
+BENCHMARK_CAPTURE(predict, conf_reference_cross_2to1, std::string("cross"), true, true);
+BENCHMARK_CAPTURE(predict, conf_reference_joints_6to2, std::string("joints-2"), true, true);
+BENCHMARK_CAPTURE(predict, conf_reference_joints_21to7, std::string("joints-7"), true, true);
 BENCHMARK_CAPTURE(predict, cross_2to1, std::string("cross"), false);
 BENCHMARK_CAPTURE(predict, joints_6to2, std::string("joints-2"), false);
 BENCHMARK_CAPTURE(predict, joints_21to7, std::string("joints-7"), false);

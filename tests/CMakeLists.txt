@@ -10,6 +10,12 @@ target_compile_definitions(alm_test_support INTERFACE
   ALM_BINARY="$<TARGET_FILE:alm>"
   ALM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
+# The stream that once left NaN in a model (tests/lwpr_robustness_test.cpp), kept compressed.
+file(ARCHIVE_EXTRACT INPUT ${CMAKE_CURRENT_SOURCE_DIR}/data/particle_seed3_stream.tar.gz
+  DESTINATION ${CMAKE_CURRENT_BINARY_DIR}/data)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/data/particle_seed3_stream.tar.gz)
+target_compile_definitions(alm_test_support INTERFACE ALM_TEST_EXTRACTED="${CMAKE_CURRENT_BINARY_DIR}/data")
+
 function(alm_test name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE alm::lwpr alm_io alm_test_support pugixml::pugixml nlohmann_json::nlohmann_json GTest::gtest_main alm_warnings)
@@ -22,6 +28,8 @@ alm_test(lwpr_jacobian_test lwpr_jacobian_test.cpp)
 alm_test(lwpr_file_test lwpr_file_test.cpp)
 alm_test(lwpr_input_test lwpr_input_test.cpp)
 alm_test(lwpr_predict_test lwpr_predict_test.cpp)
+alm_test(lwpr_robustness_test lwpr_robustness_test.cpp)
+alm_test(lwpr_calibration_test lwpr_calibration_test.cpp)
 alm_test(cli_test cli_test.cpp)
 add_dependencies(cli_test alm)
 

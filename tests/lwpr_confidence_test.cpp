@@ -175,6 +175,7 @@ void check_against_reference(const Model& model, int n_in, std::uint64_t seed) {
 
 TEST(LwprConfidence, MatchesEq44FromTheFieldsStatistics) {
   Params p(2, 1);
+  p.confidence_model = alm::lwpr::ConfidenceModel::reference;
   p.set("init_D", "50");
   p.set("init_alpha", "250");
   p.set("w_gen", "0.2");
@@ -191,6 +192,7 @@ TEST(LwprConfidence, MatchesEq44WithSeveralOutputsAndNormalisation) {
   p.set("norm_in", "1,1,2,2,8,8");
   p.set("norm_out", "3,2");
   p.diag_only = false;
+  p.confidence_model = alm::lwpr::ConfidenceModel::reference;
   Model m(p);
   for (const auto& r : streams::make("joints-2", 6000, 5).rows) {
     m.update(std::span<const double>(r.data(), 6), std::span<const double>(r.data() + 6, 2));

@@ -6,6 +6,10 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
+#include <set>
+#include <sstream>
+
 #include "test_support.hpp"
 
 #include <cmath>
@@ -47,7 +51,7 @@ Model trained_model(bool meta, bool diag) {
 }
 
 // Predictions (value, bound, activation) at many points are identical, bit for bit.
-void expect_same_predictions(const Model& a, const Model& b) {
+void expect_same_predictions(const Model& a, const Model& b, bool conf = true) {
   ASSERT_EQ(a.n_in(), b.n_in());
   ASSERT_EQ(a.num_fields(), b.num_fields());
   std::mt19937_64 g(5);
@@ -58,7 +62,9 @@ void expect_same_predictions(const Model& a, const Model& b) {
     const auto pa = a.predict(x), pb = b.predict(x);
     for (int d = 0; d < a.n_out(); ++d) {
       EXPECT_EQ(pa.y[d], pb.y[d]);
-      EXPECT_EQ(pa.conf[d], pb.conf[d]);
+      if (conf) {
+        EXPECT_EQ(pa.conf[d], pb.conf[d]);
+      }
       EXPECT_EQ(pa.max_w[d], pb.max_w[d]);
     }
   }
@@ -85,18 +91,70 @@ TEST(LwprFile, AlmFormatRoundTripsExactly) {
   }
 }
 
+Model with_bound(Model m, alm::lwpr::ConfidenceModel c) {
+  Params p = m.params();
+  p.confidence_model = c;
+  m.set_params(p);
+  return m;
+}
+
+// XML holds the reference's statistics: predictions and the reference bound come back bit for
+// bit; the calibrated bound's statistics are estimated from them, the same way on every load.
 TEST(LwprFile, XmlRoundTripsExactly) {
+  using alm::lwpr::ConfidenceModel;
   TempDir dir;
   const Model m = trained_model(true, false);
   m.save_xml(dir.file("m.xml"));
   const Model back = Model::load_xml(dir.file("m.xml"));
-  expect_same_predictions(m, back);
+  expect_same_predictions(m, back, false);
+  expect_same_predictions(with_bound(m, ConfidenceModel::reference), with_bound(back, ConfidenceModel::reference));
   EXPECT_EQ(back.name(), m.name());
   back.save_xml(dir.file("again.xml"));
   EXPECT_EQ(alm::io::read_file(dir.file("m.xml")), alm::io::read_file(dir.file("again.xml")));
-  expect_same_predictions(m, Model::load_any(dir.file("m.xml")));
+  expect_same_predictions(back, Model::load_any(dir.file("again.xml")));
   EXPECT_EQ(back.params().meta, true);
   EXPECT_EQ(back.params().kernel, alm::lwpr::Kernel::bisquare);
+  // The estimated bound is finite where the saved one is, and never much narrower: the
+  // reference's leave-one-out statistics remember the early, larger errors, so it errs wide.
+  std::mt19937_64 g(2);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (int t = 0; t < 100; ++t) {
+    Eigen::VectorXd x(6);
+    for (int i = 0; i < 6; ++i) x[i] = u(g);
+    const auto a = m.predict(x), b = back.predict(x);
+    for (int d = 0; d < 2; ++d) {
+      EXPECT_EQ(std::isfinite(a.conf[d]), std::isfinite(b.conf[d]));
+      if (std::isfinite(a.conf[d]) && a.conf[d] > 0) EXPECT_GT(b.conf[d], a.conf[d] / 2);
+    }
+  }
+}
+
+// ALM format 1 (before the calibrated bound) still loads; its missing statistics are estimated
+// exactly as for XML.
+TEST(LwprFile, FormatOneStillLoads) {
+  TempDir dir;
+  const Model m = trained_model(false, true);
+  m.save(dir.file("m.alm"));
+  m.save_xml(dir.file("m.xml"));
+  // Strip what version 2 added, renumber, re-sign (FNV-1a 64 of everything before "end").
+  std::istringstream in(alm::io::read_file(dir.file("m.alm")));
+  std::string line, body;
+  const std::set<std::string> added = {"confidence_model", "conf_prior", "conf_lambda", "conf_rate", "mean_y", "var_y",
+                                       "rejected_updates", "log_kappa", "err_s2", "err_w", "prior_w"};
+  while (std::getline(in, line)) {
+    const std::string key = line.substr(0, line.find(' '));
+    if (key == "end") break;
+    if (key == "alm-lwpr") line = "alm-lwpr 1";
+    if (!added.count(key)) body += line + "\n";
+  }
+  std::uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : body) h = (h ^ c) * 1099511628211ull;
+  char sum[32];
+  std::snprintf(sum, sizeof sum, "%016llx", static_cast<unsigned long long>(h));
+  alm::io::write_atomically(dir.file("v1.alm"), body + "end " + sum + "\n");
+  const Model v1 = Model::load(dir.file("v1.alm"));
+  expect_same_predictions(v1, Model::load_xml(dir.file("m.xml")));
+  expect_same_predictions(m, v1, false);
 }
 
 TEST(LwprFile, HandWrittenReferenceXmlReadsAsWritten) {
@@ -116,10 +174,18 @@ TEST(LwprFile, HandWrittenReferenceXmlReadsAsWritten) {
   // sigma_k^2 = sum_e_cv2 / (sum_w - SSp) (1 + w s^2 / SSs2), s = x - mean_x.
   const double x = 0.6, w = std::exp(-0.5 * 4.0 * 0.1 * 0.1), s = x - 0.4;
   const double var_k = 1.0 / (100.0 - 0.1) * (1.0 + w * s * s / 10.0);
-  const auto p = m.predict(Eigen::VectorXd::Constant(1, x));
+  const auto p = with_bound(m, alm::lwpr::ConfidenceModel::reference).predict(Eigen::VectorXd::Constant(1, x));
   EXPECT_NEAR(p.y[0], 1.5 + 2.0 * s, 1e-12);
   EXPECT_NEAR(p.conf[0], std::sqrt(var_k / w), 1e-12);
   EXPECT_NEAR(p.max_w[0], w, 1e-15);
+  // The calibrated bound from the estimated statistics (docs/confidence.md, "Files"): the
+  // field's leave-one-out MSE cv = 1/100 over W = 100 samples, E = W cv; the prior forgotten
+  // over n_data = 100 samples; s_0^2 = the field's cv (one field: no spread of beta0); S = w < 1.
+  const double cv = 0.01, W = 100, E = W * cv, prior = std::pow(0.999, 100.0), s0 = cv;
+  const double u = 1.0 / (prior + W), t = 1.0 + u * (0.5 + u * (0.25 + 0.0625 * u));
+  const double var_cal = t * t * (prior * s0 + E) * u * (1.0 + w * s * s / 10.0);
+  EXPECT_NEAR(m.predict(Eigen::VectorXd::Constant(1, x)).conf[0], std::sqrt(var_cal / w), 1e-12);
+  EXPECT_NEAR(m.diagnostics().var_y[0], s0, 1e-15);
 
   // ...and writes back to the same numbers.
   TempDir dir;

@@ -103,8 +103,12 @@ TEST(LwprInput, SetByNameParsesEveryParameterAndRefusesUnknownKeys) {
   p.set("diag_only", "0");
   p.set("update_D", "off");
   p.set("kernel", "bisquare");
+  p.set("confidence_model", "reference");
+  EXPECT_EQ(p.confidence_model, alm::lwpr::ConfidenceModel::reference);
+  p.set("confidence_model", "calibrated");
+  EXPECT_EQ(p.confidence_model, alm::lwpr::ConfidenceModel::calibrated);
   for (const char* k : {"w_gen", "w_prune", "penalty", "meta_rate", "init_lambda", "final_lambda", "tau_lambda",
-                        "init_S2", "add_threshold"}) {
+                        "init_S2", "add_threshold", "conf_prior", "conf_lambda", "conf_rate"}) {
     EXPECT_NO_THROW(p.set(k, "0.5")) << k;
   }
   EXPECT_TRUE(p.meta);
@@ -112,7 +116,7 @@ TEST(LwprInput, SetByNameParsesEveryParameterAndRefusesUnknownKeys) {
   EXPECT_FALSE(p.update_D);
   EXPECT_EQ(p.kernel, alm::lwpr::Kernel::bisquare);
   EXPECT_NO_THROW(p.validate());
-  EXPECT_EQ(Params::names().size(), 17u);
+  EXPECT_EQ(Params::names().size(), 21u);
 
   EXPECT_NE(error_of([&] { p.set("init_d", "1"); }).find("unknown parameter 'init_d'"), std::string::npos);
   EXPECT_NE(error_of([&] { p.set("w_gen", "abc"); }).find("w_gen"), std::string::npos);
@@ -121,6 +125,14 @@ TEST(LwprInput, SetByNameParsesEveryParameterAndRefusesUnknownKeys) {
   EXPECT_NE(error_of([&] { p.set("norm_in", "1,2"); }).find("norm_in"), std::string::npos);
   EXPECT_NE(error_of([&] { p.set("init_D", "1,2,3,4"); }).find("init_D"), std::string::npos);
   EXPECT_NE(error_of([&] { p.set("kernel", "epanechnikov"); }).find("kernel"), std::string::npos);
+  const std::string bad_model = error_of([&] { p.set("confidence_model", "nonsense"); });
+  EXPECT_NE(bad_model.find("'confidence_model'"), std::string::npos) << bad_model;
+  EXPECT_NE(bad_model.find("calibrated or reference"), std::string::npos) << bad_model;
+  for (const char* k : {"conf_prior", "conf_lambda", "conf_rate"}) {
+    Params q(3, 2);
+    q.set(k, "-1");
+    EXPECT_NE(error_of([&] { q.validate(); }).find(k), std::string::npos) << k;
+  }
 }
 
 TEST(LwprInput, SetParamsKeepsDimensionsAndMetricShape) {

@@ -355,6 +355,7 @@ void Config::validate_all() const {
   const std::string task = std::get<std::string>(entry("task").value);
   const int n_in = task == "arm" ? 6 : 3, n_out = task == "arm" ? 2 : 1;
   lwpr::Params p(n_in, n_out);
+  p.conf_rate = kExperimentConfRate;
   for (const auto& [k, v] : lwpr_) {
     try {
       p.set(k, v);
@@ -422,7 +423,10 @@ std::string Config::to_toml() const {
 std::vector<KeyDoc> documented_keys() {
   std::vector<KeyDoc> out;
   for (const auto& s : schema()) out.push_back({s.key, type_name(s.type), value_text(s.def), s.help});
-  for (const auto& n : lwpr::Params::names()) out.push_back({"lwpr." + n, "as alm lwpr fit --set", "library default", "LWPR parameter"});
+  for (const auto& n : lwpr::Params::names()) {
+    out.push_back({"lwpr." + n, "as alm lwpr fit --set", n == "conf_rate" ? "0 (experiments; library: 0.01)" : "library default",
+                   "LWPR parameter"});
+  }
   return out;
 }
 

@@ -55,6 +55,14 @@ nlohmann::ordered_json summary_of(const Session& s, double wall_seconds) {
     if (s.samples_to_threshold >= 0) j["samples_to_threshold"] = s.samples_to_threshold;
     else j["samples_to_threshold"] = nullptr;
   }
+  // How the bound held where the controller trusted it (issue 9): the fraction of (step, joint)
+  // pairs whose true error lies within 1 and 2 sigma, and of steps with an error above theta.
+  const auto& c = s.trusted_calibration();
+  const auto frac = [](long a, long b) { return b > 0 ? number(static_cast<double>(a) / static_cast<double>(b)) : nullptr; };
+  j["trusted_steps"] = c.steps;
+  j["coverage_trusted"] = {{"1sigma", frac(c.within_1sigma, c.pairs)}, {"2sigma", frac(c.within_2sigma, c.pairs)}};
+  j["false_trust"] = frac(c.over_theta, c.steps);
+  j["rejected_updates"] = s.model.diagnostics().rejected_updates;
   auto ends = nlohmann::ordered_json::array();
   for (const auto& t : s.trials) ends.push_back(t.end);
   j["trial_ends"] = ends;

@@ -98,6 +98,7 @@ std::unique_ptr<sim::Plant> make_plant(const Config& c) {
 
 lwpr::Params learner_params(const Config& c, int dof) {
   lwpr::Params p(3 * dof, dof);
+  p.conf_rate = kExperimentConfRate;
   for (const auto& [k, v] : c.lwpr()) p.set(k, v);
   return p;
 }
@@ -125,7 +126,8 @@ Session::Session(const Config& c, std::unique_ptr<sim::Plant> p, const RunOption
   cols("tau_predicted");
   cols("conf");
   cols("tau_before");
-  rows_ += ",mode,setpoint,rfs\n";
+  cols("tau_true");
+  rows_ += ",trusted,mode,setpoint,rfs\n";
 }
 
 Prediction Session::predict(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, const Eigen::VectorXd& qdd) const {
@@ -155,6 +157,25 @@ void Session::act(const Eigen::VectorXd& tau, Mode mode, const Eigen::VectorXd& 
   samples_.push_back({x, mode});
   ++counts_[static_cast<int>(mode)];
 
+  // Scoring only: the truth where the model was asked, and whether the bound held there.
+  const Eigen::VectorXd nan = Eigen::VectorXd::Constant(n, std::numeric_limits<double>::quiet_NaN());
+  const bool asked = p && qdd_desired.size() == n;
+  const Eigen::VectorXd truth = asked ? plant->inverse_dynamics(q, qd, qdd_desired) : nan;
+  const bool trust = asked && mode == Mode::controlled && trusted(*p);
+  if (trust) {
+    const double theta = config.number("theta");
+    ++calib_.steps;
+    bool over = false;
+    for (int i = 0; i < n; ++i) {
+      const double err = std::abs(truth[i] - p->tau[i]);
+      ++calib_.pairs;
+      calib_.within_1sigma += err <= p->conf[i];
+      calib_.within_2sigma += err <= 2.0 * p->conf[i];
+      over |= err > theta;
+    }
+    calib_.over_theta += over;
+  }
+
   std::string& r = rows_;
   r += std::to_string(step_++);
   r += ',';
@@ -167,7 +188,6 @@ void Session::act(const Eigen::VectorXd& tau, Mode mode, const Eigen::VectorXd& 
       put(r, v[i]);
     }
   };
-  const Eigen::VectorXd nan = Eigen::VectorXd::Constant(n, std::numeric_limits<double>::quiet_NaN());
   vec(q);
   vec(qd);
   vec(qdd_desired.size() == n ? qdd_desired : nan);
@@ -176,7 +196,8 @@ void Session::act(const Eigen::VectorXd& tau, Mode mode, const Eigen::VectorXd& 
   vec(p ? p->tau : nan);
   vec(p ? p->conf : nan);
   vec(before);
-  r += ',';
+  vec(truth);
+  r += trust ? ",1," : ",0,";
   r += mode_name(mode);
   r += ',';
   r += std::to_string(mode == Mode::exploring ? setpoint : -1);
@@ -197,6 +218,8 @@ void Session::act(const Eigen::VectorXd& tau, Mode mode, const Eigen::VectorXd& 
     rec.tau_predicted = p ? p->tau : nan;
     rec.conf = p ? p->conf : nan;
     rec.tau_before = before;
+    rec.tau_true = truth;
+    rec.trusted = trust;
     rec.mode = mode_name(mode);
     rec.setpoint = mode == Mode::exploring ? setpoint : -1;
     rec.rfs = fields;

@@ -67,6 +67,14 @@ class Session {
 
   bool interrupted() const { return stop_ && stop_->load(); }
 
+  /// How the bound held on the steps where the model was trusted (its prediction at the
+  /// desired acceleration against the true inverse dynamics there): (step, joint) pairs within
+  /// 1 and 2 sigma, and steps with any joint's error above theta.
+  struct TrustedCalibration {
+    long steps = 0, pairs = 0, within_1sigma = 0, within_2sigma = 0, over_theta = 0;
+  };
+  const TrustedCalibration& trusted_calibration() const { return calib_; }
+
   long samples(Mode m) const { return counts_[static_cast<int>(m)]; }
   long samples_total() const { return counts_[0] + counts_[1] + counts_[2]; }
   int total_fields() const;
@@ -97,6 +105,7 @@ class Session {
   std::vector<Sample> samples_;
   std::string rows_;
   long counts_[3] = {0, 0, 0};
+  TrustedCalibration calib_;
   long step_ = 0;
 };
 

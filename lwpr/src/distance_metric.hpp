@@ -136,16 +136,30 @@ void update_distance_metric(const Params& p, Field& f, double w, double dwdq, do
       f.b(i, j) = b;
       const double alpha = std::exp(b);
       f.alpha(i, j) = alpha;
-      const double decay = std::max(0.0, 1.0 - alpha * ddJdMdM * trans_mul);
+      // IDBD's trace decays by [1 - alpha x^2]+ (Sutton 1992), a factor in [0, 1]. Here the
+      // curvature ddJ/dMdM can be negative; the reference library then lets the factor exceed
+      // 1, h grows geometrically, overflows, and NaN reaches b, alpha, M and D. Clamped to 1.
+      const double decay = std::clamp(1.0 - alpha * ddJdMdM * trans_mul, 0.0, 1.0);
       f.h(i, j) = f.h(i, j) * decay - alpha * trans_mul * dJdM(i, j);
     });
   }
 
-  // Gradient step; a step larger than a tenth of M halves that rate instead.
+  // Gradient step; a step larger than a tenth of M halves that rate instead (the reference's
+  // safeguard). So does a step that would take a diagonal entry of M more than halfway to zero,
+  // past it, or below sqrt(DBL_MIN) (ALM's): D = M^T M stays positive definite and its diagonal
+  // a normal double, where the reference's M_ii can cross zero and D_ii underflow to 0 (a field
+  // whose metric keeps shrinking, infinitely wide in that direction, stops at 1.5e-154).
+  constexpr double kMinDiagM = 1.4916681462400413e-154;  // sqrt(DBL_MIN)
   for_each_entry([&](int i, int j) {
     const double delta = f.alpha(i, j) * trans_mul * dJdM(i, j);
-    if (delta > 0.1 * maxM) f.alpha(i, j) *= 0.5;
-    else f.M(i, j) -= delta;
+    const double next = f.M(i, j) - delta;
+    const bool diag_ok = i != j || (std::abs(next) >= 0.5 * std::abs(f.M(i, j)) && std::abs(next) >= kMinDiagM &&
+                                    next * f.M(i, j) > 0.0);
+    if (delta > 0.1 * maxM || !diag_ok) {
+      f.alpha(i, j) *= 0.5;
+    } else {
+      f.M(i, j) = next;
+    }
   });
 
   if (p.diag_only) {

@@ -52,6 +52,7 @@ Field make_field(const Model::State& m, const Field* tmpl, const Eigen::VectorXd
   for (int j = 0; j < n; ++j)
     for (int i = 0; i <= j; ++i) f.b(i, j) = std::log(f.alpha(i, j) + 1e-10);
   f.c = xc;
+  f.prior_w = p.conf_prior;
   f.mean_x = Eigen::VectorXd::Zero(n);
   f.var_x = Eigen::VectorXd::Zero(n);
   resize_projections(f, n, n_reg);

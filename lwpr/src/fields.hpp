@@ -70,6 +70,31 @@ void visit_field_fields(Field& f, int n, double& w, V&& v) {
   v.vector("s", f.s, R);
 }
 
+/// What ALM's own format stores beyond the reference's fields (version 2 on): the calibrated
+/// bound's parameters and output statistics, and the diagnostics. Per output: log_kappa; per
+/// field: visit_alm_field_fields.
+template <class V>
+void visit_alm_model_fields(Model::State& m, V&& v) {
+  Params& p = m.params;
+  v.scalar("conf_prior", p.conf_prior);
+  v.scalar("conf_lambda", p.conf_lambda);
+  v.scalar("conf_rate", p.conf_rate);
+  v.vector("mean_y", m.mean_y, p.n_out);
+  v.vector("var_y", m.var_y, p.n_out);
+  v.integer("rejected_updates", m.rejected_updates);
+}
+
+template <class V>
+void visit_alm_field_fields(Field& f, V&& v) {
+  v.scalar("err_s2", f.err_s2);
+  v.scalar("err_w", f.err_w);
+  v.scalar("prior_w", f.prior_w);
+}
+
+/// For a model read from a file without them (the reference's XML, ALM format 1): estimates the
+/// calibrated bound's statistics from the reference's (docs/confidence.md, "Files").
+void estimate_calibration(Model::State& m);
+
 /// The activation of field f at the last update, as the files store it.
 inline double last_activation(const Field& f, std::int64_t n_data) { return f.w_at == n_data ? f.w : 0.0; }
 

@@ -22,6 +22,8 @@ Model::State::State(const Params& p) : params(p) {
   init_M = p.init_D.llt().matrixU();
   mean_x = Eigen::VectorXd::Zero(n);
   var_x = Eigen::VectorXd::Zero(n);
+  mean_y = Eigen::VectorXd::Zero(p.n_out);
+  var_y = Eigen::VectorXd::Zero(p.n_out);
   outputs.resize(static_cast<std::size_t>(p.n_out));
   for (auto& o : outputs) o.geo.reset(n, p.diag_only);
   ws.xn.resize(n);
@@ -95,6 +97,11 @@ void check_optional(const char* what, std::span<double> v, std::size_t expected)
   }
 }
 
+// The calibrated bound's online scale aims at |r| <= kappa sigma for 68.27 % of the residuals
+// (one standard deviation of a Gaussian); ln kappa stays within +-ln 1000.
+constexpr double kMissRate = 0.31731050786291415;
+constexpr double kMaxLogKappa = 6.907755278982137;
+
 // Thresholds are compared on w itself; this margin only lets the distance pass skip the exp()
 // of fields that are certainly below them.
 inline double generous(double q) { return q * (1.0 + 1e-9) + 1e-12; }
@@ -129,8 +136,15 @@ namespace {
 // One output's part of an update: every field activated above 0.001 learns the sample, then a
 // field is created or pruned. Nc: the input dimension if known at compile time (0: run time).
 // Returns the prediction for x made before the update (normalised output units).
+//
+// A field whose update would leave a value that is not finite, or a metric that is not positive
+// definite, is put back as it was (guard.cpp) and counted in rejected_updates.
+//
+// Afterwards the residual r = y - y_before is what the calibrated bound learns from
+// (docs/confidence.md): every field that learned the sample adds w r^2 to E_k and w to W_k, and
+// the output's online scale kappa moves towards the 68.3 % quantile of |r| / sigma_before.
 template <int Nc>
-double update_output(Model::State& m, Output& o, double yn) {
+double update_output(Model::State& m, Output& o, double yn, double s0_sq) {
   const Params& p = m.params;
   auto& ws = m.ws;
   const double* xn = ws.xn.data();
@@ -141,7 +155,11 @@ double update_output(Model::State& m, Output& o, double yn) {
 
   // Distance pass. The two most activated fields decide creation and pruning; when two or
   // more fields are near enough to learn, those two are among them.
-  if (ws.q.size() < K) ws.q.resize(K);
+  if (ws.q.size() < K) {
+    ws.q.resize(K);
+    ws.learned.resize(K);
+    ws.learned_w.resize(K);
+  }
   o.geo.distances<Nc>(xn, 0, K, ws.q.data());
   double q_max = INFINITY, q_sec = INFINITY;
   int ind_max = -1, ind_sec = -1, near = 0;
@@ -156,7 +174,11 @@ double update_output(Model::State& m, Output& o, double yn) {
     }
   };
 
-  double yp = 0.0, sum_w = 0.0;
+  // The prediction before the update and, for kappa, its calibrated bound (same accumulation
+  // as predict()).
+  const bool calibrate = p.conf_rate > 0.0;
+  double yp = 0.0, sum_w = 0.0, spread = 0.0, sum_wvar = 0.0;
+  std::size_t learned = 0;
   for (std::size_t k = 0; k < K; ++k) {
     if (!(ws.q[k] < q_update)) continue;
     rank(ws.q[k], k);
@@ -164,30 +186,76 @@ double update_output(Model::State& m, Output& o, double yn) {
     const auto kv = detail::kernel(p.kernel, ws.q[k]);
     if (!(kv.w > 0.001)) continue;
     Field& f = o.fields[k];
-    f.w = kv.w;
-    f.w_at = m.n_data;
+    ws.snapshot.save(f, p.diag_only);
     const bool trusted = f.trustworthy;
     const double beta0_before = f.beta0;
     const double swl = f.sum_w[0] * f.lambda[0];
+    const double gamma_before = calibrate && trusted ? f.calibrated_variance(s0_sq) : 0.0;
     const double ymz = detail::update_means<Nc>(f, ws.xn, yn, kv.w, ws.xmz);
     const auto err = detail::update_regression<Nc>(f, ws.xmz, ymz, kv.w, ws);
     if (trusted && swl > 0.0) {
       // The prediction before this update, as predict(x, 0.001) gives it. The regression's first
       // pass projected x - mean_new = (x - mean_old) swl / (swl + w) with the old directions,
       // and projections are linear, so the old prediction costs nothing more.
-      const double yk = beta0_before + err.yres_before * ((swl + kv.w) / swl);
-      yp += kv.w * yk;
+      const double scale = (swl + kv.w) / swl;
+      const double yk = beta0_before + err.yres_before * scale;
       sum_w += kv.w;
+      const double delta = yk - yp;
+      yp += delta * (kv.w / sum_w);
+      spread += kv.w * delta * (yk - yp);
+      sum_wvar += kv.w * gamma_before * (1.0 + kv.w * err.sS2_before * scale * scale);
     }
     if (p.update_D) {
       o.geo.offset<Nc>(k, xn, ws.dx.data());  // the metric step reads x - c from ws.dx
       detail::update_distance_metric<Nc>(p, f, kv.w, kv.dwdq, kv.ddwdqdq, err, ws);
-      o.geo.set_metric<Nc>(k, f.D);
     }
+    if (!detail::healthy(f, p.diag_only)) {
+      ws.snapshot.restore(f, p.diag_only);
+      ++m.rejected_updates;
+      continue;
+    }
+    if (p.update_D) o.geo.set_metric<Nc>(k, f.D);
+    f.w = kv.w;
+    f.w_at = m.n_data;
     if (f.n_reg < p.n_in) detail::maybe_add_projection(p, f);
     for (int i = 0; i < f.n_reg; ++i) {
       f.n_data[i] = f.n_data[i] * f.lambda[i] + 1.0;
       f.lambda[i] = p.tau_lambda * f.lambda[i] + p.final_lambda * (1.0 - p.tau_lambda);
+    }
+    ws.learned[learned] = static_cast<int>(k);
+    ws.learned_w[learned] = kv.w;
+    ++learned;
+  }
+
+  if (sum_w > 0.0) {
+    // The residual of the prediction made before the update: the calibrated bound's data.
+    const double r = yn - yp;
+    const double r2 = r * r;
+    if (std::isfinite(r2)) {
+      const double lam = p.conf_lambda;
+      for (std::size_t j = 0; j < learned; ++j) {
+        Field& f = o.fields[static_cast<std::size_t>(ws.learned[j])];
+        const double w = ws.learned_w[j];
+        const double e = lam * f.err_s2 + w * r2;
+        if (!std::isfinite(e)) {
+          ++m.rejected_updates;
+          continue;
+        }
+        f.err_s2 = e;
+        f.err_w = lam * f.err_w + w;
+        f.prior_w *= lam;
+      }
+      // Adaptive conformal inference on the scale (Gibbs & Candes 2021, on ln kappa): a miss
+      // raises kappa, a hit lowers it, so that in the long run 68.27 % of the residuals fall
+      // within kappa sigma.
+      const double var = (spread + sum_wvar) / (sum_w * std::min(sum_w, 1.0));
+      if (calibrate && var > 0.0 && std::isfinite(var)) {
+        const double miss = r2 > o.kappa * o.kappa * var ? 1.0 : 0.0;
+        o.log_kappa = std::clamp(o.log_kappa + p.conf_rate * (miss - kMissRate), -kMaxLogKappa, kMaxLogKappa);
+        o.kappa = std::exp(o.log_kappa);
+      }
+    } else {
+      ++m.rejected_updates;
     }
   }
 
@@ -221,7 +289,7 @@ double update_output(Model::State& m, Output& o, double yn) {
     o.fields.pop_back();
     ++o.n_pruned;
   }
-  return sum_w > 0.0 ? yp / sum_w : 0.0;
+  return sum_w > 0.0 ? yp : 0.0;
 }
 
 }  // namespace
@@ -234,21 +302,49 @@ void Model::update(std::span<const double> x, std::span<const double> y, std::sp
   check_vector("update: y", y, p.n_out, true);
   check_optional("update: y_pred", y_pred, static_cast<std::size_t>(p.n_out));
 
-  // Model statistics over the raw inputs (reference: lwpr_aux_update_model_stats).
-  const double cnt = static_cast<double>(m.n_data);
-  const double inv = 1.0 / static_cast<double>(++m.n_data);
-  for (int i = 0; i < n; ++i) {
-    m.mean_x[i] = (m.mean_x[i] * cnt + x[i]) * inv;
-    const double d = x[i] - m.mean_x[i];
-    m.var_x[i] = (m.var_x[i] * cnt + d * d) * inv;
+  // A sample whose normalised values are not finite cannot be learned.
+  bool finite = true;
+  for (int i = 0; i < n; ++i) finite &= std::isfinite(m.ws.xn[i] = x[i] / p.norm_in[i]);
+  for (int d = 0; d < p.n_out; ++d) finite &= std::isfinite(y[d] / p.norm_out[d]);
+  if (!finite) {
+    ++m.rejected_updates;
+    for (double& v : y_pred) v = 0.0;
+    return;
   }
-  for (int i = 0; i < n; ++i) m.ws.xn[i] = x[i] / p.norm_in[i];
+
+  // Model statistics over the raw inputs and outputs (reference: lwpr_aux_update_model_stats),
+  // kept as they were if they would overflow.
+  const double cnt = static_cast<double>(m.n_data);
+  const double inv = 1.0 / (cnt + 1.0);
+  auto running = [&](Eigen::VectorXd& mean, Eigen::VectorXd& var, std::span<const double> v) {
+    bool ok = true;
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      const double mi = (mean[static_cast<Eigen::Index>(i)] * cnt + v[i]) * inv;
+      const double d = v[i] - mi;
+      ok &= std::isfinite(mi) && std::isfinite((var[static_cast<Eigen::Index>(i)] * cnt + d * d) * inv);
+    }
+    if (!ok) {
+      ++m.rejected_updates;
+      return;
+    }
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      const auto k = static_cast<Eigen::Index>(i);
+      mean[k] = (mean[k] * cnt + v[i]) * inv;
+      const double d = v[i] - mean[k];
+      var[k] = (var[k] * cnt + d * d) * inv;
+    }
+  };
+  running(m.mean_x, m.var_x, x);
+  running(m.mean_y, m.var_y, y);
+  ++m.n_data;
 
   for (int d = 0; d < p.n_out; ++d) {
     Output& o = m.outputs[static_cast<std::size_t>(d)];
-    const double yn = y[d] / p.norm_out[d];
-    const double yp = detail::with_dimension(n, [&](auto Nc) { return update_output<Nc.value>(m, o, yn); });
-    if (!y_pred.empty()) y_pred[d] = yp * p.norm_out[d];
+    const double no = p.norm_out[d];
+    const double yn = y[d] / no;
+    const double s0_sq = m.var_y[d] / (no * no);  // the prior's error variance, normalised
+    const double yp = detail::with_dimension(n, [&](auto Nc) { return update_output<Nc.value>(m, o, yn, s0_sq); });
+    if (!y_pred.empty()) y_pred[d] = yp * no;
   }
 }
 
@@ -280,10 +376,13 @@ void Model::predict(std::span<const double> x, std::span<double> y, std::span<do
   for (int i = 0; i < n; ++i) xn[i] = x[i] / p.norm_in[i];
   const double q_cut = generous(detail::q_limit(p.kernel, cutoff));
   const bool want_conf = !conf.empty();
+  const bool calibrated = p.confidence_model == ConfidenceModel::calibrated;
 
   for (int d = 0; d < p.n_out; ++d) {
     const Output& o = m.outputs[static_cast<std::size_t>(d)];
     const std::size_t K = o.fields.size();
+    const double no = p.norm_out[d];
+    const double s0_sq = m.var_y[d] / (no * no);
     double q_min = INFINITY;
     // Weighted mean and spread of the local predictions, accumulated stably (West 1979):
     // mean = sum w y_k / sum w, spread = sum w (y_k - mean)^2.
@@ -304,19 +403,23 @@ void Model::predict(std::span<const double> x, std::span<double> y, std::span<do
         if (!(w > cutoff)) continue;
         const auto local = f.predict_local(xn, n, xu, nullptr);
         const double yk = local.y;
-        if (want_conf) sum_wvar += w * f.cv_variance(local.R) * (1.0 + w * local.sS2);
+        if (want_conf) {
+          const double gamma = calibrated ? f.calibrated_variance(s0_sq) : f.cv_variance(local.R);
+          sum_wvar += w * gamma * (1.0 + w * local.sS2);
+        }
         sum_w += w;
         const double delta = yk - mean;
         mean += delta * (w / sum_w);
         spread += w * delta * (yk - mean);
       }
     }
-    const double no = p.norm_out[d];
     y[d] = (sum_w > 0.0 ? mean : 0.0) * no;
     if (want_conf) {
+      if (!(sum_w > 0.0)) conf[d] = std::numeric_limits<double>::infinity();
+      // calibrated: sigma^2 = kappa^2 (sum w (y - y_k)^2 + sum w t_k^2 s_k^2 (1 + w sS2)) / (S min(S, 1))
+      else if (calibrated) conf[d] = no * o.kappa * std::sqrt(std::abs(spread + sum_wvar) / (sum_w * std::min(sum_w, 1.0)));
       // eq. 4.4: sigma^2 = (sum w (y - y_k)^2 + sum w sigma_k^2) / (sum w)^2
-      conf[d] = sum_w > 0.0 ? no * std::sqrt(std::abs(spread + sum_wvar)) / sum_w
-                            : std::numeric_limits<double>::infinity();
+      else conf[d] = no * std::sqrt(std::abs(spread + sum_wvar)) / sum_w;
     }
     if (!max_w.empty()) max_w[d] = K > 0 ? detail::kernel(p.kernel, q_min).w : 0.0;
   }
@@ -355,6 +458,7 @@ void Model::predict_jacobian(std::span<const double> x, std::span<double> y, std
   check_optional("predict_jacobian: J_conf", J_conf, M * static_cast<std::size_t>(n));
   if (!J_conf.empty() && conf.empty()) throw Error("lwpr: predict_jacobian: J_conf needs conf");
   const bool want_conf = !conf.empty();
+  const bool calibrated = p.confidence_model == ConfidenceModel::calibrated;
 
   const auto N = static_cast<std::size_t>(n);
   Scratch scratch(10 * N);
@@ -373,6 +477,8 @@ void Model::predict_jacobian(std::span<const double> x, std::span<double> y, std
 
   for (std::size_t d = 0; d < M; ++d) {
     const Output& o = m.outputs[d];
+    const double no = p.norm_out[d];
+    const double s0_sq = m.var_y[static_cast<Eigen::Index>(d)] / (no * no);
     std::fill(A1, A1 + 5 * N, 0.0);
     double sum_w = 0.0, sum_wy = 0.0, sum_R = 0.0;
     for (std::size_t k = 0; k < o.fields.size(); ++k) {
@@ -406,7 +512,7 @@ void Model::predict_jacobian(std::span<const double> x, std::span<double> y, std
       double gamma = 0.0;
       if (want_conf) {
         gradient([&](int r) { return 2.0 * sv[r] / f.SSs2[r]; }, ds);
-        gamma = f.cv_variance(R);
+        gamma = calibrated ? f.calibrated_variance(s0_sq) : f.cv_variance(R);
       }
       const double var_k = gamma * (1.0 + w * sS2);
       sum_w += w;
@@ -423,19 +529,24 @@ void Model::predict_jacobian(std::span<const double> x, std::span<double> y, std
         A4[i] += w * slope[i];
       }
     }
-    const double no = p.norm_out[d];
     if (sum_w > 0.0) {
       const double yh = sum_wy / sum_w;
       y[d] = yh * no;
       for (int i = 0; i < n; ++i) J[d + i * M] = (A2[i] + A4[i] - yh * A3[i]) / sum_w * no / p.norm_in[i];
       if (want_conf) {
         const double R = std::max(0.0, sum_R - sum_w * yh * yh);
-        const double c = std::sqrt(R) / sum_w;
+        // reference: conf = sqrt(R) / S; calibrated: conf = kappa sqrt(R / (S min(S, 1))), that is
+        // kappa sqrt(R / S) where S >= 1 and kappa times the reference's where S < 1
+        const double kappa = o.kappa;
+        const bool pooled = !calibrated || sum_w < 1.0;
+        const double c = (calibrated ? kappa : 1.0) * (pooled ? std::sqrt(R) / sum_w : std::sqrt(R / sum_w));
         conf[d] = c * no;
         if (!J_conf.empty()) {
           for (int i = 0; i < n; ++i) {
             const double dR = A1[i] - 2.0 * yh * A2[i] + yh * yh * A3[i] - 2.0 * yh * A4[i];
-            const double dc = (R > 0.0 ? dR / (2.0 * sum_w * std::sqrt(R)) : 0.0) - c * A3[i] / sum_w;
+            double dc;
+            if (pooled) dc = (R > 0.0 ? (calibrated ? kappa : 1.0) * dR / (2.0 * sum_w * std::sqrt(R)) : 0.0) - c * A3[i] / sum_w;
+            else dc = R > 0.0 ? kappa * (dR - R * A3[i] / sum_w) / (2.0 * std::sqrt(R * sum_w)) : 0.0;
             J_conf[d + i * M] = dc * no / p.norm_in[i];
           }
         }
@@ -464,6 +575,16 @@ std::vector<int> Model::num_fields() const {
   std::vector<int> v;
   for (const auto& o : s_->outputs) v.push_back(static_cast<int>(o.fields.size()));
   return v;
+}
+
+Diagnostics Model::diagnostics() const {
+  Diagnostics d;
+  d.rejected_updates = s_->rejected_updates;
+  d.conf_scale.resize(n_out());
+  for (int k = 0; k < n_out(); ++k) d.conf_scale[k] = s_->outputs[static_cast<std::size_t>(k)].kappa;
+  d.mean_y = s_->mean_y;
+  d.var_y = s_->var_y;
+  return d;
 }
 
 int Model::n_pruned(int out) const {

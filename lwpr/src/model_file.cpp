@@ -2,18 +2,24 @@
 // (shortest round-trip decimal), names every field, and ends with a checksum line so that
 // truncated or altered files are refused.
 //
-//   alm-lwpr 1
+//   alm-lwpr 2
 //   name <percent-encoded text, or ->
 //   n_in <N>
 //   n_out <M>
 //   kernel gaussian|bisquare
+//   confidence_model calibrated|reference
 //   <model fields, one per line: key value...>        (fields.hpp, matrices row by row)
+//   <ALM's model fields: the calibrated bound's, the diagnostics>
 //   output <d> <K>
 //   n_pruned <count>
+//   log_kappa <ln kappa>
 //   field <R>
-//   <field fields, one per line>
+//   <field fields, one per line, then ALM's>
 //   ...
 //   end <FNV-1a 64 of every byte before this line, hex>
+//
+// Version 1 (before the calibrated bound) had no confidence_model, ALM model fields, log_kappa
+// or ALM field fields; such files still load, with those estimated (estimate_calibration).
 #include "fields.hpp"
 
 #include <alm/io/atomic_file.hpp>
@@ -70,13 +76,24 @@ void finish_load(Model::State& m, const std::string& where) {
   }
   if (m.n_data < 0) throw Error(where + ": 'n_data' is negative");
   visit_model_fields(m, FiniteCheck{where, ""});
+  visit_alm_model_fields(m, FiniteCheck{where, ""});
+  if (!(m.var_y.array() >= 0).all()) throw Error(where + ": 'var_y' must be >= 0");
+  if (m.rejected_updates < 0) throw Error(where + ": 'rejected_updates' is negative");
   const int n = m.params.n_in;
   for (std::size_t d = 0; d < m.outputs.size(); ++d) {
     Output& o = m.outputs[d];
+    if (!(std::abs(o.log_kappa) <= 6.907755278982137)) {
+      throw Error(where + ": output " + std::to_string(d) + ": 'log_kappa' must be within +-ln 1000");
+    }
+    o.kappa = std::exp(o.log_kappa);
     for (std::size_t k = 0; k < o.fields.size(); ++k) {
       Field& f = o.fields[k];
       const std::string scope = "output " + std::to_string(d) + ", field " + std::to_string(k) + ": ";
       visit_field_fields(f, n, f.w, FiniteCheck{where, scope});
+      visit_alm_field_fields(f, FiniteCheck{where, scope});
+      if (f.err_s2 < 0 || f.err_w < 0 || f.prior_w < 0 || !(f.err_w + f.prior_w > 0)) {
+        throw Error(where + ": " + scope + "'err_s2', 'err_w', 'prior_w' must be >= 0, and 'err_w' + 'prior_w' > 0");
+      }
       f.w_at = m.n_data;
       if (f.n_reg < 1 || f.n_reg > n) {
         throw Error(where + ": " + scope + "nReg = " + std::to_string(f.n_reg) + " is outside [1, " + std::to_string(n) + "]");
@@ -112,7 +129,7 @@ std::string read_file(const std::string& path) {
 namespace {
 
 constexpr const char* kMagic = "alm-lwpr";
-constexpr int kVersion = 1;
+constexpr int kVersion = 2;
 
 std::uint64_t fnv1a(std::string_view s) {
   std::uint64_t h = 1469598103934665603ull;
@@ -310,16 +327,21 @@ void Model::save(const std::string& path) const {
   out += "n_in " + std::to_string(m.params.n_in) + "\n";
   out += "n_out " + std::to_string(m.params.n_out) + "\n";
   out += std::string("kernel ") + (m.params.kernel == Kernel::gaussian ? "gaussian" : "bisquare") + "\n";
+  out += std::string("confidence_model ") +
+         (m.params.confidence_model == ConfidenceModel::calibrated ? "calibrated" : "reference") + "\n";
   Writer w{out};
   visit_model_fields(m, w);
+  visit_alm_model_fields(m, w);
   for (std::size_t d = 0; d < m.outputs.size(); ++d) {
     Output& o = m.outputs[d];
     out += "output " + std::to_string(d) + " " + std::to_string(o.fields.size()) + "\n";
     out += "n_pruned " + std::to_string(o.n_pruned) + "\n";
+    w.scalar("log_kappa", o.log_kappa);
     for (Field& f : o.fields) {
       out += "field " + std::to_string(f.n_reg) + "\n";
       double act = last_activation(f, m.n_data);
       visit_field_fields(f, m.params.n_in, act, w);
+      visit_alm_field_fields(f, w);
     }
   }
   char sum[32];
@@ -333,9 +355,10 @@ Model Model::load(const std::string& path) {
   Reader rd(text, path);
   rd.next(kMagic);
   const int version = rd.number<int>("version");
-  if (version != kVersion) {
-    rd.fail("unsupported format version " + std::to_string(version) + " (this ALM reads " + std::to_string(kVersion) + ")");
+  if (version != 1 && version != kVersion) {
+    rd.fail("unsupported format version " + std::to_string(version) + " (this ALM reads 1 and " + std::to_string(kVersion) + ")");
   }
+  const bool alm_fields = version >= 2;
   rd.next("name");
   const std::string name = decode_name(rd, rd.rest());
   rd.next("n_in");
@@ -348,10 +371,17 @@ Model Model::load(const std::string& path) {
   if (rd.rest() == "gaussian") p.kernel = Kernel::gaussian;
   else if (rd.rest() == "bisquare") p.kernel = Kernel::bisquare;
   else rd.fail("unknown kernel '" + std::string(rd.rest()) + "'");
+  if (alm_fields) {
+    rd.next("confidence_model");
+    if (rd.rest() == "calibrated") p.confidence_model = ConfidenceModel::calibrated;
+    else if (rd.rest() == "reference") p.confidence_model = ConfidenceModel::reference;
+    else rd.fail("unknown confidence_model '" + std::string(rd.rest().substr(0, 40)) + "'");
+  }
 
   auto st = std::make_unique<State>(p);
   st->name = name;
   visit_model_fields(*st, rd);
+  if (alm_fields) visit_alm_model_fields(*st, rd);
   for (int d = 0; d < n_out; ++d) {
     rd.next("output");
     const int dd = rd.number<int>("output");
@@ -362,6 +392,7 @@ Model Model::load(const std::string& path) {
     rd.next("n_pruned");
     o.n_pruned = rd.number<int>("n_pruned");
     rd.done("n_pruned");
+    if (alm_fields) rd.scalar("log_kappa", o.log_kappa);
     for (long long k = 0; k < K; ++k) {
       rd.next("field");
       const int R = rd.number<int>("field");
@@ -369,6 +400,7 @@ Model Model::load(const std::string& path) {
       if (R < 1 || R > n_in) rd.fail("nReg " + std::to_string(R) + " outside [1, n_in]");
       Field f = blank_field(n_in, R);
       visit_field_fields(f, n_in, f.w, rd);
+      if (alm_fields) visit_alm_field_fields(f, rd);
       o.fields.push_back(std::move(f));
     }
   }
@@ -378,6 +410,7 @@ Model Model::load(const std::string& path) {
   std::snprintf(sum, sizeof sum, "%016llx", static_cast<unsigned long long>(fnv1a(std::string_view(text).substr(0, body))));
   if (rd.rest() != sum) rd.fail("checksum mismatch: the file was altered or damaged");
 
+  if (!alm_fields) estimate_calibration(*st);
   finish_load(*st, path);
   Model model(st->params);
   model.s_ = std::move(st);

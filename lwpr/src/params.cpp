@@ -137,13 +137,20 @@ void Params::validate() const {
   check_range("tau_lambda", tau_lambda, 0, 1, false, false);
   check_range("init_S2", init_S2, 0, INFINITY, true, true);
   check_range("add_threshold", add_threshold, 0, INFINITY, true, true);
+  if (confidence_model != ConfidenceModel::calibrated && confidence_model != ConfidenceModel::reference) {
+    bad("confidence_model", "must be calibrated or reference");
+  }
+  check_range("conf_prior", conf_prior, 0, INFINITY, true, true);
+  check_range("conf_lambda", conf_lambda, 0, 1, true, false);
+  check_range("conf_rate", conf_rate, 0, 1, false, false);
 }
 
 const std::vector<std::string>& Params::names() {
   static const std::vector<std::string> n = {
       "norm_in",     "norm_out",     "init_D",     "init_alpha", "w_gen",   "w_prune",
       "penalty",     "diag_only",    "update_D",   "meta",       "meta_rate", "init_lambda",
-      "final_lambda", "tau_lambda",  "init_S2",    "add_threshold", "kernel"};
+      "final_lambda", "tau_lambda",  "init_S2",    "add_threshold", "kernel",
+      "confidence_model", "conf_prior", "conf_lambda", "conf_rate"};
   return n;
 }
 
@@ -169,7 +176,14 @@ void Params::set(std::string_view key_view, std::string_view value) {
     if (value == "gaussian" || value == "Gaussian") kernel = Kernel::gaussian;
     else if (value == "bisquare" || value == "BiSquare") kernel = Kernel::bisquare;
     else bad(key, "expects gaussian or bisquare, got '" + std::string(value) + "'");
-  } else {
+  } else if (key == "confidence_model") {
+    if (value == "calibrated") confidence_model = ConfidenceModel::calibrated;
+    else if (value == "reference") confidence_model = ConfidenceModel::reference;
+    else bad(key, "expects calibrated or reference, got '" + std::string(value) + "'");
+  } else if (key == "conf_prior") conf_prior = parse_scalar(key, value);
+  else if (key == "conf_lambda") conf_lambda = parse_scalar(key, value);
+  else if (key == "conf_rate") conf_rate = parse_scalar(key, value);
+  else {
     std::string known;
     for (const auto& n : names()) known += (known.empty() ? "" : ", ") + n;
     throw Error("lwpr: unknown parameter '" + key + "' (known: " + known + ")");

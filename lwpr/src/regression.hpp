@@ -63,6 +63,8 @@ RegressionResult update_regression(Field& f, const Eigen::VectorXd& xmz_v, doubl
   for (int j = 0; j < R - 1; ++j) ytarget[j + 1] = e_cv[j];
   const int n_pred = f.n_pred(n);
   const double yres_before = yres[n_pred - 1];
+  double sS2_before = 0.0;  // leverage of the old statistics, for the calibrated bound
+  for (int j = 0; j < n_pred; ++j) sS2_before += s[j] * s[j] / SSs2[j];
 
   // Sufficient statistics of all projections first, so that their divisions overlap.
   for (int j = 0; j < R; ++j) {
@@ -114,6 +116,7 @@ RegressionResult update_regression(Field& f, const Eigen::VectorXd& xmz_v, doubl
 
   RegressionResult out{};
   out.yres_before = yres_before;
+  out.sS2_before = sS2_before;
   if (f.n_data[R - 1] > 2.0 * n) {
     ypred += beta[R - 1] * s_last;
     out.e_cv = e_cv[R - 1];

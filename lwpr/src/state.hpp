@@ -27,6 +27,11 @@ struct Field {
   double sum_e2 = 0;        ///< forgetting-weighted sum of w e^2 (e: error after the update)
   double beta0 = 0;         ///< weighted mean of the (normalised) output
   double SSp = 0;           ///< sufficient statistic of the confidence bound, sum of w^2 s'S^-1 s
+  double err_s2 = 0;        ///< E_k: sum of w r^2 over the model's residuals r = y - y_before at the
+                            ///< samples this field learned, forgetting conf_lambda (normalised units)
+  double err_w = 0;         ///< W_k: sum of w over the same samples, same forgetting
+  double prior_w = 0;       ///< weight left of the prior on the error variance: conf_prior, forgotten
+                            ///< like E_k and W_k (conf_prior conf_lambda^n after n residuals)
 
   Eigen::MatrixXd D;        ///< (N x N) distance metric, D = M^T M
   Eigen::MatrixXd M;        ///< (N x N) upper-triangular Cholesky factor of D
@@ -84,6 +89,15 @@ struct Field {
   /// Gamma = sum_e_cv2 / (sum_w - SSp) of the last predicting projection, so that the field's
   /// predictive variance is sigma_k^2 = Gamma (1 + w sS2) (the reference library's sigma_k).
   double cv_variance(int R) const { return sum_e_cv2[R - 1] / (sum_w[R - 1] - SSp); }
+
+  /// The calibrated bound's Gamma = t^2 s_k^2 with s_k^2 = (p_k s_0^2 + E_k) / (p_k + W_k),
+  /// p_k = prior_w, and t the factor that turns the scale of a Student-t with p_k + W_k degrees
+  /// of freedom into the half-width of its central 68.3 % interval (docs/confidence.md).
+  double calibrated_variance(double s0_sq) const {
+    const double u = 1.0 / (prior_w + err_w);
+    const double t = 1.0 + u * (0.5 + u * (0.25 + 0.0625 * u));  // Cornish-Fisher, z = 1
+    return t * t * (prior_w * s0_sq + err_s2) * u;
+  }
 };
 
 /// The fields of one output dimension, with a copy of their centres and metrics laid out for
@@ -91,8 +105,27 @@ struct Field {
 struct Output {
   std::vector<Field> fields;
   int n_pruned = 0;
+  double log_kappa = 0;  ///< ln kappa, the online scale of the calibrated bound
+  double kappa = 1;      ///< exp(log_kappa), kept with it
   Geometry geo;
 };
+
+/// A copy of what one update may change in a field, taken before the update, so that an update
+/// that would leave a value that is not finite (or a metric that is not positive definite) can be
+/// undone: the field keeps its previous state (guard.cpp).
+class FieldSnapshot {
+ public:
+  void save(const Field& f, bool diag_only);
+  void restore(Field& f, bool diag_only) const;
+
+ private:
+  std::vector<double> buf_;  ///< grows to the largest field seen, never shrinks
+  bool trustworthy_ = false;
+};
+
+/// Whether the parts of a field an update changes are finite, its SSs2 positive and its metric
+/// positive definite (D = M^T M with M upper triangular: every M_ii != 0, every D_ii > 0).
+bool healthy(const Field& f, bool diag_only);
 
 /// Scratch for update(); sized once at construction (N) and grown with K.
 struct Workspace {
@@ -104,6 +137,9 @@ struct Workspace {
   Eigen::VectorXd yres, ytarget, e_cv, Ps, Pse;  ///< (N) per projection
   Eigen::MatrixXd dwdM, dJ2dM, ddwdMdM, ddJ2dMdM; ///< (N x N) metric derivatives
   std::vector<double> q;    ///< (K) squared Mahalanobis distances of the sample
+  std::vector<int> learned; ///< (<= K) fields that learned the sample
+  std::vector<double> learned_w;  ///< their activations
+  FieldSnapshot snapshot;   ///< the field being updated, as it was
 };
 
 }  // namespace alm::lwpr::detail
@@ -117,6 +153,9 @@ struct Model::State {
   std::int64_t n_data = 0;  ///< samples learned
   Eigen::VectorXd mean_x;   ///< (N) mean of all inputs (caller units)
   Eigen::VectorXd var_x;    ///< (N) variance of all inputs
+  Eigen::VectorXd mean_y;   ///< (M) mean of all outputs (caller units)
+  Eigen::VectorXd var_y;    ///< (M) variance of all outputs
+  std::int64_t rejected_updates = 0;  ///< see Diagnostics
   std::vector<detail::Output> outputs;  ///< (M)
   detail::Workspace ws;
 
@@ -138,6 +177,7 @@ struct RegressionResult {
   double e_cv;    ///< leave-one-out error of the (trusted) projections, before the update
   double e;       ///< error after the update
   double yres_before;  ///< sum_r beta_r s_r over the predicting projections, before the update
+  double sS2_before;   ///< sum_r s_r^2 / SSs2_r over them, before the update, with x - mean_x new
 };
 // update_means and update_regression: regression.hpp; update_distance_metric:
 // distance_metric.hpp (templates on the input dimension).

@@ -270,6 +270,7 @@ Model Model::load_xml(const std::string& path) {
                         " fields but holds " + std::to_string(k));
     }
   }
+  estimate_calibration(*st);
   finish_load(*st, path);
   Model model(st->params);
   model.s_ = std::move(st);

@@ -14,13 +14,21 @@
 // follow the reference LWPR library (Klanke, Vijayakumar & Schaal, "A Library for Locally
 // Weighted Projection Regression", JMLR 9, 2008), and models read and write its XML format.
 //
-// Confidence bound (thesis eq. 4.4, the predictive variance of the blended prediction):
+// Confidence bound, over the trustworthy fields whose activation exceeds the cutoff (+infinity
+// where there is none); Prediction::conf holds sigma in output units. Two models
+// (docs/confidence.md derives both):
 //
+//   reference (thesis eq. 4.4, the reference library's bound):
 //     sigma^2 = sum_k w_k (y - y_k)^2 / (sum_k w_k)^2 + sum_k w_k sigma_k^2 / (sum_k w_k)^2
 //     sigma_k^2 = sum_e_cv2_k / (sum_w_k - SSp_k) * (1 + w_k sum_r s_r^2 / SSs2_r)
 //
-// over the trustworthy fields whose activation exceeds the cutoff; +infinity when there is none.
-// Prediction::conf holds sigma (one standard deviation, in output units).
+//   calibrated (the default): the blend read as a mixture of the local models, each with a
+//   Student-t predictive error learned from the model's own residuals before every update, a
+//   prior that keeps young fields wide, and an online (adaptive conformal) scale kappa:
+//     sigma^2 = kappa^2 (sum_k w_k (y - y_k)^2 + sum_k w_k t_k^2 s_k^2 (1 + w_k sum_r s_r^2 / SSs2_r)) / sum_k w_k
+//     s_k^2 = (nu_0 s_0^2 + E_k) / (nu_0 + W_k),   t_k = t quantile factor for nu_0 + W_k dof
+//
+// so that the error lies within sigma about 68 % of the time, within 2 sigma about 95 %.
 //
 // Units: inputs are divided by norm_in and outputs by norm_out before learning; everything a
 // caller passes or receives is in the caller's units. Shapes are written N = n_in, M = n_out.
@@ -34,6 +42,10 @@
 // Errors: invalid parameters, vectors of the wrong size, NaN or infinite values and unreadable
 // model files throw alm::lwpr::Error with a message naming what was wrong. A refused update
 // leaves the model exactly as it was.
+//
+// Numerical safety: no sequence of finite samples puts a value that is not finite into a model.
+// A receptive field whose update would leave one (or a metric that is not positive definite)
+// keeps its previous state, the rest of the update goes on, and diagnostics() counts it.
 #pragma once
 
 #include <Eigen/Core>
@@ -55,6 +67,9 @@ class Error : public std::runtime_error {
 };
 
 enum class Kernel { gaussian, bisquare };
+
+/// Which bound Prediction::conf reports (see the top of this file and docs/confidence.md).
+enum class ConfidenceModel { calibrated, reference };
 
 /// Hyper-parameters, with the reference library's defaults. Build with Params(n_in, n_out),
 /// change what you need, then hand to Model (which validates them once).
@@ -83,12 +98,18 @@ struct Params {
   double init_S2 = 1e-10;        ///< initial PLS sufficient statistic SSs2, > 0
   double add_threshold = 0.5;    ///< a PLS projection is added when the CV error falls below this ratio, > 0
   Kernel kernel = Kernel::gaussian;
+  ConfidenceModel confidence_model = ConfidenceModel::calibrated;  ///< the bound conf reports
+  double conf_prior = 1;         ///< nu_0, pseudo-samples of the prior on a field's error variance
+                                 ///< (s_0^2: the variance of the outputs seen so far), > 0
+  double conf_lambda = 0.999;    ///< forgetting factor of the fields' residual statistics E_k, W_k, in (0, 1]
+  double conf_rate = 0.01;       ///< eta, step of the online scale ln kappa per sample, >= 0 (0: kappa stays 1)
 
   /// Throws Error naming the first parameter that is out of range.
   void validate() const;
 
   /// Sets one parameter from text, by its name above. Scalars take a number, flags take
-  /// 0/1/true/false, kernel takes gaussian/bisquare. norm_in/norm_out take one number (all
+  /// 0/1/true/false, kernel takes gaussian/bisquare, confidence_model takes calibrated/reference.
+  /// norm_in/norm_out take one number (all
   /// dimensions) or one per dimension, comma-separated. init_D and init_alpha take one number
   /// (init_D = v I, init_alpha = v everywhere), N numbers (a diagonal) or N*N (row-major).
   /// Throws Error naming the key for unknown keys and unparsable values; the range is checked
@@ -106,6 +127,17 @@ struct FieldInfo {
   int pls_dim = 0;         ///< number of PLS projections R
   double n_data = 0;       ///< (forgetting-weighted) number of samples seen by the first projection
   bool trustworthy = false;///< has seen more than 2N samples; only such fields predict
+};
+
+/// What the learner noticed about itself (Model::diagnostics()).
+struct Diagnostics {
+  /// Updates not applied: a receptive field's update that would have left a value that is not
+  /// finite or a metric that is not positive definite (the field keeps its previous state), a
+  /// sample whose normalised values are not finite, statistics that would overflow.
+  std::int64_t rejected_updates = 0;
+  Eigen::VectorXd conf_scale;  ///< (M) kappa, the online scale of the calibrated bound
+  Eigen::VectorXd mean_y;      ///< (M) mean of the outputs learned so far
+  Eigen::VectorXd var_y;       ///< (M) their variance (s_0^2 of the calibrated bound, in output units)
 };
 
 class Model {
@@ -158,6 +190,7 @@ class Model {
   std::vector<int> num_fields() const;         ///< (M) RFs per output
   FieldInfo field(int out, int k) const;       ///< k-th RF of output `out`
   std::int64_t n_data() const;                 ///< samples learned so far
+  Diagnostics diagnostics() const;
   int n_pruned(int out) const;                 ///< RFs pruned so far for output `out`
   const std::string& name() const;
   void set_name(std::string name);
@@ -168,6 +201,8 @@ class Model {
   void save(const std::string& path) const;
   static Model load(const std::string& path);
   /// The reference library's XML format (its doc/lwpr_xml.dtd), written with full precision.
+  /// It has no place for the calibrated bound's statistics and the diagnostics: a model read
+  /// from XML estimates them from the reference's statistics (docs/confidence.md).
   void save_xml(const std::string& path) const;
   static Model load_xml(const std::string& path);
   /// Picks the format from the content (XML or ALM).

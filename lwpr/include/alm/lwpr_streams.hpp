@@ -106,16 +106,24 @@ inline int parse_joints(const std::string& name) {
 /// Names make() accepts.
 inline std::vector<std::string> names() { return {"cross", "joints-2", "joints-7"}; }
 
-/// A training stream of `rows` samples (test = false), or the test set that goes with a training
-/// stream of `rows` samples (test = true): for cross the 1681-point grid, for joints-J 2000
-/// noise-free samples at random times of the same movement. Throws std::invalid_argument for
-/// an unknown name.
-inline Stream make(const std::string& name, long rows, std::uint64_t seed, bool test = false) {
+/// What make() writes for a training stream of `rows` samples: the stream itself; its noise-free
+/// test set (cross: the 1681-point grid; joints-J: 2000 samples at random times of the same
+/// movement); or a held-out set of 2000 noisy samples drawn like the training stream but
+/// independently of it (cross: uniform inputs; joints-J: random times of the same movement),
+/// the targets a calibrated bound must cover.
+enum class Part { train, test, held_out };
+
+/// Throws std::invalid_argument for an unknown name.
+inline Stream make(const std::string& name, long rows, std::uint64_t seed, Part part) {
   Stream s;
   if (rows < 0) throw std::invalid_argument("stream rows must be >= 0");
-  std::mt19937_64 g(seed);
+  const bool test = part == Part::test;
+  constexpr long kHeldOut = 2000;
+  constexpr std::uint64_t kHeldOutSalt = 0x5851f42d4c957f2dull;
+  std::mt19937_64 g(part == Part::held_out ? seed ^ kHeldOutSalt : seed);
   if (name == "cross") {
     s.n_in = 2, s.n_out = 1;
+    if (part == Part::held_out) rows = kHeldOut;
     if (test) {
       for (int i = 0; i <= 40; ++i)
         for (int j = 0; j <= 40; ++j) {
@@ -135,10 +143,10 @@ inline Stream make(const std::string& name, long rows, std::uint64_t seed, bool 
     s.n_in = 3 * J, s.n_out = J;
     const detail::Joints joints(J, seed);
     const double dt = 0.01, T = std::max(1L, rows) * dt;
-    std::mt19937_64 noise(seed + 1);
-    const long n = test ? 2000 : rows;
+    std::mt19937_64 noise(part == Part::held_out ? (seed + 1) ^ kHeldOutSalt : seed + 1);
+    const long n = part == Part::train ? rows : kHeldOut;
     for (long i = 0; i < n; ++i) {
-      const double t = test ? detail::uniform(noise, 0, T) : i * dt;
+      const double t = part == Part::train ? i * dt : detail::uniform(noise, 0, T);
       auto row = joints.sample(t);
       if (!test)
         for (int j = 0; j < J; ++j) row[3 * J + j] += detail::uniform(noise, -0.05, 0.05);
@@ -147,6 +155,11 @@ inline Stream make(const std::string& name, long rows, std::uint64_t seed, bool 
     return s;
   }
   throw std::invalid_argument("unknown stream '" + name + "' (known: cross, joints-J for J = 1..64)");
+}
+
+/// A training stream (test = false) or its test set (test = true); see Part.
+inline Stream make(const std::string& name, long rows, std::uint64_t seed, bool test = false) {
+  return make(name, rows, seed, test ? Part::test : Part::train);
 }
 
 }  // namespace alm::lwpr::streams

@@ -16,6 +16,13 @@
 
 namespace alm::experiment {
 
+/// The experiments' default for lwpr.conf_rate: 0, the calibrated bound without its online
+/// (conformal) scale. The residuals a learner sees in the closed loop, mostly exploration clouds
+/// and samples at the observed rather than the desired acceleration, are not exchangeable with
+/// the controller's queries; the scale learned from them halves the coverage on trusted steps
+/// (README, "A calibrated bound").
+inline constexpr double kExperimentConfRate = 0.0;
+
 class ConfigError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;

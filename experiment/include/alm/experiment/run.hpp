@@ -34,6 +34,8 @@ struct StepRecord {
   double time = 0;                 ///< simulated s
   Eigen::VectorXd q, qd, qdd_desired, qdd_observed, tau, tau_predicted, conf;  ///< (dof); NaN where none
   Eigen::VectorXd tau_before;      ///< (dof) the model's prediction of this sample before learning it
+  Eigen::VectorXd tau_true;        ///< (dof) true inverse dynamics where the model was asked (q, qd, qdd_desired); NaN where it was not
+  bool trusted = false;            ///< the bound passed the threshold where the model was asked
   const char* mode = "";           ///< initial, controlled, exploring
   int setpoint = -1;
   int rfs = 0;
