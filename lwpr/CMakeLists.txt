@@ -5,7 +5,6 @@ find_package(pugixml REQUIRED)
 add_library(alm_lwpr
   src/params.cpp
   src/field.cpp
-  src/guard.cpp
   src/calibration.cpp
   src/model.cpp
   src/model_file.cpp

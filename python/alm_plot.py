@@ -4,7 +4,11 @@
     alm_plot.py RUN_DIR       explored space, position and fields over time, learned vs true
                               model, its confidence band, nMSE over time; arm: joint
                               trajectories per trial, tracking error, torques with +-sigma
-    alm_plot.py SWEEP_DIR     every metric per group (box plots); learning curves
+                              model, its confidence band, nMSE over time; arm: joint
+                              trajectories per trial, tracking error, torques with +-sigma;
+                              both: the bound's calibration on the trusted steps
+    alm_plot.py SWEEP_DIR     every metric per group (box plots); learning curves; calibration
+                              per group
 
 Uses Debian's matplotlib (Agg) and the alm module (for the model and the true dynamics).
 """
@@ -12,6 +16,7 @@ import csv
 import json
 import math
 import os
+import statistics
 import sys
 import warnings
 
@@ -54,6 +59,44 @@ def read_steps(path):
     if missing:
         raise PlotError(f"{path}: missing columns {missing}: the run was made by an older ALM; run it again")
     return out
+
+
+# Calibration: the observed fraction of |error| <= z sigma against the nominal Gaussian coverage
+# of z sigma, at these nominal levels.
+NOMINAL = np.linspace(0.02, 0.99, 60)
+NOMINAL_Z = np.array([statistics.NormalDist().inv_cdf((1 + p) / 2) for p in NOMINAL])
+
+
+def coverage_curve(err, sigma):
+    return np.array([np.mean(err <= z * sigma) for z in NOMINAL_Z])
+
+
+def trusted_pairs(s):
+    """(|true error|, sigma) of the trusted steps of a run, every joint; empty if none."""
+    if "trusted" not in s:
+        return np.array([]), np.array([])
+    sel = s["trusted"] == 1
+    dof = sum(1 for k in s if k.startswith("tau_true"))
+    err = np.concatenate([np.abs(s[f"tau_true{d}"][sel] - s[f"tau_predicted{d}"][sel]) for d in range(dof)])
+    sig = np.concatenate([s[f"conf{d}"][sel] for d in range(dof)])
+    return err, sig
+
+
+def calibration_axes(ax, curves, title):
+    """curves: [(label, colour, err, sigma)]."""
+    ax.plot([0, 1], [0, 1], color="#999999", lw=1, ls="--", label="calibrated (diagonal)")
+    for label, colour, err, sig in curves:
+        c1, c2 = np.mean(err <= sig), np.mean(err <= 2 * sig)
+        ax.plot(NOMINAL, coverage_curve(err, sig), color=colour, label=f"{label}: {c1:.2f} within 1 sigma, {c2:.2f} within 2")
+    for p in (0.6827, 0.9545):
+        ax.axvline(p, color="#cccccc", lw=0.8)
+    ax.set_xlim(0, 1)
+    ax.set_ylim(0, 1)
+    ax.set_aspect("equal")
+    ax.set_xlabel("nominal coverage of z sigma (Gaussian)")
+    ax.set_ylabel("observed fraction with |error| <= z sigma")
+    ax.set_title(title, fontsize=10)
+    ax.legend(fontsize=7, loc="lower right")
 
 
 def save(fig, out_dir, name, written):
@@ -120,6 +163,15 @@ def plot_run(run_dir):
     ax.set_title("nMSE of the model's predictions before each update (Fig. 5.3b)")
     ax.legend()
     save(fig, out_dir, "nmse_over_time", written)
+
+    # calibration of the bound where the controller trusted it: the true error at the state and
+    # desired acceleration it asked about, against the bound it got
+    err, sig = trusted_pairs(s)
+    if len(err):
+        fig, ax = plt.subplots(figsize=(5, 5))
+        calibration_axes(ax, [("this run", MODE_COLOURS["controlled"], err, sig)],
+                         f"calibration on the {int(np.sum(s['trusted'] == 1))} trusted steps")
+        save(fig, out_dir, "calibration", written)
 
     if dof == 1:
         x, v = s["q0"], s["qd0"]
@@ -272,6 +324,21 @@ def plot_sweep(sweep_dir):
     fig.suptitle("per group: median and interquartile range (boxes), every run (points)")
     fig.tight_layout()
     save(fig, out_dir, "metrics", written)
+
+    # calibration on the trusted steps, pooled over the runs of each group that decides by the
+    # bound (the random baselines never consult it)
+    calibration = []
+    for k, g in enumerate(summaries):
+        if any(s.get("strategy") == "random" for _, s in summaries[g]):
+            continue
+        pairs = [trusted_pairs(read_steps(os.path.join(sweep_dir, g, r, "steps.csv"))) for r, _ in summaries[g]]
+        if sum(len(e) for e, _ in pairs):
+            calibration.append((g, GROUP_COLOURS[k % len(GROUP_COLOURS)], np.concatenate([e for e, _ in pairs]),
+                                np.concatenate([c for _, c in pairs])))
+    if calibration:
+        fig, ax = plt.subplots(figsize=(5.5, 5.5))
+        calibration_axes(ax, calibration, "calibration on the trusted steps, all runs of each group")
+        save(fig, out_dir, "calibration", written)
 
     # learning curves. The arm: nMSE on the movement (its desired states, against the truth)
     # each time it was checked, per run. The particle: nMSE of the predictions before each update.

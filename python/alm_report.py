@@ -17,6 +17,9 @@ INTRO = {
     "(thesis section 5.1): the confidence-triggered setpoint clouds against the thesis's random baseline.",
     "arm2": "The planar two-joint arm tracking one minimum-jerk movement (thesis section 5.2): PID "
     "completion where the bound is wide, against random flailing; threshold: nMSE on the movement <= 0.01.",
+    "calibration": "The confidence bound's calibration: the fraction of errors within z sigma against the "
+    "nominal Gaussian coverage, for the reference library's bound and the calibrated one; streams: noisy "
+    "held-out targets; runs: the trusted steps of 50 seeds (docs/confidence.md).",
 }
 THESIS = {
     "particle": "Thesis (one representative run): active, one trial, 4380 samples of which 900 exploratory "
@@ -44,8 +47,10 @@ def main(argv):
         return 2
     out, results, sweeps = argv[1], argv[2], argv[3:]
     os.makedirs(out, exist_ok=True)
-    md = ["# ALM report", "", "Active exploration against random baselines, seeds 1-10, median [interquartile range].", ""]
-    body = ["<h1>ALM report</h1>", "<p>Active exploration against random baselines, seeds 1-10, median [interquartile range].</p>"]
+    intro = ("Active exploration against random baselines and against the reference library's bound, seeds 1-10, "
+             "median [interquartile range]; the bound's calibration over 50 seeds.")
+    md = ["# ALM report", "", intro, ""]
+    body = ["<h1>ALM report</h1>", f"<p>{html.escape(intro)}</p>"]
     for sweep in sweeps:
         sd = os.path.join(results, sweep)
         table_path = os.path.join(sd, "table.md")
@@ -55,12 +60,12 @@ def main(argv):
         with open(table_path) as f:
             table = f.read()
         figs = []
-        for root in [os.path.join(sd, "figures")] + [os.path.join(sd, g, "seed1", "figures") for g in sorted(os.listdir(sd))]:
+        for root in [sd, os.path.join(sd, "figures")] + [os.path.join(sd, g, "seed1", "figures") for g in sorted(os.listdir(sd))]:
             if not os.path.isdir(root):
                 continue
             for name in sorted(os.listdir(root)):
                 if name.endswith(".png"):
-                    rel = os.path.relpath(root, sd).replace(os.sep, "_").replace("_figures", "").replace("figures", "sweep")
+                    rel = os.path.relpath(root, sd).replace(os.sep, "_").replace("_figures", "").replace("figures", "sweep").replace(".", "all")
                     dest = f"{sweep}-{rel}-{name}"
                     shutil.copyfile(os.path.join(root, name), os.path.join(out, dest))
                     figs.append((dest, f"{rel}: {name[:-4].replace('_', ' ')}"))

@@ -9,6 +9,7 @@
 //   y, J = m.jacobian(x)           # J (n_out, n_in); m.jacobian(x, with_conf=True) adds conf, dconf/dx
 //   m.save(path); alm.Lwpr.load(path)   # ALM or reference XML (by content)
 //   m.fields(out)                  # [{centre, metric, pls_dim, n_data, trustworthy}, ...]
+//   m.diagnostics()                # {rejected_updates, conf_scale, mean_y, var_y}
 //   summary, steps = alm.run("configs/particle.toml", out_dir="runs/x", seed=3)
 //
 // Misuse (wrong shapes, NaN, unknown parameters, unreadable files) raises ValueError or
@@ -158,6 +159,16 @@ class PyLwpr {
     return l;
   }
 
+  py::dict diagnostics() const {
+    const auto d = model_.diagnostics();
+    py::dict out;
+    out["rejected_updates"] = d.rejected_updates;
+    out["conf_scale"] = d.conf_scale;
+    out["mean_y"] = d.mean_y;
+    out["var_y"] = d.var_y;
+    return out;
+  }
+
   void save(const std::string& path) const {
     if (path.size() >= 4 && path.compare(path.size() - 4, 4, ".xml") == 0) model_.save_xml(path);
     else model_.save(path);
@@ -271,6 +282,7 @@ PYBIND11_MODULE(alm, m) {
       .def("jacobian", &PyLwpr::jacobian, py::arg("x"), py::arg("with_conf") = false, py::arg("cutoff") = 0.001,
            "(y, J) or, with_conf, (y, J, conf, J_conf); J has shape (n_out, n_in)")
       .def("fields", &PyLwpr::fields, py::arg("out") = 0, "the receptive fields of one output, as dicts")
+      .def("diagnostics", &PyLwpr::diagnostics, "rejected_updates, conf_scale (kappa), mean_y, var_y")
       .def("save", &PyLwpr::save, py::arg("path"), "ALM's format, or the reference XML if path ends in .xml")
       .def_static("load", [](const std::string& path) { return PyLwpr(Model::load_any(path)); }, py::arg("path"));
 

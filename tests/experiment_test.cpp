@@ -145,7 +145,7 @@ TEST_F(Experiment, RunDirectoryHoldsEveryOutputAndRefusesToMix) {
   EXPECT_FALSE(fs::exists(path("run/INCOMPLETE")));
   for (const char* key : {"reached_goal", "trials", "samples_total", "samples_exploration", "setpoints", "n_rfs",
                           "nmse_all", "nmse_controlled", "wall_seconds", "trusted_steps", "coverage_trusted",
-                          "false_trust", "rejected_updates"}) {
+                          "false_trust", "rejected_updates", "nmse_task"}) {
     EXPECT_TRUE(r.summary.contains(key)) << key;
   }
   const std::string header = alm::io::read_file(path("run/steps.csv")).substr(0, 200);

@@ -31,7 +31,7 @@ struct FileField {
 };
 struct FileModel {
   Entries top;
-  std::vector<double> log_kappa;
+  std::vector<double> kappa;
   std::vector<std::vector<FileField>> outputs;
 };
 
@@ -56,8 +56,8 @@ FileModel parse_alm(const std::string& text) {
     } else if (key == "field") {
       m.outputs.back().push_back({static_cast<int>(v.at(0)), {}});
       into = &m.outputs.back().back().e;
-    } else if (key == "log_kappa") {
-      m.log_kappa.push_back(v.at(0));
+    } else if (key == "kappa") {
+      m.kappa.push_back(v.at(0));
     } else if (!m.outputs.empty() && m.outputs.back().empty() && key != "n_pruned") {
       m.top[key] = v;
     } else {
@@ -119,7 +119,7 @@ void calibrated_predict(const FileModel& m, const std::vector<double>& x, std::v
     for (std::size_t k = 0; k < ws.size(); ++k) num += ws[k] * ((ys[k] - mean) * (ys[k] - mean) + vs[k]);
     // (C4) sigma^2 = kappa^2 num / (S min(S, 1))
     y[static_cast<std::size_t>(d)] = mean * no;
-    conf[static_cast<std::size_t>(d)] = no * std::exp(m.log_kappa[static_cast<std::size_t>(d)]) * std::sqrt(num / (S * std::min(S, 1.0)));
+    conf[static_cast<std::size_t>(d)] = no * m.kappa[static_cast<std::size_t>(d)] * std::sqrt(num / (S * std::min(S, 1.0)));
   }
 }
 

@@ -140,7 +140,7 @@ TEST(LwprFile, FormatOneStillLoads) {
   std::istringstream in(alm::io::read_file(dir.file("m.alm")));
   std::string line, body;
   const std::set<std::string> added = {"confidence_model", "conf_prior", "conf_lambda", "conf_rate", "mean_y", "var_y",
-                                       "rejected_updates", "log_kappa", "err_s2", "err_w", "prior_w"};
+                                       "rejected_updates", "kappa", "err_s2", "err_w", "prior_w"};
   while (std::getline(in, line)) {
     const std::string key = line.substr(0, line.find(' '));
     if (key == "end") break;

@@ -20,6 +20,8 @@
 // re-plans from wherever it is, as in the thesis).
 #include "session.hpp"
 
+#include "nmse.hpp"
+
 #include <alm/control/bang_bang.hpp>
 
 #include <cmath>
@@ -34,6 +36,34 @@ struct Setpoint {
 };
 
 Eigen::VectorXd one(double v) { return Eigen::VectorXd::Constant(1, v); }
+
+// The bang-bang to the goal over goal.duration, stretched in time until it asks no more than
+// goal.max_accel (as the controller plans it).
+control::BangBang plan_to_goal(double x, double v, double xg, double vg, double horizon, double max_accel) {
+  auto plan = control::BangBang::plan(x, v, xg, vg, horizon);
+  for (int k = 0; k < 60 && std::abs(plan.a) > max_accel; ++k) plan = control::BangBang::plan(x, v, xg, vg, horizon *= 1.25);
+  return plan;
+}
+
+// The task's own states, the same for every strategy: the movement a perfect model would make,
+// the plan from the start to the goal sampled at every control step. (x, xdot, xddot) each.
+std::vector<Eigen::Vector3d> task_states(const Config& c, double dt) {
+  const auto plan = plan_to_goal(c.number("plant.x0"), c.number("plant.v0"), c.number("goal.x"), c.number("goal.v"),
+                                 c.number("goal.duration"), c.number("goal.max_accel"));
+  std::vector<Eigen::Vector3d> out;
+  for (double t = 0; t < plan.T; t += dt) out.emplace_back(plan.position(t), plan.velocity(t), plan.acceleration(t));
+  return out;
+}
+
+// nMSE (eq. 5.2) of the model against the truth on the task's states.
+double nmse_on(const Session& s, const std::vector<Eigen::Vector3d>& states) {
+  std::vector<Eigen::VectorXd> truth, pred;
+  for (const auto& x : states) {
+    truth.push_back(s.plant->inverse_dynamics(one(x[0]), one(x[1]), one(x[2])));
+    pred.push_back(s.predict(one(x[0]), one(x[1]), one(x[2])).tau);
+  }
+  return nmse(truth, pred);
+}
 
 // A random data cloud around a setpoint (thesis step 5). Returns the number of actions.
 long explore_around(Session& s, const Setpoint& sp, const Eigen::VectorXd& qdd_query) {
@@ -78,6 +108,7 @@ void run_particle(Session& s) {
   const long stuck_steps = c.integer("random.stuck_steps");
   const double stuck_speed = c.number("random.stuck_speed");
   const Eigen::VectorXd none;
+  const auto task = task_states(c, s.dt);
 
   for (int trial = 1; trial <= c.integer("max_trials"); ++trial) {
     s.begin_trial(trial);
@@ -119,9 +150,7 @@ void run_particle(Session& s) {
       }
       // The bang-bang to the goal over the time left, but never asking more than max_accel: a
       // trial that has fallen behind its schedule re-plans a longer movement instead.
-      double horizon = std::max(duration - t_task, min_horizon);
-      auto plan = control::BangBang::plan(x, v, xg, vg, horizon);
-      for (int k = 0; k < 60 && std::abs(plan.a) > max_accel; ++k) plan = control::BangBang::plan(x, v, xg, vg, horizon *= 1.25);
+      const auto plan = plan_to_goal(x, v, xg, vg, std::max(duration - t_task, min_horizon), max_accel);
       const Eigen::VectorXd qdd_d = one(plan.acceleration(0.0));
       const Eigen::VectorXd q = s.plant->q(), qd = s.plant->qd();
       const Prediction p = s.predict(q, qd, qdd_d);
@@ -167,6 +196,7 @@ void run_particle(Session& s) {
     rec.exploring = s.samples(Mode::exploring) - before[2];
     rec.steps = rec.initial + rec.controlled + rec.exploring;
     rec.setpoints = s.setpoints - setpoints_before;
+    rec.nmse_task = nmse_on(s, task);
     s.trial_done(rec);
     if (rec.reached) break;
   }

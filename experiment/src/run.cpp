@@ -40,15 +40,16 @@ nlohmann::ordered_json summary_of(const Session& s, double wall_seconds) {
   j["nmse_controlled"] = number(s.nmse_visited(true));
   if (s.config.text("task") == "particle") {
     j["exploration_in_x_-1_3"] = number(s.exploring_fraction_in(-1.0, 3.0));
-  } else {
+  }
+  // nMSE on the task's own states after every trial, the same states for every strategy: the
+  // arm's desired movement; the particle's plan from the start to the goal.
+  auto task = nlohmann::ordered_json::array();
+  for (const auto& t : s.trials) task.push_back(number(t.nmse_task));
+  j["nmse_task"] = task;
+  if (s.config.text("task") != "particle") {
     auto rmse = nlohmann::ordered_json::array();
-    auto task = nlohmann::ordered_json::array();
-    for (const auto& t : s.trials) {
-      rmse.push_back(number(t.tracking_rmse));
-      task.push_back(number(t.nmse_task));
-    }
+    for (const auto& t : s.trials) rmse.push_back(number(t.tracking_rmse));
     j["tracking_rmse"] = rmse;
-    j["nmse_task"] = task;
     auto curve = nlohmann::ordered_json::array();
     for (const auto& [n, e] : s.task_curve) curve.push_back({n, number(e)});
     j["task_curve"] = curve;

@@ -28,7 +28,7 @@ struct TrialRecord {
   long steps = 0, controlled = 0, exploring = 0, initial = 0;
   int setpoints = 0;
   double tracking_rmse = NAN;  ///< arm: along the movement, rad
-  double nmse_task = NAN;      ///< arm: model vs truth on the movement's desired states
+  double nmse_task = NAN;      ///< model vs truth on the task's states (arm: the movement; particle: the plan to the goal)
   double theta = NAN;          ///< the threshold in force during the trial
   std::string strategy;        ///< the strategy in force during the trial
 };

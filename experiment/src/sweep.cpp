@@ -175,6 +175,12 @@ double metric_of(const nlohmann::json& s, const std::string& m) {
     if (!s.contains("reached_goal") || !s.contains("trials")) return nan;
     return s["reached_goal"].get<bool>() && s["trials"].get<int>() == 1 ? 1.0 : 0.0;
   }
+  for (const char* k : {"1sigma", "2sigma"}) {
+    if (m == std::string("coverage_trusted_") + k) {
+      if (!s.contains("coverage_trusted") || !s["coverage_trusted"].contains(k) || s["coverage_trusted"][k].is_null()) return nan;
+      return s["coverage_trusted"][k].get<double>();
+    }
+  }
   if (!s.contains(m) || s[m].is_null()) return nan;
   const auto& v = s[m];
   if (v.is_boolean()) return v.get<bool>() ? 1.0 : 0.0;
@@ -205,7 +211,8 @@ SweepTable tabulate(const SweepPlan& plan, const std::vector<nlohmann::json>& su
   SweepTable t;
   t.metrics = {"reached_goal", "first_trial_success", "trials", "samples_total", "samples_exploration", "setpoints",
                "n_rfs", "nmse_all", "nmse_controlled", "exploration_in_x_-1_3", "samples_to_threshold",
-               "tracking_rmse", "nmse_task", "wall_seconds"};
+               "tracking_rmse", "nmse_task", "coverage_trusted_1sigma", "coverage_trusted_2sigma", "false_trust",
+               "rejected_updates", "wall_seconds"};
   for (const auto& g : plan.groups) {
     SweepTable::Row row;
     row.group = g;

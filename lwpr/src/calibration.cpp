@@ -24,7 +24,6 @@ void estimate_calibration(Model::State& m) {
   const double window = p.conf_lambda < 1.0 ? 1.0 / (1.0 - p.conf_lambda) : INFINITY;
   for (std::size_t d = 0; d < m.outputs.size(); ++d) {
     Output& o = m.outputs[d];
-    o.log_kappa = 0.0;
     o.kappa = 1.0;
     // s_0^2: the spread of the fields' output means plus their mean leave-one-out error, each
     // field weighted by its samples (normalised units).

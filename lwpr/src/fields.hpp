@@ -71,7 +71,7 @@ void visit_field_fields(Field& f, int n, double& w, V&& v) {
 }
 
 /// What ALM's own format stores beyond the reference's fields (version 2 on): the calibrated
-/// bound's parameters and output statistics, and the diagnostics. Per output: log_kappa; per
+/// bound's parameters and output statistics, and the diagnostics. Per output: kappa; per
 /// field: visit_alm_field_fields.
 template <class V>
 void visit_alm_model_fields(Model::State& m, V&& v) {

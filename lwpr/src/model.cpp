@@ -1,6 +1,7 @@
 // The LWPR model: the update loop over receptive fields (creation and pruning included), and
 // prediction with confidence bounds and Jacobians.
 #include "distance_metric.hpp"
+#include "guard.hpp"
 #include "regression.hpp"
 #include "state.hpp"
 
@@ -16,6 +17,15 @@ namespace alm::lwpr {
 
 using detail::Field;
 using detail::Output;
+
+namespace {
+
+// The calibrated bound's online scale aims at |r| <= kappa sigma for 68.27 % of the residuals
+// (one standard deviation of a Gaussian); kappa stays within [1/1000, 1000].
+constexpr double kMissRate = 0.31731050786291415;
+constexpr double kMaxKappa = 1000.0;
+
+}  // namespace
 
 Model::State::State(const Params& p) : params(p) {
   const int n = p.n_in;
@@ -34,6 +44,12 @@ Model::State::State(const Params& p) : params(p) {
   ws.dx.resize(n);
   for (auto* v : {&ws.yres, &ws.ytarget, &ws.e_cv, &ws.Ps, &ws.Pse}) v->resize(n);
   for (auto* m : {&ws.dwdM, &ws.dJ2dM, &ws.ddwdMdM, &ws.ddJ2dMdM}) m->setZero(n, n);
+  derive();
+}
+
+void Model::State::derive() {
+  kappa_up = std::exp(params.conf_rate * (1.0 - kMissRate));
+  kappa_down = std::exp(-params.conf_rate * kMissRate);
 }
 
 Model::Model(const Params& params) {
@@ -69,6 +85,7 @@ void Model::set_params(const Params& p) {
         if (!f.D.isDiagonal(0.0)) throw Error("lwpr: cannot turn diag_only on: fields have full metrics");
   }
   s_->params = p;
+  s_->derive();
   s_->init_M = p.init_D.llt().matrixU();
   detail::rebuild_geometry(*s_);
 }
@@ -96,11 +113,6 @@ void check_optional(const char* what, std::span<double> v, std::size_t expected)
                 std::to_string(expected));
   }
 }
-
-// The calibrated bound's online scale aims at |r| <= kappa sigma for 68.27 % of the residuals
-// (one standard deviation of a Gaussian); ln kappa stays within +-ln 1000.
-constexpr double kMissRate = 0.31731050786291415;
-constexpr double kMaxLogKappa = 6.907755278982137;
 
 // Thresholds are compared on w itself; this margin only lets the distance pass skip the exp()
 // of fields that are certainly below them.
@@ -186,13 +198,13 @@ double update_output(Model::State& m, Output& o, double yn, double s0_sq) {
     const auto kv = detail::kernel(p.kernel, ws.q[k]);
     if (!(kv.w > 0.001)) continue;
     Field& f = o.fields[k];
-    ws.snapshot.save(f, p.diag_only);
+    detail::save_snapshot<Nc>(f, p.n_in, p.diag_only, ws.snapshot);
     const bool trusted = f.trustworthy;
     const double beta0_before = f.beta0;
     const double swl = f.sum_w[0] * f.lambda[0];
     const double gamma_before = calibrate && trusted ? f.calibrated_variance(s0_sq) : 0.0;
     const double ymz = detail::update_means<Nc>(f, ws.xn, yn, kv.w, ws.xmz);
-    const auto err = detail::update_regression<Nc>(f, ws.xmz, ymz, kv.w, ws);
+    const auto err = detail::update_regression<Nc>(f, ws.xmz, ymz, kv.w, ws, calibrate && trusted);
     if (trusted && swl > 0.0) {
       // The prediction before this update, as predict(x, 0.001) gives it. The regression's first
       // pass projected x - mean_new = (x - mean_old) swl / (swl + w) with the old directions,
@@ -209,8 +221,8 @@ double update_output(Model::State& m, Output& o, double yn, double s0_sq) {
       o.geo.offset<Nc>(k, xn, ws.dx.data());  // the metric step reads x - c from ws.dx
       detail::update_distance_metric<Nc>(p, f, kv.w, kv.dwdq, kv.ddwdqdq, err, ws);
     }
-    if (!detail::healthy(f, p.diag_only)) {
-      ws.snapshot.restore(f, p.diag_only);
+    if (!detail::healthy<Nc>(f, p.n_in, p.diag_only, p.meta, err.sxy_finite)) {
+      detail::restore_snapshot<Nc>(f, p.n_in, p.diag_only, ws.snapshot);
       ++m.rejected_updates;
       continue;
     }
@@ -246,13 +258,11 @@ double update_output(Model::State& m, Output& o, double yn, double s0_sq) {
         f.prior_w *= lam;
       }
       // Adaptive conformal inference on the scale (Gibbs & Candes 2021, on ln kappa): a miss
-      // raises kappa, a hit lowers it, so that in the long run 68.27 % of the residuals fall
-      // within kappa sigma.
+      // raises ln kappa by eta (1 - 0.3173), a hit lowers it by eta 0.3173, so that in the long
+      // run 68.27 % of the residuals fall within kappa sigma.
       const double var = (spread + sum_wvar) / (sum_w * std::min(sum_w, 1.0));
       if (calibrate && var > 0.0 && std::isfinite(var)) {
-        const double miss = r2 > o.kappa * o.kappa * var ? 1.0 : 0.0;
-        o.log_kappa = std::clamp(o.log_kappa + p.conf_rate * (miss - kMissRate), -kMaxLogKappa, kMaxLogKappa);
-        o.kappa = std::exp(o.log_kappa);
+        o.kappa = std::clamp(o.kappa * (r2 > o.kappa * o.kappa * var ? m.kappa_up : m.kappa_down), 1.0 / kMaxKappa, kMaxKappa);
       }
     } else {
       ++m.rejected_updates;

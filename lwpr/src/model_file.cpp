@@ -12,13 +12,13 @@
 //   <ALM's model fields: the calibrated bound's, the diagnostics>
 //   output <d> <K>
 //   n_pruned <count>
-//   log_kappa <ln kappa>
+//   kappa <kappa>
 //   field <R>
 //   <field fields, one per line, then ALM's>
 //   ...
 //   end <FNV-1a 64 of every byte before this line, hex>
 //
-// Version 1 (before the calibrated bound) had no confidence_model, ALM model fields, log_kappa
+// Version 1 (before the calibrated bound) had no confidence_model, ALM model fields, kappa
 // or ALM field fields; such files still load, with those estimated (estimate_calibration).
 #include "fields.hpp"
 
@@ -82,10 +82,9 @@ void finish_load(Model::State& m, const std::string& where) {
   const int n = m.params.n_in;
   for (std::size_t d = 0; d < m.outputs.size(); ++d) {
     Output& o = m.outputs[d];
-    if (!(std::abs(o.log_kappa) <= 6.907755278982137)) {
-      throw Error(where + ": output " + std::to_string(d) + ": 'log_kappa' must be within +-ln 1000");
+    if (!(o.kappa >= 1e-3 && o.kappa <= 1e3)) {
+      throw Error(where + ": output " + std::to_string(d) + ": 'kappa' must be within [0.001, 1000]");
     }
-    o.kappa = std::exp(o.log_kappa);
     for (std::size_t k = 0; k < o.fields.size(); ++k) {
       Field& f = o.fields[k];
       const std::string scope = "output " + std::to_string(d) + ", field " + std::to_string(k) + ": ";
@@ -107,6 +106,7 @@ void finish_load(Model::State& m, const std::string& where) {
       }
     }
   }
+  m.derive();
   rebuild_geometry(m);
 }
 
@@ -336,7 +336,7 @@ void Model::save(const std::string& path) const {
     Output& o = m.outputs[d];
     out += "output " + std::to_string(d) + " " + std::to_string(o.fields.size()) + "\n";
     out += "n_pruned " + std::to_string(o.n_pruned) + "\n";
-    w.scalar("log_kappa", o.log_kappa);
+    w.scalar("kappa", o.kappa);
     for (Field& f : o.fields) {
       out += "field " + std::to_string(f.n_reg) + "\n";
       double act = last_activation(f, m.n_data);
@@ -392,7 +392,7 @@ Model Model::load(const std::string& path) {
     rd.next("n_pruned");
     o.n_pruned = rd.number<int>("n_pruned");
     rd.done("n_pruned");
-    if (alm_fields) rd.scalar("log_kappa", o.log_kappa);
+    if (alm_fields) rd.scalar("kappa", o.kappa);
     for (long long k = 0; k < K; ++k) {
       rd.next("field");
       const int R = rd.number<int>("field");

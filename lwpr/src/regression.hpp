@@ -20,8 +20,11 @@ inline double dot(const double* a, const double* b, int n) {
   return s;
 }
 
+/// leverage: also compute RegressionResult::sS2_before (the calibrated bound's online scale needs
+/// it for trustworthy fields only).
 template <int Nc>
-RegressionResult update_regression(Field& f, const Eigen::VectorXd& xmz_v, double ymz, double w, Workspace& ws) {
+RegressionResult update_regression(Field& f, const Eigen::VectorXd& xmz_v, double ymz, double w, Workspace& ws,
+                                   bool leverage) {
   const int n = Nc > 0 ? Nc : static_cast<int>(xmz_v.size());
   const int R = f.n_reg;
   // Every array is distinct: say so, so that the compiler may keep values in registers.
@@ -64,9 +67,11 @@ RegressionResult update_regression(Field& f, const Eigen::VectorXd& xmz_v, doubl
   const int n_pred = f.n_pred(n);
   const double yres_before = yres[n_pred - 1];
   double sS2_before = 0.0;  // leverage of the old statistics, for the calibrated bound
-  for (int j = 0; j < n_pred; ++j) sS2_before += s[j] * s[j] / SSs2[j];
+  if (leverage)
+    for (int j = 0; j < n_pred; ++j) sS2_before += s[j] * s[j] / SSs2[j];
 
   // Sufficient statistics of all projections first, so that their divisions overlap.
+  double norms = 0.0;  // sum of the |SXresYres_j|^2: finite exactly when all of them are
   for (int j = 0; j < R; ++j) {
     const double lam = lambda[j];
     const double lambda_slow = 0.9 + 0.1 * lam;  // projection directions forget more slowly
@@ -82,6 +87,7 @@ RegressionResult update_regression(Field& f, const Eigen::VectorXd& xmz_v, doubl
       sxx[i] = lam * sxx[i] + wsj * xj[i];
     }
     inv_norm[j] = norm2 > 1e-24 ? 1.0 / std::sqrt(norm2) : 0.0;  // 0: numerical safety, keep U
+    norms += norm2;
     SSs2[j] = lam * SSs2[j] + s[j] * wsj;
     SSYres[j] = lam * SSYres[j] + ytarget[j] * wsj;
   }
@@ -117,6 +123,7 @@ RegressionResult update_regression(Field& f, const Eigen::VectorXd& xmz_v, doubl
   RegressionResult out{};
   out.yres_before = yres_before;
   out.sS2_before = sS2_before;
+  out.sxy_finite = std::isfinite(norms);
   if (f.n_data[R - 1] > 2.0 * n) {
     ypred += beta[R - 1] * s_last;
     out.e_cv = e_cv[R - 1];

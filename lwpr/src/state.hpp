@@ -105,27 +105,15 @@ struct Field {
 struct Output {
   std::vector<Field> fields;
   int n_pruned = 0;
-  double log_kappa = 0;  ///< ln kappa, the online scale of the calibrated bound
-  double kappa = 1;      ///< exp(log_kappa), kept with it
+  double kappa = 1;  ///< the online scale of the calibrated bound, in [1/1000, 1000]
   Geometry geo;
 };
 
-/// A copy of what one update may change in a field, taken before the update, so that an update
-/// that would leave a value that is not finite (or a metric that is not positive definite) can be
-/// undone: the field keeps its previous state (guard.cpp).
-class FieldSnapshot {
- public:
-  void save(const Field& f, bool diag_only);
-  void restore(Field& f, bool diag_only) const;
-
- private:
-  std::vector<double> buf_;  ///< grows to the largest field seen, never shrinks
-  bool trustworthy_ = false;
+/// Room for a copy of what one update may change in a field (guard.hpp).
+struct FieldSnapshot {
+  std::vector<double> buf;  ///< sized for N at construction
+  bool trustworthy = false;
 };
-
-/// Whether the parts of a field an update changes are finite, its SSs2 positive and its metric
-/// positive definite (D = M^T M with M upper triangular: every M_ii != 0, every D_ii > 0).
-bool healthy(const Field& f, bool diag_only);
 
 /// Scratch for update(); sized once at construction (N) and grown with K.
 struct Workspace {
@@ -139,7 +127,7 @@ struct Workspace {
   std::vector<double> q;    ///< (K) squared Mahalanobis distances of the sample
   std::vector<int> learned; ///< (<= K) fields that learned the sample
   std::vector<double> learned_w;  ///< their activations
-  FieldSnapshot snapshot;   ///< the field being updated, as it was
+  FieldSnapshot snapshot;   ///< the field being updated, as it was (guard.hpp)
 };
 
 }  // namespace alm::lwpr::detail
@@ -158,8 +146,11 @@ struct Model::State {
   std::int64_t rejected_updates = 0;  ///< see Diagnostics
   std::vector<detail::Output> outputs;  ///< (M)
   detail::Workspace ws;
+  double kappa_up = 1, kappa_down = 1;  ///< exp(eta (1 - 0.3173)), exp(-eta 0.3173): kappa's steps
 
   explicit State(const Params& p);
+  /// Recomputes what follows from the parameters (kappa's steps); after any change of them.
+  void derive();
 };
 
 }  // namespace alm::lwpr
@@ -178,6 +169,7 @@ struct RegressionResult {
   double e;       ///< error after the update
   double yres_before;  ///< sum_r beta_r s_r over the predicting projections, before the update
   double sS2_before;   ///< sum_r s_r^2 / SSs2_r over them, before the update, with x - mean_x new
+  bool sxy_finite;     ///< every |SXresYres_r|^2 is finite (so is every entry; guard.hpp)
 };
 // update_means and update_regression: regression.hpp; update_distance_metric:
 // distance_metric.hpp (templates on the input dimension).

@@ -76,6 +76,10 @@ class LwprTest(unittest.TestCase):
                 f.write("not a model\n")
             with self.assertRaises(ValueError):
                 alm.Lwpr.load(os.path.join(d, "junk.alm"))
+        d = m.diagnostics()
+        self.assertEqual(d["rejected_updates"], 0)
+        self.assertEqual(d["conf_scale"].shape, (1,))
+        self.assertGreater(d["var_y"][0], 0)
         fields = m.fields(0)
         self.assertEqual(len(fields), m.num_fields()[0])
         self.assertEqual(fields[0]["centre"].shape, (2,))
