@@ -35,7 +35,7 @@ model = alm.Lwpr(1, 1, init_D=10)
 model.update_batch(X, Y)
 print(f"{model.n_data} samples, {model.num_fields()[0]} receptive fields")
 
-# --- predict with the confidence bound (eq. 4.4) on a grid
+# --- predict with the confidence bound (one sigma) on a grid
 grid = np.linspace(X.min() - 1, X.max() + 1, 500).reshape(-1, 1)
 y, conf = model.predict_batch(grid)
 finite = np.isfinite(conf[:, 0])

@@ -222,7 +222,7 @@ def plot_run(run_dir):
             # confidence band (Fig. 5.3a)
             fig, ax = plt.subplots(figsize=(7, 4))
             ax.fill_between(xs, np.where(finite, Y[:, 0] - C[:, 0], np.nan), np.where(finite, Y[:, 0] + C[:, 0], np.nan),
-                            color=MODE_COLOURS["exploring"], alpha=0.3, label="+- sigma (eq. 4.4), finite where data support it")
+                            color=MODE_COLOURS["exploring"], alpha=0.3, label="+- sigma (the model's bound), finite where data support it")
             ax.plot(xs, np.where(finite, Y[:, 0], np.nan), color=MODE_COLOURS["controlled"], label="learned g(x, 0, 0)")
             ax.plot(xs, truth, color="black", lw=1, label="true g")
             ax.set_xlabel("x (m)")

@@ -56,7 +56,8 @@ TEST_F(Cli, FitPrintsTheMetricsAsJson) {
                      file("m.xml"));
   ASSERT_EQ(r.code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
-  for (const char* k : {"nmse", "nmse_mean", "n_rfs", "update_us", "predict_conf_us", "conf_coverage"}) {
+  for (const char* k : {"nmse", "nmse_mean", "n_rfs", "update_us", "predict_conf_us", "conf_coverage", "coverage_1sigma",
+                        "coverage_2sigma", "rejected_updates", "conf_scale"}) {
     EXPECT_TRUE(j.contains(k)) << k;
   }
   EXPECT_LT(j["nmse_mean"].get<double>(), 0.2);
@@ -109,6 +110,11 @@ TEST_F(Cli, BadInputGivesAClearErrorAndANonZeroExit) {
   EXPECT_NE(r.code, 0);
   EXPECT_NE(r.err.find("key=value"), std::string::npos) << r.err;
 
+  r = run("lwpr fit --train " + file("train.csv") + common + " --set confidence_model=nonsense");
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.err.find("'confidence_model'"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("calibrated or reference"), std::string::npos) << r.err;
+
   write("corrupt.alm", "alm-lwpr 1\nname -\nn_in 2\n");
   r = run("lwpr fit --train " + file("train.csv") + common + " --load " + file("corrupt.alm"));
   EXPECT_NE(r.code, 0);
@@ -144,6 +150,11 @@ TEST_F(Cli, RunWritesARunDirectoryAndSigintLeavesItIncomplete) {
   r = run("run " + configs + "particle.toml --out " + file("run2") + " --set theta=0");
   EXPECT_NE(r.code, 0);
   EXPECT_NE(r.err.find("error: --set theta: key 'theta' must be > 0"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(file("run2")));
+  r = run("run " + configs + "particle.toml --out " + file("run2") + " --set lwpr.confidence_model=nonsense");
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.err.find("key 'lwpr.confidence_model'"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("calibrated or reference"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(file("run2")));
   r = run("run " + configs + "particle.toml --out " + file("run2") + " --set strategy=lazy");
   EXPECT_NE(r.code, 0);

@@ -67,7 +67,7 @@ const std::vector<Schema>& schema() {
        one_of({"setpoint_cloud", "pid_completion", "random", "none"})},
       {"theta", Type::number, 2.0, "confidence threshold: the model is trusted while its bound is below it (N or N m)", positive},
       {"confidence", Type::text, std::string("sigma"),
-       "what is compared with theta: sigma (the one-sigma bound of eq. 4.4) or interval (its width, 2 sigma)",
+       "what is compared with theta: sigma (the model's one-sigma bound) or interval (its width, 2 sigma)",
        one_of({"sigma", "interval"})},
       {"max_trials", Type::integer, std::int64_t{10}, "trials before the run gives up", positive},
       {"max_steps", Type::integer, std::int64_t{20000}, "samples per trial (all modes) before it is abandoned", positive},

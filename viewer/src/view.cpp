@@ -233,7 +233,7 @@ void draw_particle(Shared& s, Scene& sc, float w, float h) {
       }
     }
     Range yr = Range::of(truth, 0.3);
-    Plot p("g(x, xdot = 0, xddot = 0): learned +- sigma (eq. 4.4) and true (Figs. 5.2, 5.3a)", "x (m)", "u (N)", Range{-8, 8}, yr);
+    Plot p("g(x, xdot = 0, xddot = 0): learned +- sigma (the model's bound) and true (Figs. 5.2, 5.3a)", "x (m)", "u (N)", Range{-8, 8}, yr);
     if (s.model) {
       // the band is drawn green where sigma < theta (trusted) and orange where it is not
       std::vector<double> trusted_lo(lo.size(), NAN), trusted_hi(hi.size(), NAN);
