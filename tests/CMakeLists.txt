@@ -30,6 +30,7 @@ alm_test(lwpr_input_test lwpr_input_test.cpp)
 alm_test(lwpr_predict_test lwpr_predict_test.cpp)
 alm_test(lwpr_robustness_test lwpr_robustness_test.cpp)
 alm_test(lwpr_calibration_test lwpr_calibration_test.cpp)
+alm_test(io_test io_test.cpp)
 alm_test(cli_test cli_test.cpp)
 add_dependencies(cli_test alm)
 

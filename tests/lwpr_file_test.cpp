@@ -124,7 +124,9 @@ TEST(LwprFile, XmlRoundTripsExactly) {
     const auto a = m.predict(x), b = back.predict(x);
     for (int d = 0; d < 2; ++d) {
       EXPECT_EQ(std::isfinite(a.conf[d]), std::isfinite(b.conf[d]));
-      if (std::isfinite(a.conf[d]) && a.conf[d] > 0) EXPECT_GT(b.conf[d], a.conf[d] / 2);
+      if (std::isfinite(a.conf[d]) && a.conf[d] > 0) {
+        EXPECT_GT(b.conf[d], a.conf[d] / 2);
+      }
     }
   }
 }

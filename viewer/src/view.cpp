@@ -4,6 +4,7 @@
 
 #include <alm/control/min_jerk.hpp>
 #include <alm/experiment/run.hpp>
+#include <alm/io/atomic_file.hpp>
 #include <alm/sim/mujoco_plant.hpp>
 #include <alm/sim/particle.hpp>
 #include <alm/sim/two_link_arm.hpp>
@@ -450,10 +451,10 @@ void write_png(const std::string& path, int w, int h) {
   glReadBuffer(GL_BACK);
   glReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, pixels.data());
   for (int y = 0; y < h; ++y) std::copy_n(&pixels[static_cast<std::size_t>(h - 1 - y) * w * 4], w * 4, &flipped[static_cast<std::size_t>(y) * w * 4]);
-  const std::string tmp = path + ".tmp.png";
-  if (!stbi_write_png(tmp.c_str(), w, h, 4, flipped.data(), w * 4) || std::rename(tmp.c_str(), path.c_str()) != 0) {
-    throw std::runtime_error(path + ": cannot write the screenshot");
-  }
+  std::string bytes;
+  auto append = [](void* out, void* data, int size) { static_cast<std::string*>(out)->append(static_cast<const char*>(data), static_cast<std::size_t>(size)); };
+  if (!stbi_write_png_to_func(append, &bytes, w, h, 4, flipped.data(), w * 4)) throw std::runtime_error(path + ": cannot encode the screenshot");
+  io::write_atomically(path, bytes);
 }
 
 }  // namespace
