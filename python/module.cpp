@@ -25,6 +25,8 @@
 #include <pybind11/stl.h>
 
 #include <filesystem>
+#include <mutex>
+#include <shared_mutex>
 #include <sstream>
 
 namespace py = pybind11;
@@ -68,70 +70,97 @@ void matrix_arg(const Array& a, int cols, const char* name) {
   }
 }
 
+// The model behind a reader-writer lock. The C++ contract (alm/lwpr.hpp) is that const calls may
+// run at once and update() needs exclusive access; Python threads reach the model at the same
+// time because the batch calls release the GIL. So every call takes the lock, with the GIL
+// released while it waits and works (no Python object is touched then), and builds its Python
+// results afterwards: updates exclude everything, predictions and inspection share.
 class PyLwpr {
+ private:
+  // f() under the shared (reading) or exclusive (writing) lock, with the GIL released meanwhile;
+  // exceptions pass through once the GIL is held again.
+  template <class F>
+  auto reading(F&& f) const {
+    py::gil_scoped_release release;
+    std::shared_lock lock(mu_);
+    return f();
+  }
+  template <class F>
+  auto writing(F&& f) {
+    py::gil_scoped_release release;
+    std::unique_lock lock(mu_);
+    return f();
+  }
+
  public:
   PyLwpr(int n_in, int n_out, const py::kwargs& params) : model_(make(n_in, n_out, params)) {}
   explicit PyLwpr(Model m) : model_(std::move(m)) {}
 
+  int n_in() const { return model_.n_in(); }    // fixed at construction: no lock needed
+  int n_out() const { return model_.n_out(); }
+  std::int64_t n_data() const { return reading([&] { return model_.n_data(); }); }
+  std::vector<int> num_fields() const { return reading([&] { return model_.num_fields(); }); }
+
   py::array_t<double> update(const Array& x, const Array& y) {
-    const auto xs = vector_arg(x, model_.n_in(), "x");
-    const auto ys = vector_arg(y, model_.n_out(), "y");
-    py::array_t<double> out(model_.n_out());
-    model_.update(xs, ys, std::span<double>(out.mutable_data(), static_cast<std::size_t>(model_.n_out())));
+    const auto xs = vector_arg(x, n_in(), "x");
+    const auto ys = vector_arg(y, n_out(), "y");
+    py::array_t<double> out(n_out());
+    const std::span<double> o(out.mutable_data(), static_cast<std::size_t>(n_out()));
+    writing([&] { model_.update(xs, ys, o); });
     return out;
   }
 
   py::array_t<double> update_batch(const Array& X, const Array& Y) {
-    matrix_arg(X, model_.n_in(), "X");
-    matrix_arg(Y, model_.n_out(), "Y");
+    matrix_arg(X, n_in(), "X");
+    matrix_arg(Y, n_out(), "Y");
     if (X.shape(0) != Y.shape(0)) throw py::value_error("X and Y must have the same number of rows");
     const auto n = static_cast<std::size_t>(X.shape(0));
-    const auto N = static_cast<std::size_t>(model_.n_in()), M = static_cast<std::size_t>(model_.n_out());
+    const auto N = static_cast<std::size_t>(n_in()), M = static_cast<std::size_t>(n_out());
     // Check every row first, so that a bad row leaves the model untouched.
     for (std::size_t i = 0; i < n * N; ++i)
       if (!std::isfinite(X.data()[i])) throw py::value_error("X row " + std::to_string(i / N) + " is not finite");
     for (std::size_t i = 0; i < n * M; ++i)
       if (!std::isfinite(Y.data()[i])) throw py::value_error("Y row " + std::to_string(i / M) + " is not finite");
     py::array_t<double> out({static_cast<py::ssize_t>(n), static_cast<py::ssize_t>(M)});
-    {
-      py::gil_scoped_release release;
-      for (std::size_t i = 0; i < n; ++i) {
-        model_.update({X.data() + i * N, N}, {Y.data() + i * M, M}, {out.mutable_data() + i * M, M});
-      }
-    }
+    double* o = out.mutable_data();
+    writing([&] {
+      for (std::size_t i = 0; i < n; ++i) model_.update({X.data() + i * N, N}, {Y.data() + i * M, M}, {o + i * M, M});
+    });
     return out;
   }
 
   py::tuple predict(const Array& x, double cutoff) const {
-    const auto xs = vector_arg(x, model_.n_in(), "x");
-    py::array_t<double> y(model_.n_out()), conf(model_.n_out());
-    const auto M = static_cast<std::size_t>(model_.n_out());
-    model_.predict(xs, {y.mutable_data(), M}, {conf.mutable_data(), M}, {}, cutoff);
+    const auto xs = vector_arg(x, n_in(), "x");
+    const auto M = static_cast<std::size_t>(n_out());
+    py::array_t<double> y(n_out()), conf(n_out());
+    double *yp = y.mutable_data(), *cp = conf.mutable_data();
+    reading([&] { model_.predict(xs, {yp, M}, {cp, M}, {}, cutoff); });
     return py::make_tuple(y, conf);
   }
 
   py::tuple predict_batch(const Array& X, double cutoff) const {
-    matrix_arg(X, model_.n_in(), "X");
+    matrix_arg(X, n_in(), "X");
     const auto n = static_cast<std::size_t>(X.shape(0));
-    const auto N = static_cast<std::size_t>(model_.n_in()), M = static_cast<std::size_t>(model_.n_out());
+    const auto N = static_cast<std::size_t>(n_in()), M = static_cast<std::size_t>(n_out());
     for (std::size_t i = 0; i < n * N; ++i)
       if (!std::isfinite(X.data()[i])) throw py::value_error("X row " + std::to_string(i / N) + " is not finite");
     py::array_t<double> Y({static_cast<py::ssize_t>(n), static_cast<py::ssize_t>(M)}), C({static_cast<py::ssize_t>(n), static_cast<py::ssize_t>(M)});
     double* y = Y.mutable_data();
     double* c = C.mutable_data();
-    {
-      py::gil_scoped_release release;
+    reading([&] {
       for (std::size_t i = 0; i < n; ++i) model_.predict({X.data() + i * N, N}, {y + i * M, M}, {c + i * M, M}, {}, cutoff);
-    }
+    });
     return py::make_tuple(Y, C);
   }
 
   py::tuple jacobian(const Array& x, bool with_conf, double cutoff) const {
-    const auto xs = vector_arg(x, model_.n_in(), "x");
-    const auto N = static_cast<std::size_t>(model_.n_in()), M = static_cast<std::size_t>(model_.n_out());
+    const auto xs = vector_arg(x, n_in(), "x");
+    const auto N = static_cast<std::size_t>(n_in()), M = static_cast<std::size_t>(n_out());
     std::vector<double> y(M), J(M * N), c(M), Jc(M * N);
-    if (with_conf) model_.predict_jacobian(xs, y, J, c, Jc, cutoff);
-    else model_.predict_jacobian(xs, y, J, {}, {}, cutoff);
+    reading([&] {
+      if (with_conf) model_.predict_jacobian(xs, y, J, c, Jc, cutoff);
+      else model_.predict_jacobian(xs, y, J, {}, {}, cutoff);
+    });
     auto mat = [&](const std::vector<double>& colmajor) {
       py::array_t<double> a({static_cast<py::ssize_t>(M), static_cast<py::ssize_t>(N)});
       for (std::size_t i = 0; i < M; ++i)
@@ -144,10 +173,14 @@ class PyLwpr {
   }
 
   py::list fields(int out) const {
+    const auto infos = reading([&] {
+      std::vector<alm::lwpr::FieldInfo> v;
+      const int k = model_.num_fields(out);
+      for (int i = 0; i < k; ++i) v.push_back(model_.field(out, i));
+      return v;
+    });
     py::list l;
-    const int k = model_.num_fields(out);
-    for (int i = 0; i < k; ++i) {
-      const auto f = model_.field(out, i);
+    for (const auto& f : infos) {
       py::dict d;
       d["centre"] = f.centre;
       d["metric"] = f.metric;
@@ -160,7 +193,7 @@ class PyLwpr {
   }
 
   py::dict diagnostics() const {
-    const auto d = model_.diagnostics();
+    const auto d = reading([&] { return model_.diagnostics(); });
     py::dict out;
     out["rejected_updates"] = d.rejected_updates;
     out["conf_scale"] = d.conf_scale;
@@ -170,11 +203,11 @@ class PyLwpr {
   }
 
   void save(const std::string& path) const {
-    if (path.size() >= 4 && path.compare(path.size() - 4, 4, ".xml") == 0) model_.save_xml(path);
-    else model_.save(path);
+    reading([&] {
+      if (path.size() >= 4 && path.compare(path.size() - 4, 4, ".xml") == 0) model_.save_xml(path);
+      else model_.save(path);
+    });
   }
-
-  const Model& model() const { return model_; }
 
  private:
   static Model make(int n_in, int n_out, const py::kwargs& params) {
@@ -183,6 +216,7 @@ class PyLwpr {
     return Model(p);
   }
   Model model_;
+  mutable std::shared_mutex mu_;
 };
 
 py::tuple run_experiment(const py::object& config, const std::string& out_dir, const py::kwargs& overrides) {
@@ -271,10 +305,10 @@ PYBIND11_MODULE(alm, m) {
   py::class_<PyLwpr>(m, "Lwpr", "LWPR (Vijayakumar et al. 2005) with the reference library's parameters and defaults")
       .def(py::init<int, int, const py::kwargs&>(), py::arg("n_in"), py::arg("n_out"),
            "Lwpr(n_in, n_out, **params): params by name, e.g. init_D=50, init_alpha=250, w_gen=0.2, meta=True")
-      .def_property_readonly("n_in", [](const PyLwpr& l) { return l.model().n_in(); })
-      .def_property_readonly("n_out", [](const PyLwpr& l) { return l.model().n_out(); })
-      .def_property_readonly("n_data", [](const PyLwpr& l) { return l.model().n_data(); })
-      .def("num_fields", [](const PyLwpr& l) { return l.model().num_fields(); }, "receptive fields per output")
+      .def_property_readonly("n_in", [](const PyLwpr& l) { return l.n_in(); })
+      .def_property_readonly("n_out", [](const PyLwpr& l) { return l.n_out(); })
+      .def_property_readonly("n_data", [](const PyLwpr& l) { return l.n_data(); })
+      .def("num_fields", [](const PyLwpr& l) { return l.num_fields(); }, "receptive fields per output")
       .def("update", &PyLwpr::update, py::arg("x"), py::arg("y"), "learn one sample; returns the prediction made before it")
       .def("update_batch", &PyLwpr::update_batch, py::arg("X"), py::arg("Y"), "learn the rows of X, Y in order; returns the predictions")
       .def("predict", &PyLwpr::predict, py::arg("x"), py::arg("cutoff") = 0.001, "(y, conf) for one input")

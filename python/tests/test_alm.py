@@ -6,6 +6,7 @@ import os
 import resource
 import sys
 import tempfile
+import threading
 import unittest
 
 import numpy as np
@@ -151,6 +152,49 @@ class RunTest(unittest.TestCase):
                 alm.run(os.path.join(CONFIGS, "particle.toml"), os.path.join(d, "bad2"), no_such_key=1)
             summary2, _ = alm.run({"task": "particle", "seed": 4}, os.path.join(d, "dict"))
             self.assertEqual(summary2["seed"], 4)
+
+    def test_threads_may_update_and_predict_at_once(self):
+        """One thread learns while three predict, query and save (issue 10, item 2): before the
+        binding took a reader-writer lock this crashed the interpreter in 5 of 8 tries."""
+        for attempt in range(2):
+            # narrow fields: thousands of them, so the field arrays grow (and move) while others read
+            m = alm.Lwpr(2, 1, init_D=3000, w_gen=0.2)
+            X, Y = cross_data(8000, 20 + attempt)
+            G, _ = cross_data(500, 99)
+            m.update_batch(X[:200], Y[:200])
+            errors, done = [], threading.Event()
+
+            def learn():
+                try:
+                    for i in range(200, 8000, 200):
+                        m.update_batch(X[i:i + 200], Y[i:i + 200])
+                        m.update(X[i], Y[i])
+                except Exception as e:  # noqa: BLE001 - reported below
+                    errors.append(e)
+                finally:
+                    done.set()
+
+            def ask(k):
+                try:
+                    with tempfile.TemporaryDirectory() as d:
+                        while not done.is_set():
+                            Yp, C = m.predict_batch(G)
+                            if not np.all(np.isfinite(Yp)) or np.any(np.isnan(C)):
+                                errors.append(AssertionError("a prediction is not finite"))
+                            m.predict(G[k]); m.jacobian(G[k], with_conf=True); m.fields(0); m.diagnostics()
+                            m.num_fields(); m.n_data
+                            m.save(os.path.join(d, f"m{k}.alm"))
+                except Exception as e:  # noqa: BLE001 - reported below
+                    errors.append(e)
+
+            threads = [threading.Thread(target=learn)] + [threading.Thread(target=ask, args=(k,)) for k in range(3)]
+            for t in threads:
+                t.start()
+            for t in threads:
+                t.join()
+            self.assertEqual(errors, [])
+            self.assertEqual(m.n_data, 200 + 39 * 201)
+            self.assertGreater(m.num_fields()[0], 1000)
 
 
 if __name__ == "__main__":
