@@ -95,6 +95,8 @@ class PyLwpr {
  public:
   PyLwpr(int n_in, int n_out, const py::kwargs& params) : model_(make(n_in, n_out, params)) {}
   explicit PyLwpr(Model m) : model_(std::move(m)) {}
+  // pybind11 moves a new object (Lwpr.load) into its holder: nobody else can hold it yet
+  PyLwpr(PyLwpr&& o) noexcept : model_(std::move(o.model_)) {}
 
   int n_in() const { return model_.n_in(); }    // fixed at construction: no lock needed
   int n_out() const { return model_.n_out(); }
