@@ -255,6 +255,26 @@ TEST(LwprFile, MissingTruncatedAndCorruptFilesAreRefused) {
   EXPECT_NE(error_of([&] { Model::load_xml(write("param.xml", bad_param)); }).find("w_gen"), std::string::npos);
 }
 
+// Issue 10, item 3: a few bytes that declare a huge model are refused before anything is
+// allocated (they used to cost two 10000 x 10000 factorisations and gigabytes first).
+TEST(LwprFile, TinyFilesDeclaringHugeModelsAreRefusedAtOnce) {
+  TempDir dir;
+  auto write = [&](const std::string& name, const std::string& text) {
+    alm::io::write_atomically(dir.file(name), text);
+    return dir.file(name);
+  };
+  for (const char* version : {"1", "2"}) {
+    const std::string p = write("big.alm", std::string("alm-lwpr ") + version + "\nname -\nn_in 10000\nn_out 1\nkernel gaussian\n");
+    const std::string msg = error_of([&] { Model::load(p); });
+    EXPECT_NE(msg.find("10000 inputs"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("bytes"), std::string::npos) << msg;
+  }
+  const std::string x = write("big.xml", "<LWPR nIn='10000' nOut='10000'/>");
+  const std::string msg = error_of([&] { Model::load_xml(x); });
+  EXPECT_NE(msg.find("10000 inputs and 10000 outputs"), std::string::npos) << msg;
+  EXPECT_NE(error_of([&] { Model::load_any(x); }).find("bytes"), std::string::npos);
+}
+
 TEST(LwprFile, SavingNeverLeavesAHalfWrittenFile) {
   TempDir dir;
   const Model m = trained_model(false, true);

@@ -98,6 +98,12 @@ void estimate_calibration(Model::State& m);
 /// The activation of field f at the last update, as the files store it.
 inline double last_activation(const Field& f, std::int64_t n_data) { return f.w_at == n_data ? f.w : 0.0; }
 
+/// Refuses, before anything is allocated, a file too small for the sizes it declares: a model of
+/// N inputs and M outputs stores at least 3 N x N matrices (init_alpha, init_D, init_M) and 2 M
+/// numbers, and every number takes at least two bytes (a digit and a separator). A 57-byte file
+/// declaring n_in 10000 would otherwise cost two 10000 x 10000 factorisations before failing.
+void check_declared_size(const std::string& where, std::size_t file_bytes, int n_in, int n_out);
+
 /// A field with every member sized for R projections and zeroed, ready to be read into.
 Field blank_field(int n_in, int n_reg);
 

@@ -110,6 +110,16 @@ void finish_load(Model::State& m, const std::string& where) {
   rebuild_geometry(m);
 }
 
+void check_declared_size(const std::string& where, std::size_t file_bytes, int n_in, int n_out) {
+  const double N = n_in, M = n_out;
+  const double least = 2.0 * (3.0 * N * N + 2.0 * M);
+  if (static_cast<double>(file_bytes) < least) {
+    throw Error(where + ": declares " + std::to_string(n_in) + " inputs and " + std::to_string(n_out) +
+                " outputs, which take at least " + std::to_string(static_cast<long long>(least)) + " bytes; the file has " +
+                std::to_string(file_bytes) + " (truncated or not a model)");
+  }
+}
+
 void write_atomically(const std::string& path, const std::string& text) {
   try {
     io::write_atomically(path, text);
@@ -366,6 +376,7 @@ Model Model::load(const std::string& path) {
   rd.next("n_out");
   const int n_out = rd.number<int>("n_out");
   if (n_in < 1 || n_out < 1 || n_in > Params::kMaxDimension || n_out > Params::kMaxDimension) rd.fail("implausible n_in/n_out");
+  check_declared_size(path, text.size(), n_in, n_out);
   rd.next("kernel");
   Params p(n_in, n_out);
   if (rd.rest() == "gaussian") p.kernel = Kernel::gaussian;

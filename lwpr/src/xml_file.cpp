@@ -230,6 +230,7 @@ Model Model::load_xml(const std::string& path) {
   if (n_in < 1 || n_out < 1 || n_in > Params::kMaxDimension || n_out > Params::kMaxDimension) {
     throw Error(path + ": <LWPR> needs positive nIn and nOut attributes");
   }
+  check_declared_size(path, text.size(), n_in, n_out);
   Params p(n_in, n_out);
   const std::string kern = root.attribute("kernel").value();
   if (kern.empty() || kern == "Gaussian") p.kernel = Kernel::gaussian;
