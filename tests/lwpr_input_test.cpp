@@ -81,6 +81,19 @@ TEST(LwprInput, InvalidParametersAreRefusedByName) {
   EXPECT_NE(msg([](Params& p) { p.penalty = -1; }).find("penalty"), std::string::npos);
   EXPECT_NE(msg([](Params& p) { p.meta_rate = 0; }).find("meta_rate"), std::string::npos);
   EXPECT_NE(msg([](Params& p) { p.add_threshold = 0; }).find("add_threshold"), std::string::npos);
+  // Issue 10, item 4: values that passed before and only broke the arithmetic.
+  EXPECT_NE(msg([](Params& p) { p.norm_in[0] = 5e-324; }).find("norm_in"), std::string::npos);
+  EXPECT_NE(msg([](Params& p) { p.norm_in[1] = 1e-300; }).find("norm_in"), std::string::npos);
+  EXPECT_NE(msg([](Params& p) { p.norm_out[0] = 1e-300; }).find("norm_out"), std::string::npos);
+  EXPECT_NE(msg([](Params& p) { p.norm_out[0] = 1e300; }).find("norm_out"), std::string::npos);
+  EXPECT_NE(msg([](Params& p) { p.init_alpha.setConstant(1e300); }).find("init_alpha"), std::string::npos);
+  EXPECT_NE(msg([](Params& p) { p.penalty = 1e308; }).find("penalty"), std::string::npos);
+  EXPECT_NE(msg([](Params& p) { p.init_lambda = 1e-300; }).find("init_lambda"), std::string::npos);
+  EXPECT_NE(msg([](Params& p) { p.final_lambda = 0.1; }).find("final_lambda"), std::string::npos);
+  EXPECT_NE(msg([](Params& p) { p.init_D *= 1e300; }).find("init_D"), std::string::npos);
+  EXPECT_NE(msg([](Params& p) { p.init_S2 = 1e-300; }).find("init_S2"), std::string::npos);
+  EXPECT_NE(msg([](Params& p) { p.meta_rate = 1e300; }).find("meta_rate"), std::string::npos);
+  EXPECT_NE(msg([](Params& p) { p.norm_in[0] = 1e-31; }).find("[1e-30, 1e+30]"), std::string::npos);  // the range, readable
   EXPECT_THROW(Params(0, 1), Error);
   EXPECT_THROW(Params(1, -1), Error);
 }
@@ -133,6 +146,22 @@ TEST(LwprInput, SetByNameParsesEveryParameterAndRefusesUnknownKeys) {
     q.set(k, "-1");
     EXPECT_NE(error_of([&] { q.validate(); }).find(k), std::string::npos) << k;
   }
+}
+
+// The cutoff of a prediction is an activation in [0, 1): NaN, -1 and 2 were accepted before.
+TEST(LwprInput, ACutoffOutsideZeroToOneIsRefused) {
+  Model m(Params(2, 1));
+  m.update(Eigen::Vector2d(0.1, 0.2), Eigen::VectorXd::Constant(1, 1.0));
+  const Eigen::Vector2d x(0.1, 0.2);
+  double y[1], c[1], J[2], Jc[2];
+  for (double cutoff : {std::nan(""), -1.0, 2.0, 1.0}) {
+    EXPECT_NE(error_of([&] { m.predict(x, cutoff); }).find("cutoff"), std::string::npos) << cutoff;
+    EXPECT_NE(error_of([&] { m.predict_jacobian(std::span<const double>(x.data(), 2), y, J, c, Jc, cutoff); }).find("cutoff"),
+              std::string::npos)
+        << cutoff;
+  }
+  EXPECT_NO_THROW(m.predict(x, 0.0));
+  EXPECT_NO_THROW(m.predict(x, 0.999));
 }
 
 TEST(LwprInput, SetParamsKeepsDimensionsAndMetricShape) {

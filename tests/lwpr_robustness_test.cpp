@@ -137,14 +137,14 @@ TEST(LwprRobustness, ExtremeButFiniteSamplesNeverLeaveNonFiniteValues) {
 // and is counted; the next ordinary sample is learned as usual.
 TEST(LwprRobustness, ASampleThatOverflowsTheNormalisationIsNotLearned) {
   Params p(2, 1);
-  p.norm_in << 1e-300, 1.0;
+  p.norm_in << 1e-30, 1.0;  // the smallest scale allowed
   Model m(p);
-  Eigen::VectorXd y_pred = m.update(Eigen::Vector2d(1e10, 0.0), Eigen::VectorXd::Constant(1, 1.0));
+  Eigen::VectorXd y_pred = m.update(Eigen::Vector2d(1e300, 0.0), Eigen::VectorXd::Constant(1, 1.0));
   EXPECT_EQ(y_pred[0], 0.0);
   EXPECT_EQ(m.n_data(), 0);
   EXPECT_EQ(m.num_fields(0), 0);
   EXPECT_EQ(m.diagnostics().rejected_updates, 1);
-  m.update(Eigen::Vector2d(1e-301, 0.0), Eigen::VectorXd::Constant(1, 1.0));
+  m.update(Eigen::Vector2d(1e-31, 0.0), Eigen::VectorXd::Constant(1, 1.0));
   EXPECT_EQ(m.n_data(), 1);
   EXPECT_EQ(m.num_fields(0), 1);
   expect_sound(m, "normalisation");

@@ -107,6 +107,13 @@ void check_vector(const char* what, std::span<const double> v, int expected, boo
   }
 }
 
+// The activation below which a field is ignored: a number in [0, 1).
+void check_cutoff(const char* what, double cutoff) {
+  if (!(cutoff >= 0.0 && cutoff < 1.0)) {
+    throw Error(std::string("lwpr: ") + what + ": cutoff must be in [0, 1) (got " + std::to_string(cutoff) + ")");
+  }
+}
+
 void check_optional(const char* what, std::span<double> v, std::size_t expected) {
   if (!v.empty() && v.size() != expected) {
     throw Error(std::string("lwpr: ") + what + " has " + std::to_string(v.size()) + " entries, expected " +
@@ -375,6 +382,7 @@ void Model::predict(std::span<const double> x, std::span<double> y, std::span<do
   const Params& p = m.params;
   const int n = p.n_in;
   check_vector("predict: x", x, n, true);
+  check_cutoff("predict", cutoff);
   check_optional("predict: y", y, static_cast<std::size_t>(p.n_out));
   if (y.empty()) throw Error("lwpr: predict: y must have n_out entries");
   check_optional("predict: conf", conf, static_cast<std::size_t>(p.n_out));
@@ -462,6 +470,7 @@ void Model::predict_jacobian(std::span<const double> x, std::span<double> y, std
   const int n = p.n_in;
   const auto M = static_cast<std::size_t>(p.n_out);
   check_vector("predict_jacobian: x", x, n, true);
+  check_cutoff("predict_jacobian", cutoff);
   if (y.size() != M) throw Error("lwpr: predict_jacobian: y must have n_out entries");
   if (J.size() != M * static_cast<std::size_t>(n)) throw Error("lwpr: predict_jacobian: J must have n_out*n_in entries");
   check_optional("predict_jacobian: conf", conf, M);

@@ -4,6 +4,7 @@
 #include <Eigen/Cholesky>
 
 #include <charconv>
+#include <cstdio>
 #include <cmath>
 #include <string>
 
@@ -26,14 +27,25 @@ namespace {
   throw Error("lwpr: parameter '" + key + "' " + why);
 }
 
+std::string shortest(double v) {
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+
 void check_range(const char* key, double v, double lo, double hi, bool lo_open, bool hi_open) {
   const bool ok = std::isfinite(v) && (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi);
   if (!ok) {
-    bad(key, "must be in " + std::string(lo_open ? "(" : "[") + std::to_string(lo) + ", " +
-                 (std::isinf(hi) ? std::string("inf") : std::to_string(hi)) + (hi_open ? ")" : "]") +
-                 " (got " + std::to_string(v) + ")");
+    bad(key, "must be in " + std::string(lo_open ? "(" : "[") + shortest(lo) + ", " + shortest(hi) + (hi_open ? ")" : "]") +
+                 " (got " + shortest(v) + ")");
   }
 }
+
+// Ranges outside of which a parameter has no physical meaning and only breaks the arithmetic
+// (issue 10): scales of inputs and outputs, metrics, learning rates, penalties; forgetting
+// factors below 0.5 (a memory of less than two samples).
+constexpr double kMinScale = 1e-30, kMaxScale = 1e30, kMaxRate = 1e10, kMaxPenalty = 1e6, kMinLambda = 0.5;
 
 bool is_diagonal(const Eigen::MatrixXd& A) {
   for (int j = 0; j < A.cols(); ++j)
@@ -113,11 +125,12 @@ void Params::validate() const {
   if (n_in < 1 || n_out < 1) throw Error("lwpr: n_in and n_out must be >= 1");
   if (norm_in.size() != n_in) bad("norm_in", "must have n_in = " + std::to_string(n_in) + " entries");
   if (norm_out.size() != n_out) bad("norm_out", "must have n_out = " + std::to_string(n_out) + " entries");
-  for (int i = 0; i < n_in; ++i) check_range("norm_in", norm_in[i], 0, INFINITY, true, true);
-  for (int i = 0; i < n_out; ++i) check_range("norm_out", norm_out[i], 0, INFINITY, true, true);
+  for (int i = 0; i < n_in; ++i) check_range("norm_in", norm_in[i], kMinScale, kMaxScale, false, false);
+  for (int i = 0; i < n_out; ++i) check_range("norm_out", norm_out[i], kMinScale, kMaxScale, false, false);
   if (init_D.rows() != n_in || init_D.cols() != n_in) bad("init_D", "must be n_in x n_in");
   if (init_alpha.rows() != n_in || init_alpha.cols() != n_in) bad("init_alpha", "must be n_in x n_in");
   if (!init_D.allFinite()) bad("init_D", "must be finite");
+  if (init_D.cwiseAbs().maxCoeff() > kMaxScale) bad("init_D", "must have entries of at most " + shortest(kMaxScale) + " in size");
   if ((init_D - init_D.transpose()).cwiseAbs().maxCoeff() > 1e-12 * (1.0 + init_D.cwiseAbs().maxCoeff())) {
     bad("init_D", "must be symmetric");
   }
@@ -127,21 +140,21 @@ void Params::validate() const {
   }
   if (diag_only && !is_diagonal(init_D)) bad("init_D", "must be diagonal when diag_only is on");
   for (int j = 0; j < n_in; ++j)
-    for (int i = 0; i <= j; ++i) check_range("init_alpha", init_alpha(i, j), 0, INFINITY, true, true);
+    for (int i = 0; i <= j; ++i) check_range("init_alpha", init_alpha(i, j), 0, kMaxRate, true, false);
   check_range("w_gen", w_gen, 0, 1, true, true);
   check_range("w_prune", w_prune, 0, 1, true, false);
-  check_range("penalty", penalty, 0, INFINITY, false, true);
-  check_range("meta_rate", meta_rate, 0, INFINITY, true, true);
-  check_range("init_lambda", init_lambda, 0, 1, true, false);
-  check_range("final_lambda", final_lambda, 0, 1, true, false);
+  check_range("penalty", penalty, 0, kMaxPenalty, false, false);
+  check_range("meta_rate", meta_rate, 0, kMaxRate, true, false);
+  check_range("init_lambda", init_lambda, kMinLambda, 1, false, false);
+  check_range("final_lambda", final_lambda, kMinLambda, 1, false, false);
   check_range("tau_lambda", tau_lambda, 0, 1, false, false);
-  check_range("init_S2", init_S2, 0, INFINITY, true, true);
-  check_range("add_threshold", add_threshold, 0, INFINITY, true, true);
+  check_range("init_S2", init_S2, kMinScale, kMaxScale, false, false);
+  check_range("add_threshold", add_threshold, 0, kMaxScale, true, false);
   if (confidence_model != ConfidenceModel::calibrated && confidence_model != ConfidenceModel::reference) {
     bad("confidence_model", "must be calibrated or reference");
   }
-  check_range("conf_prior", conf_prior, 0, INFINITY, true, true);
-  check_range("conf_lambda", conf_lambda, 0, 1, true, false);
+  check_range("conf_prior", conf_prior, 0, kMaxPenalty, true, false);
+  check_range("conf_lambda", conf_lambda, kMinLambda, 1, false, false);
   check_range("conf_rate", conf_rate, 0, 1, false, false);
 }
 
