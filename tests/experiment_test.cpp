@@ -90,6 +90,40 @@ TEST_F(Experiment, BadConfigsNameTheKeyAndLine) {
   EXPECT_NE(m.find("--set max_trials"), std::string::npos) << m;
   m = config_error([&] { c.set("theta"); });
   EXPECT_NE(m.find("key=value"), std::string::npos) << m;
+  m = config_error([&] { c.set("max_trials=many"); });
+  EXPECT_NE(m.find("is not an integer"), std::string::npos) << m;  // not "a integer"
+}
+
+// Issue 10, items 5 and 7: the bytes that trip toml++ (an assertion on "[#" without NDEBUG; code
+// it marks unreachable on U+034F outside a string, which UBSan stops at) are refused with the file
+// and line before toml++ sees them; so is text that is not UTF-8. Non-ASCII in strings and
+// comments, a byte-order mark and arrays of arrays over several lines are fine.
+TEST_F(Experiment, TomlThatTripsTheParserIsRefusedCleanly) {
+  for (const std::string& text : {std::string("[#"), std::string("seed = 1\n[[ #\n"), std::string("\xCD\x8F\x56"),
+                                  std::string("seed = 1\n\xCD\x8F = 2\n"), std::string("seed = \xFF\n"),
+                                  std::string("seed = \xC0\x80\n"), std::string("\xED\xA0\x80 = 1\n")}) {
+    const std::string m = config_error([&] { Config::load(write("trap.toml", text)); });
+    EXPECT_NE(m.find("trap.toml:"), std::string::npos) << m;
+  }
+  EXPECT_NE(config_error([&] { Config::load(write("t2.toml", "seed = 1\n[ # no name\n")); }).find("t2.toml:2: a table header needs a name"),
+            std::string::npos);
+  EXPECT_NE(config_error([&] { Config::load(write("t3.toml", "seed = 1\n\xCD\x8F\n")); }).find("t3.toml:2: a character outside ASCII"),
+            std::string::npos);
+  EXPECT_NE(config_error([&] { Config::load(write("t4.toml", "seed = 1\n\nx = \xFE\n")); }).find("t4.toml:3: the text is not UTF-8"),
+            std::string::npos);
+  // --set values go through the same check; a text key takes the bare word as it is
+  Config c;
+  EXPECT_NE(config_error([&] { c.set("theta=\xCD\x8F"); }).find("is not a number"), std::string::npos);
+  EXPECT_NO_THROW(c.set("plant.surface=sin(x) # \xCD\x8F"));
+  // what is fine
+  const auto ok = write("ok.toml", "\xEF\xBB\xBF# \xCE\xB8 = 2 in a comment, \xCD\x8F too\nseed = 3 # \xCD\x8F\n"
+                                   "[plant]\nsurface = '4*exp(-(1-x)^2)+sin(x)' # \xC3\xA9\n[arm]\nwaypoints = [\n"
+                                   "  [-1.0, 0.0], # first\n  [ 0.5, 1.0],\n]\ndurations = [1.0]\n");
+  const Config loaded = Config::load(ok);
+  EXPECT_EQ(loaded.integer("seed"), 3);
+  EXPECT_EQ(loaded.table("arm.waypoints").size(), 2u);
+  // a directory where a file belongs
+  EXPECT_NE(config_error([&] { Config::load(path("")); }).find("is a directory"), std::string::npos);
 }
 
 TEST_F(Experiment, OverridesAndTheResolvedConfigReproduceTheRun) {

@@ -249,6 +249,14 @@ TEST(LwprFile, MissingTruncatedAndCorruptFilesAreRefused) {
   const auto b = nan.find("<scalar name='beta0'>");
   nan.replace(nan.find('>', b) + 1, 0, " nan ");
   EXPECT_THROW(Model::load_xml(write("nan.xml", nan)), Error);
+  // Issue 10, item 5: an integer that no 64-bit integer can hold (the conversion was undefined).
+  for (const char* v : {" nan ", " 1e30 ", " -1e300 "}) {
+    std::string big = xml_text;
+    const auto i = big.find("<integer name='n_data'>");
+    ASSERT_NE(i, std::string::npos);
+    big.replace(i, big.find("</integer>", i) - i, std::string("<integer name='n_data'>") + v);
+    EXPECT_NE(error_of([&] { Model::load_xml(write("int.xml", big)); }).find("n_data"), std::string::npos) << v;
+  }
   std::string bad_param = xml_text;
   const auto c = bad_param.find("<scalar name='w_gen'>");
   bad_param.replace(c, bad_param.find("</scalar>", c) - c, "<scalar name='w_gen'> 7 ");

@@ -2,7 +2,9 @@
 
 #include <alm/lwpr.hpp>
 
-#include <toml++/toml.h>
+#include "toml_text.hpp"
+
+#include <alm/io/excerpt.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -35,6 +37,14 @@ std::string type_name(Type t) {
     case Type::table: return "array of arrays of numbers";
   }
   return "?";
+}
+
+std::string shown(std::string_view text) { return io::excerpt(text); }
+
+// The type with its article, for "is not a number", "is not an integer".
+std::string a_type_name(Type t) {
+  const std::string n = type_name(t);
+  return (n[0] == 'a' || n[0] == 'i' ? "an " : "a ") + n;
 }
 
 auto positive = [](const Value& v) -> std::string {
@@ -274,14 +284,7 @@ void Config::assign(const std::string& key, const Value& v, const std::string& o
 Config Config::load(const std::string& path, const std::vector<std::string>& overrides) {
   Config c;
   c.path_ = path;
-  toml::table root;
-  try {
-    root = toml::parse_file(path);
-  } catch (const toml::parse_error& e) {
-    const auto& src = e.source();
-    if (!src.begin) throw ConfigError(path + ": cannot read (" + std::string(e.description()) + ")");
-    throw ConfigError(where(src, path) + ": " + std::string(e.description()));
-  }
+  const toml::table root = parse_toml_file(path);
   std::function<void(const toml::table&, const std::string&)> walk = [&](const toml::table& t, const std::string& prefix) {
     for (const auto& [k, node] : t) {
       const std::string key = prefix + std::string(k.str());
@@ -307,7 +310,7 @@ Config Config::load(const std::string& path, const std::vector<std::string>& ove
       const Schema* s = find_key(key);
       if (!s) throw ConfigError(origin + ": unknown key '" + key + "' (known here: " + known_near(key) + ")");
       auto v = convert(node, s->type);
-      if (!v) throw ConfigError(origin + ": key '" + key + "' must be a " + type_name(s->type));
+      if (!v) throw ConfigError(origin + ": key '" + key + "' must be " + a_type_name(s->type));
       c.assign(key, *v, origin);
     }
   };
@@ -338,14 +341,19 @@ void Config::set(const std::string& assignment) {
   if (!s) throw ConfigError(origin + ": unknown key '" + key + "' (known here: " + known_near(key) + ")");
   // Parse the value as TOML; a bare word is taken as a string.
   toml::table t;
+  bool parsed = false;
   try {
-    t = toml::parse("v = " + text);
+    t = toml::parse("v = " + std::string(checked_toml_text(text, origin)));
+    parsed = true;
   } catch (const toml::parse_error&) {
-    if (s->type != Type::text) throw ConfigError(origin + ": '" + text + "' is not a " + type_name(s->type));
+  } catch (const ConfigError&) {
+  }
+  if (!parsed) {
+    if (s->type != Type::text) throw ConfigError(origin + ": '" + shown(text) + "' is not " + a_type_name(s->type));
     t = toml::table{{"v", text}};
   }
   auto v = convert(*t.get("v"), s->type);
-  if (!v) throw ConfigError(origin + ": '" + text + "' is not a " + type_name(s->type));
+  if (!v) throw ConfigError(origin + ": '" + shown(text) + "' is not " + a_type_name(s->type));
   assign(key, *v, origin);
   validate_all();
 }

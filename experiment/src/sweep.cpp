@@ -2,7 +2,7 @@
 
 #include "alm/experiment/config.hpp"
 
-#include <toml++/toml.h>
+#include "toml_text.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -48,13 +48,7 @@ std::string slug(const std::string& s) {
 }  // namespace
 
 SweepPlan plan_sweep(const std::string& path, const std::string& out_dir) {
-  toml::table root;
-  try {
-    root = toml::parse_file(path);
-  } catch (const toml::parse_error& e) {
-    if (!e.source().begin) throw ConfigError(path + ": cannot read (" + std::string(e.description()) + ")");
-    throw ConfigError(path + ":" + std::to_string(e.source().begin.line) + ": " + std::string(e.description()));
-  }
+  const toml::table root = parse_toml_file(path);
   for (const auto& [k, v] : root) {
     const std::string key(k.str());
     if (key != "seeds" && key != "group" && key != "grid") {

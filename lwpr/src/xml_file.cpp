@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cstdio>
+#include <limits>
 #include <map>
 
 namespace alm::lwpr::detail {
@@ -98,6 +99,9 @@ class XmlReader {
     auto node = find("integer", name);
     auto values = numbers(node, name);
     if (values.size() != 1) fail(node, std::string("<integer name='") + name + "'> must hold one value");
+    // in range before the conversion: converting NaN or 1e30 to an integer is undefined
+    constexpr double kLimit = 9223372036854775808.0;  // 2^63
+    if (!(values[0] >= -kLimit && values[0] < kLimit)) fail(node, std::string("'") + name + "' is not a 64-bit integer");
     v = static_cast<std::int64_t>(values[0]);
     if (static_cast<double>(v) != values[0]) fail(node, std::string("'") + name + "' is not an integer");
   }
@@ -252,6 +256,7 @@ Model Model::load_xml(const std::string& path) {
     Output& o = st->outputs[static_cast<std::size_t>(d)];
     std::int64_t pruned = 0;
     XmlReader(sub, path, text).integer("n_pruned", pruned);
+    if (pruned < 0 || pruned > std::numeric_limits<int>::max()) top.fail(sub, "'n_pruned' is out of range");
     o.n_pruned = static_cast<int>(pruned);
     int k = 0;
     for (pugi::xml_node rf : sub.children("ReceptiveField")) {
