@@ -1,5 +1,7 @@
 #include "csv.hpp"
 
+#include <alm/io/excerpt.hpp>
+
 #include <charconv>
 #include <fstream>
 #include <stdexcept>
@@ -15,6 +17,7 @@ Table read_csv(const std::string& path, int cols) {
   int line_no = 0;
   while (std::getline(in, text)) {
     ++line_no;
+    if (line_no == 1 && text.compare(0, 3, "\xEF\xBB\xBF") == 0) text.erase(0, 3);  // a UTF-8 byte-order mark
     if (!text.empty() && text.back() == '\r') text.pop_back();
     std::size_t first = text.find_first_not_of(" \t");
     if (first == std::string::npos || text[first] == '#') continue;
@@ -31,7 +34,7 @@ Table read_csv(const std::string& path, int cols) {
       auto r = std::from_chars(p, tok_end, v);
       if (p == tok_end || r.ec != std::errc() || r.ptr != tok_end) {
         throw std::runtime_error(path + ":" + std::to_string(line_no) + ": column " + std::to_string(count + 1) +
-                                 " is not a number ('" + std::string(p, tok_end) + "')");
+                                 " is not a number ('" + io::excerpt(std::string_view(p, static_cast<std::size_t>(tok_end - p))) + "')");
       }
       if (count < cols) t.values.push_back(v);
       ++count;

@@ -37,18 +37,36 @@ namespace {
 
 using Array = py::array_t<double, py::array::c_style | py::array::forcecast>;
 
+// NumPy arrays and sequences of real numbers (bool, int, float) as C-contiguous doubles. Complex
+// numbers, strings and objects are refused: a forced cast would drop imaginary parts and parse
+// strings.
+Array real_array(const py::handle& o, const char* name) {
+  py::array a = py::array::ensure(o);
+  if (!a) throw py::value_error(std::string(name) + " must be an array of numbers");
+  const char kind = a.dtype().kind();
+  if (kind != 'b' && kind != 'i' && kind != 'u' && kind != 'f') {
+    throw py::value_error(std::string(name) + " must hold real numbers (got dtype " + py::str(a.dtype()).cast<std::string>() + ")");
+  }
+  return Array::ensure(a);
+}
+
 std::string as_param_text(const py::handle& v) {
   if (py::isinstance<py::bool_>(v)) return v.cast<bool>() ? "1" : "0";
   if (py::isinstance<py::str>(v)) return v.cast<std::string>();
   if (py::isinstance<py::int_>(v) || py::isinstance<py::float_>(v)) {
+    double d = 0;
+    try {
+      d = v.cast<double>();
+    } catch (...) {  // an int beyond a double's range: cast_error or OverflowError
+      throw py::value_error(py::repr(v).cast<std::string>().substr(0, 40) + " is not a number a double can hold");
+    }
     std::ostringstream o;
     o.precision(17);
-    o << v.cast<double>();
+    o << d;
     return o.str();
   }
-  // sequences and arrays of numbers
-  const Array a = Array::ensure(v);
-  if (!a) throw py::value_error("parameter values are numbers, booleans, strings or sequences of numbers");
+  // sequences and arrays of real numbers
+  const Array a = real_array(v, "a parameter value");
   std::ostringstream o;
   o.precision(17);
   for (py::ssize_t i = 0; i < a.size(); ++i) o << (i ? "," : "") << a.data()[i];
@@ -103,7 +121,8 @@ class PyLwpr {
   std::int64_t n_data() const { return reading([&] { return model_.n_data(); }); }
   std::vector<int> num_fields() const { return reading([&] { return model_.num_fields(); }); }
 
-  py::array_t<double> update(const Array& x, const Array& y) {
+  py::array_t<double> update(const py::object& x_in, const py::object& y_in) {
+    const Array x = real_array(x_in, "x"), y = real_array(y_in, "y");
     const auto xs = vector_arg(x, n_in(), "x");
     const auto ys = vector_arg(y, n_out(), "y");
     py::array_t<double> out(n_out());
@@ -112,7 +131,8 @@ class PyLwpr {
     return out;
   }
 
-  py::array_t<double> update_batch(const Array& X, const Array& Y) {
+  py::array_t<double> update_batch(const py::object& X_in, const py::object& Y_in) {
+    const Array X = real_array(X_in, "X"), Y = real_array(Y_in, "Y");
     matrix_arg(X, n_in(), "X");
     matrix_arg(Y, n_out(), "Y");
     if (X.shape(0) != Y.shape(0)) throw py::value_error("X and Y must have the same number of rows");
@@ -131,7 +151,8 @@ class PyLwpr {
     return out;
   }
 
-  py::tuple predict(const Array& x, double cutoff) const {
+  py::tuple predict(const py::object& x_in, double cutoff) const {
+    const Array x = real_array(x_in, "x");
     const auto xs = vector_arg(x, n_in(), "x");
     const auto M = static_cast<std::size_t>(n_out());
     py::array_t<double> y(n_out()), conf(n_out());
@@ -140,7 +161,8 @@ class PyLwpr {
     return py::make_tuple(y, conf);
   }
 
-  py::tuple predict_batch(const Array& X, double cutoff) const {
+  py::tuple predict_batch(const py::object& X_in, double cutoff) const {
+    const Array X = real_array(X_in, "X");
     matrix_arg(X, n_in(), "X");
     const auto n = static_cast<std::size_t>(X.shape(0));
     const auto N = static_cast<std::size_t>(n_in()), M = static_cast<std::size_t>(n_out());
@@ -155,7 +177,8 @@ class PyLwpr {
     return py::make_tuple(Y, C);
   }
 
-  py::tuple jacobian(const Array& x, bool with_conf, double cutoff) const {
+  py::tuple jacobian(const py::object& x_in, bool with_conf, double cutoff) const {
+    const Array x = real_array(x_in, "x");
     const auto xs = vector_arg(x, n_in(), "x");
     const auto N = static_cast<std::size_t>(n_in()), M = static_cast<std::size_t>(n_out());
     std::vector<double> y(M), J(M * N), c(M), Jc(M * N);
@@ -214,7 +237,16 @@ class PyLwpr {
  private:
   static Model make(int n_in, int n_out, const py::kwargs& params) {
     Params p(n_in, n_out);
-    for (const auto& [k, v] : params) p.set(k.cast<std::string>(), as_param_text(v));
+    for (const auto& [k, v] : params) {
+      const std::string key = k.cast<std::string>();
+      std::string text;
+      try {
+        text = as_param_text(v);
+      } catch (const py::value_error& e) {
+        throw py::value_error("parameter '" + key + "': " + e.what());
+      }
+      p.set(key, text);
+    }
     return Model(p);
   }
   Model model_;
@@ -281,7 +313,9 @@ py::tuple run_experiment(const py::object& config, const std::string& out_dir, c
 }
 
 // The true inverse dynamics of a configuration's plant at the rows of Q, QD, QDD (N x dof).
-py::array_t<double> true_inverse_dynamics(const std::string& config, const Array& Q, const Array& QD, const Array& QDD) {
+py::array_t<double> true_inverse_dynamics(const std::string& config, const py::object& Q_in, const py::object& QD_in,
+                                          const py::object& QDD_in) {
+  const Array Q = real_array(Q_in, "Q"), QD = real_array(QD_in, "QD"), QDD = real_array(QDD_in, "QDD");
   const auto c = alm::experiment::Config::load(config);
   const auto plant = alm::experiment::make_plant(c);
   const int d = plant->dof();

@@ -88,6 +88,21 @@ TEST_F(Cli, BadInputGivesAClearErrorAndANonZeroExit) {
   EXPECT_NE(r.code, 0);
   EXPECT_NE(r.err.find("word.csv:1"), std::string::npos) << r.err;
 
+  // Issue 10, item 7: a huge token is quoted in part, a NUL byte is shown (not a cut message), a
+  // byte-order mark is not data
+  write("huge.csv", "0.1," + std::string(1000000, '7') + "x,0.3\n");
+  r = run("lwpr fit --train " + file("huge.csv") + common);
+  EXPECT_NE(r.code, 0);
+  EXPECT_LT(r.err.size(), 400u) << r.err.size();
+  EXPECT_NE(r.err.find("(1000001 bytes)"), std::string::npos) << r.err.substr(0, 300);
+  write("nul.csv", std::string("0.1,0.2\0junk,0.3\n", 18));
+  r = run("lwpr fit --train " + file("nul.csv") + common);
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.err.find("0.2\\x00junk"), std::string::npos) << r.err;
+  write("bom.csv", "\xEF\xBB\xBF" + alm::io::read_file(file("train.csv")));
+  r = run("lwpr fit --train " + file("bom.csv") + common);
+  EXPECT_EQ(r.code, 0) << r.err;
+
   write("nan.csv", "0.1,0.2,0.3\nnan,0.2,0.3\n");
   r = run("lwpr fit --train " + file("nan.csv") + common);
   EXPECT_NE(r.code, 0);

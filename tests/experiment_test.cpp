@@ -92,6 +92,9 @@ TEST_F(Experiment, BadConfigsNameTheKeyAndLine) {
   EXPECT_NE(m.find("key=value"), std::string::npos) << m;
   m = config_error([&] { c.set("max_trials=many"); });
   EXPECT_NE(m.find("is not an integer"), std::string::npos) << m;  // not "a integer"
+  // a formula that does not parse is reported under its own key and origin
+  m = config_error([&] { make_plant(Config::load(kConfigs + "/particle.toml", {"plant.slope=cos("})); });
+  EXPECT_NE(m.find("--set plant.slope: key 'plant.slope'"), std::string::npos) << m;
 }
 
 // Issue 10, items 5 and 7: the bytes that trip toml++ (an assertion on "[#" without NDEBUG; code

@@ -57,7 +57,9 @@ std::unique_ptr<sim::Plant> make_plant(const Config& c) {
     try {
       return std::make_unique<sim::Particle>(p);
     } catch (const sim::Error& e) {
-      throw ConfigError(c.origin("plant.surface") + ": " + e.what());
+      // the slope's own key when the slope is what failed
+      const std::string key = std::string(e.what()).find("slope") != std::string::npos ? "plant.slope" : "plant.surface";
+      throw ConfigError(c.origin(key) + ": key '" + key + "': " + e.what());
     }
   }
   if (task != "arm") wrong("'" + engine + "' is a plant of task = \"arm\"");

@@ -3,6 +3,8 @@
 
 #include <Eigen/Cholesky>
 
+#include <alm/io/excerpt.hpp>
+
 #include <charconv>
 #include <cstdio>
 #include <cmath>
@@ -65,7 +67,7 @@ std::vector<double> parse_numbers(const std::string& key, std::string_view text)
     double v = 0;
     auto [ptr, ec] = std::from_chars(tok.data(), tok.data() + tok.size(), v);
     if (tok.empty() || ec != std::errc() || ptr != tok.data() + tok.size()) {
-      bad(key, "expects numbers, got '" + std::string(text) + "'");
+      bad(key, "expects numbers, got '" + io::excerpt(text) + "'");
     }
     out.push_back(v);
     if (comma == std::string_view::npos) break;
@@ -76,14 +78,14 @@ std::vector<double> parse_numbers(const std::string& key, std::string_view text)
 
 double parse_scalar(const std::string& key, std::string_view text) {
   auto v = parse_numbers(key, text);
-  if (v.size() != 1) bad(key, "expects one number, got '" + std::string(text) + "'");
+  if (v.size() != 1) bad(key, "expects one number, got '" + io::excerpt(text) + "'");
   return v[0];
 }
 
 bool parse_flag(const std::string& key, std::string_view text) {
   if (text == "1" || text == "true" || text == "on" || text == "yes") return true;
   if (text == "0" || text == "false" || text == "off" || text == "no") return false;
-  bad(key, "expects 0/1/true/false, got '" + std::string(text) + "'");
+  bad(key, "expects 0/1/true/false, got '" + io::excerpt(text) + "'");
 }
 
 Eigen::VectorXd parse_vector(const std::string& key, std::string_view text, int n) {
@@ -188,18 +190,18 @@ void Params::set(std::string_view key_view, std::string_view value) {
   else if (key == "kernel") {
     if (value == "gaussian" || value == "Gaussian") kernel = Kernel::gaussian;
     else if (value == "bisquare" || value == "BiSquare") kernel = Kernel::bisquare;
-    else bad(key, "expects gaussian or bisquare, got '" + std::string(value) + "'");
+    else bad(key, "expects gaussian or bisquare, got '" + io::excerpt(value) + "'");
   } else if (key == "confidence_model") {
     if (value == "calibrated") confidence_model = ConfidenceModel::calibrated;
     else if (value == "reference") confidence_model = ConfidenceModel::reference;
-    else bad(key, "expects calibrated or reference, got '" + std::string(value) + "'");
+    else bad(key, "expects calibrated or reference, got '" + io::excerpt(value) + "'");
   } else if (key == "conf_prior") conf_prior = parse_scalar(key, value);
   else if (key == "conf_lambda") conf_lambda = parse_scalar(key, value);
   else if (key == "conf_rate") conf_rate = parse_scalar(key, value);
   else {
     std::string known;
     for (const auto& n : names()) known += (known.empty() ? "" : ", ") + n;
-    throw Error("lwpr: unknown parameter '" + key + "' (known: " + known + ")");
+    throw Error("lwpr: unknown parameter '" + io::excerpt(key) + "' (known: " + known + ")");
   }
 }
 

@@ -112,6 +112,21 @@ class LwprTest(unittest.TestCase):
             alm.Lwpr(2, 1, init_D=-1)
         with self.assertRaises(ValueError):
             alm.Lwpr(0, 1)
+        # issue 10, item 7: no silent casts, readable messages, no truncated paths
+        for bad_x in (np.array([0.1 + 1j, 0.2]), np.array(["0.1", "0.2"]), [0.1, "a"]):
+            with self.assertRaises(ValueError):
+                m.update(bad_x, [1.0])
+        with self.assertRaises(ValueError):
+            m.predict_batch(np.zeros((3, 2), dtype=complex))
+        self.assertEqual(m.n_data, 1)
+        with self.assertRaisesRegex(ValueError, "init_D"):
+            alm.Lwpr(2, 1, init_D=10 ** 400)
+        with self.assertRaisesRegex(ValueError, "cutoff"):
+            m.predict([0.1, 0.2], cutoff=float("nan"))
+        with tempfile.TemporaryDirectory() as d:
+            with self.assertRaisesRegex(ValueError, "NUL"):
+                m.save(os.path.join(d, "out\0.xml"))
+            self.assertEqual(os.listdir(d), [])
 
     def test_no_leaks_over_many_calls(self):
         m = alm.Lwpr(2, 1, init_D=50)
