@@ -7,7 +7,11 @@
 #include <array>
 #include <cstdio>
 #include <filesystem>
+#include <sys/resource.h>
 #include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
 
 namespace {
 
@@ -185,6 +189,54 @@ TEST_F(Cli, RunWritesARunDirectoryAndSigintLeavesItIncomplete) {
   EXPECT_TRUE(fs::exists(file("run3/INCOMPLETE")));
   EXPECT_FALSE(fs::exists(file("run3/summary.json")));
   EXPECT_TRUE(fs::exists(file("run3/steps.csv")));  // what was done is kept
+}
+
+// The peak memory of a command (sh -c, exec'd), in KiB.
+long max_rss_kib(const std::string& command) {
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    ::execl("/bin/sh", "sh", "-c", ("exec " + command + " > /dev/null 2>&1").c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  int status = 0;
+  struct rusage ru {};
+  ::wait4(pid, &status, 0, &ru);
+  return WIFEXITED(status) && WEXITSTATUS(status) == 0 ? ru.ru_maxrss : -1;
+}
+
+// Issue 10, item 6: steps.csv is written as the run goes, so memory stays bounded however long
+// a run is, a run killed outright keeps what it did up to about a second before, and INCOMPLETE
+// says why a run stopped whenever the process can still say it.
+TEST_F(Cli, ARunStreamsItsStepsAndSaysWhyItStopped) {
+  const std::string arm = std::string(ALM_SOURCE_DIR) + "/configs/arm2.toml --set arm.nmse_threshold=1e-12";
+  // 3,000 steps a trial: 5 trials against 25; the steps used to stay in memory (about 2.5 MB a trial)
+  const long small = max_rss_kib(std::string(ALM_BINARY) + " run " + arm + " --set max_trials=5 --out " + file("m5"));
+  const long large = max_rss_kib(std::string(ALM_BINARY) + " run " + arm + " --set max_trials=25 --out " + file("m25"));
+  ASSERT_GT(small, 0);
+  ASSERT_GT(large, 0);
+  EXPECT_LT(large - small, 8 * 1024) << small << " KiB for 5 trials, " << large << " KiB for 25";
+
+  auto rows = [&](const std::string& run) {
+    const std::string text = alm::io::read_file(file(run + "/steps.csv"));
+    return static_cast<long>(std::count(text.begin(), text.end(), '\n')) - 1;
+  };
+  const std::string longrun = std::string(ALM_BINARY) + " run " + arm + " --set max_trials=100000 --out ";
+  // SIGKILL: nobody can write a note, but all but the last second of steps are on disk
+  run_raw("timeout -s KILL 2.5 " + longrun + file("killed"));
+  EXPECT_GT(rows("killed"), 1000);
+  EXPECT_EQ(alm::io::read_file(file("killed/INCOMPLETE")), "running\n");
+  EXPECT_FALSE(fs::exists(file("killed/summary.json")));
+  // a crash: the note says so
+  run_raw("timeout -s SEGV 1.5 " + longrun + file("crashed"));
+  EXPECT_EQ(alm::io::read_file(file("crashed/INCOMPLETE")), "crashed: signal 11\n");
+  EXPECT_GT(rows("crashed"), 0);
+  // a write that fails (files limited to 200 KiB): the note says which and why
+  const auto r = run_raw("sh -c \"trap '' XFSZ; ulimit -f 200; exec " + longrun + file("full") + "\"");
+  EXPECT_NE(r.code, 0);
+  const std::string note = alm::io::read_file(file("full/INCOMPLETE"));
+  EXPECT_NE(note.find("failed: "), std::string::npos) << note;
+  EXPECT_NE(note.find("steps.csv: write failed (File too large)"), std::string::npos) << note;
+  EXPECT_NE(r.err.find("write failed"), std::string::npos) << r.err;
 }
 
 TEST_F(Cli, StreamsAreReproducible) {

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <optional>
 
 namespace alm::experiment {
 
@@ -19,7 +20,7 @@ nlohmann::ordered_json number(double v) {
   return nullptr;  // JSON has no NaN
 }
 
-nlohmann::ordered_json summary_of(const Session& s, double wall_seconds) {
+nlohmann::ordered_json summary_of(Session& s, double wall_seconds) {
   nlohmann::ordered_json j;
   bool reached = false;
   for (const auto& t : s.trials) reached |= t.reached;
@@ -36,11 +37,10 @@ nlohmann::ordered_json summary_of(const Session& s, double wall_seconds) {
   auto rfs = nlohmann::ordered_json::array();
   for (int k : s.model.num_fields()) rfs.push_back(k);
   j["n_rfs"] = rfs;
-  j["nmse_all"] = number(s.nmse_visited(false));
-  j["nmse_controlled"] = number(s.nmse_visited(true));
-  if (s.config.text("task") == "particle") {
-    j["exploration_in_x_-1_3"] = number(s.exploring_fraction_in(-1.0, 3.0));
-  }
+  const auto visited = s.score_visited();
+  j["nmse_all"] = number(visited.nmse_all);
+  j["nmse_controlled"] = number(visited.nmse_controlled);
+  if (s.config.text("task") == "particle") j["exploration_in_x_-1_3"] = number(visited.exploring_in_region);
   // nMSE on the task's own states after every trial, the same states for every strategy: the
   // arm's desired movement; the particle's plan from the start to the goal.
   auto task = nlohmann::ordered_json::array();
@@ -103,35 +103,60 @@ RunResult run(const Config& config, const RunOptions& o) {
   io::write_atomically(file("INCOMPLETE"), "running\n");
   io::write_atomically(file("config.toml"), config.to_toml());
 
-  Session s(config, std::move(plant), o);
+  // INCOMPLETE says why the run stopped whenever the process can still say it.
+  auto incomplete = [&](const std::string& why) noexcept {
+    try {
+      io::write_atomically(file("INCOMPLETE"), why + "\n");
+    } catch (...) {  // the disk is gone too: nothing more to say
+    }
+  };
+  std::optional<Session> session;
+  try {
+    session.emplace(config, std::move(plant), o, dir.string());
+  } catch (const std::exception& e) {
+    incomplete(std::string("failed: ") + e.what());
+    throw;
+  }
+  Session& s = *session;
   bool interrupted = false;
   auto write_records = [&] {
-    io::write_atomically(file("steps.csv"), s.steps_csv());
-    io::write_atomically(file("trials.csv"), s.trials_csv());
+    s.finish_steps();
+    s.write_trials();
     if (config.text("output.model_format") == "xml") s.model.save_xml(file("model.xml"));
     else s.model.save(file("model.alm"));
   };
   try {
-    if (task == "particle") run_particle(s);
-    else run_arm(s);
-  } catch (const Session::Interrupted&) {
-    interrupted = true;
-  } catch (const std::exception& e) {
+    try {
+      if (task == "particle") run_particle(s);
+      else run_arm(s);
+    } catch (const Session::Interrupted&) {
+      interrupted = true;
+    }
     write_records();
-    io::write_atomically(file("INCOMPLETE"), std::string("failed: ") + e.what() + "\n");
+  } catch (const std::exception& e) {
+    // what was recorded is kept (steps.csv has all but what failed to be written)
+    try {
+      write_records();
+    } catch (...) {
+    }
+    incomplete(std::string("failed: ") + e.what());
     throw;
   }
-  write_records();
   RunResult r;
   if (interrupted) {
-    io::write_atomically(file("INCOMPLETE"), "interrupted after " + std::to_string(s.samples_total()) + " samples\n");
+    incomplete("interrupted after " + std::to_string(s.samples_total()) + " samples");
     r.complete = false;
     return r;
   }
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  r.summary = summary_of(s, wall);
+  try {
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    r.summary = summary_of(s, wall);
+    io::write_atomically(file("summary.json"), r.summary.dump(2) + "\n");
+  } catch (const std::exception& e) {
+    incomplete(std::string("failed: ") + e.what());
+    throw;
+  }
   r.complete = true;
-  io::write_atomically(file("summary.json"), r.summary.dump(2) + "\n");
   fs::remove(file("INCOMPLETE"));
   return r;
 }

@@ -7,7 +7,10 @@
 #include <alm/sim/particle.hpp>
 #include <alm/sim/two_link_arm.hpp>
 
+#include <alm/io/atomic_file.hpp>
+
 #include <charconv>
+#include <fstream>
 #include <cmath>
 #include <filesystem>
 #include <limits>
@@ -105,7 +108,7 @@ lwpr::Params learner_params(const Config& c, int dof) {
   return p;
 }
 
-Session::Session(const Config& c, std::unique_ptr<sim::Plant> p, const RunOptions& options)
+Session::Session(const Config& c, std::unique_ptr<sim::Plant> p, const RunOptions& options, const std::string& run_dir)
     : config(c),
       progress(options.progress),
       plant(std::move(p)),
@@ -114,11 +117,13 @@ Session::Session(const Config& c, std::unique_ptr<sim::Plant> p, const RunOption
       dt(c.number("dt")),
       stop_(options.stop),
       on_step_(options.on_step),
-      between_trials_(options.between_trials) {
+      between_trials_(options.between_trials),
+      run_dir_(run_dir),
+      log_((std::filesystem::path(run_dir) / "steps.csv").string()) {
   const int n = plant->dof();
-  rows_ = "step,trial,time";
+  std::string header = "step,trial,time";
   auto cols = [&](const char* name) {
-    for (int i = 0; i < n; ++i) rows_ += std::string(",") + name + std::to_string(i);
+    for (int i = 0; i < n; ++i) header += std::string(",") + name + std::to_string(i);
   };
   cols("q");
   cols("qd");
@@ -129,7 +134,8 @@ Session::Session(const Config& c, std::unique_ptr<sim::Plant> p, const RunOption
   cols("conf");
   cols("tau_before");
   cols("tau_true");
-  rows_ += ",trusted,mode,setpoint,rfs\n";
+  header += ",trusted,mode,setpoint,rfs\n";
+  log_.append(header);
 }
 
 Prediction Session::predict(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, const Eigen::VectorXd& qdd) const {
@@ -156,7 +162,6 @@ void Session::act(const Eigen::VectorXd& tau, Mode mode, const Eigen::VectorXd& 
   Eigen::VectorXd x(3 * n);
   x << q, qd, a;
   const Eigen::VectorXd before = model.update(x, applied);  // the model's guess for this sample
-  samples_.push_back({x, mode});
   ++counts_[static_cast<int>(mode)];
 
   // Scoring only: the truth where the model was asked, and whether the bound held there.
@@ -178,7 +183,8 @@ void Session::act(const Eigen::VectorXd& tau, Mode mode, const Eigen::VectorXd& 
     calib_.over_theta += over;
   }
 
-  std::string& r = rows_;
+  std::string& r = row_;
+  r.clear();
   r += std::to_string(step_++);
   r += ',';
   r += std::to_string(trial);
@@ -207,6 +213,7 @@ void Session::act(const Eigen::VectorXd& tau, Mode mode, const Eigen::VectorXd& 
   const int fields = total_fields();
   r += std::to_string(fields);
   r += '\n';
+  log_.append(r);
   if (on_step_) {
     StepRecord rec;
     rec.step = step_ - 1;
@@ -243,6 +250,8 @@ void Session::trial_done(const TrialRecord& rec) {
   t.theta = config.number("theta");
   t.strategy = config.text("strategy");
   trials.push_back(t);
+  log_.flush();
+  write_trials();
   if (progress) {
     progress("trial " + std::to_string(t.trial) + ": " + t.end + ", " + std::to_string(t.steps) + " samples (" +
              std::to_string(t.exploring) + " exploring), " + std::to_string(total_fields()) + " fields");
@@ -255,30 +264,59 @@ int Session::total_fields() const {
   return k;
 }
 
-double Session::nmse_visited(bool controlled_only) const {
+Session::Visited Session::score_visited() {
+  log_.flush();
   const int n = plant->dof();
-  std::vector<Eigen::VectorXd> truth, pred;
-  for (const auto& s : samples_) {
-    if (controlled_only && s.mode != Mode::controlled) continue;
-    truth.push_back(plant->inverse_dynamics(s.x.head(n), s.x.segment(n, n), s.x.tail(n)));
-    pred.push_back(model.predict(s.x).y);
+  // columns of steps.csv: step, trial, time, q (n), qd (n), qdd_desired (n), qdd_observed (n), ...,
+  // tau, tau_predicted, conf, tau_before, tau_true (n each), then trusted, mode at 3 + 9 n and 3 + 9 n + 1
+  const std::size_t q0 = 3, qd0 = q0 + n, qdd0 = q0 + 3 * static_cast<std::size_t>(n), mode_col = 3 + 9 * static_cast<std::size_t>(n) + 1;
+  std::ifstream in(log_.path());
+  if (!in) throw std::runtime_error(log_.path() + ": cannot read back");
+  std::string line;
+  std::getline(in, line);  // header
+  Nmse all, controlled;
+  long exploring = 0, in_region = 0;
+  std::vector<std::string_view> cells;
+  Eigen::VectorXd q(n), qd(n), qdd(n), x(3 * n);
+  while (std::getline(in, line)) {
+    cells.clear();
+    std::size_t start = 0;
+    for (std::size_t k = 0; k <= line.size(); ++k) {
+      if (k == line.size() || line[k] == ',') {
+        cells.emplace_back(line.data() + start, k - start);
+        start = k + 1;
+      }
+    }
+    if (cells.size() <= mode_col) throw std::runtime_error(log_.path() + ": a row with " + std::to_string(cells.size()) + " columns");
+    auto number = [&](std::size_t c) {
+      double v = 0;
+      std::from_chars(cells[c].data(), cells[c].data() + cells[c].size(), v);
+      return v;
+    };
+    for (int i = 0; i < n; ++i) {
+      q[i] = number(q0 + i);
+      qd[i] = number(qd0 + i);
+      qdd[i] = number(qdd0 + i);
+    }
+    x << q, qd, qdd;
+    const Eigen::VectorXd truth = plant->inverse_dynamics(q, qd, qdd), pred = model.predict(x).y;
+    all.add(truth, pred);
+    const std::string_view mode = cells[mode_col];
+    if (mode == "controlled") controlled.add(truth, pred);
+    if (mode == "exploring") {
+      ++exploring;
+      in_region += q[0] >= -1.0 && q[0] <= 3.0;
+    }
   }
-  return nmse(truth, pred);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  return {all.value(), controlled.value(), exploring ? static_cast<double>(in_region) / static_cast<double>(exploring) : nan};
 }
 
-double Session::exploring_fraction_in(double lo, double hi) const {
-  long in = 0, all = 0;
-  for (const auto& s : samples_) {
-    if (s.mode != Mode::exploring) continue;
-    ++all;
-    if (s.x[0] >= lo && s.x[0] <= hi) ++in;
-  }
-  return all ? static_cast<double>(in) / static_cast<double>(all) : std::numeric_limits<double>::quiet_NaN();
+void Session::write_trials() const {
+  io::write_atomically((std::filesystem::path(run_dir_) / "trials.csv").string(), trials_csv_text());
 }
 
-std::string Session::steps_csv() const { return rows_; }
-
-std::string Session::trials_csv() const {
+std::string Session::trials_csv_text() const {
   std::string out = "trial,reached,end,steps,controlled,exploring,initial,setpoints,tracking_rmse,nmse_task,theta,strategy\n";
   for (const auto& t : trials) {
     out += std::to_string(t.trial) + "," + (t.reached ? "1" : "0") + "," + t.end + "," + std::to_string(t.steps) + "," +

@@ -5,6 +5,7 @@
 #include "alm/experiment/config.hpp"
 #include "alm/experiment/run.hpp"
 #include "random.hpp"
+#include "step_log.hpp"
 
 #include <alm/lwpr.hpp>
 #include <alm/sim/plant.hpp>
@@ -40,7 +41,8 @@ struct Prediction {
 
 class Session {
  public:
-  Session(const Config& c, std::unique_ptr<sim::Plant> plant, const RunOptions& options);
+  /// Writes steps.csv and trials.csv into run_dir as the run goes.
+  Session(const Config& c, std::unique_ptr<sim::Plant> plant, const RunOptions& options, const std::string& run_dir);
 
   Config config;  ///< the run's own copy: between_trials may change theta or the strategy
   std::function<void(const std::string&)> progress;
@@ -79,31 +81,35 @@ class Session {
   long samples_total() const { return counts_[0] + counts_[1] + counts_[2]; }
   int total_fields() const;
 
-  /// nMSE (thesis eq. 5.2) of the final model against the true inverse dynamics on the states
-  /// this run visited: all samples, or the controlled ones only.
-  double nmse_visited(bool controlled_only) const;
-  /// The fraction of exploring samples whose first coordinate lies in [lo, hi].
-  double exploring_fraction_in(double lo, double hi) const;
+  /// Scores of the final model over everything the run visited, read back from steps.csv (the
+  /// run keeps no history in memory): nMSE (thesis eq. 5.2) against the true inverse dynamics on
+  /// all samples and on the controlled ones, and the fraction of exploring samples with q0 in
+  /// [-1, 3] (the particle's most nonlinear stretch, thesis section 5.1).
+  struct Visited {
+    double nmse_all, nmse_controlled, exploring_in_region;
+  };
+  Visited score_visited();
 
   /// Applies the between-trials overrides (if any) before trial `trial`.
   void begin_trial(int trial);
-  /// Reports a finished trial to the run's progress callback.
+  /// Reports a finished trial to the run's progress callback, writes trials.csv and what steps.csv
+  /// has buffered.
   void trial_done(const TrialRecord& t);
-  std::string steps_csv() const;
-  std::string trials_csv() const;
+  /// Writes trials.csv (atomically) from the trials so far.
+  void write_trials() const;
+  std::string trials_csv_text() const;
+  /// Writes and closes steps.csv.
+  void finish_steps() { log_.close(); }
 
   struct Interrupted {};
 
  private:
-  struct Sample {
-    Eigen::VectorXd x;  ///< (q, qd, qdd observed)
-    Mode mode;
-  };
   const std::atomic<bool>* stop_;
   std::function<void(const StepRecord&)> on_step_;
   std::function<std::vector<std::string>(int)> between_trials_;
-  std::vector<Sample> samples_;
-  std::string rows_;
+  std::string run_dir_;
+  StepLog log_;
+  std::string row_;  ///< the row being written (its capacity reused)
   long counts_[3] = {0, 0, 0};
   TrustedCalibration calib_;
   long step_ = 0;
