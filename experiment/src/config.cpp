@@ -4,6 +4,7 @@
 
 #include "toml_text.hpp"
 
+#include <alm/io/atomic_file.hpp>
 #include <alm/io/excerpt.hpp>
 
 #include <algorithm>
@@ -282,9 +283,19 @@ void Config::assign(const std::string& key, const Value& v, const std::string& o
 }
 
 Config Config::load(const std::string& path, const std::vector<std::string>& overrides) {
+  std::string text;
+  try {
+    text = io::read_file(path);
+  } catch (const std::runtime_error& e) {
+    throw ConfigError(e.what());
+  }
+  return from_text(text, path, overrides);
+}
+
+Config Config::from_text(const std::string& text, const std::string& path, const std::vector<std::string>& overrides) {
   Config c;
   c.path_ = path;
-  const toml::table root = parse_toml_file(path);
+  const toml::table root = parse_toml_text(text, path);
   std::function<void(const toml::table&, const std::string&)> walk = [&](const toml::table& t, const std::string& prefix) {
     for (const auto& [k, node] : t) {
       const std::string key = prefix + std::string(k.str());

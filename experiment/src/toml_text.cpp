@@ -109,6 +109,10 @@ toml::table parse_toml_file(const std::string& path) {
   } catch (const std::runtime_error& e) {
     throw ConfigError(e.what());
   }
+  return parse_toml_text(text, path);
+}
+
+toml::table parse_toml_text(std::string_view text, const std::string& path) {
   const std::string_view body = checked_toml_text(text, path);
   try {
     return toml::parse(body, path);

@@ -22,5 +22,7 @@ std::string_view checked_toml_text(std::string_view text, const std::string& whe
 /// The parsed file: read (a directory or a missing file is an error naming it), checked as
 /// above, parsed; every error is a ConfigError with the file and line.
 toml::table parse_toml_file(const std::string& path);
+/// The same for text already read; `path` names it in messages.
+toml::table parse_toml_text(std::string_view text, const std::string& path);
 
 }  // namespace alm::experiment

@@ -360,8 +360,9 @@ void Model::save(const std::string& path) const {
   write_atomically(path, out);
 }
 
-Model Model::load(const std::string& path) {
-  const std::string text = read_file(path);
+Model Model::load(const std::string& path) { return load_alm_text(read_file(path), path); }
+
+Model Model::load_alm_text(const std::string& text, const std::string& path) {
   Reader rd(text, path);
   rd.next(kMagic);
   const int version = rd.number<int>("version");
@@ -428,12 +429,13 @@ Model Model::load(const std::string& path) {
   return model;
 }
 
-Model Model::load_any(const std::string& path) {
-  const std::string head = read_file(path).substr(0, 64);
+Model Model::load_any(const std::string& path) { return from_text(read_file(path), path); }
+
+Model Model::from_text(const std::string& text, const std::string& name) {
   std::size_t i = 0;
-  while (i < head.size() && std::isspace(static_cast<unsigned char>(head[i]))) ++i;
-  if (head.compare(i, 1, "<") == 0) return load_xml(path);
-  return load(path);
+  while (i < text.size() && i < 64 && std::isspace(static_cast<unsigned char>(text[i]))) ++i;
+  if (text.compare(i, 1, "<") == 0) return load_xml_text(text, name);
+  return load_alm_text(text, name);
 }
 
 }  // namespace alm::lwpr

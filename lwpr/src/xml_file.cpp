@@ -218,8 +218,9 @@ void Model::save_xml(const std::string& path) const {
   write_atomically(path, out);
 }
 
-Model Model::load_xml(const std::string& path) {
-  const std::string text = read_file(path);
+Model Model::load_xml(const std::string& path) { return load_xml_text(read_file(path), path); }
+
+Model Model::load_xml_text(const std::string& text, const std::string& path) {
   pugi::xml_document doc;
   const pugi::xml_parse_result parsed = doc.load_buffer(text.data(), text.size());
   if (!parsed) {

@@ -207,10 +207,14 @@ class Model {
   static Model load_xml(const std::string& path);
   /// Picks the format from the content (XML or ALM).
   static Model load_any(const std::string& path);
+  /// The same from a file's content in memory; `name` stands for the file in messages.
+  static Model from_text(const std::string& text, const std::string& name = "(text)");
 
   struct State;  // learned state and derived caches, private to the implementation
 
  private:
+  static Model load_alm_text(const std::string& text, const std::string& name);
+  static Model load_xml_text(const std::string& text, const std::string& name);
   std::unique_ptr<State> s_;
 };
 

@@ -38,6 +38,9 @@ class Config {
   Config();
   /// Reads `path`, then applies the overrides ("key=value") in order. Throws ConfigError.
   static Config load(const std::string& path, const std::vector<std::string>& overrides = {});
+  /// The same from a file's content in memory; `path` names it in messages and is where
+  /// relative paths in it start from.
+  static Config from_text(const std::string& text, const std::string& path, const std::vector<std::string>& overrides = {});
   /// Applies one override; throws ConfigError naming the key.
   void set(const std::string& assignment);
 
