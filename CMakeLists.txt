@@ -13,6 +13,7 @@ option(ALM_BUILD_APP "Build the alm command line" ON)
 option(ALM_BUILD_TESTS "Build the unit tests" ON)
 option(ALM_BUILD_BENCH "Build the benchmarks" ON)
 option(ALM_BUILD_PYTHON "Build the alm Python module (Debian's /usr/bin/python3)" ON)
+option(ALM_BUILD_FUZZ "Build the libFuzzer targets (clang; the fuzz preset)" OFF)
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)  # the static libraries also go into the Python module
 
 # Warnings for ALM's own targets. Floating-point contraction is off so that results do not
@@ -42,4 +43,7 @@ if(ALM_BUILD_TESTS)
 endif()
 if(ALM_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(ALM_BUILD_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()

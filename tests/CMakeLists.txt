@@ -54,6 +54,11 @@ target_compile_definitions(experiment_test PRIVATE ALM_SOURCE_DIR="${PROJECT_SOU
 gtest_discover_tests(experiment_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 alm_sim_test(control_test control_test.cpp)
 
+add_executable(fuzz_replay_test fuzz_replay_test.cpp)
+target_link_libraries(fuzz_replay_test PRIVATE alm::experiment alm_io GTest::gtest_main alm_warnings)
+target_compile_definitions(fuzz_replay_test PRIVATE ALM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(fuzz_replay_test DISCOVERY_TIMEOUT 60)
+
 add_test(NAME install_consumer
   COMMAND ${CMAKE_COMMAND}
     -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DBINARY_DIR=${PROJECT_BINARY_DIR}

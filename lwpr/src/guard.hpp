@@ -120,7 +120,7 @@ bool healthy(const Field& f, int n_rt, bool diag_only, bool meta, bool sxy_finit
   if (!sum.finite()) return false;
   bool ok = true;
   for (int r = 0; r < R; ++r) ok &= f.SSs2[r] > 0.0;
-  for (int i = 0; i < n; ++i) ok &= (f.D(i, i) > 0.0) & (f.M(i, i) != 0.0);
+  for (int i = 0; i < n; ++i) ok &= f.D(i, i) > 0.0 && f.M(i, i) != 0.0;
   return ok;
 }
 

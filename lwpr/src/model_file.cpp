@@ -431,7 +431,9 @@ Model Model::load_alm_text(const std::string& text, const std::string& path) {
 
 Model Model::load_any(const std::string& path) { return from_text(read_file(path), path); }
 
-Model Model::from_text(const std::string& text, const std::string& name) {
+Model Model::from_text(const std::string& text, const std::string& name, Format format) {
+  if (format == Format::alm) return load_alm_text(text, name);
+  if (format == Format::xml) return load_xml_text(text, name);
   std::size_t i = 0;
   while (i < text.size() && i < 64 && std::isspace(static_cast<unsigned char>(text[i]))) ++i;
   if (text.compare(i, 1, "<") == 0) return load_xml_text(text, name);

@@ -208,7 +208,8 @@ class Model {
   /// Picks the format from the content (XML or ALM).
   static Model load_any(const std::string& path);
   /// The same from a file's content in memory; `name` stands for the file in messages.
-  static Model from_text(const std::string& text, const std::string& name = "(text)");
+  enum class Format { detect, alm, xml };
+  static Model from_text(const std::string& text, const std::string& name = "(text)", Format format = Format::detect);
 
   struct State;  // learned state and derived caches, private to the implementation
 

@@ -1,0 +1,23 @@
+# libFuzzer targets for the readers of user input (issue 10, item 8): ALM model files, reference
+# XML model files, experiment configurations. Built by the `fuzz` preset (clang, ASan + UBSan,
+# assertions on, so that toml++'s own checks run); scripts/fuzz runs them.
+if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  message(FATAL_ERROR "the fuzz targets need clang (cmake --preset fuzz)")
+endif()
+find_package(tomlplusplus REQUIRED)
+set(ALM_FUZZ_FLAGS -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all)
+
+function(alm_fuzz name)
+  add_executable(${name} ${ARGN})
+  target_compile_options(${name} PRIVATE ${ALM_FUZZ_FLAGS})
+  target_link_options(${name} PRIVATE ${ALM_FUZZ_FLAGS})
+endfunction()
+
+alm_fuzz(fuzz_model_alm fuzz_model_alm.cpp)
+target_link_libraries(fuzz_model_alm PRIVATE alm::lwpr)
+alm_fuzz(fuzz_model_xml fuzz_model_xml.cpp)
+target_link_libraries(fuzz_model_xml PRIVATE alm::lwpr)
+# the configuration reader alone (the rest of alm::experiment needs the simulators)
+alm_fuzz(fuzz_config fuzz_config.cpp ${PROJECT_SOURCE_DIR}/experiment/src/config.cpp ${PROJECT_SOURCE_DIR}/experiment/src/toml_text.cpp)
+target_include_directories(fuzz_config PRIVATE ${PROJECT_SOURCE_DIR}/experiment/include ${PROJECT_SOURCE_DIR}/experiment/src)
+target_link_libraries(fuzz_config PRIVATE alm::lwpr tomlplusplus::tomlplusplus alm_io)

@@ -1,0 +1,63 @@
+// Every seed and every kept crash input of the fuzz targets (tests/fuzz), replayed through the
+// same readers in the regular build: a file is read or refused with alm::lwpr::Error /
+// ConfigError, never a crash (under the asan preset: never a memory error or undefined
+// behaviour either). scripts/fuzz adds what crashes to tests/fuzz/regressions.
+#include <alm/experiment/config.hpp>
+#include <alm/io/atomic_file.hpp>
+#include <alm/lwpr.hpp>
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+std::vector<fs::path> inputs(const std::string& kind) {
+  std::vector<fs::path> out;
+  for (const char* set : {"corpus", "regressions"}) {
+    const fs::path dir = fs::path(ALM_SOURCE_DIR) / "tests/fuzz" / set / kind;
+    if (!fs::exists(dir)) continue;
+    for (const auto& e : fs::directory_iterator(dir))
+      if (e.is_regular_file()) out.push_back(e.path());
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+void replay_models(const std::string& kind, alm::lwpr::Model::Format format) {
+  const auto files = inputs(kind);
+  ASSERT_FALSE(files.empty()) << kind;
+  for (const auto& f : files) {
+    const std::string text = alm::io::read_file(f.string());
+    try {
+      const auto m = alm::lwpr::Model::from_text(text, f.filename().string(), format);
+      EXPECT_GE(m.n_in(), 1) << f;
+    } catch (const alm::lwpr::Error& e) {
+      EXPECT_NE(std::string(e.what()).find(f.filename().string()), std::string::npos) << e.what();  // names the file
+    }
+  }
+}
+
+TEST(FuzzReplay, AlmModelFiles) { replay_models("model_alm", alm::lwpr::Model::Format::alm); }
+TEST(FuzzReplay, XmlModelFiles) { replay_models("model_xml", alm::lwpr::Model::Format::xml); }
+
+TEST(FuzzReplay, Configurations) {
+  const auto files = inputs("config");
+  ASSERT_FALSE(files.empty());
+  int loaded = 0;
+  for (const auto& f : files) {
+    try {
+      const auto c = alm::experiment::Config::from_text(alm::io::read_file(f.string()), f.string());
+      EXPECT_EQ(alm::experiment::Config::from_text(c.to_toml(), f.string()).to_toml(), c.to_toml()) << f;
+      ++loaded;
+    } catch (const alm::experiment::ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find(f.filename().string()), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_GE(loaded, 5);  // the shipped configurations among the seeds load
+}
+
+}  // namespace
