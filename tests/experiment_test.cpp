@@ -114,6 +114,9 @@ TEST_F(Experiment, TomlThatTripsTheParserIsRefusedCleanly) {
             std::string::npos);
   EXPECT_NE(config_error([&] { Config::load(write("t4.toml", "seed = 1\n\nx = \xFE\n")); }).find("t4.toml:3: the text is not UTF-8"),
             std::string::npos);
+  EXPECT_NE(config_error([&] { Config::load(write("t5.toml", std::string("seed = 1\ntheta = \"a\0b\"\n", 21))); })
+                .find("t5.toml:2: a control character (byte 0)"),
+            std::string::npos);
   // --set values go through the same check; a text key takes the bare word as it is
   Config c;
   EXPECT_NE(config_error([&] { c.set("theta=\xCD\x8F"); }).find("is not a number"), std::string::npos);

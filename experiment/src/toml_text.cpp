@@ -47,6 +47,9 @@ std::string_view checked_toml_text(std::string_view text, const std::string& whe
     const char c = text[i];
     const std::size_t len = utf8_length(text, i);
     if (len == 0) fail("the text is not UTF-8 (byte " + std::to_string(static_cast<unsigned char>(c)) + ")");
+    // TOML allows no control character but tab, newline and carriage return, anywhere
+    const auto u = static_cast<unsigned char>(c);
+    if ((u < 0x20 && c != '\t' && c != '\n' && c != '\r') || u == 0x7F) fail("a control character (byte " + std::to_string(u) + ")");
     if (c == '\n') {
       ++line;
       if (in == In::comment || in == In::basic || in == In::literal) in = In::code;  // toml++ reports the open string

@@ -3,8 +3,9 @@
 // fails an assertion (an abort in builds without NDEBUG), and a character in U+00A1..U+0499
 // outside a string or comment reaches code it marks unreachable (undefined behaviour; UBSan
 // stops there). TOML 1.0 allows characters outside ASCII only in strings and comments, so ALM
-// refuses them elsewhere, refuses text that is not UTF-8, refuses nameless table headers, and
-// drops a UTF-8 byte-order mark. Everything is reported with the file and line.
+// refuses them elsewhere, refuses text that is not UTF-8 or holds control characters (a NUL would
+// also cut messages short), refuses nameless table headers, and drops a UTF-8 byte-order mark.
+// Everything is reported with the file and line.
 #pragma once
 
 #include "alm/experiment/config.hpp"

@@ -23,6 +23,7 @@
 #include "fields.hpp"
 
 #include <alm/io/atomic_file.hpp>
+#include <alm/io/excerpt.hpp>
 
 #include <Eigen/Cholesky>
 
@@ -237,7 +238,7 @@ class Reader {
     std::string_view key = line_.substr(0, sp);
     rest_ = sp == std::string_view::npos ? std::string_view() : line_.substr(sp + 1);
     if (key != expected_key) {
-      fail(std::string("expected '") + expected_key + "', found '" + std::string(key.substr(0, 40)) + "'");
+      fail(std::string("expected '") + expected_key + "', found '" + io::excerpt(key) + "'");
     }
   }
 
@@ -252,7 +253,7 @@ class Reader {
     T v{};
     auto r = std::from_chars(tok.data(), tok.data() + tok.size(), v);
     if (tok.empty() || r.ec != std::errc() || r.ptr != tok.data() + tok.size()) {
-      fail(std::string("'") + name + "': expected a number, found '" + std::string(tok.substr(0, 40)) + "'");
+      fail(std::string("'") + name + "': expected a number, found '" + io::excerpt(tok) + "'");
     }
     rest_ = end == std::string_view::npos ? std::string_view() : rest_.substr(end);
     return v;
@@ -387,7 +388,7 @@ Model Model::load_alm_text(const std::string& text, const std::string& path) {
     rd.next("confidence_model");
     if (rd.rest() == "calibrated") p.confidence_model = ConfidenceModel::calibrated;
     else if (rd.rest() == "reference") p.confidence_model = ConfidenceModel::reference;
-    else rd.fail("unknown confidence_model '" + std::string(rd.rest().substr(0, 40)) + "'");
+    else rd.fail("unknown confidence_model '" + io::excerpt(rd.rest()) + "'");
   }
 
   auto st = std::make_unique<State>(p);

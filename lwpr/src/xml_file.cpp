@@ -3,6 +3,8 @@
 // with 17 significant digits (the reference writes 6), so its own files round-trip exactly.
 #include "fields.hpp"
 
+#include <alm/io/excerpt.hpp>
+
 #include <pugixml.hpp>
 
 #include <algorithm>
@@ -170,7 +172,7 @@ class XmlReader {
       double v = 0;
       auto r = std::from_chars(p, end, v);
       if (r.ec != std::errc()) {
-        fail(node, std::string("'") + name + "': cannot read a number at '" + std::string(p, std::min<std::size_t>(20, static_cast<std::size_t>(end - p))) + "'");
+        fail(node, std::string("'") + name + "': cannot read a number at '" + io::excerpt(std::string_view(p, static_cast<std::size_t>(end - p)), 20) + "'");
       }
       out.push_back(v);
       p = r.ptr;
