@@ -6,6 +6,7 @@
 
 #include <array>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <sys/resource.h>
 #include <sys/wait.h>
@@ -195,6 +196,12 @@ TEST_F(Cli, RunWritesARunDirectoryAndSigintLeavesItIncomplete) {
 long max_rss_kib(const std::string& command) {
   const pid_t pid = ::fork();
   if (pid == 0) {
+    // AddressSanitizer keeps freed memory in quarantine (256 MB by default): in the sanitizer
+    // build, peak memory would measure the quarantine, not the program
+    const char* asan = std::getenv("ASAN_OPTIONS");
+    const std::string options = std::string(asan ? asan : "") + (asan && *asan ? ":" : "") +
+                                "quarantine_size_mb=0:thread_local_quarantine_size_kb=0";
+    ::setenv("ASAN_OPTIONS", options.c_str(), 1);
     ::execl("/bin/sh", "sh", "-c", ("exec " + command + " > /dev/null 2>&1").c_str(), static_cast<char*>(nullptr));
     ::_exit(127);
   }
