@@ -26,6 +26,8 @@ add_subdirectory(io)
 add_subdirectory(lwpr)
 add_subdirectory(sim)
 add_subdirectory(control)
+add_subdirectory(learn)
+add_subdirectory(explore)
 add_subdirectory(experiment)
 add_subdirectory(viewer)
 

@@ -54,6 +54,14 @@ target_compile_definitions(experiment_test PRIVATE ALM_SOURCE_DIR="${PROJECT_SOU
 gtest_discover_tests(experiment_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 alm_sim_test(control_test control_test.cpp)
 
+add_executable(explore_test explore_test.cpp)
+target_link_libraries(explore_test PRIVATE alm::explore GTest::gtest_main alm_warnings)
+gtest_discover_tests(explore_test DISCOVERY_TIMEOUT 60)
+
+add_executable(learn_test learn_test.cpp)
+target_link_libraries(learn_test PRIVATE alm::learn alm_test_support GTest::gtest_main alm_warnings)
+gtest_discover_tests(learn_test DISCOVERY_TIMEOUT 60)
+
 add_executable(fuzz_replay_test fuzz_replay_test.cpp)
 target_link_libraries(fuzz_replay_test PRIVATE alm::experiment alm_io GTest::gtest_main alm_warnings)
 target_compile_definitions(fuzz_replay_test PRIVATE ALM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

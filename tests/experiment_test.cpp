@@ -332,6 +332,42 @@ TEST_F(Experiment, ThetaAndStrategyCanChangeBetweenTrials) {
   EXPECT_GT(r.summary["samples_exploration"].get<long>(), 0);
 }
 
+// Issue 11: a strategy must suit its task, and one that gathers before the first trial (the
+// arm's flailing) cannot start later: both are errors naming the key, not a silent fallback.
+TEST_F(Experiment, AStrategyMustSuitItsTask) {
+  RunOptions o;
+  o.out_dir = path("mismatch");
+  std::string m = config_error([&] { run(Config::load(kConfigs + "/particle.toml", {"strategy=pid_completion"}), o); });
+  EXPECT_NE(m.find("key 'strategy': pid_completion cannot explore the particle task"), std::string::npos) << m;
+  EXPECT_NE(m.find("setpoint_cloud, random, none"), std::string::npos) << m;
+  EXPECT_FALSE(fs::exists(path("mismatch")));  // found before anything is written
+  m = config_error([&] { run(Config::load(kConfigs + "/arm2.toml", {"strategy=setpoint_cloud"}), o); });
+  EXPECT_NE(m.find("setpoint_cloud cannot explore the arm task"), std::string::npos) << m;
+  m = config_error([&] { Config::load(kConfigs + "/arm2.toml", {"learner=gp"}); });
+  EXPECT_NE(m.find("'learner'"), std::string::npos) << m;
+
+  RunOptions later;
+  later.out_dir = path("later");
+  later.between_trials = [](int) { return std::vector<std::string>{"strategy=random"}; };
+  m = config_error([&] { run(Config::load(kConfigs + "/arm2.toml", {"max_trials=3", "theta=1e-9"}), later); });
+  EXPECT_NE(m.find("random gathers its data before the first trial; it cannot start at trial 2"), std::string::npos) << m;
+  EXPECT_NE(alm::io::read_file(path("later/INCOMPLETE")).find("failed: "), std::string::npos);
+}
+
+// pid_always tracks every step with the high gains: no step is controlled by the model, and
+// it learns the movement as pid_completion does.
+TEST_F(Experiment, PidAlwaysNeverTrustsTheModel) {
+  RunOptions o;
+  o.out_dir = path("always");
+  const auto r = run(Config::load(kConfigs + "/arm2.toml", {"strategy=pid_always"}), o);
+  EXPECT_EQ(r.summary["samples_controlled"].get<long>(), 0);
+  EXPECT_EQ(r.summary["trusted_steps"].get<long>(), 0);
+  EXPECT_GT(r.summary["samples_exploration"].get<long>(), 2000);
+  EXPECT_TRUE(r.summary["reached_goal"].get<bool>());
+  const std::string trials = alm::io::read_file(path("always/trials.csv"));
+  EXPECT_NE(trials.find(",pid_always\n"), std::string::npos) << trials;
+}
+
 TEST_F(Experiment, SweepPlansTheGridAndTabulatesMediansAndQuartiles) {
   const auto sweep = write("s.toml",
                            "seeds = 3\n[[group]]\nname = \"a\"\nconfig = \"" + kConfigs +

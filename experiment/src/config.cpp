@@ -1,5 +1,7 @@
 #include "alm/experiment/config.hpp"
 
+#include <alm/explore/explorer.hpp>
+#include <alm/learn/learner.hpp>
 #include <alm/lwpr.hpp>
 
 #include "toml_text.hpp"
@@ -74,8 +76,9 @@ const std::vector<Schema>& schema() {
       {"seed", Type::integer, std::int64_t{1}, "seed of the run's random generator", non_negative},
       {"task", Type::text, std::string("particle"), "particle (reach a goal) or arm (track a movement)", one_of({"particle", "arm"})},
       {"strategy", Type::text, std::string("setpoint_cloud"),
-       "exploration: setpoint_cloud, pid_completion, random (baseline) or none (pure exploitation)",
-       one_of({"setpoint_cloud", "pid_completion", "random", "none"})},
+       "exploration (alm::explore): setpoint_cloud (particle), pid_completion or pid_always (arm), random (baseline) or none (pure exploitation)",
+       one_of(explore::strategy_names())},
+      {"learner", Type::text, std::string("lwpr"), "the learner (alm::learn); its parameters are in the section of its name", one_of(learn::learner_kinds())},
       {"theta", Type::number, 2.0, "confidence threshold: the model is trusted while its bound is below it (N or N m)", positive},
       {"confidence", Type::text, std::string("sigma"),
        "what is compared with theta: sigma (the model's one-sigma bound) or interval (its width, 2 sigma)",

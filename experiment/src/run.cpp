@@ -1,5 +1,6 @@
 #include "alm/experiment/run.hpp"
 
+#include "params.hpp"
 #include "session.hpp"
 
 #include <alm/io/atomic_file.hpp>
@@ -35,7 +36,7 @@ nlohmann::ordered_json summary_of(Session& s, double wall_seconds) {
   j["samples_exploration"] = s.samples(Mode::exploring);
   j["setpoints"] = s.setpoints;
   auto rfs = nlohmann::ordered_json::array();
-  for (int k : s.model.num_fields()) rfs.push_back(k);
+  for (int k : s.learner->size()) rfs.push_back(k);
   j["n_rfs"] = rfs;
   const auto visited = s.score_visited();
   j["nmse_all"] = number(visited.nmse_all);
@@ -63,7 +64,7 @@ nlohmann::ordered_json summary_of(Session& s, double wall_seconds) {
   j["trusted_steps"] = c.steps;
   j["coverage_trusted"] = {{"1sigma", frac(c.within_1sigma, c.pairs)}, {"2sigma", frac(c.within_2sigma, c.pairs)}};
   j["false_trust"] = frac(c.over_theta, c.steps);
-  j["rejected_updates"] = s.model.diagnostics().rejected_updates;
+  j["rejected_updates"] = s.learner->diagnostics().rejected_updates;
   auto ends = nlohmann::ordered_json::array();
   for (const auto& t : s.trials) ends.push_back(t.end);
   j["trial_ends"] = ends;
@@ -84,14 +85,19 @@ RunResult run(const Config& config, const RunOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
   // Everything that can be checked is checked before the run directory is touched.
   std::unique_ptr<sim::Plant> plant = make_plant(config);
+  make_explorer(config);  // the strategy suits the task
+  {
+    const auto learner = make_learner(config, plant->dof());  // and the model format the learner
+    const std::string& format = config.text("output.model_format");
+    bool known = false;
+    std::string formats;
+    for (const auto& f : learner->formats()) {
+      known |= f.first == format;
+      formats += (formats.empty() ? "" : ", ") + f.first;
+    }
+    if (!known) throw ConfigError(config.origin("output.model_format") + ": key 'output.model_format': " + learner->kind() + " writes " + formats);
+  }
   const std::string task = config.text("task");
-  const std::string strategy = config.text("strategy");
-  if (task == "particle" && strategy == "pid_completion") {
-    throw ConfigError(config.origin("strategy") + ": key 'strategy': pid_completion is the arm's; the particle explores with setpoint_cloud");
-  }
-  if (task == "arm" && strategy == "setpoint_cloud") {
-    throw ConfigError(config.origin("strategy") + ": key 'strategy': the arm explores with pid_completion (or random / none)");
-  }
   if (o.out_dir.empty()) throw std::runtime_error("run: no output directory");
   const fs::path dir(o.out_dir);
   if (fs::exists(dir) && !fs::is_directory(dir)) throw std::runtime_error(o.out_dir + ": exists and is not a directory");
@@ -122,8 +128,9 @@ RunResult run(const Config& config, const RunOptions& o) {
   auto write_records = [&] {
     s.finish_steps();
     s.write_trials();
-    if (config.text("output.model_format") == "xml") s.model.save_xml(file("model.xml"));
-    else s.model.save(file("model.alm"));
+    const std::string& format = config.text("output.model_format");
+    for (const auto& [name, extension] : s.learner->formats())
+      if (name == format) s.learner->save(file(("model." + extension).c_str()), format);
   };
   try {
     try {

@@ -18,15 +18,6 @@
 
 namespace alm::experiment {
 
-const char* mode_name(Mode m) {
-  switch (m) {
-    case Mode::initial: return "initial";
-    case Mode::controlled: return "controlled";
-    case Mode::exploring: return "exploring";
-  }
-  return "?";
-}
-
 namespace {
 
 void put(std::string& out, double v) {
@@ -101,20 +92,17 @@ std::unique_ptr<sim::Plant> make_plant(const Config& c) {
   return std::make_unique<sim::AnalyticArm>(arm, i);
 }
 
-lwpr::Params learner_params(const Config& c, int dof) {
-  lwpr::Params p(3 * dof, dof);
-  p.conf_rate = kExperimentConfRate;
-  for (const auto& [k, v] : c.lwpr()) p.set(k, v);
-  return p;
-}
-
 Session::Session(const Config& c, std::unique_ptr<sim::Plant> p, const RunOptions& options, const std::string& run_dir)
     : config(c),
+      params(run_params(c)),
       progress(options.progress),
       plant(std::move(p)),
-      model(learner_params(c, plant->dof())),
-      rng(static_cast<std::uint64_t>(c.integer("seed"))),
-      dt(c.number("dt")),
+      learner(make_learner(c, plant->dof())),
+      random(static_cast<std::uint64_t>(c.integer("seed"))),
+      dt(params.dt),
+      kind_(task_kind(c)),
+      explorer_(make_explorer(c)),
+      last_task_nmse_(std::numeric_limits<double>::quiet_NaN()),
       stop_(options.stop),
       on_step_(options.on_step),
       between_trials_(options.between_trials),
@@ -142,14 +130,15 @@ Prediction Session::predict(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
   const int n = plant->dof();
   Eigen::VectorXd x(3 * n);
   x << q, qd, qdd;
-  const auto p = model.predict(x);
-  return {p.y, p.conf, p.conf.allFinite()};
+  auto p = learner->predict(x);
+  const bool finite = p.conf.allFinite();
+  return {std::move(p.y), std::move(p.conf), finite};
 }
 
 bool Session::trusted(const Prediction& p) const {
   if (!p.finite) return false;
-  const double factor = config.text("confidence") == "interval" ? 2.0 : 1.0;
-  return (factor * p.conf.array() < config.number("theta")).all();
+  const double factor = params.interval ? 2.0 : 1.0;
+  return (factor * p.conf.array() < params.theta).all();
 }
 
 void Session::act(const Eigen::VectorXd& tau, Mode mode, const Eigen::VectorXd& qdd_desired, const Prediction* p) {
@@ -161,7 +150,7 @@ void Session::act(const Eigen::VectorXd& tau, Mode mode, const Eigen::VectorXd& 
   const Eigen::VectorXd& applied = plant->applied_torque();
   Eigen::VectorXd x(3 * n);
   x << q, qd, a;
-  const Eigen::VectorXd before = model.update(x, applied);  // the model's guess for this sample
+  const Eigen::VectorXd before = learner->update(x, applied);  // the model's guess for this sample
   ++counts_[static_cast<int>(mode)];
 
   // Scoring only: the truth where the model was asked, and whether the bound held there.
@@ -170,7 +159,7 @@ void Session::act(const Eigen::VectorXd& tau, Mode mode, const Eigen::VectorXd& 
   const Eigen::VectorXd truth = asked ? plant->inverse_dynamics(q, qd, qdd_desired) : nan;
   const bool trust = asked && mode == Mode::controlled && trusted(*p);
   if (trust) {
-    const double theta = config.number("theta");
+    const double theta = params.theta;
     ++calib_.steps;
     bool over = false;
     for (int i = 0; i < n; ++i) {
@@ -206,11 +195,11 @@ void Session::act(const Eigen::VectorXd& tau, Mode mode, const Eigen::VectorXd& 
   vec(before);
   vec(truth);
   r += trust ? ",1," : ",0,";
-  r += mode_name(mode);
+  r += explore::mode_name(mode);
   r += ',';
   r += std::to_string(mode == Mode::exploring ? setpoint : -1);
   r += ',';
-  const int fields = total_fields();
+  const int fields = learner->total_size();
   r += std::to_string(fields);
   r += '\n';
   log_.append(r);
@@ -229,10 +218,10 @@ void Session::act(const Eigen::VectorXd& tau, Mode mode, const Eigen::VectorXd& 
     rec.tau_before = before;
     rec.tau_true = truth;
     rec.trusted = trust;
-    rec.mode = mode_name(mode);
+    rec.mode = explore::mode_name(mode);
     rec.setpoint = mode == Mode::exploring ? setpoint : -1;
     rec.rfs = fields;
-    rec.model = &model;
+    rec.model = learner.get();
     rec.plant = plant.get();
     on_step_(rec);
   }
@@ -240,9 +229,21 @@ void Session::act(const Eigen::VectorXd& tau, Mode mode, const Eigen::VectorXd& 
 
 void Session::begin_trial(int t) {
   trial = t;
-  if (t > 1 && between_trials_) {
-    for (const auto& o : between_trials_(t)) config.set(o);
+  const std::vector<std::string> overrides = t > 1 && between_trials_ ? between_trials_(t) : std::vector<std::string>{};
+  if (!overrides.empty()) {
+    for (const auto& o : overrides) config.set(o);
+    params = run_params(config);
+    if (config.text("strategy") != explorer_->name()) {
+      auto next = make_explorer(config);
+      // a strategy that gathers before the first trial (the arm's flailing) cannot start later
+      if (next->gathers(kind_)) {
+        throw ConfigError(config.origin("strategy") + ": key 'strategy': " + next->name() +
+                          " gathers its data before the first trial; it cannot start at trial " + std::to_string(t));
+      }
+      explorer_ = std::move(next);
+    }
   }
+  explorer_->begin_trial(*this);
 }
 
 void Session::trial_done(const TrialRecord& rec) {
@@ -254,14 +255,37 @@ void Session::trial_done(const TrialRecord& rec) {
   write_trials();
   if (progress) {
     progress("trial " + std::to_string(t.trial) + ": " + t.end + ", " + std::to_string(t.steps) + " samples (" +
-             std::to_string(t.exploring) + " exploring), " + std::to_string(total_fields()) + " fields");
+             std::to_string(t.exploring) + " exploring), " + std::to_string(learner->total_size()) + " " + learner->size_unit());
   }
 }
 
-int Session::total_fields() const {
-  int k = 0;
-  for (int d = 0; d < model.n_out(); ++d) k += model.num_fields(d);  // no vector per step
-  return k;
+void Session::set_movement(std::vector<control::TrajectoryPoint> movement, double nmse_threshold) {
+  movement_ = std::move(movement);
+  nmse_threshold_ = nmse_threshold;
+}
+
+double Session::nmse_on_movement() const {
+  Nmse e;
+  for (const auto& p : movement_) e.add(plant->inverse_dynamics(p.q, p.qd, p.qdd), predict(p.q, p.qd, p.qdd).tau);
+  return e.value();
+}
+
+bool Session::task_learned() {
+  last_task_nmse_ = nmse_on_movement();
+  task_curve.emplace_back(samples_total(), last_task_nmse_);
+  const bool learned = last_task_nmse_ < nmse_threshold_;
+  if (learned && samples_to_threshold < 0) samples_to_threshold = samples_total();
+  return learned;
+}
+
+std::pair<Eigen::VectorXd, Eigen::VectorXd> Session::task_range() const {
+  if (movement_.empty()) return {q(), q()};
+  Eigen::VectorXd lo = movement_.front().q, hi = movement_.front().q;
+  for (const auto& p : movement_) {
+    lo = lo.cwiseMin(p.q);
+    hi = hi.cwiseMax(p.q);
+  }
+  return {lo, hi};
 }
 
 Session::Visited Session::score_visited() {
@@ -299,7 +323,7 @@ Session::Visited Session::score_visited() {
       qdd[i] = number(qdd0 + i);
     }
     x << q, qd, qdd;
-    const Eigen::VectorXd truth = plant->inverse_dynamics(q, qd, qdd), pred = model.predict(x).y;
+    const Eigen::VectorXd truth = plant->inverse_dynamics(q, qd, qdd), pred = learner->predict(x).y;
     all.add(truth, pred);
     const std::string_view mode = cells[mode_col];
     if (mode == "controlled") controlled.add(truth, pred);

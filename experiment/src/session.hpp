@@ -4,10 +4,13 @@
 
 #include "alm/experiment/config.hpp"
 #include "alm/experiment/run.hpp"
-#include "random.hpp"
+#include "params.hpp"
 #include "step_log.hpp"
 
-#include <alm/lwpr.hpp>
+#include <alm/control/min_jerk.hpp>
+#include <alm/explore/explorer.hpp>
+#include <alm/explore/rng.hpp>
+#include <alm/learn/learner.hpp>
 #include <alm/sim/plant.hpp>
 
 #include <atomic>
@@ -18,9 +21,8 @@
 
 namespace alm::experiment {
 
-/// Why a step was taken (steps.csv's `mode`).
-enum class Mode { initial, controlled, exploring };
-const char* mode_name(Mode m);
+using explore::Mode;
+using explore::Prediction;
 
 struct TrialRecord {
   int trial = 0;
@@ -34,21 +36,18 @@ struct TrialRecord {
   std::string strategy;        ///< the strategy in force during the trial
 };
 
-struct Prediction {
-  Eigen::VectorXd tau, conf;
-  bool finite = false;
-};
-
-class Session {
+// The run's state, and the explore::Context through which a strategy acts on it.
+class Session final : public explore::Context {
  public:
   /// Writes steps.csv and trials.csv into run_dir as the run goes.
   Session(const Config& c, std::unique_ptr<sim::Plant> plant, const RunOptions& options, const std::string& run_dir);
 
   Config config;  ///< the run's own copy: between_trials may change theta or the strategy
+  RunParams params;
   std::function<void(const std::string&)> progress;
   std::unique_ptr<sim::Plant> plant;
-  lwpr::Model model;
-  Random rng;
+  std::unique_ptr<learn::Learner> learner;
+  explore::Rng random;
   double dt;
 
   int trial = 0;
@@ -58,14 +57,31 @@ class Session {
   long samples_to_threshold = -1;  ///< arm: samples when the task nMSE first fell below the threshold
   std::vector<std::pair<long, double>> task_curve;  ///< arm: (samples so far, nMSE on the movement) at every check
 
-  /// The model's torque and bound for (q, qd, qdd).
-  Prediction predict(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, const Eigen::VectorXd& qdd) const;
-  /// Whether the bound passes the threshold on every joint ("sigma" or "interval", theta).
-  bool trusted(const Prediction& p) const;
+  /// The strategy in force (the configuration's; between_trials may switch it).
+  explore::Explorer& explorer() { return *explorer_; }
 
-  /// Applies tau for one step, learns (q, qd, observed qdd) -> applied tau, and records it.
-  /// qdd_desired and the prediction go into the record. Throws if interrupted.
-  void act(const Eigen::VectorXd& tau, Mode mode, const Eigen::VectorXd& qdd_desired, const Prediction* p);
+  /// A track task's movement and threshold, for task_learned() and task_range().
+  void set_movement(std::vector<control::TrajectoryPoint> movement, double nmse_threshold);
+  const std::vector<control::TrajectoryPoint>& movement() const { return movement_; }
+  /// nMSE (eq. 5.2) of the model against the truth on the movement's desired states.
+  double nmse_on_movement() const;
+  /// The last nMSE task_learned() found (NaN before the first).
+  double last_task_nmse() const { return last_task_nmse_; }
+
+  // explore::Context
+  explore::TaskKind task() const override { return kind_; }
+  int dof() const override { return plant->dof(); }
+  Eigen::VectorXd q() const override { return plant->q(); }
+  Eigen::VectorXd qd() const override { return plant->qd(); }
+  Prediction predict(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, const Eigen::VectorXd& qdd) const override;
+  bool trusted(const Prediction& p) const override;
+  void act(const Eigen::VectorXd& tau, Mode mode, const Eigen::VectorXd& qdd_desired, const Prediction* p) override;
+  void set_state(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) override { plant->set_state(q, qd); }
+  explore::Rng& rng() override { return random; }
+  void begin_setpoint() override { setpoint = ++setpoints; }
+  void end_setpoint() override { setpoint = -1; }
+  bool task_learned() override;
+  std::pair<Eigen::VectorXd, Eigen::VectorXd> task_range() const override;
 
   bool interrupted() const { return stop_ && stop_->load(); }
 
@@ -79,7 +95,6 @@ class Session {
 
   long samples(Mode m) const { return counts_[static_cast<int>(m)]; }
   long samples_total() const { return counts_[0] + counts_[1] + counts_[2]; }
-  int total_fields() const;
 
   /// Scores of the final model over everything the run visited, read back from steps.csv (the
   /// run keeps no history in memory): nMSE (thesis eq. 5.2) against the true inverse dynamics on
@@ -90,7 +105,9 @@ class Session {
   };
   Visited score_visited();
 
-  /// Applies the between-trials overrides (if any) before trial `trial`.
+  /// Applies the between-trials overrides (if any) before trial `trial` (a new strategy must
+  /// suit the task and cannot be one that gathers before the first trial: ConfigError), then
+  /// starts the strategy's trial.
   void begin_trial(int trial);
   /// Reports a finished trial to the run's progress callback, writes trials.csv and what steps.csv
   /// has buffered.
@@ -104,6 +121,11 @@ class Session {
   struct Interrupted {};
 
  private:
+  explore::TaskKind kind_;
+  std::unique_ptr<explore::Explorer> explorer_;
+  std::vector<control::TrajectoryPoint> movement_;
+  double nmse_threshold_ = 0;
+  double last_task_nmse_;
   const std::atomic<bool>* stop_;
   std::function<void(const StepRecord&)> on_step_;
   std::function<std::vector<std::string>(int)> between_trials_;
@@ -114,9 +136,6 @@ class Session {
   TrustedCalibration calib_;
   long step_ = 0;
 };
-
-/// The learner's parameters for a plant with `dof` joints: inputs (q, qd, qdd), outputs tau.
-lwpr::Params learner_params(const Config& c, int dof);
 
 /// Tasks: each runs its trials on the session until done, out of trials or interrupted.
 void run_particle(Session& s);

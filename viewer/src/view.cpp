@@ -4,6 +4,7 @@
 
 #include <alm/control/min_jerk.hpp>
 #include <alm/experiment/run.hpp>
+#include <alm/explore/explorer.hpp>
 #include <alm/io/atomic_file.hpp>
 #include <alm/sim/mujoco_plant.hpp>
 #include <alm/sim/particle.hpp>
@@ -16,6 +17,7 @@
 #include <imgui.h>
 #include <stb_image_write.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -47,7 +49,7 @@ struct Shared {
   std::vector<double> time, q, qd, qdd, tau, tau_pred, conf, tau_before;  // per step; q etc. flattened (dof)
   std::vector<char> mode;
   std::vector<int> trial, rfs;
-  std::optional<lwpr::Model> model;
+  std::unique_ptr<learn::Learner> model;  ///< a snapshot of the run's learner
   Clock::time_point last_snapshot{};
   bool paused = false;
   int step_requests = 0;
@@ -84,11 +86,11 @@ void observe(Shared& s, const experiment::StepRecord& r, double after, bool want
   s.rfs.push_back(r.rfs);
   const auto now = Clock::now();
   if (!s.model || now - s.last_snapshot > std::chrono::milliseconds(100)) {
-    s.model = *r.model;
+    s.model = r.model->clone();
     s.last_snapshot = now;
   }
   if (want_shot && !s.shot_done && r.time >= after) {
-    s.model = *r.model;
+    s.model = r.model->clone();
     s.shot_pending = true;
     s.cv.wait(lock, [&] { return s.shot_done || s.stop.load(); });
     return;
@@ -372,17 +374,17 @@ void draw_status(Shared& s, Scene& sc, float w, float h, double fps, double sim_
   ImGui::SetNextItemWidth(220);
   if (ImGui::SliderFloat("speed (x real time, 0 = fastest)", &speed, 0.0f, 100.0f, "%.1f", ImGuiSliderFlags_Logarithmic)) s.speed = speed;
   // theta and the strategy apply from the next trial (recorded in trials.csv)
-  const char* particle_strategies[] = {"setpoint_cloud", "random", "none"};
-  const char* arm_strategies[] = {"pid_completion", "none"};
-  const bool particle = sc.particle;
+  const auto& strategies = explore::switchable_strategies(sc.particle ? explore::TaskKind::reach : explore::TaskKind::track);
+  std::vector<const char*> items;
+  for (const auto& name : strategies) items.push_back(name.c_str());
   ImGui::SetNextItemWidth(160);
   if (ImGui::SliderFloat("theta", &s.theta, 0.05f, 10.0f, "%.2f", ImGuiSliderFlags_Logarithmic)) {
     s.pending.push_back("theta=" + std::to_string(s.theta));
   }
   ImGui::SameLine();
   ImGui::SetNextItemWidth(160);
-  if (ImGui::Combo("strategy (next trial)", &s.strategy, particle ? particle_strategies : arm_strategies, particle ? 3 : 2)) {
-    s.pending.push_back(std::string("strategy=") + (particle ? particle_strategies : arm_strategies)[s.strategy]);
+  if (ImGui::Combo("strategy (next trial)", &s.strategy, items.data(), static_cast<int>(items.size())) && s.strategy >= 0) {
+    s.pending.push_back("strategy=" + strategies[static_cast<std::size_t>(s.strategy)]);
   }
   ImGui::SameLine();
   ImGui::Checkbox("density", &s.density);
@@ -505,6 +507,11 @@ int view(const ViewOptions& o) {
     r->out_dir = std::move(out_dir);
     r->s.speed = speed;
     r->s.theta = static_cast<float>(r->config.number("theta"));
+    {  // the strategy the run starts with (-1: one that cannot be switched to later)
+      const auto& names = explore::switchable_strategies(experiment::task_kind(r->config));
+      const auto it = std::find(names.begin(), names.end(), r->config.text("strategy"));
+      r->s.strategy = it == names.end() ? -1 : static_cast<int>(it - names.begin());
+    }
     r->s.density = o.density;
     r->ro.out_dir = r->out_dir;
     r->ro.stop = &r->s.stop;
@@ -616,7 +623,7 @@ int view(const ViewOptions& o) {
           s.message = "saved " + path;
         }
         if (s.save_model && s.model) {
-          const std::string path = runner->out_dir + "/model-" + std::to_string(step) + ".alm";
+          const std::string path = runner->out_dir + "/model-" + std::to_string(step) + "." + s.model->formats().front().second;
           s.model->save(path);
           s.message = "saved " + path;
         }

@@ -6,13 +6,14 @@
 //   steps.csv     one row per control step (see README, "Run directory")
 //   trials.csv    one row per trial
 //   summary.json  written last: its presence means the run finished
-//   model.alm     the final LWPR model (model.xml with output.model_format = "xml")
+//   model.alm     the final model (the learner's own format; model.xml with output.model_format = "xml")
 //   INCOMPLETE    present while the run is going and after an interruption or failure
 #pragma once
 
 #include "alm/experiment/config.hpp"
 
-#include <alm/lwpr.hpp>
+#include <alm/explore/explorer.hpp>
+#include <alm/learn/learner.hpp>
 #include <alm/sim/plant.hpp>
 
 #include <Eigen/Core>
@@ -39,7 +40,7 @@ struct StepRecord {
   const char* mode = "";           ///< initial, controlled, exploring
   int setpoint = -1;
   int rfs = 0;
-  const lwpr::Model* model = nullptr;  ///< the learner after this step: valid during the call only
+  const learn::Learner* model = nullptr;  ///< the learner after this step: valid during the call only
   const sim::Plant* plant = nullptr;   ///< the plant after this step: valid during the call only
 };
 
@@ -59,6 +60,9 @@ struct RunResult {
   bool complete = false;        ///< false: interrupted (summary.json not written)
   nlohmann::ordered_json summary;
 };
+
+/// The kind of task a configuration describes: the particle reaches a goal, the arm tracks.
+explore::TaskKind task_kind(const Config& config);
 
 /// The plant a configuration describes (plant.engine); throws ConfigError naming the key.
 std::unique_ptr<sim::Plant> make_plant(const Config& config);

@@ -1,4 +1,4 @@
-// The run's random numbers: one explicitly seeded generator, with distributions written out so
+// alm/explore/rng.hpp — the run's random numbers: one explicitly seeded generator, with distributions written out so
 // that the same seed gives the same numbers with any standard library.
 #pragma once
 
@@ -6,11 +6,11 @@
 #include <cstdint>
 #include <random>
 
-namespace alm::experiment {
+namespace alm::explore {
 
-class Random {
+class Rng {
  public:
-  explicit Random(std::uint64_t seed) : g_(seed) {}
+  explicit Rng(std::uint64_t seed) : g_(seed) {}
   /// Uniform in [0, 1) from the top 53 bits.
   double uniform() { return static_cast<double>(g_() >> 11) * 0x1.0p-53; }
   double uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
@@ -26,4 +26,4 @@ class Random {
   std::mt19937_64 g_;
 };
 
-}  // namespace alm::experiment
+}  // namespace alm::explore

@@ -1,0 +1,12 @@
+# alm::explore — exploration strategies behind the Explorer interface, one file each.
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+add_library(alm_explore
+  src/explorer.cpp
+  src/setpoint_cloud.cpp
+  src/pid_completion.cpp
+  src/pid_always.cpp
+  src/random_baseline.cpp
+  src/none.cpp)
+add_library(alm::explore ALIAS alm_explore)
+target_include_directories(alm_explore PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(alm_explore PUBLIC Eigen3::Eigen PRIVATE alm_warnings)

@@ -1,0 +1,76 @@
+#include "alm/explore/explorer.hpp"
+
+#include "strategies.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace alm::explore {
+
+const char* task_kind_name(TaskKind k) { return k == TaskKind::reach ? "reach" : "track"; }
+
+const char* mode_name(Mode m) {
+  switch (m) {
+    case Mode::initial: return "initial";
+    case Mode::controlled: return "controlled";
+    case Mode::exploring: return "exploring";
+  }
+  return "?";
+}
+
+void Params::validate() const {
+  auto positive = [](const char* field, double v) {
+    if (!(v > 0) || !std::isfinite(v)) throw std::invalid_argument(std::string(field) + " must be positive and finite");
+  };
+  auto non_negative = [](const char* field, double v) {
+    if (!(v >= 0) || !std::isfinite(v)) throw std::invalid_argument(std::string(field) + " must be >= 0 and finite");
+  };
+  positive("cloud.size", static_cast<double>(cloud.size));
+  positive("cloud.max", static_cast<double>(cloud.max));
+  positive("cloud.spread", cloud.spread);
+  positive("cloud.return_steps", static_cast<double>(cloud.return_steps));
+  non_negative("cloud.return_kp", cloud.return_kp);
+  non_negative("cloud.return_kd", cloud.return_kd);
+  non_negative("completion.kp", completion.kp);
+  non_negative("completion.kd", completion.kd);
+  positive("random.every", static_cast<double>(random.every));
+  positive("random.spread", random.spread);
+  non_negative("random.retrain_points", static_cast<double>(random.retrain_points));
+  positive("random.flail_steps", static_cast<double>(random.flail_steps));
+  positive("random.flail_budget", static_cast<double>(random.flail_budget));
+  positive("random.eval_every", static_cast<double>(random.eval_every));
+  non_negative("random.gains.kp", random.gains.kp);
+  non_negative("random.gains.kd", random.gains.kd);
+}
+
+const std::vector<std::string>& strategy_names() {
+  static const std::vector<std::string> names{"setpoint_cloud", "pid_completion", "pid_always", "random", "none"};
+  return names;
+}
+
+const std::vector<std::string>& switchable_strategies(TaskKind kind) {
+  auto of = [](TaskKind k) {
+    std::vector<std::string> out;
+    for (const auto& n : strategy_names()) {
+      const auto e = make_explorer(n, Params{});
+      if (e->supports(k) && !e->gathers(k)) out.push_back(n);
+    }
+    return out;
+  };
+  static const std::vector<std::string> reach = of(TaskKind::reach), track = of(TaskKind::track);
+  return kind == TaskKind::reach ? reach : track;
+}
+
+std::unique_ptr<Explorer> make_explorer(const std::string& name, const Params& p) {
+  p.validate();
+  if (name == "setpoint_cloud") return make_setpoint_cloud(p.cloud);
+  if (name == "pid_completion") return make_pid_completion(p.completion);
+  if (name == "pid_always") return make_pid_always(p.completion);
+  if (name == "random") return make_random(p.random);
+  if (name == "none") return make_none();
+  std::string all;
+  for (const auto& n : strategy_names()) all += (all.empty() ? "" : ", ") + n;
+  throw std::invalid_argument("no strategy '" + name + "' (" + all + ")");
+}
+
+}  // namespace alm::explore

@@ -1,0 +1,67 @@
+// alm/learn/learner.hpp — what the experiment, the viewer and the command line ask of a learner.
+//
+// A learner maps an input x (N) to an output y (M) and gives, with every prediction, a bound:
+// one standard deviation of the prediction's error per output (eq. 4.4's role), +inf where it
+// knows nothing. It learns one sample at a time, in order.
+//
+// Contract (as alm/lwpr.hpp's): the const calls may run on several threads at once; update,
+// and nothing else at the same time, needs exclusive access.
+#pragma once
+
+#include <Eigen/Core>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace alm::learn {
+
+struct Prediction {
+  Eigen::VectorXd y;     ///< (M)
+  Eigen::VectorXd conf;  ///< (M) one sigma of the prediction's error; +inf where nothing is known
+};
+
+struct Diagnostics {
+  long rejected_updates = 0;  ///< updates undone because they would have left a non-finite state
+};
+
+class Learner {
+ public:
+  virtual ~Learner() = default;
+
+  /// The learner's name as configurations spell it ("lwpr").
+  virtual std::string kind() const = 0;
+  virtual int n_in() const = 0;
+  virtual int n_out() const = 0;
+
+  /// Learns (x (N), y (M)); returns the prediction for x made just before. Throws on wrong
+  /// sizes or non-finite values, leaving the learner unchanged.
+  virtual Eigen::VectorXd update(const Eigen::VectorXd& x, const Eigen::VectorXd& y) = 0;
+  /// The prediction for x (N) with its bound.
+  virtual Prediction predict(const Eigen::VectorXd& x) const = 0;
+
+  /// How big the model has grown, per output (LWPR: receptive fields), and the unit's name.
+  virtual std::vector<int> size() const = 0;
+  /// The sum of size() over the outputs, without allocating.
+  virtual int total_size() const = 0;
+  virtual std::string size_unit() const = 0;
+  virtual Diagnostics diagnostics() const = 0;
+
+  /// Writes the model to `path` (crash-safe); `format` is "" for the learner's own format or a
+  /// name from formats(). Throws on failure.
+  virtual void save(const std::string& path, const std::string& format = "") const = 0;
+  /// The file formats save() writes, the learner's own first: {name, file extension}.
+  virtual std::vector<std::pair<std::string, std::string>> formats() const = 0;
+
+  /// An independent copy (a snapshot for another thread).
+  virtual std::unique_ptr<Learner> clone() const = 0;
+};
+
+/// The learners a configuration may name.
+const std::vector<std::string>& learner_kinds();
+
+/// Reads a model file of any learner (detected from its content). Throws std::runtime_error
+/// naming the file.
+std::unique_ptr<Learner> load(const std::string& path);
+
+}  // namespace alm::learn

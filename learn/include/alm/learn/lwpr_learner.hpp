@@ -1,0 +1,36 @@
+// alm/learn/lwpr_learner.hpp — LWPR (alm/lwpr.hpp) behind the Learner interface.
+#pragma once
+
+#include "alm/learn/learner.hpp"
+
+#include <alm/lwpr.hpp>
+
+namespace alm::learn {
+
+class LwprLearner final : public Learner {
+ public:
+  explicit LwprLearner(const lwpr::Params& params) : model_(params) {}
+  explicit LwprLearner(lwpr::Model model) : model_(std::move(model)) {}
+
+  std::string kind() const override { return "lwpr"; }
+  int n_in() const override { return model_.n_in(); }
+  int n_out() const override { return model_.n_out(); }
+  Eigen::VectorXd update(const Eigen::VectorXd& x, const Eigen::VectorXd& y) override { return model_.update(x, y); }
+  Prediction predict(const Eigen::VectorXd& x) const override;
+  std::vector<int> size() const override { return model_.num_fields(); }
+  int total_size() const override;
+  std::string size_unit() const override { return "receptive fields"; }
+  Diagnostics diagnostics() const override;
+  /// Formats: "alm" (exact, ALM's own) and "xml" (the reference library's).
+  void save(const std::string& path, const std::string& format = "") const override;
+  std::vector<std::pair<std::string, std::string>> formats() const override { return {{"alm", "alm"}, {"xml", "xml"}}; }
+  std::unique_ptr<Learner> clone() const override { return std::make_unique<LwprLearner>(model_); }
+
+  /// LWPR's own calls (fields, Jacobians, parameters).
+  const lwpr::Model& model() const { return model_; }
+
+ private:
+  lwpr::Model model_;
+};
+
+}  // namespace alm::learn

@@ -1,0 +1,248 @@
+// The strategies of alm::explore against a scripted Context: a one- or two-joint "plant" that
+// only records what was done to it, and a bound the test sets. Each test checks a strategy's
+// decisions as the thesis states them, and a case where the strategy must do otherwise.
+#include <alm/explore/explorer.hpp>
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <limits>
+#include <string>
+#include <vector>
+
+namespace {
+
+using namespace alm::explore;
+
+struct Act {
+  Eigen::VectorXd tau;
+  Mode mode;
+  int setpoint;
+  bool asked;  // the step carried the model's prediction
+};
+
+class Scripted final : public Context {
+ public:
+  Scripted(TaskKind kind, int dof) : kind_(kind), q_(Eigen::VectorXd::Zero(dof)), qd_(Eigen::VectorXd::Zero(dof)), rng_(7) {}
+
+  double conf = 0.5;     // the bound every prediction reports
+  double theta = 1.0;
+  long tight_after = -1;  // from this many actions on, every bound is 0.1
+  long learned_at = -1;   // task_learned() once this many actions were taken
+  std::vector<Act> acts;
+  std::vector<std::pair<Eigen::VectorXd, Eigen::VectorXd>> resets;
+  int checks = 0;
+
+  TaskKind task() const override { return kind_; }
+  int dof() const override { return static_cast<int>(q_.size()); }
+  Eigen::VectorXd q() const override { return q_; }
+  Eigen::VectorXd qd() const override { return qd_; }
+  Prediction predict(const Eigen::VectorXd&, const Eigen::VectorXd&, const Eigen::VectorXd&) const override {
+    Prediction p;
+    p.tau = Eigen::VectorXd::Constant(dof(), 0.25);
+    const double c = tight_after >= 0 && static_cast<long>(acts.size()) >= tight_after ? 0.1 : conf;
+    p.conf = Eigen::VectorXd::Constant(dof(), c);
+    p.finite = std::isfinite(c);
+    return p;
+  }
+  bool trusted(const Prediction& p) const override { return p.finite && (p.conf.array() < theta).all(); }
+  void act(const Eigen::VectorXd& tau, Mode mode, const Eigen::VectorXd&, const Prediction* p) override {
+    acts.push_back({tau, mode, setpoint_, p != nullptr});
+    q_.array() += 0.01;  // the plant moves a little with every action
+  }
+  void set_state(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) override {
+    q_ = q;
+    qd_ = qd;
+    resets.emplace_back(q, qd);
+  }
+  Rng& rng() override { return rng_; }
+  void begin_setpoint() override { setpoint_ = ++setpoints_; }
+  void end_setpoint() override { setpoint_ = -1; }
+  bool task_learned() override {
+    ++checks;
+    return learned_at >= 0 && static_cast<long>(acts.size()) >= learned_at;
+  }
+  std::pair<Eigen::VectorXd, Eigen::VectorXd> task_range() const override {
+    return {Eigen::VectorXd::Constant(dof(), -1.0), Eigen::VectorXd::Constant(dof(), 1.0)};
+  }
+
+  Step step() {
+    Step s;
+    s.q = q_;
+    s.qd = qd_;
+    s.qdd_desired = Eigen::VectorXd::Zero(dof());
+    s.error = Eigen::VectorXd::Constant(dof(), 0.1);
+    s.error_rate = Eigen::VectorXd::Constant(dof(), -0.2);
+    s.p = predict(s.q, s.qd, s.qdd_desired);
+    s.command = Eigen::VectorXd::Constant(dof(), 3.0);
+    return s;
+  }
+  long count(Mode m) const { return std::count_if(acts.begin(), acts.end(), [m](const Act& a) { return a.mode == m; }); }
+
+ private:
+  TaskKind kind_;
+  Eigen::VectorXd q_, qd_;
+  Rng rng_;
+  int setpoint_ = -1, setpoints_ = 0;
+};
+
+TEST(Explore, EveryStrategyHasANameAndSaysWhichTasksItSuits) {
+  const Params p;
+  for (const auto& n : strategy_names()) EXPECT_EQ(make_explorer(n, p)->name(), n);
+  EXPECT_THROW(make_explorer("lazy", p), std::invalid_argument);
+  EXPECT_EQ(switchable_strategies(TaskKind::reach), (std::vector<std::string>{"setpoint_cloud", "random", "none"}));
+  // random flails before the first trial of a track task: it cannot be switched to later
+  EXPECT_EQ(switchable_strategies(TaskKind::track), (std::vector<std::string>{"pid_completion", "pid_always", "none"}));
+  Params bad;
+  bad.cloud.spread = -1;
+  try {
+    make_explorer("setpoint_cloud", bad);
+    FAIL() << "a negative spread was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("cloud.spread"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Explore, SetpointCloudTrustsATightBoundAndExploresAroundTheLastTrustedState) {
+  Params p;
+  p.cloud.size = 20;
+  auto e = make_explorer("setpoint_cloud", p);
+  Scripted c(TaskKind::reach, 1);
+  e->begin_trial(c);
+  // trusted: the task's command, one controlled step
+  const Step first = c.step();
+  EXPECT_TRUE(e->step(c, first));
+  ASSERT_EQ(c.acts.size(), 1u);
+  EXPECT_EQ(c.acts[0].mode, Mode::controlled);
+  EXPECT_DOUBLE_EQ(c.acts[0].tau[0], 3.0);
+  // not trusted: a cloud of 20 actions, each from the setpoint (the state acted from last),
+  // spread around the model's torque there, and the plant is put back at the end
+  c.conf = 2.0;
+  EXPECT_FALSE(e->step(c, c.step()));
+  ASSERT_EQ(c.acts.size(), 21u);
+  EXPECT_EQ(c.count(Mode::exploring), 20);
+  ASSERT_EQ(c.resets.size(), 21u);
+  for (const auto& r : c.resets) EXPECT_DOUBLE_EQ(r.first[0], first.q[0]);
+  double mean = 0;
+  for (std::size_t k = 1; k < c.acts.size(); ++k) {
+    EXPECT_EQ(c.acts[k].setpoint, 1);
+    EXPECT_FALSE(c.acts[k].asked);
+    mean += c.acts[k].tau[0] / 20.0;
+  }
+  EXPECT_NEAR(mean, 0.25, 3 * p.cloud.spread / std::sqrt(20.0));
+  // three fruitless clouds, then one step on the model as it is
+  EXPECT_FALSE(e->step(c, c.step()));
+  EXPECT_FALSE(e->step(c, c.step()));
+  EXPECT_TRUE(e->step(c, c.step()));
+  EXPECT_EQ(c.count(Mode::exploring), 60);
+  EXPECT_EQ(c.count(Mode::controlled), 2);
+}
+
+TEST(Explore, AVariableCloudStopsOnceTheBoundAtTheSetpointPasses) {
+  Params p;
+  p.cloud.until_confident = true;
+  p.cloud.max = 50;
+  p.cloud.reset = false;  // driven back by PD: return_steps more actions after each
+  p.cloud.return_steps = 4;
+  auto e = make_explorer("setpoint_cloud", p);
+  Scripted c(TaskKind::reach, 1);
+  e->begin_trial(c);
+  c.conf = std::numeric_limits<double>::infinity();  // nothing known: every action is followed by a return
+  e->step(c, c.step());
+  EXPECT_EQ(c.acts.size(), 50u * 5u);
+  EXPECT_TRUE(c.resets.empty());
+  // the bound at the setpoint passes after 7 actions: the cloud stops at the next check
+  Scripted d(TaskKind::reach, 1);
+  d.conf = std::numeric_limits<double>::infinity();
+  d.tight_after = 7;
+  e->begin_trial(d);
+  e->step(d, d.step());
+  EXPECT_EQ(d.acts.size(), 10u);  // (1 action + 4 returning) twice
+}
+
+TEST(Explore, PidCompletionHandsOverToTheHighGainsAtTheFirstUntrustedStep) {
+  Params p;
+  p.completion = {100.0, 10.0};
+  auto e = make_explorer("pid_completion", p);
+  Scripted c(TaskKind::track, 2);
+  e->begin_trial(c);
+  EXPECT_TRUE(e->step(c, c.step()));
+  c.conf = 2.0;
+  EXPECT_FALSE(e->step(c, c.step()));
+  c.conf = 0.1;  // the bound is tight again: the completion goes on to the end of the trial
+  EXPECT_FALSE(e->step(c, c.step()));
+  ASSERT_EQ(c.acts.size(), 3u);
+  EXPECT_EQ(c.acts[0].mode, Mode::controlled);
+  EXPECT_DOUBLE_EQ(c.acts[0].tau[1], 3.0);
+  for (int k : {1, 2}) {
+    EXPECT_EQ(c.acts[k].mode, Mode::exploring);
+    EXPECT_DOUBLE_EQ(c.acts[k].tau[0], 100.0 * 0.1 + 10.0 * -0.2);  // kp e + kd de/dt
+    EXPECT_EQ(c.acts[k].setpoint, 1);
+  }
+  e->end_trial(c, "continue");
+  e->begin_trial(c);  // a new trial trusts the model again
+  EXPECT_TRUE(e->step(c, c.step()));
+  EXPECT_EQ(c.acts.back().setpoint, -1);
+}
+
+TEST(Explore, PidAlwaysNeverTrustsTheModel) {
+  auto e = make_explorer("pid_always", Params{});
+  Scripted c(TaskKind::track, 2);
+  c.conf = 1e-9;
+  e->begin_trial(c);
+  for (int k = 0; k < 5; ++k) EXPECT_FALSE(e->step(c, c.step()));
+  EXPECT_EQ(c.count(Mode::exploring), 5);
+  EXPECT_DOUBLE_EQ(c.acts.back().tau[0], 100.0 * 0.1 + 10.0 * -0.2);
+}
+
+TEST(Explore, NoneAlwaysTrustsAndGivesUp) {
+  auto e = make_explorer("none", Params{});
+  Scripted c(TaskKind::reach, 1);
+  c.conf = std::numeric_limits<double>::infinity();
+  for (int k = 0; k < 5; ++k) EXPECT_TRUE(e->step(c, c.step()));
+  EXPECT_EQ(c.count(Mode::controlled), 5);
+  EXPECT_TRUE(e->gives_up());
+  EXPECT_FALSE(make_explorer("setpoint_cloud", Params{})->gives_up());
+}
+
+TEST(Explore, RandomInterleavesOnReachTasksAndRetrainsWhereItFailed) {
+  Params p;
+  p.random.every = 3;
+  p.random.retrain_points = 10;
+  auto e = make_explorer("random", p);
+  Scripted c(TaskKind::reach, 1);
+  EXPECT_FALSE(e->gathers(TaskKind::reach));
+  EXPECT_FALSE(e->gather(c).has_value());
+  e->begin_trial(c);
+  std::string pattern;
+  for (int k = 0; k < 8; ++k) pattern += e->step(c, c.step()) ? 'c' : 'x';
+  EXPECT_EQ(pattern, "cccxcccx");  // the bound is never looked at
+  e->end_trial(c, "goal");
+  EXPECT_EQ(c.acts.size(), 8u);
+  e->end_trial(c, "stuck");
+  EXPECT_EQ(c.acts.size(), 18u);
+  EXPECT_EQ(c.resets.size(), 10u);
+}
+
+TEST(Explore, RandomFlailsOnTrackTasksUntilTheTaskIsLearned) {
+  Params p;
+  p.random.flail_budget = 1000;
+  p.random.eval_every = 100;
+  p.random.flail_steps = 50;
+  auto e = make_explorer("random", p);
+  Scripted c(TaskKind::track, 2);
+  c.learned_at = 350;
+  const auto g = e->gather(c);
+  ASSERT_TRUE(g.has_value());
+  EXPECT_TRUE(g->learned);
+  EXPECT_EQ(g->samples, 400);  // checked every 100 samples: the first check after 350
+  EXPECT_EQ(c.checks, 4);
+  Scripted never(TaskKind::track, 2);
+  const auto budget = e->gather(never);
+  EXPECT_FALSE(budget->learned);
+  EXPECT_EQ(budget->samples, 1000);
+  EXPECT_EQ(never.checks, 10);
+  for (const auto& a : never.acts) EXPECT_EQ(a.mode, Mode::exploring);
+}
+
+}  // namespace
