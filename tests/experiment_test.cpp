@@ -354,6 +354,35 @@ TEST_F(Experiment, AStrategyMustSuitItsTask) {
   EXPECT_NE(alm::io::read_file(path("later/INCOMPLETE")).find("failed: "), std::string::npos);
 }
 
+// Issue 11, item 3: the arm task takes an arm with any number of joints; a model whose motors
+// do not match the waypoints, or a start posture of the wrong size, is one message naming both.
+TEST_F(Experiment, AThreeLinkArmLearnsItsMovementOnTheSameKeys) {
+  RunOptions o;
+  o.out_dir = path("arm3");
+  const auto r = run(Config::load(kConfigs + "/arm3.toml"), o);
+  EXPECT_TRUE(r.summary["reached_goal"].get<bool>());
+  EXPECT_EQ(r.summary["n_rfs"].size(), 3u);
+  EXPECT_LT(r.summary["nmse_task"].back().get<double>(), 0.01);
+  const std::string steps = alm::io::read_file(path("arm3/steps.csv"));
+  EXPECT_EQ(steps.rfind("step,trial,time,q0,q1,q2,qd0,", 0), 0u) << steps.substr(0, 80);
+
+  // the two-link model with three-angle waypoints
+  std::string m = config_error([&] { make_plant(Config::load(kConfigs + "/arm3.toml", {"plant.model=../models/arm2.xml"})); });
+  EXPECT_NE(m.find("key 'plant.model'"), std::string::npos) << m;
+  EXPECT_NE(m.find("has 2 motors; arm.waypoints (" + kConfigs + "/arm3.toml:21) have 3 angles"), std::string::npos) << m;
+  // and with a start posture of the model's size, which used to be the message
+  m = config_error([&] { make_plant(Config::load(kConfigs + "/arm3.toml", {"plant.model=../models/arm2.xml", "plant.q0=[0.0, 0.0, 0.0]"})); });
+  EXPECT_NE(m.find("has 2 motors"), std::string::npos) << m;
+  m = config_error([&] { Config::load(kConfigs + "/arm3.toml", {"plant.q0=[0.0, 0.0]"}); });
+  EXPECT_NE(m.find("key 'plant.q0' has 2 angles; arm.waypoints"), std::string::npos) << m;
+  m = config_error([&] { Config::load(kConfigs + "/arm3.toml", {"lwpr.norm_in=[1, 1, 4, 4, 20, 20]"}); });
+  EXPECT_NE(m.find("lwpr.norm_in"), std::string::npos) << m;
+  m = config_error([&] { Config::load(kConfigs + "/arm2.toml", {"arm.waypoints=[[0.0, 0.0], [1.0, 1.0, 1.0]]"}); });
+  EXPECT_NE(m.find("waypoint 2 has 3 angles, the first 2"), std::string::npos) << m;
+  m = config_error([&] { make_plant(Config::load(kConfigs + "/arm3.toml", {"plant.engine=ode"})); });
+  EXPECT_NE(m.find("'ode' is the two-link arm"), std::string::npos) << m;
+}
+
 // pid_always tracks every step with the high gains: no step is controlled by the model, and
 // it learns the movement as pid_completion does.
 TEST_F(Experiment, PidAlwaysNeverTrustsTheModel) {

@@ -91,6 +91,78 @@ TEST(Arm2, InverseDynamicsMatchesTheClosedForm) {
   EXPECT_LT(mj0.inverse_dynamics(Eigen::Vector2d(0.3, 0.2), Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero()).norm(), 1e-12);
 }
 
+// Planar recursive Newton-Euler (Featherstone's RNEA in the plane) for a chain of links in the
+// x-z plane with hinges about -y: link i is l[i] long, of mass m[i], centre of mass r[i] along it
+// and inertia I[i] about that centre; angles are relative, gravity g along -z. Gravity enters as
+// an upward acceleration of the base. An oracle independent of MuJoCo for models/arm3.xml
+// (whose joints' armature adds armature * qdd to each torque).
+Eigen::VectorXd planar_rnea(const std::vector<double>& l, const std::vector<double>& m, const std::vector<double>& r,
+                            const std::vector<double>& I, double g, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                            const Eigen::VectorXd& qdd) {
+  const std::size_t n = l.size();
+  auto cross = [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return a[0] * b[1] - a[1] * b[0]; };  // about -y
+  std::vector<Eigen::Vector2d> p(n + 1), c(n), ac(n);  // joint positions, centres, centre accelerations
+  std::vector<double> alpha(n);
+  double phi = 0, omega = 0, al = 0;
+  Eigen::Vector2d a_joint(0.0, g);  // the base accelerates upwards: gravity
+  p[0].setZero();
+  for (std::size_t i = 0; i < n; ++i) {
+    phi += q[static_cast<Eigen::Index>(i)];
+    omega += qd[static_cast<Eigen::Index>(i)];
+    al += qdd[static_cast<Eigen::Index>(i)];
+    const Eigen::Vector2d u(std::cos(phi), std::sin(phi)), perp(-std::sin(phi), std::cos(phi));
+    const Eigen::Vector2d du = al * perp - omega * omega * u;  // second derivative of u
+    c[i] = p[i] + r[i] * u;
+    p[i + 1] = p[i] + l[i] * u;
+    ac[i] = a_joint + r[i] * du;
+    a_joint += l[i] * du;
+    alpha[i] = al;
+  }
+  Eigen::VectorXd tau(static_cast<Eigen::Index>(n));
+  Eigen::Vector2d f_next = Eigen::Vector2d::Zero();  // force link i exerts on link i + 1
+  double n_next = 0;
+  for (std::size_t k = n; k-- > 0;) {
+    const Eigen::Vector2d f = m[k] * ac[k] + f_next;  // Newton: force of link k - 1 on link k
+    // Euler about the centre: n_k - n_{k+1} + (p_k - c_k) x f_k - (p_{k+1} - c_k) x f_{k+1} = I alpha
+    const double nk = I[k] * alpha[k] + n_next - cross(p[k] - c[k], f) + cross(p[k + 1] - c[k], f_next);
+    tau[static_cast<Eigen::Index>(k)] = nk;
+    f_next = f;
+    n_next = nk;
+  }
+  return tau;
+}
+
+TEST(Arm3, InverseDynamicsMatchesPlanarNewtonEuler) {
+  MujocoParams p;
+  p.model = std::string(ALM_MODELS_DIR) + "/arm3.xml";
+  MujocoPlant mj(p);
+  ASSERT_EQ(mj.dof(), 3);
+  EXPECT_FALSE(mj.two_link_params().has_value());
+  constexpr double kArmature = 0.02;  // kg m^2, every joint
+  const std::vector<double> l{0.4, 0.35, 0.25}, m{1.5, 1.0, 0.5}, r{0.2, 0.175, 0.125};
+  std::vector<double> I;
+  for (std::size_t i = 0; i < 3; ++i) I.push_back(m[i] * l[i] * l[i] / 12);
+  std::mt19937_64 g(3);
+  std::uniform_real_distribution<double> angle(-M_PI, M_PI), rate(-10, 10), acc(-50, 50);
+  double worst = 0;
+  for (int t = 0; t < 1000; ++t) {
+    const Eigen::Vector3d q(angle(g), angle(g), angle(g)), qd(rate(g), rate(g), rate(g)), qdd(acc(g), acc(g), acc(g));
+    const Eigen::VectorXd oracle = planar_rnea(l, m, r, I, 9.81, q, qd, qdd) + kArmature * qdd;
+    worst = std::max(worst, (mj.inverse_dynamics(q, qd, qdd) - oracle).cwiseAbs().maxCoeff());
+  }
+  std::printf("arm3: mj_inverse vs planar Newton-Euler: worst %.2e N m over 1000 states\n", worst);
+  EXPECT_LE(worst, 1e-9);
+  // the oracle is not vacuous: the two-link arm's closed form is the same computation
+  const TwoLinkArm two(ArmParams{});
+  const Eigen::Vector2d q2(0.3, -1.1), qd2(2.0, -3.0), qdd2(5.0, 7.0);
+  const std::vector<double> l2{0.5, 0.5}, m2{1, 1}, r2{0.25, 0.25}, I2{1.0 / 48, 1.0 / 48};
+  EXPECT_LT((planar_rnea(l2, m2, r2, I2, 9.81, q2, qd2, qdd2) - two.inverse_dynamics(q2, qd2, qdd2)).norm(), 1e-12);
+  // and a wrong mass is seen
+  const std::vector<double> heavier{1.5, 1.0, 0.6};
+  const Eigen::Vector3d q(0.1, 0.2, 0.3), z = Eigen::Vector3d::Zero();
+  EXPECT_GT((mj.inverse_dynamics(q, z, z) - planar_rnea(l, heavier, r, I, 9.81, q, z, z)).norm(), 0.05);
+}
+
 // Issue 3, item 1: the same torque sequence for 1 s. MuJoCo's integrators are the closed form's
 // integrated the same way (RK4; semi-implicit Euler), so they agree to rounding. Against the
 // exact solution of the same zero-order-hold input, the error falls as dt^4 for RK4 and as dt

@@ -15,10 +15,15 @@
 
 namespace alm::experiment {
 
+std::vector<control::TrajectoryPoint> arm_movement(const Config& c) {
+  const ArmTaskParams t = arm_task_params(c);
+  return control::min_jerk(t.waypoints, t.durations, c.number("dt"));
+}
+
 void run_arm(Session& s) {
   const ArmTaskParams t = arm_task_params(s.config);
   const RunParams& run = s.params;
-  s.set_movement(control::min_jerk(t.waypoints, t.durations, s.dt), t.nmse_threshold);
+  s.set_movement(arm_movement(s.config), t.nmse_threshold);
   const auto& traj = s.movement();
   const int n = s.plant->dof();
   const Eigen::VectorXd none;

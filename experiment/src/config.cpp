@@ -374,8 +374,34 @@ void Config::set(const std::string& assignment) {
 
 void Config::validate_all() const {
   // The learner's parameters must make a valid model for the task's dimensions.
+  // The arm has as many joints as its waypoints have angles (the plant is checked against
+  // them when it is built); the particle has one.
   const std::string task = std::get<std::string>(entry("task").value);
-  const int n_in = task == "arm" ? 6 : 3, n_out = task == "arm" ? 2 : 1;
+  const auto& wp = std::get<NumberTable>(entry("arm.waypoints").value);
+  const auto& du = std::get<NumberList>(entry("arm.durations").value);
+  if (task == "arm") {
+    if (wp.size() < 2) throw ConfigError(entry("arm.waypoints").origin + ": key 'arm.waypoints' needs at least two waypoints");
+    if (wp[0].empty()) throw ConfigError(entry("arm.waypoints").origin + ": key 'arm.waypoints': a waypoint has no angles");
+    for (std::size_t k = 1; k < wp.size(); ++k) {
+      if (wp[k].size() != wp[0].size()) {
+        throw ConfigError(entry("arm.waypoints").origin + ": key 'arm.waypoints': waypoint " + std::to_string(k + 1) + " has " +
+                          std::to_string(wp[k].size()) + " angles, the first " + std::to_string(wp[0].size()) + " (one per joint)");
+      }
+    }
+    if (du.size() != wp.size() - 1) {
+      throw ConfigError(entry("arm.durations").origin + ": key 'arm.durations' needs one duration per segment (" +
+                        std::to_string(wp.size() - 1) + " for " + std::to_string(wp.size()) + " waypoints, got " + std::to_string(du.size()) + ")");
+    }
+    for (double d : du)
+      if (!(d > 0)) throw ConfigError(entry("arm.durations").origin + ": key 'arm.durations' must be positive");
+    const auto& q0 = std::get<NumberList>(entry("plant.q0").value);
+    if (!q0.empty() && q0.size() != wp[0].size()) {
+      throw ConfigError(entry("plant.q0").origin + ": key 'plant.q0' has " + std::to_string(q0.size()) + " angles; arm.waypoints (" +
+                        entry("arm.waypoints").origin + ") have " + std::to_string(wp[0].size()) + " (one per joint)");
+    }
+  }
+  const int dof = task == "arm" ? static_cast<int>(wp[0].size()) : 1;
+  const int n_in = 3 * dof, n_out = dof;
   lwpr::Params p(n_in, n_out);
   p.conf_rate = kExperimentConfRate;
   for (const auto& [k, v] : lwpr_) {
@@ -392,16 +418,6 @@ void Config::validate_all() const {
     for (const auto& [k, o] : lwpr_origin_)
       if (std::string(e.what()).find("'" + k + "'") != std::string::npos) origin = o;
     throw ConfigError(origin + ": " + e.what());
-  }
-  const auto& wp = std::get<NumberTable>(entry("arm.waypoints").value);
-  const auto& du = std::get<NumberList>(entry("arm.durations").value);
-  if (task == "arm") {
-    if (wp.size() < 2) throw ConfigError(entry("arm.waypoints").origin + ": key 'arm.waypoints' needs at least two waypoints");
-    for (const auto& w : wp)
-      if (w.size() != 2) throw ConfigError(entry("arm.waypoints").origin + ": key 'arm.waypoints': every waypoint has two angles");
-    if (du.size() != wp.size() - 1) throw ConfigError(entry("arm.durations").origin + ": key 'arm.durations' needs one duration per segment");
-    for (double d : du)
-      if (!(d > 0)) throw ConfigError(entry("arm.durations").origin + ": key 'arm.durations' must be positive");
   }
 }
 

@@ -57,14 +57,9 @@ std::unique_ptr<sim::Plant> make_plant(const Config& c) {
     }
   }
   if (task != "arm") wrong("'" + engine + "' is a plant of task = \"arm\"");
-  sim::ArmParams arm;
-  arm.gravity = c.number("plant.gravity");
-  arm.max_torque = Eigen::Vector2d::Constant(c.number("plant.max_force"));
+  // The arm has as many joints as the waypoints have angles (Config checked they agree).
+  const auto joints = static_cast<int>(c.table("arm.waypoints").front().size());
   const auto& q0 = c.numbers("plant.q0");
-  if (!q0.empty()) {
-    if (q0.size() != 2) throw ConfigError(c.origin("plant.q0") + ": key 'plant.q0' needs two angles");
-    arm.q0 = Eigen::Vector2d(q0[0], q0[1]);
-  }
   const std::string integ = c.text("plant.integrator");
   if (engine == "mujoco") {
     sim::MujocoParams mp;
@@ -73,18 +68,40 @@ std::unique_ptr<sim::Plant> make_plant(const Config& c) {
       if (integ != "euler" && integ != "rk4") throw ConfigError(c.origin("plant.integrator") + ": key 'plant.integrator': MuJoCo offers model, euler or rk4");
       mp.integrator = integ;
     }
-    if (c.origin("plant.gravity") != "default") mp.gravity = arm.gravity;
+    if (c.origin("plant.gravity") != "default") mp.gravity = c.number("plant.gravity");
     if (std::isfinite(c.number("plant.max_force"))) mp.max_torque = c.number("plant.max_force");
-    if (!q0.empty()) mp.q0 = Eigen::VectorXd(arm.q0);
-    else mp.q0 = Eigen::VectorXd(sim::ArmParams{}.q0);
+    auto motors_differ = [&](int motors) {
+      return ConfigError(c.origin("plant.model") + ": key 'plant.model': " + mp.model + " has " + std::to_string(motors) +
+                         " motors; arm.waypoints (" + c.origin("arm.waypoints") + ") have " + std::to_string(joints) + " angles (one per joint)");
+    };
+    if (!q0.empty()) mp.q0 = Eigen::Map<const Eigen::VectorXd>(q0.data(), static_cast<Eigen::Index>(q0.size()));
+    std::unique_ptr<sim::MujocoPlant> p;
     try {
-      auto p = std::make_unique<sim::MujocoPlant>(mp);
-      if (p->dof() != 2) throw ConfigError(c.origin("plant.model") + ": key 'plant.model': the arm task needs a model with two motors");
-      return p;
+      p = std::make_unique<sim::MujocoPlant>(mp);
     } catch (const sim::Error& e) {
+      if (mp.q0) {  // a model whose motors do not match the waypoints is the likelier cause: say so
+        mp.q0.reset();
+        std::unique_ptr<sim::MujocoPlant> bare;
+        try {
+          bare = std::make_unique<sim::MujocoPlant>(mp);
+        } catch (const sim::Error&) {
+        }
+        if (bare && bare->dof() != joints) throw motors_differ(bare->dof());
+      }
       throw ConfigError(c.origin("plant.model") + ": key 'plant.model': " + e.what());
     }
+    if (p->dof() != joints) throw motors_differ(p->dof());
+    return p;
   }
+  // the closed-form and ODE arms are the thesis's two-link arm
+  if (joints != 2) {
+    wrong("'" + engine + "' is the two-link arm; arm.waypoints (" + c.origin("arm.waypoints") + ") have " + std::to_string(joints) +
+          " angles (an arm with other joints: engine = \"mujoco\" with its MJCF model)");
+  }
+  sim::ArmParams arm;
+  arm.gravity = c.number("plant.gravity");
+  arm.max_torque = Eigen::Vector2d::Constant(c.number("plant.max_force"));
+  if (!q0.empty()) arm.q0 = Eigen::Vector2d(q0[0], q0[1]);
   if (engine == "ode") return std::make_unique<sim::OdeArm>(arm);
   sim::Integrator i = sim::Integrator::rk4;
   if (integ == "euler") i = sim::Integrator::euler;

@@ -299,11 +299,13 @@ void draw_arm(Shared& s, Scene& sc, float w, float h) {
 
   begin_panel("Explored space", 1, w, h);
   {
-    Plot p("visited joint angles by mode", "q1 (rad)", "q2 (rad)", Range{-M_PI, M_PI}, Range{-M_PI, M_PI});
+    // the first two joints' angles (one joint: its angle and velocity)
+    const bool two = sc.truth->dof() >= 2;
+    Plot p("visited joint states by mode", "q1 (rad)", two ? "q2 (rad)" : "q1dot (rad/s)", Range{-M_PI, M_PI}, two ? Range{-M_PI, M_PI} : Range{-10, 10});
     std::vector<double> dx, dz;
-    for (const auto& t : sc.movement) dx.push_back(t.q[0]), dz.push_back(t.q[1]);
+    for (const auto& t : sc.movement) dx.push_back(t.q[0]), dz.push_back(two ? t.q[1] : t.qd[0]);
     const std::size_t stride = std::max<std::size_t>(1, n / 6000);
-    for (std::size_t i = 0; i < n; i += stride) p.point(s.q[i * d], s.q[i * d + 1], mode_colour(s.mode[i]), 1.8f);
+    for (std::size_t i = 0; i < n; i += stride) p.point(s.q[i * d], two ? s.q[i * d + 1] : s.qd[i * d], mode_colour(s.mode[i]), 1.8f);
     p.line(dx, dz, IM_COL32(20, 20, 20, 255), 2);
     p.legend("desired movement", IM_COL32(20, 20, 20, 255));
     mode_legend(p);
@@ -311,13 +313,16 @@ void draw_arm(Shared& s, Scene& sc, float w, float h) {
   ImGui::End();
 
   begin_panel("Torques along the movement", 2, w, h);
-  for (int j = 0; j < 2; ++j) {
+  const int shown = std::min(sc.truth->dof(), 4);  // the first four joints
+  const std::size_t every = std::max<std::size_t>(1, sc.movement.size() / 400);  // about 400 points a curve
+  for (int j = 0; j < shown; ++j) {
     std::vector<double> ts, truth, y, lo, hi;
-    for (const auto& t : sc.movement) {
+    for (std::size_t k = 0; k < sc.movement.size(); k += every) {
+      const auto& t = sc.movement[k];
       ts.push_back(t.t);
       truth.push_back(sc.truth->inverse_dynamics(t.q, t.qd, t.qdd)[j]);
       if (s.model) {
-        Eigen::VectorXd x(6);
+        Eigen::VectorXd x(3 * t.q.size());
         x << t.q, t.qd, t.qdd;
         const auto pr = s.model->predict(x);
         const bool finite = std::isfinite(pr.conf[j]);
@@ -328,7 +333,7 @@ void draw_arm(Shared& s, Scene& sc, float w, float h) {
     }
     char title[96];
     std::snprintf(title, sizeof title, "joint %d: learned tau +- sigma and the true tau on the desired movement", j + 1);
-    Plot p(title, "t (s)", "tau (N m)", Range::of(ts, 0), Range::of(truth, 0.4), ImGui::GetContentRegionAvail().y / (2 - j) - 4);
+    Plot p(title, "t (s)", "tau (N m)", Range::of(ts, 0), Range::of(truth, 0.4), ImGui::GetContentRegionAvail().y / static_cast<float>(shown - j) - 4);
     if (s.model) {
       p.band(ts, lo, hi, IM_COL32(230, 90, 30, 70));
       p.line(ts, y, kControlled);
@@ -466,9 +471,7 @@ int view(const ViewOptions& o) {
   if (!scene.particle) {
     if (auto* mj = dynamic_cast<const sim::MujocoPlant*>(scene.truth.get()))
       if (auto p = mj->two_link_params()) scene.arm = *p;
-    std::vector<Eigen::VectorXd> w;
-    for (const auto& p : o.config.table("arm.waypoints")) w.push_back(Eigen::Map<const Eigen::VectorXd>(p.data(), static_cast<Eigen::Index>(p.size())));
-    scene.movement = control::min_jerk(w, o.config.numbers("arm.durations"), 0.01);
+    scene.movement = experiment::arm_movement(o.config);
   }
 
   if (!glfwInit()) {
@@ -599,8 +602,8 @@ int view(const ViewOptions& o) {
     if (scene.mujoco && (!shot || take)) {
       std::lock_guard lock(s.m);
       const std::size_t n = s.time.size();
-      std::vector<double> q = n ? std::vector<double>(s.q.end() - s.dof, s.q.end()) : std::vector<double>(2, 0.0);
-      if (!n && !scene.movement.empty()) q = {scene.movement.front().q[0], scene.movement.front().q[1]};
+      std::vector<double> q = n ? std::vector<double>(s.q.end() - s.dof, s.q.end()) : std::vector<double>(static_cast<std::size_t>(scene.truth->dof()), 0.0);
+      if (!n && !scene.movement.empty()) q.assign(scene.movement.front().q.data(), scene.movement.front().q.data() + scene.movement.front().q.size());
       const int title = 42;  // the panel's title bar and caption, in pixels
       scene.mujoco->render(q.data(), static_cast<int>(q.size()), 0, h / 2, w / 2, h / 2 - title);
     }

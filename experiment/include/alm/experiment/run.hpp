@@ -12,6 +12,7 @@
 
 #include "alm/experiment/config.hpp"
 
+#include <alm/control/min_jerk.hpp>
 #include <alm/explore/explorer.hpp>
 #include <alm/learn/learner.hpp>
 #include <alm/sim/plant.hpp>
@@ -63,6 +64,9 @@ struct RunResult {
 
 /// The kind of task a configuration describes: the particle reaches a goal, the arm tracks.
 explore::TaskKind task_kind(const Config& config);
+
+/// The arm's movement (arm.waypoints, arm.durations) sampled at every control step (dt).
+std::vector<control::TrajectoryPoint> arm_movement(const Config& config);
 
 /// The plant a configuration describes (plant.engine); throws ConfigError naming the key.
 std::unique_ptr<sim::Plant> make_plant(const Config& config);
