@@ -165,6 +165,8 @@ int run_sweep(const SweepCommand& o) {
     std::fprintf(stderr, "interrupted: the sweep's table was not written\n");
     return 130;
   }
+  std::fprintf(stderr, "sweep: scoring every model on the states all runs of its seed visited (nmse_pooled)\n");
+  experiment::add_pooled_nmse(plan, summaries);
   const auto table = experiment::tabulate(plan, summaries);
   io::write_atomically(out + "/table.csv", table.csv());
   io::write_atomically(out + "/table.md", table.markdown());

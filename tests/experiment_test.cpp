@@ -300,10 +300,20 @@ TEST_F(Experiment, ArmActiveExplorationNeedsFewerSamplesThanFlailing) {
     const auto ra = run(Config::load(kConfigs + "/arm2.toml", {"seed=" + std::to_string(seed)}), a);
     ASSERT_TRUE(ra.summary["reached_goal"].get<bool>()) << seed;
     const long needed = ra.summary["samples_to_threshold"].get<long>();
-    // the learning curve on the task ends where the threshold was met
-    ASSERT_FALSE(ra.summary["task_curve"].empty());
-    EXPECT_EQ(ra.summary["task_curve"].back()[0].get<long>(), needed);
-    EXPECT_LT(ra.summary["task_curve"].back()[1].get<double>(), 0.01);
+    // the learning curve on the task, checked every arm.eval_every samples within the trials
+    // too, first falls below the threshold at samples_to_threshold
+    const auto& curve = ra.summary["task_curve"];
+    ASSERT_FALSE(curve.empty());
+    long first_below = -1;
+    for (const auto& point : curve) {
+      if (point[1].get<double>() < 0.01) {
+        first_below = point[0].get<long>();
+        break;
+      }
+    }
+    EXPECT_EQ(first_below, needed);
+    EXPECT_EQ((needed - 100) % 500, 0) << needed;  // after the initial cloud, a check every 500 samples
+    EXPECT_LT(curve.back()[1].get<double>(), 0.01);
     RunOptions b;
     b.out_dir = path("arm_random" + std::to_string(seed));
     const auto rb = run(Config::load(kConfigs + "/arm2-random.toml",
@@ -391,6 +401,10 @@ TEST_F(Experiment, PidAlwaysNeverTrustsTheModel) {
   const auto r = run(Config::load(kConfigs + "/arm2.toml", {"strategy=pid_always"}), o);
   EXPECT_EQ(r.summary["samples_controlled"].get<long>(), 0);
   EXPECT_EQ(r.summary["trusted_steps"].get<long>(), 0);
+  EXPECT_EQ(r.summary["samples_high_gain"].get<long>(), r.summary["samples_exploration"].get<long>());
+  ASSERT_EQ(r.summary["peak_torque"].size(), 2u);
+  EXPECT_GT(r.summary["peak_torque"][0].get<double>(), 1.0);
+  EXPECT_LE(r.summary["peak_torque"][0].get<double>(), 20.0);  // plant.max_force
   EXPECT_GT(r.summary["samples_exploration"].get<long>(), 2000);
   EXPECT_TRUE(r.summary["reached_goal"].get<bool>());
   const std::string trials = alm::io::read_file(path("always/trials.csv"));

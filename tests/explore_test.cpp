@@ -19,6 +19,7 @@ struct Act {
   Mode mode;
   int setpoint;
   bool asked;  // the step carried the model's prediction
+  bool high_gain;
 };
 
 class Scripted final : public Context {
@@ -46,8 +47,8 @@ class Scripted final : public Context {
     return p;
   }
   bool trusted(const Prediction& p) const override { return p.finite && (p.conf.array() < theta).all(); }
-  void act(const Eigen::VectorXd& tau, Mode mode, const Eigen::VectorXd&, const Prediction* p) override {
-    acts.push_back({tau, mode, setpoint_, p != nullptr});
+  void act(const Eigen::VectorXd& tau, Mode mode, const Eigen::VectorXd&, const Prediction* p, Gains gains) override {
+    acts.push_back({tau, mode, setpoint_, p != nullptr, gains == Gains::high});
     q_.array() += 0.01;  // the plant moves a little with every action
   }
   void set_state(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) override {
@@ -136,6 +137,7 @@ TEST(Explore, SetpointCloudTrustsATightBoundAndExploresAroundTheLastTrustedState
   EXPECT_TRUE(e->step(c, c.step()));
   EXPECT_EQ(c.count(Mode::exploring), 60);
   EXPECT_EQ(c.count(Mode::controlled), 2);
+  for (const auto& a : c.acts) EXPECT_FALSE(a.high_gain);  // random actions, not stiff control
 }
 
 TEST(Explore, AVariableCloudStopsOnceTheBoundAtTheSetpointPasses) {
@@ -178,7 +180,9 @@ TEST(Explore, PidCompletionHandsOverToTheHighGainsAtTheFirstUntrustedStep) {
     EXPECT_EQ(c.acts[k].mode, Mode::exploring);
     EXPECT_DOUBLE_EQ(c.acts[k].tau[0], 100.0 * 0.1 + 10.0 * -0.2);  // kp e + kd de/dt
     EXPECT_EQ(c.acts[k].setpoint, 1);
+    EXPECT_TRUE(c.acts[k].high_gain);
   }
+  EXPECT_FALSE(c.acts[0].high_gain);
   e->end_trial(c, "continue");
   e->begin_trial(c);  // a new trial trusts the model again
   EXPECT_TRUE(e->step(c, c.step()));
@@ -192,6 +196,7 @@ TEST(Explore, PidAlwaysNeverTrustsTheModel) {
   e->begin_trial(c);
   for (int k = 0; k < 5; ++k) EXPECT_FALSE(e->step(c, c.step()));
   EXPECT_EQ(c.count(Mode::exploring), 5);
+  for (const auto& a : c.acts) EXPECT_TRUE(a.high_gain);
   EXPECT_DOUBLE_EQ(c.acts.back().tau[0], 100.0 * 0.1 + 10.0 * -0.2);
 }
 
@@ -242,7 +247,10 @@ TEST(Explore, RandomFlailsOnTrackTasksUntilTheTaskIsLearned) {
   EXPECT_FALSE(budget->learned);
   EXPECT_EQ(budget->samples, 1000);
   EXPECT_EQ(never.checks, 10);
-  for (const auto& a : never.acts) EXPECT_EQ(a.mode, Mode::exploring);
+  for (const auto& a : never.acts) {
+    EXPECT_EQ(a.mode, Mode::exploring);
+    EXPECT_TRUE(a.high_gain);
+  }
 }
 
 }  // namespace

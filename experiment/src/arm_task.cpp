@@ -5,7 +5,8 @@
 // inverse dynamics) is below arm.nmse_threshold, or max_trials. At every step the strategy
 // (alm::explore: pid_completion, pid_always, random, none) applies the composite command or
 // explores; a strategy that gathers data before the trials (random flailing) is followed by a
-// single trial of tracking.
+// single trial of tracking. The model's nMSE on the movement is checked every arm.eval_every
+// samples (scoring only: what the run does is the same without it) and at the end of every trial.
 #include "session.hpp"
 
 #include <alm/control/min_jerk.hpp>
@@ -35,7 +36,7 @@ void run_arm(Session& s) {
   for (long k = 0; k < run.initial_cloud; ++k) {
     Eigen::VectorXd u(n);
     for (int i = 0; i < n; ++i) u[i] = s.random.normal(0.0, run.initial_std);
-    s.act(u, Mode::initial, none, nullptr);
+    s.act(u, Mode::initial, none, nullptr, Gains::low);
   }
 
   int first = 1, last = run.max_trials;
@@ -73,6 +74,9 @@ void run_arm(Session& s) {
       explorer.step(s, step);
       const double err = (s.plant->q() - traj[k + 1].q).norm();
       sq += err * err;
+      // Scoring only, as often as the flailing baseline is scored: samples_to_threshold counts
+      // the samples up to the first check below the threshold, not up to the end of its trial.
+      if ((k + 1) % static_cast<std::size_t>(t.eval_every) == 0 && k + 2 < traj.size()) s.task_learned();
     }
     rec.tracking_rmse = std::sqrt(sq / static_cast<double>(traj.size() - 1));
     rec.reached = s.task_learned();

@@ -136,7 +136,7 @@ const std::vector<Schema>& schema() {
       {"arm.nmse_threshold", Type::number, 0.05, "stop once the model's nMSE on the movement is below this", positive},
       {"arm.flail_steps", Type::integer, std::int64_t{500}, "random flailing: steps per random target", positive},
       {"arm.flail_budget", Type::integer, std::int64_t{60000}, "random flailing: most samples", positive},
-      {"arm.eval_every", Type::integer, std::int64_t{500}, "random flailing: samples between two nMSE checks", positive},
+      {"arm.eval_every", Type::integer, std::int64_t{500}, "samples between two checks of the nMSE on the movement (flailing, and within every trial)", positive},
 
       {"output.model_format", Type::text, std::string("alm"), "final model file: alm or xml", one_of({"alm", "xml"})},
   };

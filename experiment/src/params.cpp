@@ -41,6 +41,7 @@ ArmTaskParams arm_task_params(const Config& c) {
   p.kp = c.number("arm.kp");
   p.kd = c.number("arm.kd");
   p.nmse_threshold = c.number("arm.nmse_threshold");
+  p.eval_every = c.integer("arm.eval_every");
   return p;
 }
 

@@ -46,6 +46,7 @@ struct ArmTaskParams {
   std::vector<double> durations;           ///< minimum-jerk segment durations, s
   double kp = 10, kd = 1;                  ///< the composite controller's low gains
   double nmse_threshold = 0.05;            ///< the task is learned below this nMSE on the movement
+  long eval_every = 500;                   ///< samples between two checks of the nMSE within a trial
 };
 
 RunParams run_params(const Config& c);

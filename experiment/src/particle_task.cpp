@@ -64,7 +64,7 @@ void run_particle(Session& s) {
     const long before[3] = {s.samples(Mode::initial), s.samples(Mode::controlled), s.samples(Mode::exploring)};
     const int setpoints_before = s.setpoints;
     if (trial == 1) {
-      for (long k = 0; k < run.initial_cloud; ++k) s.act(one(s.random.normal(0.0, run.initial_std)), Mode::initial, none, nullptr);
+      for (long k = 0; k < run.initial_cloud; ++k) s.act(one(s.random.normal(0.0, run.initial_std)), Mode::initial, none, nullptr, Gains::low);
     }
     double t_task = 0.0;  // time spent on the way to the goal (exploration does not count)
     const long trial_start = s.samples_total();

@@ -35,6 +35,11 @@ nlohmann::ordered_json summary_of(Session& s, double wall_seconds) {
   j["samples_controlled"] = s.samples(Mode::controlled);
   j["samples_exploration"] = s.samples(Mode::exploring);
   j["setpoints"] = s.setpoints;
+  // the thesis's case for active exploration is compliance: high gains only where the model is
+  // not trusted
+  j["samples_high_gain"] = s.samples_high_gain();
+  const Eigen::VectorXd& peak = s.peak_torque();
+  j["peak_torque"] = std::vector<double>(peak.data(), peak.data() + peak.size());
   auto rfs = nlohmann::ordered_json::array();
   for (int k : s.learner->size()) rfs.push_back(k);
   j["n_rfs"] = rfs;

@@ -158,7 +158,7 @@ bool Session::trusted(const Prediction& p) const {
   return (factor * p.conf.array() < params.theta).all();
 }
 
-void Session::act(const Eigen::VectorXd& tau, Mode mode, const Eigen::VectorXd& qdd_desired, const Prediction* p) {
+void Session::act(const Eigen::VectorXd& tau, Mode mode, const Eigen::VectorXd& qdd_desired, const Prediction* p, Gains gains) {
   if (interrupted()) throw Interrupted{};
   const int n = plant->dof();
   const Eigen::VectorXd q = plant->q(), qd = plant->qd();
@@ -169,6 +169,9 @@ void Session::act(const Eigen::VectorXd& tau, Mode mode, const Eigen::VectorXd& 
   x << q, qd, a;
   const Eigen::VectorXd before = learner->update(x, applied);  // the model's guess for this sample
   ++counts_[static_cast<int>(mode)];
+  high_gain_ += gains == Gains::high;
+  if (peak_torque_.size() != n) peak_torque_ = Eigen::VectorXd::Zero(n);
+  peak_torque_ = peak_torque_.cwiseMax(applied.cwiseAbs());
 
   // Scoring only: the truth where the model was asked, and whether the bound held there.
   const Eigen::VectorXd nan = Eigen::VectorXd::Constant(n, std::numeric_limits<double>::quiet_NaN());
@@ -279,11 +282,16 @@ void Session::trial_done(const TrialRecord& rec) {
 void Session::set_movement(std::vector<control::TrajectoryPoint> movement, double nmse_threshold) {
   movement_ = std::move(movement);
   nmse_threshold_ = nmse_threshold;
+  movement_truth_.clear();
+  for (const auto& p : movement_) movement_truth_.push_back(plant->inverse_dynamics(p.q, p.qd, p.qdd));
 }
 
 double Session::nmse_on_movement() const {
   Nmse e;
-  for (const auto& p : movement_) e.add(plant->inverse_dynamics(p.q, p.qd, p.qdd), predict(p.q, p.qd, p.qdd).tau);
+  for (std::size_t k = 0; k < movement_.size(); ++k) {
+    const auto& p = movement_[k];
+    e.add(movement_truth_[k], predict(p.q, p.qd, p.qdd).tau);
+  }
   return e.value();
 }
 

@@ -21,6 +21,7 @@
 
 namespace alm::experiment {
 
+using explore::Gains;
 using explore::Mode;
 using explore::Prediction;
 
@@ -75,7 +76,7 @@ class Session final : public explore::Context {
   Eigen::VectorXd qd() const override { return plant->qd(); }
   Prediction predict(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, const Eigen::VectorXd& qdd) const override;
   bool trusted(const Prediction& p) const override;
-  void act(const Eigen::VectorXd& tau, Mode mode, const Eigen::VectorXd& qdd_desired, const Prediction* p) override;
+  void act(const Eigen::VectorXd& tau, Mode mode, const Eigen::VectorXd& qdd_desired, const Prediction* p, explore::Gains gains) override;
   void set_state(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) override { plant->set_state(q, qd); }
   explore::Rng& rng() override { return random; }
   void begin_setpoint() override { setpoint = ++setpoints; }
@@ -94,6 +95,9 @@ class Session final : public explore::Context {
   const TrustedCalibration& trusted_calibration() const { return calib_; }
 
   long samples(Mode m) const { return counts_[static_cast<int>(m)]; }
+  /// Steps under the high-gain PID, and the largest |tau| applied on each joint.
+  long samples_high_gain() const { return high_gain_; }
+  const Eigen::VectorXd& peak_torque() const { return peak_torque_; }
   long samples_total() const { return counts_[0] + counts_[1] + counts_[2]; }
 
   /// Scores of the final model over everything the run visited, read back from steps.csv (the
@@ -124,6 +128,7 @@ class Session final : public explore::Context {
   explore::TaskKind kind_;
   std::unique_ptr<explore::Explorer> explorer_;
   std::vector<control::TrajectoryPoint> movement_;
+  std::vector<Eigen::VectorXd> movement_truth_;  ///< the true inverse dynamics along the movement
   double nmse_threshold_ = 0;
   double last_task_nmse_;
   const std::atomic<bool>* stop_;
@@ -133,6 +138,8 @@ class Session final : public explore::Context {
   StepLog log_;
   std::string row_;  ///< the row being written (its capacity reused)
   long counts_[3] = {0, 0, 0};
+  long high_gain_ = 0;
+  Eigen::VectorXd peak_torque_;
   TrustedCalibration calib_;
   long step_ = 0;
 };

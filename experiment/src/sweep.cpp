@@ -1,11 +1,17 @@
 #include "alm/experiment/sweep.hpp"
 
 #include "alm/experiment/config.hpp"
+#include "alm/experiment/run.hpp"
 
+#include "nmse.hpp"
 #include "toml_text.hpp"
 
+#include <alm/learn/learner.hpp>
+
 #include <algorithm>
+#include <charconv>
 #include <cmath>
+#include <fstream>
 #include <filesystem>
 #include <limits>
 #include <map>
@@ -141,6 +147,7 @@ SweepPlan plan_sweep(const std::string& path, const std::string& out_dir) {
         r.config = config_path;
         r.sets = all;
         r.sets.push_back("seed=" + std::to_string(seed));
+        r.seed = seed;
         r.out_dir = (fs::path(out_dir) / label / ("seed" + std::to_string(seed))).string();
         plan.runs.push_back(r);
       }
@@ -185,6 +192,11 @@ double metric_of(const nlohmann::json& s, const std::string& m) {
       for (const auto& x : v) sum += x.get<double>();
       return sum;
     }
+    if (m == "peak_torque") {  // the largest over the joints
+      double most = 0;
+      for (const auto& x : v) most = std::max(most, x.get<double>());
+      return most;
+    }
     const auto& last = v.back();
     return last.is_number() ? last.get<double>() : nan;
   }
@@ -201,12 +213,102 @@ std::string fmt(double v) {
 
 }  // namespace
 
+namespace {
+
+// (q, qd, observed qdd) of at most `most` rows of a run's steps.csv, evenly spaced.
+std::vector<Eigen::VectorXd> visited_states(const std::string& steps, std::size_t most) {
+  std::ifstream in(steps);
+  if (!in) throw std::runtime_error(steps + ": cannot read");
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> header;
+  {
+    std::stringstream h(line);
+    for (std::string cell; std::getline(h, cell, ',');) header.push_back(cell);
+  }
+  std::size_t n = 0;
+  while (std::find(header.begin(), header.end(), "q" + std::to_string(n)) != header.end()) ++n;
+  const auto column = [&](const std::string& name) {
+    const auto it = std::find(header.begin(), header.end(), name);
+    if (it == header.end()) throw std::runtime_error(steps + ": no column '" + name + "'");
+    return static_cast<std::size_t>(it - header.begin());
+  };
+  if (n == 0) throw std::runtime_error(steps + ": no column 'q0'");
+  const std::size_t q0 = column("q0"), qd0 = column("qd0"), a0 = column("qdd_observed0");
+  std::vector<std::string> rows;
+  while (std::getline(in, line))
+    if (!line.empty()) rows.push_back(std::move(line));
+  const std::size_t stride = std::max<std::size_t>(1, (rows.size() + most - 1) / most);
+  std::vector<Eigen::VectorXd> out;
+  std::vector<std::string_view> cells;
+  for (std::size_t r = 0; r < rows.size(); r += stride) {
+    cells.clear();
+    const std::string& row = rows[r];
+    std::size_t start = 0;
+    for (std::size_t k = 0; k <= row.size(); ++k)
+      if (k == row.size() || row[k] == ',') {
+        cells.emplace_back(row.data() + start, k - start);
+        start = k + 1;
+      }
+    if (cells.size() < header.size()) throw std::runtime_error(steps + ": row " + std::to_string(r + 2) + " is short");
+    Eigen::VectorXd x(3 * static_cast<Eigen::Index>(n));
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::size_t col[3] = {q0 + i, qd0 + i, a0 + i};
+      for (std::size_t b = 0; b < 3; ++b) {
+        double v = 0;
+        const auto res = std::from_chars(cells[col[b]].data(), cells[col[b]].data() + cells[col[b]].size(), v);
+        if (res.ec != std::errc()) throw std::runtime_error(steps + ": row " + std::to_string(r + 2) + " holds a value that is not a number");
+        x[static_cast<Eigen::Index>(b * n + i)] = v;
+      }
+    }
+    if (x.allFinite()) out.push_back(std::move(x));
+  }
+  return out;
+}
+
+}  // namespace
+
+void add_pooled_nmse(const SweepPlan& plan, std::vector<nlohmann::json>& summaries) {
+  constexpr std::size_t kPerRun = 2000;
+  std::map<std::int64_t, std::vector<std::size_t>> by_seed;
+  for (std::size_t i = 0; i < plan.runs.size(); ++i)
+    if (i < summaries.size() && !summaries[i].is_null()) by_seed[plan.runs[i].seed].push_back(i);
+  for (const auto& [seed, runs] : by_seed) {
+    std::vector<Eigen::VectorXd> pool;
+    for (std::size_t i : runs) {
+      auto states = visited_states((fs::path(plan.runs[i].out_dir) / "steps.csv").string(), kPerRun);
+      pool.insert(pool.end(), std::make_move_iterator(states.begin()), std::make_move_iterator(states.end()));
+    }
+    if (pool.empty()) continue;
+    const Eigen::Index n3 = pool.front().size();
+    if (std::any_of(pool.begin(), pool.end(), [&](const Eigen::VectorXd& x) { return x.size() != n3; })) continue;  // plants differ
+    const Eigen::Index n = n3 / 3;
+    for (std::size_t i : runs) {
+      const auto& r = plan.runs[i];
+      const auto plant = make_plant(Config::load(r.config, r.sets));
+      std::unique_ptr<learn::Learner> model;
+      for (const char* name : {"model.alm", "model.xml"}) {
+        const fs::path f = fs::path(r.out_dir) / name;
+        if (fs::exists(f)) {
+          model = learn::load(f.string());
+          break;
+        }
+      }
+      if (!model || plant->dof() != n) continue;
+      Nmse e;
+      for (const auto& x : pool) e.add(plant->inverse_dynamics(x.head(n), x.segment(n, n), x.tail(n)), model->predict(x).y);
+      const double v = e.value();
+      summaries[i]["nmse_pooled"] = std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+    }
+  }
+}
+
 SweepTable tabulate(const SweepPlan& plan, const std::vector<nlohmann::json>& summaries) {
   SweepTable t;
-  t.metrics = {"reached_goal", "first_trial_success", "trials", "samples_total", "samples_exploration", "setpoints",
-               "n_rfs", "nmse_all", "nmse_controlled", "exploration_in_x_-1_3", "samples_to_threshold",
-               "tracking_rmse", "nmse_task", "coverage_trusted_1sigma", "coverage_trusted_2sigma", "false_trust",
-               "rejected_updates", "wall_seconds"};
+  t.metrics = {"reached_goal", "first_trial_success", "trials", "samples_total", "samples_exploration", "samples_high_gain",
+               "setpoints", "n_rfs", "nmse_all", "nmse_controlled", "nmse_pooled", "exploration_in_x_-1_3",
+               "samples_to_threshold", "tracking_rmse", "nmse_task", "peak_torque", "coverage_trusted_1sigma",
+               "coverage_trusted_2sigma", "false_trust", "rejected_updates", "wall_seconds"};
   for (const auto& g : plan.groups) {
     SweepTable::Row row;
     row.group = g;

@@ -11,7 +11,7 @@ class None final : public Explorer {
   std::string name() const override { return "none"; }
   bool supports(TaskKind) const override { return true; }
   bool step(Context& c, const Step& s) override {
-    c.act(s.command, Mode::controlled, s.qdd_desired, &s.p);
+    c.act(s.command, Mode::controlled, s.qdd_desired, &s.p, Gains::low);
     return true;
   }
   bool gives_up() const override { return true; }

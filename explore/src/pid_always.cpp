@@ -19,7 +19,7 @@ class PidAlways final : public Explorer {
   void begin_trial(Context& c) override { c.begin_setpoint(); }
 
   bool step(Context& c, const Step& s) override {
-    c.act(p_.kp * s.error + p_.kd * s.error_rate, Mode::exploring, s.qdd_desired, &s.p);
+    c.act(p_.kp * s.error + p_.kd * s.error_rate, Mode::exploring, s.qdd_desired, &s.p, Gains::high);
     return false;
   }
 

@@ -24,10 +24,10 @@ class PidCompletion final : public Explorer {
       c.begin_setpoint();
     }
     if (completing_) {
-      c.act(p_.kp * s.error + p_.kd * s.error_rate, Mode::exploring, s.qdd_desired, &s.p);
+      c.act(p_.kp * s.error + p_.kd * s.error_rate, Mode::exploring, s.qdd_desired, &s.p, Gains::high);
       return false;
     }
-    c.act(s.command, Mode::controlled, s.qdd_desired, &s.p);
+    c.act(s.command, Mode::controlled, s.qdd_desired, &s.p, Gains::low);
     return true;
   }
 

@@ -32,7 +32,7 @@ class RandomBaseline final : public Explorer {
       if (g.samples % p_.flail_steps == 0)
         for (int i = 0; i < c.dof(); ++i) target[i] = c.rng().uniform(lo[i], hi[i]);
       const Eigen::VectorXd u = p_.gains.kp * (target - c.q()) - p_.gains.kd * c.qd();
-      c.act(u, Mode::exploring, Eigen::VectorXd(), nullptr);
+      c.act(u, Mode::exploring, Eigen::VectorXd(), nullptr, Gains::high);
       ++g.samples;
       if (g.samples % p_.eval_every == 0 && c.task_learned()) {
         g.learned = true;
@@ -46,11 +46,11 @@ class RandomBaseline final : public Explorer {
 
   bool step(Context& c, const Step& s) override {
     if (c.task() == TaskKind::reach && since_random_ == p_.every) {
-      c.act(thrust(c), Mode::exploring, Eigen::VectorXd(), nullptr);
+      c.act(thrust(c), Mode::exploring, Eigen::VectorXd(), nullptr, Gains::low);
       since_random_ = 0;
       return false;
     }
-    c.act(s.command, Mode::controlled, s.qdd_desired, &s.p);
+    c.act(s.command, Mode::controlled, s.qdd_desired, &s.p, Gains::low);
     ++since_random_;
     return true;
   }
@@ -64,7 +64,7 @@ class RandomBaseline final : public Explorer {
     c.begin_setpoint();
     for (long k = 0; k < p_.retrain_points; ++k) {
       c.set_state(q, qd);
-      c.act(thrust(c), Mode::exploring, Eigen::VectorXd(), nullptr);
+      c.act(thrust(c), Mode::exploring, Eigen::VectorXd(), nullptr, Gains::low);
     }
     c.end_setpoint();
   }

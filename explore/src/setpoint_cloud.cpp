@@ -31,7 +31,7 @@ class SetpointCloud final : public Explorer {
   bool step(Context& c, const Step& s) override {
     constexpr long kExploreRepeats = 3;
     if (c.trusted(s.p) || repeats_ >= kExploreRepeats) {
-      c.act(s.command, Mode::controlled, s.qdd_desired, &s.p);
+      c.act(s.command, Mode::controlled, s.qdd_desired, &s.p, Gains::low);
       // the state acted from becomes the setpoint (after a forced step too, or exploration
       // would return to the same old state for ever)
       setpoint_ = Setpoint{s.q, s.qd, s.p.tau};
@@ -57,11 +57,11 @@ class SetpointCloud final : public Explorer {
       if (p_.reset) c.set_state(sp.q, sp.qd);
       Eigen::VectorXd u = sp.tau;
       for (int i = 0; i < u.size(); ++i) u[i] += c.rng().normal(0.0, p_.spread);
-      c.act(u, Mode::exploring, none, nullptr);
+      c.act(u, Mode::exploring, none, nullptr, Gains::low);
       if (!p_.reset) {
         for (long r = 0; r < p_.return_steps; ++r) {
           const Eigen::VectorXd back = sp.tau + p_.return_kp * (sp.q - c.q()) + p_.return_kd * (sp.qd - c.qd());
-          c.act(back, Mode::exploring, none, nullptr);
+          c.act(back, Mode::exploring, none, nullptr, Gains::low);
         }
       }
       if (p_.until_confident && c.trusted(c.predict(sp.q, sp.qd, qdd_query))) break;

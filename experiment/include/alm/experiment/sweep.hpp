@@ -15,6 +15,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cstdint>
 #include <functional>
 #include <string>
 #include <vector>
@@ -26,6 +27,7 @@ struct SweepRun {
   std::string config;                ///< path of the configuration file
   std::vector<std::string> sets;     ///< overrides, including seed=<k>
   std::string out_dir;
+  std::int64_t seed = 1;
 };
 
 struct SweepPlan {
@@ -51,6 +53,14 @@ struct SweepTable {
   std::string markdown() const;
 };
 SweepTable tabulate(const SweepPlan& plan, const std::vector<nlohmann::json>& summaries);
+
+/// Scores every finished run's final model on one common set of states, so that a strategy is
+/// not judged only on the states it chose: for each seed, the union of the states (q, qd,
+/// observed qdd) every run of that seed visited (at most 2,000 from each run's steps.csv, evenly
+/// spaced), and there the nMSE (eq. 5.2) of the run's model against its plant's true inverse
+/// dynamics, into summaries[i]["nmse_pooled"]. Runs of a seed whose plants differ in their
+/// number of joints are not pooled. Throws std::runtime_error naming an unreadable file.
+void add_pooled_nmse(const SweepPlan& plan, std::vector<nlohmann::json>& summaries);
 
 /// Quantile q in [0, 1] of the values, linearly interpolated (NaN for none).
 double quantile(std::vector<double> values, double q);

@@ -31,6 +31,10 @@ const char* task_kind_name(TaskKind k);
 enum class Mode { initial, controlled, exploring };
 const char* mode_name(Mode m);
 
+/// Whether an action comes from the high-gain PID (completion, always-PID, flailing): the stiff
+/// control that active exploration means to need as little as possible of (thesis section 4.1).
+enum class Gains { low, high };
+
 /// The learned model's inverse dynamics at a state and acceleration, with its bound.
 struct Prediction {
   Eigen::VectorXd tau, conf;  ///< (n) torque and one sigma of its error, +inf where unknown
@@ -60,7 +64,7 @@ class Context {
   virtual bool trusted(const Prediction& p) const = 0;
   /// Applies tau for one step, learns what happened, records it (qdd_desired and p, where the
   /// model was asked, go into the record; empty and null where it was not).
-  virtual void act(const Eigen::VectorXd& tau, Mode mode, const Eigen::VectorXd& qdd_desired, const Prediction* p) = 0;
+  virtual void act(const Eigen::VectorXd& tau, Mode mode, const Eigen::VectorXd& qdd_desired, const Prediction* p, Gains gains) = 0;
   /// Puts the (simulated) plant into a state.
   virtual void set_state(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) = 0;
   /// The run's random numbers.
