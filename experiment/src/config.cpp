@@ -10,6 +10,7 @@
 #include <alm/io/excerpt.hpp>
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -448,11 +449,22 @@ std::string Config::to_toml() const {
     if (s.key.find('.') != std::string::npos) emit(s.key, value_text(entries_.at(s.key).value));
   if (!lwpr_.empty()) {
     o << "\n[lwpr]\n";
+    // A value is written bare only where it reads back as itself (a string such as "7  ", "1."
+    // or "1 2" stays a string): the resolved file reproduces itself.
+    auto reads_back = [](const std::string& v, const std::string& written) {
+      if (v.empty() || v.find_first_not_of("0123456789+-.eE,") != std::string::npos) return false;
+      try {
+        const auto t = toml::parse("v = " + written);
+        const auto again = lwpr_text(*t.get("v"));
+        return again && *again == v;
+      } catch (const toml::parse_error&) {
+        return false;
+      }
+    };
     for (const auto& [k, v] : lwpr_) {
-      const bool numeric = v.find_first_not_of("0123456789+-.eE,infa ") == std::string::npos;
-      if (!numeric) o << k << " = " << toml::value<std::string>(v) << "\n";
-      else if (v.find(',') != std::string::npos) o << k << " = [" << v << "]\n";
-      else o << k << " = " << v << "\n";
+      if (reads_back(v, v)) o << k << " = " << v << "\n";
+      else if (reads_back(v, "[" + v + "]")) o << k << " = [" << v << "]\n";
+      else o << k << " = " << toml::value<std::string>(v) << "\n";
     }
   }
   return o.str();
