@@ -189,6 +189,33 @@ TEST(Explore, PidCompletionHandsOverToTheHighGainsAtTheFirstUntrustedStep) {
   EXPECT_EQ(c.acts.back().setpoint, -1);
 }
 
+TEST(Explore, PidCompletionsVariantsAddTheModelAndHandBack) {
+  Params p;
+  p.completion = {100.0, 10.0, /*feedforward=*/true, /*resume=*/true};
+  auto e = make_explorer("pid_completion", p);
+  Scripted c(TaskKind::track, 1);
+  e->begin_trial(c);
+  c.conf = 2.0;
+  EXPECT_FALSE(e->step(c, c.step()));
+  EXPECT_DOUBLE_EQ(c.acts.back().tau[0], 0.25 + 100.0 * 0.1 + 10.0 * -0.2);  // model + kp e + kd de/dt
+  EXPECT_EQ(c.acts.back().setpoint, 1);
+  c.conf = 0.1;  // trusted again: the composite controller takes over (the thesis's would go on)
+  EXPECT_TRUE(e->step(c, c.step()));
+  EXPECT_EQ(c.acts.back().mode, Mode::controlled);
+  EXPECT_EQ(c.acts.back().setpoint, -1);
+  c.conf = 2.0;  // and a new setpoint where it is not
+  EXPECT_FALSE(e->step(c, c.step()));
+  EXPECT_EQ(c.acts.back().setpoint, 2);
+  // without feedforward the model's torque is not added, even where the model has one
+  Params thesis;
+  auto t = make_explorer("pid_completion", thesis);
+  Scripted d(TaskKind::track, 1);
+  d.conf = 2.0;
+  t->begin_trial(d);
+  t->step(d, d.step());
+  EXPECT_DOUBLE_EQ(d.acts.back().tau[0], 100.0 * 0.1 + 10.0 * -0.2);
+}
+
 TEST(Explore, PidAlwaysNeverTrustsTheModel) {
   auto e = make_explorer("pid_always", Params{});
   Scripted c(TaskKind::track, 2);

@@ -123,6 +123,10 @@ const std::vector<Schema>& schema() {
       {"explore.return_kd", Type::number, 5.0, "pid return damping, N s/m or N m s/rad", non_negative},
       {"explore.completion_kp", Type::number, 100.0, "pid_completion and flailing: high gain, N m/rad", non_negative},
       {"explore.completion_kd", Type::number, 10.0, "pid_completion and flailing: high damping, N m s/rad (kd dt / inertia must stay below 2)", non_negative},
+      {"explore.completion_feedforward", Type::boolean, false,
+       "pid_completion (ALM's variant): the high-gain PD adds to the model's torque instead of replacing it", {}},
+      {"explore.completion_resume", Type::boolean, false,
+       "pid_completion (ALM's variant): the composite controller takes over again wherever the bound passes theta", {}},
 
       {"random.every", Type::integer, std::int64_t{3}, "baseline: one random action after every this many controlled ones (thesis: 3)", positive},
       {"random.std", Type::number, 1.0, "baseline: spread of the random actions (thesis: N(0, 1))", positive},

@@ -57,6 +57,8 @@ explore::Params explore_params(const Config& c) {
   p.cloud.return_kd = c.number("explore.return_kd");
   p.completion.kp = c.number("explore.completion_kp");
   p.completion.kd = c.number("explore.completion_kd");
+  p.completion.feedforward = c.flag("explore.completion_feedforward");
+  p.completion.resume = c.flag("explore.completion_resume");
   p.random.every = c.integer("random.every");
   p.random.spread = c.number("random.std");
   p.random.retrain_points = c.integer("random.retrain_points");

@@ -19,12 +19,18 @@ class PidCompletion final : public Explorer {
   void begin_trial(Context&) override { completing_ = false; }
 
   bool step(Context& c, const Step& s) override {
-    if (!completing_ && !c.trusted(s.p)) {
+    const bool trusted = c.trusted(s.p);
+    if (!completing_ && !trusted) {
       completing_ = true;  // the setpoint is the last trusted state; PID finishes from here
       c.begin_setpoint();
+    } else if (completing_ && trusted && p_.resume) {
+      completing_ = false;  // ALM's variant: the model is trusted here again
+      c.end_setpoint();
     }
     if (completing_) {
-      c.act(p_.kp * s.error + p_.kd * s.error_rate, Mode::exploring, s.qdd_desired, &s.p, Gains::high);
+      const Eigen::VectorXd pd = p_.kp * s.error + p_.kd * s.error_rate;
+      if (p_.feedforward && s.p.finite) c.act(s.p.tau + pd, Mode::exploring, s.qdd_desired, &s.p, Gains::high);
+      else c.act(pd, Mode::exploring, s.qdd_desired, &s.p, Gains::high);
       return false;
     }
     c.act(s.command, Mode::controlled, s.qdd_desired, &s.p, Gains::low);
