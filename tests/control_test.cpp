@@ -46,18 +46,24 @@ TEST(BangBang, RestToRestSwitchesHalfWayWithTheSmallestAcceleration) {
   EXPECT_DOUBLE_EQ(b.a, 4 * 12.0 / 16);  // 4 dx / T^2, the least peak acceleration over [0, T]
   EXPECT_THROW(BangBang::plan(0, 0, 1, 0, 0), std::invalid_argument);
   EXPECT_THROW(BangBang::plan(0, NAN, 1, 0, 1), std::invalid_argument);
-  // Any other switch time needs a larger acceleration: a bang-bang with switch s reaching vg
-  // needs a = dv / (2 s - T) and then misses xg unless s is the planned one.
+  // The plan is the bang-bang that meets both boundary conditions: from (0, 1), a for s, then
+  // -a, ends at (5, -1) at T = 3. A bang-bang that reaches vg with another switch time s needs
+  // a = dv / (2 s - T) and then misses xg: every other switch time on a 0.05 s grid misses it
+  // by more than a millimetre.
   const auto c = BangBang::plan(0, 1, 5, -1, 3);
+  EXPECT_NEAR(c.position(3), 5.0, 1e-9);
+  EXPECT_NEAR(c.velocity(3), -1.0, 1e-9);
+  int others = 0;
   for (double s = 0.05; s < 3; s += 0.05) {
-    if (std::abs(2 * s - 3) < 1e-9) continue;
+    if (std::abs(2 * s - 3) < 1e-9 || std::abs(s - c.s) < 0.01) continue;
     BangBang other = c;
     other.s = s;
-    other.a = -2.0 / (2 * s - 3);
-    if (std::abs(other.position(3) - 5) < 1e-6) {
-      EXPECT_GE(std::abs(other.a), std::abs(c.a) - 1e-12);
-    }
+    other.a = -2.0 / (2 * s - 3);  // reaches vg at T
+    EXPECT_NEAR(other.velocity(3), -1.0, 1e-9) << s;
+    EXPECT_GT(std::abs(other.position(3) - 5.0), 1e-3) << "switch at " << s << " also meets xg";
+    ++others;
   }
+  EXPECT_GT(others, 50);
 }
 
 TEST(MinJerk, MeetsItsBoundaryConditionsWithABellShapedVelocity) {

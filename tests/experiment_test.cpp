@@ -11,6 +11,7 @@
 #include <cmath>
 #include <filesystem>
 #include <functional>
+#include <map>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -196,6 +197,7 @@ TEST_F(Experiment, RunDirectoryHoldsEveryOutputAndRefusesToMix) {
   // The calibration counts agree with steps.csv: every trusted row is a controlled step whose
   // bound passed theta, and the coverage is recomputed from its columns.
   long trusted = 0, within1 = 0, within2 = 0, over = 0;
+  std::map<std::string, long> modes;
   {
     std::istringstream in(alm::io::read_file(path("run/steps.csv")));
     std::string line;
@@ -205,6 +207,7 @@ TEST_F(Experiment, RunDirectoryHoldsEveryOutputAndRefusesToMix) {
       std::stringstream ss(line);
       for (std::string cell; std::getline(ss, cell, ',');) c.push_back(cell);
       ASSERT_EQ(c.size(), 16u);
+      ++modes[c[13]];
       if (c[12] != "1") continue;
       EXPECT_EQ(c[13], "controlled");
       const double err = std::abs(std::stod(c[11]) - std::stod(c[8])), conf = std::stod(c[9]);
@@ -220,10 +223,12 @@ TEST_F(Experiment, RunDirectoryHoldsEveryOutputAndRefusesToMix) {
   EXPECT_DOUBLE_EQ(r.summary["coverage_trusted"]["1sigma"].get<double>(), static_cast<double>(within1) / static_cast<double>(trusted));
   EXPECT_DOUBLE_EQ(r.summary["coverage_trusted"]["2sigma"].get<double>(), static_cast<double>(within2) / static_cast<double>(trusted));
   EXPECT_DOUBLE_EQ(r.summary["false_trust"].get<double>(), static_cast<double>(over) / static_cast<double>(trusted));
-  // counts add up
-  EXPECT_EQ(r.summary["samples_total"].get<long>(),
-            r.summary["samples_initial"].get<long>() + r.summary["samples_controlled"].get<long>() +
-                r.summary["samples_exploration"].get<long>());
+  // the summary's counts are steps.csv's rows by mode
+  EXPECT_EQ(r.summary["samples_initial"].get<long>(), modes["initial"]);
+  EXPECT_EQ(r.summary["samples_controlled"].get<long>(), modes["controlled"]);
+  EXPECT_EQ(r.summary["samples_exploration"].get<long>(), modes["exploring"]);
+  EXPECT_EQ(r.summary["samples_total"].get<long>(), modes["initial"] + modes["controlled"] + modes["exploring"]);
+  EXPECT_EQ(modes.size(), 3u);
   // a second run into the same directory is refused
   EXPECT_THROW(run(Config::load(kConfigs + "/particle.toml"), o), std::runtime_error);
 }
