@@ -14,6 +14,8 @@
 #include <filesystem>
 #include <functional>
 #include <random>
+#include <thread>
+#include <vector>
 
 namespace {
 
@@ -347,6 +349,42 @@ TEST(Divergence, IsDetectedAndTheStateRestored) {
   OdeArm ode;
   EXPECT_NE(sim_error([&] { ode.step(Eigen::Vector2d(1e308, 1e308), 1e-3); }).find("diverged"), std::string::npos);
   EXPECT_TRUE(ode.q().allFinite());
+}
+
+// Issue 11: const means thread-safe for plants as for the learner. Four threads ask for the
+// inverse dynamics of MuJoCo's arm and of a formula surface at once; every answer equals the
+// one computed alone (MuJoCo's scratch data and muParser's variable used to be shared unguarded).
+TEST(Threads, ConstCallsMayRunAtOnce) {
+  MujocoParams mp;
+  mp.model = std::string(ALM_MODELS_DIR) + "/arm3.xml";
+  const MujocoPlant arm(mp);
+  ParticleParams pp;
+  pp.surface = "4*exp(-(1-x)^2)+sin(x)";
+  pp.slope = "";  // muParser's numeric derivative: the variable is written twice per call
+  const Particle particle(pp);
+  std::vector<Eigen::Vector3d> q(400), qd(400), qdd(400);
+  std::mt19937_64 g(5);
+  std::uniform_real_distribution<double> u(-2, 2);
+  for (std::size_t k = 0; k < q.size(); ++k) q[k] = {u(g), u(g), u(g)}, qd[k] = {u(g), u(g), u(g)}, qdd[k] = {u(g), u(g), u(g)};
+  std::vector<Eigen::VectorXd> alone_arm, alone_particle;
+  auto one = [](double v) { return Eigen::VectorXd::Constant(1, v); };
+  for (std::size_t k = 0; k < q.size(); ++k) {
+    alone_arm.push_back(arm.inverse_dynamics(q[k], qd[k], qdd[k]));
+    alone_particle.push_back(particle.inverse_dynamics(one(q[k][0]), one(qd[k][0]), one(qdd[k][0])));
+  }
+  std::vector<int> wrong(4, 0);
+  std::vector<std::thread> threads;
+  for (int t = 0; t < 4; ++t) {
+    threads.emplace_back([&, t] {
+      for (int round = 0; round < 20; ++round)
+        for (std::size_t k = 0; k < q.size(); ++k) {
+          wrong[t] += arm.inverse_dynamics(q[k], qd[k], qdd[k]) != alone_arm[k];
+          wrong[t] += particle.inverse_dynamics(one(q[k][0]), one(qd[k][0]), one(qdd[k][0])) != alone_particle[k];
+        }
+    });
+  }
+  for (auto& th : threads) th.join();
+  for (int t = 0; t < 4; ++t) EXPECT_EQ(wrong[t], 0) << "thread " << t;
 }
 
 }  // namespace

@@ -150,7 +150,7 @@ void MujocoPlant::do_step(const Eigen::VectorXd& tau, double dt) {
   int before[mjNWARNING];
   for (int i = 0; i < mjNWARNING; ++i) before[i] = d_->warning[i].number;
   for (int a = 0; a < dof_; ++a) d_->ctrl[a] = tau[a] / gear_[a];
-  m_->opt.timestep = dt;
+  if (m_->opt.timestep != dt) m_->opt.timestep = dt;  // the model is written only when the step changes
   mj_step(m_, d_);
   problem_.clear();
   for (int i = 0; i < mjNWARNING; ++i) {
@@ -164,6 +164,7 @@ void MujocoPlant::do_step(const Eigen::VectorXd& tau, double dt) {
 
 Eigen::VectorXd MujocoPlant::compute_inverse_dynamics(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
                                               const Eigen::VectorXd& qdd) const {
+  const std::lock_guard lock(scratch_mutex_);  // one scratch mjData: const callers take turns
   for (int a = 0; a < dof_; ++a) {  // every joint has a motor, so this sets the whole state
     const auto k = static_cast<std::size_t>(a);
     scratch_->qpos[qpos_adr_[k]] = q[a];

@@ -4,11 +4,16 @@
 
 #include <muParser.h>
 
+#include <mutex>
+
 #include <cmath>
 
 namespace alm::sim {
 
+// muParser evaluates through the variable x it was compiled against: one evaluation at a time,
+// so that the const calls are thread-safe.
 struct Surface::Parsers {
+  std::mutex m;
   double x = 0.0;
   mu::Parser f, df;
 };
@@ -44,11 +49,13 @@ Surface& Surface::operator=(const Surface& o) {
 }
 
 double Surface::height(double x) const {
+  const std::lock_guard lock(p_->m);
   p_->x = x;
   return p_->f.Eval();
 }
 
 double Surface::slope(double x) const {
+  const std::lock_guard lock(p_->m);
   if (df_.empty()) return p_->f.Diff(&p_->x, x);
   p_->x = x;
   return p_->df.Eval();

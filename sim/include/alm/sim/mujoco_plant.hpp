@@ -6,6 +6,7 @@
 #include "alm/sim/plant.hpp"
 #include "alm/sim/two_link_arm.hpp"
 
+#include <mutex>
 #include <optional>
 #include <string>
 
@@ -46,7 +47,8 @@ class MujocoPlant final : public Plant {
   const mjData_* data() const { return d_; }
 
  protected:
-  /// mj_inverse at (q, qd, qdd). Not thread-safe (uses one scratch mjData).
+  /// mj_inverse at (q, qd, qdd), on one scratch mjData behind a mutex: const calls may come
+  /// from several threads at once (they take turns); step and set_state need exclusive access.
   Eigen::VectorXd compute_inverse_dynamics(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
                                            const Eigen::VectorXd& qdd) const override;
   void do_step(const Eigen::VectorXd& tau, double dt) override;
@@ -59,6 +61,7 @@ class MujocoPlant final : public Plant {
   mjModel_* m_ = nullptr;
   mjData_* d_ = nullptr;
   mjData_* scratch_ = nullptr;
+  mutable std::mutex scratch_mutex_;  ///< guards scratch_
   int dof_ = 0;
   std::vector<int> qpos_adr_, dof_adr_;  ///< per actuator: its joint's qpos and dof address
   Eigen::VectorXd gear_, limit_, q0_, qd0_;

@@ -5,6 +5,9 @@
 // real robot would measure of the result is observed_acceleration(): the change of velocity over
 // the last step divided by dt. inverse_dynamics(q, qdot, qddot) is the true tau — ground truth,
 // used only to score a learned model, never to train it.
+//
+// Threads: the const calls (inverse_dynamics, q, qd, ...) may run on several threads at once;
+// step, set_state and reset need exclusive access.
 #pragma once
 
 #include <Eigen/Core>
