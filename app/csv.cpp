@@ -33,8 +33,8 @@ Table read_csv(const std::string& path, int cols) {
       double v = 0;
       auto r = std::from_chars(p, tok_end, v);
       if (p == tok_end || r.ec != std::errc() || r.ptr != tok_end) {
-        throw std::runtime_error(path + ":" + std::to_string(line_no) + ": column " + std::to_string(count + 1) +
-                                 " is not a number ('" + io::excerpt(std::string_view(p, static_cast<std::size_t>(tok_end - p))) + "')");
+        throw std::runtime_error(path + ":" + std::to_string(line_no) + ": column " + std::to_string(count + 1) + " is not a number ('" +
+                                 io::excerpt(std::string_view(p, static_cast<std::size_t>(tok_end - p))) + "')");
       }
       if (count < cols) t.values.push_back(v);
       ++count;

@@ -47,9 +47,9 @@ struct Evaluation {
   std::vector<double> nmse;
   double nmse_mean = 0;
   std::vector<double> coverage_1sigma, coverage_2sigma;  ///< per output: of the rows with a finite bound, the fraction with |error| <= k sigma
-  double conf_coverage = 0;   ///< of the (row, output) pairs with a finite bound, the fraction within it
-  double conf_finite = 0;     ///< fraction of (row, output) pairs with a finite bound
-  double predict_conf_us = 0; ///< mean time of one predict with confidence
+  double conf_coverage = 0;                              ///< of the (row, output) pairs with a finite bound, the fraction within it
+  double conf_finite = 0;                                ///< fraction of (row, output) pairs with a finite bound
+  double predict_conf_us = 0;                            ///< mean time of one predict with confidence
 };
 
 // nMSE (thesis eq. 5.2) per output over a table whose rows are (x, y).
@@ -59,8 +59,7 @@ Evaluation evaluate(const Model& m, const Table& t, bool time_it) {
   Evaluation ev;
   ev.nmse.assign(static_cast<std::size_t>(M), 0.0);
   if (rows == 0) throw std::runtime_error("test set has no rows");
-  std::vector<double> y(static_cast<std::size_t>(M)), conf(y.size()), sse(y.size(), 0.0), mean(y.size(), 0.0),
-      var(y.size(), 0.0);
+  std::vector<double> y(static_cast<std::size_t>(M)), conf(y.size()), sse(y.size(), 0.0), mean(y.size(), 0.0), var(y.size(), 0.0);
   long finite = 0, within = 0;
   std::vector<long> finite_d(y.size(), 0), within1(y.size(), 0), within2(y.size(), 0);
   for (std::size_t i = 0; i < rows; ++i) {
@@ -167,9 +166,8 @@ int lwpr_fit(const FitOptions& o) {
   if (!o.load.empty()) {
     model.emplace(Model::load_any(o.load));
     if (model->n_in() != o.inputs || model->n_out() != o.outputs) {
-      throw std::runtime_error(o.load + ": model is " + std::to_string(model->n_in()) + " -> " +
-                               std::to_string(model->n_out()) + ", but --inputs " + std::to_string(o.inputs) +
-                               " --outputs " + std::to_string(o.outputs) + " were given");
+      throw std::runtime_error(o.load + ": model is " + std::to_string(model->n_in()) + " -> " + std::to_string(model->n_out()) + ", but --inputs " +
+                               std::to_string(o.inputs) + " --outputs " + std::to_string(o.outputs) + " were given");
     }
     lwpr::Params p = model->params();
     apply_sets(p, o.sets);
@@ -214,8 +212,10 @@ int lwpr_fit(const FitOptions& o) {
     throw std::runtime_error(o.test + ": " + err.what());
   }
   if (!o.save.empty()) {
-    if (ends_with(o.save, ".xml")) model->save_xml(o.save);
-    else model->save(o.save);
+    if (ends_with(o.save, ".xml"))
+      model->save_xml(o.save);
+    else
+      model->save(o.save);
   }
   if (!o.predictions.empty()) write_predictions(*model, test, o.predictions);
 
@@ -269,17 +269,17 @@ int lwpr_demo(const DemoOptions& o) {
     ++window;
     if ((i + 1) % o.every == 0 || i + 1 == o.rows) {
       const auto ev = evaluate(model, test, false);
-      std::printf("%9ld %6d %14.6f %10.4f %12.3f\n", i + 1, model.num_fields(0), sq / static_cast<double>(window),
-                  ev.nmse[0], ev.conf_coverage);
+      std::printf("%9ld %6d %14.6f %10.4f %12.3f\n", i + 1, model.num_fields(0), sq / static_cast<double>(window), ev.nmse[0], ev.conf_coverage);
       std::fflush(stdout);
       sq = 0;
       window = 0;
     }
   }
   const auto ev = evaluate(model, test, true);
-  std::printf("\nfinal: test nMSE %.4f with %d receptive fields; %.2f us per update, %.2f us per "
-              "prediction with confidence\n",
-              ev.nmse[0], model.num_fields(0), 1e6 * update_s / static_cast<double>(o.rows), ev.predict_conf_us);
+  std::printf(
+      "\nfinal: test nMSE %.4f with %d receptive fields; %.2f us per update, %.2f us per "
+      "prediction with confidence\n",
+      ev.nmse[0], model.num_fields(0), 1e6 * update_s / static_cast<double>(o.rows), ev.predict_conf_us);
   return 0;
 }
 
@@ -291,8 +291,11 @@ int lwpr_stream(const StreamOptions& o) {
   } catch (const std::invalid_argument& e) {
     throw std::runtime_error(e.what());
   }
-  std::string text = "# stream " + o.name + (o.test ? " (test set)" : o.held_out ? " (held-out set)" : "") + ", seed " + std::to_string(o.seed) +
-                     ": " + std::to_string(s.n_in) + " inputs then " + std::to_string(s.n_out) + " outputs\n";
+  std::string text = "# stream " + o.name +
+                     (o.test       ? " (test set)"
+                      : o.held_out ? " (held-out set)"
+                                   : "") +
+                     ", seed " + std::to_string(o.seed) + ": " + std::to_string(s.n_in) + " inputs then " + std::to_string(s.n_out) + " outputs\n";
   text += to_csv(s.rows);
   if (o.out.empty()) {
     std::cout << text;

@@ -33,7 +33,7 @@ struct StreamOptions {
   unsigned long seed = 1;
   bool test = false;
   bool held_out = false;  ///< noisy held-out samples instead (for calibration)
-  std::string out;  ///< empty: standard output
+  std::string out;        ///< empty: standard output
 };
 
 /// Writes a stream of alm/lwpr_streams.hpp as CSV.

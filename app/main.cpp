@@ -37,8 +37,7 @@ int main(int argc, char** argv) {
   fit_cmd->add_option("--epochs", fit.epochs, "passes over TRAIN")->capture_default_str();
   fit_cmd->add_option("--save", fit.save, "write the trained model (ALM format; .xml: reference LWPR XML)");
   fit_cmd->add_option("--load", fit.load, "start from a saved model (ALM or reference XML)");
-  fit_cmd->add_option("--predictions", fit.predictions,
-                      "write the test set's predictions as CSV: y per output, conf per output, max_w per output");
+  fit_cmd->add_option("--predictions", fit.predictions, "write the test set's predictions as CSV: y per output, conf per output, max_w per output");
 
   alm::app::DemoOptions demo;
   auto* demo_cmd = lwpr->add_subcommand("demo", "learn the 2-D cross function online and report progress");
@@ -49,12 +48,10 @@ int main(int argc, char** argv) {
   alm::app::StreamOptions stream;
   auto* stream_cmd = lwpr->add_subcommand("stream", "write a demo/benchmark data stream as CSV");
   stream_cmd->add_option("name", stream.name, "cross, joints-2 (6 -> 2) or joints-7 (21 -> 7)")->required();
-  stream_cmd->add_option("--rows", stream.rows, "training rows (or the training length the test set goes with)")
-      ->capture_default_str();
+  stream_cmd->add_option("--rows", stream.rows, "training rows (or the training length the test set goes with)")->capture_default_str();
   stream_cmd->add_option("--seed", stream.seed, "random seed")->capture_default_str();
   stream_cmd->add_flag("--test", stream.test, "write the test set instead of the training stream");
-  stream_cmd->add_flag("--held-out", stream.held_out,
-                       "write 2000 noisy held-out samples drawn like the training stream (for calibration)")
+  stream_cmd->add_flag("--held-out", stream.held_out, "write 2000 noisy held-out samples drawn like the training stream (for calibration)")
       ->excludes("--test");
   stream_cmd->add_option("--out", stream.out, "output file (default: standard output)");
 
@@ -108,8 +105,8 @@ int main(int argc, char** argv) {
     if (*run_cmd) return alm::app::run_experiment(run);
     if (*sweep_cmd) return alm::app::run_sweep(sweep);
     if (*view_cmd) {
-      alm::viewer::ViewOptions vo{alm::experiment::Config::load(view_config, view_sets), view_out, view_speed, view_shot, view_after,
-                                  view_close, view_density};
+      alm::viewer::ViewOptions vo{
+          alm::experiment::Config::load(view_config, view_sets), view_out, view_speed, view_shot, view_after, view_close, view_density};
       if (vo.out_dir.empty()) {
         vo.out_dir = "runs/" + std::filesystem::path(view_config).stem().string() + "-seed" + std::to_string(vo.config.integer("seed")) + "-view";
       }

@@ -21,8 +21,8 @@ class Progress {
     last_ = now;
     const int width = 30;
     const int filled = static_cast<int>(width * done / total_);
-    std::fprintf(stderr, "\r%s [%s%s] %3ld%% %ld/%ld", label_.c_str(), std::string(filled, '#').c_str(),
-                 std::string(width - filled, '.').c_str(), 100 * done / total_, done, total_);
+    std::fprintf(stderr, "\r%s [%s%s] %3ld%% %ld/%ld", label_.c_str(), std::string(filled, '#').c_str(), std::string(width - filled, '.').c_str(),
+                 100 * done / total_, done, total_);
     drawn_ = true;
   }
 

@@ -108,8 +108,8 @@ void update(benchmark::State& state, const std::string& name) {
     state.ResumeTiming();
   }
   state.SetItemsProcessed(state.iterations() * kRows);
-  state.counters["us_per_sample"] = benchmark::Counter(static_cast<double>(state.iterations() * kRows) * 1e-6,
-                                                       benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["us_per_sample"] =
+      benchmark::Counter(static_cast<double>(state.iterations() * kRows) * 1e-6, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
   state.counters["nmse"] = nmse(*last, d.test);
   state.counters["rfs"] = total_fields(*last);
 }
@@ -135,8 +135,10 @@ void predict(benchmark::State& state, const std::string& name, bool with_conf, b
   std::size_t i = 0;
   for (auto _ : state) {
     const auto& r = d.test.rows[i];
-    if (with_conf) m.predict(std::span<const double>(r.data(), n), y, conf);
-    else m.predict(std::span<const double>(r.data(), n), y);
+    if (with_conf)
+      m.predict(std::span<const double>(r.data(), n), y, conf);
+    else
+      m.predict(std::span<const double>(r.data(), n), y);
     benchmark::DoNotOptimize(y.data());
     if (++i == d.test.rows.size()) i = 0;
   }

@@ -76,8 +76,8 @@ std::string as_param_text(const py::handle& v) {
 // A 1-D view of exactly n doubles, or ValueError naming the argument.
 std::span<const double> vector_arg(const Array& a, int n, const char* name) {
   if (a.ndim() != 1 || a.shape(0) != n) {
-    throw py::value_error(std::string(name) + " must have shape (" + std::to_string(n) + ",), got " +
-                          std::to_string(a.ndim()) + "-D with " + std::to_string(a.size()) + " entries");
+    throw py::value_error(std::string(name) + " must have shape (" + std::to_string(n) + ",), got " + std::to_string(a.ndim()) + "-D with " +
+                          std::to_string(a.size()) + " entries");
   }
   return {a.data(), static_cast<std::size_t>(n)};
 }
@@ -116,10 +116,14 @@ class PyLwpr {
   // pybind11 moves a new object (Lwpr.load) into its holder: nobody else can hold it yet
   PyLwpr(PyLwpr&& o) noexcept : model_(std::move(o.model_)) {}
 
-  int n_in() const { return model_.n_in(); }    // fixed at construction: no lock needed
+  int n_in() const { return model_.n_in(); }  // fixed at construction: no lock needed
   int n_out() const { return model_.n_out(); }
-  std::int64_t n_data() const { return reading([&] { return model_.n_data(); }); }
-  std::vector<int> num_fields() const { return reading([&] { return model_.num_fields(); }); }
+  std::int64_t n_data() const {
+    return reading([&] { return model_.n_data(); });
+  }
+  std::vector<int> num_fields() const {
+    return reading([&] { return model_.num_fields(); });
+  }
 
   py::array_t<double> update(const py::object& x_in, const py::object& y_in) {
     const Array x = real_array(x_in, "x"), y = real_array(y_in, "y");
@@ -183,8 +187,10 @@ class PyLwpr {
     const auto N = static_cast<std::size_t>(n_in()), M = static_cast<std::size_t>(n_out());
     std::vector<double> y(M), J(M * N), c(M), Jc(M * N);
     reading([&] {
-      if (with_conf) model_.predict_jacobian(xs, y, J, c, Jc, cutoff);
-      else model_.predict_jacobian(xs, y, J, {}, {}, cutoff);
+      if (with_conf)
+        model_.predict_jacobian(xs, y, J, c, Jc, cutoff);
+      else
+        model_.predict_jacobian(xs, y, J, {}, {}, cutoff);
     });
     auto mat = [&](const std::vector<double>& colmajor) {
       py::array_t<double> a({static_cast<py::ssize_t>(M), static_cast<py::ssize_t>(N)});
@@ -229,8 +235,10 @@ class PyLwpr {
 
   void save(const std::string& path) const {
     reading([&] {
-      if (path.size() >= 4 && path.compare(path.size() - 4, 4, ".xml") == 0) model_.save_xml(path);
-      else model_.save(path);
+      if (path.size() >= 4 && path.compare(path.size() - 4, 4, ".xml") == 0)
+        model_.save_xml(path);
+      else
+        model_.save(path);
     });
   }
 
@@ -258,9 +266,12 @@ py::tuple run_experiment(const py::object& config, const std::string& out_dir, c
   std::vector<std::string> sets;
   for (const auto& [k, v] : overrides) {
     std::string text;
-    if (py::isinstance<py::str>(v)) text = "\"" + v.cast<std::string>() + "\"";
-    else if (py::isinstance<py::bool_>(v)) text = v.cast<bool>() ? "true" : "false";
-    else text = py::str(v).cast<std::string>();
+    if (py::isinstance<py::str>(v))
+      text = "\"" + v.cast<std::string>() + "\"";
+    else if (py::isinstance<py::bool_>(v))
+      text = v.cast<bool>() ? "true" : "false";
+    else
+      text = py::str(v).cast<std::string>();
     // Python names cannot hold dots: plant__mass means plant.mass
     std::string key = k.cast<std::string>();
     for (std::size_t p = key.find("__"); p != std::string::npos; p = key.find("__")) key.replace(p, 2, ".");
@@ -305,16 +316,15 @@ py::tuple run_experiment(const py::object& config, const std::string& out_dir, c
   // the step log as NumPy arrays (one per column), read back from steps.csv
   py::object np = py::module_::import("numpy");
   const std::string steps_path = (fs::path(out_dir) / "steps.csv").string();
-  py::object table = np.attr("genfromtxt")(steps_path, py::arg("delimiter") = ",", py::arg("names") = true,
-                                            py::arg("dtype") = py::none(), py::arg("encoding") = "utf-8");
+  py::object table = np.attr("genfromtxt")(steps_path, py::arg("delimiter") = ",", py::arg("names") = true, py::arg("dtype") = py::none(),
+                                           py::arg("encoding") = "utf-8");
   py::dict steps;
   for (const auto& name : table.attr("dtype").attr("names")) steps[name] = table[name];
   return py::make_tuple(summary, steps);
 }
 
 // The true inverse dynamics of a configuration's plant at the rows of Q, QD, QDD (N x dof).
-py::array_t<double> true_inverse_dynamics(const std::string& config, const py::object& Q_in, const py::object& QD_in,
-                                          const py::object& QDD_in) {
+py::array_t<double> true_inverse_dynamics(const std::string& config, const py::object& Q_in, const py::object& QD_in, const py::object& QDD_in) {
   const Array Q = real_array(Q_in, "Q"), QD = real_array(QD_in, "QD"), QDD = real_array(QDD_in, "QDD");
   const auto c = alm::experiment::Config::load(config);
   const auto plant = alm::experiment::make_plant(c);
@@ -344,7 +354,8 @@ PYBIND11_MODULE(alm, m) {
       .def_property_readonly("n_in", [](const PyLwpr& l) { return l.n_in(); })
       .def_property_readonly("n_out", [](const PyLwpr& l) { return l.n_out(); })
       .def_property_readonly("n_data", [](const PyLwpr& l) { return l.n_data(); })
-      .def("num_fields", [](const PyLwpr& l) { return l.num_fields(); }, "receptive fields per output")
+      .def(
+          "num_fields", [](const PyLwpr& l) { return l.num_fields(); }, "receptive fields per output")
       .def("update", &PyLwpr::update, py::arg("x"), py::arg("y"), "learn one sample; returns the prediction made before it")
       .def("update_batch", &PyLwpr::update_batch, py::arg("X"), py::arg("Y"), "learn the rows of X, Y in order; returns the predictions")
       .def("predict", &PyLwpr::predict, py::arg("x"), py::arg("cutoff") = 0.001, "(y, conf) for one input")
@@ -354,7 +365,8 @@ PYBIND11_MODULE(alm, m) {
       .def("fields", &PyLwpr::fields, py::arg("out") = 0, "the receptive fields of one output, as dicts")
       .def("diagnostics", &PyLwpr::diagnostics, "rejected_updates, conf_scale (kappa), mean_y, var_y")
       .def("save", &PyLwpr::save, py::arg("path"), "ALM's format, or the reference XML if path ends in .xml")
-      .def_static("load", [](const std::string& path) { return PyLwpr(Model::load_any(path)); }, py::arg("path"));
+      .def_static(
+          "load", [](const std::string& path) { return PyLwpr(Model::load_any(path)); }, py::arg("path"));
 
   m.def("true_inverse_dynamics", &true_inverse_dynamics, py::arg("config"), py::arg("Q"), py::arg("QD"), py::arg("QDD"),
         "the plant's true tau at each row (for scoring and plots only)");

@@ -57,12 +57,11 @@ class Cli : public ::testing::Test {
 TEST_F(Cli, FitPrintsTheMetricsAsJson) {
   make_cross();
   const auto r = run("lwpr fit --train " + file("train.csv") + " --test " + file("test.csv") +
-                     " --inputs 2 --outputs 1 --set init_D=50 --set init_alpha=250 --set w_gen=0.2 --save " +
-                     file("m.xml"));
+                     " --inputs 2 --outputs 1 --set init_D=50 --set init_alpha=250 --set w_gen=0.2 --save " + file("m.xml"));
   ASSERT_EQ(r.code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
-  for (const char* k : {"nmse", "nmse_mean", "n_rfs", "update_us", "predict_conf_us", "conf_coverage", "coverage_1sigma",
-                        "coverage_2sigma", "rejected_updates", "conf_scale"}) {
+  for (const char* k : {"nmse", "nmse_mean", "n_rfs", "update_us", "predict_conf_us", "conf_coverage", "coverage_1sigma", "coverage_2sigma",
+                        "rejected_updates", "conf_scale"}) {
     EXPECT_TRUE(j.contains(k)) << k;
   }
   EXPECT_LT(j["nmse_mean"].get<double>(), 0.2);
@@ -72,8 +71,8 @@ TEST_F(Cli, FitPrintsTheMetricsAsJson) {
   EXPECT_GT(j["update_us"].get<double>(), 0.0);
 
   // Evaluate the saved model again without training: same error.
-  const auto again = run("lwpr fit --train " + file("train.csv") + " --test " + file("test.csv") +
-                         " --inputs 2 --outputs 1 --epochs 0 --load " + file("m.xml"));
+  const auto again =
+      run("lwpr fit --train " + file("train.csv") + " --test " + file("test.csv") + " --inputs 2 --outputs 1 --epochs 0 --load " + file("m.xml"));
   ASSERT_EQ(again.code, 0) << again.err;
   EXPECT_DOUBLE_EQ(nlohmann::json::parse(again.out)["nmse_mean"].get<double>(), j["nmse_mean"].get<double>());
 }
@@ -199,8 +198,7 @@ long max_rss_kib(const std::string& command) {
     // AddressSanitizer keeps freed memory in quarantine (256 MB by default): in the sanitizer
     // build, peak memory would measure the quarantine, not the program
     const char* asan = std::getenv("ASAN_OPTIONS");
-    const std::string options = std::string(asan ? asan : "") + (asan && *asan ? ":" : "") +
-                                "quarantine_size_mb=0:thread_local_quarantine_size_kb=0";
+    const std::string options = std::string(asan ? asan : "") + (asan && *asan ? ":" : "") + "quarantine_size_mb=0:thread_local_quarantine_size_kb=0";
     ::setenv("ASAN_OPTIONS", options.c_str(), 1);
     ::execl("/bin/sh", "sh", "-c", ("exec " + command + " > /dev/null 2>&1").c_str(), static_cast<char*>(nullptr));
     ::_exit(127);

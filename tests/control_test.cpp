@@ -100,7 +100,7 @@ TEST(Pid, RespectsOutputAndIntegralLimits) {
   Pid pid(g);
   Eigen::VectorXd u;
   for (int k = 0; k < 1000; ++k) u = pid.update(Eigen::Vector2d(1, 1), Eigen::Vector2d(0, 0), 0.01);
-  EXPECT_DOUBLE_EQ(pid.integral()[0], 0.1);  // clamped
+  EXPECT_DOUBLE_EQ(pid.integral()[0], 0.1);    // clamped
   EXPECT_NEAR(pid.integral()[1], 10.0, 1e-9);  // 1000 steps of 0.01
   EXPECT_DOUBLE_EQ(u[0], 10 + 5 * 0.1);
   EXPECT_DOUBLE_EQ(u[1], 3.0);  // saturated
@@ -118,8 +118,7 @@ TEST(Pid, RespectsOutputAndIntegralLimits) {
 // re-planned at every step over the remaining time (at least 0.5 s), open-loop computed torque.
 TEST(ComputedTorque, TrueModelBringsTheParticleToTheGoal) {
   sim::Particle particle;
-  ComputedTorque ct([&](const auto& q, const auto& qd, const auto& qdd) { return particle.inverse_dynamics(q, qd, qdd); },
-                    CompositeMode::open_loop);
+  ComputedTorque ct([&](const auto& q, const auto& qd, const auto& qdd) { return particle.inverse_dynamics(q, qd, qdd); }, CompositeMode::open_loop);
   const double dt = 0.01, T = 10.0;
   for (int k = 0; k < 1200; ++k) {
     const double t = k * dt;
@@ -145,10 +144,10 @@ TEST(ComputedTorque, TrueModelTracksAMinimumJerkArmMovement) {
     sim::MujocoPlant arm(mp);
     const sim::TwoLinkArm truth(*arm.two_link_params());
     std::optional<PidGains> gains;
-    if (mode == CompositeMode::feedforward_pid) gains = PidGains::uniform(2, 50, 0, 5);   // N m / rad, N m s / rad
+    if (mode == CompositeMode::feedforward_pid) gains = PidGains::uniform(2, 50, 0, 5);    // N m / rad, N m s / rad
     if (mode == CompositeMode::computed_torque) gains = PidGains::uniform(2, 100, 0, 20);  // 1/s^2, 1/s
-    ComputedTorque ct([&](const auto& q, const auto& qd, const auto& qdd) -> Eigen::VectorXd { return truth.inverse_dynamics(q, qd, qdd); },
-                      mode, gains);
+    ComputedTorque ct([&](const auto& q, const auto& qd, const auto& qdd) -> Eigen::VectorXd { return truth.inverse_dynamics(q, qd, qdd); }, mode,
+                      gains);
     double sq = 0, worst = 0;
     for (std::size_t k = 0; k + 1 < traj.size(); ++k) {
       const auto& p = traj[k];

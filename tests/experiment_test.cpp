@@ -103,9 +103,9 @@ TEST_F(Experiment, BadConfigsNameTheKeyAndLine) {
 // and line before toml++ sees them; so is text that is not UTF-8. Non-ASCII in strings and
 // comments, a byte-order mark and arrays of arrays over several lines are fine.
 TEST_F(Experiment, TomlThatTripsTheParserIsRefusedCleanly) {
-  for (const std::string& text : {std::string("[#"), std::string("seed = 1\n[[ #\n"), std::string("\xCD\x8F\x56"),
-                                  std::string("seed = 1\n\xCD\x8F = 2\n"), std::string("seed = \xFF\n"),
-                                  std::string("seed = \xC0\x80\n"), std::string("\xED\xA0\x80 = 1\n")}) {
+  for (const std::string& text :
+       {std::string("[#"), std::string("seed = 1\n[[ #\n"), std::string("\xCD\x8F\x56"), std::string("seed = 1\n\xCD\x8F = 2\n"),
+        std::string("seed = \xFF\n"), std::string("seed = \xC0\x80\n"), std::string("\xED\xA0\x80 = 1\n")}) {
     const std::string m = config_error([&] { Config::load(write("trap.toml", text)); });
     EXPECT_NE(m.find("trap.toml:"), std::string::npos) << m;
   }
@@ -115,17 +115,19 @@ TEST_F(Experiment, TomlThatTripsTheParserIsRefusedCleanly) {
             std::string::npos);
   EXPECT_NE(config_error([&] { Config::load(write("t4.toml", "seed = 1\n\nx = \xFE\n")); }).find("t4.toml:3: the text is not UTF-8"),
             std::string::npos);
-  EXPECT_NE(config_error([&] { Config::load(write("t5.toml", std::string("seed = 1\ntheta = \"a\0b\"\n", 21))); })
-                .find("t5.toml:2: a control character (byte 0)"),
+  EXPECT_NE(config_error([&] {
+              Config::load(write("t5.toml", std::string("seed = 1\ntheta = \"a\0b\"\n", 21)));
+            }).find("t5.toml:2: a control character (byte 0)"),
             std::string::npos);
   // --set values go through the same check; a text key takes the bare word as it is
   Config c;
   EXPECT_NE(config_error([&] { c.set("theta=\xCD\x8F"); }).find("is not a number"), std::string::npos);
   EXPECT_NO_THROW(c.set("plant.surface=sin(x) # \xCD\x8F"));
   // what is fine
-  const auto ok = write("ok.toml", "\xEF\xBB\xBF# \xCE\xB8 = 2 in a comment, \xCD\x8F too\nseed = 3 # \xCD\x8F\n"
-                                   "[plant]\nsurface = '4*exp(-(1-x)^2)+sin(x)' # \xC3\xA9\n[arm]\nwaypoints = [\n"
-                                   "  [-1.0, 0.0], # first\n  [ 0.5, 1.0],\n]\ndurations = [1.0]\n");
+  const auto ok = write("ok.toml",
+                        "\xEF\xBB\xBF# \xCE\xB8 = 2 in a comment, \xCD\x8F too\nseed = 3 # \xCD\x8F\n"
+                        "[plant]\nsurface = '4*exp(-(1-x)^2)+sin(x)' # \xC3\xA9\n[arm]\nwaypoints = [\n"
+                        "  [-1.0, 0.0], # first\n  [ 0.5, 1.0],\n]\ndurations = [1.0]\n");
   const Config loaded = Config::load(ok);
   EXPECT_EQ(loaded.integer("seed"), 3);
   EXPECT_EQ(loaded.table("arm.waypoints").size(), 2u);
@@ -184,9 +186,8 @@ TEST_F(Experiment, RunDirectoryHoldsEveryOutputAndRefusesToMix) {
     EXPECT_TRUE(fs::exists(path(std::string("run/") + f))) << f;
   }
   EXPECT_FALSE(fs::exists(path("run/INCOMPLETE")));
-  for (const char* key : {"reached_goal", "trials", "samples_total", "samples_exploration", "setpoints", "n_rfs",
-                          "nmse_all", "nmse_controlled", "wall_seconds", "trusted_steps", "coverage_trusted",
-                          "false_trust", "rejected_updates", "nmse_task"}) {
+  for (const char* key : {"reached_goal", "trials", "samples_total", "samples_exploration", "setpoints", "n_rfs", "nmse_all", "nmse_controlled",
+                          "wall_seconds", "trusted_steps", "coverage_trusted", "false_trust", "rejected_updates", "nmse_task"}) {
     EXPECT_TRUE(r.summary.contains(key)) << key;
   }
   const std::string header = alm::io::read_file(path("run/steps.csv")).substr(0, 200);
@@ -291,8 +292,7 @@ TEST_F(Experiment, StrategyVariantsOfTheParticleTask) {
   o.out_dir = path("wrong");
   EXPECT_NE(config_error([&] { run(Config::load(kConfigs + "/particle.toml", {"strategy=pid_completion"}), o); }).find("strategy"),
             std::string::npos);
-  EXPECT_NE(config_error([&] { run(Config::load(kConfigs + "/arm2.toml", {"strategy=setpoint_cloud"}), o); }).find("strategy"),
-            std::string::npos);
+  EXPECT_NE(config_error([&] { run(Config::load(kConfigs + "/arm2.toml", {"strategy=setpoint_cloud"}), o); }).find("strategy"), std::string::npos);
 }
 
 // Issue 4, item 2 (a quick form; the 10-seed comparison is scripts/run's): on the arm, PID
@@ -321,9 +321,8 @@ TEST_F(Experiment, ArmActiveExplorationNeedsFewerSamplesThanFlailing) {
     EXPECT_LT(curve.back()[1].get<double>(), 0.01);
     RunOptions b;
     b.out_dir = path("arm_random" + std::to_string(seed));
-    const auto rb = run(Config::load(kConfigs + "/arm2-random.toml",
-                                     {"seed=" + std::to_string(seed), "arm.flail_budget=" + std::to_string(3 * needed)}),
-                        b);
+    const auto rb =
+        run(Config::load(kConfigs + "/arm2-random.toml", {"seed=" + std::to_string(seed), "arm.flail_budget=" + std::to_string(3 * needed)}), b);
     EXPECT_TRUE(rb.summary["samples_to_threshold"].is_null()) << "seed " << seed << ": flailing reached it within 3x";
   }
 }
@@ -417,9 +416,8 @@ TEST_F(Experiment, PidAlwaysNeverTrustsTheModel) {
 }
 
 TEST_F(Experiment, SweepPlansTheGridAndTabulatesMediansAndQuartiles) {
-  const auto sweep = write("s.toml",
-                           "seeds = 3\n[[group]]\nname = \"a\"\nconfig = \"" + kConfigs +
-                               "/particle.toml\"\n[grid]\n\"explore.cloud_size\" = [50, 100]\n");
+  const auto sweep = write(
+      "s.toml", "seeds = 3\n[[group]]\nname = \"a\"\nconfig = \"" + kConfigs + "/particle.toml\"\n[grid]\n\"explore.cloud_size\" = [50, 100]\n");
   const auto plan = plan_sweep(sweep, path("sw"));
   ASSERT_EQ(plan.runs.size(), 6u);
   ASSERT_EQ(plan.groups.size(), 2u);

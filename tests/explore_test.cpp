@@ -26,7 +26,7 @@ class Scripted final : public Context {
  public:
   Scripted(TaskKind kind, int dof) : kind_(kind), q_(Eigen::VectorXd::Zero(dof)), qd_(Eigen::VectorXd::Zero(dof)), rng_(7) {}
 
-  double conf = 0.5;     // the bound every prediction reports
+  double conf = 0.5;  // the bound every prediction reports
   double theta = 1.0;
   long tight_after = -1;  // from this many actions on, every bound is 0.1
   long learned_at = -1;   // task_learned() once this many actions were taken
@@ -78,7 +78,9 @@ class Scripted final : public Context {
     s.command = Eigen::VectorXd::Constant(dof(), 3.0);
     return s;
   }
-  long count(Mode m) const { return std::count_if(acts.begin(), acts.end(), [m](const Act& a) { return a.mode == m; }); }
+  long count(Mode m) const {
+    return std::count_if(acts.begin(), acts.end(), [m](const Act& a) { return a.mode == m; });
+  }
 
  private:
   TaskKind kind_;

@@ -26,8 +26,8 @@ using alm::io::write_atomically;
 class AtomicFile : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("alm_io_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    dir_ =
+        fs::temp_directory_path() / ("alm_io_" + std::to_string(::getpid()) + "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }
@@ -100,8 +100,7 @@ TEST_F(AtomicFile, AFifoIsWrittenInPlaceAndWithoutAReaderRefused) {
 
 TEST_F(AtomicFile, ADeviceIsWrittenInPlaceNeverReplaced) {
   // private copies of the null (1, 3) and full (1, 7) devices
-  if (::mknod(file("null").c_str(), S_IFCHR | 0666, makedev(1, 3)) != 0 ||
-      ::mknod(file("full").c_str(), S_IFCHR | 0666, makedev(1, 7)) != 0) {
+  if (::mknod(file("null").c_str(), S_IFCHR | 0666, makedev(1, 3)) != 0 || ::mknod(file("full").c_str(), S_IFCHR | 0666, makedev(1, 7)) != 0) {
     GTEST_SKIP() << "cannot make device nodes here (not root, or a filesystem without devices)";
   }
   write_atomically(file("null"), "into nothing\n");

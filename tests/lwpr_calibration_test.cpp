@@ -159,7 +159,8 @@ TEST(LwprCalibration, MatchesItsDefinitionFromTheFileStatistics) {
   p.set("init_alpha", "250");
   p.set("w_gen", "0.2");
   Model m(p);
-  for (const auto& r : streams::make("cross", 8000, 21).rows) m.update(std::span<const double>(r.data(), 2), std::span<const double>(r.data() + 2, 1));
+  for (const auto& r : streams::make("cross", 8000, 21).rows)
+    m.update(std::span<const double>(r.data(), 2), std::span<const double>(r.data() + 2, 1));
   check_against_definition(m, 1);
 
   Params q(6, 2);
@@ -168,7 +169,8 @@ TEST(LwprCalibration, MatchesItsDefinitionFromTheFileStatistics) {
   q.set("norm_out", "3,2");
   q.diag_only = false;
   Model m2(q);
-  for (const auto& r : streams::make("joints-2", 6000, 5).rows) m2.update(std::span<const double>(r.data(), 6), std::span<const double>(r.data() + 6, 2));
+  for (const auto& r : streams::make("joints-2", 6000, 5).rows)
+    m2.update(std::span<const double>(r.data(), 6), std::span<const double>(r.data() + 6, 2));
   check_against_definition(m2, 2);
 }
 
@@ -265,7 +267,9 @@ TEST(LwprCalibration, CoversNoisyHeldOutTargets) {
       p.set("norm_in", norm);
     }
     Model m(p);
-    for (const auto& r : train.rows) m.update(std::span<const double>(r.data(), static_cast<std::size_t>(train.n_in)), std::span<const double>(r.data() + train.n_in, static_cast<std::size_t>(train.n_out)));
+    for (const auto& r : train.rows)
+      m.update(std::span<const double>(r.data(), static_cast<std::size_t>(train.n_in)),
+               std::span<const double>(r.data() + train.n_in, static_cast<std::size_t>(train.n_out)));
     for (int d = 0; d < train.n_out; ++d) {
       long finite = 0, w1 = 0, w2 = 0;
       for (const auto& r : held.rows) {

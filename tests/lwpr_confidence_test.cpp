@@ -92,8 +92,7 @@ RefModel read_reference(const std::string& path) {
 
 // Eq. 2.2 and 4.4 computed directly: the PLS recursion x_{r+1} = x_r - p_r s_r for every
 // trusted, active field, then a two-pass weighted mean and spread.
-void reference_predict(const RefModel& m, const std::vector<double>& x, double cutoff, std::vector<double>& y,
-                       std::vector<double>& conf) {
+void reference_predict(const RefModel& m, const std::vector<double>& x, double cutoff, std::vector<double>& y, std::vector<double>& conf) {
   const int N = m.N;
   std::vector<double> xn(static_cast<std::size_t>(N));
   for (int i = 0; i < N; ++i) xn[static_cast<std::size_t>(i)] = x[static_cast<std::size_t>(i)] / m.norm_in[static_cast<std::size_t>(i)];

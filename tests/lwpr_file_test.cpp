@@ -26,9 +26,7 @@ namespace streams = alm::lwpr::streams;
 
 class TempDir {
  public:
-  TempDir() : path_(fs::temp_directory_path() / ("alm_file_test." + std::to_string(::getpid()))) {
-    fs::create_directories(path_);
-  }
+  TempDir() : path_(fs::temp_directory_path() / ("alm_file_test." + std::to_string(::getpid()))) { fs::create_directories(path_); }
   ~TempDir() { fs::remove_all(path_); }
   std::string file(const std::string& name) const { return (path_ / name).string(); }
 
@@ -142,7 +140,7 @@ TEST(LwprFile, FormatOneStillLoads) {
   std::istringstream in(alm::io::read_file(dir.file("m.alm")));
   std::string line, body;
   const std::set<std::string> added = {"confidence_model", "conf_prior", "conf_lambda", "conf_rate", "mean_y", "var_y",
-                                       "rejected_updates", "kappa", "err_s2", "err_w", "prior_w"};
+                                       "rejected_updates", "kappa",      "err_s2",      "err_w",     "prior_w"};
   while (std::getline(in, line)) {
     const std::string key = line.substr(0, line.find(' '));
     if (key == "end") break;

@@ -37,15 +37,13 @@ TEST(LwprInput, NonFiniteOrWrongSizedSamplesAreRefusedAndChangeNothing) {
   const std::string before = snapshot(m);
   const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
   const std::vector<std::pair<std::vector<double>, std::vector<double>>> bad = {
-      {{nan, 0.0}, {1.0}}, {{0.0, inf}, {1.0}}, {{0.0, 0.0}, {nan}}, {{0.0, 0.0}, {-inf}},
-      {{0.0}, {1.0}},      {{0.0, 0.0, 0.0}, {1.0}}, {{0.0, 0.0}, {}}, {{0.0, 0.0}, {1.0, 2.0}}};
+      {{nan, 0.0}, {1.0}}, {{0.0, inf}, {1.0}},      {{0.0, 0.0}, {nan}}, {{0.0, 0.0}, {-inf}},
+      {{0.0}, {1.0}},      {{0.0, 0.0, 0.0}, {1.0}}, {{0.0, 0.0}, {}},    {{0.0, 0.0}, {1.0, 2.0}}};
   for (const auto& [x, y] : bad) {
     EXPECT_THROW(m.update(x, y), Error);
   }
-  EXPECT_NE(error_of([&] { m.update(std::vector<double>{nan, 0.0}, std::vector<double>{1.0}); }).find("x[0] is not finite"),
-            std::string::npos);
-  EXPECT_NE(error_of([&] { m.update(std::vector<double>{0.0}, std::vector<double>{1.0}); }).find("expected 2"),
-            std::string::npos);
+  EXPECT_NE(error_of([&] { m.update(std::vector<double>{nan, 0.0}, std::vector<double>{1.0}); }).find("x[0] is not finite"), std::string::npos);
+  EXPECT_NE(error_of([&] { m.update(std::vector<double>{0.0}, std::vector<double>{1.0}); }).find("expected 2"), std::string::npos);
   std::vector<double> yp(3);
   EXPECT_THROW(m.update(std::vector<double>{0.0, 0.0}, std::vector<double>{1.0}, yp), Error);
   EXPECT_EQ(snapshot(m), before) << "a refused update changed the model";
@@ -65,10 +63,18 @@ TEST(LwprInput, InvalidParametersAreRefusedByName) {
     change(p);
     return error_of([&] { Model m(p); });
   };
-  EXPECT_NE(msg([](Params& p) { p.init_D << 1, 2, 2, 1; p.diag_only = false; }).find("init_D"), std::string::npos);
+  EXPECT_NE(msg([](Params& p) {
+              p.init_D << 1, 2, 2, 1;
+              p.diag_only = false;
+            }).find("init_D"),
+            std::string::npos);
   EXPECT_NE(msg([](Params& p) { p.init_D << -1, 0, 0, 1; }).find("positive definite"), std::string::npos);
   EXPECT_NE(msg([](Params& p) { p.init_D << 1, 0.5, 0.5, 1; }).find("diagonal"), std::string::npos);
-  EXPECT_NE(msg([](Params& p) { p.init_D << 1, 0.5, 0.4, 1; p.diag_only = false; }).find("symmetric"), std::string::npos);
+  EXPECT_NE(msg([](Params& p) {
+              p.init_D << 1, 0.5, 0.4, 1;
+              p.diag_only = false;
+            }).find("symmetric"),
+            std::string::npos);
   EXPECT_NE(msg([](Params& p) { p.init_D(0, 0) = std::nan(""); }).find("init_D"), std::string::npos);
   EXPECT_NE(msg([](Params& p) { p.init_alpha(1, 1) = 0; }).find("init_alpha"), std::string::npos);
   EXPECT_NE(msg([](Params& p) { p.w_gen = 1.5; }).find("w_gen"), std::string::npos);
@@ -120,8 +126,8 @@ TEST(LwprInput, SetByNameParsesEveryParameterAndRefusesUnknownKeys) {
   EXPECT_EQ(p.confidence_model, alm::lwpr::ConfidenceModel::reference);
   p.set("confidence_model", "calibrated");
   EXPECT_EQ(p.confidence_model, alm::lwpr::ConfidenceModel::calibrated);
-  for (const char* k : {"w_gen", "w_prune", "penalty", "meta_rate", "init_lambda", "final_lambda", "tau_lambda",
-                        "init_S2", "add_threshold", "conf_prior", "conf_lambda", "conf_rate"}) {
+  for (const char* k : {"w_gen", "w_prune", "penalty", "meta_rate", "init_lambda", "final_lambda", "tau_lambda", "init_S2", "add_threshold",
+                        "conf_prior", "conf_lambda", "conf_rate"}) {
     EXPECT_NO_THROW(p.set(k, "0.5")) << k;
   }
   EXPECT_TRUE(p.meta);
@@ -156,8 +162,7 @@ TEST(LwprInput, ACutoffOutsideZeroToOneIsRefused) {
   double y[1], c[1], J[2], Jc[2];
   for (double cutoff : {std::nan(""), -1.0, 2.0, 1.0}) {
     EXPECT_NE(error_of([&] { m.predict(x, cutoff); }).find("cutoff"), std::string::npos) << cutoff;
-    EXPECT_NE(error_of([&] { m.predict_jacobian(std::span<const double>(x.data(), 2), y, J, c, Jc, cutoff); }).find("cutoff"),
-              std::string::npos)
+    EXPECT_NE(error_of([&] { m.predict_jacobian(std::span<const double>(x.data(), 2), y, J, c, Jc, cutoff); }).find("cutoff"), std::string::npos)
         << cutoff;
   }
   EXPECT_NO_THROW(m.predict(x, 0.0));

@@ -78,19 +78,17 @@ TEST_P(LwprJacobian, MatchesFiniteDifferences) {
   EXPECT_GT(checked, 40);
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Kernels, LwprJacobian,
-    ::testing::Values(Case{"cross", true, alm::lwpr::Kernel::gaussian}, Case{"cross", false, alm::lwpr::Kernel::gaussian},
-                      Case{"cross", true, alm::lwpr::Kernel::bisquare},
-                      Case{"joints-2", true, alm::lwpr::Kernel::gaussian},
-                      Case{"joints-2", false, alm::lwpr::Kernel::gaussian}),
-    [](const auto& info) {
-      const Case& c = info.param;
-      std::string n = c.stream == "cross" ? "Cross" : "Joints2";
-      n += c.diag_only ? "Diag" : "Full";
-      n += c.kernel == alm::lwpr::Kernel::gaussian ? "Gaussian" : "BiSquare";
-      return n;
-    });
+INSTANTIATE_TEST_SUITE_P(Kernels, LwprJacobian,
+                         ::testing::Values(Case{"cross", true, alm::lwpr::Kernel::gaussian}, Case{"cross", false, alm::lwpr::Kernel::gaussian},
+                                           Case{"cross", true, alm::lwpr::Kernel::bisquare}, Case{"joints-2", true, alm::lwpr::Kernel::gaussian},
+                                           Case{"joints-2", false, alm::lwpr::Kernel::gaussian}),
+                         [](const auto& info) {
+                           const Case& c = info.param;
+                           std::string n = c.stream == "cross" ? "Cross" : "Joints2";
+                           n += c.diag_only ? "Diag" : "Full";
+                           n += c.kernel == alm::lwpr::Kernel::gaussian ? "Gaussian" : "BiSquare";
+                           return n;
+                         });
 
 TEST(LwprJacobianShapes, WrongSizesAreRefused) {
   Params p(2, 1);

@@ -98,9 +98,7 @@ TEST(LwprPredict, ConcurrentCallsAgreeWithSequentialOnes) {
         for (std::size_t i = static_cast<std::size_t>(t); i < queries.size(); i += 1) {
           std::vector<double> y(2), c(2);
           m.predict(std::span<const double>(queries[i].data(), 6), y, c);
-          if (y[0] != expected[4 * i] || y[1] != expected[4 * i + 1] || c[0] != expected[4 * i + 2] ||
-              c[1] != expected[4 * i + 3])
-            ++mismatches;
+          if (y[0] != expected[4 * i] || y[1] != expected[4 * i + 1] || c[0] != expected[4 * i + 2] || c[1] != expected[4 * i + 3]) ++mismatches;
         }
     });
   }

@@ -121,8 +121,10 @@ TEST(LwprRobustness, ExtremeButFiniteSamplesNeverLeaveNonFiniteValues) {
       Eigen::Vector2d y(std::sin(3 * x[0]) + x[1], x[0] * x[1]);
       if (i % 40 == 39) {  // now and then an input or a target near the limits of a double
         const double big = std::pow(10.0, exponent(g)) * (u(g) < 0 ? -1 : 1);
-        if (i % 80 == 39) x[static_cast<Eigen::Index>(i % 3 == 0)] = big;
-        else y[static_cast<Eigen::Index>(i % 2)] = big;
+        if (i % 80 == 39)
+          x[static_cast<Eigen::Index>(i % 3 == 0)] = big;
+        else
+          y[static_cast<Eigen::Index>(i % 2)] = big;
       }
       EXPECT_NO_THROW(m.update(x, y));
     }

@@ -98,9 +98,8 @@ TEST(Arm2, InverseDynamicsMatchesTheClosedForm) {
 // and inertia I[i] about that centre; angles are relative, gravity g along -z. Gravity enters as
 // an upward acceleration of the base. An oracle independent of MuJoCo for models/arm3.xml
 // (whose joints' armature adds armature * qdd to each torque).
-Eigen::VectorXd planar_rnea(const std::vector<double>& l, const std::vector<double>& m, const std::vector<double>& r,
-                            const std::vector<double>& I, double g, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
-                            const Eigen::VectorXd& qdd) {
+Eigen::VectorXd planar_rnea(const std::vector<double>& l, const std::vector<double>& m, const std::vector<double>& r, const std::vector<double>& I,
+                            double g, const Eigen::VectorXd& q, const Eigen::VectorXd& qd, const Eigen::VectorXd& qdd) {
   const std::size_t n = l.size();
   auto cross = [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return a[0] * b[1] - a[1] * b[0]; };  // about -y
   std::vector<Eigen::Vector2d> p(n + 1), c(n), ac(n);  // joint positions, centres, centre accelerations
@@ -217,7 +216,7 @@ TEST(Arm2, UnforcedArmConservesEnergy) {
   EXPECT_LT(drift(rk4, 1e-3), 1e-6);
   EXPECT_LT(drift(mj, 1e-3), 1e-6);
   const double ode1 = drift(ode, 1e-3), ode2 = drift(ode, 5e-4);
-  EXPECT_LT(ode1, 0.1);      // first order: a few percent over 5 s at 1 ms...
+  EXPECT_LT(ode1, 0.1);         // first order: a few percent over 5 s at 1 ms...
   EXPECT_LT(ode2, 0.7 * ode1);  // ...and less with a smaller step
 }
 
@@ -251,8 +250,8 @@ TEST(Particle, FollowsEq46AndEq51) {
   for (int t = 0; t < 200; ++t) {
     const double xi = x(g), vi = v(g), ai = a(g);
     const double slope = (8 - 8 * xi) * std::exp(-(1 - xi) * (1 - xi)) + std::cos(xi);
-    const double u = particle.inverse_dynamics(Eigen::VectorXd::Constant(1, xi), Eigen::VectorXd::Constant(1, vi),
-                                               Eigen::VectorXd::Constant(1, ai))[0];
+    const double u =
+        particle.inverse_dynamics(Eigen::VectorXd::Constant(1, xi), Eigen::VectorXd::Constant(1, vi), Eigen::VectorXd::Constant(1, ai))[0];
     EXPECT_NEAR(u, 2.0 * ai + slope + 0.3 * vi, 1e-12);
     // stepping with that thrust produces that acceleration, as a robot would observe it
     particle.set_state(Eigen::VectorXd::Constant(1, xi), Eigen::VectorXd::Constant(1, vi));
@@ -264,7 +263,7 @@ TEST(Particle, FollowsEq46AndEq51) {
 }
 
 TEST(Particle, FormulaSurfacesAndTheirNumericSlopeAgreeWithTheAnalyticOne) {
-  const Surface analytic;                     // default f and f'
+  const Surface analytic;                        // default f and f'
   const Surface numeric(Surface::kDefault, "");  // f' by muParser's difference
   for (double x = -7; x <= 7; x += 0.137) {
     const double h = 4 * std::exp(-(1 - x) * (1 - x)) + std::sin(x);

@@ -41,8 +41,7 @@ TEST_F(Viewer, ScreenshotsShowTheRunAndTheRunIsTheHeadlessOne) {
   for (const char* config : {"particle", "particle-random", "arm2", "arm2-random"}) {
     const std::string c = std::string(config);
     const std::string extra = c == "arm2-random" ? " --set arm.flail_budget=3000" : "";
-    auto r = sh(kXvfb + kAlm + " view " + kConfigs + c + ".toml --screenshot " + file(c + ".png") + " --after 2 --out " +
-                file(c + "-view") + extra);
+    auto r = sh(kXvfb + kAlm + " view " + kConfigs + c + ".toml --screenshot " + file(c + ".png") + " --after 2 --out " + file(c + "-view") + extra);
     ASSERT_EQ(r.code, 0) << c << ": " << r.err;
     int w = 0, h = 0, n = 0;
     unsigned char* img = stbi_load(file(c + ".png").c_str(), &w, &h, &n, 3);

@@ -4,8 +4,7 @@
 
 namespace alm::control {
 
-ComputedTorque::ComputedTorque(InverseModel model, CompositeMode mode, std::optional<PidGains> pid)
-    : model_(std::move(model)), mode_(mode) {
+ComputedTorque::ComputedTorque(InverseModel model, CompositeMode mode, std::optional<PidGains> pid) : model_(std::move(model)), mode_(mode) {
   if (!model_) throw std::invalid_argument("computed torque: no model");
   if (mode != CompositeMode::open_loop) {
     if (!pid) throw std::invalid_argument("computed torque: the composite modes need PID gains");
@@ -17,8 +16,8 @@ void ComputedTorque::reset() {
   if (pid_) pid_->reset();
 }
 
-Eigen::VectorXd ComputedTorque::control(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, const Eigen::VectorXd& q_d,
-                                        const Eigen::VectorXd& qd_d, const Eigen::VectorXd& qdd_d, double dt) {
+Eigen::VectorXd ComputedTorque::control(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, const Eigen::VectorXd& q_d, const Eigen::VectorXd& qd_d,
+                                        const Eigen::VectorXd& qdd_d, double dt) {
   switch (mode_) {
     case CompositeMode::open_loop:
       return model_(q, qd, qdd_d);

@@ -7,12 +7,11 @@
 
 namespace alm::control {
 
-std::vector<TrajectoryPoint> min_jerk(const std::vector<Eigen::VectorXd>& waypoints, const std::vector<double>& durations,
-                                      double dt) {
+std::vector<TrajectoryPoint> min_jerk(const std::vector<Eigen::VectorXd>& waypoints, const std::vector<double>& durations, double dt) {
   if (waypoints.size() < 2) throw std::invalid_argument("min-jerk: needs at least two waypoints");
   if (durations.size() != waypoints.size() - 1) {
-    throw std::invalid_argument("min-jerk: needs one duration per segment (" + std::to_string(waypoints.size() - 1) +
-                                "), got " + std::to_string(durations.size()));
+    throw std::invalid_argument("min-jerk: needs one duration per segment (" + std::to_string(waypoints.size() - 1) + "), got " +
+                                std::to_string(durations.size()));
   }
   if (!(dt > 0) || !std::isfinite(dt)) throw std::invalid_argument("min-jerk: dt must be positive");
   const auto n = waypoints[0].size();
@@ -37,8 +36,8 @@ std::vector<TrajectoryPoint> min_jerk(const std::vector<Eigen::VectorXd>& waypoi
     const double T = durations[seg];
     const double r = std::clamp((t - seg_start) / T, 0.0, 1.0);
     const double r2 = r * r, r3 = r2 * r;
-    const double s = r3 * (10 - 15 * r + 6 * r2);         // position profile
-    const double ds = 30 * r2 * (1 - 2 * r + r2) / T;      // 30 r^2 (1 - r)^2 / T
+    const double s = r3 * (10 - 15 * r + 6 * r2);                // position profile
+    const double ds = 30 * r2 * (1 - 2 * r + r2) / T;            // 30 r^2 (1 - r)^2 / T
     const double dds = 60 * r * (1 - 3 * r + 2 * r2) / (T * T);  // 60 r (1 - r)(1 - 2r) / T^2
     const Eigen::VectorXd delta = waypoints[seg + 1] - waypoints[seg];
     out.push_back({t, waypoints[seg] + s * delta, ds * delta, dds * delta});

@@ -33,12 +33,18 @@ struct Schema {
 
 std::string type_name(Type t) {
   switch (t) {
-    case Type::integer: return "integer";
-    case Type::number: return "number";
-    case Type::boolean: return "boolean";
-    case Type::text: return "string";
-    case Type::numbers: return "array of numbers";
-    case Type::table: return "array of arrays of numbers";
+    case Type::integer:
+      return "integer";
+    case Type::number:
+      return "number";
+    case Type::boolean:
+      return "boolean";
+    case Type::text:
+      return "string";
+    case Type::numbers:
+      return "array of numbers";
+    case Type::table:
+      return "array of arrays of numbers";
   }
   return "?";
 }
@@ -79,11 +85,11 @@ const std::vector<Schema>& schema() {
       {"strategy", Type::text, std::string("setpoint_cloud"),
        "exploration (alm::explore): setpoint_cloud (particle), pid_completion or pid_always (arm), random (baseline) or none (pure exploitation)",
        one_of(explore::strategy_names())},
-      {"learner", Type::text, std::string("lwpr"), "the learner (alm::learn); its parameters are in the section of its name", one_of(learn::learner_kinds())},
+      {"learner", Type::text, std::string("lwpr"), "the learner (alm::learn); its parameters are in the section of its name",
+       one_of(learn::learner_kinds())},
       {"theta", Type::number, 2.0, "confidence threshold: the model is trusted while its bound is below it (N or N m)", positive},
       {"confidence", Type::text, std::string("sigma"),
-       "what is compared with theta: sigma (the model's one-sigma bound) or interval (its width, 2 sigma)",
-       one_of({"sigma", "interval"})},
+       "what is compared with theta: sigma (the model's one-sigma bound) or interval (its width, 2 sigma)", one_of({"sigma", "interval"})},
       {"max_trials", Type::integer, std::int64_t{10}, "trials before the run gives up", positive},
       {"max_steps", Type::integer, std::int64_t{20000}, "samples per trial (all modes) before it is abandoned", positive},
       {"dt", Type::number, 0.01, "control period and simulation step, s", positive},
@@ -122,17 +128,25 @@ const std::vector<Schema>& schema() {
       {"explore.return_kp", Type::number, 20.0, "pid return gain, N/m or N m/rad", non_negative},
       {"explore.return_kd", Type::number, 5.0, "pid return damping, N s/m or N m s/rad", non_negative},
       {"explore.completion_kp", Type::number, 100.0, "pid_completion and flailing: high gain, N m/rad", non_negative},
-      {"explore.completion_kd", Type::number, 10.0, "pid_completion and flailing: high damping, N m s/rad (kd dt / inertia must stay below 2)", non_negative},
-      {"explore.completion_feedforward", Type::boolean, false,
-       "pid_completion (ALM's variant): the high-gain PD adds to the model's torque instead of replacing it", {}},
-      {"explore.completion_resume", Type::boolean, false,
-       "pid_completion (ALM's variant): the composite controller takes over again wherever the bound passes theta", {}},
+      {"explore.completion_kd", Type::number, 10.0, "pid_completion and flailing: high damping, N m s/rad (kd dt / inertia must stay below 2)",
+       non_negative},
+      {"explore.completion_feedforward",
+       Type::boolean,
+       false,
+       "pid_completion (ALM's variant): the high-gain PD adds to the model's torque instead of replacing it",
+       {}},
+      {"explore.completion_resume",
+       Type::boolean,
+       false,
+       "pid_completion (ALM's variant): the composite controller takes over again wherever the bound passes theta",
+       {}},
 
       {"random.every", Type::integer, std::int64_t{3}, "baseline: one random action after every this many controlled ones (thesis: 3)", positive},
       {"random.std", Type::number, 1.0, "baseline: spread of the random actions (thesis: N(0, 1))", positive},
       {"random.stuck_steps", Type::integer, std::int64_t{300}, "stuck: this many steps slower than stuck_speed away from the goal", positive},
       {"random.stuck_speed", Type::number, 0.05, "stuck speed, m/s", positive},
-      {"random.retrain_points", Type::integer, std::int64_t{100}, "random actions where the particle got stuck or overshot (thesis: 100)", non_negative},
+      {"random.retrain_points", Type::integer, std::int64_t{100}, "random actions where the particle got stuck or overshot (thesis: 100)",
+       non_negative},
 
       {"arm.waypoints", Type::table, NumberTable{{-M_PI / 2, 0.0}, {0.0, M_PI / 2}, {-M_PI / 2, 0.0}}, "joint-space waypoints, rad", {}},
       {"arm.durations", Type::numbers, NumberList{1.5, 1.5}, "minimum-jerk segment durations, s", {}},
@@ -141,7 +155,8 @@ const std::vector<Schema>& schema() {
       {"arm.nmse_threshold", Type::number, 0.05, "stop once the model's nMSE on the movement is below this", positive},
       {"arm.flail_steps", Type::integer, std::int64_t{500}, "random flailing: steps per random target", positive},
       {"arm.flail_budget", Type::integer, std::int64_t{60000}, "random flailing: most samples", positive},
-      {"arm.eval_every", Type::integer, std::int64_t{500}, "samples between two checks of the nMSE on the movement (flailing, and within every trial)", positive},
+      {"arm.eval_every", Type::integer, std::int64_t{500},
+       "samples between two checks of the nMSE on the movement (flailing, and within every trial)", positive},
 
       {"output.model_format", Type::text, std::string("alm"), "final model file: alm or xml", one_of({"alm", "xml"})},
   };
@@ -177,8 +192,10 @@ std::string value_text(const Value& v) {
         } else if constexpr (std::is_same_v<T, bool>) {
           o << (x ? "true" : "false");
         } else if constexpr (std::is_same_v<T, double>) {
-          if (std::isinf(x)) o << (x > 0 ? "inf" : "-inf");
-          else if (std::isnan(x)) o << "nan";
+          if (std::isinf(x))
+            o << (x > 0 ? "inf" : "-inf");
+          else if (std::isnan(x))
+            o << "nan";
           else {
             o << x;
             if (o.str().find_first_of(".eE") == std::string::npos) o << ".0";
@@ -264,9 +281,7 @@ std::optional<std::string> lwpr_text(const toml::node& n) {
   return std::nullopt;
 }
 
-std::string where(const toml::source_region& r, const std::string& path) {
-  return path + ":" + std::to_string(r.begin.line);
-}
+std::string where(const toml::source_region& r, const std::string& path) { return path + ":" + std::to_string(r.begin.line); }
 
 }  // namespace
 
@@ -394,8 +409,8 @@ void Config::validate_all() const {
       }
     }
     if (du.size() != wp.size() - 1) {
-      throw ConfigError(entry("arm.durations").origin + ": key 'arm.durations' needs one duration per segment (" +
-                        std::to_string(wp.size() - 1) + " for " + std::to_string(wp.size()) + " waypoints, got " + std::to_string(du.size()) + ")");
+      throw ConfigError(entry("arm.durations").origin + ": key 'arm.durations' needs one duration per segment (" + std::to_string(wp.size() - 1) +
+                        " for " + std::to_string(wp.size()) + " waypoints, got " + std::to_string(du.size()) + ")");
     }
     for (double d : du)
       if (!(d > 0)) throw ConfigError(entry("arm.durations").origin + ": key 'arm.durations' must be positive");
@@ -466,9 +481,12 @@ std::string Config::to_toml() const {
       }
     };
     for (const auto& [k, v] : lwpr_) {
-      if (reads_back(v, v)) o << k << " = " << v << "\n";
-      else if (reads_back(v, "[" + v + "]")) o << k << " = [" << v << "]\n";
-      else o << k << " = " << toml::value<std::string>(v) << "\n";
+      if (reads_back(v, v))
+        o << k << " = " << v << "\n";
+      else if (reads_back(v, "[" + v + "]"))
+        o << k << " = [" << v << "]\n";
+      else
+        o << k << " = " << toml::value<std::string>(v) << "\n";
     }
   }
   return o.str();
@@ -478,8 +496,7 @@ std::vector<KeyDoc> documented_keys() {
   std::vector<KeyDoc> out;
   for (const auto& s : schema()) out.push_back({s.key, type_name(s.type), value_text(s.def), s.help});
   for (const auto& n : lwpr::Params::names()) {
-    out.push_back({"lwpr." + n, "as alm lwpr fit --set", n == "conf_rate" ? "0 (experiments; library: 0.01)" : "library default",
-                   "LWPR parameter"});
+    out.push_back({"lwpr." + n, "as alm lwpr fit --set", n == "conf_rate" ? "0 (experiments; library: 0.01)" : "library default", "LWPR parameter"});
   }
   return out;
 }

@@ -36,7 +36,8 @@ ParticleTaskParams particle_task_params(const Config& c) {
 
 ArmTaskParams arm_task_params(const Config& c) {
   ArmTaskParams p;
-  for (const auto& w : c.table("arm.waypoints")) p.waypoints.push_back(Eigen::Map<const Eigen::VectorXd>(w.data(), static_cast<Eigen::Index>(w.size())));
+  for (const auto& w : c.table("arm.waypoints"))
+    p.waypoints.push_back(Eigen::Map<const Eigen::VectorXd>(w.data(), static_cast<Eigen::Index>(w.size())));
   p.durations = c.numbers("arm.durations");
   p.kp = c.number("arm.kp");
   p.kd = c.number("arm.kd");
@@ -83,8 +84,8 @@ std::unique_ptr<explore::Explorer> make_explorer(const Config& c) {
     std::string usable;
     for (const auto& n : explore::strategy_names())
       if (explore::make_explorer(n, explore_params(c))->supports(kind)) usable += (usable.empty() ? "" : ", ") + n;
-    throw ConfigError(c.origin("strategy") + ": key 'strategy': " + e->name() + " cannot explore the " + c.text("task") +
-                      " task (a " + explore::task_kind_name(kind) + " task); it takes " + usable);
+    throw ConfigError(c.origin("strategy") + ": key 'strategy': " + e->name() + " cannot explore the " + c.text("task") + " task (a " +
+                      explore::task_kind_name(kind) + " task); it takes " + usable);
   }
   return e;
 }

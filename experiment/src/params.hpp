@@ -20,24 +20,24 @@ namespace alm::experiment {
 /// What every task shares (top-level keys).
 struct RunParams {
   int max_trials = 10;
-  long max_steps = 20000;     ///< samples per trial (particle)
-  double dt = 0.01;           ///< s
-  long initial_cloud = 100;   ///< random actions at the start (thesis step 1)
-  double initial_std = 1.0;   ///< N or N m
-  double theta = 2.0;         ///< the bound's threshold, N or N m
-  bool interval = false;      ///< compare the interval 2 sigma (true) or sigma with theta
+  long max_steps = 20000;    ///< samples per trial (particle)
+  double dt = 0.01;          ///< s
+  long initial_cloud = 100;  ///< random actions at the start (thesis step 1)
+  double initial_std = 1.0;  ///< N or N m
+  double theta = 2.0;        ///< the bound's threshold, N or N m
+  bool interval = false;     ///< compare the interval 2 sigma (true) or sigma with theta
 };
 
 /// The particle's reach task (keys goal.*, plant.x0, plant.v0, random.stuck_*).
 struct ParticleTaskParams {
-  double x0 = -6, v0 = 0;                 ///< start, m and m/s
-  double goal_x = 6, goal_v = 0;          ///< goal, m and m/s
-  double tol_x = 0.1, tol_v = 0.1;        ///< reached within these, m and m/s
-  double duration = 10;                   ///< bang-bang time from the start, s
-  double min_horizon = 1;                 ///< a re-planned bang-bang looks at least this far, s
-  double max_accel = 2;                   ///< a re-plan asking more is stretched in time, m/s^2
-  long stuck_steps = 300;                 ///< stalled: this many steps slower than stuck_speed
-  double stuck_speed = 0.05;              ///< m/s
+  double x0 = -6, v0 = 0;           ///< start, m and m/s
+  double goal_x = 6, goal_v = 0;    ///< goal, m and m/s
+  double tol_x = 0.1, tol_v = 0.1;  ///< reached within these, m and m/s
+  double duration = 10;             ///< bang-bang time from the start, s
+  double min_horizon = 1;           ///< a re-planned bang-bang looks at least this far, s
+  double max_accel = 2;             ///< a re-plan asking more is stretched in time, m/s^2
+  long stuck_steps = 300;           ///< stalled: this many steps slower than stuck_speed
+  double stuck_speed = 0.05;        ///< m/s
 };
 
 /// The arm's track task (keys arm.*).

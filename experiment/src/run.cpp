@@ -59,8 +59,10 @@ nlohmann::ordered_json summary_of(Session& s, double wall_seconds) {
     auto curve = nlohmann::ordered_json::array();
     for (const auto& [n, e] : s.task_curve) curve.push_back({n, number(e)});
     j["task_curve"] = curve;
-    if (s.samples_to_threshold >= 0) j["samples_to_threshold"] = s.samples_to_threshold;
-    else j["samples_to_threshold"] = nullptr;
+    if (s.samples_to_threshold >= 0)
+      j["samples_to_threshold"] = s.samples_to_threshold;
+    else
+      j["samples_to_threshold"] = nullptr;
   }
   // How the bound held where the controller trusted it (issue 9): the fraction of (step, joint)
   // pairs whose true error lies within 1 and 2 sigma, and of steps with an error above theta.
@@ -139,8 +141,10 @@ RunResult run(const Config& config, const RunOptions& o) {
   };
   try {
     try {
-      if (task == "particle") run_particle(s);
-      else run_arm(s);
+      if (task == "particle")
+        run_particle(s);
+      else
+        run_arm(s);
     } catch (const Session::Interrupted&) {
       interrupted = true;
     }

@@ -65,7 +65,8 @@ std::unique_ptr<sim::Plant> make_plant(const Config& c) {
     sim::MujocoParams mp;
     mp.model = resolve(c, c.text("plant.model"));
     if (integ != "model") {
-      if (integ != "euler" && integ != "rk4") throw ConfigError(c.origin("plant.integrator") + ": key 'plant.integrator': MuJoCo offers model, euler or rk4");
+      if (integ != "euler" && integ != "rk4")
+        throw ConfigError(c.origin("plant.integrator") + ": key 'plant.integrator': MuJoCo offers model, euler or rk4");
       mp.integrator = integ;
     }
     if (c.origin("plant.gravity") != "default") mp.gravity = c.number("plant.gravity");
@@ -104,8 +105,10 @@ std::unique_ptr<sim::Plant> make_plant(const Config& c) {
   if (!q0.empty()) arm.q0 = Eigen::Vector2d(q0[0], q0[1]);
   if (engine == "ode") return std::make_unique<sim::OdeArm>(arm);
   sim::Integrator i = sim::Integrator::rk4;
-  if (integ == "euler") i = sim::Integrator::euler;
-  else if (integ == "semi_implicit_euler") i = sim::Integrator::semi_implicit_euler;
+  if (integ == "euler")
+    i = sim::Integrator::euler;
+  else if (integ == "semi_implicit_euler")
+    i = sim::Integrator::semi_implicit_euler;
   return std::make_unique<sim::AnalyticArm>(arm, i);
 }
 
@@ -274,8 +277,8 @@ void Session::trial_done(const TrialRecord& rec) {
   log_.flush();
   write_trials();
   if (progress) {
-    progress("trial " + std::to_string(t.trial) + ": " + t.end + ", " + std::to_string(t.steps) + " samples (" +
-             std::to_string(t.exploring) + " exploring), " + std::to_string(learner->total_size()) + " " + learner->size_unit());
+    progress("trial " + std::to_string(t.trial) + ": " + t.end + ", " + std::to_string(t.steps) + " samples (" + std::to_string(t.exploring) +
+             " exploring), " + std::to_string(learner->total_size()) + " " + learner->size_unit());
   }
 }
 
@@ -361,16 +364,14 @@ Session::Visited Session::score_visited() {
   return {all.value(), controlled.value(), exploring ? static_cast<double>(in_region) / static_cast<double>(exploring) : nan};
 }
 
-void Session::write_trials() const {
-  io::write_atomically((std::filesystem::path(run_dir_) / "trials.csv").string(), trials_csv_text());
-}
+void Session::write_trials() const { io::write_atomically((std::filesystem::path(run_dir_) / "trials.csv").string(), trials_csv_text()); }
 
 std::string Session::trials_csv_text() const {
   std::string out = "trial,reached,end,steps,controlled,exploring,initial,setpoints,tracking_rmse,nmse_task,theta,strategy\n";
   for (const auto& t : trials) {
     out += std::to_string(t.trial) + "," + (t.reached ? "1" : "0") + "," + t.end + "," + std::to_string(t.steps) + "," +
-           std::to_string(t.controlled) + "," + std::to_string(t.exploring) + "," + std::to_string(t.initial) + "," +
-           std::to_string(t.setpoints) + ",";
+           std::to_string(t.controlled) + "," + std::to_string(t.exploring) + "," + std::to_string(t.initial) + "," + std::to_string(t.setpoints) +
+           ",";
     put(out, t.tracking_rmse);
     out += ",";
     put(out, t.nmse_task);

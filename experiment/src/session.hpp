@@ -55,7 +55,7 @@ class Session final : public explore::Context {
   int setpoint = -1;  ///< id of the current setpoint, -1 for none
   int setpoints = 0;
   std::vector<TrialRecord> trials;
-  long samples_to_threshold = -1;  ///< arm: samples when the task nMSE first fell below the threshold
+  long samples_to_threshold = -1;                   ///< arm: samples when the task nMSE first fell below the threshold
   std::vector<std::pair<long, double>> task_curve;  ///< arm: (samples so far, nMSE on the movement) at every check
 
   /// The strategy in force (the configuration's; between_trials may switch it).

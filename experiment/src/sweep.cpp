@@ -110,8 +110,10 @@ SweepPlan plan_sweep(const std::string& path, const std::string& out_dir) {
     std::vector<std::string> sets;
     for (const auto& [k, v] : *g) {
       const std::string key(k.str());
-      if (key == "name") name = v.value_or<std::string>("");
-      else if (key == "config") config = v.value_or<std::string>("");
+      if (key == "name")
+        name = v.value_or<std::string>("");
+      else if (key == "config")
+        config = v.value_or<std::string>("");
       else if (key == "set") {
         const auto* a = v.as_array();
         if (!a) throw ConfigError(at(v, path) + ": group key 'set' is an array of \"key=value\" strings");
@@ -305,10 +307,27 @@ void add_pooled_nmse(const SweepPlan& plan, std::vector<nlohmann::json>& summari
 
 SweepTable tabulate(const SweepPlan& plan, const std::vector<nlohmann::json>& summaries) {
   SweepTable t;
-  t.metrics = {"reached_goal", "first_trial_success", "trials", "samples_total", "samples_exploration", "samples_high_gain",
-               "setpoints", "n_rfs", "nmse_all", "nmse_controlled", "nmse_pooled", "exploration_in_x_-1_3",
-               "samples_to_threshold", "tracking_rmse", "nmse_task", "peak_torque", "coverage_trusted_1sigma",
-               "coverage_trusted_2sigma", "false_trust", "rejected_updates", "wall_seconds"};
+  t.metrics = {"reached_goal",
+               "first_trial_success",
+               "trials",
+               "samples_total",
+               "samples_exploration",
+               "samples_high_gain",
+               "setpoints",
+               "n_rfs",
+               "nmse_all",
+               "nmse_controlled",
+               "nmse_pooled",
+               "exploration_in_x_-1_3",
+               "samples_to_threshold",
+               "tracking_rmse",
+               "nmse_task",
+               "peak_torque",
+               "coverage_trusted_1sigma",
+               "coverage_trusted_2sigma",
+               "false_trust",
+               "rejected_updates",
+               "wall_seconds"};
   for (const auto& g : plan.groups) {
     SweepTable::Row row;
     row.group = g;
@@ -340,8 +359,8 @@ std::string SweepTable::csv() const {
   for (const auto& r : rows)
     for (std::size_t m = 0; m < metrics.size(); ++m) {
       if (r.n[m] == 0) continue;
-      out += r.group + "," + std::to_string(r.runs) + "," + std::to_string(r.complete) + "," + metrics[m] + "," +
-             std::to_string(r.n[m]) + "," + fmt(r.median[m]) + "," + fmt(r.q25[m]) + "," + fmt(r.q75[m]) + "," + fmt(r.mean[m]) + "\n";
+      out += r.group + "," + std::to_string(r.runs) + "," + std::to_string(r.complete) + "," + metrics[m] + "," + std::to_string(r.n[m]) + "," +
+             fmt(r.median[m]) + "," + fmt(r.q25[m]) + "," + fmt(r.q75[m]) + "," + fmt(r.mean[m]) + "\n";
     }
   return out;
 }

@@ -30,8 +30,7 @@ std::size_t utf8_length(std::string_view s, std::size_t i) {
 }
 
 bool key_start(char c) {
-  return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_' || c == '-' || c == '"' ||
-         c == '\'';
+  return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_' || c == '-' || c == '"' || c == '\'';
 }
 
 }  // namespace
@@ -84,17 +83,22 @@ std::string_view checked_toml_text(std::string_view text, const std::string& whe
         }
         if (c != ' ' && c != '\t' && c != '\r') line_start = false;
         break;
-      case In::comment: break;
+      case In::comment:
+        break;
       case In::basic:
-        if (c == '\\') i += utf8_length(text, std::min(i + 1, text.size() - 1));  // skip what is escaped
-        else if (c == '"') in = In::code;
+        if (c == '\\')
+          i += utf8_length(text, std::min(i + 1, text.size() - 1));  // skip what is escaped
+        else if (c == '"')
+          in = In::code;
         break;
       case In::literal:
         if (c == '\'') in = In::code;
         break;
       case In::ml_basic:
-        if (c == '\\' && i + 1 < text.size() && text[i + 1] != '\n') i += 1;  // a line-ending backslash keeps its newline
-        else if (next("\"\"\"")) in = In::code, i += 2;
+        if (c == '\\' && i + 1 < text.size() && text[i + 1] != '\n')
+          i += 1;  // a line-ending backslash keeps its newline
+        else if (next("\"\"\""))
+          in = In::code, i += 2;
         break;
       case In::ml_literal:
         if (next("'''")) in = In::code, i += 2;

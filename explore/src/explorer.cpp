@@ -11,9 +11,12 @@ const char* task_kind_name(TaskKind k) { return k == TaskKind::reach ? "reach" :
 
 const char* mode_name(Mode m) {
   switch (m) {
-    case Mode::initial: return "initial";
-    case Mode::controlled: return "controlled";
-    case Mode::exploring: return "exploring";
+    case Mode::initial:
+      return "initial";
+    case Mode::controlled:
+      return "controlled";
+    case Mode::exploring:
+      return "exploring";
   }
   return "?";
 }

@@ -29,8 +29,10 @@ class PidCompletion final : public Explorer {
     }
     if (completing_) {
       const Eigen::VectorXd pd = p_.kp * s.error + p_.kd * s.error_rate;
-      if (p_.feedforward && s.p.finite) c.act(s.p.tau + pd, Mode::exploring, s.qdd_desired, &s.p, Gains::high);
-      else c.act(pd, Mode::exploring, s.qdd_desired, &s.p, Gains::high);
+      if (p_.feedforward && s.p.finite)
+        c.act(s.p.tau + pd, Mode::exploring, s.qdd_desired, &s.p, Gains::high);
+      else
+        c.act(pd, Mode::exploring, s.qdd_desired, &s.p, Gains::high);
       return false;
     }
     c.act(s.command, Mode::controlled, s.qdd_desired, &s.p, Gains::low);

@@ -8,8 +8,6 @@ const std::vector<std::string>& learner_kinds() {
   return kinds;
 }
 
-std::unique_ptr<Learner> load(const std::string& path) {
-  return std::make_unique<LwprLearner>(lwpr::Model::load_any(path));
-}
+std::unique_ptr<Learner> load(const std::string& path) { return std::make_unique<LwprLearner>(lwpr::Model::load_any(path)); }
 
 }  // namespace alm::learn

@@ -22,9 +22,12 @@ Diagnostics LwprLearner::diagnostics() const {
 }
 
 void LwprLearner::save(const std::string& path, const std::string& format) const {
-  if (format.empty() || format == "alm") model_.save(path);
-  else if (format == "xml") model_.save_xml(path);
-  else throw std::invalid_argument("lwpr: no model format '" + format + "' (alm or xml)");
+  if (format.empty() || format == "alm")
+    model_.save(path);
+  else if (format == "xml")
+    model_.save_xml(path);
+  else
+    throw std::invalid_argument("lwpr: no model format '" + format + "' (alm or xml)");
 }
 
 }  // namespace alm::learn

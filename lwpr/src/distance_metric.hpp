@@ -16,8 +16,8 @@ namespace alm::lwpr::detail {
 // Derivatives of the kernel w and of the penalty J2 = gamma sum D_ij^2 with respect to M, and
 // their second derivatives (for meta learning). penalty2 = 2 gamma.
 template <int Nc>
-void dist_derivatives(const Field& f, const Eigen::VectorXd& dx, double dwdq, double ddwdqdq,
-                      double penalty2, bool diag_only, bool meta, Workspace& ws) {
+void dist_derivatives(const Field& f, const Eigen::VectorXd& dx, double dwdq, double ddwdqdq, double penalty2, bool diag_only, bool meta,
+                      Workspace& ws) {
   const int n = Nc > 0 ? Nc : static_cast<int>(dx.size());
   const auto& M = f.M;
   const auto& D = f.D;
@@ -58,8 +58,7 @@ void dist_derivatives(const Field& f, const Eigen::VectorXd& dx, double dwdq, do
 /// IDBD meta learning of alpha when p.meta. w, dwdq, ddwdqdq: the kernel and its q-derivatives
 /// at the sample; ws.dx must hold x - c (normalised).
 template <int Nc>
-void update_distance_metric(const Params& p, Field& f, double w, double dwdq, double ddwdqdq,
-                            const RegressionResult& err, Workspace& ws) {
+void update_distance_metric(const Params& p, Field& f, double w, double dwdq, double ddwdqdq, const RegressionResult& err, Workspace& ws) {
   const int n = Nc > 0 ? Nc : p.n_in;
   const int R = f.n_reg;
   // Gradients are only taken once the field has seen enough data for its statistics to settle.
@@ -86,8 +85,10 @@ void update_distance_metric(const Params& p, Field& f, double w, double dwdq, do
   const double W = f.sum_w[0];  // already includes this sample
   const double inv_W = 1.0 / W;
   double E;
-  if (R == 1) E = f.sum_e_cv2[0];
-  else E = f.n_data[R - 1] > 2.0 * n ? f.sum_e_cv2[R - 1] : f.sum_e_cv2[R - 2];
+  if (R == 1)
+    E = f.sum_e_cv2[0];
+  else
+    E = f.n_data[R - 1] > 2.0 * n ? f.sum_e_cv2[R - 1] : f.sum_e_cv2[R - 2];
 
   // Learning is slowed while the CV error is far above the fitting error: (sum_e2 / E)^4 <= 1.
   double trans_mul = f.sum_e2 / (E + 1e-10);
@@ -114,7 +115,8 @@ void update_distance_metric(const Params& p, Field& f, double w, double dwdq, do
   // Visit the upper triangle (only the diagonal when diag_only).
   auto for_each_entry = [&](auto&& fn) {
     for (int j = 0; j < n; ++j) {
-      if (p.diag_only) fn(j, j);
+      if (p.diag_only)
+        fn(j, j);
       else
         for (int i = 0; i <= j; ++i) fn(i, j);
     }
@@ -153,8 +155,7 @@ void update_distance_metric(const Params& p, Field& f, double w, double dwdq, do
   for_each_entry([&](int i, int j) {
     const double delta = f.alpha(i, j) * trans_mul * dJdM(i, j);
     const double next = f.M(i, j) - delta;
-    const bool diag_ok = i != j || (std::abs(next) >= 0.5 * std::abs(f.M(i, j)) && std::abs(next) >= kMinDiagM &&
-                                    next * f.M(i, j) > 0.0);
+    const bool diag_ok = i != j || (std::abs(next) >= 0.5 * std::abs(f.M(i, j)) && std::abs(next) >= kMinDiagM && next * f.M(i, j) > 0.0);
     if (delta > 0.1 * maxM || !diag_ok) {
       f.alpha(i, j) *= 0.5;
     } else {

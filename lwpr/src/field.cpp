@@ -22,8 +22,7 @@ void resize_projections(Field& f, int n_in, int r) {
   grow_m(f.SSXres);
   grow_m(f.U);
   grow_m(f.P);
-  for (auto* v : {&f.beta, &f.SSs2, &f.SSYres, &f.H, &f.r, &f.sum_w, &f.sum_e_cv2, &f.n_data,
-                  &f.lambda, &f.s}) {
+  for (auto* v : {&f.beta, &f.SSs2, &f.SSYres, &f.H, &f.r, &f.sum_w, &f.sum_e_cv2, &f.n_data, &f.lambda, &f.s}) {
     grow_v(*v);
   }
   f.n_reg = r;
@@ -72,8 +71,7 @@ void maybe_add_projection(const Params& p, Field& f) {
   if (R >= p.n_in) return;  // already at full complexity
   const double mse_R = f.sum_e_cv2[R - 1] / f.sum_w[R - 1] + 1e-10;
   const double mse_R1 = f.sum_e_cv2[R - 2] / f.sum_w[R - 2] + 1e-10;
-  if (mse_R < p.add_threshold * mse_R1 && f.n_data[R - 1] > 0.99 * f.n_data[0] &&
-      f.n_data[R - 1] * (1.0 - f.lambda[R - 1]) > 0.5) {
+  if (mse_R < p.add_threshold * mse_R1 && f.n_data[R - 1] > 0.99 * f.n_data[0] && f.n_data[R - 1] * (1.0 - f.lambda[R - 1]) > 0.5) {
     resize_projections(f, p.n_in, R + 1);
     f.SSs2[R] = p.init_S2;
     f.U(R, R) = 1.0;

@@ -75,7 +75,8 @@ void save_snapshot(const Field& f, int n_rt, bool diag_only, FieldSnapshot& snap
   if (snap.buf.size() < need) snap.buf.resize(need);  // grows with the largest field once, then never
   double* out = snap.buf.data();
   guard::for_each_block<Nc>(f, n, diag_only, [&](const double* p, int count, int stride) {
-    if (stride == 1) std::memcpy(out, p, sizeof(double) * static_cast<std::size_t>(count));
+    if (stride == 1)
+      std::memcpy(out, p, sizeof(double) * static_cast<std::size_t>(count));
     else
       for (int i = 0; i < count; ++i) out[i] = p[i * stride];
     out += count;

@@ -76,8 +76,7 @@ void Model::set_params(const Params& p) {
   p.validate();
   const Params& old = s_->params;
   if (p.n_in != old.n_in || p.n_out != old.n_out) {
-    throw Error("lwpr: set_params cannot change dimensions (model is " + std::to_string(old.n_in) +
-                " -> " + std::to_string(old.n_out) + ")");
+    throw Error("lwpr: set_params cannot change dimensions (model is " + std::to_string(old.n_in) + " -> " + std::to_string(old.n_out) + ")");
   }
   if (p.diag_only) {
     for (const auto& o : s_->outputs)
@@ -94,14 +93,12 @@ namespace {
 
 void check_vector(const char* what, std::span<const double> v, int expected, bool finite) {
   if (static_cast<int>(v.size()) != expected) {
-    throw Error(std::string("lwpr: ") + what + " has " + std::to_string(v.size()) + " entries, expected " +
-                std::to_string(expected));
+    throw Error(std::string("lwpr: ") + what + " has " + std::to_string(v.size()) + " entries, expected " + std::to_string(expected));
   }
   if (finite) {
     for (std::size_t i = 0; i < v.size(); ++i) {
       if (!std::isfinite(v[i])) {
-        throw Error(std::string("lwpr: ") + what + "[" + std::to_string(i) + "] is not finite (" +
-                    std::to_string(v[i]) + ")");
+        throw Error(std::string("lwpr: ") + what + "[" + std::to_string(i) + "] is not finite (" + std::to_string(v[i]) + ")");
       }
     }
   }
@@ -116,8 +113,7 @@ void check_cutoff(const char* what, double cutoff) {
 
 void check_optional(const char* what, std::span<double> v, std::size_t expected) {
   if (!v.empty() && v.size() != expected) {
-    throw Error(std::string("lwpr: ") + what + " has " + std::to_string(v.size()) + " entries, expected " +
-                std::to_string(expected));
+    throw Error(std::string("lwpr: ") + what + " has " + std::to_string(v.size()) + " entries, expected " + std::to_string(expected));
   }
 }
 
@@ -367,8 +363,7 @@ void Model::update(std::span<const double> x, std::span<const double> y, std::sp
 
 Eigen::VectorXd Model::update(const Eigen::VectorXd& x, const Eigen::VectorXd& y) {
   Eigen::VectorXd yp(n_out());
-  update(std::span<const double>(x.data(), static_cast<std::size_t>(x.size())),
-         std::span<const double>(y.data(), static_cast<std::size_t>(y.size())),
+  update(std::span<const double>(x.data(), static_cast<std::size_t>(x.size())), std::span<const double>(y.data(), static_cast<std::size_t>(y.size())),
          std::span<double>(yp.data(), static_cast<std::size_t>(yp.size())));
   return yp;
 }
@@ -376,8 +371,7 @@ Eigen::VectorXd Model::update(const Eigen::VectorXd& x, const Eigen::VectorXd& y
 // ---------------------------------------------------------------------------------------------
 // predict
 
-void Model::predict(std::span<const double> x, std::span<double> y, std::span<double> conf,
-                    std::span<double> max_w, double cutoff) const {
+void Model::predict(std::span<const double> x, std::span<double> y, std::span<double> conf, std::span<double> max_w, double cutoff) const {
   const State& m = *s_;
   const Params& p = m.params;
   const int n = p.n_in;
@@ -435,9 +429,11 @@ void Model::predict(std::span<const double> x, std::span<double> y, std::span<do
     if (want_conf) {
       if (!(sum_w > 0.0)) conf[d] = std::numeric_limits<double>::infinity();
       // calibrated: sigma^2 = kappa^2 (sum w (y - y_k)^2 + sum w t_k^2 s_k^2 (1 + w sS2)) / (S min(S, 1))
-      else if (calibrated) conf[d] = no * o.kappa * std::sqrt(std::abs(spread + sum_wvar) / (sum_w * std::min(sum_w, 1.0)));
+      else if (calibrated)
+        conf[d] = no * o.kappa * std::sqrt(std::abs(spread + sum_wvar) / (sum_w * std::min(sum_w, 1.0)));
       // eq. 4.4: sigma^2 = (sum w (y - y_k)^2 + sum w sigma_k^2) / (sum w)^2
-      else conf[d] = no * std::sqrt(std::abs(spread + sum_wvar)) / sum_w;
+      else
+        conf[d] = no * std::sqrt(std::abs(spread + sum_wvar)) / sum_w;
     }
     if (!max_w.empty()) max_w[d] = K > 0 ? detail::kernel(p.kernel, q_min).w : 0.0;
   }
@@ -446,9 +442,8 @@ void Model::predict(std::span<const double> x, std::span<double> y, std::span<do
 Model::Prediction Model::predict(const Eigen::VectorXd& x, double cutoff) const {
   Prediction out{Eigen::VectorXd(n_out()), Eigen::VectorXd(n_out()), Eigen::VectorXd(n_out())};
   const auto M = static_cast<std::size_t>(n_out());
-  predict(std::span<const double>(x.data(), static_cast<std::size_t>(x.size())),
-          std::span<double>(out.y.data(), M), std::span<double>(out.conf.data(), M),
-          std::span<double>(out.max_w.data(), M), cutoff);
+  predict(std::span<const double>(x.data(), static_cast<std::size_t>(x.size())), std::span<double>(out.y.data(), M),
+          std::span<double>(out.conf.data(), M), std::span<double>(out.max_w.data(), M), cutoff);
   return out;
 }
 
@@ -463,8 +458,8 @@ Model::Prediction Model::predict(const Eigen::VectorXd& x, double cutoff) const 
 //   A2 = sum dw_k y_k,  A3 = sum dw_k,  A4 = sum w_k slope_k,
 //   dconf/dx = dR/dx / (2 sum w sqrt(R)) - conf A3 / sum w.
 
-void Model::predict_jacobian(std::span<const double> x, std::span<double> y, std::span<double> J,
-                             std::span<double> conf, std::span<double> J_conf, double cutoff) const {
+void Model::predict_jacobian(std::span<const double> x, std::span<double> y, std::span<double> J, std::span<double> conf, std::span<double> J_conf,
+                             double cutoff) const {
   const State& m = *s_;
   const Params& p = m.params;
   const int n = p.n_in;
@@ -564,8 +559,10 @@ void Model::predict_jacobian(std::span<const double> x, std::span<double> y, std
           for (int i = 0; i < n; ++i) {
             const double dR = A1[i] - 2.0 * yh * A2[i] + yh * yh * A3[i] - 2.0 * yh * A4[i];
             double dc;
-            if (pooled) dc = (R > 0.0 ? (calibrated ? kappa : 1.0) * dR / (2.0 * sum_w * std::sqrt(R)) : 0.0) - c * A3[i] / sum_w;
-            else dc = R > 0.0 ? kappa * (dR - R * A3[i] / sum_w) / (2.0 * std::sqrt(R * sum_w)) : 0.0;
+            if (pooled)
+              dc = (R > 0.0 ? (calibrated ? kappa : 1.0) * dR / (2.0 * sum_w * std::sqrt(R)) : 0.0) - c * A3[i] / sum_w;
+            else
+              dc = R > 0.0 ? kappa * (dR - R * A3[i] / sum_w) / (2.0 * std::sqrt(R * sum_w)) : 0.0;
             J_conf[d + i * M] = dc * no / p.norm_in[i];
           }
         }

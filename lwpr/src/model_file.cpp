@@ -51,9 +51,7 @@ namespace {
 struct FiniteCheck {
   const std::string& where;
   std::string scope;
-  void fail(const char* name) const {
-    throw Error(where + ": " + scope + "'" + name + "' holds a value that is not finite");
-  }
+  void fail(const char* name) const { throw Error(where + ": " + scope + "'" + name + "' holds a value that is not finite"); }
   void integer(const char*, std::int64_t&) {}
   void flag(const char*, bool&) {}
   void scalar(const char* name, double& v) {
@@ -115,9 +113,8 @@ void check_declared_size(const std::string& where, std::size_t file_bytes, int n
   const double N = n_in, M = n_out;
   const double least = 2.0 * (3.0 * N * N + 2.0 * M);
   if (static_cast<double>(file_bytes) < least) {
-    throw Error(where + ": declares " + std::to_string(n_in) + " inputs and " + std::to_string(n_out) +
-                " outputs, which take at least " + std::to_string(static_cast<long long>(least)) + " bytes; the file has " +
-                std::to_string(file_bytes) + " (truncated or not a model)");
+    throw Error(where + ": declares " + std::to_string(n_in) + " inputs and " + std::to_string(n_out) + " outputs, which take at least " +
+                std::to_string(static_cast<long long>(least)) + " bytes; the file has " + std::to_string(file_bytes) + " (truncated or not a model)");
   }
 }
 
@@ -162,8 +159,10 @@ std::string encode_name(const std::string& s) {
   std::string out;
   const char* hex = "0123456789ABCDEF";
   for (unsigned char c : s) {
-    if (c > 32 && c < 127 && c != '%' && c != '-') out += static_cast<char>(c);
-    else if (c == '-' && !out.empty()) out += '-';
+    if (c > 32 && c < 127 && c != '%' && c != '-')
+      out += static_cast<char>(c);
+    else if (c == '-' && !out.empty())
+      out += '-';
     else {
       out += '%';
       out += hex[c >> 4];
@@ -175,9 +174,7 @@ std::string encode_name(const std::string& s) {
 
 struct Writer {
   std::string& out;
-  void key(const char* name) {
-    out += name;
-  }
+  void key(const char* name) { out += name; }
   void integer(const char* name, std::int64_t& v) {
     key(name);
     out += ' ';
@@ -218,9 +215,7 @@ class Reader {
  public:
   Reader(std::string_view text, std::string path) : text_(text), path_(std::move(path)) {}
 
-  [[noreturn]] void fail(const std::string& why) const {
-    throw Error(path_ + ":" + std::to_string(line_no_) + ": " + why);
-  }
+  [[noreturn]] void fail(const std::string& why) const { throw Error(path_ + ":" + std::to_string(line_no_) + ": " + why); }
 
   // Next line, split into its key and the rest.
   void next(const char* expected_key) {
@@ -338,8 +333,7 @@ void Model::save(const std::string& path) const {
   out += "n_in " + std::to_string(m.params.n_in) + "\n";
   out += "n_out " + std::to_string(m.params.n_out) + "\n";
   out += std::string("kernel ") + (m.params.kernel == Kernel::gaussian ? "gaussian" : "bisquare") + "\n";
-  out += std::string("confidence_model ") +
-         (m.params.confidence_model == ConfidenceModel::calibrated ? "calibrated" : "reference") + "\n";
+  out += std::string("confidence_model ") + (m.params.confidence_model == ConfidenceModel::calibrated ? "calibrated" : "reference") + "\n";
   Writer w{out};
   visit_model_fields(m, w);
   visit_alm_model_fields(m, w);
@@ -381,14 +375,20 @@ Model Model::load_alm_text(const std::string& text, const std::string& path) {
   check_declared_size(path, text.size(), n_in, n_out);
   rd.next("kernel");
   Params p(n_in, n_out);
-  if (rd.rest() == "gaussian") p.kernel = Kernel::gaussian;
-  else if (rd.rest() == "bisquare") p.kernel = Kernel::bisquare;
-  else rd.fail("unknown kernel '" + std::string(rd.rest()) + "'");
+  if (rd.rest() == "gaussian")
+    p.kernel = Kernel::gaussian;
+  else if (rd.rest() == "bisquare")
+    p.kernel = Kernel::bisquare;
+  else
+    rd.fail("unknown kernel '" + std::string(rd.rest()) + "'");
   if (alm_fields) {
     rd.next("confidence_model");
-    if (rd.rest() == "calibrated") p.confidence_model = ConfidenceModel::calibrated;
-    else if (rd.rest() == "reference") p.confidence_model = ConfidenceModel::reference;
-    else rd.fail("unknown confidence_model '" + io::excerpt(rd.rest()) + "'");
+    if (rd.rest() == "calibrated")
+      p.confidence_model = ConfidenceModel::calibrated;
+    else if (rd.rest() == "reference")
+      p.confidence_model = ConfidenceModel::reference;
+    else
+      rd.fail("unknown confidence_model '" + io::excerpt(rd.rest()) + "'");
   }
 
   auto st = std::make_unique<State>(p);

@@ -14,8 +14,8 @@ namespace alm::lwpr {
 
 Params::Params(int n_in_, int n_out_) : n_in(n_in_), n_out(n_out_) {
   if (n_in < 1 || n_out < 1 || n_in > kMaxDimension || n_out > kMaxDimension) {
-    throw Error("lwpr: n_in and n_out must be in [1, " + std::to_string(kMaxDimension) + "] (got n_in=" +
-                std::to_string(n_in) + ", n_out=" + std::to_string(n_out) + ")");
+    throw Error("lwpr: n_in and n_out must be in [1, " + std::to_string(kMaxDimension) + "] (got n_in=" + std::to_string(n_in) +
+                ", n_out=" + std::to_string(n_out) + ")");
   }
   norm_in = Eigen::VectorXd::Ones(n_in);
   norm_out = Eigen::VectorXd::Ones(n_out);
@@ -25,9 +25,7 @@ Params::Params(int n_in_, int n_out_) : n_in(n_in_), n_out(n_out_) {
 
 namespace {
 
-[[noreturn]] void bad(const std::string& key, const std::string& why) {
-  throw Error("lwpr: parameter '" + key + "' " + why);
-}
+[[noreturn]] void bad(const std::string& key, const std::string& why) { throw Error("lwpr: parameter '" + key + "' " + why); }
 
 std::string shortest(double v) {
   if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
@@ -39,8 +37,8 @@ std::string shortest(double v) {
 void check_range(const char* key, double v, double lo, double hi, bool lo_open, bool hi_open) {
   const bool ok = std::isfinite(v) && (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi);
   if (!ok) {
-    bad(key, "must be in " + std::string(lo_open ? "(" : "[") + shortest(lo) + ", " + shortest(hi) + (hi_open ? ")" : "]") +
-                 " (got " + shortest(v) + ")");
+    bad(key,
+        "must be in " + std::string(lo_open ? "(" : "[") + shortest(lo) + ", " + shortest(hi) + (hi_open ? ")" : "]") + " (got " + shortest(v) + ")");
   }
 }
 
@@ -102,8 +100,7 @@ Eigen::MatrixXd parse_matrix(const std::string& key, std::string_view text, int 
   auto v = parse_numbers(key, text);
   const auto count = static_cast<int>(v.size());
   if (count == 1) {
-    return spherical ? Eigen::MatrixXd(v[0] * Eigen::MatrixXd::Identity(n, n))
-                     : Eigen::MatrixXd::Constant(n, n, v[0]);
+    return spherical ? Eigen::MatrixXd(v[0] * Eigen::MatrixXd::Identity(n, n)) : Eigen::MatrixXd::Constant(n, n, v[0]);
   }
   if (count == n) {
     Eigen::MatrixXd A = Eigen::MatrixXd::Zero(n, n);
@@ -117,8 +114,7 @@ Eigen::MatrixXd parse_matrix(const std::string& key, std::string_view text, int 
       for (int j = 0; j < n; ++j) A(i, j) = v[i * n + j];
     return A;
   }
-  bad(key, "expects 1, " + std::to_string(n) + " or " + std::to_string(n * n) + " numbers, got " +
-               std::to_string(count));
+  bad(key, "expects 1, " + std::to_string(n) + " or " + std::to_string(n * n) + " numbers, got " + std::to_string(count));
 }
 
 }  // namespace
@@ -161,43 +157,66 @@ void Params::validate() const {
 }
 
 const std::vector<std::string>& Params::names() {
-  static const std::vector<std::string> n = {
-      "norm_in",     "norm_out",     "init_D",     "init_alpha", "w_gen",   "w_prune",
-      "penalty",     "diag_only",    "update_D",   "meta",       "meta_rate", "init_lambda",
-      "final_lambda", "tau_lambda",  "init_S2",    "add_threshold", "kernel",
-      "confidence_model", "conf_prior", "conf_lambda", "conf_rate"};
+  static const std::vector<std::string> n = {"norm_in",   "norm_out",      "init_D", "init_alpha",       "w_gen",       "w_prune",      "penalty",
+                                             "diag_only", "update_D",      "meta",   "meta_rate",        "init_lambda", "final_lambda", "tau_lambda",
+                                             "init_S2",   "add_threshold", "kernel", "confidence_model", "conf_prior",  "conf_lambda",  "conf_rate"};
   return n;
 }
 
 void Params::set(std::string_view key_view, std::string_view value) {
   const std::string key(key_view);
-  if (key == "norm_in") norm_in = parse_vector(key, value, n_in);
-  else if (key == "norm_out") norm_out = parse_vector(key, value, n_out);
-  else if (key == "init_D") init_D = parse_matrix(key, value, n_in, true);
-  else if (key == "init_alpha") init_alpha = parse_matrix(key, value, n_in, false);
-  else if (key == "w_gen") w_gen = parse_scalar(key, value);
-  else if (key == "w_prune") w_prune = parse_scalar(key, value);
-  else if (key == "penalty") penalty = parse_scalar(key, value);
-  else if (key == "diag_only") diag_only = parse_flag(key, value);
-  else if (key == "update_D") update_D = parse_flag(key, value);
-  else if (key == "meta") meta = parse_flag(key, value);
-  else if (key == "meta_rate") meta_rate = parse_scalar(key, value);
-  else if (key == "init_lambda") init_lambda = parse_scalar(key, value);
-  else if (key == "final_lambda") final_lambda = parse_scalar(key, value);
-  else if (key == "tau_lambda") tau_lambda = parse_scalar(key, value);
-  else if (key == "init_S2") init_S2 = parse_scalar(key, value);
-  else if (key == "add_threshold") add_threshold = parse_scalar(key, value);
+  if (key == "norm_in")
+    norm_in = parse_vector(key, value, n_in);
+  else if (key == "norm_out")
+    norm_out = parse_vector(key, value, n_out);
+  else if (key == "init_D")
+    init_D = parse_matrix(key, value, n_in, true);
+  else if (key == "init_alpha")
+    init_alpha = parse_matrix(key, value, n_in, false);
+  else if (key == "w_gen")
+    w_gen = parse_scalar(key, value);
+  else if (key == "w_prune")
+    w_prune = parse_scalar(key, value);
+  else if (key == "penalty")
+    penalty = parse_scalar(key, value);
+  else if (key == "diag_only")
+    diag_only = parse_flag(key, value);
+  else if (key == "update_D")
+    update_D = parse_flag(key, value);
+  else if (key == "meta")
+    meta = parse_flag(key, value);
+  else if (key == "meta_rate")
+    meta_rate = parse_scalar(key, value);
+  else if (key == "init_lambda")
+    init_lambda = parse_scalar(key, value);
+  else if (key == "final_lambda")
+    final_lambda = parse_scalar(key, value);
+  else if (key == "tau_lambda")
+    tau_lambda = parse_scalar(key, value);
+  else if (key == "init_S2")
+    init_S2 = parse_scalar(key, value);
+  else if (key == "add_threshold")
+    add_threshold = parse_scalar(key, value);
   else if (key == "kernel") {
-    if (value == "gaussian" || value == "Gaussian") kernel = Kernel::gaussian;
-    else if (value == "bisquare" || value == "BiSquare") kernel = Kernel::bisquare;
-    else bad(key, "expects gaussian or bisquare, got '" + io::excerpt(value) + "'");
+    if (value == "gaussian" || value == "Gaussian")
+      kernel = Kernel::gaussian;
+    else if (value == "bisquare" || value == "BiSquare")
+      kernel = Kernel::bisquare;
+    else
+      bad(key, "expects gaussian or bisquare, got '" + io::excerpt(value) + "'");
   } else if (key == "confidence_model") {
-    if (value == "calibrated") confidence_model = ConfidenceModel::calibrated;
-    else if (value == "reference") confidence_model = ConfidenceModel::reference;
-    else bad(key, "expects calibrated or reference, got '" + io::excerpt(value) + "'");
-  } else if (key == "conf_prior") conf_prior = parse_scalar(key, value);
-  else if (key == "conf_lambda") conf_lambda = parse_scalar(key, value);
-  else if (key == "conf_rate") conf_rate = parse_scalar(key, value);
+    if (value == "calibrated")
+      confidence_model = ConfidenceModel::calibrated;
+    else if (value == "reference")
+      confidence_model = ConfidenceModel::reference;
+    else
+      bad(key, "expects calibrated or reference, got '" + io::excerpt(value) + "'");
+  } else if (key == "conf_prior")
+    conf_prior = parse_scalar(key, value);
+  else if (key == "conf_lambda")
+    conf_lambda = parse_scalar(key, value);
+  else if (key == "conf_rate")
+    conf_rate = parse_scalar(key, value);
   else {
     std::string known;
     for (const auto& n : names()) known += (known.empty() ? "" : ", ") + n;

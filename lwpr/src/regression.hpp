@@ -23,8 +23,7 @@ inline double dot(const double* a, const double* b, int n) {
 /// leverage: also compute RegressionResult::sS2_before (the calibrated bound's online scale needs
 /// it for trustworthy fields only).
 template <int Nc>
-RegressionResult update_regression(Field& f, const Eigen::VectorXd& xmz_v, double ymz, double w, Workspace& ws,
-                                   bool leverage) {
+RegressionResult update_regression(Field& f, const Eigen::VectorXd& xmz_v, double ymz, double w, Workspace& ws, bool leverage) {
   const int n = Nc > 0 ? Nc : static_cast<int>(xmz_v.size());
   const int R = f.n_reg;
   // Every array is distinct: say so, so that the compiler may keep values in registers.

@@ -19,43 +19,43 @@ namespace alm::lwpr::detail {
 /// One receptive field: a local linear model fitted by incremental PLS (Vijayakumar et al.
 /// 2005, Table 1 and Table 3), with its own adaptive distance metric.
 struct Field {
-  int n_reg = 0;            ///< R
-  bool trustworthy = false; ///< seen more than 2N samples (n_data(0) > 2N)
-  double w = 0;             ///< activation when last updated, at sample w_at (files store it as the
-                            ///< activation of the last update: w if w_at is the last sample, else 0)
-  std::int64_t w_at = -1;   ///< Model::State::n_data when w was set
-  double sum_e2 = 0;        ///< forgetting-weighted sum of w e^2 (e: error after the update)
-  double beta0 = 0;         ///< weighted mean of the (normalised) output
-  double SSp = 0;           ///< sufficient statistic of the confidence bound, sum of w^2 s'S^-1 s
-  double err_s2 = 0;        ///< E_k: sum of w r^2 over the model's residuals r = y - y_before at the
-                            ///< samples this field learned, forgetting conf_lambda (normalised units)
-  double err_w = 0;         ///< W_k: sum of w over the same samples, same forgetting
-  double prior_w = 0;       ///< weight left of the prior on the error variance: conf_prior, forgotten
-                            ///< like E_k and W_k (conf_prior conf_lambda^n after n residuals)
+  int n_reg = 0;             ///< R
+  bool trustworthy = false;  ///< seen more than 2N samples (n_data(0) > 2N)
+  double w = 0;              ///< activation when last updated, at sample w_at (files store it as the
+                             ///< activation of the last update: w if w_at is the last sample, else 0)
+  std::int64_t w_at = -1;    ///< Model::State::n_data when w was set
+  double sum_e2 = 0;         ///< forgetting-weighted sum of w e^2 (e: error after the update)
+  double beta0 = 0;          ///< weighted mean of the (normalised) output
+  double SSp = 0;            ///< sufficient statistic of the confidence bound, sum of w^2 s'S^-1 s
+  double err_s2 = 0;         ///< E_k: sum of w r^2 over the model's residuals r = y - y_before at the
+                             ///< samples this field learned, forgetting conf_lambda (normalised units)
+  double err_w = 0;          ///< W_k: sum of w over the same samples, same forgetting
+  double prior_w = 0;        ///< weight left of the prior on the error variance: conf_prior, forgotten
+                             ///< like E_k and W_k (conf_prior conf_lambda^n after n residuals)
 
-  Eigen::MatrixXd D;        ///< (N x N) distance metric, D = M^T M
-  Eigen::MatrixXd M;        ///< (N x N) upper-triangular Cholesky factor of D
-  Eigen::MatrixXd alpha;    ///< (N x N) learning rates of M (upper triangle)
-  Eigen::MatrixXd h;        ///< (N x N) IDBD memory traces (upper triangle)
-  Eigen::MatrixXd b;        ///< (N x N) IDBD log learning rates, alpha = exp(b)
-  Eigen::VectorXd c;        ///< (N) centre (normalised input units)
-  Eigen::VectorXd mean_x;   ///< (N) weighted mean of the inputs
-  Eigen::VectorXd var_x;    ///< (N) weighted variance of the inputs
+  Eigen::MatrixXd D;       ///< (N x N) distance metric, D = M^T M
+  Eigen::MatrixXd M;       ///< (N x N) upper-triangular Cholesky factor of D
+  Eigen::MatrixXd alpha;   ///< (N x N) learning rates of M (upper triangle)
+  Eigen::MatrixXd h;       ///< (N x N) IDBD memory traces (upper triangle)
+  Eigen::MatrixXd b;       ///< (N x N) IDBD log learning rates, alpha = exp(b)
+  Eigen::VectorXd c;       ///< (N) centre (normalised input units)
+  Eigen::VectorXd mean_x;  ///< (N) weighted mean of the inputs
+  Eigen::VectorXd var_x;   ///< (N) weighted variance of the inputs
 
-  Eigen::MatrixXd SXresYres;///< (N x R) sufficient statistics of the projection directions U
-  Eigen::MatrixXd SSXres;   ///< (N x R) sufficient statistics of the input reductions P
-  Eigen::MatrixXd U;        ///< (N x R) PLS projection directions (unit columns)
-  Eigen::MatrixXd P;        ///< (N x R) PLS input reductions
-  Eigen::VectorXd beta;     ///< (R) PLS regression coefficients
-  Eigen::VectorXd SSs2;     ///< (R) sum of w s^2
-  Eigen::VectorXd SSYres;   ///< (R) sum of w s yres
-  Eigen::VectorXd H;        ///< (R) sufficient statistics of the metric gradient
-  Eigen::VectorXd r;        ///< (R) sufficient statistics of the metric gradient
-  Eigen::VectorXd sum_w;    ///< (R) forgetting-weighted sum of activations
-  Eigen::VectorXd sum_e_cv2;///< (R) forgetting-weighted sum of w e_cv^2 (leave-one-out errors)
-  Eigen::VectorXd n_data;   ///< (R) forgetting-weighted number of samples
-  Eigen::VectorXd lambda;   ///< (R) forgetting factors
-  Eigen::VectorXd s;        ///< (R) projections of the last sample
+  Eigen::MatrixXd SXresYres;  ///< (N x R) sufficient statistics of the projection directions U
+  Eigen::MatrixXd SSXres;     ///< (N x R) sufficient statistics of the input reductions P
+  Eigen::MatrixXd U;          ///< (N x R) PLS projection directions (unit columns)
+  Eigen::MatrixXd P;          ///< (N x R) PLS input reductions
+  Eigen::VectorXd beta;       ///< (R) PLS regression coefficients
+  Eigen::VectorXd SSs2;       ///< (R) sum of w s^2
+  Eigen::VectorXd SSYres;     ///< (R) sum of w s yres
+  Eigen::VectorXd H;          ///< (R) sufficient statistics of the metric gradient
+  Eigen::VectorXd r;          ///< (R) sufficient statistics of the metric gradient
+  Eigen::VectorXd sum_w;      ///< (R) forgetting-weighted sum of activations
+  Eigen::VectorXd sum_e_cv2;  ///< (R) forgetting-weighted sum of w e_cv^2 (leave-one-out errors)
+  Eigen::VectorXd n_data;     ///< (R) forgetting-weighted number of samples
+  Eigen::VectorXd lambda;     ///< (R) forgetting factors
+  Eigen::VectorXd s;          ///< (R) projections of the last sample
 
   /// Projections used to predict: the newest is left out until it has seen more than 2N samples.
   int n_pred(int n_in) const { return n_reg > 1 && n_data[n_reg - 1] <= 2.0 * n_in ? n_reg - 1 : n_reg; }
@@ -117,17 +117,17 @@ struct FieldSnapshot {
 
 /// Scratch for update(); sized once at construction (N) and grown with K.
 struct Workspace {
-  Eigen::VectorXd xn, yn;   ///< (N), (M) normalised sample
-  Eigen::VectorXd xmz;      ///< (N) x - mean_x
-  Eigen::MatrixXd xres;     ///< (N x N) PLS input residuals
-  Eigen::VectorXd xu;       ///< (N)
-  Eigen::VectorXd dx;       ///< (N) x - c
-  Eigen::VectorXd yres, ytarget, e_cv, Ps, Pse;  ///< (N) per projection
-  Eigen::MatrixXd dwdM, dJ2dM, ddwdMdM, ddJ2dMdM; ///< (N x N) metric derivatives
-  std::vector<double> q;    ///< (K) squared Mahalanobis distances of the sample
-  std::vector<int> learned; ///< (<= K) fields that learned the sample
-  std::vector<double> learned_w;  ///< their activations
-  FieldSnapshot snapshot;   ///< the field being updated, as it was (guard.hpp)
+  Eigen::VectorXd xn, yn;                          ///< (N), (M) normalised sample
+  Eigen::VectorXd xmz;                             ///< (N) x - mean_x
+  Eigen::MatrixXd xres;                            ///< (N x N) PLS input residuals
+  Eigen::VectorXd xu;                              ///< (N)
+  Eigen::VectorXd dx;                              ///< (N) x - c
+  Eigen::VectorXd yres, ytarget, e_cv, Ps, Pse;    ///< (N) per projection
+  Eigen::MatrixXd dwdM, dJ2dM, ddwdMdM, ddJ2dMdM;  ///< (N x N) metric derivatives
+  std::vector<double> q;                           ///< (K) squared Mahalanobis distances of the sample
+  std::vector<int> learned;                        ///< (<= K) fields that learned the sample
+  std::vector<double> learned_w;                   ///< their activations
+  FieldSnapshot snapshot;                          ///< the field being updated, as it was (guard.hpp)
 };
 
 }  // namespace alm::lwpr::detail
@@ -136,14 +136,14 @@ namespace alm::lwpr {
 
 struct Model::State {
   Params params;
-  Eigen::MatrixXd init_M;   ///< (N x N) upper Cholesky factor of init_D
+  Eigen::MatrixXd init_M;  ///< (N x N) upper Cholesky factor of init_D
   std::string name;
-  std::int64_t n_data = 0;  ///< samples learned
-  Eigen::VectorXd mean_x;   ///< (N) mean of all inputs (caller units)
-  Eigen::VectorXd var_x;    ///< (N) variance of all inputs
-  Eigen::VectorXd mean_y;   ///< (M) mean of all outputs (caller units)
-  Eigen::VectorXd var_y;    ///< (M) variance of all outputs
-  std::int64_t rejected_updates = 0;  ///< see Diagnostics
+  std::int64_t n_data = 0;              ///< samples learned
+  Eigen::VectorXd mean_x;               ///< (N) mean of all inputs (caller units)
+  Eigen::VectorXd var_x;                ///< (N) variance of all inputs
+  Eigen::VectorXd mean_y;               ///< (M) mean of all outputs (caller units)
+  Eigen::VectorXd var_y;                ///< (M) variance of all outputs
+  std::int64_t rejected_updates = 0;    ///< see Diagnostics
   std::vector<detail::Output> outputs;  ///< (M)
   detail::Workspace ws;
   double kappa_up = 1, kappa_down = 1;  ///< exp(eta (1 - 0.3173)), exp(-eta 0.3173): kappa's steps
@@ -165,8 +165,8 @@ Field make_field(const Model::State& m, const Field* tmpl, const Eigen::VectorXd
 void maybe_add_projection(const Params& p, Field& f);
 
 struct RegressionResult {
-  double e_cv;    ///< leave-one-out error of the (trusted) projections, before the update
-  double e;       ///< error after the update
+  double e_cv;         ///< leave-one-out error of the (trusted) projections, before the update
+  double e;            ///< error after the update
   double yres_before;  ///< sum_r beta_r s_r over the predicting projections, before the update
   double sS2_before;   ///< sum_r s_r^2 / SSs2_r over them, before the update, with x - mean_x new
   bool sxy_finite;     ///< every |SXresYres_r|^2 is finite (so is every entry; guard.hpp)
@@ -198,11 +198,16 @@ void rebuild_geometry(Model::State& m);
 template <class F>
 decltype(auto) with_dimension(int n, F&& f) {
   switch (n) {
-    case 1: return f(std::integral_constant<int, 1>{});
-    case 2: return f(std::integral_constant<int, 2>{});
-    case 3: return f(std::integral_constant<int, 3>{});
-    case 4: return f(std::integral_constant<int, 4>{});
-    default: return f(std::integral_constant<int, 0>{});
+    case 1:
+      return f(std::integral_constant<int, 1>{});
+    case 2:
+      return f(std::integral_constant<int, 2>{});
+    case 3:
+      return f(std::integral_constant<int, 3>{});
+    case 4:
+      return f(std::integral_constant<int, 4>{});
+    default:
+      return f(std::integral_constant<int, 0>{});
   }
 }
 

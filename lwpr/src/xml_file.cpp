@@ -21,12 +21,23 @@ std::string xml_escape(const std::string& s) {
   std::string out;
   for (char c : s) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '\'': out += "&apos;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '\'':
+        out += "&apos;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -69,8 +80,7 @@ struct XmlWriter {
   }
   void matrix(const char* name, Eigen::MatrixXd& m, int rows, int cols) {
     indent();
-    out += "<matrix name='" + std::string(name) + "' rows='" + std::to_string(rows) + "' columns='" +
-           std::to_string(cols) + "'>\n";
+    out += "<matrix name='" + std::string(name) + "' rows='" + std::to_string(rows) + "' columns='" + std::to_string(cols) + "'>\n";
     for (int i = 0; i < rows; ++i) {
       indent();
       for (int j = 0; j < cols; ++j) put(out, m(i, j));
@@ -84,8 +94,7 @@ struct XmlWriter {
 // Reads the named children of one element (<LWPR>, <SubModel> or <ReceptiveField>).
 class XmlReader {
  public:
-  XmlReader(const pugi::xml_node& parent, std::string where, const std::string& text)
-      : where_(std::move(where)), text_(text) {
+  XmlReader(const pugi::xml_node& parent, std::string where, const std::string& text) : where_(std::move(where)), text_(text) {
     for (pugi::xml_node c : parent.children()) {
       if (c.type() != pugi::node_element) continue;
       const char* name = c.attribute("name").value();
@@ -122,13 +131,11 @@ class XmlReader {
     auto node = find("vector", name);
     const int declared = node.attribute("length").as_int(-1);
     if (declared != len) {
-      fail(node, std::string("vector '") + name + "' is declared with length " + std::to_string(declared) +
-                     ", expected " + std::to_string(len));
+      fail(node, std::string("vector '") + name + "' is declared with length " + std::to_string(declared) + ", expected " + std::to_string(len));
     }
     auto values = numbers(node, name);
     if (static_cast<int>(values.size()) != len) {
-      fail(node, std::string("vector '") + name + "' holds " + std::to_string(values.size()) + " values, expected " +
-                     std::to_string(len));
+      fail(node, std::string("vector '") + name + "' holds " + std::to_string(values.size()) + " values, expected " + std::to_string(len));
     }
     v = Eigen::Map<Eigen::VectorXd>(values.data(), len);
   }
@@ -136,13 +143,12 @@ class XmlReader {
     auto node = find("matrix", name);
     const int r = node.attribute("rows").as_int(-1), c = node.attribute("columns").as_int(-1);
     if (r != rows || c != cols) {
-      fail(node, std::string("matrix '") + name + "' is declared " + std::to_string(r) + "x" + std::to_string(c) +
-                     ", expected " + std::to_string(rows) + "x" + std::to_string(cols));
+      fail(node, std::string("matrix '") + name + "' is declared " + std::to_string(r) + "x" + std::to_string(c) + ", expected " +
+                     std::to_string(rows) + "x" + std::to_string(cols));
     }
     auto values = numbers(node, name);
     if (static_cast<int>(values.size()) != rows * cols) {
-      fail(node, std::string("matrix '") + name + "' holds " + std::to_string(values.size()) + " values, expected " +
-                     std::to_string(rows * cols));
+      fail(node, std::string("matrix '") + name + "' holds " + std::to_string(values.size()) + " values, expected " + std::to_string(rows * cols));
     }
     m.resize(rows, cols);
     for (int i = 0; i < rows; ++i)
@@ -172,7 +178,8 @@ class XmlReader {
       double v = 0;
       auto r = std::from_chars(p, end, v);
       if (r.ec != std::errc()) {
-        fail(node, std::string("'") + name + "': cannot read a number at '" + io::excerpt(std::string_view(p, static_cast<std::size_t>(end - p)), 20) + "'");
+        fail(node, std::string("'") + name + "': cannot read a number at '" +
+                       io::excerpt(std::string_view(p, static_cast<std::size_t>(end - p)), 20) + "'");
       }
       out.push_back(v);
       p = r.ptr;
@@ -240,9 +247,12 @@ Model Model::load_xml_text(const std::string& text, const std::string& path) {
   check_declared_size(path, text.size(), n_in, n_out);
   Params p(n_in, n_out);
   const std::string kern = root.attribute("kernel").value();
-  if (kern.empty() || kern == "Gaussian") p.kernel = Kernel::gaussian;
-  else if (kern == "BiSquare" || kern == "Bisquare") p.kernel = Kernel::bisquare;
-  else throw Error(path + ": unknown kernel '" + kern + "'");
+  if (kern.empty() || kern == "Gaussian")
+    p.kernel = Kernel::gaussian;
+  else if (kern == "BiSquare" || kern == "Bisquare")
+    p.kernel = Kernel::bisquare;
+  else
+    throw Error(path + ": unknown kernel '" + kern + "'");
 
   auto st = std::make_unique<State>(p);
   st->name = root.attribute("name").value();
@@ -265,8 +275,8 @@ Model Model::load_xml_text(const std::string& text, const std::string& path) {
     for (pugi::xml_node rf : sub.children("ReceptiveField")) {
       const int R = rf.attribute("nReg").as_int(0);
       if (R < 1 || R > n_in) {
-        top.fail(rf, "<ReceptiveField> " + std::to_string(k) + " of output " + std::to_string(d) + " has nReg " +
-                         std::to_string(R) + " outside [1, nIn]");
+        top.fail(
+            rf, "<ReceptiveField> " + std::to_string(k) + " of output " + std::to_string(d) + " has nReg " + std::to_string(R) + " outside [1, nIn]");
       }
       Field f = blank_field(n_in, R);
       visit_field_fields(f, n_in, f.w, XmlReader(rf, path + " (output " + std::to_string(d) + ", field " + std::to_string(k) + ")", text));
@@ -275,8 +285,7 @@ Model Model::load_xml_text(const std::string& text, const std::string& path) {
     }
     const int declared = sub.attribute("numRFS").as_int(k);
     if (declared != k) {
-      top.fail(sub, "<SubModel out_dim='" + std::to_string(d) + "'> declares " + std::to_string(declared) +
-                        " fields but holds " + std::to_string(k));
+      top.fail(sub, "<SubModel out_dim='" + std::to_string(d) + "'> declares " + std::to_string(declared) + " fields but holds " + std::to_string(k));
     }
   }
   estimate_calibration(*st);

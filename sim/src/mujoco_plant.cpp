@@ -22,9 +22,14 @@ void install_warning_hook() {
   std::call_once(once, [] { mju_user_warning = record_warning; });
 }
 
-const char* kWarningNames[mjNWARNING] = {"near-singular inertia matrix", "contact list full", "constraint list full",
-                                        "visual geom list full",        "bad qpos",          "bad qvel",
-                                        "bad qacc",                     "bad ctrl"};
+const char* kWarningNames[mjNWARNING] = {"near-singular inertia matrix",
+                                         "contact list full",
+                                         "constraint list full",
+                                         "visual geom list full",
+                                         "bad qpos",
+                                         "bad qvel",
+                                         "bad qacc",
+                                         "bad ctrl"};
 
 }  // namespace
 
@@ -78,9 +83,12 @@ MujocoPlant::MujocoPlant(const MujocoParams& p) : path_(p.model) {
       m_->opt.timestep = *p.timestep;
     }
     if (p.integrator) {
-      if (*p.integrator == "euler") m_->opt.integrator = mjINT_EULER;
-      else if (*p.integrator == "rk4") m_->opt.integrator = mjINT_RK4;
-      else throw Error("mujoco: 'integrator' must be euler or rk4 (got '" + *p.integrator + "')");
+      if (*p.integrator == "euler")
+        m_->opt.integrator = mjINT_EULER;
+      else if (*p.integrator == "rk4")
+        m_->opt.integrator = mjINT_RK4;
+      else
+        throw Error("mujoco: 'integrator' must be euler or rk4 (got '" + *p.integrator + "')");
     }
     if (p.gravity) {
       if (!std::isfinite(*p.gravity)) throw Error("mujoco: 'gravity' must be finite");
@@ -162,10 +170,9 @@ void MujocoPlant::do_step(const Eigen::VectorXd& tau, double dt) {
   }
 }
 
-Eigen::VectorXd MujocoPlant::compute_inverse_dynamics(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
-                                              const Eigen::VectorXd& qdd) const {
+Eigen::VectorXd MujocoPlant::compute_inverse_dynamics(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, const Eigen::VectorXd& qdd) const {
   const std::lock_guard lock(scratch_mutex_);  // one scratch mjData: const callers take turns
-  for (int a = 0; a < dof_; ++a) {  // every joint has a motor, so this sets the whole state
+  for (int a = 0; a < dof_; ++a) {             // every joint has a motor, so this sets the whole state
     const auto k = static_cast<std::size_t>(a);
     scratch_->qpos[qpos_adr_[k]] = q[a];
     scratch_->qvel[dof_adr_[k]] = qd[a];

@@ -67,17 +67,15 @@ OdeArm::OdeArm(const ArmParams& p) : model_(p), w_(std::make_unique<World>()) {
 
 OdeArm::~OdeArm() = default;
 
-Eigen::VectorXd OdeArm::qd() const {
-  return Eigen::Vector2d(dJointGetHingeAngleRate(w_->shoulder), dJointGetHingeAngleRate(w_->elbow));
-}
+Eigen::VectorXd OdeArm::qd() const { return Eigen::Vector2d(dJointGetHingeAngleRate(w_->shoulder), dJointGetHingeAngleRate(w_->elbow)); }
 
 void OdeArm::do_set_state(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) {
   const ArmParams& a = model_.params();
   const double q1 = q[0], q12 = q[0] + q[1], w1 = qd[0], w12 = qd[0] + qd[1];
   place(w_->link1, q1, a.lc1 * std::cos(q1), a.lc1 * std::sin(q1), w1, -w1 * a.lc1 * std::sin(q1), w1 * a.lc1 * std::cos(q1));
   const double ex = a.l1 * std::cos(q1), ez = a.l1 * std::sin(q1);
-  place(w_->link2, q12, ex + a.lc2 * std::cos(q12), ez + a.lc2 * std::sin(q12), w12,
-        -w1 * ez - w12 * a.lc2 * std::sin(q12), w1 * ex + w12 * a.lc2 * std::cos(q12));
+  place(w_->link2, q12, ex + a.lc2 * std::cos(q12), ez + a.lc2 * std::sin(q12), w12, -w1 * ez - w12 * a.lc2 * std::sin(q12),
+        w1 * ex + w12 * a.lc2 * std::cos(q12));
   q_ = q;
 }
 
@@ -99,8 +97,7 @@ void OdeArm::do_step(const Eigen::VectorXd& tau, double dt) {
   for (int i = 0; i < 2; ++i) q_[i] += wrap(measured[i] - q_[i]);  // unwrap: joints turn freely
 }
 
-Eigen::VectorXd OdeArm::compute_inverse_dynamics(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
-                                         const Eigen::VectorXd& qdd) const {
+Eigen::VectorXd OdeArm::compute_inverse_dynamics(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, const Eigen::VectorXd& qdd) const {
   return model_.inverse_dynamics(q, qd, qdd);
 }
 

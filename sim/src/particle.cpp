@@ -22,12 +22,9 @@ const ParticleParams& validated(const ParticleParams& p) {
 
 Particle::Particle(const ParticleParams& p) : p_(validated(p)), surface_(p.surface, p.slope) { init_common(); }
 
-double Particle::acceleration(double x, double v, double u) const {
-  return (-surface_.slope(x) - p_.drag * v + u) / p_.mass;
-}
+double Particle::acceleration(double x, double v, double u) const { return (-surface_.slope(x) - p_.drag * v + u) / p_.mass; }
 
-Eigen::VectorXd Particle::compute_inverse_dynamics(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
-                                           const Eigen::VectorXd& qdd) const {
+Eigen::VectorXd Particle::compute_inverse_dynamics(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, const Eigen::VectorXd& qdd) const {
   return Eigen::VectorXd::Constant(1, p_.mass * qdd[0] + surface_.slope(q[0]) + p_.drag * qd[0]);  // eq. 5.1
 }
 

@@ -18,8 +18,7 @@ void check_vector(const std::string& what, const Eigen::VectorXd& v, int size) {
   }
 }
 
-Eigen::VectorXd Plant::inverse_dynamics(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
-                                        const Eigen::VectorXd& qdd) const {
+Eigen::VectorXd Plant::inverse_dynamics(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, const Eigen::VectorXd& qdd) const {
   check_vector("inverse_dynamics: q", q, dof());
   check_vector("inverse_dynamics: qd", qd, dof());
   check_vector("inverse_dynamics: qdd", qdd, dof());

@@ -28,8 +28,7 @@ void compile(mu::Parser& p, double* x, const std::string& expr, const char* what
     const double v = p.Eval();  // muParser reports unknown variables and syntax on first use
     if (!std::isfinite(v)) throw Error(std::string(what) + " '" + expr + "' is not finite at x = 0");
   } catch (const mu::Parser::exception_type& e) {
-    throw Error(std::string(what) + " '" + expr + "' does not parse: " + e.GetMsg() +
-                " (the only variable is x)");
+    throw Error(std::string(what) + " '" + expr + "' does not parse: " + e.GetMsg() + " (the only variable is x)");
   }
 }
 

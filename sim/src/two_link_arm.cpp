@@ -42,13 +42,11 @@ Eigen::Vector2d TwoLinkArm::bias(const Eigen::Vector2d& q, const Eigen::Vector2d
           h * qd[0] * qd[0] + g * p_.m2 * p_.lc2 * c12};
 }
 
-Eigen::Vector2d TwoLinkArm::inverse_dynamics(const Eigen::Vector2d& q, const Eigen::Vector2d& qd,
-                                             const Eigen::Vector2d& qdd) const {
+Eigen::Vector2d TwoLinkArm::inverse_dynamics(const Eigen::Vector2d& q, const Eigen::Vector2d& qd, const Eigen::Vector2d& qdd) const {
   return mass_matrix(q) * qdd + bias(q, qd);
 }
 
-Eigen::Vector2d TwoLinkArm::forward_dynamics(const Eigen::Vector2d& q, const Eigen::Vector2d& qd,
-                                             const Eigen::Vector2d& tau) const {
+Eigen::Vector2d TwoLinkArm::forward_dynamics(const Eigen::Vector2d& q, const Eigen::Vector2d& qd, const Eigen::Vector2d& tau) const {
   return mass_matrix(q).inverse() * (tau - bias(q, qd));
 }
 
@@ -59,9 +57,7 @@ double TwoLinkArm::energy(const Eigen::Vector2d& q, const Eigen::Vector2d& qd) c
   return kinetic + p_.gravity * (p_.m1 * z1 + p_.m2 * z2);
 }
 
-Eigen::Vector2d TwoLinkArm::elbow(const Eigen::Vector2d& q) const {
-  return {p_.l1 * std::cos(q[0]), p_.l1 * std::sin(q[0])};
-}
+Eigen::Vector2d TwoLinkArm::elbow(const Eigen::Vector2d& q) const { return {p_.l1 * std::cos(q[0]), p_.l1 * std::sin(q[0])}; }
 
 Eigen::Vector2d TwoLinkArm::hand(const Eigen::Vector2d& q) const {
   return elbow(q) + Eigen::Vector2d(p_.l2 * std::cos(q[0] + q[1]), p_.l2 * std::sin(q[0] + q[1]));
@@ -69,8 +65,7 @@ Eigen::Vector2d TwoLinkArm::hand(const Eigen::Vector2d& q) const {
 
 AnalyticArm::AnalyticArm(const ArmParams& p, Integrator integrator) : arm_(p), integrator_(integrator) { init_common(); }
 
-Eigen::VectorXd AnalyticArm::compute_inverse_dynamics(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
-                                              const Eigen::VectorXd& qdd) const {
+Eigen::VectorXd AnalyticArm::compute_inverse_dynamics(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, const Eigen::VectorXd& qdd) const {
   return arm_.inverse_dynamics(q, qd, qdd);
 }
 

@@ -13,7 +13,7 @@ extern "C" int LLVMFuzzerTestOneInput(const unsigned char* data, std::size_t siz
     const std::string resolved = c.to_toml();
     const auto again = alm::experiment::Config::from_text(resolved, "/fuzz/config.toml");
     if (again.to_toml() != resolved) std::abort();  // the resolved configuration must reproduce itself
-  } catch (const alm::experiment::ConfigError&) {  // refused with a message: fine
+  } catch (const alm::experiment::ConfigError&) {   // refused with a message: fine
   }
   return 0;
 }

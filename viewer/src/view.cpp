@@ -122,7 +122,7 @@ class MujocoView {
     cam_.type = mjCAMERA_FREE;
     cam_.lookat[0] = 0.0, cam_.lookat[1] = 0.0, cam_.lookat[2] = 0.0;
     cam_.distance = 2.6;
-    cam_.azimuth = 90;   // looking along +y at the x-z plane of the arm
+    cam_.azimuth = 90;  // looking along +y at the x-z plane of the arm
     cam_.elevation = 0;
   }
   ~MujocoView() {
@@ -204,10 +204,10 @@ void draw_particle(Shared& s, Scene& sc, float w, float h) {
     const float half = ImGui::GetContentRegionAvail().y / 2 - 4;
     for (int panel = 0; panel < 2; ++panel) {
       const std::vector<double>& ys = panel == 0 ? s.qd : s.qdd;
-      const char* title = s.density ? (panel == 0 ? "density of visited (x, xdot) (thesis Figs. 5.1a, 5.5)" : "density of visited (x, observed xddot)")
-                                    : (panel == 0 ? "visited (x, xdot) by mode (thesis Fig. 5.1a)" : "visited (x, observed xddot) by mode");
-      Plot p(title,
-             "x (m)", panel == 0 ? "xdot (m/s)" : "xddot (m/s^2)", Range{-8, 8}, Range::of(ys), half);
+      const char* title = s.density
+                              ? (panel == 0 ? "density of visited (x, xdot) (thesis Figs. 5.1a, 5.5)" : "density of visited (x, observed xddot)")
+                              : (panel == 0 ? "visited (x, xdot) by mode (thesis Fig. 5.1a)" : "visited (x, observed xddot) by mode");
+      Plot p(title, "x (m)", panel == 0 ? "xdot (m/s)" : "xddot (m/s^2)", Range{-8, 8}, Range::of(ys), half);
       if (s.density) {
         p.density(s.q, ys, 1);
         p.legend("samples per cell (log shade)", IM_COL32(60, 60, 60, 255));
@@ -265,43 +265,44 @@ void draw_arm(Shared& s, Scene& sc, float w, float h) {
     ImGui::Text("the MJCF model at the last recorded state, seen along +y; the desired movement is in the joint-space panel");
     ImGui::End();
   } else {
-  begin_panel("Arm", 0, w, h);
-  {
-    const double reach = sc.arm.l1 + sc.arm.l2 + 0.1;
-    Plot p("the arm, the desired hand path (grey) and the hand's path by mode", "x (m)", "z (m)", Range{-reach, reach}, Range{-reach, reach});
-    std::vector<double> hx, hz;
-    for (const auto& t : sc.movement) {
-      const auto hand = arm.hand(t.q);
-      hx.push_back(hand[0]);
-      hz.push_back(hand[1]);
+    begin_panel("Arm", 0, w, h);
+    {
+      const double reach = sc.arm.l1 + sc.arm.l2 + 0.1;
+      Plot p("the arm, the desired hand path (grey) and the hand's path by mode", "x (m)", "z (m)", Range{-reach, reach}, Range{-reach, reach});
+      std::vector<double> hx, hz;
+      for (const auto& t : sc.movement) {
+        const auto hand = arm.hand(t.q);
+        hx.push_back(hand[0]);
+        hz.push_back(hand[1]);
+      }
+      p.line(hx, hz, IM_COL32(150, 150, 150, 255), 3);
+      const int current = n ? s.trial[n - 1] : 0;
+      for (std::size_t i = 0; i < n; i += 5) {
+        if (s.trial[i] != current) continue;
+        const auto hand = arm.hand(Eigen::Vector2d(s.q[i * d], s.q[i * d + 1]));
+        p.point(hand[0], hand[1], mode_colour(s.mode[i]), 1.5f);
+      }
+      if (n) {
+        const Eigen::Vector2d q(s.q[(n - 1) * d], s.q[(n - 1) * d + 1]);
+        const auto e = arm.elbow(q), hand = arm.hand(q);
+        p.draw_list()->AddLine(p.at(0, 0), p.at(e[0], e[1]), IM_COL32(60, 60, 80, 255), 8);
+        p.draw_list()->AddLine(p.at(e[0], e[1]), p.at(hand[0], hand[1]), IM_COL32(60, 60, 80, 255), 8);
+        p.point(0, 0, IM_COL32(0, 0, 0, 255), 6);
+        p.point(e[0], e[1], IM_COL32(0, 0, 0, 255), 5);
+      }
+      p.legend("desired path", IM_COL32(150, 150, 150, 255));
+      p.legend("controlled (model + low-gain PID)", kControlled);
+      p.legend("exploring (PID completion / flailing)", kExploring);
     }
-    p.line(hx, hz, IM_COL32(150, 150, 150, 255), 3);
-    const int current = n ? s.trial[n - 1] : 0;
-    for (std::size_t i = 0; i < n; i += 5) {
-      if (s.trial[i] != current) continue;
-      const auto hand = arm.hand(Eigen::Vector2d(s.q[i * d], s.q[i * d + 1]));
-      p.point(hand[0], hand[1], mode_colour(s.mode[i]), 1.5f);
-    }
-    if (n) {
-      const Eigen::Vector2d q(s.q[(n - 1) * d], s.q[(n - 1) * d + 1]);
-      const auto e = arm.elbow(q), hand = arm.hand(q);
-      p.draw_list()->AddLine(p.at(0, 0), p.at(e[0], e[1]), IM_COL32(60, 60, 80, 255), 8);
-      p.draw_list()->AddLine(p.at(e[0], e[1]), p.at(hand[0], hand[1]), IM_COL32(60, 60, 80, 255), 8);
-      p.point(0, 0, IM_COL32(0, 0, 0, 255), 6);
-      p.point(e[0], e[1], IM_COL32(0, 0, 0, 255), 5);
-    }
-    p.legend("desired path", IM_COL32(150, 150, 150, 255));
-    p.legend("controlled (model + low-gain PID)", kControlled);
-    p.legend("exploring (PID completion / flailing)", kExploring);
-  }
-  ImGui::End();
+    ImGui::End();
   }
 
   begin_panel("Explored space", 1, w, h);
   {
     // the first two joints' angles (one joint: its angle and velocity)
     const bool two = sc.truth->dof() >= 2;
-    Plot p("visited joint states by mode", "q1 (rad)", two ? "q2 (rad)" : "q1dot (rad/s)", Range{-M_PI, M_PI}, two ? Range{-M_PI, M_PI} : Range{-10, 10});
+    Plot p("visited joint states by mode", "q1 (rad)", two ? "q2 (rad)" : "q1dot (rad/s)", Range{-M_PI, M_PI},
+           two ? Range{-M_PI, M_PI} : Range{-10, 10});
     std::vector<double> dx, dz;
     for (const auto& t : sc.movement) dx.push_back(t.q[0]), dz.push_back(two ? t.q[1] : t.qd[0]);
     const std::size_t stride = std::max<std::size_t>(1, n / 6000);
@@ -313,7 +314,7 @@ void draw_arm(Shared& s, Scene& sc, float w, float h) {
   ImGui::End();
 
   begin_panel("Torques along the movement", 2, w, h);
-  const int shown = std::min(sc.truth->dof(), 4);  // the first four joints
+  const int shown = std::min(sc.truth->dof(), 4);                                // the first four joints
   const std::size_t every = std::max<std::size_t>(1, sc.movement.size() / 400);  // about 400 points a curve
   for (int j = 0; j < shown; ++j) {
     std::vector<double> ts, truth, y, lo, hi;
@@ -333,7 +334,8 @@ void draw_arm(Shared& s, Scene& sc, float w, float h) {
     }
     char title[96];
     std::snprintf(title, sizeof title, "joint %d: learned tau +- sigma and the true tau on the desired movement", j + 1);
-    Plot p(title, "t (s)", "tau (N m)", Range::of(ts, 0), Range::of(truth, 0.4), ImGui::GetContentRegionAvail().y / static_cast<float>(shown - j) - 4);
+    Plot p(title, "t (s)", "tau (N m)", Range::of(ts, 0), Range::of(truth, 0.4),
+           ImGui::GetContentRegionAvail().y / static_cast<float>(shown - j) - 4);
     if (s.model) {
       p.band(ts, lo, hi, IM_COL32(230, 90, 30, 70));
       p.line(ts, y, kControlled);
@@ -362,14 +364,15 @@ void draw_arm(Shared& s, Scene& sc, float w, float h) {
 void draw_status(Shared& s, Scene& sc, float w, float h, double fps, double sim_rate) {
   const std::size_t n = s.time.size();
   begin_panel("Run", 3, w, h);
-  ImGui::Text("%s, strategy %s, theta %.3g, seed %lld", sc.config.text("task").c_str(), sc.config.text("strategy").c_str(),
-              sc.config.number("theta"), static_cast<long long>(sc.config.integer("seed")));
+  ImGui::Text("%s, strategy %s, theta %.3g, seed %lld", sc.config.text("task").c_str(), sc.config.text("strategy").c_str(), sc.config.number("theta"),
+              static_cast<long long>(sc.config.integer("seed")));
   long counts[3] = {0, 0, 0};
   for (char m : s.mode) ++counts[m == 'i' ? 0 : m == 'c' ? 1 : 2];
   ImGui::Text("t = %.2f s   trial %d   samples %zu (initial %ld, controlled %ld, exploring %ld)   fields %d", n ? s.time[n - 1] : 0.0,
               n ? s.trial[n - 1] : 0, n, counts[0], counts[1], counts[2], n ? s.rfs[n - 1] : 0);
   if (sim_rate > 0) ImGui::Text("%.0f frames/s, %.0f steps/s simulated", fps, sim_rate);
-  if (s.finished) ImGui::Text("%s", s.complete ? "run finished: the run directory is written" : "run stopped: the run directory is marked INCOMPLETE");
+  if (s.finished)
+    ImGui::Text("%s", s.complete ? "run finished: the run directory is written" : "run stopped: the run directory is marked INCOMPLETE");
   if (!s.error.empty()) ImGui::TextColored(ImVec4(1, 0.3f, 0.3f, 1), "error: %s", s.error.c_str());
   if (ImGui::Button(s.paused ? "Run" : "Pause")) s.paused = !s.paused;
   ImGui::SameLine();
@@ -410,8 +413,8 @@ void draw_status(Shared& s, Scene& sc, float w, float h, double fps, double sim_
   for (std::size_t i = 0; i < n; i += stride) idx.push_back(static_cast<double>(i)), fields.push_back(s.rfs[i]);
   {
     const double top = std::max(2.0, 1.15 * (n ? double(s.rfs[n - 1]) : 1.0));
-    Plot p("receptive fields; the mode strip below; trial boundaries: lines", "sample", "fields", Range{0, std::max(1.0, double(n))},
-           Range{0, top}, half);
+    Plot p("receptive fields; the mode strip below; trial boundaries: lines", "sample", "fields", Range{0, std::max(1.0, double(n))}, Range{0, top},
+           half);
     for (std::size_t i = 0; i < n; i += stride) p.point(double(i), 0.04 * top, mode_colour(s.mode[i]), 2.5f);
     for (std::size_t i = 1; i < n; ++i)
       if (s.trial[i] != s.trial[i - 1]) p.vline(double(i), IM_COL32(120, 120, 120, 255));
@@ -440,8 +443,8 @@ void draw_status(Shared& s, Scene& sc, float w, float h, double fps, double sim_
       all.push_back(var > 0 ? std::log10(e_all / window / var + 1e-12) : NAN);
       ctrl.push_back(k_ctrl > 20 && var > 0 ? std::log10(e_ctrl / k_ctrl / var + 1e-12) : NAN);
     }
-    Plot p("log10 nMSE of the predictions before each update (last 200 samples)", "sample", "log10 nMSE",
-           Range{0, std::max(1.0, double(n))}, Range{-6, 1}, half);
+    Plot p("log10 nMSE of the predictions before each update (last 200 samples)", "sample", "log10 nMSE", Range{0, std::max(1.0, double(n))},
+           Range{-6, 1}, half);
     p.line(xs, all, IM_COL32(60, 60, 60, 255));
     p.line(xs, ctrl, kControlled);
     for (std::size_t i = 1; i < n; ++i)
@@ -459,7 +462,9 @@ void write_png(const std::string& path, int w, int h) {
   glReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, pixels.data());
   for (int y = 0; y < h; ++y) std::copy_n(&pixels[static_cast<std::size_t>(h - 1 - y) * w * 4], w * 4, &flipped[static_cast<std::size_t>(y) * w * 4]);
   std::string bytes;
-  auto append = [](void* out, void* data, int size) { static_cast<std::string*>(out)->append(static_cast<const char*>(data), static_cast<std::size_t>(size)); };
+  auto append = [](void* out, void* data, int size) {
+    static_cast<std::string*>(out)->append(static_cast<const char*>(data), static_cast<std::size_t>(size));
+  };
   if (!stbi_write_png_to_func(append, &bytes, w, h, 4, flipped.data(), w * 4)) throw std::runtime_error(path + ": cannot encode the screenshot");
   io::write_atomically(path, bytes);
 }
@@ -590,8 +595,10 @@ int view(const ViewOptions& o) {
       }
       take = shot && !shot_written && (s.shot_pending || s.finished);
       if (!shot || take) {
-        if (scene.particle) draw_particle(s, scene, float(w), float(h));
-        else draw_arm(s, scene, float(w), float(h));
+        if (scene.particle)
+          draw_particle(s, scene, float(w), float(h));
+        else
+          draw_arm(s, scene, float(w), float(h));
         draw_status(s, scene, float(w), float(h), ImGui::GetIO().Framerate, sim_rate);
       }
     }
@@ -602,7 +609,8 @@ int view(const ViewOptions& o) {
     if (scene.mujoco && (!shot || take)) {
       std::lock_guard lock(s.m);
       const std::size_t n = s.time.size();
-      std::vector<double> q = n ? std::vector<double>(s.q.end() - s.dof, s.q.end()) : std::vector<double>(static_cast<std::size_t>(scene.truth->dof()), 0.0);
+      std::vector<double> q =
+          n ? std::vector<double>(s.q.end() - s.dof, s.q.end()) : std::vector<double>(static_cast<std::size_t>(scene.truth->dof()), 0.0);
       if (!n && !scene.movement.empty()) q.assign(scene.movement.front().q.data(), scene.movement.front().q.data() + scene.movement.front().q.size());
       const int title = 42;  // the panel's title bar and caption, in pixels
       scene.mujoco->render(q.data(), static_cast<int>(q.size()), 0, h / 2, w / 2, h / 2 - title);
@@ -649,7 +657,7 @@ int view(const ViewOptions& o) {
       continue;
     }
     std::lock_guard lock(s.m);
-    if (shot && shot_written) break;       // the run finishes without a window
+    if (shot && shot_written) break;  // the run finishes without a window
     if (s.finished && shot) break;
   }
   Shared& s = runner->s;
@@ -657,8 +665,8 @@ int view(const ViewOptions& o) {
   {
     std::lock_guard lock(s.m);
     const double simulated = s.time.empty() ? 0.0 : s.time.back();
-    std::fprintf(stderr, "viewer: %ld frames in %.1f s (%.1f frames/s); %zu steps, %.1f s simulated (%.2fx real time)\n", frames, wall,
-                 frames / wall, s.time.size(), simulated, simulated / wall);
+    std::fprintf(stderr, "viewer: %ld frames in %.1f s (%.1f frames/s); %zu steps, %.1f s simulated (%.2fx real time)\n", frames, wall, frames / wall,
+                 s.time.size(), simulated, simulated / wall);
   }
   scene.mujoco.reset();  // needs the GL context
   ImGui_ImplOpenGL3_Shutdown();

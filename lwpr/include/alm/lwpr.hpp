@@ -79,30 +79,30 @@ struct Params {
 
   Params(int n_in, int n_out);
 
-  int n_in;                      ///< N, input dimension (>= 1)
-  int n_out;                     ///< M, output dimension (>= 1)
-  Eigen::VectorXd norm_in;       ///< (N) inputs are divided by this; in [1e-30, 1e30]. Default 1.
-  Eigen::VectorXd norm_out;      ///< (M) outputs are divided by this; in [1e-30, 1e30]. Default 1.
-  Eigen::MatrixXd init_D;        ///< (N x N) distance metric of new RFs, symmetric positive definite, entries <= 1e30. Default 25 I.
-  Eigen::MatrixXd init_alpha;    ///< (N x N) learning rates of the metric updates, in (0, 1e10]. Default 50.
-  double w_gen = 0.1;            ///< a new RF is made where no RF is activated above this, in (0, 1)
-  double w_prune = 1.0;          ///< of two RFs both activated above this, the wider is pruned, in (0, 1]
-  double penalty = 1e-6;         ///< gamma, penalty on the size of D in the cross-validation cost, in [0, 1e6]
-  bool diag_only = true;         ///< adapt only the diagonal of D
-  bool update_D = true;          ///< adapt D at all
-  bool meta = false;             ///< second-order (IDBD) meta learning of init_alpha
-  double meta_rate = 250;        ///< meta learning rate, in (0, 1e10]
-  double init_lambda = 0.999;    ///< initial forgetting factor, in [0.5, 1]
-  double final_lambda = 0.99999; ///< final forgetting factor, in [0.5, 1]
-  double tau_lambda = 0.9999;    ///< lambda <- tau lambda + (1 - tau) final_lambda after each update, in [0, 1]
-  double init_S2 = 1e-10;        ///< initial PLS sufficient statistic SSs2, in [1e-30, 1e30]
-  double add_threshold = 0.5;    ///< a PLS projection is added when the CV error falls below this ratio, in (0, 1e30]
+  int n_in;                       ///< N, input dimension (>= 1)
+  int n_out;                      ///< M, output dimension (>= 1)
+  Eigen::VectorXd norm_in;        ///< (N) inputs are divided by this; in [1e-30, 1e30]. Default 1.
+  Eigen::VectorXd norm_out;       ///< (M) outputs are divided by this; in [1e-30, 1e30]. Default 1.
+  Eigen::MatrixXd init_D;         ///< (N x N) distance metric of new RFs, symmetric positive definite, entries <= 1e30. Default 25 I.
+  Eigen::MatrixXd init_alpha;     ///< (N x N) learning rates of the metric updates, in (0, 1e10]. Default 50.
+  double w_gen = 0.1;             ///< a new RF is made where no RF is activated above this, in (0, 1)
+  double w_prune = 1.0;           ///< of two RFs both activated above this, the wider is pruned, in (0, 1]
+  double penalty = 1e-6;          ///< gamma, penalty on the size of D in the cross-validation cost, in [0, 1e6]
+  bool diag_only = true;          ///< adapt only the diagonal of D
+  bool update_D = true;           ///< adapt D at all
+  bool meta = false;              ///< second-order (IDBD) meta learning of init_alpha
+  double meta_rate = 250;         ///< meta learning rate, in (0, 1e10]
+  double init_lambda = 0.999;     ///< initial forgetting factor, in [0.5, 1]
+  double final_lambda = 0.99999;  ///< final forgetting factor, in [0.5, 1]
+  double tau_lambda = 0.9999;     ///< lambda <- tau lambda + (1 - tau) final_lambda after each update, in [0, 1]
+  double init_S2 = 1e-10;         ///< initial PLS sufficient statistic SSs2, in [1e-30, 1e30]
+  double add_threshold = 0.5;     ///< a PLS projection is added when the CV error falls below this ratio, in (0, 1e30]
   Kernel kernel = Kernel::gaussian;
   ConfidenceModel confidence_model = ConfidenceModel::calibrated;  ///< the bound conf reports
-  double conf_prior = 1;         ///< nu_0, pseudo-samples of the prior on a field's error variance
-                                 ///< (s_0^2: the variance of the outputs seen so far), in (0, 1e6]
-  double conf_lambda = 0.999;    ///< forgetting factor of the fields' residual statistics E_k, W_k, in [0.5, 1]
-  double conf_rate = 0.01;       ///< eta, step of the online scale ln kappa per sample, >= 0 (0: kappa stays 1)
+  double conf_prior = 1;                                           ///< nu_0, pseudo-samples of the prior on a field's error variance
+                                                                   ///< (s_0^2: the variance of the outputs seen so far), in (0, 1e6]
+  double conf_lambda = 0.999;                                      ///< forgetting factor of the fields' residual statistics E_k, W_k, in [0.5, 1]
+  double conf_rate = 0.01;                                         ///< eta, step of the online scale ln kappa per sample, >= 0 (0: kappa stays 1)
 
   /// Throws Error naming the first parameter that is out of range.
   void validate() const;
@@ -122,11 +122,11 @@ struct Params {
 
 /// One receptive field, as seen from outside (a copy; for inspection and plots).
 struct FieldInfo {
-  Eigen::VectorXd centre;  ///< (N) c, in input units
-  Eigen::MatrixXd metric;  ///< (N x N) D, in the normalised units x / norm_in
-  int pls_dim = 0;         ///< number of PLS projections R
-  double n_data = 0;       ///< (forgetting-weighted) number of samples seen by the first projection
-  bool trustworthy = false;///< has seen more than 2N samples; only such fields predict
+  Eigen::VectorXd centre;    ///< (N) c, in input units
+  Eigen::MatrixXd metric;    ///< (N x N) D, in the normalised units x / norm_in
+  int pls_dim = 0;           ///< number of PLS projections R
+  double n_data = 0;         ///< (forgetting-weighted) number of samples seen by the first projection
+  bool trustworthy = false;  ///< has seen more than 2N samples; only such fields predict
 };
 
 /// What the learner noticed about itself (Model::diagnostics()).
@@ -168,8 +168,8 @@ class Model {
   /// y: (M). conf: (M) or empty, one standard deviation of eq. 4.4, +infinity where no field
   /// is trustworthy and active. max_w: (M) or empty, the largest activation of any field of that
   /// output (trustworthy or not). Outputs with no active field predict 0.
-  void predict(std::span<const double> x, std::span<double> y, std::span<double> conf = {},
-               std::span<double> max_w = {}, double cutoff = 0.001) const;
+  void predict(std::span<const double> x, std::span<double> y, std::span<double> conf = {}, std::span<double> max_w = {},
+               double cutoff = 0.001) const;
 
   struct Prediction {
     Eigen::VectorXd y;      ///< (M)
@@ -181,17 +181,16 @@ class Model {
   /// Prediction with its Jacobian J = dy/dx, (M x N) column-major in J (size M*N), and
   /// optionally the confidence and its Jacobian dconf/dx (M x N, column-major), as the
   /// reference library's predict_J / predict_JcJ. Empty spans skip the optional outputs.
-  void predict_jacobian(std::span<const double> x, std::span<double> y, std::span<double> J,
-                        std::span<double> conf = {}, std::span<double> J_conf = {},
-                        double cutoff = 0.001) const;
+  void predict_jacobian(std::span<const double> x, std::span<double> y, std::span<double> J, std::span<double> conf = {},
+                        std::span<double> J_conf = {}, double cutoff = 0.001) const;
 
   // --- inspection -------------------------------------------------------------------------
-  int num_fields(int out) const;               ///< RFs of output `out`
-  std::vector<int> num_fields() const;         ///< (M) RFs per output
-  FieldInfo field(int out, int k) const;       ///< k-th RF of output `out`
-  std::int64_t n_data() const;                 ///< samples learned so far
+  int num_fields(int out) const;          ///< RFs of output `out`
+  std::vector<int> num_fields() const;    ///< (M) RFs per output
+  FieldInfo field(int out, int k) const;  ///< k-th RF of output `out`
+  std::int64_t n_data() const;            ///< samples learned so far
   Diagnostics diagnostics() const;
-  int n_pruned(int out) const;                 ///< RFs pruned so far for output `out`
+  int n_pruned(int out) const;  ///< RFs pruned so far for output `out`
   const std::string& name() const;
   void set_name(std::string name);
 

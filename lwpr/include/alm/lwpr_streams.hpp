@@ -41,9 +41,7 @@ inline double cross(double x1, double x2) {
 namespace detail {
 
 // Uniform double in [lo, hi) from the top 53 bits (portable, unlike uniform_real_distribution).
-inline double uniform(std::mt19937_64& g, double lo, double hi) {
-  return lo + (hi - lo) * static_cast<double>(g() >> 11) * 0x1.0p-53;
-}
+inline double uniform(std::mt19937_64& g, double lo, double hi) { return lo + (hi - lo) * static_cast<double>(g() >> 11) * 0x1.0p-53; }
 
 struct Joints {
   int J;

@@ -18,8 +18,7 @@
 namespace alm::control {
 
 /// Any model that maps (q, qdot, qddot) to tau.
-using InverseModel = std::function<Eigen::VectorXd(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
-                                                   const Eigen::VectorXd& qdd)>;
+using InverseModel = std::function<Eigen::VectorXd(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, const Eigen::VectorXd& qdd)>;
 
 enum class CompositeMode { open_loop, feedforward_pid, computed_torque };
 
@@ -30,8 +29,8 @@ class ComputedTorque {
   ComputedTorque(InverseModel model, CompositeMode mode, std::optional<PidGains> pid = std::nullopt);
 
   /// tau for the current state and the desired point of the trajectory, for a step of dt s.
-  Eigen::VectorXd control(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, const Eigen::VectorXd& q_d,
-                          const Eigen::VectorXd& qd_d, const Eigen::VectorXd& qdd_d, double dt);
+  Eigen::VectorXd control(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, const Eigen::VectorXd& q_d, const Eigen::VectorXd& qd_d,
+                          const Eigen::VectorXd& qdd_d, double dt);
   void reset();
   CompositeMode mode() const { return mode_; }
 

@@ -18,7 +18,6 @@ struct TrajectoryPoint {
 /// waypoints: at least two, all of one size; durations: one per segment (> 0, s); dt > 0, s.
 /// Samples t = k dt for k = 0 ... floor(total / dt); when the durations are multiples of dt
 /// the last sample is the final waypoint, at rest. Throws std::invalid_argument for bad input.
-std::vector<TrajectoryPoint> min_jerk(const std::vector<Eigen::VectorXd>& waypoints, const std::vector<double>& durations,
-                                      double dt);
+std::vector<TrajectoryPoint> min_jerk(const std::vector<Eigen::VectorXd>& waypoints, const std::vector<double>& durations, double dt);
 
 }  // namespace alm::control

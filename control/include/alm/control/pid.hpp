@@ -12,9 +12,9 @@
 namespace alm::control {
 
 struct PidGains {
-  Eigen::VectorXd kp, ki, kd;     ///< (dof), >= 0
-  Eigen::VectorXd integral_limit; ///< (dof), > 0 (+inf: none), bound on |integral(e)|
-  Eigen::VectorXd output_limit;   ///< (dof), > 0 (+inf: none), bound on |u|
+  Eigen::VectorXd kp, ki, kd;      ///< (dof), >= 0
+  Eigen::VectorXd integral_limit;  ///< (dof), > 0 (+inf: none), bound on |integral(e)|
+  Eigen::VectorXd output_limit;    ///< (dof), > 0 (+inf: none), bound on |u|
 
   /// Same gains on every joint, no limits.
   static PidGains uniform(int dof, double kp, double ki, double kd);

@@ -33,16 +33,16 @@ namespace alm::experiment {
 struct StepRecord {
   long step = 0;
   int trial = 0;
-  double time = 0;                 ///< simulated s
+  double time = 0;                                                             ///< simulated s
   Eigen::VectorXd q, qd, qdd_desired, qdd_observed, tau, tau_predicted, conf;  ///< (dof); NaN where none
-  Eigen::VectorXd tau_before;      ///< (dof) the model's prediction of this sample before learning it
-  Eigen::VectorXd tau_true;        ///< (dof) true inverse dynamics where the model was asked (q, qd, qdd_desired); NaN where it was not
-  bool trusted = false;            ///< the bound passed the threshold where the model was asked
-  const char* mode = "";           ///< initial, controlled, exploring
+  Eigen::VectorXd tau_before;                                                  ///< (dof) the model's prediction of this sample before learning it
+  Eigen::VectorXd tau_true;  ///< (dof) true inverse dynamics where the model was asked (q, qd, qdd_desired); NaN where it was not
+  bool trusted = false;      ///< the bound passed the threshold where the model was asked
+  const char* mode = "";     ///< initial, controlled, exploring
   int setpoint = -1;
   int rfs = 0;
   const learn::Learner* model = nullptr;  ///< the learner after this step: valid during the call only
-  const sim::Plant* plant = nullptr;   ///< the plant after this step: valid during the call only
+  const sim::Plant* plant = nullptr;      ///< the plant after this step: valid during the call only
 };
 
 struct RunOptions {
@@ -58,7 +58,7 @@ struct RunOptions {
 };
 
 struct RunResult {
-  bool complete = false;        ///< false: interrupted (summary.json not written)
+  bool complete = false;  ///< false: interrupted (summary.json not written)
   nlohmann::ordered_json summary;
 };
 

@@ -23,16 +23,16 @@
 namespace alm::experiment {
 
 struct SweepRun {
-  std::string group;                 ///< group name, with the grid point appended
-  std::string config;                ///< path of the configuration file
-  std::vector<std::string> sets;     ///< overrides, including seed=<k>
+  std::string group;              ///< group name, with the grid point appended
+  std::string config;             ///< path of the configuration file
+  std::vector<std::string> sets;  ///< overrides, including seed=<k>
   std::string out_dir;
   std::int64_t seed = 1;
 };
 
 struct SweepPlan {
   std::vector<SweepRun> runs;
-  std::vector<std::string> groups;   ///< in file order
+  std::vector<std::string> groups;  ///< in file order
 };
 
 /// Reads a sweep file into the list of runs under out_dir. Throws ConfigError naming the key.

@@ -43,11 +43,11 @@ struct Prediction {
 
 /// One control step as the task planned it.
 struct Step {
-  Eigen::VectorXd q, qd;               ///< (n) the state now
-  Eigen::VectorXd qdd_desired;         ///< (n) the acceleration the task asks for here
-  Eigen::VectorXd error, error_rate;   ///< (n) track tasks: desired minus actual position and velocity; empty otherwise
-  Prediction p;                        ///< the model at (q, qd, qdd_desired)
-  Eigen::VectorXd command;             ///< (n) the task's model-based command: the model's torque (+ low-gain PD on a track task)
+  Eigen::VectorXd q, qd;              ///< (n) the state now
+  Eigen::VectorXd qdd_desired;        ///< (n) the acceleration the task asks for here
+  Eigen::VectorXd error, error_rate;  ///< (n) track tasks: desired minus actual position and velocity; empty otherwise
+  Prediction p;                       ///< the model at (q, qd, qdd_desired)
+  Eigen::VectorXd command;            ///< (n) the task's model-based command: the model's torque (+ low-gain PD on a track task)
 };
 
 /// What a strategy may do; the experiment's session implements it.
@@ -112,12 +112,12 @@ class Explorer {
 
 /// setpoint_cloud (reach tasks): thesis section 4.2.1, steps 1-6.
 struct CloudParams {
-  long size = 100;               ///< random actions per setpoint (thesis: 100)
-  bool until_confident = false;  ///< stop a cloud once the bound at the setpoint passes theta
-  long max = 500;                ///< most actions of a variable cloud
-  double spread = 1.0;           ///< std of the actions around the setpoint's torque, N or N m
-  bool reset = true;             ///< put the plant back at the setpoint (else drive it back with PD)
-  long return_steps = 50;        ///< PD return: steps per return
+  long size = 100;                           ///< random actions per setpoint (thesis: 100)
+  bool until_confident = false;              ///< stop a cloud once the bound at the setpoint passes theta
+  long max = 500;                            ///< most actions of a variable cloud
+  double spread = 1.0;                       ///< std of the actions around the setpoint's torque, N or N m
+  bool reset = true;                         ///< put the plant back at the setpoint (else drive it back with PD)
+  long return_steps = 50;                    ///< PD return: steps per return
   double return_kp = 20.0, return_kd = 5.0;  ///< PD return gains
 };
 

@@ -49,8 +49,7 @@ class MujocoPlant final : public Plant {
  protected:
   /// mj_inverse at (q, qd, qdd), on one scratch mjData behind a mutex: const calls may come
   /// from several threads at once (they take turns); step and set_state need exclusive access.
-  Eigen::VectorXd compute_inverse_dynamics(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
-                                           const Eigen::VectorXd& qdd) const override;
+  Eigen::VectorXd compute_inverse_dynamics(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, const Eigen::VectorXd& qdd) const override;
   void do_step(const Eigen::VectorXd& tau, double dt) override;
   void do_set_state(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) override;
   std::string step_problem() const override { return problem_; }

@@ -15,10 +15,10 @@
 namespace alm::sim {
 
 struct ParticleParams {
-  double mass = 1.0;      ///< m, kg (> 0)
-  double drag = 0.5;      ///< c, N s/m (>= 0)
-  double x0 = -6.0;       ///< initial position, m (the thesis starts at x = -6)
-  double v0 = 0.0;        ///< initial velocity, m/s
+  double mass = 1.0;                                            ///< m, kg (> 0)
+  double drag = 0.5;                                            ///< c, N s/m (>= 0)
+  double x0 = -6.0;                                             ///< initial position, m (the thesis starts at x = -6)
+  double v0 = 0.0;                                              ///< initial velocity, m/s
   double max_thrust = std::numeric_limits<double>::infinity();  ///< |u| limit, N (> 0)
   std::string surface = Surface::kDefault;
   std::string slope = Surface::kDefaultSlope;  ///< empty: numeric derivative of `surface`
@@ -40,8 +40,7 @@ class Particle final : public Plant {
   const ParticleParams& params() const { return p_; }
 
  protected:
-  Eigen::VectorXd compute_inverse_dynamics(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
-                                           const Eigen::VectorXd& qdd) const override;
+  Eigen::VectorXd compute_inverse_dynamics(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, const Eigen::VectorXd& qdd) const override;
   void do_step(const Eigen::VectorXd& tau, double dt) override;
   void do_set_state(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) override;
   Eigen::VectorXd initial_q() const override { return Eigen::VectorXd::Constant(1, p_.x0); }

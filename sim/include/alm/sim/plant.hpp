@@ -57,8 +57,7 @@ class Plant {
 
  protected:
   /// The inverse dynamics for already validated arguments.
-  virtual Eigen::VectorXd compute_inverse_dynamics(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
-                                                   const Eigen::VectorXd& qdd) const = 0;
+  virtual Eigen::VectorXd compute_inverse_dynamics(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, const Eigen::VectorXd& qdd) const = 0;
   /// Integrates one step with an already validated and saturated tau.
   virtual void do_step(const Eigen::VectorXd& tau, double dt) = 0;
   /// Writes the state; called with validated sizes and values.

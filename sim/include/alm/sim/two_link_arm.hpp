@@ -22,11 +22,11 @@
 namespace alm::sim {
 
 struct ArmParams {
-  double l1 = 0.5, l2 = 0.5;     ///< link lengths, m
-  double lc1 = 0.25, lc2 = 0.25; ///< joint to centre of mass, m
-  double m1 = 1.0, m2 = 1.0;     ///< masses, kg
-  double I1 = 1.0 / 48, I2 = 1.0 / 48;  ///< inertias about the centres of mass, kg m^2 (m l^2 / 12)
-  double gravity = 9.81;         ///< g0, m/s^2, pulling towards -z (0: a horizontal arm)
+  double l1 = 0.5, l2 = 0.5;                             ///< link lengths, m
+  double lc1 = 0.25, lc2 = 0.25;                         ///< joint to centre of mass, m
+  double m1 = 1.0, m2 = 1.0;                             ///< masses, kg
+  double I1 = 1.0 / 48, I2 = 1.0 / 48;                   ///< inertias about the centres of mass, kg m^2 (m l^2 / 12)
+  double gravity = 9.81;                                 ///< g0, m/s^2, pulling towards -z (0: a horizontal arm)
   Eigen::Vector2d q0 = Eigen::Vector2d(-M_PI / 2, 0.0);  ///< initial angles: hanging down
   Eigen::Vector2d qd0 = Eigen::Vector2d::Zero();
   Eigen::Vector2d max_torque = Eigen::Vector2d::Constant(std::numeric_limits<double>::infinity());  ///< N m
@@ -70,8 +70,7 @@ class AnalyticArm final : public Plant {
   const TwoLinkArm& model() const { return arm_; }
 
  protected:
-  Eigen::VectorXd compute_inverse_dynamics(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
-                                           const Eigen::VectorXd& qdd) const override;
+  Eigen::VectorXd compute_inverse_dynamics(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, const Eigen::VectorXd& qdd) const override;
   void do_step(const Eigen::VectorXd& tau, double dt) override;
   void do_set_state(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) override;
   Eigen::VectorXd initial_q() const override { return arm_.params().q0; }

@@ -15,11 +15,11 @@ namespace alm::viewer {
 struct ViewOptions {
   experiment::Config config;
   std::string out_dir;
-  double speed = 1.0;          ///< simulated seconds per wall second (0: as fast as possible)
-  std::string screenshot;      ///< PNG to write, then finish the run without drawing and exit
-  double after = 0.0;          ///< simulated time of the screenshot, s
-  double close_after = 0.0;    ///< > 0: close the window after this many wall seconds (as a user would)
-  bool density = false;        ///< start with the explored space shown as a density
+  double speed = 1.0;        ///< simulated seconds per wall second (0: as fast as possible)
+  std::string screenshot;    ///< PNG to write, then finish the run without drawing and exit
+  double after = 0.0;        ///< simulated time of the screenshot, s
+  double close_after = 0.0;  ///< > 0: close the window after this many wall seconds (as a user would)
+  bool density = false;      ///< start with the explored space shown as a density
   int width = 1400, height = 900;
 };
 
