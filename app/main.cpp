@@ -1,6 +1,7 @@
 // alm — the command line. It only wires modules together; see the README for the commands.
 #include "lwpr_commands.hpp"
-#include "run_commands.hpp"
+#include "run_command.hpp"
+#include "sweep_command.hpp"
 
 #include <alm/viewer/view.hpp>
 

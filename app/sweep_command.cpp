@@ -1,0 +1,66 @@
+// `alm sweep`: a grid of runs, carried out by an executor (alm/experiment/executor.hpp), then
+// scored on common states and tabulated.
+#include "sweep_command.hpp"
+
+#include <alm/experiment/executor.hpp>
+#include <alm/experiment/sweep.hpp>
+#include <alm/io/atomic_file.hpp>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <thread>
+
+namespace alm::app {
+
+namespace {
+
+std::atomic<bool> g_stop{false};
+extern "C" void on_sweep_signal(int) { g_stop.store(true); }
+
+}  // namespace
+
+int run_sweep(const SweepCommand& o) {
+  std::string out = o.out.empty() ? "results/" + std::filesystem::path(o.sweep).stem().string() : o.out;
+  const auto plan = experiment::plan_sweep(o.sweep, out);
+  const int jobs = o.jobs > 0 ? o.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  std::signal(SIGINT, on_sweep_signal);
+  std::signal(SIGTERM, on_sweep_signal);
+  std::fprintf(stderr, "sweep: %zu runs in %zu groups, %d at a time, into %s\n", plan.runs.size(), plan.groups.size(), jobs, out.c_str());
+  std::vector<nlohmann::json> summaries(plan.runs.size());
+  std::size_t done = 0, failed = 0;
+  const auto t0 = std::chrono::steady_clock::now();
+  experiment::LocalPool pool("/proc/self/exe", jobs);
+  const bool complete = pool.execute(
+      plan,
+      [&](const experiment::RunOutcome& r) {
+        ++done;
+        const auto& run = plan.runs[r.index];
+        if (r.finished)
+          summaries[r.index] = nlohmann::json::parse(io::read_file(run.out_dir + "/summary.json"));
+        else
+          ++failed;
+        const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        std::fprintf(stderr, "[%zu/%zu] %s %s: %s (%.1f s elapsed)\n", done, plan.runs.size(), run.group.c_str(), run.sets.back().c_str(),
+                     r.finished ? "done" : ("FAILED, see " + r.log).c_str(), elapsed);
+      },
+      &g_stop);
+  if (!complete) {
+    std::fprintf(stderr, "interrupted: the sweep's table was not written\n");
+    return 130;
+  }
+  std::fprintf(stderr, "sweep: scoring every model on the states all runs of its seed visited (nmse_pooled)\n");
+  experiment::add_pooled_nmse(plan, summaries);
+  const auto table = experiment::tabulate(plan, summaries);
+  io::write_atomically(out + "/table.csv", table.csv());
+  io::write_atomically(out + "/table.md", table.markdown());
+  std::cout << table.markdown();
+  std::fprintf(stderr, "table: %s/table.md (%zu of %zu runs complete)\n", out.c_str(), plan.runs.size() - failed, plan.runs.size());
+  return failed == 0 ? 0 : 1;
+}
+
+}  // namespace alm::app

@@ -1,0 +1,88 @@
+#include "alm/experiment/executor.hpp"
+
+#include <cerrno>
+#include <csignal>
+#include <filesystem>
+#include <map>
+#include <stdexcept>
+#include <vector>
+
+#include <fcntl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+namespace alm::experiment {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// Starts `program run ...` for one run as a child process, its output into <run>.log.
+pid_t start(const std::string& program, const SweepRun& r) {
+  fs::create_directories(fs::path(r.out_dir).parent_path());
+  const std::string log = r.out_dir + ".log";
+  std::vector<std::string> args = {program, "run", r.config, "--out", r.out_dir};
+  for (const auto& s : r.sets) {
+    args.push_back("--set");
+    args.push_back(s);
+  }
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  const pid_t pid = ::fork();
+  if (pid < 0) throw std::runtime_error("sweep: cannot start a process");
+  if (pid == 0) {
+    const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (fd >= 0) {
+      ::dup2(fd, 1);
+      ::dup2(fd, 2);
+    }
+    ::execv(argv[0], argv.data());
+    ::_exit(127);
+  }
+  return pid;
+}
+
+}  // namespace
+
+LocalPool::LocalPool(std::string program, int jobs) : program_(std::move(program)), jobs_(jobs) {
+  if (jobs_ < 1) throw std::invalid_argument("sweep: jobs must be >= 1");
+}
+
+bool LocalPool::execute(const SweepPlan& plan, const std::function<void(const RunOutcome&)>& on_end, const std::atomic<bool>* stop) {
+  const auto stopped = [&] { return stop && stop->load(); };
+  std::map<pid_t, std::size_t> running;
+  std::size_t next = 0;
+  while (true) {
+    while (!stopped() && next < plan.runs.size() && static_cast<int>(running.size()) < jobs_) {
+      running[start(program_, plan.runs[next])] = next;
+      ++next;
+    }
+    if (running.empty()) break;
+    int status = 0;
+    const pid_t pid = ::waitpid(-1, &status, 0);
+    if (pid < 0) {
+      if (errno == EINTR) {
+        if (stopped())
+          for (const auto& [child, i] : running) ::kill(child, SIGINT);
+        continue;
+      }
+      break;
+    }
+    const auto it = running.find(pid);
+    if (it == running.end()) continue;
+    const std::size_t i = it->second;
+    running.erase(it);
+    if (stopped())  // a signal to the sweep alone (SIGTERM from a scheduler) reaches its runs too
+      for (const auto& [child, k] : running) ::kill(child, SIGINT);
+    const auto& r = plan.runs[i];
+    RunOutcome o;
+    o.index = i;
+    o.finished = WIFEXITED(status) && WEXITSTATUS(status) == 0 && fs::exists(fs::path(r.out_dir) / "summary.json");
+    o.log = r.out_dir + ".log";
+    on_end(o);
+  }
+  return !stopped();
+}
+
+}  // namespace alm::experiment
