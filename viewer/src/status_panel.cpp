@@ -1,0 +1,107 @@
+// The run's status and controls: pause, step, speed, theta and the strategy for the next trial,
+// screenshot, model, restart; the fields and nMSE over time.
+#include "window_state.hpp"
+
+#include <alm/explore/explorer.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+namespace alm::viewer {
+
+void draw_status(Shared& s, Scene& sc, float w, float h, double fps, double sim_rate) {
+  const std::size_t n = s.time.size();
+  begin_panel("Run", 3, w, h);
+  ImGui::Text("%s, strategy %s, theta %.3g, seed %lld", sc.config.text("task").c_str(), sc.config.text("strategy").c_str(), sc.config.number("theta"),
+              static_cast<long long>(sc.config.integer("seed")));
+  long counts[3] = {0, 0, 0};
+  for (char m : s.mode) ++counts[m == 'i' ? 0 : m == 'c' ? 1 : 2];
+  ImGui::Text("t = %.2f s   trial %d   samples %zu (initial %ld, controlled %ld, exploring %ld)   fields %d", n ? s.time[n - 1] : 0.0,
+              n ? s.trial[n - 1] : 0, n, counts[0], counts[1], counts[2], n ? s.rfs[n - 1] : 0);
+  if (sim_rate > 0) ImGui::Text("%.0f frames/s, %.0f steps/s simulated", fps, sim_rate);
+  if (s.finished)
+    ImGui::Text("%s", s.complete ? "run finished: the run directory is written" : "run stopped: the run directory is marked INCOMPLETE");
+  if (!s.error.empty()) ImGui::TextColored(ImVec4(1, 0.3f, 0.3f, 1), "error: %s", s.error.c_str());
+  if (ImGui::Button(s.paused ? "Run" : "Pause")) s.paused = !s.paused;
+  ImGui::SameLine();
+  if (ImGui::Button("Step")) ++s.step_requests;
+  ImGui::SameLine();
+  float speed = static_cast<float>(s.speed);
+  ImGui::SetNextItemWidth(220);
+  if (ImGui::SliderFloat("speed (x real time, 0 = fastest)", &speed, 0.0f, 100.0f, "%.1f", ImGuiSliderFlags_Logarithmic)) s.speed = speed;
+  // theta and the strategy apply from the next trial (recorded in trials.csv)
+  const auto& strategies = explore::switchable_strategies(sc.particle ? explore::TaskKind::reach : explore::TaskKind::track);
+  std::vector<const char*> items;
+  for (const auto& name : strategies) items.push_back(name.c_str());
+  ImGui::SetNextItemWidth(160);
+  if (ImGui::SliderFloat("theta", &s.theta, 0.05f, 10.0f, "%.2f", ImGuiSliderFlags_Logarithmic)) {
+    s.pending.push_back("theta=" + std::to_string(s.theta));
+  }
+  ImGui::SameLine();
+  ImGui::SetNextItemWidth(160);
+  if (ImGui::Combo("strategy (next trial)", &s.strategy, items.data(), static_cast<int>(items.size())) && s.strategy >= 0) {
+    s.pending.push_back("strategy=" + strategies[static_cast<std::size_t>(s.strategy)]);
+  }
+  ImGui::SameLine();
+  ImGui::Checkbox("density", &s.density);
+  if (ImGui::Button("Save screenshot")) s.save_screenshot = true;
+  ImGui::SameLine();
+  if (ImGui::Button("Save model")) s.save_model = true;
+  ImGui::SameLine();
+  if (ImGui::Button("Restart with a new seed")) s.restart = true;
+  if (!s.message.empty()) {
+    ImGui::SameLine();
+    ImGui::TextUnformatted(s.message.c_str());
+  }
+  s.cv.notify_all();
+  // receptive fields and mode over the samples
+  const float half = ImGui::GetContentRegionAvail().y / 2 - 4;
+  std::vector<double> idx, fields;
+  const std::size_t stride = std::max<std::size_t>(1, n / 2000);
+  for (std::size_t i = 0; i < n; i += stride) idx.push_back(static_cast<double>(i)), fields.push_back(s.rfs[i]);
+  {
+    const double top = std::max(2.0, 1.15 * (n ? double(s.rfs[n - 1]) : 1.0));
+    Plot p("receptive fields; the mode strip below; trial boundaries: lines", "sample", "fields", Range{0, std::max(1.0, double(n))}, Range{0, top},
+           half);
+    for (std::size_t i = 0; i < n; i += stride) p.point(double(i), 0.04 * top, mode_colour(s.mode[i]), 2.5f);
+    for (std::size_t i = 1; i < n; ++i)
+      if (s.trial[i] != s.trial[i - 1]) p.vline(double(i), IM_COL32(120, 120, 120, 255));
+    p.line(idx, fields, IM_COL32(20, 20, 20, 255));
+  }
+  // nMSE of the predictions before each update over the last 200 samples (eq. 5.2), all and
+  // controlled (first joint); tracking errors per trial are in trials.csv and alm plot
+  {
+    const int d = s.dof;
+    std::vector<double> xs, all, ctrl, track;
+    double var = 0, mean = 0;
+    for (std::size_t i = 0; i < n; ++i) mean += s.tau[i * d];
+    if (n) mean /= double(n);
+    for (std::size_t i = 0; i < n; ++i) var += (s.tau[i * d] - mean) * (s.tau[i * d] - mean);
+    var = n > 1 ? var / double(n) : 1.0;
+    const std::size_t window = 200;
+    for (std::size_t i = window; i < n; i += stride) {
+      double e_all = 0, e_ctrl = 0;
+      int k_ctrl = 0;
+      for (std::size_t j = i - window; j < i; ++j) {
+        const double e = s.tau_before[j * d] - s.tau[j * d];
+        e_all += e * e;
+        if (s.mode[j] == 'c') e_ctrl += e * e, ++k_ctrl;
+      }
+      xs.push_back(double(i));
+      all.push_back(var > 0 ? std::log10(e_all / window / var + 1e-12) : NAN);
+      ctrl.push_back(k_ctrl > 20 && var > 0 ? std::log10(e_ctrl / k_ctrl / var + 1e-12) : NAN);
+    }
+    Plot p("log10 nMSE of the predictions before each update (last 200 samples)", "sample", "log10 nMSE", Range{0, std::max(1.0, double(n))},
+           Range{-6, 1}, half);
+    p.line(xs, all, IM_COL32(60, 60, 60, 255));
+    p.line(xs, ctrl, kControlled);
+    for (std::size_t i = 1; i < n; ++i)
+      if (s.trial[i] != s.trial[i - 1]) p.vline(double(i), IM_COL32(120, 120, 120, 255));
+    p.legend("all actions", IM_COL32(60, 60, 60, 255));
+    p.legend("controlled actions", kControlled);
+  }
+  ImGui::End();
+}
+
+}  // namespace alm::viewer

@@ -1,0 +1,90 @@
+// What the live window's pieces share: the run's records as the window sees them (Shared, fed by
+// observe() on the run's thread), the scene (the viewer's own plant, the movement, MuJoCo's
+// renderer) and the panel helpers. Private to the viewer.
+#pragma once
+
+#include "plot.hpp"
+
+#include <alm/control/min_jerk.hpp>
+#include <alm/experiment/run.hpp>
+#include <alm/learn/learner.hpp>
+#include <alm/sim/plant.hpp>
+#include <alm/sim/two_link_arm.hpp>
+
+#include <imgui.h>
+
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+namespace alm::viewer {
+
+using Clock = std::chrono::steady_clock;
+
+// Mode colours, shared by every panel and the legend.
+constexpr ImU32 kInitial = IM_COL32(120, 120, 120, 255);
+constexpr ImU32 kControlled = IM_COL32(40, 110, 220, 255);
+constexpr ImU32 kExploring = IM_COL32(230, 90, 30, 255);
+inline ImU32 mode_colour(char m) { return m == 'i' ? kInitial : m == 'c' ? kControlled : kExploring; }
+
+// What the window knows of the run: copies of the records, a model snapshot, and the controls
+// the run's thread obeys. Guarded by `m`.
+struct Shared {
+  std::mutex m;
+  std::condition_variable cv;
+  int dof = 1;
+  std::vector<double> time, q, qd, qdd, tau, tau_pred, conf, tau_before;  // per step; q etc. flattened (dof)
+  std::vector<char> mode;
+  std::vector<int> trial, rfs;
+  std::unique_ptr<learn::Learner> model;  ///< a snapshot of the run's learner
+  Clock::time_point last_snapshot{};
+  bool paused = false;
+  int step_requests = 0;
+  double speed = 1.0;
+  bool finished = false, complete = false;
+  std::string error;
+  // screenshot handshake: the run waits at `after` until the window has drawn it
+  bool shot_pending = false, shot_done = false;
+  std::atomic<bool> stop{false};
+  // controls that act between trials, and requests the window serves after drawing
+  std::vector<std::string> pending;  ///< overrides for the next trial (theta, strategy)
+  float theta = 0;
+  int strategy = 0;
+  bool save_screenshot = false, save_model = false, restart = false;
+  bool density = false;  ///< explored space as a density instead of points
+  std::string message;
+};
+
+/// Copies one step's record into the window's state; on the run's thread. Blocks while the
+/// window is paused, paces the run to real time times the speed, and waits at the screenshot's
+/// time until the window has drawn it.
+void observe(Shared& s, const experiment::StepRecord& r, double after, bool want_shot, Clock::time_point start);
+
+class MujocoView;
+
+struct Scene {
+  const experiment::Config& config;
+  std::unique_ptr<sim::Plant> truth;  // the viewer's own plant, for the true inverse dynamics
+  bool particle;
+  sim::ArmParams arm;
+  std::vector<control::TrajectoryPoint> movement;
+  std::unique_ptr<MujocoView> mujoco;  ///< MJCF plants: MuJoCo's renderer (made once there is a GL context)
+};
+
+/// One of the four fixed panels: quadrant 0 top-left, 1 top-right, 2 bottom-left, 3 bottom-right.
+void begin_panel(const char* title, int quadrant, float w, float h, ImGuiWindowFlags extra = 0);
+void mode_legend(Plot& p);
+
+/// The panels of each task, and the run's status and controls.
+void draw_particle(Shared& s, Scene& sc, float w, float h);
+void draw_arm(Shared& s, Scene& sc, float w, float h);
+void draw_status(Shared& s, Scene& sc, float w, float h, double fps, double sim_rate);
+
+/// The window's back buffer as a PNG file (crash-safe).
+void write_png(const std::string& path, int w, int h);
+
+}  // namespace alm::viewer
