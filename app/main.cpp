@@ -14,80 +14,140 @@
 
 #include <cstdio>
 #include <exception>
+#include <functional>
+#include <memory>
 #include <filesystem>
 #include <stdexcept>
 #include <vector>
 
 #include <unistd.h>
 
-int main(int argc, char** argv) {
-  CLI::App app{"ALM: active learning in motor control"};
-  app.require_subcommand(1);
+namespace {
+
+// A subcommand and what it does once the command line has been parsed into its options (which
+// the closure owns).
+struct Command {
+  CLI::App* cli;
+  std::function<int()> run;
+};
+
+// alm lwpr fit | demo | stream: the learner on its own.
+void add_lwpr_commands(CLI::App& app, std::vector<Command>& out) {
   auto* lwpr = app.add_subcommand("lwpr", "the LWPR learner on its own");
   lwpr->require_subcommand(1);
 
-  alm::app::FitOptions fit;
+  auto fit = std::make_shared<alm::app::FitOptions>();
   auto* fit_cmd = lwpr->add_subcommand("fit", "train on a CSV stream, evaluate on another, print JSON");
-  fit_cmd->add_option("--train", fit.train, "training CSV: x columns then y columns, rows in time order")->required();
-  fit_cmd->add_option("--test", fit.test, "test CSV, same columns")->required();
-  fit_cmd->add_option("--inputs", fit.inputs, "number of input columns N")->required();
-  fit_cmd->add_option("--outputs", fit.outputs, "number of output columns M")->required();
+  fit_cmd->add_option("--train", fit->train, "training CSV: x columns then y columns, rows in time order")->required();
+  fit_cmd->add_option("--test", fit->test, "test CSV, same columns")->required();
+  fit_cmd->add_option("--inputs", fit->inputs, "number of input columns N")->required();
+  fit_cmd->add_option("--outputs", fit->outputs, "number of output columns M")->required();
   std::string names;
   for (const auto& n : alm::lwpr::Params::names()) names += (names.empty() ? "" : ", ") + n;
-  fit_cmd->add_option("--set", fit.sets, "learner parameter key=value (repeatable): " + names);
-  fit_cmd->add_option("--epochs", fit.epochs, "passes over TRAIN")->capture_default_str();
-  fit_cmd->add_option("--save", fit.save, "write the trained model (ALM format; .xml: reference LWPR XML)");
-  fit_cmd->add_option("--load", fit.load, "start from a saved model (ALM or reference XML)");
-  fit_cmd->add_option("--predictions", fit.predictions, "write the test set's predictions as CSV: y per output, conf per output, max_w per output");
+  fit_cmd->add_option("--set", fit->sets, "learner parameter key=value (repeatable): " + names);
+  fit_cmd->add_option("--epochs", fit->epochs, "passes over TRAIN")->capture_default_str();
+  fit_cmd->add_option("--save", fit->save, "write the trained model (ALM format; .xml: reference LWPR XML)");
+  fit_cmd->add_option("--load", fit->load, "start from a saved model (ALM or reference XML)");
+  fit_cmd->add_option("--predictions", fit->predictions, "write the test set's predictions as CSV: y per output, conf per output, max_w per output");
+  out.push_back({fit_cmd, [fit] { return alm::app::lwpr_fit(*fit); }});
 
-  alm::app::DemoOptions demo;
+  auto demo = std::make_shared<alm::app::DemoOptions>();
   auto* demo_cmd = lwpr->add_subcommand("demo", "learn the 2-D cross function online and report progress");
-  demo_cmd->add_option("--rows", demo.rows, "training samples")->capture_default_str();
-  demo_cmd->add_option("--seed", demo.seed, "random seed of the stream")->capture_default_str();
-  demo_cmd->add_option("--every", demo.every, "report every this many samples")->capture_default_str();
+  demo_cmd->add_option("--rows", demo->rows, "training samples")->capture_default_str();
+  demo_cmd->add_option("--seed", demo->seed, "random seed of the stream")->capture_default_str();
+  demo_cmd->add_option("--every", demo->every, "report every this many samples")->capture_default_str();
+  out.push_back({demo_cmd, [demo] { return alm::app::lwpr_demo(*demo); }});
 
-  alm::app::StreamOptions stream;
+  auto stream = std::make_shared<alm::app::StreamOptions>();
   auto* stream_cmd = lwpr->add_subcommand("stream", "write a demo/benchmark data stream as CSV");
-  stream_cmd->add_option("name", stream.name, "cross, joints-2 (6 -> 2) or joints-7 (21 -> 7)")->required();
-  stream_cmd->add_option("--rows", stream.rows, "training rows (or the training length the test set goes with)")->capture_default_str();
-  stream_cmd->add_option("--seed", stream.seed, "random seed")->capture_default_str();
-  stream_cmd->add_flag("--test", stream.test, "write the test set instead of the training stream");
-  stream_cmd->add_flag("--held-out", stream.held_out, "write 2000 noisy held-out samples drawn like the training stream (for calibration)")
+  stream_cmd->add_option("name", stream->name, "cross, joints-2 (6 -> 2) or joints-7 (21 -> 7)")->required();
+  stream_cmd->add_option("--rows", stream->rows, "training rows (or the training length the test set goes with)")->capture_default_str();
+  stream_cmd->add_option("--seed", stream->seed, "random seed")->capture_default_str();
+  stream_cmd->add_flag("--test", stream->test, "write the test set instead of the training stream");
+  stream_cmd->add_flag("--held-out", stream->held_out, "write 2000 noisy held-out samples drawn like the training stream (for calibration)")
       ->excludes("--test");
-  stream_cmd->add_option("--out", stream.out, "output file (default: standard output)");
+  stream_cmd->add_option("--out", stream->out, "output file (default: standard output)");
+  out.push_back({stream_cmd, [stream] { return alm::app::lwpr_stream(*stream); }});
+}
 
-  alm::app::RunCommand run;
+// alm run | sweep | config-keys: experiments.
+void add_experiment_commands(CLI::App& app, std::vector<Command>& out) {
+  auto run = std::make_shared<alm::app::RunCommand>();
   auto* run_cmd = app.add_subcommand("run", "run one experiment from a TOML configuration");
-  run_cmd->add_option("config", run.config, "configuration file (configs/*.toml)")->required();
-  run_cmd->add_option("--set", run.sets, "override a key: section.key=value (repeatable)");
-  run_cmd->add_option("--out", run.out, "run directory (default: runs/<config>-seed<seed>); must not exist or be empty");
+  run_cmd->add_option("config", run->config, "configuration file (configs/*.toml)")->required();
+  run_cmd->add_option("--set", run->sets, "override a key: section.key=value (repeatable)");
+  run_cmd->add_option("--out", run->out, "run directory (default: runs/<config>-seed<seed>); must not exist or be empty");
+  out.push_back({run_cmd, [run] { return alm::app::run_experiment(*run); }});
 
-  alm::app::SweepCommand sweep;
+  auto sweep = std::make_shared<alm::app::SweepCommand>();
   auto* sweep_cmd = app.add_subcommand("sweep", "run a grid of experiments (seeds x groups x keys) and tabulate them");
-  sweep_cmd->add_option("sweep", sweep.sweep, "sweep file (sweeps/*.toml)")->required();
-  sweep_cmd->add_option("--out", sweep.out, "output directory (default: results/<name>)");
-  sweep_cmd->add_option("--jobs", sweep.jobs, "parallel runs (default: one per core)");
+  sweep_cmd->add_option("sweep", sweep->sweep, "sweep file (sweeps/*.toml)")->required();
+  sweep_cmd->add_option("--out", sweep->out, "output directory (default: results/<name>)");
+  sweep_cmd->add_option("--jobs", sweep->jobs, "parallel runs (default: one per core)");
+  out.push_back({sweep_cmd, [sweep] { return alm::app::run_sweep(*sweep); }});
 
   auto* keys_cmd = app.add_subcommand("config-keys", "list every configuration key (Markdown)");
+  out.push_back({keys_cmd, [] {
+                   std::printf("| key | type | default | meaning |\n|---|---|---|---|\n");
+                   for (const auto& k : alm::experiment::documented_keys()) {
+                     std::printf("| `%s` | %s | `%s` | %s |\n", k.key.c_str(), k.type.c_str(), k.default_value.c_str(), k.help.c_str());
+                   }
+                   return 0;
+                 }});
+}
 
-  std::string plot_dir;
-  auto* plot_cmd = app.add_subcommand("plot", "figures (PNG and SVG) of a run or sweep directory, into DIR/figures");
-  plot_cmd->add_option("dir", plot_dir, "run directory or sweep directory")->required();
-
-  std::string view_config, view_out, view_shot;
-  std::vector<std::string> view_sets;
-  double view_speed = 1.0, view_after = 0.0, view_close = 0.0;
+// alm view | plot: the live window and the figures.
+void add_picture_commands(CLI::App& app, std::vector<Command>& out) {
+  struct View {
+    std::string config, out, shot;
+    std::vector<std::string> sets;
+    double speed = 1.0, after = 0.0, close = 0.0;
+    bool density = false;
+  };
+  auto v = std::make_shared<View>();
   auto* view_cmd = app.add_subcommand("view", "run an experiment in a live window");
-  view_cmd->add_option("config", view_config, "configuration file")->required();
-  view_cmd->add_option("--set", view_sets, "override a key: section.key=value (repeatable)");
-  view_cmd->add_option("--out", view_out, "run directory (default: runs/<config>-seed<seed>-view)");
-  view_cmd->add_option("--speed", view_speed, "simulated seconds per second (0: as fast as possible)")->capture_default_str();
-  view_cmd->add_option("--screenshot", view_shot, "write a PNG of the window at --after, finish the run, exit");
-  view_cmd->add_option("--after", view_after, "simulated time of the screenshot, s")->capture_default_str();
-  view_cmd->add_option("--close-after", view_close, "close the window after this many seconds (for tests and demos)");
-  bool view_density = false;
-  view_cmd->add_flag("--density", view_density, "show the explored space as a density (thesis Figs. 5.1a, 5.5)");
+  view_cmd->add_option("config", v->config, "configuration file")->required();
+  view_cmd->add_option("--set", v->sets, "override a key: section.key=value (repeatable)");
+  view_cmd->add_option("--out", v->out, "run directory (default: runs/<config>-seed<seed>-view)");
+  view_cmd->add_option("--speed", v->speed, "simulated seconds per second (0: as fast as possible)")->capture_default_str();
+  view_cmd->add_option("--screenshot", v->shot, "write a PNG of the window at --after, finish the run, exit");
+  view_cmd->add_option("--after", v->after, "simulated time of the screenshot, s")->capture_default_str();
+  view_cmd->add_option("--close-after", v->close, "close the window after this many seconds (for tests and demos)");
+  view_cmd->add_flag("--density", v->density, "show the explored space as a density (thesis Figs. 5.1a, 5.5)");
+  out.push_back(
+      {view_cmd, [v] {
+         alm::viewer::ViewOptions vo{alm::experiment::Config::load(v->config, v->sets), v->out, v->speed, v->shot, v->after, v->close, v->density};
+         if (vo.out_dir.empty()) {
+           vo.out_dir = "runs/" + std::filesystem::path(v->config).stem().string() + "-seed" + std::to_string(vo.config.integer("seed")) + "-view";
+         }
+         return alm::viewer::view(vo);
+       }});
 
+  auto plot_dir = std::make_shared<std::string>();
+  auto* plot_cmd = app.add_subcommand("plot", "figures (PNG and SVG) of a run or sweep directory, into DIR/figures");
+  plot_cmd->add_option("dir", *plot_dir, "run directory or sweep directory")->required();
+  out.push_back({plot_cmd, [plot_dir]() -> int {
+                   // matplotlib under Debian's Python, with the alm module this build made
+                   ::setenv("PYTHONPATH", ALM_PYTHON_MODULE_DIR, 1);
+                   ::setenv("MPLBACKEND", "Agg", 1);
+                   std::vector<std::string> args = {"/usr/bin/python3", ALM_PLOT_SCRIPT, *plot_dir};
+                   std::vector<char*> argv;
+                   for (auto& a : args) argv.push_back(a.data());
+                   argv.push_back(nullptr);
+                   ::execv(argv[0], argv.data());
+                   throw std::runtime_error("cannot run /usr/bin/python3 for the figures (scripts/bootstrap installs it)");
+                 }});
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"ALM: active learning in motor control"};
+  app.require_subcommand(1);
+  std::vector<Command> commands;
+  add_lwpr_commands(app, commands);
+  add_experiment_commands(app, commands);
+  add_picture_commands(app, commands);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -98,39 +158,9 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "error: %s\n(run with --help for usage)\n", e.what());
     return 2;
   }
-
   try {
-    if (*fit_cmd) return alm::app::lwpr_fit(fit);
-    if (*demo_cmd) return alm::app::lwpr_demo(demo);
-    if (*stream_cmd) return alm::app::lwpr_stream(stream);
-    if (*run_cmd) return alm::app::run_experiment(run);
-    if (*sweep_cmd) return alm::app::run_sweep(sweep);
-    if (*view_cmd) {
-      alm::viewer::ViewOptions vo{
-          alm::experiment::Config::load(view_config, view_sets), view_out, view_speed, view_shot, view_after, view_close, view_density};
-      if (vo.out_dir.empty()) {
-        vo.out_dir = "runs/" + std::filesystem::path(view_config).stem().string() + "-seed" + std::to_string(vo.config.integer("seed")) + "-view";
-      }
-      return alm::viewer::view(vo);
-    }
-    if (*plot_cmd) {
-      // matplotlib under Debian's Python, with the alm module this build made
-      ::setenv("PYTHONPATH", ALM_PYTHON_MODULE_DIR, 1);
-      ::setenv("MPLBACKEND", "Agg", 1);
-      std::vector<std::string> args = {"/usr/bin/python3", ALM_PLOT_SCRIPT, plot_dir};
-      std::vector<char*> argv2;
-      for (auto& a : args) argv2.push_back(a.data());
-      argv2.push_back(nullptr);
-      ::execv(argv2[0], argv2.data());
-      throw std::runtime_error("cannot run /usr/bin/python3 for the figures (scripts/bootstrap installs it)");
-    }
-    if (*keys_cmd) {
-      std::printf("| key | type | default | meaning |\n|---|---|---|---|\n");
-      for (const auto& k : alm::experiment::documented_keys()) {
-        std::printf("| `%s` | %s | `%s` | %s |\n", k.key.c_str(), k.type.c_str(), k.default_value.c_str(), k.help.c_str());
-      }
-      return 0;
-    }
+    for (const auto& c : commands)
+      if (*c.cli) return c.run();
   } catch (const std::exception& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return 1;
