@@ -53,7 +53,7 @@ void run_particle(Session& s) {
   const RunParams& run = s.params;
   const double direction = t.goal_x >= t.x0 ? 1.0 : -1.0;
   const Eigen::VectorXd none;
-  const auto task = task_states(t, s.dt);
+  const auto task = task_states(t, run.dt);
 
   for (int trial = 1; trial <= run.max_trials; ++trial) {
     s.begin_trial(trial);
@@ -69,6 +69,7 @@ void run_particle(Session& s) {
     double t_task = 0.0;  // time spent on the way to the goal (exploration does not count)
     const long trial_start = s.samples_total();
     long slow = 0;
+    explore::Step step;  // reused: its vectors keep their storage from step to step
     rec.end = "step_limit";
     while (s.samples_total() - trial_start < run.max_steps) {
       const double x = s.plant->q()[0], v = s.plant->qd()[0];
@@ -89,13 +90,12 @@ void run_particle(Session& s) {
       // The bang-bang to the goal over the time left, but never asking more than max_accel: a
       // trial that has fallen behind its schedule re-plans a longer movement instead.
       const auto plan = plan_to_goal(x, v, t.goal_x, t.goal_v, std::max(t.duration - t_task, t.min_horizon), t.max_accel);
-      explore::Step step;
       step.q = s.plant->q();
       step.qd = s.plant->qd();
       step.qdd_desired = one(plan.acceleration(0.0));
       step.p = s.predict(step.q, step.qd, step.qdd_desired);
       step.command = step.p.tau;  // open-loop computed torque
-      if (explorer.step(s, step)) t_task += s.dt;
+      if (explorer.step(s, step)) t_task += run.dt;
     }
     explorer.end_trial(s, rec.end);
     rec.initial = s.samples(Mode::initial) - before[0];

@@ -79,7 +79,7 @@ nlohmann::ordered_json summary_of(Session& s, double wall_seconds) {
   j["final_q"] = std::vector<double>(q.data(), q.data() + q.size());
   j["final_qd"] = std::vector<double>(qd.data(), qd.data() + qd.size());
   j["wall_seconds"] = wall_seconds;
-  const double simulated = static_cast<double>(s.samples_total()) * s.dt;
+  const double simulated = static_cast<double>(s.samples_total()) * s.params.dt;
   j["simulated_seconds"] = simulated;
   j["x_realtime"] = wall_seconds > 0 ? number(simulated / wall_seconds) : nullptr;
   j["complete"] = true;

@@ -1,5 +1,6 @@
 #include "session.hpp"
 
+#include "csv_row.hpp"
 #include "nmse.hpp"
 
 #include <alm/sim/mujoco_plant.hpp>
@@ -119,7 +120,6 @@ Session::Session(const Config& c, std::unique_ptr<sim::Plant> p, const RunOption
       plant(std::move(p)),
       learner(make_learner(c, plant->dof())),
       random(static_cast<std::uint64_t>(c.integer("seed"))),
-      dt(params.dt),
       kind_(task_kind(c)),
       explorer_(make_explorer(c)),
       last_task_nmse_(std::numeric_limits<double>::quiet_NaN()),
@@ -165,7 +165,7 @@ void Session::act(const Eigen::VectorXd& tau, Mode mode, const Eigen::VectorXd& 
   if (interrupted()) throw Interrupted{};
   const int n = plant->dof();
   const Eigen::VectorXd q = plant->q(), qd = plant->qd();
-  plant->step(tau, dt);
+  plant->step(tau, params.dt);
   const Eigen::VectorXd& a = plant->observed_acceleration();
   const Eigen::VectorXd& applied = plant->applied_torque();
   Eigen::VectorXd x(3 * n);
@@ -331,14 +331,7 @@ Session::Visited Session::score_visited() {
   std::vector<std::string_view> cells;
   Eigen::VectorXd q(n), qd(n), qdd(n), x(3 * n);
   while (std::getline(in, line)) {
-    cells.clear();
-    std::size_t start = 0;
-    for (std::size_t k = 0; k <= line.size(); ++k) {
-      if (k == line.size() || line[k] == ',') {
-        cells.emplace_back(line.data() + start, k - start);
-        start = k + 1;
-      }
-    }
+    split_row(line, cells);
     if (cells.size() <= mode_col) throw std::runtime_error(log_.path() + ": a row with " + std::to_string(cells.size()) + " columns");
     auto number = [&](std::size_t c) {
       double v = 0;

@@ -49,7 +49,6 @@ class Session final : public explore::Context {
   std::unique_ptr<sim::Plant> plant;
   std::unique_ptr<learn::Learner> learner;
   explore::Rng random;
-  double dt;
 
   int trial = 0;
   int setpoint = -1;  ///< id of the current setpoint, -1 for none

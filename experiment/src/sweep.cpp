@@ -3,6 +3,7 @@
 #include "alm/experiment/config.hpp"
 #include "alm/experiment/run.hpp"
 
+#include "csv_row.hpp"
 #include "nmse.hpp"
 #include "toml_text.hpp"
 
@@ -237,29 +238,29 @@ std::vector<Eigen::VectorXd> visited_states(const std::string& steps, std::size_
   };
   if (n == 0) throw std::runtime_error(steps + ": no column 'q0'");
   const std::size_t q0 = column("q0"), qd0 = column("qd0"), a0 = column("qdd_observed0");
-  std::vector<std::string> rows;
-  while (std::getline(in, line))
-    if (!line.empty()) rows.push_back(std::move(line));
-  const std::size_t stride = std::max<std::size_t>(1, (rows.size() + most - 1) / most);
+  // two passes, so that a long run's file is never held in memory: count the rows, then read
+  // every stride-th
+  const std::streampos body = in.tellg();
+  std::size_t rows = 0;
+  while (std::getline(in, line)) rows += !line.empty();
+  in.clear();
+  in.seekg(body);
+  const std::size_t stride = std::max<std::size_t>(1, (rows + most - 1) / most);
   std::vector<Eigen::VectorXd> out;
   std::vector<std::string_view> cells;
-  for (std::size_t r = 0; r < rows.size(); r += stride) {
-    cells.clear();
-    const std::string& row = rows[r];
-    std::size_t start = 0;
-    for (std::size_t k = 0; k <= row.size(); ++k)
-      if (k == row.size() || row[k] == ',') {
-        cells.emplace_back(row.data() + start, k - start);
-        start = k + 1;
-      }
-    if (cells.size() < header.size()) throw std::runtime_error(steps + ": row " + std::to_string(r + 2) + " is short");
+  for (std::size_t r = 0; std::getline(in, line);) {
+    if (line.empty()) continue;
+    const std::size_t row = r++;
+    if (row % stride != 0) continue;
+    split_row(line, cells);
+    if (cells.size() < header.size()) throw std::runtime_error(steps + ": row " + std::to_string(row + 2) + " is short");
     Eigen::VectorXd x(3 * static_cast<Eigen::Index>(n));
     for (std::size_t i = 0; i < n; ++i) {
       const std::size_t col[3] = {q0 + i, qd0 + i, a0 + i};
       for (std::size_t b = 0; b < 3; ++b) {
         double v = 0;
         const auto res = std::from_chars(cells[col[b]].data(), cells[col[b]].data() + cells[col[b]].size(), v);
-        if (res.ec != std::errc()) throw std::runtime_error(steps + ": row " + std::to_string(r + 2) + " holds a value that is not a number");
+        if (res.ec != std::errc()) throw std::runtime_error(steps + ": row " + std::to_string(row + 2) + " holds a value that is not a number");
         x[static_cast<Eigen::Index>(b * n + i)] = v;
       }
     }
