@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include <array>
+#include <sstream>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -242,6 +243,72 @@ TEST_F(Cli, ARunStreamsItsStepsAndSaysWhyItStopped) {
   EXPECT_NE(note.find("failed: "), std::string::npos) << note;
   EXPECT_NE(note.find("steps.csv: write failed (File too large)"), std::string::npos) << note;
   EXPECT_NE(r.err.find("write failed"), std::string::npos) << r.err;
+}
+
+// A sweep runs every run as its own process (experiment::LocalPool), scores every model on the
+// states all runs of its seed visited (nmse_pooled) and tabulates them; a signal to the sweep
+// alone stops its runs too, and no table is written.
+TEST_F(Cli, ASweepRunsItsGridScoresEveryModelOnCommonStatesAndStopsOnASignal) {
+  const std::string configs = std::string(ALM_SOURCE_DIR) + "/configs/";
+  auto sweep_file = [&](const std::string& name, bool both) {
+    std::string text = "seeds = 2\n[[group]]\nname = \"active\"\nconfig = \"" + configs + "particle.toml\"\n";
+    if (both) text += "[[group]]\nname = \"random\"\nconfig = \"" + configs + "particle-random.toml\"\n";
+    write(name, text);
+    return file(name);
+  };
+  auto r = run("sweep " + sweep_file("both.toml", true) + " --jobs 2 --out " + file("both"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("[4/4]"), std::string::npos) << r.err;
+  for (const char* run_dir : {"both/active/seed1", "both/active/seed2", "both/random/seed1", "both/random/seed2"})
+    EXPECT_TRUE(fs::exists(file(std::string(run_dir) + "/summary.json"))) << run_dir;
+  const std::string table = alm::io::read_file(file("both/table.md"));
+  EXPECT_NE(table.find("| active (2/2 runs) | random (2/2 runs) |"), std::string::npos) << table;
+  EXPECT_NE(table.find("| nmse_pooled |"), std::string::npos) << table;
+  EXPECT_NE(table.find("| samples_high_gain |"), std::string::npos) << table;
+  // pooled means pooled: the active group alone is scored on fewer states and gets other numbers
+  r = run("sweep " + sweep_file("one.toml", false) + " --out " + file("one"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  auto pooled = [&](const std::string& csv) {
+    std::istringstream in(alm::io::read_file(csv));
+    for (std::string line; std::getline(in, line);)
+      if (line.rfind("active,", 0) == 0 && line.find(",nmse_pooled,") != std::string::npos) return line;
+    return std::string("(none)");
+  };
+  EXPECT_NE(pooled(file("both/table.csv")), "(none)");
+  EXPECT_NE(pooled(file("one/table.csv")), "(none)");
+  EXPECT_NE(pooled(file("both/table.csv")), pooled(file("one/table.csv")));
+
+  // SIGTERM to the sweep process only (--foreground: not to its process group), mid-run
+  const std::string slow = "seeds = 4\n[[group]]\nname = \"flail\"\nconfig = \"" + configs +
+                           "arm2-random.toml\"\nset = [\"arm.flail_budget=10000000\", \"arm.nmse_threshold=1e-9\"]\n";
+  write("slow.toml", slow);
+  r = run_raw("timeout --foreground --preserve-status -s TERM 1.5 " + std::string(ALM_BINARY) + " sweep " + file("slow.toml") + " --jobs 2 --out " + file("slow"));
+  EXPECT_EQ(r.code, 130) << r.err;
+  EXPECT_NE(r.err.find("interrupted"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(file("slow/table.md")));
+  int stopped = 0;
+  for (int seed = 1; seed <= 4; ++seed) {
+    const std::string dir = file("slow/flail/seed" + std::to_string(seed));
+    if (!fs::exists(dir)) continue;  // never started
+    EXPECT_FALSE(fs::exists(dir + "/summary.json")) << dir;
+    stopped += fs::exists(dir + "/INCOMPLETE") && alm::io::read_file(dir + "/INCOMPLETE").find("interrupted") != std::string::npos;
+  }
+  EXPECT_EQ(stopped, 2);  // the two that were running were told to stop, and said so
+}
+
+// The README's table of configuration keys is `alm config-keys`: a key added without it fails here.
+TEST_F(Cli, TheReadmeListsEveryConfigurationKey) {
+  const auto r = run("config-keys");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string readme = alm::io::read_file(std::string(ALM_SOURCE_DIR) + "/README.md");
+  std::istringstream rows(r.out);
+  int n = 0;
+  for (std::string row; std::getline(rows, row);) {
+    if (row.empty()) continue;
+    ++n;
+    EXPECT_NE(readme.find(row + "\n"), std::string::npos) << "README.md lacks: " << row;
+  }
+  EXPECT_GT(n, 70);
 }
 
 TEST_F(Cli, StreamsAreReproducible) {

@@ -53,28 +53,32 @@ bool LocalPool::execute(const SweepPlan& plan, const std::function<void(const Ru
   const auto stopped = [&] { return stop && stop->load(); };
   std::map<pid_t, std::size_t> running;
   std::size_t next = 0;
+  bool told = false;  // the running children were sent SIGINT
   while (true) {
     while (!stopped() && next < plan.runs.size() && static_cast<int>(running.size()) < jobs_) {
       running[start(program_, plan.runs[next])] = next;
       ++next;
     }
     if (running.empty()) break;
+    // Polled, not blocking: a stop request must reach the running children even when the signal
+    // that set it restarts waitpid (SA_RESTART) and no child ends for a long time.
     int status = 0;
-    const pid_t pid = ::waitpid(-1, &status, 0);
+    const pid_t pid = ::waitpid(-1, &status, WNOHANG);
+    if (pid == 0) {
+      if (stopped() && !told)
+        for (const auto& [child, k] : running) ::kill(child, SIGINT);
+      told |= stopped();
+      ::usleep(20000);
+      continue;
+    }
     if (pid < 0) {
-      if (errno == EINTR) {
-        if (stopped())
-          for (const auto& [child, i] : running) ::kill(child, SIGINT);
-        continue;
-      }
+      if (errno == EINTR) continue;
       break;
     }
     const auto it = running.find(pid);
     if (it == running.end()) continue;
     const std::size_t i = it->second;
     running.erase(it);
-    if (stopped())  // a signal to the sweep alone (SIGTERM from a scheduler) reaches its runs too
-      for (const auto& [child, k] : running) ::kill(child, SIGINT);
     const auto& r = plan.runs[i];
     RunOutcome o;
     o.index = i;
