@@ -3,6 +3,7 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 add_library(alm_explore
   src/explorer.cpp
   src/setpoint_cloud.cpp
+  src/shifting_setpoint.cpp
   src/pid_completion.cpp
   src/pid_always.cpp
   src/random_baseline.cpp

@@ -45,7 +45,7 @@ alm_sim_test(sim_test sim_test.cpp)
 add_executable(viewer_test viewer_test.cpp)
 target_link_libraries(viewer_test PRIVATE alm_io alm_test_support GTest::gtest_main stb)
 target_include_directories(viewer_test PRIVATE /usr/include/stb)
-gtest_discover_tests(viewer_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS gui TIMEOUT 300)
+gtest_discover_tests(viewer_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS gui TIMEOUT 300 RUN_SERIAL TRUE)  # xvfb-run -a: two starting at once may pick the same display
 add_dependencies(viewer_test alm)
 
 add_executable(experiment_test experiment_test.cpp)

@@ -269,6 +269,29 @@ TEST_F(Experiment, ParticleReproducesTheThesisQualitatively) {
   EXPECT_GT(quantile(random_trials, 0.5), 1.0);  // the baseline needs more trials
 }
 
+// Issue 11: the shifting setpoint algorithm (thesis section 4.1.1) reaches the particle's goal in
+// at least 8 of 10 seeds, exploring (its forward model's clouds), and refuses bad parameters by key.
+TEST_F(Experiment, ShiftingSetpointReachesTheParticlesGoal) {
+  int reached = 0;
+  for (int seed = 1; seed <= 10; ++seed) {
+    RunOptions o;
+    o.out_dir = path("ssa" + std::to_string(seed));
+    const auto r = run(Config::load(kConfigs + "/particle.toml", {"strategy=shifting_setpoint", "seed=" + std::to_string(seed)}), o);
+    reached += r.summary["reached_goal"].get<bool>();
+    EXPECT_GT(r.summary["samples_exploration"].get<long>(), 0) << seed;
+    EXPECT_GT(r.summary["setpoints"].get<long>(), 0) << seed;
+  }
+  EXPECT_GE(reached, 8);
+  std::string m = config_error([&] { Config::load(kConfigs + "/particle.toml", {"strategy=shifting_setpoint", "shift.rate=1.5"}); });
+  EXPECT_NE(m.find("'shift.rate' must be in (0, 1]"), std::string::npos) << m;
+  m = config_error([&] { Config::load(kConfigs + "/particle.toml", {"shift.width_tau=0"}); });
+  EXPECT_NE(m.find("'shift.width_tau'"), std::string::npos) << m;
+  RunOptions o;
+  o.out_dir = path("ssa_arm");
+  m = config_error([&] { run(Config::load(kConfigs + "/arm2.toml", {"strategy=shifting_setpoint"}), o); });
+  EXPECT_NE(m.find("shifting_setpoint cannot explore the arm task"), std::string::npos) << m;
+}
+
 // Every exploration variant finishes the particle task; pure exploitation mostly does not.
 TEST_F(Experiment, StrategyVariantsOfTheParticleTask) {
   for (const char* variant : {"explore.return=pid", "explore.until_confident=true", "confidence=interval"}) {
@@ -353,7 +376,7 @@ TEST_F(Experiment, AStrategyMustSuitItsTask) {
   o.out_dir = path("mismatch");
   std::string m = config_error([&] { run(Config::load(kConfigs + "/particle.toml", {"strategy=pid_completion"}), o); });
   EXPECT_NE(m.find("key 'strategy': pid_completion cannot explore the particle task"), std::string::npos) << m;
-  EXPECT_NE(m.find("setpoint_cloud, random, none"), std::string::npos) << m;
+  EXPECT_NE(m.find("setpoint_cloud, shifting_setpoint, random, none"), std::string::npos) << m;
   EXPECT_FALSE(fs::exists(path("mismatch")));  // found before anything is written
   m = config_error([&] { run(Config::load(kConfigs + "/arm2.toml", {"strategy=setpoint_cloud"}), o); });
   EXPECT_NE(m.find("setpoint_cloud cannot explore the arm task"), std::string::npos) << m;

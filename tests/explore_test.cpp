@@ -3,6 +3,7 @@
 // decisions as the thesis states them, and a case where the strategy must do otherwise.
 #include <alm/explore/explorer.hpp>
 
+#include <Eigen/LU>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -36,6 +37,7 @@ class Scripted final : public Context {
 
   TaskKind task() const override { return kind_; }
   int dof() const override { return static_cast<int>(q_.size()); }
+  double dt() const override { return 0.01; }
   Eigen::VectorXd q() const override { return q_; }
   Eigen::VectorXd qd() const override { return qd_; }
   Prediction predict(const Eigen::VectorXd&, const Eigen::VectorXd&, const Eigen::VectorXd&) const override {
@@ -93,7 +95,7 @@ TEST(Explore, EveryStrategyHasANameAndSaysWhichTasksItSuits) {
   const Params p;
   for (const auto& n : strategy_names()) EXPECT_EQ(make_explorer(n, p)->name(), n);
   EXPECT_THROW(make_explorer("lazy", p), std::invalid_argument);
-  EXPECT_EQ(switchable_strategies(TaskKind::reach), (std::vector<std::string>{"setpoint_cloud", "random", "none"}));
+  EXPECT_EQ(switchable_strategies(TaskKind::reach), (std::vector<std::string>{"setpoint_cloud", "shifting_setpoint", "random", "none"}));
   // random flails before the first trial of a track task: it cannot be switched to later
   EXPECT_EQ(switchable_strategies(TaskKind::track), (std::vector<std::string>{"pid_completion", "pid_always", "none"}));
   Params bad;
@@ -279,6 +281,135 @@ TEST(Explore, RandomFlailsOnTrackTasksUntilTheTaskIsLearned) {
   for (const auto& a : never.acts) {
     EXPECT_EQ(a.mode, Mode::exploring);
     EXPECT_TRUE(a.high_gain);
+  }
+}
+
+// A resettable two-joint linear plant, qdd = Minv (tau - G q - D qd), stepped by explicit Euler:
+// its one-step map is exactly linear, x_{i+1} = A x_i + B tau, so a forward model can learn it.
+class Linear final : public Context {
+ public:
+  Linear() : q_(Eigen::Vector2d(0.3, -0.2)), qd_(Eigen::Vector2d::Zero()), rng_(11) {
+    Minv << 1.0, -0.3, -0.3, 0.5;
+    G << 4.0, 1.0, 1.0, 3.0;
+    D << 0.5, 0.0, 0.0, 0.2;
+  }
+  Eigen::Matrix2d Minv, G, D;
+  double theta = 1.0;
+  long exploring = 0, controlled = 0, resets = 0;
+  std::vector<int> setpoint_of_action;
+
+  TaskKind task() const override { return TaskKind::reach; }
+  int dof() const override { return 2; }
+  double dt() const override { return 0.01; }
+  Eigen::VectorXd q() const override { return q_; }
+  Eigen::VectorXd qd() const override { return qd_; }
+  Prediction predict(const Eigen::VectorXd&, const Eigen::VectorXd&, const Eigen::VectorXd&) const override {
+    return {Eigen::VectorXd::Zero(2), Eigen::VectorXd::Constant(2, std::numeric_limits<double>::infinity()), false};
+  }
+  bool trusted(const Prediction& p) const override { return p.finite && (p.conf.array() < theta).all(); }
+  void act(const Eigen::VectorXd& tau, Mode mode, const Eigen::VectorXd&, const Prediction*, Gains) override {
+    const Eigen::Vector2d a = acceleration(tau);
+    q_ += dt() * qd_;
+    qd_ += dt() * a;
+    (mode == Mode::exploring ? exploring : controlled) += 1;
+    setpoint_of_action.push_back(setpoint_);
+  }
+  Eigen::Vector2d acceleration(const Eigen::VectorXd& tau) const { return Minv * (tau - G * q_ - D * qd_); }
+  // The torque that gives the acceleration qdd here (the true inverse model).
+  Eigen::Vector2d torque_for(const Eigen::Vector2d& qdd) const { return Minv.inverse() * qdd + G * q_ + D * qd_; }
+  void set_state(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) override {
+    q_ = q;
+    qd_ = qd;
+    ++resets;
+  }
+  Rng& rng() override { return rng_; }
+  void begin_setpoint() override { setpoint_ = ++setpoints; }
+  void end_setpoint() override { setpoint_ = -1; }
+  bool task_learned() override { return false; }
+  std::pair<Eigen::VectorXd, Eigen::VectorXd> task_range() const override { return {q_, q_}; }
+  int setpoints = 0;
+
+  // The task: a PD plan towards (1, 1), asking for its acceleration.
+  Step step() const {
+    Step s;
+    s.q = q_;
+    s.qd = qd_;
+    s.qdd_desired = 4.0 * (Eigen::Vector2d(1.0, 1.0) - q_) - 4.0 * qd_;
+    s.p = predict(s.q, s.qd, s.qdd_desired);
+    s.command = s.p.tau;
+    return s;
+  }
+
+ private:
+  Eigen::Vector2d q_, qd_;
+  Rng rng_;
+  int setpoint_ = -1;
+};
+
+TEST(Explore, ShiftingSetpointLearnsAForwardModelAndFollowsThePlanWithIt) {
+  Params p;
+  auto e = make_explorer("shifting_setpoint", p);
+  EXPECT_FALSE(e->supports(TaskKind::track));
+  EXPECT_FALSE(e->gives_up());
+  Linear c;
+  e->begin_trial(c);
+  // the first stage knows nothing: step 1's random actions, step 4's LQ cloud, each a one-step
+  // action from (near) the state with the plant reset before it, then one controlled step
+  const Step first = c.step();
+  EXPECT_TRUE(e->step(c, first));
+  EXPECT_GE(c.exploring, p.shift.random_actions + p.shift.lq_actions);
+  EXPECT_EQ(c.controlled, 1);
+  EXPECT_GE(c.resets, c.exploring);
+  for (std::size_t k = 0; k + 1 < c.setpoint_of_action.size(); ++k) EXPECT_EQ(c.setpoint_of_action[k], 1);
+  EXPECT_EQ(c.setpoint_of_action.back(), -1);
+  // then it follows the plan: the torque it applies is the one the true inverse model gives
+  // for the plan's acceleration, within a small fraction of the random actions' spread
+  std::vector<double> err;
+  for (int k = 0; k < 300; ++k) {
+    const Step s = c.step();
+    const Eigen::Vector2d want = c.torque_for(s.qdd_desired);
+    const Eigen::Vector2d qd0 = c.qd();
+    ASSERT_TRUE(e->step(c, s));
+    const Eigen::Vector2d applied_qdd = (c.qd() - qd0) / c.dt();
+    err.push_back((c.Minv.inverse() * applied_qdd + c.G * s.q + c.D * s.qd - want).norm());
+  }
+  std::sort(err.begin(), err.end());
+  EXPECT_LT(err[err.size() / 2], 0.1 * p.shift.spread);
+  EXPECT_LT(err[err.size() * 9 / 10], 0.3 * p.shift.spread);
+  EXPECT_GT((c.q() - Eigen::Vector2d(0.3, -0.2)).norm(), 0.5);  // it went somewhere: towards (1, 1)
+  EXPECT_LT((c.q() - Eigen::Vector2d(1.0, 1.0)).norm(), 0.3);
+  // the forward model is local (a kernel width of 0.5): new territory brings clouds, but not at
+  // every step, and a second trial over the same path finds the model confident nearly everywhere
+  const int first_trial_setpoints = c.setpoints;
+  const long first_trial_exploring = c.exploring;
+  EXPECT_LT(first_trial_setpoints, 300 / 5);
+  e->end_trial(c, "step_limit");
+  c.set_state(Eigen::Vector2d(0.3, -0.2), Eigen::Vector2d::Zero());
+  e->begin_trial(c);
+  for (int k = 0; k < 300; ++k) ASSERT_TRUE(e->step(c, c.step()));
+  EXPECT_LE(c.setpoints - first_trial_setpoints, first_trial_setpoints / 4);
+  EXPECT_LE(c.exploring - first_trial_exploring, first_trial_exploring / 4);
+}
+
+TEST(Explore, ShiftingSetpointBoundsAStageWhereTheModelIsNeverConfident) {
+  Params p;
+  auto e = make_explorer("shifting_setpoint", p);
+  Linear c;
+  c.theta = 0.0;  // nothing passes
+  e->begin_trial(c);
+  for (int k = 0; k < 3; ++k) EXPECT_TRUE(e->step(c, c.step()));
+  // per stage: step 1, step 4, then max_rounds clouds of step 6, and the stage acts anyway
+  const long per_stage = p.shift.random_actions + p.shift.lq_actions * (1 + p.shift.max_rounds);
+  EXPECT_EQ(c.exploring, 3 * per_stage);
+  EXPECT_EQ(c.controlled, 3);
+  EXPECT_EQ(c.setpoints, 3);
+  Params bad;
+  bad.shift.width_q = 0;
+  try {
+    make_explorer("shifting_setpoint", bad);
+    FAIL() << "a zero kernel width was accepted";
+  } catch (const std::invalid_argument& err) {
+    EXPECT_NE(std::string(err.what()).find("shift.width_q"), std::string::npos) << err.what();
   }
 }
 

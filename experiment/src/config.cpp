@@ -65,6 +65,18 @@ auto non_negative = [](const Value& v) -> std::string {
   const double x = std::holds_alternative<double>(v) ? std::get<double>(v) : static_cast<double>(std::get<std::int64_t>(v));
   return x >= 0 ? "" : "must be >= 0";
 };
+auto positive_finite = [](const Value& v) -> std::string {
+  const double x = std::holds_alternative<double>(v) ? std::get<double>(v) : static_cast<double>(std::get<std::int64_t>(v));
+  return x > 0 && std::isfinite(x) ? "" : "must be > 0 and finite";
+};
+auto non_negative_finite = [](const Value& v) -> std::string {
+  const double x = std::get<double>(v);
+  return x >= 0 && std::isfinite(x) ? "" : "must be >= 0 and finite";
+};
+auto fraction = [](const Value& v) -> std::string {
+  const double x = std::get<double>(v);
+  return x > 0 && x <= 1 ? "" : "must be in (0, 1]";
+};
 auto finite = [](const Value& v) -> std::string { return std::isfinite(std::get<double>(v)) ? "" : "must be finite"; };
 auto one_of(std::vector<std::string> options) {
   return [options](const Value& v) -> std::string {
@@ -83,7 +95,8 @@ const std::vector<Schema>& schema() {
       {"seed", Type::integer, std::int64_t{1}, "seed of the run's random generator", non_negative},
       {"task", Type::text, std::string("particle"), "particle (reach a goal) or arm (track a movement)", one_of({"particle", "arm"})},
       {"strategy", Type::text, std::string("setpoint_cloud"),
-       "exploration (alm::explore): setpoint_cloud (particle), pid_completion or pid_always (arm), random (baseline) or none (pure exploitation)",
+       "exploration (alm::explore): setpoint_cloud or shifting_setpoint (particle), pid_completion or pid_always (arm), random (baseline) or none "
+       "(pure exploitation)",
        one_of(explore::strategy_names())},
       {"learner", Type::text, std::string("lwpr"), "the learner (alm::learn); its parameters are in the section of its name",
        one_of(learn::learner_kinds())},
@@ -141,6 +154,26 @@ const std::vector<Schema>& schema() {
        "pid_completion (ALM's variant): the composite controller takes over again wherever the bound passes theta",
        {}},
 
+      {"shift.random_actions", Type::integer, std::int64_t{20}, "shifting_setpoint step 1: one-step random actions where a stage starts unsupported",
+       positive},
+      {"shift.spread", Type::number, 1.0, "shifting_setpoint step 1: std of those actions around the last stage's torque, N or N m", positive_finite},
+      {"shift.lq_actions", Type::integer, std::int64_t{10}, "shifting_setpoint steps 4, 6: one-step actions with the LQ controller per cloud",
+       positive},
+      {"shift.perturb", Type::number, 0.05, "shifting_setpoint steps 4, 6: std of their start states around the setpoint, m (rad) and m/s (rad/s)",
+       non_negative_finite},
+      {"shift.lq_spread", Type::number, 0.3, "shifting_setpoint steps 4, 6: std added to the LQ controller's torque, N or N m", non_negative_finite},
+      {"shift.rate", Type::number, 0.5, "shifting_setpoint step 5: fraction of the Gauss-Newton step towards the goal per shift, (0, 1]", fraction},
+      {"shift.max_shifts", Type::integer, std::int64_t{20}, "shifting_setpoint step 5: most shifts per round", positive},
+      {"shift.max_rounds", Type::integer, std::int64_t{3}, "shifting_setpoint steps 5-6: most rounds before a stage acts on the model as it is",
+       positive},
+      {"shift.tolerance", Type::number, 0.02, "shifting_setpoint step 5: goal reached when a shift would move the torque less, N or N m",
+       positive_finite},
+      {"shift.width_q", Type::number, 0.5, "shifting_setpoint forward model: kernel width in position, m or rad", positive_finite},
+      {"shift.width_qd", Type::number, 0.5, "shifting_setpoint forward model: kernel width in velocity, m/s or rad/s", positive_finite},
+      {"shift.width_tau", Type::number, 1.0, "shifting_setpoint forward model: kernel width in torque, N or N m", positive_finite},
+      {"shift.ridge", Type::number, 0.1, "shifting_setpoint forward model: ridge on the local slopes, per kernel width", non_negative_finite},
+      {"shift.prior_sd", Type::number, 1.0, "shifting_setpoint confidence: one pseudo-sample of this error, N or N m", non_negative_finite},
+
       {"random.every", Type::integer, std::int64_t{3}, "baseline: one random action after every this many controlled ones (thesis: 3)", positive},
       {"random.std", Type::number, 1.0, "baseline: spread of the random actions (thesis: N(0, 1))", positive},
       {"random.stuck_steps", Type::integer, std::int64_t{300}, "stuck: this many steps slower than stuck_speed away from the goal", positive},
@@ -197,8 +230,11 @@ std::string value_text(const Value& v) {
           else if (std::isnan(x))
             o << "nan";
           else {
-            o << x;
-            if (o.str().find_first_of(".eE") == std::string::npos) o << ".0";
+            char buf[32];  // the shortest text that reads back as the same double
+            const auto r = std::to_chars(buf, buf + sizeof buf, x);
+            std::string t(buf, r.ptr);
+            if (t.find_first_of(".eE") == std::string::npos) t += ".0";
+            o << t;
           }
         } else if constexpr (std::is_same_v<T, std::int64_t>) {
           o << x;

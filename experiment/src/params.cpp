@@ -67,6 +67,20 @@ explore::Params explore_params(const Config& c) {
   p.random.flail_budget = c.integer("arm.flail_budget");
   p.random.eval_every = c.integer("arm.eval_every");
   p.random.gains = p.completion;
+  p.shift.random_actions = c.integer("shift.random_actions");
+  p.shift.spread = c.number("shift.spread");
+  p.shift.lq_actions = c.integer("shift.lq_actions");
+  p.shift.perturb = c.number("shift.perturb");
+  p.shift.lq_spread = c.number("shift.lq_spread");
+  p.shift.shift_rate = c.number("shift.rate");
+  p.shift.max_shifts = c.integer("shift.max_shifts");
+  p.shift.max_rounds = c.integer("shift.max_rounds");
+  p.shift.tolerance = c.number("shift.tolerance");
+  p.shift.width_q = c.number("shift.width_q");
+  p.shift.width_qd = c.number("shift.width_qd");
+  p.shift.width_tau = c.number("shift.width_tau");
+  p.shift.ridge = c.number("shift.ridge");
+  p.shift.prior_sd = c.number("shift.prior_sd");
   return p;
 }
 

@@ -71,6 +71,7 @@ class Session final : public explore::Context {
   // explore::Context
   explore::TaskKind task() const override { return kind_; }
   int dof() const override { return plant->dof(); }
+  double dt() const override { return params.dt; }
   Eigen::VectorXd q() const override { return plant->q(); }
   Eigen::VectorXd qd() const override { return plant->qd(); }
   Prediction predict(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, const Eigen::VectorXd& qdd) const override;

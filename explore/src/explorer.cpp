@@ -44,10 +44,25 @@ void Params::validate() const {
   positive("random.eval_every", static_cast<double>(random.eval_every));
   non_negative("random.gains.kp", random.gains.kp);
   non_negative("random.gains.kd", random.gains.kd);
+  positive("shift.random_actions", static_cast<double>(shift.random_actions));
+  positive("shift.spread", shift.spread);
+  positive("shift.lq_actions", static_cast<double>(shift.lq_actions));
+  non_negative("shift.perturb", shift.perturb);
+  non_negative("shift.lq_spread", shift.lq_spread);
+  positive("shift.shift_rate", shift.shift_rate);
+  if (shift.shift_rate > 1) throw std::invalid_argument("shift.shift_rate must be at most 1");
+  positive("shift.max_shifts", static_cast<double>(shift.max_shifts));
+  positive("shift.max_rounds", static_cast<double>(shift.max_rounds));
+  positive("shift.tolerance", shift.tolerance);
+  positive("shift.width_q", shift.width_q);
+  positive("shift.width_qd", shift.width_qd);
+  positive("shift.width_tau", shift.width_tau);
+  non_negative("shift.ridge", shift.ridge);
+  non_negative("shift.prior_sd", shift.prior_sd);
 }
 
 const std::vector<std::string>& strategy_names() {
-  static const std::vector<std::string> names{"setpoint_cloud", "pid_completion", "pid_always", "random", "none"};
+  static const std::vector<std::string> names{"setpoint_cloud", "shifting_setpoint", "pid_completion", "pid_always", "random", "none"};
   return names;
 }
 
@@ -67,6 +82,7 @@ const std::vector<std::string>& switchable_strategies(TaskKind kind) {
 std::unique_ptr<Explorer> make_explorer(const std::string& name, const Params& p) {
   p.validate();
   if (name == "setpoint_cloud") return make_setpoint_cloud(p.cloud);
+  if (name == "shifting_setpoint") return make_shifting_setpoint(p.shift);
   if (name == "pid_completion") return make_pid_completion(p.completion);
   if (name == "pid_always") return make_pid_always(p.completion);
   if (name == "random") return make_random(p.random);

@@ -6,6 +6,7 @@
 namespace alm::explore {
 
 std::unique_ptr<Explorer> make_setpoint_cloud(const CloudParams& p);
+std::unique_ptr<Explorer> make_shifting_setpoint(const ShiftParams& p);
 std::unique_ptr<Explorer> make_pid_completion(const CompletionParams& p);
 std::unique_ptr<Explorer> make_pid_always(const CompletionParams& p);
 std::unique_ptr<Explorer> make_random(const RandomParams& p);

@@ -56,6 +56,8 @@ class Context {
   virtual ~Context() = default;
   virtual TaskKind task() const = 0;
   virtual int dof() const = 0;
+  /// The control step, s.
+  virtual double dt() const = 0;
   virtual Eigen::VectorXd q() const = 0;
   virtual Eigen::VectorXd qd() const = 0;
   /// The model at (q, qd, qdd).
@@ -142,11 +144,32 @@ struct RandomParams {
   CompletionParams gains;     ///< track: the PD that moves to the postures
 };
 
+/// shifting_setpoint (reach tasks on a plant that can be reset): the shifting setpoint algorithm
+/// of Schaal & Atkeson (1994) as thesis section 4.1.1 outlines it, with its own one-step forward
+/// model (memory-based locally weighted regression) and LQ controllers.
+struct ShiftParams {
+  long random_actions = 20;  ///< step 1: one-step random actions where a stage starts unsupported
+  double spread = 1.0;       ///< step 1: std of those actions around the last stage's torque, N or N m
+  long lq_actions = 10;      ///< steps 4 and 6: one-step actions with the LQ controller per cloud
+  double perturb = 0.05;     ///< steps 4 and 6: std of the start states around the setpoint, m (rad) and m/s (rad/s)
+  double lq_spread = 0.3;    ///< steps 4 and 6: std added to the LQ controller's torque, N or N m
+  double shift_rate = 0.5;   ///< step 5: fraction of the Gauss-Newton step towards the goal per shift
+  long max_shifts = 20;      ///< step 5: most shifts per round
+  long max_rounds = 3;       ///< steps 5-6: most rounds before the stage acts on the model as it is
+  double tolerance = 0.02;   ///< step 5: the goal is reached when a shift would move the torque less, N or N m
+  double width_q = 0.5;      ///< kernel width of the forward model in position, m or rad
+  double width_qd = 0.5;     ///< in velocity, m/s or rad/s
+  double width_tau = 1.0;    ///< in torque, N or N m
+  double ridge = 0.1;        ///< ridge on the local slopes (per kernel width)
+  double prior_sd = 1.0;     ///< the confidence's prior: one pseudo-sample of this error, N or N m
+};
+
 /// Every strategy's parameters (each strategy reads its own).
 struct Params {
   CloudParams cloud;
   CompletionParams completion;
   RandomParams random;
+  ShiftParams shift;
   /// Checks every value; throws std::invalid_argument naming the field ("cloud.size").
   void validate() const;
 };
