@@ -10,4 +10,4 @@ add_library(alm_explore
   src/none.cpp)
 add_library(alm::explore ALIAS alm_explore)
 target_include_directories(alm_explore PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(alm_explore PUBLIC Eigen3::Eigen PRIVATE alm_warnings)
+target_link_libraries(alm_explore PUBLIC Eigen3::Eigen PRIVATE alm::control alm_warnings)

@@ -233,7 +233,7 @@ TEST(Arm2, ObservedAccelerationIsTheVelocityChange) {
 
 TEST(Arm2, TorqueLimitsSaturate) {
   ArmParams A;
-  A.max_torque = Eigen::Vector2d(2.0, 1.0);
+  A.torque_limit = Eigen::Vector2d(2.0, 1.0);
   AnalyticArm arm(A);
   arm.step(Eigen::Vector2d(10, -10), 1e-3);
   EXPECT_EQ(arm.applied_torque(), Eigen::VectorXd(Eigen::Vector2d(2.0, -1.0)));

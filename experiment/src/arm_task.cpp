@@ -10,6 +10,7 @@
 #include "session.hpp"
 
 #include <alm/control/min_jerk.hpp>
+#include <alm/control/pid.hpp>
 
 #include <cmath>
 #include <limits>
@@ -61,6 +62,7 @@ void run_arm(Session& s) {
     const long before[3] = {s.samples(Mode::initial), s.samples(Mode::controlled), s.samples(Mode::exploring)};
     const int setpoints_before = s.setpoints;
     double sq = 0;
+    control::Pid feedback(control::PidGains::uniform(n, t.kp, 0.0, t.kd));  // the composite's low gains
     explore::Step step;
     for (std::size_t k = 0; k + 1 < traj.size(); ++k) {
       const auto& d = traj[k];
@@ -70,7 +72,7 @@ void run_arm(Session& s) {
       step.error = d.q - step.q;
       step.error_rate = d.qd - step.qd;
       step.p = s.predict(step.q, step.qd, d.qdd);
-      step.command = step.p.tau + t.kp * step.error + t.kd * step.error_rate;
+      step.command = feedback.update(step.p.tau, step.error, step.error_rate, run.dt);  // model torque + low-gain PD
       explorer.step(s, step);
       const double err = (s.plant->q() - traj[k + 1].q).norm();
       sq += err * err;

@@ -48,7 +48,7 @@ std::unique_ptr<sim::Plant> make_plant(const Config& c) {
     p.slope = c.text("plant.slope");
     p.x0 = c.number("plant.x0");
     p.v0 = c.number("plant.v0");
-    p.max_thrust = c.number("plant.max_force");
+    p.torque_limit = c.number("plant.max_force");
     try {
       return std::make_unique<sim::Particle>(p);
     } catch (const sim::Error& e) {
@@ -71,7 +71,7 @@ std::unique_ptr<sim::Plant> make_plant(const Config& c) {
       mp.integrator = integ;
     }
     if (c.origin("plant.gravity") != "default") mp.gravity = c.number("plant.gravity");
-    if (std::isfinite(c.number("plant.max_force"))) mp.max_torque = c.number("plant.max_force");
+    if (std::isfinite(c.number("plant.max_force"))) mp.torque_limit = c.number("plant.max_force");
     auto motors_differ = [&](int motors) {
       return ConfigError(c.origin("plant.model") + ": key 'plant.model': " + mp.model + " has " + std::to_string(motors) +
                          " motors; arm.waypoints (" + c.origin("arm.waypoints") + ") have " + std::to_string(joints) + " angles (one per joint)");
@@ -102,7 +102,7 @@ std::unique_ptr<sim::Plant> make_plant(const Config& c) {
   }
   sim::ArmParams arm;
   arm.gravity = c.number("plant.gravity");
-  arm.max_torque = Eigen::Vector2d::Constant(c.number("plant.max_force"));
+  arm.torque_limit = Eigen::Vector2d::Constant(c.number("plant.max_force"));
   if (!q0.empty()) arm.q0 = Eigen::Vector2d(q0[0], q0[1]);
   if (engine == "ode") return std::make_unique<sim::OdeArm>(arm);
   sim::Integrator i = sim::Integrator::rk4;

@@ -16,10 +16,13 @@ class PidAlways final : public Explorer {
   std::string name() const override { return "pid_always"; }
   bool supports(TaskKind k) const override { return k == TaskKind::track; }
 
-  void begin_trial(Context& c) override { c.begin_setpoint(); }
+  void begin_trial(Context& c) override {
+    pid_.emplace(pd(c, p_.kp, p_.kd));
+    c.begin_setpoint();
+  }
 
   bool step(Context& c, const Step& s) override {
-    c.act(p_.kp * s.error + p_.kd * s.error_rate, Mode::exploring, s.qdd_desired, &s.p, Gains::high);
+    c.act(pid_->update(s.error, s.error_rate, c.dt()), Mode::exploring, s.qdd_desired, &s.p, Gains::high);
     return false;
   }
 
@@ -27,6 +30,7 @@ class PidAlways final : public Explorer {
 
  private:
   CompletionParams p_;
+  std::optional<control::Pid> pid_;
 };
 
 }  // namespace

@@ -16,7 +16,10 @@ class PidCompletion final : public Explorer {
   std::string name() const override { return "pid_completion"; }
   bool supports(TaskKind k) const override { return k == TaskKind::track; }
 
-  void begin_trial(Context&) override { completing_ = false; }
+  void begin_trial(Context& c) override {
+    completing_ = false;
+    pid_.emplace(pd(c, p_.kp, p_.kd));
+  }
 
   bool step(Context& c, const Step& s) override {
     const bool trusted = c.trusted(s.p);
@@ -28,11 +31,11 @@ class PidCompletion final : public Explorer {
       c.end_setpoint();
     }
     if (completing_) {
-      const Eigen::VectorXd pd = p_.kp * s.error + p_.kd * s.error_rate;
+      const Eigen::VectorXd u = pid_->update(s.error, s.error_rate, c.dt());
       if (p_.feedforward && s.p.finite)
-        c.act(s.p.tau + pd, Mode::exploring, s.qdd_desired, &s.p, Gains::high);
+        c.act(s.p.tau + u, Mode::exploring, s.qdd_desired, &s.p, Gains::high);
       else
-        c.act(pd, Mode::exploring, s.qdd_desired, &s.p, Gains::high);
+        c.act(u, Mode::exploring, s.qdd_desired, &s.p, Gains::high);
       return false;
     }
     c.act(s.command, Mode::controlled, s.qdd_desired, &s.p, Gains::low);
@@ -43,6 +46,7 @@ class PidCompletion final : public Explorer {
 
  private:
   CompletionParams p_;
+  std::optional<control::Pid> pid_;
   bool completing_ = false;
 };
 

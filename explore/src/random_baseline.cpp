@@ -27,11 +27,12 @@ class RandomBaseline final : public Explorer {
     lo.array() -= 0.5;
     hi.array() += 0.5;
     Gathered g;
+    control::Pid pid = pd(c, p_.gains.kp, p_.gains.kd);
     Eigen::VectorXd target(c.dof());
     while (g.samples < p_.flail_budget) {
       if (g.samples % p_.flail_steps == 0)
         for (int i = 0; i < c.dof(); ++i) target[i] = c.rng().uniform(lo[i], hi[i]);
-      const Eigen::VectorXd u = p_.gains.kp * (target - c.q()) - p_.gains.kd * c.qd();
+      const Eigen::VectorXd u = pid.update(target - c.q(), -c.qd(), c.dt());
       c.act(u, Mode::exploring, Eigen::VectorXd(), nullptr, Gains::high);
       ++g.samples;
       if (g.samples % p_.eval_every == 0 && c.task_learned()) {

@@ -59,10 +59,9 @@ class SetpointCloud final : public Explorer {
       for (int i = 0; i < u.size(); ++i) u[i] += c.rng().normal(0.0, p_.spread);
       c.act(u, Mode::exploring, none, nullptr, Gains::low);
       if (!p_.reset) {
-        for (long r = 0; r < p_.return_steps; ++r) {
-          const Eigen::VectorXd back = sp.tau + p_.return_kp * (sp.q - c.q()) + p_.return_kd * (sp.qd - c.qd());
-          c.act(back, Mode::exploring, none, nullptr, Gains::low);
-        }
+        control::Pid back = pd(c, p_.return_kp, p_.return_kd);  // the setpoint's torque plus PD
+        for (long r = 0; r < p_.return_steps; ++r)
+          c.act(back.update(sp.tau, sp.q - c.q(), sp.qd - c.qd(), c.dt()), Mode::exploring, none, nullptr, Gains::low);
       }
       if (p_.until_confident && c.trusted(c.predict(sp.q, sp.qd, qdd_query))) break;
     }

@@ -3,7 +3,12 @@
 
 #include "alm/explore/explorer.hpp"
 
+#include <alm/control/pid.hpp>
+
 namespace alm::explore {
+
+/// The PD (a PID without its integral term) of gains kp, kd on every joint of the context.
+inline control::Pid pd(const Context& c, double kp, double kd) { return control::Pid(control::PidGains::uniform(c.dof(), kp, 0.0, kd)); }
 
 std::unique_ptr<Explorer> make_setpoint_cloud(const CloudParams& p);
 std::unique_ptr<Explorer> make_shifting_setpoint(const ShiftParams& p);

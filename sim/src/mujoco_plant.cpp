@@ -95,9 +95,9 @@ MujocoPlant::MujocoPlant(const MujocoParams& p) : path_(p.model) {
       m_->opt.gravity[0] = m_->opt.gravity[1] = 0;
       m_->opt.gravity[2] = -*p.gravity;
     }
-    if (p.max_torque) {
-      if (!(*p.max_torque > 0)) throw Error("mujoco: 'max_torque' must be positive");
-      limit_ = limit_.cwiseMin(*p.max_torque);
+    if (p.torque_limit) {
+      if (!(*p.torque_limit > 0)) throw Error("mujoco: 'torque_limit' must be positive");
+      limit_ = limit_.cwiseMin(*p.torque_limit);
     }
     q0_.resize(dof_);
     for (int a = 0; a < dof_; ++a) q0_[a] = m_->qpos0[qpos_adr_[static_cast<std::size_t>(a)]];
@@ -130,16 +130,11 @@ MujocoPlant::~MujocoPlant() {
 
 double MujocoPlant::model_timestep() const { return m_->opt.timestep; }
 
-Eigen::VectorXd MujocoPlant::q() const {
-  Eigen::VectorXd q(dof_);
-  for (int a = 0; a < dof_; ++a) q[a] = d_->qpos[qpos_adr_[static_cast<std::size_t>(a)]];
-  return q;
-}
-
-Eigen::VectorXd MujocoPlant::qd() const {
-  Eigen::VectorXd v(dof_);
-  for (int a = 0; a < dof_; ++a) v[a] = d_->qvel[dof_adr_[static_cast<std::size_t>(a)]];
-  return v;
+void MujocoPlant::read_state(Eigen::VectorXd& q, Eigen::VectorXd& qd) const {
+  for (int a = 0; a < dof_; ++a) {
+    q[a] = d_->qpos[qpos_adr_[static_cast<std::size_t>(a)]];
+    qd[a] = d_->qvel[dof_adr_[static_cast<std::size_t>(a)]];
+  }
 }
 
 void MujocoPlant::do_set_state(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) {
@@ -217,7 +212,7 @@ std::optional<ArmParams> MujocoPlant::two_link_params() const {
   a.gravity = -m_->opt.gravity[2];
   a.q0 = q0_;
   a.qd0 = qd0_;
-  a.max_torque = limit_;
+  a.torque_limit = limit_;
   return a;
 }
 

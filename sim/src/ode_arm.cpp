@@ -67,7 +67,7 @@ OdeArm::OdeArm(const ArmParams& p) : model_(p), w_(std::make_unique<World>()) {
 
 OdeArm::~OdeArm() = default;
 
-Eigen::VectorXd OdeArm::qd() const { return Eigen::Vector2d(dJointGetHingeAngleRate(w_->shoulder), dJointGetHingeAngleRate(w_->elbow)); }
+Eigen::Vector2d OdeArm::joint_rates() const { return Eigen::Vector2d(dJointGetHingeAngleRate(w_->shoulder), dJointGetHingeAngleRate(w_->elbow)); }
 
 void OdeArm::do_set_state(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) {
   const ArmParams& a = model_.params();
@@ -83,8 +83,8 @@ void OdeArm::do_step(const Eigen::VectorXd& tau, double dt) {
   // ODE aborts the whole process (an internal assertion) once a body's state stops being finite,
   // so a step that would jump the joint velocities by more than kMaxVelocityJump is refused as a
   // divergence before ODE sees it; the closed form of the same arm tells what the step would do.
-  const Eigen::Vector2d qdd = model_.forward_dynamics(q_, qd(), tau);
-  const Eigen::Vector2d v_next = qd() + dt * qdd;
+  const Eigen::Vector2d qdd = model_.forward_dynamics(q_, joint_rates(), tau);
+  const Eigen::Vector2d v_next = joint_rates() + dt * qdd;
   if (!qdd.allFinite() || (dt * qdd).cwiseAbs().maxCoeff() > kMaxVelocityJump || v_next.cwiseAbs().maxCoeff() > kMaxVelocity) {
     problem_ = "the step would make the joint velocities explode (ODE cannot recover from that)";
     return;

@@ -14,7 +14,7 @@ const ParticleParams& validated(const ParticleParams& p) {
   if (!(p.drag >= 0) || !std::isfinite(p.drag)) bad("drag", "must be >= 0", p.drag);
   if (!std::isfinite(p.x0)) bad("x0", "must be finite", p.x0);
   if (!std::isfinite(p.v0)) bad("v0", "must be finite", p.v0);
-  if (!(p.max_thrust > 0)) bad("max_thrust", "must be positive", p.max_thrust);
+  if (!(p.torque_limit > 0)) bad("torque_limit", "must be positive", p.torque_limit);
   return p;
 }
 

@@ -28,11 +28,18 @@ Eigen::VectorXd Plant::inverse_dynamics(const Eigen::VectorXd& q, const Eigen::V
 void Plant::init_common() {
   observed_qdd_ = Eigen::VectorXd::Zero(dof());
   applied_tau_ = Eigen::VectorXd::Zero(dof());
+  q_ = qd_ = q_before_ = qd_before_ = tau_ = Eigen::VectorXd::Zero(dof());
+  limit_ = torque_limit();
   reset();
 }
 
+void Plant::write_state(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) {
+  do_set_state(q, qd);
+  read_state(q_, qd_);
+}
+
 void Plant::reset() {
-  do_set_state(initial_q(), initial_qd());
+  write_state(initial_q(), initial_qd());
   time_ = 0.0;
   observed_qdd_.setZero(dof());
   applied_tau_.setZero(dof());
@@ -41,27 +48,27 @@ void Plant::reset() {
 void Plant::set_state(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) {
   check_vector("set_state: q", q, dof());
   check_vector("set_state: qd", qd, dof());
-  do_set_state(q, qd);
+  write_state(q, qd);
 }
 
 void Plant::step(const Eigen::VectorXd& tau, double dt) {
   check_vector("step: tau", tau, dof());
   if (!(dt > 0.0) || !std::isfinite(dt)) throw Error("step: time step must be positive and finite (got " + std::to_string(dt) + ")");
-  const Eigen::VectorXd limit = torque_limit();
-  const Eigen::VectorXd applied = tau.cwiseMax(-limit).cwiseMin(limit);
-  const Eigen::VectorXd q0 = q(), qd0 = qd();
-  do_step(applied, dt);
-  const Eigen::VectorXd q1 = q(), qd1 = qd();
+  tau_ = tau.cwiseMax(-limit_).cwiseMin(limit_);
+  q_before_ = q_;
+  qd_before_ = qd_;
+  do_step(tau_, dt);
+  read_state(q_, qd_);
   std::string problem = step_problem();
-  if (problem.empty() && (!q1.allFinite() || !qd1.allFinite())) problem = "the state is no longer finite";
+  if (problem.empty() && (!q_.allFinite() || !qd_.allFinite())) problem = "the state is no longer finite";
   if (!problem.empty()) {
-    do_set_state(q0, qd0);
+    write_state(q_before_, qd_before_);
     std::ostringstream msg;
     msg << "simulation diverged at t = " << time_ + dt << " s: " << problem << " (state restored to t = " << time_ << " s)";
     throw Error(msg.str());
   }
-  observed_qdd_ = (qd1 - qd0) / dt;
-  applied_tau_ = applied;
+  observed_qdd_ = (qd_ - qd_before_) / dt;
+  applied_tau_ = tau_;
   time_ += dt;
 }
 

@@ -20,7 +20,7 @@ void ArmParams::validate() const {
   if (!(lc2 >= 0 && lc2 <= l2)) throw Error("arm: 'lc2' must lie on link 2, in [0, l2] (got " + std::to_string(lc2) + ")");
   if (!std::isfinite(gravity)) throw Error("arm: 'gravity' must be finite");
   if (!q0.allFinite() || !qd0.allFinite()) throw Error("arm: initial state 'q0'/'qd0' must be finite");
-  if (!(max_torque.array() > 0).all()) throw Error("arm: 'max_torque' must be positive");
+  if (!(torque_limit.array() > 0).all()) throw Error("arm: 'torque_limit' must be positive");
 }
 
 TwoLinkArm::TwoLinkArm(const ArmParams& p) : p_(p) { p_.validate(); }

@@ -2,7 +2,10 @@
 //
 //   u = Kp e + Ki integral(e) + Kd edot,  e = q_desired - q,  edot = qdot_desired - qdot,
 //
-// with the integral clamped to +-integral_limit (anti-windup) and u to +-output_limit.
+// with the integral clamped to +-integral_limit (anti-windup) and u to +-output_limit; with a
+// feedforward term (the composite controller of section 4.1.2: the model's torque plus PID),
+//   u = u_ff + Kp e + Ki integral(e) + Kd edot,
+// summed in that order.
 #pragma once
 
 #include <Eigen/Core>
@@ -29,11 +32,17 @@ class Pid {
 
   /// One control step of dt seconds; returns u (dof).
   Eigen::VectorXd update(const Eigen::VectorXd& e, const Eigen::VectorXd& edot, double dt);
+  /// The same with a feedforward term u_ff (dof) added first.
+  Eigen::VectorXd update(const Eigen::VectorXd& feedforward, const Eigen::VectorXd& e, const Eigen::VectorXd& edot, double dt);
   void reset() { integral_.setZero(); }
   const Eigen::VectorXd& integral() const { return integral_; }
 
  private:
+  Eigen::VectorXd limited(Eigen::VectorXd u) const;
+  void integrate(const Eigen::VectorXd& e, const Eigen::VectorXd& edot, double dt);
+
   PidGains g_;
+  bool has_output_limit_ = false;  ///< any finite output limit (none: u is returned as summed, NaN and all)
   Eigen::VectorXd integral_;
 };
 

@@ -21,7 +21,7 @@ struct MujocoParams {
   std::optional<std::string> integrator;   ///< "euler" or "rk4"; default: the model's
   std::optional<double> gravity;           ///< m/s^2 along -z; default: the model's gravity vector
   std::optional<Eigen::VectorXd> q0, qd0;  ///< initial state (dof); default: qpos0 and rest
-  std::optional<double> max_torque;        ///< |tau| limit on every joint, N m or N; default: the model's ranges
+  std::optional<double> torque_limit;      ///< |tau| limit on every joint, N m or N; default: the model's ranges
 };
 
 class MujocoPlant final : public Plant {
@@ -34,8 +34,6 @@ class MujocoPlant final : public Plant {
   MujocoPlant& operator=(const MujocoPlant&) = delete;
 
   int dof() const override { return dof_; }
-  Eigen::VectorXd q() const override;
-  Eigen::VectorXd qd() const override;
   Eigen::VectorXd torque_limit() const override { return limit_; }
 
   /// The model's default time step, s.
@@ -52,6 +50,7 @@ class MujocoPlant final : public Plant {
   Eigen::VectorXd compute_inverse_dynamics(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, const Eigen::VectorXd& qdd) const override;
   void do_step(const Eigen::VectorXd& tau, double dt) override;
   void do_set_state(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) override;
+  void read_state(Eigen::VectorXd& q, Eigen::VectorXd& qd) const override;
   std::string step_problem() const override { return problem_; }
   Eigen::VectorXd initial_q() const override { return q0_; }
   Eigen::VectorXd initial_qd() const override { return qd0_; }

@@ -19,9 +19,7 @@ class OdeArm final : public Plant {
   OdeArm& operator=(const OdeArm&) = delete;
 
   int dof() const override { return 2; }
-  Eigen::VectorXd q() const override { return q_; }
-  Eigen::VectorXd qd() const override;
-  Eigen::VectorXd torque_limit() const override { return model_.params().max_torque; }
+  Eigen::VectorXd torque_limit() const override { return model_.params().torque_limit; }
   const TwoLinkArm& model() const { return model_; }
 
  protected:
@@ -29,6 +27,11 @@ class OdeArm final : public Plant {
   Eigen::VectorXd compute_inverse_dynamics(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, const Eigen::VectorXd& qdd) const override;
   void do_step(const Eigen::VectorXd& tau, double dt) override;
   void do_set_state(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) override;
+  void read_state(Eigen::VectorXd& q, Eigen::VectorXd& qd) const override {
+    q = q_;
+    qd = joint_rates();
+  }
+  Eigen::Vector2d joint_rates() const;
   Eigen::VectorXd initial_q() const override { return model_.params().q0; }
   Eigen::VectorXd initial_qd() const override { return model_.params().qd0; }
   std::string step_problem() const override { return problem_; }

@@ -15,11 +15,11 @@
 namespace alm::sim {
 
 struct ParticleParams {
-  double mass = 1.0;                                            ///< m, kg (> 0)
-  double drag = 0.5;                                            ///< c, N s/m (>= 0)
-  double x0 = -6.0;                                             ///< initial position, m (the thesis starts at x = -6)
-  double v0 = 0.0;                                              ///< initial velocity, m/s
-  double max_thrust = std::numeric_limits<double>::infinity();  ///< |u| limit, N (> 0)
+  double mass = 1.0;                                              ///< m, kg (> 0)
+  double drag = 0.5;                                              ///< c, N s/m (>= 0)
+  double x0 = -6.0;                                               ///< initial position, m (the thesis starts at x = -6)
+  double v0 = 0.0;                                                ///< initial velocity, m/s
+  double torque_limit = std::numeric_limits<double>::infinity();  ///< |u| limit, N (> 0)
   std::string surface = Surface::kDefault;
   std::string slope = Surface::kDefaultSlope;  ///< empty: numeric derivative of `surface`
 };
@@ -30,9 +30,7 @@ class Particle final : public Plant {
   explicit Particle(const ParticleParams& p = {});
 
   int dof() const override { return 1; }
-  Eigen::VectorXd q() const override { return Eigen::VectorXd::Constant(1, x_); }
-  Eigen::VectorXd qd() const override { return Eigen::VectorXd::Constant(1, v_); }
-  Eigen::VectorXd torque_limit() const override { return Eigen::VectorXd::Constant(1, p_.max_thrust); }
+  Eigen::VectorXd torque_limit() const override { return Eigen::VectorXd::Constant(1, p_.torque_limit); }
 
   /// Forward dynamics, eq. 4.6: xddot for thrust u at (x, xdot).
   double acceleration(double x, double v, double u) const;
@@ -43,6 +41,10 @@ class Particle final : public Plant {
   Eigen::VectorXd compute_inverse_dynamics(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, const Eigen::VectorXd& qdd) const override;
   void do_step(const Eigen::VectorXd& tau, double dt) override;
   void do_set_state(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) override;
+  void read_state(Eigen::VectorXd& q, Eigen::VectorXd& qd) const override {
+    q[0] = x_;
+    qd[0] = v_;
+  }
   Eigen::VectorXd initial_q() const override { return Eigen::VectorXd::Constant(1, p_.x0); }
   Eigen::VectorXd initial_qd() const override { return Eigen::VectorXd::Constant(1, p_.v0); }
 

@@ -28,8 +28,8 @@ class Plant {
   virtual ~Plant() = default;
 
   virtual int dof() const = 0;
-  virtual Eigen::VectorXd q() const = 0;   ///< (dof)
-  virtual Eigen::VectorXd qd() const = 0;  ///< (dof)
+  const Eigen::VectorXd& q() const { return q_; }    ///< (dof), as of the last step, set_state or reset
+  const Eigen::VectorXd& qd() const { return qd_; }  ///< (dof)
   double time() const { return time_; }    ///< simulated seconds since the last reset
 
   /// Largest |tau| per degree of freedom (+inf where unlimited); step() saturates to it.
@@ -62,17 +62,25 @@ class Plant {
   virtual void do_step(const Eigen::VectorXd& tau, double dt) = 0;
   /// Writes the state; called with validated sizes and values.
   virtual void do_set_state(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) = 0;
+  /// Reads the state into q and qd (each already of size dof); the base class keeps it for q()
+  /// and qd(), so that reading the state never allocates.
+  virtual void read_state(Eigen::VectorXd& q, Eigen::VectorXd& qd) const = 0;
   /// Returns an empty string, or what went wrong in the last do_step (an engine warning).
   virtual std::string step_problem() const { return {}; }
   /// The configured initial state.
   virtual Eigen::VectorXd initial_q() const = 0;
   virtual Eigen::VectorXd initial_qd() const = 0;
-  /// Subclasses call this at the end of their constructor.
+  /// Subclasses call this at the end of their constructor (after it, torque_limit() is fixed).
   void init_common();
 
  private:
+  void write_state(const Eigen::VectorXd& q, const Eigen::VectorXd& qd);
+
   double time_ = 0.0;
   Eigen::VectorXd observed_qdd_, applied_tau_;
+  Eigen::VectorXd q_, qd_;                      ///< the state
+  Eigen::VectorXd q_before_, qd_before_, tau_;  ///< step's scratch: the state before, the saturated tau
+  Eigen::VectorXd limit_;                       ///< torque_limit()
 };
 
 /// Checks a vector's size and finiteness; `what` names it in the message.

@@ -29,7 +29,7 @@ struct ArmParams {
   double gravity = 9.81;                                 ///< g0, m/s^2, pulling towards -z (0: a horizontal arm)
   Eigen::Vector2d q0 = Eigen::Vector2d(-M_PI / 2, 0.0);  ///< initial angles: hanging down
   Eigen::Vector2d qd0 = Eigen::Vector2d::Zero();
-  Eigen::Vector2d max_torque = Eigen::Vector2d::Constant(std::numeric_limits<double>::infinity());  ///< N m
+  Eigen::Vector2d torque_limit = Eigen::Vector2d::Constant(std::numeric_limits<double>::infinity());  ///< N m
 
   /// Throws Error naming the first bad value (non-positive length, mass or inertia, lc outside
   /// the link, ...).
@@ -64,15 +64,17 @@ class AnalyticArm final : public Plant {
   explicit AnalyticArm(const ArmParams& p = {}, Integrator integrator = Integrator::rk4);
 
   int dof() const override { return 2; }
-  Eigen::VectorXd q() const override { return q_; }
-  Eigen::VectorXd qd() const override { return qd_; }
-  Eigen::VectorXd torque_limit() const override { return arm_.params().max_torque; }
+  Eigen::VectorXd torque_limit() const override { return arm_.params().torque_limit; }
   const TwoLinkArm& model() const { return arm_; }
 
  protected:
   Eigen::VectorXd compute_inverse_dynamics(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, const Eigen::VectorXd& qdd) const override;
   void do_step(const Eigen::VectorXd& tau, double dt) override;
   void do_set_state(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) override;
+  void read_state(Eigen::VectorXd& q, Eigen::VectorXd& qd) const override {
+    q = q_;
+    qd = qd_;
+  }
   Eigen::VectorXd initial_q() const override { return arm_.params().q0; }
   Eigen::VectorXd initial_qd() const override { return arm_.params().qd0; }
 
