@@ -114,6 +114,24 @@ TEST(Pid, RespectsOutputAndIntegralLimits) {
   EXPECT_THROW(Pid{bad}, std::invalid_argument);
 }
 
+// The composite controller's form, u = u_ff + Kp e + Kd edot: the feedforward is added first (the
+// sum the experiment's steps were recorded with), the output limit applies to the whole, and
+// without limits a NaN feedforward is passed on, not clamped into a finite torque.
+TEST(Pid, AddsAFeedforwardFirstAndLimitsTheWhole) {
+  Pid pid(PidGains::uniform(2, 10, 0, 1));
+  const Eigen::Vector2d ff(0.1, 1e16), e(0.3, 0.1), ed(-0.2, 1.0);  // joint 1: 1e16 + 1 + 1
+  const Eigen::VectorXd u = pid.update(ff, e, ed, 0.01);
+  for (int i = 0; i < 2; ++i) EXPECT_EQ(u[i], (ff[i] + 10 * e[i]) + 1 * ed[i]);  // bit for bit, in this order
+  EXPECT_NE(u[1], ff[1] + (10 * e[1] + 1 * ed[1]));                              // the other order differs here
+  EXPECT_TRUE(std::isnan(pid.update(Eigen::Vector2d(NAN, 0), e, ed, 0.01)[0]));
+  PidGains g = PidGains::uniform(2, 10, 0, 1);
+  g.output_limit = Eigen::Vector2d(5, 5);
+  Pid limited(g);
+  EXPECT_DOUBLE_EQ(limited.update(Eigen::Vector2d(4, -4), e, ed, 0.01)[0], 5.0);
+  EXPECT_DOUBLE_EQ(limited.update(Eigen::Vector2d(4, -4), e, ed, 0.01)[1], -4 + 1 + 1.0);
+  EXPECT_THROW(limited.update(Eigen::Vector3d(0, 0, 0), e, ed, 0.01), std::invalid_argument);
+}
+
 // Issue 3, item 3: the thesis's particle task with the true model: x = -6 to (6, 0), bang-bang
 // re-planned at every step over the remaining time (at least 0.5 s), open-loop computed torque.
 TEST(ComputedTorque, TrueModelBringsTheParticleToTheGoal) {
