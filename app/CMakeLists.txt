@@ -5,5 +5,6 @@ add_executable(alm main.cpp csv.cpp lwpr_commands.cpp run_command.cpp sweep_comm
 target_link_libraries(alm PRIVATE alm::lwpr alm::experiment alm::viewer alm_io CLI11::CLI11 nlohmann_json::nlohmann_json alm_warnings)
 install(TARGETS alm RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 target_compile_definitions(alm PRIVATE
+  ALM_VERSION="${PROJECT_VERSION}"
   ALM_PLOT_SCRIPT="${PROJECT_SOURCE_DIR}/python/alm_plot.py"
   ALM_PYTHON_MODULE_DIR="${PROJECT_BINARY_DIR}/python")

@@ -3,6 +3,7 @@
 #include "run_command.hpp"
 #include "sweep_command.hpp"
 
+#include <alm/experiment/run.hpp>
 #include <alm/viewer/view.hpp>
 
 #include <alm/experiment/config.hpp>
@@ -76,7 +77,9 @@ void add_experiment_commands(CLI::App& app, std::vector<Command>& out) {
   auto* run_cmd = app.add_subcommand("run", "run one experiment from a TOML configuration");
   run_cmd->add_option("config", run->config, "configuration file (configs/*.toml)")->required();
   run_cmd->add_option("--set", run->sets, "override a key: section.key=value (repeatable)");
-  run_cmd->add_option("--out", run->out, "run directory (default: runs/<config>-seed<seed>); must not exist or be empty");
+  run_cmd->add_option("--out", run->out, "run directory (default: runs/<config>-seed<seed>, numbered -2, -3, ... if taken)");
+  run_cmd->add_option("--seed", run->seed, "the run's seed (the same as --set seed=N)");
+  run_cmd->add_flag("--force", run->force, "replace the run directory if it exists (only a run directory is replaced)");
   out.push_back({run_cmd, [run] { return alm::app::run_experiment(*run); }});
 
   auto sweep = std::make_shared<alm::app::SweepCommand>();
@@ -84,6 +87,8 @@ void add_experiment_commands(CLI::App& app, std::vector<Command>& out) {
   sweep_cmd->add_option("sweep", sweep->sweep, "sweep file (sweeps/*.toml)")->required();
   sweep_cmd->add_option("--out", sweep->out, "output directory (default: results/<name>)");
   sweep_cmd->add_option("--jobs", sweep->jobs, "parallel runs (default: one per core)");
+  sweep_cmd->add_option("--set", sweep->sets, "override a key in every run: section.key=value (repeatable; after the groups' own)");
+  sweep_cmd->add_flag("--force", sweep->force, "replace the sweep's run directories if they exist (only run directories are replaced)");
   out.push_back({sweep_cmd, [sweep] { return alm::app::run_sweep(*sweep); }});
 
   auto* keys_cmd = app.add_subcommand("config-keys", "list every configuration key (Markdown)");
@@ -102,26 +107,30 @@ void add_picture_commands(CLI::App& app, std::vector<Command>& out) {
     std::string config, out, shot;
     std::vector<std::string> sets;
     double speed = 1.0, after = 0.0, close = 0.0;
-    bool density = false;
+    bool density = false, force = false;
   };
   auto v = std::make_shared<View>();
   auto* view_cmd = app.add_subcommand("view", "run an experiment in a live window");
   view_cmd->add_option("config", v->config, "configuration file")->required();
   view_cmd->add_option("--set", v->sets, "override a key: section.key=value (repeatable)");
-  view_cmd->add_option("--out", v->out, "run directory (default: runs/<config>-seed<seed>-view)");
+  view_cmd->add_option("--out", v->out, "run directory (default: runs/<config>-seed<seed>-view, numbered -2, -3, ... if taken)");
+  view_cmd->add_flag("--force", v->force, "replace the run directory if it exists (only a run directory is replaced)");
   view_cmd->add_option("--speed", v->speed, "simulated seconds per second (0: as fast as possible)")->capture_default_str();
   view_cmd->add_option("--screenshot", v->shot, "write a PNG of the window at --after, finish the run, exit");
   view_cmd->add_option("--after", v->after, "simulated time of the screenshot, s")->capture_default_str();
   view_cmd->add_option("--close-after", v->close, "close the window after this many seconds (for tests and demos)");
   view_cmd->add_flag("--density", v->density, "show the explored space as a density (thesis Figs. 5.1a, 5.5)");
-  out.push_back(
-      {view_cmd, [v] {
-         alm::viewer::ViewOptions vo{alm::experiment::Config::load(v->config, v->sets), v->out, v->speed, v->shot, v->after, v->close, v->density};
-         if (vo.out_dir.empty()) {
-           vo.out_dir = "runs/" + std::filesystem::path(v->config).stem().string() + "-seed" + std::to_string(vo.config.integer("seed")) + "-view";
-         }
-         return alm::viewer::view(vo);
-       }});
+  out.push_back({view_cmd, [v] {
+                   alm::viewer::ViewOptions vo{
+                       alm::experiment::Config::load(v->config, v->sets), v->out, v->speed, v->shot, v->after, v->close, v->density};
+                   if (vo.out_dir.empty()) {
+                     const std::string base =
+                         "runs/" + std::filesystem::path(v->config).stem().string() + "-seed" + std::to_string(vo.config.integer("seed")) + "-view";
+                     vo.out_dir = v->force ? base : alm::experiment::free_run_directory(base);
+                   }
+                   vo.replace = v->force;
+                   return alm::viewer::view(vo);
+                 }});
 
   auto plot_dir = std::make_shared<std::string>();
   auto* plot_cmd = app.add_subcommand("plot", "figures (PNG and SVG) of a run or sweep directory, into DIR/figures");
@@ -143,6 +152,7 @@ void add_picture_commands(CLI::App& app, std::vector<Command>& out) {
 
 int main(int argc, char** argv) {
   CLI::App app{"ALM: active learning in motor control"};
+  app.set_version_flag("--version", "alm " ALM_VERSION);
   app.require_subcommand(1);
   std::vector<Command> commands;
   add_lwpr_commands(app, commands);
@@ -153,6 +163,8 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     std::fprintf(stderr, "error: %s\n(run with --help for usage)\n", e.what());

@@ -55,15 +55,20 @@ void note_fatal_signals_in(const std::string& run_dir) {
 }  // namespace
 
 int run_experiment(const RunCommand& o) {
-  const auto config = experiment::Config::load(o.config, o.sets);
+  auto sets = o.sets;
+  if (o.seed) sets.push_back("seed=" + std::to_string(*o.seed));
+  const auto config = experiment::Config::load(o.config, sets);
   std::string out = o.out;
   if (out.empty()) {
-    out = "runs/" + std::filesystem::path(o.config).stem().string() + "-seed" + std::to_string(config.integer("seed"));
+    const std::string base = "runs/" + std::filesystem::path(o.config).stem().string() + "-seed" + std::to_string(config.integer("seed"));
+    out = o.force ? base : experiment::free_run_directory(base);
   }
+  std::fprintf(stderr, "run: into %s\n", out.c_str());
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   experiment::RunOptions ro;
   ro.out_dir = out;
+  ro.replace = o.force;
   ro.stop = &g_stop;
   ro.progress = [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); };
   note_fatal_signals_in(out);

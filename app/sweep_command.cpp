@@ -3,6 +3,7 @@
 #include "sweep_command.hpp"
 
 #include <alm/experiment/executor.hpp>
+#include <alm/experiment/run.hpp>
 #include <alm/experiment/sweep.hpp>
 #include <alm/io/atomic_file.hpp>
 
@@ -26,7 +27,28 @@ extern "C" void on_sweep_signal(int) { g_stop.store(true); }
 
 int run_sweep(const SweepCommand& o) {
   std::string out = o.out.empty() ? "results/" + std::filesystem::path(o.sweep).stem().string() : o.out;
-  const auto plan = experiment::plan_sweep(o.sweep, out);
+  const auto plan = experiment::plan_sweep(o.sweep, out, o.sets);
+  // Every run directory is checked before anything starts: an earlier sweep's results are
+  // never mixed with new ones, and are replaced only when asked (--force).
+  std::size_t taken = 0;
+  std::string first;
+  for (const auto& r : plan.runs) {
+    std::error_code ec;
+    if (std::filesystem::exists(r.out_dir, ec) && !(std::filesystem::is_directory(r.out_dir, ec) && std::filesystem::is_empty(r.out_dir, ec))) {
+      if (!o.force) {
+        if (first.empty()) first = r.out_dir;
+        ++taken;
+      } else if (!experiment::is_run_directory(r.out_dir)) {
+        experiment::clear_run_directory(r.out_dir);  // throws, naming what no run writes
+      }
+    }
+  }
+  if (taken > 0) {
+    throw std::runtime_error(out + ": " + std::to_string(taken) + " of the sweep's " + std::to_string(plan.runs.size()) + " run directories exist (" +
+                             first + ", ...): nothing was run; --out DIR for a new sweep, or --force to replace them");
+  }
+  if (o.force)
+    for (const auto& r : plan.runs) experiment::clear_run_directory(r.out_dir);
   const int jobs = o.jobs > 0 ? o.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   std::signal(SIGINT, on_sweep_signal);
   std::signal(SIGTERM, on_sweep_signal);
@@ -52,6 +74,10 @@ int run_sweep(const SweepCommand& o) {
   if (!complete) {
     std::fprintf(stderr, "interrupted: the sweep's table was not written\n");
     return 130;
+  }
+  if (failed == plan.runs.size()) {
+    std::fprintf(stderr, "sweep: no run finished; no table written (the run logs say why)\n");
+    return 1;
   }
   std::fprintf(stderr, "sweep: scoring every model on the states all runs of its seed visited (nmse_pooled)\n");
   experiment::add_pooled_nmse(plan, summaries);

@@ -282,7 +282,8 @@ TEST_F(Cli, ASweepRunsItsGridScoresEveryModelOnCommonStatesAndStopsOnASignal) {
   const std::string slow = "seeds = 4\n[[group]]\nname = \"flail\"\nconfig = \"" + configs +
                            "arm2-random.toml\"\nset = [\"arm.flail_budget=10000000\", \"arm.nmse_threshold=1e-9\"]\n";
   write("slow.toml", slow);
-  r = run_raw("timeout --foreground --preserve-status -s TERM 1.5 " + std::string(ALM_BINARY) + " sweep " + file("slow.toml") + " --jobs 2 --out " + file("slow"));
+  r = run_raw("timeout --foreground --preserve-status -s TERM 1.5 " + std::string(ALM_BINARY) + " sweep " + file("slow.toml") + " --jobs 2 --out " +
+              file("slow"));
   EXPECT_EQ(r.code, 130) << r.err;
   EXPECT_NE(r.err.find("interrupted"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(file("slow/table.md")));
@@ -294,6 +295,65 @@ TEST_F(Cli, ASweepRunsItsGridScoresEveryModelOnCommonStatesAndStopsOnASignal) {
     stopped += fs::exists(dir + "/INCOMPLETE") && alm::io::read_file(dir + "/INCOMPLETE").find("interrupted") != std::string::npos;
   }
   EXPECT_EQ(stopped, 2);  // the two that were running were told to stop, and said so
+}
+
+// Issue 12, items 2, 5 and 6: a second run never fails for its default directory and never
+// replaces an earlier one (it is numbered); --force replaces only a run directory; a sweep checks
+// every run directory before it starts anything, so a repeated sweep no longer fails all its runs
+// and rewrites the earlier tables as empty ones.
+TEST_F(Cli, RunsAndSweepsNeverOverwriteEarlierResults) {
+  const std::string particle = std::string(ALM_SOURCE_DIR) + "/configs/particle.toml --set max_trials=1 --set max_steps=300";
+  const std::string in_dir = "cd " + dir_.string() + " && " + std::string(ALM_BINARY) + " ";
+  auto r = run_raw(in_dir + "run " + particle);
+  ASSERT_EQ(r.code, 0) << r.err;  // max_steps=300 does not reach the goal, but the run is complete
+  EXPECT_NE(r.err.find("run directory: runs/particle-seed1\n"), std::string::npos) << r.err;
+  r = run_raw(in_dir + "run " + particle);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("run directory: runs/particle-seed1-2\n"), std::string::npos) << r.err;
+  EXPECT_TRUE(fs::exists(file("runs/particle-seed1/summary.json")));
+  EXPECT_TRUE(fs::exists(file("runs/particle-seed1-2/summary.json")));
+  r = run_raw(in_dir + "run " + particle + " --seed 3");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(alm::io::read_file(file("runs/particle-seed3/config.toml")).find("seed = 3\n"), std::string::npos);
+
+  // --out: refused when taken, replaced with --force (a run directory only)
+  r = run("run " + particle + " --out " + file("mine"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  r = run("run " + particle + " --seed 2 --out " + file("mine"));
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.err.find("--force"), std::string::npos) << r.err;
+  EXPECT_NE(alm::io::read_file(file("mine/config.toml")).find("seed = 1\n"), std::string::npos);  // untouched
+  r = run("run " + particle + " --seed 2 --force --out " + file("mine"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(alm::io::read_file(file("mine/config.toml")).find("seed = 2\n"), std::string::npos);
+  fs::create_directories(file("notes"));
+  write("notes/config.toml", "seed = 1\n");
+  write("notes/thesis.tex", "months of work\n");
+  r = run("run " + particle + " --force --out " + file("notes"));
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.err.find("not a run directory"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("thesis.tex"), std::string::npos) << r.err;
+  EXPECT_TRUE(fs::exists(file("notes/thesis.tex")));
+
+  // a sweep run again into the same directory: refused before anything runs, tables kept
+  const std::string configs = std::string(ALM_SOURCE_DIR) + "/configs/";
+  write("s.toml", "seeds = 2\n[[group]]\nname = \"active\"\nconfig = \"" + configs + "particle.toml\"\n");
+  r = run("sweep " + file("s.toml") + " --set max_trials=1 --out " + file("s"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(alm::io::read_file(file("s/active/seed2/config.toml")).find("max_trials = 1\n"), std::string::npos);  // --set reached the runs
+  const std::string table = alm::io::read_file(file("s/table.md"));
+  r = run("sweep " + file("s.toml") + " --out " + file("s"));
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.err.find("2 of the sweep's 2 run directories exist"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("[1/2]"), std::string::npos) << r.err;  // nothing ran
+  EXPECT_EQ(alm::io::read_file(file("s/table.md")), table);
+  r = run("sweep " + file("s.toml") + " --set max_trials=1 --force --out " + file("s"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(alm::io::read_file(file("s/table.md")).find("active (2/2 runs)"), std::string::npos);
+
+  r = run("--version");
+  EXPECT_EQ(r.code, 0);
+  EXPECT_EQ(r.out.rfind("alm ", 0), 0u) << r.out;
 }
 
 // The README's table of configuration keys is `alm config-keys`: a key added without it fails here.

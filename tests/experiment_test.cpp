@@ -102,6 +102,55 @@ TEST_F(Experiment, BadConfigsNameTheKeyAndLine) {
 // it marks unreachable on U+034F outside a string, which UBSan stops at) are refused with the file
 // and line before toml++ sees them; so is text that is not UTF-8. Non-ASCII in strings and
 // comments, a byte-order mark and arrays of arrays over several lines are fine.
+// Issue 12, item 1: a surface set without its slope used to keep the default surface's slope
+// (the particle moved exactly as on the default surface). Now the slope is derived from the
+// surface, and a slope that is not the surface's derivative is an error naming both.
+TEST_F(Experiment, ASurfaceWithoutItsSlopeGetsItsOwnDerivative) {
+  const auto c = Config::load(kConfigs + "/particle.toml", {"plant.surface=2*sin(x)"});
+  EXPECT_EQ(c.text("plant.slope"), "");
+  EXPECT_NE(c.origin("plant.slope").find("derived from plant.surface"), std::string::npos) << c.origin("plant.slope");
+  const auto plant = make_plant(c);
+  for (double x : {-5.0, 0.3, 1.0, 4.0}) {
+    const Eigen::VectorXd tau = plant->inverse_dynamics(Eigen::VectorXd::Constant(1, x), Eigen::VectorXd::Zero(1), Eigen::VectorXd::Zero(1));
+    EXPECT_NEAR(tau[0], 2 * std::cos(x), 1e-6) << x;  // m qdd + f'(x) + c qd with qd = qdd = 0
+  }
+  // the resolved configuration says so, and reproduces it
+  const auto again = Config::from_text(c.to_toml(), path("resolved.toml"));
+  EXPECT_EQ(again.text("plant.slope"), "");
+  // a run on it is not the default surface's run
+  RunOptions a, b;
+  a.out_dir = path("surface_default");
+  b.out_dir = path("surface_sin");
+  run(Config::load(kConfigs + "/particle.toml", {"max_trials=1"}), a);
+  run(Config::load(kConfigs + "/particle.toml", {"max_trials=1", "plant.surface=2*sin(x)"}), b);
+  EXPECT_NE(alm::io::read_file(path("surface_default/steps.csv")), alm::io::read_file(path("surface_sin/steps.csv")));
+
+  std::string m = config_error([&] { Config::load(kConfigs + "/particle.toml", {"plant.surface=2*sin(x)", "plant.slope=cos(x)"}); });
+  EXPECT_NE(m.find("'plant.slope'"), std::string::npos) << m;
+  EXPECT_NE(m.find("is not the derivative of plant.surface"), std::string::npos) << m;
+  m = config_error([&] { Config::load(kConfigs + "/particle.toml", {"plant.slope=cos(x)"}); });  // the default surface, a wrong slope
+  EXPECT_NE(m.find("is not the derivative"), std::string::npos) << m;
+  EXPECT_EQ(Config::load(kConfigs + "/particle.toml", {"plant.surface=2*sin(x)", "plant.slope=2*cos(x)"}).text("plant.slope"), "2*cos(x)");
+  m = config_error([&] { Config::load(kConfigs + "/particle.toml", {"plant.surface=2*sin(y)"}); });
+  EXPECT_NE(m.find("plant.s"), std::string::npos) << m;
+}
+
+// Issue 12, item 4: overrides are applied together, then checked, so that keys that must agree
+// can change together (they used to be checked one by one: "needs one duration per segment").
+TEST_F(Experiment, OverridesThatMustAgreeMayChangeTogether) {
+  const auto c =
+      Config::load(kConfigs + "/arm2.toml", {"arm.waypoints=[[-1.5, 0.0], [0.0, 1.5], [-1.5, 0.0], [0.0, 1.5]]", "arm.durations=[1.0, 1.0, 1.0]"});
+  EXPECT_EQ(c.table("arm.waypoints").size(), 4u);
+  EXPECT_EQ(c.numbers("arm.durations").size(), 3u);
+  // the check still runs on the result
+  const std::string m =
+      config_error([&] { Config::load(kConfigs + "/arm2.toml", {"arm.waypoints=[[-1.5, 0.0], [0.0, 1.5], [-1.5, 0.0], [0.0, 1.5]]"}); });
+  EXPECT_NE(m.find("needs one duration per segment"), std::string::npos) << m;
+  Config d = Config::load(kConfigs + "/arm2.toml");
+  d.set(std::vector<std::string>{"arm.waypoints=[[0.0, 0.0], [1.0, 1.0]]", "arm.durations=[2.0]"});
+  EXPECT_EQ(d.table("arm.waypoints").size(), 2u);
+}
+
 TEST_F(Experiment, TomlThatTripsTheParserIsRefusedCleanly) {
   for (const std::string& text :
        {std::string("[#"), std::string("seed = 1\n[[ #\n"), std::string("\xCD\x8F\x56"), std::string("seed = 1\n\xCD\x8F = 2\n"),
@@ -122,7 +171,7 @@ TEST_F(Experiment, TomlThatTripsTheParserIsRefusedCleanly) {
   // --set values go through the same check; a text key takes the bare word as it is
   Config c;
   EXPECT_NE(config_error([&] { c.set("theta=\xCD\x8F"); }).find("is not a number"), std::string::npos);
-  EXPECT_NO_THROW(c.set("plant.surface=sin(x) # \xCD\x8F"));
+  EXPECT_NO_THROW(c.set("plant.model=arm # \xCD\x8F.xml"));
   // what is fine
   const auto ok = write("ok.toml",
                         "\xEF\xBB\xBF# \xCE\xB8 = 2 in a comment, \xCD\x8F too\nseed = 3 # \xCD\x8F\n"

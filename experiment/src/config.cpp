@@ -3,6 +3,7 @@
 #include <alm/explore/explorer.hpp>
 #include <alm/learn/learner.hpp>
 #include <alm/lwpr.hpp>
+#include <alm/sim/surface.hpp>
 
 #include "toml_text.hpp"
 
@@ -10,6 +11,7 @@
 #include <alm/io/excerpt.hpp>
 
 #include <algorithm>
+#include <optional>
 #include <charconv>
 #include <cmath>
 #include <functional>
@@ -385,12 +387,23 @@ Config Config::from_text(const std::string& text, const std::string& path, const
     }
   };
   walk(root, "");
-  for (const auto& o : overrides) c.set(o);
-  c.validate_all();
+  c.set(overrides);  // all of them, then the checks: keys that must agree may change together
   return c;
 }
 
 void Config::set(const std::string& assignment) {
+  assign_override(assignment);
+  derive();
+  validate_all();
+}
+
+void Config::set(const std::vector<std::string>& assignments) {
+  for (const auto& a : assignments) assign_override(a);
+  derive();
+  validate_all();
+}
+
+void Config::assign_override(const std::string& assignment) {
   const auto eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0) throw ConfigError("--set '" + assignment + "': expected key=value");
   const std::string key = assignment.substr(0, eq), text = assignment.substr(eq + 1);
@@ -404,7 +417,6 @@ void Config::set(const std::string& assignment) {
     if (value.size() >= 2 && value.front() == '"' && value.back() == '"') value = value.substr(1, value.size() - 2);
     lwpr_[name] = value;
     lwpr_origin_[name] = origin;
-    validate_all();
     return;
   }
   const Schema* s = find_key(key);
@@ -425,14 +437,63 @@ void Config::set(const std::string& assignment) {
   auto v = convert(*t.get("v"), s->type);
   if (!v) throw ConfigError(origin + ": '" + shown(text) + "' is not " + a_type_name(s->type));
   assign(key, *v, origin);
-  validate_all();
 }
+
+void Config::derive() {
+  Entry& slope = entries_.at("plant.slope");
+  const Entry& surface = entries_.at("plant.surface");
+  if (surface.origin != "default" && slope.origin == "default") {
+    slope.value = std::string();  // numeric: the default slope belongs to the default surface
+    slope.origin = surface.origin + " (plant.slope derived from plant.surface)";
+  }
+}
+
+namespace {
+
+// A particle's slope formula must be the derivative of its surface: checked against muParser's
+// numeric derivative over the stretch the particle travels (start and goal, 2 m either side).
+void check_slope(const std::string& surface, const std::string& slope, double a, double b, const std::string& surface_origin,
+                 const std::string& where) {
+  std::optional<sim::Surface> exact, numeric;
+  try {
+    numeric.emplace(surface, "");
+  } catch (const std::exception& e) {
+    throw ConfigError(surface_origin + ": key 'plant.surface': " + e.what());
+  }
+  if (slope.empty()) return;  // derived numerically
+  try {
+    exact.emplace(surface, slope);
+  } catch (const std::exception& e) {
+    throw ConfigError(where + ": key 'plant.slope': " + e.what());
+  }
+  const double lo = std::min(a, b) - 2, hi = std::max(a, b) + 2;
+  for (int k = 0; k <= 400; ++k) {
+    const double x = lo + (hi - lo) * k / 400.0;
+    const double d = exact->slope(x), n = numeric->slope(x);
+    if (!std::isfinite(d) || !std::isfinite(n)) continue;
+    if (std::abs(d - n) > 1e-4 * (1 + std::abs(n))) {
+      std::ostringstream m;
+      m.precision(6);
+      m << where << ": key 'plant.slope' ('" << shown(slope) << "') is not the derivative of plant.surface ('" << shown(surface) << "'): at x = " << x
+        << " it gives " << d << ", the surface's numeric derivative " << n << " (leave plant.slope empty to derive it)";
+      throw ConfigError(m.str());
+    }
+  }
+}
+
+}  // namespace
 
 void Config::validate_all() const {
   // The learner's parameters must make a valid model for the task's dimensions.
   // The arm has as many joints as its waypoints have angles (the plant is checked against
   // them when it is built); the particle has one.
   const std::string task = std::get<std::string>(entry("task").value);
+  if (task == "particle") {
+    const auto& slope = std::get<std::string>(entry("plant.slope").value);
+    if (entry("plant.surface").origin != "default" || entry("plant.slope").origin != "default")
+      check_slope(std::get<std::string>(entry("plant.surface").value), slope, std::get<double>(entry("plant.x0").value),
+                  std::get<double>(entry("goal.x").value), entry("plant.surface").origin, entry("plant.slope").origin);
+  }
   const auto& wp = std::get<NumberTable>(entry("arm.waypoints").value);
   const auto& du = std::get<NumberList>(entry("arm.durations").value);
   if (task == "arm") {

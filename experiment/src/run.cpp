@@ -88,6 +88,63 @@ nlohmann::ordered_json summary_of(Session& s, double wall_seconds) {
 
 }  // namespace
 
+namespace {
+
+// What a run (and a sweep, beside its runs) writes: a directory holding only these may be replaced.
+bool written_by_runs(const std::string& name) {
+  static const char* exact[] = {"config.toml", "steps.csv", "trials.csv", "summary.json", "INCOMPLETE", "model.alm", "model.xml"};
+  for (const char* e : exact)
+    if (name == e) return true;
+  auto ends = [&](const char* suffix) {
+    const std::string s(suffix);
+    return name.size() >= s.size() && name.compare(name.size() - s.size(), s.size(), s) == 0;
+  };
+  if (const auto t = name.find(".tmp."); t != std::string::npos && t > 0) return written_by_runs(name.substr(0, t));  // a write cut short
+  return (name.rfind("screenshot-", 0) == 0 && ends(".png")) || (name.rfind("model-", 0) == 0 && (ends(".alm") || ends(".xml")));
+}
+
+std::string first_foreign(const fs::path& dir) {
+  for (const auto& e : fs::directory_iterator(dir)) {
+    const std::string name = e.path().filename().string();
+    if (!e.is_regular_file() || !written_by_runs(name)) return name;
+  }
+  return "";
+}
+
+}  // namespace
+
+bool is_run_directory(const std::string& dir) {
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) return false;
+  if (fs::is_empty(dir, ec)) return true;
+  return fs::exists(fs::path(dir) / "config.toml") && first_foreign(dir).empty();
+}
+
+void clear_run_directory(const std::string& dir) {
+  if (!fs::exists(dir)) return;
+  if (!is_run_directory(dir)) {
+    const std::string foreign = fs::is_directory(dir) ? first_foreign(dir) : "";
+    throw std::runtime_error(dir + ": not replaced: it is not a run directory (" +
+                             (fs::is_directory(dir)
+                                  ? (fs::exists(fs::path(dir) / "config.toml") ? "it holds '" + foreign + "', which no run writes" : "no config.toml")
+                                  : "not a directory") +
+                             ")");
+  }
+  for (const auto& e : fs::directory_iterator(dir)) fs::remove(e.path());
+}
+
+std::string free_run_directory(const std::string& base) {
+  auto taken = [](const std::string& d) {
+    std::error_code ec;
+    return fs::exists(d, ec) && !(fs::is_directory(d, ec) && fs::is_empty(d, ec));
+  };
+  if (!taken(base)) return base;
+  for (int k = 2;; ++k) {
+    const std::string d = base + "-" + std::to_string(k);
+    if (!taken(d)) return d;
+  }
+}
+
 RunResult run(const Config& config, const RunOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
   // Everything that can be checked is checked before the run directory is touched.
@@ -109,7 +166,8 @@ RunResult run(const Config& config, const RunOptions& o) {
   const fs::path dir(o.out_dir);
   if (fs::exists(dir) && !fs::is_directory(dir)) throw std::runtime_error(o.out_dir + ": exists and is not a directory");
   if (fs::exists(dir) && !fs::is_empty(dir)) {
-    throw std::runtime_error(o.out_dir + ": exists and is not empty (choose another --out, or remove it)");
+    if (!o.replace) throw std::runtime_error(o.out_dir + ": exists and is not empty (choose another --out, or --force to replace it)");
+    clear_run_directory(o.out_dir);
   }
   fs::create_directories(dir);
   auto file = [&](const char* name) { return (dir / name).string(); };

@@ -254,7 +254,7 @@ void Session::begin_trial(int t) {
   trial = t;
   const std::vector<std::string> overrides = t > 1 && between_trials_ ? between_trials_(t) : std::vector<std::string>{};
   if (!overrides.empty()) {
-    for (const auto& o : overrides) config.set(o);
+    config.set(overrides);
     params = run_params(config);
     if (config.text("strategy") != explorer_->name()) {
       auto next = make_explorer(config);

@@ -54,7 +54,7 @@ std::string slug(const std::string& s) {
 
 }  // namespace
 
-SweepPlan plan_sweep(const std::string& path, const std::string& out_dir) {
+SweepPlan plan_sweep(const std::string& path, const std::string& out_dir, const std::vector<std::string>& extra) {
   const toml::table root = parse_toml_file(path);
   for (const auto& [k, v] : root) {
     const std::string key(k.str());
@@ -143,6 +143,7 @@ SweepPlan plan_sweep(const std::string& path, const std::string& out_dir) {
       // Check the configuration once per group and point, before anything runs.
       auto all = sets;
       all.insert(all.end(), point.begin(), point.end());
+      all.insert(all.end(), extra.begin(), extra.end());
       (void)Config::load(config_path, all);
       for (std::int64_t seed : seeds) {
         SweepRun r;

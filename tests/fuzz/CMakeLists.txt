@@ -17,7 +17,11 @@ alm_fuzz(fuzz_model_alm fuzz_model_alm.cpp)
 target_link_libraries(fuzz_model_alm PRIVATE alm::lwpr)
 alm_fuzz(fuzz_model_xml fuzz_model_xml.cpp)
 target_link_libraries(fuzz_model_xml PRIVATE alm::lwpr)
-# the configuration reader alone (the rest of alm::experiment needs the simulators)
-alm_fuzz(fuzz_config fuzz_config.cpp ${PROJECT_SOURCE_DIR}/experiment/src/config.cpp ${PROJECT_SOURCE_DIR}/experiment/src/toml_text.cpp)
-target_include_directories(fuzz_config PRIVATE ${PROJECT_SOURCE_DIR}/experiment/include ${PROJECT_SOURCE_DIR}/experiment/src)
-target_link_libraries(fuzz_config PRIVATE alm::lwpr alm::learn alm::explore tomlplusplus::tomlplusplus alm_io)
+# the configuration reader alone (the rest of alm::experiment needs the simulators; of them it
+# uses only the particle's surface, to check plant.slope against plant.surface)
+find_package(muparser REQUIRED)
+alm_fuzz(fuzz_config fuzz_config.cpp ${PROJECT_SOURCE_DIR}/experiment/src/config.cpp ${PROJECT_SOURCE_DIR}/experiment/src/toml_text.cpp
+         ${PROJECT_SOURCE_DIR}/sim/src/surface.cpp)
+target_include_directories(fuzz_config PRIVATE ${PROJECT_SOURCE_DIR}/experiment/include ${PROJECT_SOURCE_DIR}/experiment/src
+                                               ${PROJECT_SOURCE_DIR}/sim/include)
+target_link_libraries(fuzz_config PRIVATE alm::lwpr alm::learn alm::explore tomlplusplus::tomlplusplus alm_io muparser::muparser)

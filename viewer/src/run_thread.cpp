@@ -6,7 +6,8 @@
 
 namespace alm::viewer {
 
-std::unique_ptr<RunThread> launch_run(experiment::Config config, std::string out_dir, double speed, bool density, double after, bool want_shot) {
+std::unique_ptr<RunThread> launch_run(experiment::Config config, std::string out_dir, double speed, bool density, double after, bool want_shot,
+                                      bool replace) {
   auto r = std::make_unique<RunThread>();
   r->config = std::move(config);
   r->out_dir = std::move(out_dir);
@@ -19,6 +20,7 @@ std::unique_ptr<RunThread> launch_run(experiment::Config config, std::string out
   }
   r->s.density = density;
   r->options.out_dir = r->out_dir;
+  r->options.replace = replace;
   r->options.stop = &r->s.stop;
   r->start = Clock::now();
   RunThread* self = r.get();

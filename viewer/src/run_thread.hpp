@@ -25,7 +25,8 @@ struct RunThread {
 
 /// Starts `config` into out_dir at `speed` (0: as fast as possible); the run waits at `after`
 /// for the window's screenshot when want_shot.
-std::unique_ptr<RunThread> launch_run(experiment::Config config, std::string out_dir, double speed, bool density, double after, bool want_shot);
+std::unique_ptr<RunThread> launch_run(experiment::Config config, std::string out_dir, double speed, bool density, double after, bool want_shot,
+                                      bool replace = false);
 
 /// Lets the run finish as fast as it can (interrupt: tells it to stop instead) and joins it.
 void finish_run(RunThread& r, bool interrupt);

@@ -156,7 +156,7 @@ int view(const ViewOptions& o) {
   try {
     Window window(o.width, o.height, /*vsync=*/!shot);
     MujocoRenderer renderer(scene, window);
-    runner = launch_run(o.config, o.out_dir, shot ? 0.0 : o.speed, o.density, o.after, shot);
+    runner = launch_run(o.config, o.out_dir, shot ? 0.0 : o.speed, o.density, o.after, shot, o.replace);
     start = runner->start;
     bool shot_written = false, resized = false;
     RateMeter meter;

@@ -43,6 +43,9 @@ class Config {
   static Config from_text(const std::string& text, const std::string& path, const std::vector<std::string>& overrides = {});
   /// Applies one override; throws ConfigError naming the key.
   void set(const std::string& assignment);
+  /// Applies every override, then checks the result (so that keys that must agree, such as
+  /// arm.waypoints and arm.durations, can change together); throws ConfigError naming the key.
+  void set(const std::vector<std::string>& assignments);
 
   std::int64_t integer(const std::string& key) const;
   double number(const std::string& key) const;
@@ -67,6 +70,10 @@ class Config {
   };
   const Entry& entry(const std::string& key) const;
   void assign(const std::string& key, const Value& v, const std::string& origin);
+  void assign_override(const std::string& assignment);
+  /// Values that follow from others: plant.slope is derived (numerically) from a plant.surface
+  /// set without it.
+  void derive();
   void validate_all() const;
 
   std::map<std::string, Entry> entries_;

@@ -55,7 +55,20 @@ struct RunOptions {
   /// Called before every trial after the first; returns overrides ("theta=1.5", "strategy=none")
   /// to apply from that trial on (a viewer's controls). trials.csv records theta and strategy.
   std::function<std::vector<std::string>(int next_trial)> between_trials;
+  /// An out_dir that exists and is not empty is replaced (after the configuration has been
+  /// checked) if it is a run directory; otherwise the run refuses to start.
+  bool replace = false;
 };
+
+/// Whether `dir` holds only what runs write (config.toml and the files and logs beside it): a
+/// directory --force may replace. An empty directory is one.
+bool is_run_directory(const std::string& dir);
+/// Removes a run directory's contents; throws std::runtime_error naming it (and what it holds
+/// that no run writes) if it is not one.
+void clear_run_directory(const std::string& dir);
+/// `base` if it is free (missing or empty), else base-2, base-3, ...: a default run directory
+/// never collides with an earlier run's.
+std::string free_run_directory(const std::string& base);
 
 struct RunResult {
   bool complete = false;  ///< false: interrupted (summary.json not written)

@@ -35,8 +35,9 @@ struct SweepPlan {
   std::vector<std::string> groups;  ///< in file order
 };
 
-/// Reads a sweep file into the list of runs under out_dir. Throws ConfigError naming the key.
-SweepPlan plan_sweep(const std::string& path, const std::string& out_dir);
+/// Reads a sweep file into the list of runs under out_dir; `sets` are applied to every run after
+/// its group's own overrides and grid point. Throws ConfigError naming the key.
+SweepPlan plan_sweep(const std::string& path, const std::string& out_dir, const std::vector<std::string>& sets = {});
 
 /// The table of a finished sweep: one row per group, per metric median, q25, q75 and n (runs
 /// that have the metric). `summaries[i]` belongs to plan.runs[i] (null if the run failed).

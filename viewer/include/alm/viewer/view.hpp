@@ -20,6 +20,7 @@ struct ViewOptions {
   double after = 0.0;        ///< simulated time of the screenshot, s
   double close_after = 0.0;  ///< > 0: close the window after this many wall seconds (as a user would)
   bool density = false;      ///< start with the explored space shown as a density
+  bool replace = false;      ///< replace out_dir if it is an earlier run's directory (--force)
   int width = 1400, height = 900;
 };
 
