@@ -110,8 +110,8 @@ void add_picture_commands(CLI::App& app, std::vector<Command>& out) {
     bool density = false, force = false;
   };
   auto v = std::make_shared<View>();
-  auto* view_cmd = app.add_subcommand("view", "run an experiment in a live window");
-  view_cmd->add_option("config", v->config, "configuration file")->required();
+  auto* view_cmd = app.add_subcommand("view", "run an experiment in a live window, or replay a run directory");
+  view_cmd->add_option("config", v->config, "configuration file, or a run directory to replay")->required();
   view_cmd->add_option("--set", v->sets, "override a key: section.key=value (repeatable)");
   view_cmd->add_option("--out", v->out, "run directory (default: runs/<config>-seed<seed>-view, numbered -2, -3, ... if taken)");
   view_cmd->add_flag("--force", v->force, "replace the run directory if it exists (only a run directory is replaced)");
@@ -121,6 +121,19 @@ void add_picture_commands(CLI::App& app, std::vector<Command>& out) {
   view_cmd->add_option("--close-after", v->close, "close the window after this many seconds (for tests and demos)");
   view_cmd->add_flag("--density", v->density, "show the explored space as a density (thesis Figs. 5.1a, 5.5)");
   out.push_back({view_cmd, [v] {
+                   if (alm::viewer::is_replayable(v->config)) {  // a run directory: shown again from its records
+                     if (!v->sets.empty() || !v->out.empty() || v->force)
+                       throw std::runtime_error("alm view RUN_DIR replays a run: --set, --out and --force do not apply");
+                     alm::viewer::ViewOptions vo{alm::experiment::Config::load((std::filesystem::path(v->config) / "config.toml").string()),
+                                                 "",
+                                                 v->speed,
+                                                 v->shot,
+                                                 v->after,
+                                                 v->close,
+                                                 v->density};
+                     vo.replay = v->config;
+                     return alm::viewer::view(vo);
+                   }
                    alm::viewer::ViewOptions vo{
                        alm::experiment::Config::load(v->config, v->sets), v->out, v->speed, v->shot, v->after, v->close, v->density};
                    if (vo.out_dir.empty()) {

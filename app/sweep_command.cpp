@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
@@ -22,6 +23,27 @@ namespace {
 
 std::atomic<bool> g_stop{false};
 extern "C" void on_sweep_signal(int) { g_stop.store(true); }
+
+// What a finished run found, in a few words for the progress line: the particle's goal and
+// samples, the arm's threshold and its final nMSE on the movement.
+std::string outcome(const nlohmann::json& s) {
+  auto num = [&](const char* key) { return s.contains(key) && s[key].is_number() ? s[key].get<double>() : NAN; };
+  char buf[160];
+  if (s.value("task", std::string()) == "particle") {
+    std::snprintf(buf, sizeof buf, "%s in %d trial(s), %.0f samples", s.value("reached_goal", false) ? "goal" : "no goal", s.value("trials", 0),
+                  num("samples_total"));
+  } else {
+    const double at = num("samples_to_threshold");
+    double last = NAN;
+    if (s.contains("nmse_task") && s["nmse_task"].is_array() && !s["nmse_task"].empty() && s["nmse_task"].back().is_number())
+      last = s["nmse_task"].back().get<double>();
+    if (std::isfinite(at))
+      std::snprintf(buf, sizeof buf, "threshold at %.0f samples, nMSE %.3g", at, last);
+    else
+      std::snprintf(buf, sizeof buf, "threshold not reached in %.0f samples, nMSE %.3g", num("samples_total"), last);
+  }
+  return buf;
+}
 
 }  // namespace
 
@@ -67,8 +89,9 @@ int run_sweep(const SweepCommand& o) {
         else
           ++failed;
         const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        std::fprintf(stderr, "[%zu/%zu] %s %s: %s (%.1f s elapsed)\n", done, plan.runs.size(), run.group.c_str(), run.sets.back().c_str(),
-                     r.finished ? "done" : ("FAILED, see " + r.log).c_str(), elapsed);
+        const std::string what = r.finished ? "done, " + outcome(summaries[r.index]) : "FAILED, see " + r.log;
+        std::fprintf(stderr, "[%zu/%zu] %s %s: %s (%.1f s elapsed)\n", done, plan.runs.size(), run.group.c_str(), run.sets.back().c_str(), what.c_str(),
+                     elapsed);
       },
       &g_stop);
   if (!complete) {

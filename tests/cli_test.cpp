@@ -335,6 +335,21 @@ TEST_F(Cli, RunsAndSweepsNeverOverwriteEarlierResults) {
   EXPECT_NE(r.err.find("thesis.tex"), std::string::npos) << r.err;
   EXPECT_TRUE(fs::exists(file("notes/thesis.tex")));
 
+  // a directory where a configuration belongs (item 3): an error that says what to give instead
+  r = run("run " + file("mine") + " --out " + file("never"));
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("is a directory, not a configuration file (a run directory? its resolved configuration is " + file("mine") + "/config.toml)"),
+            std::string::npos)
+      << r.err;
+  r = run("view " + file("mine") + " --out " + file("never"));  // alm view replays a run directory: --out does not apply
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("alm view RUN_DIR replays a run"), std::string::npos) << r.err;
+  fs::create_directories(file("empty"));
+  r = run("view " + file("empty"));
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("is a directory, not a configuration file"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(file("never")));
+
   // a sweep run again into the same directory: refused before anything runs, tables kept
   const std::string configs = std::string(ALM_SOURCE_DIR) + "/configs/";
   write("s.toml", "seeds = 2\n[[group]]\nname = \"active\"\nconfig = \"" + configs + "particle.toml\"\n");

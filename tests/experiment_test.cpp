@@ -135,6 +135,19 @@ TEST_F(Experiment, ASurfaceWithoutItsSlopeGetsItsOwnDerivative) {
   EXPECT_NE(m.find("plant.s"), std::string::npos) << m;
 }
 
+// A run directory's resolved configuration repeats the run from wherever it lies: the MJCF file,
+// named relative to the original configuration, is written as an absolute path.
+TEST_F(Experiment, AResolvedConfigurationRepeatsTheRunFromAnyDirectory) {
+  RunOptions a, b;
+  a.out_dir = path("arm_a");
+  run(Config::load(kConfigs + "/arm2.toml", {"max_trials=1"}), a);
+  fs::create_directories(path("elsewhere/deeper"));
+  fs::copy_file(path("arm_a/config.toml"), path("elsewhere/deeper/copy.toml"));
+  b.out_dir = path("arm_b");
+  run(Config::load(path("elsewhere/deeper/copy.toml")), b);
+  EXPECT_EQ(alm::io::read_file(path("arm_a/steps.csv")), alm::io::read_file(path("arm_b/steps.csv")));
+}
+
 // Issue 12, item 4: overrides are applied together, then checked, so that keys that must agree
 // can change together (they used to be checked one by one: "needs one duration per segment").
 TEST_F(Experiment, OverridesThatMustAgreeMayChangeTogether) {

@@ -65,6 +65,46 @@ TEST_F(Viewer, ScreenshotsShowTheRunAndTheRunIsTheHeadlessOne) {
   }
 }
 
+// Issue 12, item 6: alm view RUN_DIR shows a finished run again from its records: the same
+// explored space at the same time as the live window drew it, and nothing written into the run.
+TEST_F(Viewer, ARunDirectoryIsReplayedFromItsRecords) {
+  auto r = sh(kXvfb + kAlm + " view " + kConfigs + "particle.toml --screenshot " + file("live.png") + " --after 3 --out " + file("p"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::set<std::string> before;
+  for (const auto& e : fs::directory_iterator(file("p"))) before.insert(e.path().filename().string());
+  const std::string steps = alm::io::read_file(file("p/steps.csv"));
+  r = sh(kXvfb + kAlm + " view " + file("p") + " --screenshot " + file("replay.png") + " --after 3");
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::set<std::string> after;
+  for (const auto& e : fs::directory_iterator(file("p"))) after.insert(e.path().filename().string());
+  EXPECT_EQ(before, after);
+  EXPECT_EQ(alm::io::read_file(file("p/steps.csv")), steps);
+  int w = 0, h = 0, n = 0, w2 = 0, h2 = 0;
+  unsigned char* live = stbi_load(file("live.png").c_str(), &w, &h, &n, 3);
+  unsigned char* again = stbi_load(file("replay.png").c_str(), &w2, &h2, &n, 3);
+  ASSERT_NE(live, nullptr);
+  ASSERT_NE(again, nullptr);
+  ASSERT_EQ(w, w2);
+  ASSERT_EQ(h, h2);
+  long same = 0, total = 0;  // the top-right panel: the explored space, drawn from the records alone
+  for (int y = 30; y < h / 2; ++y)
+    for (int x = w / 2; x < w; ++x, ++total) {
+      const std::size_t i = 3 * (static_cast<std::size_t>(y) * w + x);
+      same += live[i] == again[i] && live[i + 1] == again[i + 1] && live[i + 2] == again[i + 2];
+    }
+  stbi_image_free(live);
+  stbi_image_free(again);
+  EXPECT_GT(same, total * 99 / 100) << same << " of " << total << " pixels agree";
+  // a damaged record is an error naming the file and line
+  fs::create_directories(file("bad"));
+  fs::copy_file(file("p/config.toml"), file("bad/config.toml"));
+  fs::copy_file(file("p/model.alm"), file("bad/model.alm"));
+  alm::io::write_atomically(file("bad/steps.csv"), steps.substr(0, steps.find('\n', steps.find('\n') + 1)) + "\n1,1,0.02,oops\n");
+  r = sh(kXvfb + kAlm + " view " + file("bad") + " --screenshot " + file("bad.png") + " --after 5");
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.err.find("steps.csv:3"), std::string::npos) << r.err;
+}
+
 TEST_F(Viewer, ResizingThenClosingTheWindowMidRunLeavesAnIncompleteRunDirectory) {
   const auto r = sh(kXvfb + kAlm + " view " + kConfigs + "arm2-random.toml --speed 1 --close-after 1.5 --out " + file("closed"));
   EXPECT_EQ(r.code, 130) << r.err;

@@ -14,6 +14,7 @@
 #include <optional>
 #include <charconv>
 #include <cmath>
+#include <filesystem>
 #include <functional>
 #include <limits>
 #include <set>
@@ -344,6 +345,12 @@ void Config::assign(const std::string& key, const Value& v, const std::string& o
 }
 
 Config Config::load(const std::string& path, const std::vector<std::string>& overrides) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    const bool run_dir = std::filesystem::exists(std::filesystem::path(path) / "config.toml", ec);
+    throw ConfigError(path + ": is a directory, not a configuration file" +
+                      (run_dir ? " (a run directory? its resolved configuration is " + (std::filesystem::path(path) / "config.toml").string() + ")" : ""));
+  }
   std::string text;
   try {
     text = io::read_file(path);
@@ -561,8 +568,18 @@ std::string Config::to_toml() const {
   };
   for (const auto& s : schema())
     if (s.key.find('.') == std::string::npos) emit(s.key, value_text(entries_.at(s.key).value));
-  for (const auto& s : schema())
-    if (s.key.find('.') != std::string::npos) emit(s.key, value_text(entries_.at(s.key).value));
+  for (const auto& s : schema()) {
+    if (s.key.find('.') == std::string::npos) continue;
+    Value v = entries_.at(s.key).value;
+    // a file named relative to this configuration is written as an absolute path, so that the
+    // resolved configuration repeats the run from wherever it lies (the run directory)
+    if (s.key == "plant.model" && !path_.empty()) {
+      const std::string& file = std::get<std::string>(v);
+      if (!file.empty() && !std::filesystem::path(file).is_absolute())
+        v = std::filesystem::absolute(std::filesystem::path(path_).parent_path() / file).lexically_normal().string();
+    }
+    emit(s.key, value_text(v));
+  }
   if (!lwpr_.empty()) {
     o << "\n[lwpr]\n";
     // A value is written bare only where it reads back as itself (a string such as "7  ", "1."

@@ -20,7 +20,9 @@ void draw_status(Shared& s, Scene& sc, float w, float h, double fps, double sim_
   ImGui::Text("t = %.2f s   trial %d   samples %zu (initial %ld, controlled %ld, exploring %ld)   fields %d", n ? s.time[n - 1] : 0.0,
               n ? s.trial[n - 1] : 0, n, counts[0], counts[1], counts[2], n ? s.rfs[n - 1] : 0);
   if (sim_rate > 0) ImGui::Text("%.0f frames/s, %.0f steps/s simulated", fps, sim_rate);
-  if (s.finished)
+  if (!s.replay_of.empty())
+    ImGui::Text("replay of %s%s; the model panels show the run's final model", s.replay_of.c_str(), s.finished ? " (to its end)" : "");
+  else if (s.finished)
     ImGui::Text("%s", s.complete ? "run finished: the run directory is written" : "run stopped: the run directory is marked INCOMPLETE");
   if (!s.error.empty()) ImGui::TextColored(ImVec4(1, 0.3f, 0.3f, 1), "error: %s", s.error.c_str());
   if (ImGui::Button(s.paused ? "Run" : "Pause")) s.paused = !s.paused;
@@ -30,26 +32,32 @@ void draw_status(Shared& s, Scene& sc, float w, float h, double fps, double sim_
   float speed = static_cast<float>(s.speed);
   ImGui::SetNextItemWidth(220);
   if (ImGui::SliderFloat("speed (x real time, 0 = fastest)", &speed, 0.0f, 100.0f, "%.1f", ImGuiSliderFlags_Logarithmic)) s.speed = speed;
-  // theta and the strategy apply from the next trial (recorded in trials.csv)
-  const auto& strategies = explore::switchable_strategies(sc.particle ? explore::TaskKind::reach : explore::TaskKind::track);
-  std::vector<const char*> items;
-  for (const auto& name : strategies) items.push_back(name.c_str());
-  ImGui::SetNextItemWidth(160);
-  if (ImGui::SliderFloat("theta", &s.theta, 0.05f, 10.0f, "%.2f", ImGuiSliderFlags_Logarithmic)) {
-    s.pending.push_back("theta=" + std::to_string(s.theta));
+  if (!s.replay_of.empty()) {  // a replay has nothing to change: only what to show
+    ImGui::SameLine();
+    ImGui::Checkbox("density", &s.density);
+    if (ImGui::Button("Save screenshot")) s.save_screenshot = true;
+  } else {
+    // theta and the strategy apply from the next trial (recorded in trials.csv)
+    const auto& strategies = explore::switchable_strategies(sc.particle ? explore::TaskKind::reach : explore::TaskKind::track);
+    std::vector<const char*> items;
+    for (const auto& name : strategies) items.push_back(name.c_str());
+    ImGui::SetNextItemWidth(160);
+    if (ImGui::SliderFloat("theta", &s.theta, 0.05f, 10.0f, "%.2f", ImGuiSliderFlags_Logarithmic)) {
+      s.pending.push_back("theta=" + std::to_string(s.theta));
+    }
+    ImGui::SameLine();
+    ImGui::SetNextItemWidth(160);
+    if (ImGui::Combo("strategy (next trial)", &s.strategy, items.data(), static_cast<int>(items.size())) && s.strategy >= 0) {
+      s.pending.push_back("strategy=" + strategies[static_cast<std::size_t>(s.strategy)]);
+    }
+    ImGui::SameLine();
+    ImGui::Checkbox("density", &s.density);
+    if (ImGui::Button("Save screenshot")) s.save_screenshot = true;
+    ImGui::SameLine();
+    if (ImGui::Button("Save model")) s.save_model = true;
+    ImGui::SameLine();
+    if (ImGui::Button("Restart with a new seed")) s.restart = true;
   }
-  ImGui::SameLine();
-  ImGui::SetNextItemWidth(160);
-  if (ImGui::Combo("strategy (next trial)", &s.strategy, items.data(), static_cast<int>(items.size())) && s.strategy >= 0) {
-    s.pending.push_back("strategy=" + strategies[static_cast<std::size_t>(s.strategy)]);
-  }
-  ImGui::SameLine();
-  ImGui::Checkbox("density", &s.density);
-  if (ImGui::Button("Save screenshot")) s.save_screenshot = true;
-  ImGui::SameLine();
-  if (ImGui::Button("Save model")) s.save_model = true;
-  ImGui::SameLine();
-  if (ImGui::Button("Restart with a new seed")) s.restart = true;
   if (!s.message.empty()) {
     ImGui::SameLine();
     ImGui::TextUnformatted(s.message.c_str());

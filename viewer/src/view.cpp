@@ -3,6 +3,7 @@
 #include "alm/viewer/view.hpp"
 
 #include "mujoco_view.hpp"
+#include "replay.hpp"
 #include "run_thread.hpp"
 #include "window_state.hpp"
 
@@ -142,6 +143,8 @@ bool serve_requests(Shared& s, const std::string& out_dir, int w, int h) {
 
 }  // namespace
 
+bool is_replayable(const std::string& path) { return replayable(path); }
+
 int view(const ViewOptions& o) {
   Scene scene{o.config, experiment::make_plant(o.config), o.config.text("task") == "particle", {}, {}, nullptr};
   if (!scene.particle) {
@@ -156,7 +159,8 @@ int view(const ViewOptions& o) {
   try {
     Window window(o.width, o.height, /*vsync=*/!shot);
     MujocoRenderer renderer(scene, window);
-    runner = launch_run(o.config, o.out_dir, shot ? 0.0 : o.speed, o.density, o.after, shot, o.replace);
+    runner = o.replay.empty() ? launch_run(o.config, o.out_dir, shot ? 0.0 : o.speed, o.density, o.after, shot, o.replace)
+                              : launch_replay(o.replay, o.config, shot ? 0.0 : o.speed, o.density, o.after, shot);
     start = runner->start;
     bool shot_written = false, resized = false;
     RateMeter meter;
@@ -192,7 +196,7 @@ int view(const ViewOptions& o) {
       const bool restart = serve_requests(s, runner->out_dir, w, h);
       glfwSwapBuffers(window.get());
       ++frames;
-      if (restart) {
+      if (restart && o.replay.empty()) {
         finish_run(*runner, true);
         experiment::Config next = runner->config;
         const auto seed = next.integer("seed") + 1;

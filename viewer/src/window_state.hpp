@@ -57,6 +57,7 @@ struct Shared {
   bool save_screenshot = false, save_model = false, restart = false;
   bool density = false;  ///< explored space as a density instead of points
   std::string message;
+  std::string replay_of;  ///< a replay (alm view RUN_DIR): the run directory; empty for a live run
 };
 
 /// Copies one step's record into the window's state; on the run's thread. Blocks while the

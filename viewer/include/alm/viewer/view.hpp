@@ -21,11 +21,15 @@ struct ViewOptions {
   double close_after = 0.0;  ///< > 0: close the window after this many wall seconds (as a user would)
   bool density = false;      ///< start with the explored space shown as a density
   bool replace = false;      ///< replace out_dir if it is an earlier run's directory (--force)
+  std::string replay;        ///< a run directory to show again from its records (out_dir unused)
   int width = 1400, height = 900;
 };
 
 /// Opens the window and runs. Returns the exit code; throws std::runtime_error when there is
 /// no display or no OpenGL context (the message suggests xvfb-run or alm run).
 int view(const ViewOptions& options);
+
+/// Whether `path` is a run directory `alm view` can replay (it holds config.toml and steps.csv).
+bool is_replayable(const std::string& path);
 
 }  // namespace alm::viewer
