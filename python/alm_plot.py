@@ -370,15 +370,22 @@ def plot_sweep(sweep_dir):
             warnings.simplefilter("ignore", RuntimeWarning)  # sample counts where no run has data
             med = np.nanmedian(grid, axis=0)
             lo, hi = np.nanpercentile(grid, 25, axis=0), np.nanpercentile(grid, 75, axis=0)
-        x = np.arange(n)
+        # a median is drawn only while at least half the runs still go on (runs end when they
+        # reach the goal): past that it would be the median of a few
+        alive = np.sum(~np.isnan(grid), axis=0)
+        keep = alive >= max(1, (len(curves) + 1) // 2)
+        last = int(np.nonzero(keep)[0].max()) + 1 if keep.any() else 0
+        x = np.arange(last)
         colour = GROUP_COLOURS[k % len(GROUP_COLOURS)]
-        ax.plot(x, med, color=colour, label=f"{g} (median of {len(curves)})")
-        ax.fill_between(x, lo, hi, color=colour, alpha=0.2)
+        ax.plot(x, med[:last], color=colour, label=f"{g} (median of {len(curves)})")
+        ax.fill_between(x, lo[:last], hi[:last], color=colour, alpha=0.2)
+        if 0 < last < n:
+            ax.plot([last - 1], [med[last - 1]], "|", color=colour, ms=12)
     ax.set_yscale("log")
-    ax.set_xlabel("samples")
+    ax.set_xlabel("samples (each median drawn while at least half its runs go on; |: where it stops)")
     ax.set_ylabel("nMSE over the last 200 samples")
-    ax.set_title("learning curves: active vs random (bands: interquartile range over seeds)")
-    ax.legend()
+    ax.set_title("learning curves of every group (bands: interquartile range over seeds)")
+    ax.legend(fontsize="small", loc="lower right")
     save(fig, out_dir, "learning_curves", written)
     return written
 
