@@ -155,8 +155,10 @@ def plot_run(run_dir):
         # controlled actions: the window runs over the controlled samples only
         sel = mode == "controlled"
         ctrl_n = running_nmse(pred[sel], truth[sel], 200)
-        ax.plot(samples, all_n, color="#444444", label=f"all actions (joint {d + 1})" if dof > 1 else "all actions")
-        ax.plot(samples[sel], ctrl_n, color=MODE_COLOURS["controlled"], label=f"controlled actions (joint {d + 1})" if dof > 1 else "controlled actions")
+        # one line style per joint (solid, dashed, dotted, ...), the colour says all or controlled
+        style = ["-", "--", ":", "-."][d % 4]
+        ax.plot(samples, all_n, style, color="#444444", label=f"all actions (joint {d + 1})" if dof > 1 else "all actions")
+        ax.plot(samples[sel], ctrl_n, style, color=MODE_COLOURS["controlled"], label=f"controlled actions (joint {d + 1})" if dof > 1 else "controlled actions")
     ax.set_yscale("log")
     ax.set_xlabel("sample")
     ax.set_ylabel("nMSE over the last 200 samples (eq. 5.2)")
