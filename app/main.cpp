@@ -121,21 +121,25 @@ void add_picture_commands(CLI::App& app, std::vector<Command>& out) {
   view_cmd->add_option("--close-after", v->close, "close the window after this many seconds (for tests and demos)");
   view_cmd->add_flag("--density", v->density, "show the explored space as a density (thesis Figs. 5.1a, 5.5)");
   out.push_back({view_cmd, [v] {
+                   auto options = [&](alm::experiment::Config config, std::string out_dir) {
+                     alm::viewer::ViewOptions vo;
+                     vo.config = std::move(config);
+                     vo.out_dir = std::move(out_dir);
+                     vo.speed = v->speed;
+                     vo.screenshot = v->shot;
+                     vo.after = v->after;
+                     vo.close_after = v->close;
+                     vo.density = v->density;
+                     return vo;
+                   };
                    if (alm::viewer::is_replayable(v->config)) {  // a run directory: shown again from its records
                      if (!v->sets.empty() || !v->out.empty() || v->force)
                        throw std::runtime_error("alm view RUN_DIR replays a run: --set, --out and --force do not apply");
-                     alm::viewer::ViewOptions vo{alm::experiment::Config::load((std::filesystem::path(v->config) / "config.toml").string()),
-                                                 "",
-                                                 v->speed,
-                                                 v->shot,
-                                                 v->after,
-                                                 v->close,
-                                                 v->density};
+                     auto vo = options(alm::experiment::Config::load((std::filesystem::path(v->config) / "config.toml").string()), "");
                      vo.replay = v->config;
                      return alm::viewer::view(vo);
                    }
-                   alm::viewer::ViewOptions vo{
-                       alm::experiment::Config::load(v->config, v->sets), v->out, v->speed, v->shot, v->after, v->close, v->density};
+                   auto vo = options(alm::experiment::Config::load(v->config, v->sets), v->out);
                    if (vo.out_dir.empty()) {
                      const std::string base =
                          "runs/" + std::filesystem::path(v->config).stem().string() + "-seed" + std::to_string(vo.config.integer("seed")) + "-view";
