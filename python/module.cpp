@@ -126,7 +126,9 @@ class PyLwpr {
   }
 
   py::array_t<double> update(const py::object& x_in, const py::object& y_in) {
-    const Array x = real_array(x_in, "x"), y = real_array(y_in, "y");
+    const Array x = real_array(x_in, "x");
+    Array y = real_array(y_in, "y");
+    if (y.ndim() == 0 && n_out() == 1) y = Array(std::vector<py::ssize_t>{1}, y.data());  // one output: a number will do
     const auto xs = vector_arg(x, n_in(), "x");
     const auto ys = vector_arg(y, n_out(), "y");
     py::array_t<double> out(n_out());
@@ -136,7 +138,9 @@ class PyLwpr {
   }
 
   py::array_t<double> update_batch(const py::object& X_in, const py::object& Y_in) {
-    const Array X = real_array(X_in, "X"), Y = real_array(Y_in, "Y");
+    Array X = real_array(X_in, "X"), Y = real_array(Y_in, "Y");
+    if (X.ndim() == 1 && n_in() == 1) X = Array(std::vector<py::ssize_t>{X.shape(0), 1}, X.data());   // one input: (N,) will do
+    if (Y.ndim() == 1 && n_out() == 1) Y = Array(std::vector<py::ssize_t>{Y.shape(0), 1}, Y.data());  // one output: (N,) will do
     matrix_arg(X, n_in(), "X");
     matrix_arg(Y, n_out(), "Y");
     if (X.shape(0) != Y.shape(0)) throw py::value_error("X and Y must have the same number of rows");
@@ -233,6 +237,50 @@ class PyLwpr {
     return out;
   }
 
+  // The hyper-parameters, by the names Lwpr(...) takes.
+  py::dict params() const {
+    const Params p = reading([&] { return model_.params(); });
+    py::dict d;
+    d["norm_in"] = Eigen::VectorXd(p.norm_in);
+    d["norm_out"] = Eigen::VectorXd(p.norm_out);
+    d["init_D"] = Eigen::MatrixXd(p.init_D);
+    d["init_alpha"] = Eigen::MatrixXd(p.init_alpha);
+    d["w_gen"] = p.w_gen;
+    d["w_prune"] = p.w_prune;
+    d["penalty"] = p.penalty;
+    d["diag_only"] = p.diag_only;
+    d["update_D"] = p.update_D;
+    d["meta"] = p.meta;
+    d["meta_rate"] = p.meta_rate;
+    d["init_lambda"] = p.init_lambda;
+    d["final_lambda"] = p.final_lambda;
+    d["tau_lambda"] = p.tau_lambda;
+    d["init_S2"] = p.init_S2;
+    d["add_threshold"] = p.add_threshold;
+    d["kernel"] = p.kernel == alm::lwpr::Kernel::gaussian ? "gaussian" : "bisquare";
+    d["confidence_model"] = p.confidence_model == alm::lwpr::ConfidenceModel::calibrated ? "calibrated" : "reference";
+    d["conf_prior"] = p.conf_prior;
+    d["conf_lambda"] = p.conf_lambda;
+    d["conf_rate"] = p.conf_rate;
+    return d;
+  }
+
+  std::string repr() const {
+    const auto [n, fields] = reading([&] { return std::make_pair(model_.n_data(), model_.num_fields()); });
+    std::string f;
+    for (int k : fields) f += (f.empty() ? "" : ", ") + std::to_string(k);
+    return "alm.Lwpr(n_in=" + std::to_string(n_in()) + ", n_out=" + std::to_string(n_out()) + ", n_data=" + std::to_string(n) + ", fields=[" + f +
+           "])";
+  }
+
+  /// The model in ALM's exact text format (for pickling).
+  std::string text() const {
+    return reading([&] { return model_.to_text(); });
+  }
+  Model copy() const {
+    return reading([&] { return Model(model_); });
+  }
+
   void save(const std::string& path) const {
     reading([&] {
       if (path.size() >= 4 && path.compare(path.size() - 4, 4, ".xml") == 0)
@@ -264,6 +312,7 @@ class PyLwpr {
 py::tuple run_experiment(const py::object& config, const std::string& out_dir, const py::kwargs& overrides) {
   namespace fs = std::filesystem;
   std::vector<std::string> sets;
+  std::vector<std::pair<std::string, std::string>> wording;  // "--set key" -> how Python said it
   for (const auto& [k, v] : overrides) {
     std::string text;
     if (py::isinstance<py::str>(v))
@@ -274,8 +323,10 @@ py::tuple run_experiment(const py::object& config, const std::string& out_dir, c
       text = py::str(v).cast<std::string>();
     // Python names cannot hold dots: plant__mass means plant.mass
     std::string key = k.cast<std::string>();
+    const std::string python_name = key;
     for (std::size_t p = key.find("__"); p != std::string::npos; p = key.find("__")) key.replace(p, 2, ".");
     sets.push_back(key + "=" + text);
+    wording.emplace_back("--set " + key, "keyword argument " + python_name);
   }
   std::string path;
   if (py::isinstance<py::str>(config) || py::hasattr(config, "__fspath__")) {
@@ -290,20 +341,38 @@ py::tuple run_experiment(const py::object& config, const std::string& out_dir, c
       std::string text = py::isinstance<py::str>(v) ? "\"" + v.cast<std::string>() + "\"" : py::str(v).cast<std::string>();
       if (py::isinstance<py::bool_>(v)) text = v.cast<bool>() ? "true" : "false";
       dict_sets.push_back(k.cast<std::string>() + "=" + text);
+      wording.emplace_back("--set " + k.cast<std::string>(), "config['" + k.cast<std::string>() + "']");
     }
     sets.insert(sets.begin(), dict_sets.begin(), dict_sets.end());
   } else {
     throw py::type_error("alm.run takes a configuration file path or a dict of keys");
   }
   const bool from_dict = py::isinstance<py::dict>(config);
+  if (!from_dict && !fs::exists(path)) {
+    PyErr_Format(PyExc_FileNotFoundError, "%s: no such configuration file", path.c_str());
+    throw py::error_already_set();
+  }
   alm::experiment::Config c;
   try {
     c = alm::experiment::Config::load(path, sets);
+  } catch (const alm::experiment::ConfigError& e) {
+    if (from_dict) fs::remove(path);
+    std::string m = e.what();  // said as Python said it: no --set
+    for (const auto& [from, to] : wording)
+      for (std::size_t p = m.find(from); p != std::string::npos; p = m.find(from, p + to.size())) m.replace(p, from.size(), to);
+    throw alm::experiment::ConfigError(m);
   } catch (...) {
     if (from_dict) fs::remove(path);
     throw;
   }
   if (from_dict) fs::remove(path);
+  {
+    std::error_code ec;
+    if (fs::exists(out_dir, ec) && !(fs::is_directory(out_dir, ec) && fs::is_empty(out_dir, ec))) {
+      PyErr_Format(PyExc_FileExistsError, "%s: exists and is not empty (choose another out_dir, or remove it)", out_dir.c_str());
+      throw py::error_already_set();
+    }
+  }
   alm::experiment::RunOptions o;
   o.out_dir = out_dir;
   alm::experiment::RunResult r;
@@ -321,6 +390,39 @@ py::tuple run_experiment(const py::object& config, const std::string& out_dir, c
   py::dict steps;
   for (const auto& name : table.attr("dtype").attr("names")) steps[name] = table[name];
   return py::make_tuple(summary, steps);
+}
+
+// A run directory as NumPy: its summary, trials and steps (structured arrays, one field per
+// column), its resolved configuration, and whether it finished.
+py::dict load_run(const std::string& dir) {
+  namespace fs = std::filesystem;
+  if (!fs::is_directory(dir)) {
+    PyErr_Format(PyExc_FileNotFoundError, "%s: no such run directory", dir.c_str());
+    throw py::error_already_set();
+  }
+  const fs::path d(dir);
+  if (!fs::exists(d / "steps.csv") || !fs::exists(d / "config.toml"))
+    throw py::value_error(dir + ": not a run directory (it has no steps.csv and config.toml)");
+  py::object json = py::module_::import("json"), np = py::module_::import("numpy"), warnings = py::module_::import("warnings");
+  auto table = [&](const char* name) -> py::object {
+    const fs::path p = d / name;
+    if (!fs::exists(p)) return py::none();
+    py::object ctx = warnings.attr("catch_warnings")();
+    ctx.attr("__enter__")();
+    warnings.attr("simplefilter")("ignore");  // a header without rows is an empty table, not a warning
+    py::object t = np.attr("genfromtxt")(p.string(), py::arg("delimiter") = ",", py::arg("names") = true, py::arg("dtype") = py::none(),
+                                         py::arg("encoding") = "utf-8");
+    ctx.attr("__exit__")(py::none(), py::none(), py::none());
+    return np.attr("atleast_1d")(t);
+  };
+  py::dict out;
+  out["summary"] = fs::exists(d / "summary.json") ? json.attr("loads")(alm::io::read_file((d / "summary.json").string())) : py::none();
+  out["complete"] = fs::exists(d / "summary.json");
+  out["incomplete"] = fs::exists(d / "INCOMPLETE") ? py::cast(alm::io::read_file((d / "INCOMPLETE").string())) : py::none();
+  out["config"] = alm::io::read_file((d / "config.toml").string());
+  out["trials"] = table("trials.csv");
+  out["steps"] = table("steps.csv");
+  return out;
 }
 
 // The true inverse dynamics of a configuration's plant at the rows of Q, QD, QDD (N x dof).
@@ -348,29 +450,91 @@ PYBIND11_MODULE(alm, m) {
   py::register_exception<alm::lwpr::Error>(m, "LwprError", PyExc_ValueError);
   py::register_exception<alm::experiment::ConfigError>(m, "ConfigError", PyExc_ValueError);
 
-  py::class_<PyLwpr>(m, "Lwpr", "LWPR (Vijayakumar et al. 2005) with the reference library's parameters and defaults")
-      .def(py::init<int, int, const py::kwargs&>(), py::arg("n_in"), py::arg("n_out"),
-           "Lwpr(n_in, n_out, **params): params by name, e.g. init_D=50, init_alpha=250, w_gen=0.2, meta=True")
-      .def_property_readonly("n_in", [](const PyLwpr& l) { return l.n_in(); })
-      .def_property_readonly("n_out", [](const PyLwpr& l) { return l.n_out(); })
-      .def_property_readonly("n_data", [](const PyLwpr& l) { return l.n_data(); })
-      .def(
-          "num_fields", [](const PyLwpr& l) { return l.num_fields(); }, "receptive fields per output")
-      .def("update", &PyLwpr::update, py::arg("x"), py::arg("y"), "learn one sample; returns the prediction made before it")
-      .def("update_batch", &PyLwpr::update_batch, py::arg("X"), py::arg("Y"), "learn the rows of X, Y in order; returns the predictions")
-      .def("predict", &PyLwpr::predict, py::arg("x"), py::arg("cutoff") = 0.001, "(y, conf) for one input")
-      .def("predict_batch", &PyLwpr::predict_batch, py::arg("X"), py::arg("cutoff") = 0.001, "(Y, C) for the rows of X")
-      .def("jacobian", &PyLwpr::jacobian, py::arg("x"), py::arg("with_conf") = false, py::arg("cutoff") = 0.001,
-           "(y, J) or, with_conf, (y, J, conf, J_conf); J has shape (n_out, n_in)")
-      .def("fields", &PyLwpr::fields, py::arg("out") = 0, "the receptive fields of one output, as dicts")
-      .def("diagnostics", &PyLwpr::diagnostics, "rejected_updates, conf_scale (kappa), mean_y, var_y")
-      .def("save", &PyLwpr::save, py::arg("path"), "ALM's format, or the reference XML if path ends in .xml")
-      .def_static(
-          "load", [](const std::string& path) { return PyLwpr(Model::load_any(path)); }, py::arg("path"));
+  py::class_<PyLwpr>(m, "Lwpr", R"(Locally weighted projection regression (Vijayakumar, D'Souza & Schaal 2005) with a
+confidence bound for every prediction (thesis eq. 4.4, or ALM's calibrated bound).
 
+Lwpr(n_in, n_out, **params)
+    n_in, n_out: input and output dimensions (>= 1).
+    params: hyper-parameters by name, as the reference library's, e.g. init_D=50 (the distance
+    metric of new receptive fields: a number, n_in numbers for a diagonal or an n_in x n_in
+    matrix), init_alpha=250, w_gen=0.2, meta=True, norm_in=[...] (n_in numbers: inputs are
+    divided by them), confidence_model="calibrated" or "reference". `params` reads them back.
+
+Shapes: x is (n_in,), y is (n_out,) (a number for one output); batches are (N, n_in) and
+(N, n_out) ((N,) for one input or output). Bad shapes, NaN and unknown parameters raise
+ValueError and leave the model unchanged. Thread-safe: predictions may run while another thread
+updates. Picklable; copy.deepcopy makes an independent model.)")
+      .def(py::init<int, int, const py::kwargs&>(), py::arg("n_in"), py::arg("n_out"))
+      .def_property_readonly(
+          "n_in", [](const PyLwpr& l) { return l.n_in(); }, "input dimension")
+      .def_property_readonly(
+          "n_out", [](const PyLwpr& l) { return l.n_out(); }, "output dimension")
+      .def_property_readonly(
+          "n_data", [](const PyLwpr& l) { return l.n_data(); }, "samples learned so far")
+      .def_property_readonly("params", &PyLwpr::params, "the hyper-parameters, by the names Lwpr(...) takes (a dict)")
+      .def("__repr__", &PyLwpr::repr)
+      .def(
+          "num_fields", [](const PyLwpr& l) { return l.num_fields(); }, "receptive fields per output: a list of n_out counts")
+      .def("update", &PyLwpr::update, py::arg("x"), py::arg("y"),
+           "update(x, y) -> y_before: learns one sample, x (n_in,), y (n_out,) or a number; returns the prediction it made for x just "
+           "before (n_out,)")
+      .def("update_batch", &PyLwpr::update_batch, py::arg("X"), py::arg("Y"),
+           "update_batch(X, Y) -> Y_before: learns the rows of X (N, n_in) and Y (N, n_out) in order; every row is checked first, so a bad "
+           "row leaves the model unchanged; returns the predictions made before each (N, n_out)")
+      .def(
+          "partial_fit",
+          [](PyLwpr& l, const py::object& X, const py::object& Y) -> PyLwpr& {
+            l.update_batch(X, Y);
+            return l;
+          },
+          py::arg("X"), py::arg("Y"), py::return_value_policy::reference_internal,
+          "partial_fit(X, Y) -> self: update_batch in scikit-learn's words (incremental learning, rows in order)")
+      .def("predict", &PyLwpr::predict, py::arg("x"), py::arg("cutoff") = 0.001,
+           "predict(x, cutoff=0.001) -> (y, conf): y (n_out,) and one standard deviation of its error (n_out,), +inf where no trusted field "
+           "is active above cutoff")
+      .def("predict_batch", &PyLwpr::predict_batch, py::arg("X"), py::arg("cutoff") = 0.001,
+           "predict_batch(X, cutoff=0.001) -> (Y, C): predict for every row of X (N, n_in); Y and C are (N, n_out)")
+      .def("jacobian", &PyLwpr::jacobian, py::arg("x"), py::arg("with_conf") = false, py::arg("cutoff") = 0.001,
+           "jacobian(x, with_conf=False) -> (y, J) or (y, J, conf, J_conf): J = dy/dx has shape (n_out, n_in)")
+      .def("fields", &PyLwpr::fields, py::arg("out") = 0,
+           "fields(out=0) -> list of dicts: centre (n_in,), metric D (n_in, n_in), pls_dim, n_data, trustworthy of each receptive field of "
+           "one output")
+      .def("diagnostics", &PyLwpr::diagnostics,
+           "diagnostics() -> dict: rejected_updates (updates the numerical guard refused), conf_scale (kappa per output), mean_y, var_y")
+      .def("save", &PyLwpr::save, py::arg("path"), "save(path): ALM's exact format, or the reference library's XML if path ends in .xml")
+      .def_static(
+          "load",
+          [](const std::string& path) {
+            if (!std::filesystem::exists(path)) {
+              PyErr_Format(PyExc_FileNotFoundError, "%s: no such model file", path.c_str());
+              throw py::error_already_set();
+            }
+            return PyLwpr(Model::load_any(path));
+          },
+          py::arg("path"), "Lwpr.load(path) -> Lwpr: ALM's format or the reference XML, told apart by the content")
+      .def("__copy__", [](const PyLwpr& l) { return PyLwpr(l.copy()); })
+      .def(
+          "__deepcopy__", [](const PyLwpr& l, const py::dict&) { return PyLwpr(l.copy()); }, py::arg("memo"))
+      .def(py::pickle([](const PyLwpr& l) { return py::make_tuple(py::bytes(l.text())); },
+                      [](const py::tuple& t) {
+                        if (t.size() != 1) throw py::value_error("Lwpr: bad pickled state");
+                        return PyLwpr(Model::from_text(t[0].cast<std::string>(), "(pickle)", Model::Format::alm));
+                      }));
+
+  m.def("load_run", &load_run, py::arg("run_dir"),
+        R"(load_run(run_dir) -> dict: a run directory as NumPy.
+    summary: summary.json as a dict (None if the run did not finish); complete: whether it did;
+    incomplete: why it stopped (INCOMPLETE's text) or None; config: the resolved configuration
+    (TOML text); trials, steps: trials.csv and steps.csv as structured arrays, one field per
+    column (steps["q0"], steps["mode"], ...).
+    Raises FileNotFoundError for a missing directory, ValueError for one that is not a run's.)");
   m.def("true_inverse_dynamics", &true_inverse_dynamics, py::arg("config"), py::arg("Q"), py::arg("QD"), py::arg("QDD"),
         "the plant's true tau at each row (for scoring and plots only)");
   m.def("run", &run_experiment, py::arg("config"), py::arg("out_dir"),
-        "run(config, out_dir, **overrides) -> (summary, steps): config is a TOML path or a dict of keys; overrides "
-        "use __ for dots (plant__mass=2); steps maps column names to NumPy arrays");
+        R"(run(config, out_dir, **overrides) -> (summary, steps): one experiment, as `alm run`.
+    config: a TOML file's path, or a dict of keys ({"task": "arm", "plant.engine": "ode"}).
+    out_dir: the run directory (it must not exist or be empty: FileExistsError otherwise).
+    overrides: keys with __ for dots (plant__mass=2.0, seed=3), applied together after the file.
+    Returns summary.json as a dict and the steps as a dict of NumPy arrays, one per column.
+    Errors: FileNotFoundError (no such file), alm.ConfigError (a ValueError) naming the key.)");
 }

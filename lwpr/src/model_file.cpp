@@ -325,7 +325,9 @@ namespace alm::lwpr {
 
 using namespace detail;
 
-void Model::save(const std::string& path) const {
+void Model::save(const std::string& path) const { write_atomically(path, to_text()); }
+
+std::string Model::to_text() const {
   State& m = *s_;  // visitors take references; the writer only reads
   std::string out;
   out += std::string(kMagic) + " " + std::to_string(kVersion) + "\n";
@@ -352,7 +354,7 @@ void Model::save(const std::string& path) const {
   char sum[32];
   std::snprintf(sum, sizeof sum, "%016llx", static_cast<unsigned long long>(fnv1a(out)));
   out += std::string("end ") + sum + "\n";
-  write_atomically(path, out);
+  return out;
 }
 
 Model Model::load(const std::string& path) { return load_alm_text(read_file(path), path); }

@@ -71,7 +71,7 @@ class LwprTest(unittest.TestCase):
                 m.save(os.path.join(d, name))
                 back = alm.Lwpr.load(os.path.join(d, name))
                 np.testing.assert_array_equal(back.predict_batch(X[:200])[0], m.predict_batch(X[:200])[0])
-            with self.assertRaises(ValueError):
+            with self.assertRaises(FileNotFoundError):  # a missing file is that, not a ValueError (issue 12, item 10)
                 alm.Lwpr.load(os.path.join(d, "missing.alm"))
             with open(os.path.join(d, "junk.alm"), "w") as f:
                 f.write("not a model\n")
@@ -149,6 +149,77 @@ class LwprTest(unittest.TestCase):
         gc.collect()
         rss1 = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
         self.assertLess(rss1 - rss0, 20000)  # KiB: no growth beyond noise
+
+
+class PythonFaceTest(unittest.TestCase):
+    """Issue 12, item 10: what a Python user expects of a model and of a run directory."""
+
+    def test_repr_params_help_and_one_dimensional_data(self):
+        m = alm.Lwpr(1, 1, init_D=20, w_gen=0.3, meta=True)
+        X = np.linspace(-1, 1, 200)
+        m.update(np.array([0.5]), 1.0)  # one output: a number will do
+        m.update_batch(X, np.sin(3 * X))  # one input and one output: (N,) will do
+        self.assertRegex(repr(m), r"^alm\.Lwpr\(n_in=1, n_out=1, n_data=201, fields=\[\d+\]\)$")
+        p = m.params
+        self.assertEqual(p["init_D"].tolist(), [[20.0]])
+        self.assertEqual(p["w_gen"], 0.3)
+        self.assertIs(p["meta"], True)
+        self.assertEqual(p["kernel"], "gaussian")
+        self.assertIs(m.partial_fit(X[:5].reshape(-1, 1), np.sin(3 * X[:5])), m)
+        for name in ("update", "update_batch", "predict", "predict_batch", "load", "save"):
+            self.assertIn("(", getattr(alm.Lwpr, name).__doc__, name)  # says what it takes and returns
+        self.assertIn("n_in", alm.Lwpr.__doc__)
+        self.assertIn("shape", alm.Lwpr.__doc__.lower())
+        with self.assertRaises(ValueError):
+            alm.Lwpr(2, 1).update([0.1, 0.2], 1.0 * np.ones(2))
+
+    def test_pickle_and_deepcopy_make_the_same_model_independent(self):
+        import copy
+        import pickle
+        X, Y = cross_data(1500, 3)
+        m = alm.Lwpr(2, 1, init_D=50, init_alpha=250, w_gen=0.2)
+        m.update_batch(X, Y)
+        G, _ = cross_data(100, 9)
+        for other in (pickle.loads(pickle.dumps(m)), copy.deepcopy(m), copy.copy(m)):
+            Yo, Co = other.predict_batch(G)
+            Ym, Cm = m.predict_batch(G)
+            self.assertTrue(np.array_equal(Yo, Ym))  # exact: the text format round-trips every double
+            self.assertTrue(np.array_equal(Co, Cm))
+            self.assertEqual(other.num_fields(), m.num_fields())
+            other.update(X[0], Y[0])
+            self.assertEqual(other.n_data, m.n_data + 1)  # independent
+        with self.assertRaises(ValueError):
+            pickle.loads(pickle.dumps(m).replace(b"n_in 2", b"n_in 9"))
+
+    def test_load_run_and_python_worded_errors(self):
+        with tempfile.TemporaryDirectory() as d:
+            out = os.path.join(d, "r")
+            summary, _ = alm.run(os.path.join(CONFIGS, "particle.toml"), out, max_trials=1, max_steps=400)
+            r = alm.load_run(out)
+            self.assertTrue(r["complete"])
+            self.assertIsNone(r["incomplete"])
+            self.assertEqual(r["summary"]["samples_total"], summary["samples_total"])
+            self.assertEqual(len(r["steps"]), summary["samples_total"])
+            self.assertEqual(r["steps"]["mode"][0], "initial")
+            self.assertEqual(r["trials"]["trial"].tolist(), [1])
+            self.assertIn("[plant]", r["config"])
+            with self.assertRaises(FileExistsError):
+                alm.run(os.path.join(CONFIGS, "particle.toml"), out)
+            with self.assertRaises(FileNotFoundError):
+                alm.run(os.path.join(d, "missing.toml"), os.path.join(d, "x"))
+            with self.assertRaises(FileNotFoundError):
+                alm.load_run(os.path.join(d, "missing"))
+            with self.assertRaises(ValueError):
+                alm.load_run(d)
+            with self.assertRaises(FileNotFoundError):
+                alm.Lwpr.load(os.path.join(d, "missing.alm"))
+            with self.assertRaises(ValueError) as e:
+                alm.run(os.path.join(CONFIGS, "particle.toml"), os.path.join(d, "bad"), plant__mass=-1.0)
+            self.assertIn("keyword argument plant__mass", str(e.exception))
+            self.assertNotIn("--set", str(e.exception))
+            with self.assertRaises(ValueError) as e:
+                alm.run({"theta": -1.0}, os.path.join(d, "bad2"))
+            self.assertIn("config['theta']", str(e.exception))
 
 
 class RunTest(unittest.TestCase):

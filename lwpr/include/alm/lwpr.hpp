@@ -198,6 +198,8 @@ class Model {
   /// ALM's own text format: exact (every double round-trips), versioned and checksummed.
   /// Written to a temporary file and renamed, so a crash never leaves a half-written model.
   void save(const std::string& path) const;
+  /// What save() writes, as text in memory (from_text reads it back exactly).
+  std::string to_text() const;
   static Model load(const std::string& path);
   /// The reference library's XML format (its doc/lwpr_xml.dtd), written with full precision.
   /// It has no place for the calibrated bound's statistics and the diagnostics: a model read
