@@ -22,6 +22,12 @@ add_library(alm_warnings INTERFACE)
 target_compile_options(alm_warnings INTERFACE -Wall -Wextra -Wpedantic -ffp-contract=off)
 
 include(GNUInstallDirs)
+# where cmake --install puts the Python module and the shared data (models, configurations, sweeps,
+# the plotting scripts), relative to the prefix: an installed alm finds them beside itself
+set(ALM_PYTHON_INSTALL_DIR "lib/python3/dist-packages" CACHE STRING "where cmake --install puts the alm module, relative to the prefix")
+set(ALM_DATA_INSTALL_DIR "${CMAKE_INSTALL_DATADIR}/alm")
+install(DIRECTORY models configs sweeps DESTINATION ${ALM_DATA_INSTALL_DIR})
+install(FILES python/alm_plot.py python/alm_report.py python/alm_calibration.py DESTINATION ${ALM_DATA_INSTALL_DIR}/python)
 add_subdirectory(io)
 add_subdirectory(lwpr)
 add_subdirectory(sim)

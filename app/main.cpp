@@ -24,6 +24,13 @@
 #include <unistd.h>
 
 namespace {
+struct DataPaths {
+  std::string kind, data_dir, plot_script, python_module_dir;
+};
+DataPaths data_paths();
+}  // namespace
+
+namespace {
 
 // A subcommand and what it does once the command line has been parsed into its options (which
 // the closure owns).
@@ -153,10 +160,11 @@ void add_picture_commands(CLI::App& app, std::vector<Command>& out) {
   auto* plot_cmd = app.add_subcommand("plot", "figures (PNG and SVG) of a run or sweep directory, into DIR/figures");
   plot_cmd->add_option("dir", *plot_dir, "run directory or sweep directory")->required();
   out.push_back({plot_cmd, [plot_dir]() -> int {
-                   // matplotlib under Debian's Python, with the alm module this build made
-                   ::setenv("PYTHONPATH", ALM_PYTHON_MODULE_DIR, 1);
+                   // matplotlib under Debian's Python, with the alm module of this installation or build
+                   const auto d = data_paths();
+                   ::setenv("PYTHONPATH", d.python_module_dir.c_str(), 1);
                    ::setenv("MPLBACKEND", "Agg", 1);
-                   std::vector<std::string> args = {"/usr/bin/python3", ALM_PLOT_SCRIPT, *plot_dir};
+                   std::vector<std::string> args = {"/usr/bin/python3", d.plot_script, *plot_dir};
                    std::vector<char*> argv;
                    for (auto& a : args) argv.push_back(a.data());
                    argv.push_back(nullptr);
@@ -167,9 +175,31 @@ void add_picture_commands(CLI::App& app, std::vector<Command>& out) {
 
 }  // namespace
 
+namespace {
+
+// Where an installed alm finds its plotting script and Python module (PREFIX/bin/alm ->
+// PREFIX/share/alm, PREFIX/lib/python3/dist-packages), or, run from the build tree, the sources'.
+DataPaths data_paths() {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    const fs::path prefix = exe.parent_path().parent_path();
+    const fs::path script = prefix / ALM_DATA_INSTALL_DIR / "python" / "alm_plot.py";
+    if (fs::exists(script, ec))
+      return {"installed", (prefix / ALM_DATA_INSTALL_DIR).string(), script.string(), (prefix / ALM_PYTHON_INSTALL_DIR).string()};
+  }
+  return {"build tree", fs::path(ALM_PLOT_SCRIPT).parent_path().parent_path().string(), ALM_PLOT_SCRIPT, ALM_PYTHON_MODULE_DIR};
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   CLI::App app{"ALM: active learning in motor control"};
-  app.set_version_flag("--version", "alm " ALM_VERSION);
+  {
+    const auto d = data_paths();
+    app.set_version_flag("--version", "alm " ALM_VERSION " (" + d.kind + "; data: " + d.data_dir + ")");
+  }
   app.require_subcommand(1);
   std::vector<Command> commands;
   add_lwpr_commands(app, commands);

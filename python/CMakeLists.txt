@@ -10,6 +10,5 @@ if(ALM_BUILD_TESTS)
   set_tests_properties(python_tests PROPERTIES ENVIRONMENT "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR}" TIMEOUT 300)
 endif()
 
-# cmake --install puts the module where Debian's Python finds it (relative to the prefix)
-set(ALM_PYTHON_INSTALL_DIR "lib/python3/dist-packages" CACHE STRING "where cmake --install puts the alm module, relative to the prefix")
+# cmake --install puts the module where Debian's Python finds it (ALM_PYTHON_INSTALL_DIR, top level)
 install(TARGETS alm_python LIBRARY DESTINATION ${ALM_PYTHON_INSTALL_DIR})

@@ -74,3 +74,6 @@ add_test(NAME install_consumer
     -DCONSUMER_DIR=${CMAKE_CURRENT_SOURCE_DIR}/install_consumer
     -P ${CMAKE_CURRENT_SOURCE_DIR}/install_consumer/run.cmake)
 set_tests_properties(install_consumer PROPERTIES LABELS "slow" TIMEOUT 300)
+add_test(NAME install_relocatable COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_relocatable.sh ${PROJECT_BINARY_DIR}
+                                          ${CMAKE_CURRENT_BINARY_DIR}/install_relocatable)
+set_tests_properties(install_relocatable PROPERTIES LABELS "slow" TIMEOUT 300)
