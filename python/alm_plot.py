@@ -42,18 +42,19 @@ def read_steps(path):
         if not header or header[0] != "step":
             raise PlotError(f"{path}: not a steps.csv of this ALM (header {header[:3] if header else 'missing'})")
         rows = list(reader)
-    cols = {name: [] for name in header}
     for line, row in enumerate(rows, start=2):
         if len(row) != len(header):
             raise PlotError(f"{path}:{line}: {len(row)} columns, the header has {len(header)} (truncated file?)")
-        for name, v in zip(header, row):
-            cols[name].append(v)
+    table = np.array(rows, dtype=object).reshape(len(rows), len(header))  # columns at once, not cell by cell
     out = {}
-    for name, values in cols.items():
+    for k, name in enumerate(header):
         if name == "mode":
-            out[name] = np.array(values)
+            out[name] = table[:, k].astype(str)
         else:
-            out[name] = np.array([float(v) for v in values])
+            try:
+                out[name] = table[:, k].astype(float)
+            except ValueError as e:
+                raise PlotError(f"{path}: column {name}: {e}") from None
     needed = ["q0", "qd0", "tau0", "tau_before0", "mode", "trial", "rfs", "time"]
     missing = [n for n in needed if n not in out]
     if missing:
@@ -105,6 +106,27 @@ def save(fig, out_dir, name, written):
         fig.savefig(path, dpi=110, bbox_inches="tight")
         written.append(path)
     plt.close(fig)
+
+
+def column_quantiles(grid, qs):
+    """Per column of grid (runs x samples), the quantiles qs of its finite entries (NaN where a
+    column has none), as np.nanpercentile's linear interpolation, but vectorised: sorting puts the
+    NaNs last, and each column's k finite values are the first k."""
+    if grid.shape[1] == 0:
+        return [np.zeros(0) for _ in qs]
+    s = np.sort(grid, axis=0)
+    k = np.sum(~np.isnan(grid), axis=0)
+    out = []
+    cols = np.arange(grid.shape[1])
+    for q in qs:
+        pos = q * np.maximum(k - 1, 0)
+        i = np.floor(pos).astype(int)
+        j = np.minimum(i + 1, np.maximum(k - 1, 0))
+        with np.errstate(invalid="ignore"):
+            v = s[i, cols] + (pos - i) * (s[j, cols] - s[i, cols])
+        v[k == 0] = np.nan
+        out.append(v)
+    return out
 
 
 def running_nmse(pred, truth, window):
@@ -300,12 +322,17 @@ def plot_sweep(sweep_dir):
     out_dir = os.path.join(sweep_dir, "figures")
     os.makedirs(out_dir, exist_ok=True)
     written = []
-    metrics = ["trials", "samples_total", "samples_exploration", "n_rfs", "nmse_all", "nmse_controlled", "samples_to_threshold", "wall_seconds"]
+    metrics = ["trials", "samples_total", "samples_exploration", "samples_high_gain", "peak_torque", "n_rfs", "nmse_task", "nmse_pooled",
+               "nmse_all", "nmse_controlled", "samples_to_threshold", "wall_seconds"]
 
     def value(s, m):
         v = s.get(m)
         if isinstance(v, list):
-            return float(sum(v)) if m == "n_rfs" else (np.nan if not v or v[-1] is None else float(v[-1]))
+            if m == "n_rfs":
+                return float(sum(v))
+            if m == "peak_torque":  # the largest over the joints
+                return float(max(v)) if v and all(x is not None for x in v) else np.nan
+            return np.nan if not v or v[-1] is None else float(v[-1])
         return np.nan if v is None or isinstance(v, bool) else float(v)
 
     present = [m for m in metrics if any(np.isfinite(value(s, m)) for runs in summaries.values() for _, s in runs)]
@@ -321,6 +348,10 @@ def plot_sweep(sweep_dir):
         ax.set_title(m)
         if m.startswith("nmse"):
             ax.set_yscale("log")
+        # group names side by side overlap once there are more than a few: slanted, and smaller
+        ax.tick_params(axis="x", labelrotation=30 if len(summaries) > 3 else 0, labelsize=8 if len(summaries) > 5 else 10)
+        for t in ax.get_xticklabels():
+            t.set_horizontalalignment("right" if len(summaries) > 3 else "center")
     for j in range(len(present), rows * cols):
         axs[j // cols][j % cols].axis("off")
     fig.suptitle("per group: median and interquartile range (boxes), every run (points)")
@@ -368,15 +399,12 @@ def plot_sweep(sweep_dir):
         grid = np.full((len(curves), n), np.nan)
         for i, c in enumerate(curves):
             grid[i, : len(c)] = c
-        with np.errstate(all="ignore"), warnings.catch_warnings():
-            warnings.simplefilter("ignore", RuntimeWarning)  # sample counts where no run has data
-            med = np.nanmedian(grid, axis=0)
-            lo, hi = np.nanpercentile(grid, 25, axis=0), np.nanpercentile(grid, 75, axis=0)
         # a median is drawn only while at least half the runs still go on (runs end when they
         # reach the goal): past that it would be the median of a few
         alive = np.sum(~np.isnan(grid), axis=0)
         keep = alive >= max(1, (len(curves) + 1) // 2)
         last = int(np.nonzero(keep)[0].max()) + 1 if keep.any() else 0
+        lo, med, hi = column_quantiles(grid[:, :last], (0.25, 0.5, 0.75))
         x = np.arange(last)
         colour = GROUP_COLOURS[k % len(GROUP_COLOURS)]
         ax.plot(x, med[:last], color=colour, label=f"{g} (median of {len(curves)})")
