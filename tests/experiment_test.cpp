@@ -516,6 +516,13 @@ TEST_F(Experiment, SweepPlansTheGridAndTabulatesMediansAndQuartiles) {
   EXPECT_DOUBLE_EQ(t.rows[0].q25[static_cast<std::size_t>(m)], 1.5);
   EXPECT_DOUBLE_EQ(t.rows[1].q75[static_cast<std::size_t>(m)], 5.5);  // of 4, 5, 6
   EXPECT_NE(t.markdown().find("| reached_goal | 2/3 | 1/3 |"), std::string::npos) << t.markdown();
+  EXPECT_NE(t.markdown().find("| trials | 2 [1.5, 2.5] | 5 [4.5, 5.5] |"), std::string::npos) << t.markdown();
+  // rounded for reading: whole numbers from 100 on, three significant digits below
+  std::vector<nlohmann::json> big;
+  for (int i = 0; i < 6; ++i) big.push_back({{"samples_total", 2223.5 + 1000 * i}, {"nmse_all", 0.0057123 * (i + 1)}});
+  const std::string md = tabulate(plan, big).markdown();
+  EXPECT_NE(md.find("| samples_total | 3224 [2724, 3724] |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| nmse_all | 0.0114 [0.00857, 0.0143] |"), std::string::npos) << md;
   EXPECT_NE(config_error([&] { plan_sweep(write("bad.toml", "seeds = 2\nfoo = 1\n"), path("x")); }).find("'foo'"), std::string::npos);
   EXPECT_NE(config_error([&] { plan_sweep(write("nogroup.toml", "seeds = 2\n"), path("x")); }).find("[[group]]"), std::string::npos);
 }

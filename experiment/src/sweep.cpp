@@ -215,6 +215,18 @@ std::string fmt(double v) {
   return o.str();
 }
 
+// A number as a table shows it: whole numbers from 100 on (2224, not 2223.5 or 2.22e+03), three
+// significant digits below (0.00571, 0.583, 14.5). table.csv keeps six.
+std::string rounded(double v) {
+  if (!std::isfinite(v)) return "";
+  char buf[48];
+  if (std::abs(v) >= 100)
+    std::snprintf(buf, sizeof buf, "%.0f", v);
+  else
+    std::snprintf(buf, sizeof buf, "%.3g", v);
+  return buf;
+}
+
 }  // namespace
 
 namespace {
@@ -389,13 +401,13 @@ std::string SweepTable::markdown() const {
       if (fraction && r.n[m] > 0) {
         cell = std::to_string(static_cast<int>(std::lround(r.mean[m] * r.n[m]))) + "/" + std::to_string(r.n[m]);
       } else if (r.n[m] > 0) {
-        cell = fmt(r.median[m]) + " [" + fmt(r.q25[m]) + ", " + fmt(r.q75[m]) + "]";
+        cell = rounded(r.median[m]) + " [" + rounded(r.q25[m]) + ", " + rounded(r.q75[m]) + "]";
       }
       out.append(" ").append(cell).append(" |");
     }
     out += "\n";
   }
-  out += "\nmedian [interquartile range] over the runs of each group; reached_goal and first_trial_success count the runs.\n";
+  out += "\nmedian [interquartile range] over the runs of each group, rounded (table.csv has six digits); reached_goal and first_trial_success count the runs.\n";
   return out;
 }
 
