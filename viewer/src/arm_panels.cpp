@@ -16,7 +16,7 @@ void draw_arm(Shared& s, Scene& sc, float w, float h) {
   if (sc.mujoco) {
     // MuJoCo draws the arm itself in this panel (see view()); only a caption here
     begin_panel("Arm (MuJoCo's renderer)", 0, w, h, ImGuiWindowFlags_NoBackground);
-    ImGui::Text("the MJCF model at the last recorded state, seen along +y; the desired movement is in the joint-space panel");
+    ImGui::TextWrapped("the MJCF model at the last recorded state, seen along +y (the desired movement: top right)");
     ImGui::End();
   } else {
     begin_panel("Arm", 0, w, h);
@@ -55,11 +55,19 @@ void draw_arm(Shared& s, Scene& sc, float w, float h) {
   {
     // the first two joints' angles (one joint: its angle and velocity)
     const bool two = sc.truth->dof() >= 2;
-    Plot p("visited joint states by mode", "q1 (rad)", two ? "q2 (rad)" : "q1dot (rad/s)", Range{-M_PI, M_PI},
-           two ? Range{-M_PI, M_PI} : Range{-10, 10});
     std::vector<double> dx, dz;
     for (const auto& t : sc.movement) dx.push_back(t.q[0]), dz.push_back(two ? t.q[1] : t.qd[0]);
     const std::size_t stride = std::max<std::size_t>(1, n / 6000);
+    // the axes fit the movement and what was visited (a small movement is not lost in +-pi)
+    std::vector<double> ax = dx, az = dz;
+    for (std::size_t i = 0; i < n; i += stride) ax.push_back(s.q[i * d]), az.push_back(two ? s.q[i * d + 1] : s.qd[i * d]);
+    Range rx = Range::of(ax, 0.15), rz = Range::of(az, 0.15);
+    for (Range* r : {&rx, &rz})  // at least 0.5 rad (or rad/s) across
+      if (r->hi - r->lo < 0.5) {
+        const double c = 0.5 * (r->lo + r->hi);
+        *r = Range{c - 0.25, c + 0.25};
+      }
+    Plot p("visited joint states by mode", "q1 (rad)", two ? "q2 (rad)" : "q1dot (rad/s)", rx, rz);
     for (std::size_t i = 0; i < n; i += stride) p.point(s.q[i * d], two ? s.q[i * d + 1] : s.qd[i * d], mode_colour(s.mode[i]), 1.8f);
     p.line(dx, dz, IM_COL32(20, 20, 20, 255), 2);
     p.legend("desired movement", IM_COL32(20, 20, 20, 255));
