@@ -10,7 +10,7 @@
 namespace alm::viewer {
 
 void draw_arm(Shared& s, Scene& sc, float w, float h) {
-  const std::size_t n = s.time.size();
+  const std::size_t n = s.visible();
   const int d = s.dof;
   sim::TwoLinkArm arm(sc.arm);
   if (sc.mujoco) {

@@ -10,7 +10,7 @@
 namespace alm::viewer {
 
 void draw_particle(Shared& s, Scene& sc, float w, float h) {
-  const std::size_t n = s.time.size();
+  const std::size_t n = s.visible();
   const double theta = sc.config.number("theta");
   begin_panel("Particle on the surface", 0, w, h);
   {
@@ -47,7 +47,8 @@ void draw_particle(Shared& s, Scene& sc, float w, float h) {
                               : (panel == 0 ? "visited (x, xdot) by mode (thesis Fig. 5.1a)" : "visited (x, observed xddot) by mode");
       Plot p(title, "x (m)", panel == 0 ? "xdot (m/s)" : "xddot (m/s^2)", Range{-8, 8}, Range::of(ys), half);
       if (s.density) {
-        p.density(s.q, ys, 1);
+        p.density(std::vector<double>(s.q.begin(), s.q.begin() + static_cast<long>(n)),
+                  std::vector<double>(ys.begin(), ys.begin() + static_cast<long>(n)), 1);
         p.legend("samples per cell (log shade)", IM_COL32(60, 60, 60, 255));
         continue;
       }

@@ -11,12 +11,12 @@
 namespace alm::viewer {
 
 void draw_status(Shared& s, Scene& sc, float w, float h, double fps, double sim_rate) {
-  const std::size_t n = s.time.size();
+  const std::size_t n = s.visible();
   begin_panel("Run", 3, w, h);
   ImGui::Text("%s, strategy %s, theta %.3g, seed %lld", sc.config.text("task").c_str(), sc.config.text("strategy").c_str(), sc.config.number("theta"),
               static_cast<long long>(sc.config.integer("seed")));
   long counts[3] = {0, 0, 0};
-  for (char m : s.mode) ++counts[m == 'i' ? 0 : m == 'c' ? 1 : 2];
+  for (std::size_t i = 0; i < n; ++i) ++counts[s.mode[i] == 'i' ? 0 : s.mode[i] == 'c' ? 1 : 2];
   ImGui::Text("t = %.2f s   trial %d   samples %zu (initial %ld, controlled %ld, exploring %ld)   fields %d", n ? s.time[n - 1] : 0.0,
               n ? s.trial[n - 1] : 0, n, counts[0], counts[1], counts[2], n ? s.rfs[n - 1] : 0);
   if (sim_rate > 0) ImGui::Text("%.0f frames/s, %.0f steps/s simulated", fps, sim_rate);
@@ -32,10 +32,16 @@ void draw_status(Shared& s, Scene& sc, float w, float h, double fps, double sim_
   float speed = static_cast<float>(s.speed);
   ImGui::SetNextItemWidth(220);
   if (ImGui::SliderFloat("speed (x real time, 0 = fastest)", &speed, 0.0f, 100.0f, "%.1f", ImGuiSliderFlags_Logarithmic)) s.speed = speed;
-  if (!s.replay_of.empty()) {  // a replay has nothing to change: only what to show
+  if (!s.replay_of.empty()) {  // a replay has nothing to change: only what to show, and when
     ImGui::SameLine();
     ImGui::Checkbox("density", &s.density);
     if (ImGui::Button("Save screenshot")) s.save_screenshot = true;
+    ImGui::SameLine();
+    int at = static_cast<int>(n);
+    ImGui::SetNextItemWidth(300);
+    if (ImGui::SliderInt("shown up to sample (scrub)", &at, 0, static_cast<int>(s.time.size()))) s.shown = at;
+    ImGui::SameLine();
+    if (ImGui::Button("Follow")) s.shown = -1;
   } else {
     // theta and the strategy apply from the next trial (recorded in trials.csv)
     const auto& strategies = explore::switchable_strategies(sc.particle ? explore::TaskKind::reach : explore::TaskKind::track);

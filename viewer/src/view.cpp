@@ -108,9 +108,9 @@ void draw_panels(Shared& s, Scene& scene, int w, int h, double sim_rate) {
 // bottom-left panel.
 void draw_mujoco(Shared& s, Scene& scene, int w, int h) {
   std::lock_guard lock(s.m);
-  const std::size_t n = s.time.size();
-  std::vector<double> q =
-      n ? std::vector<double>(s.q.end() - s.dof, s.q.end()) : std::vector<double>(static_cast<std::size_t>(scene.truth->dof()), 0.0);
+  const std::size_t n = s.visible();
+  std::vector<double> q = n ? std::vector<double>(s.q.begin() + static_cast<long>((n - 1) * s.dof), s.q.begin() + static_cast<long>(n * s.dof))
+                            : std::vector<double>(static_cast<std::size_t>(scene.truth->dof()), 0.0);
   if (!n && !scene.movement.empty()) q.assign(scene.movement.front().q.data(), scene.movement.front().q.data() + scene.movement.front().q.size());
   const int title = 42;  // the panel's title bar and caption, in pixels
   scene.mujoco->render(q.data(), static_cast<int>(q.size()), 0, h / 2, w / 2, h / 2 - title);

@@ -58,6 +58,9 @@ struct Shared {
   bool density = false;  ///< explored space as a density instead of points
   std::string message;
   std::string replay_of;  ///< a replay (alm view RUN_DIR): the run directory; empty for a live run
+  long shown = -1;        ///< a replay scrubbed back: the panels show the first `shown` steps (-1: all)
+  /// How many of the recorded steps the panels show.
+  std::size_t visible() const { return shown < 0 ? time.size() : std::min(time.size(), static_cast<std::size_t>(shown)); }
 };
 
 /// Copies one step's record into the window's state; on the run's thread. Blocks while the
