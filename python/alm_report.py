@@ -14,7 +14,8 @@ import sys
 
 INTRO = {
     "particle": "The Newtonian particle from x = -6 to the goal (6, 0) over the surface of eq. 4.7 "
-    "(thesis section 5.1): the confidence-triggered setpoint clouds against the thesis's random baseline.",
+    "(thesis section 5.1): the confidence-triggered setpoint clouds against the thesis's random baseline, with the "
+    "reference library's bound, and the shifting setpoint algorithm of section 4.1.1.",
     "arm2": "The planar two-joint arm tracking one minimum-jerk movement (thesis section 5.2): PID "
     "completion where the bound is wide, against random flailing; threshold: nMSE on the movement <= 0.01.",
     "calibration": "The confidence bound's calibration: the fraction of errors within z sigma against the "
@@ -26,6 +27,82 @@ THESIS = {
     "(9 setpoints); random baseline, 4 trials, 3760 random actions, 57 local models.",
     "arm2": "Thesis: active exploration needs fewer samples than random flailing (qualitative).",
 }
+
+
+# The thesis's numbers, per sweep and metric, for the column beside ALM's (one representative run
+# each in the thesis; "—" where it reports none).
+THESIS_COLUMN = {
+    "particle": {"first_trial_success": "active: yes; random: no", "trials": "active 1, random 4", "samples_total": "active 4380",
+                 "samples_exploration": "active 900 (random: 3760 random actions)", "setpoints": "active 9", "n_rfs": "random 57"},
+    "arm2": {"samples_to_threshold": "fewer for active (no number)"},
+}
+# What each results table shows (the full table follows it).
+RESULT_METRICS = {
+    "particle": ["first_trial_success", "trials", "samples_total", "samples_exploration", "setpoints", "n_rfs", "nmse_task", "nmse_pooled",
+                 "peak_torque"],
+    "arm2": ["samples_to_threshold", "samples_total", "samples_high_gain", "peak_torque", "nmse_task", "nmse_pooled", "tracking_rmse", "n_rfs"],
+}
+
+
+def rounded(v):
+    """As the sweep's table.md: whole numbers from 100 on, three significant digits below."""
+    if v != v or v in (float("inf"), float("-inf")):
+        return "—"
+    return f"{v:.0f}" if abs(v) >= 100 else f"{v:.3g}"
+
+
+def read_table_csv(path):
+    import csv
+    rows = {}
+    with open(path) as f:
+        for r in csv.DictReader(f):
+            def num(k):
+                try:
+                    return float(r[k])
+                except (TypeError, ValueError):
+                    return float("nan")
+            rows.setdefault(r["group"], {})[r["metric"]] = {"n": int(r["n"] or 0), "median": num("median"), "q25": num("q25"), "q75": num("q75"),
+                                                            "mean": num("mean"), "runs": int(r["runs"])}
+    return rows
+
+
+def results_table(sweep, table):
+    """The sweep's main metrics, ALM's groups beside the thesis, and one sentence that says what
+    the numbers say (computed from them, not written by hand)."""
+    groups = list(table)
+    metrics = [m for m in RESULT_METRICS.get(sweep, []) if any(table[g].get(m, {}).get("n", 0) for g in groups)]
+    thesis = THESIS_COLUMN.get(sweep, {})
+    header = ["metric"] + groups + (["thesis"] if thesis else [])
+    lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    for m in metrics:
+        cells = [m]
+        for g in groups:
+            c = table[g].get(m)
+            if not c or c["n"] == 0:
+                cells.append("—")
+            elif m in ("first_trial_success", "reached_goal"):
+                cells.append(f"{round(c['mean'] * c['n'])}/{c['n']}")
+            else:
+                cells.append(f"{rounded(c['median'])} [{rounded(c['q25'])}, {rounded(c['q75'])}]" + (f" (n = {c['n']})" if c["n"] < c["runs"] else ""))
+        if thesis:
+            cells.append(thesis.get(m, "—"))
+        lines.append("| " + " | ".join(cells) + " |")
+    # the conclusion: who needs the fewest samples to what the task asks, among those that get there most often
+    key = "samples_to_threshold" if sweep.startswith("arm") else "samples_total"
+    reached = {g: table[g].get("first_trial_success" if not sweep.startswith("arm") else "samples_to_threshold", {}) for g in groups}
+    count = {g: (round(r["mean"] * r["n"]) if not sweep.startswith("arm") else r.get("n", 0)) if r else 0 for g, r in reached.items()}
+    best = max(count.values()) if count else 0
+    contenders = [g for g in groups if count[g] == best and table[g].get(key, {}).get("n", 0)]
+    sentence = ""
+    if contenders:
+        fewest = min(table[g][key]["median"] for g in contenders)
+        wins = [g for g in contenders if table[g][key]["median"] == fewest]
+        runs = table[wins[0]].get(key, {}).get("runs", 0)
+        what = "reach the goal in one trial" if not sweep.startswith("arm") else "reach the threshold"
+        others = ", ".join(f"{g} {count[g]}/{table[g].get(key, {}).get('runs', runs)}" for g in groups if g not in wins)
+        who = wins[0] + " does best" if len(wins) == 1 else " and ".join(wins) + " do equally well"
+        sentence = (f"{who}: {count[wins[0]]}/{runs} runs {what}, in {rounded(fewest)} samples (median)" + (f"; {others}" if others else "") + ".")
+    return "\n".join(lines), sentence
 
 
 def md_table_to_html(md):
@@ -69,10 +146,21 @@ def main(argv):
                     dest = f"{sweep}-{rel}-{name}"
                     shutil.copyfile(os.path.join(root, name), os.path.join(out, dest))
                     figs.append((dest, f"{rel}: {name[:-4].replace('_', ' ')}"))
-        md += [f"## {sweep}", "", INTRO.get(sweep, ""), "", table, "", THESIS.get(sweep, ""), ""]
+        summary_table, sentence = ("", "")
+        if sweep in RESULT_METRICS and os.path.exists(os.path.join(sd, "table.csv")):
+            summary_table, sentence = results_table(sweep, read_table_csv(os.path.join(sd, "table.csv")))
+        md += [f"## {sweep}", "", INTRO.get(sweep, ""), ""]
+        if summary_table:
+            md += [summary_table, "", f"**{sentence}**" if sentence else "", "", "Every metric:", ""]
+        md += [table, "", THESIS.get(sweep, ""), ""]
         md += [f"![{c}]({f})" for f, c in figs] + [""]
-        body += [f"<h2>{html.escape(sweep)}</h2>", f"<p>{html.escape(INTRO.get(sweep, ''))}</p>", md_table_to_html(table),
-                 f"<p>{html.escape(THESIS.get(sweep, ''))}</p>"]
+        body += [f"<h2>{html.escape(sweep)}</h2>", f"<p>{html.escape(INTRO.get(sweep, ''))}</p>"]
+        if summary_table:
+            body += [md_table_to_html(summary_table), f"<p><b>{html.escape(sentence)}</b></p>",
+                     f"<details><summary>every metric</summary>{md_table_to_html(table)}</details>"]
+        else:
+            body += [md_table_to_html(table)]
+        body += [f"<p>{html.escape(THESIS.get(sweep, ''))}</p>"]
         body += [f'<figure><img src="{html.escape(f)}" width="560"><figcaption>{html.escape(c)}</figcaption></figure>' for f, c in figs]
     with open(os.path.join(out, "README.md"), "w") as f:
         f.write("\n".join(md) + "\n")

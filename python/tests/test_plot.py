@@ -83,3 +83,30 @@ class ExampleTest(unittest.TestCase):
 
 if __name__ == "__main__":
     unittest.main()
+
+
+class ReportTest(unittest.TestCase):
+    """Issue 12, item 9: the report reads like a results section: rounded numbers, the thesis in a
+    column beside ALM's groups, and a sentence computed from the numbers."""
+
+    def test_results_table_rounds_adds_the_thesis_and_says_who_did_best(self):
+        import alm_report
+
+        def cell(median, q25, q75, n=10, mean=None):
+            return {"n": n, "median": median, "q25": q25, "q75": q75, "mean": median if mean is None else mean, "runs": 10}
+
+        table = {
+            "active": {"first_trial_success": cell(1, 1, 1, mean=0.9), "samples_total": cell(2223.5, 1834.75, 3862.25),
+                       "nmse_task": cell(0.0057123, 0.0037, 0.0082)},
+            "random": {"first_trial_success": cell(0, 0, 1, mean=0.1), "samples_total": cell(4948.5, 3085.5, 6413.75),
+                       "nmse_task": cell(0.55, 0.4, 0.68, n=7)},
+        }
+        md, sentence = alm_report.results_table("particle", table)
+        self.assertIn("| samples_total | 2224 [1835, 3862] | 4948 [3086, 6414] | active 4380 |", md)
+        self.assertIn("| first_trial_success | 9/10 | 1/10 |", md)
+        self.assertIn("0.00571 [0.0037, 0.0082]", md)
+        self.assertIn("(n = 7)", md)  # fewer runs than the group has: said
+        self.assertEqual(sentence, "active does best: 9/10 runs reach the goal in one trial, in 2224 samples (median); random 1/10.")
+        table["random"]["first_trial_success"] = cell(1, 1, 1, mean=0.9)
+        table["random"]["samples_total"] = cell(2223.5, 2000, 2500)
+        self.assertTrue(alm_report.results_table("particle", table)[1].startswith("active and random do equally well"))
