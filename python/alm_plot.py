@@ -302,6 +302,91 @@ def plot_run(run_dir):
     return written
 
 
+def flat_config(path):
+    """A run's resolved config.toml as {dotted key: value}."""
+    import tomllib
+    with open(path, "rb") as f:
+        doc = tomllib.load(f)
+    out = {}
+    for k, v in doc.items():
+        if isinstance(v, dict):
+            out.update({f"{k}.{kk}": vv for kk, vv in v.items()})
+        else:
+            out[k] = v
+    return out
+
+
+def grid_keys(configs):
+    """The numeric keys a sweep's grid varies: {group: config} -> [key, ...], those with at least
+    three values across the groups (seed excluded)."""
+    keys = []
+    for k in sorted(set().union(*[set(c) for c in configs.values()])) if configs else []:
+        if k == "seed":
+            continue
+        vals = [c.get(k) for c in configs.values()]
+        if all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in vals) and len(set(vals)) >= 3:
+            keys.append(k)
+    return keys
+
+
+def plot_grid(sweep_dir, summaries, value, out_dir, written):
+    """A grid sweep (a numeric key with three or more values): each metric against that key, one
+    line per combination of the other keys, median and interquartile range over the seeds."""
+    base_value = value
+
+    def value(s, m):  # noqa: F811 - the fraction of first-trial successes, besides the summary's numbers
+        if m == "first_trial_success":
+            return float(bool(s.get("reached_goal")) and s.get("trials") == 1) if "reached_goal" in s else np.nan
+        return base_value(s, m)
+
+    configs = {}
+    for g, runs in summaries.items():
+        p = os.path.join(sweep_dir, g, runs[0][0], "config.toml")
+        if os.path.exists(p):
+            configs[g] = flat_config(p)
+    keys = grid_keys(configs)
+    if not keys:
+        return
+    key = keys[0]
+    varying = [k for k in sorted(set().union(*[set(c) for c in configs.values()])) if k not in (key, "seed")
+               and len({repr(c.get(k)) for c in configs.values()}) > 1]
+    lines = {}
+    for g, c in configs.items():
+        lines.setdefault(tuple(repr(c.get(k)) for k in varying), []).append((c[key], g))
+    metrics = [m for m in ("first_trial_success", "samples_total", "samples_to_threshold", "samples_exploration", "samples_high_gain", "nmse_task")
+               if any(np.isfinite(value(s, m)) for runs in summaries.values() for _, s in runs)]
+    cols = min(3, len(metrics))
+    rows = math.ceil(len(metrics) / cols)
+    fig, axs = plt.subplots(rows, cols, figsize=(4.4 * cols, 3.4 * rows), squeeze=False)
+    for j in range(len(metrics), rows * cols):
+        axs[j // cols][j % cols].axis("off")
+    for i, m in enumerate(metrics):
+        ax = axs[i // cols][i % cols]
+        for k, (label, pts) in enumerate(sorted(lines.items())):
+            pts.sort()
+            xs, med, lo, hi = [], [], [], []
+            for x, g in pts:
+                v = [value(s, m) for _, s in summaries[g] if np.isfinite(value(s, m))]
+                if not v:
+                    continue
+                xs.append(x)
+                med.append(np.median(v))
+                lo.append(np.percentile(v, 25))
+                hi.append(np.percentile(v, 75))
+            if xs:
+                name = ", ".join(f"{kk}={vv}" for kk, vv in zip(varying, label)) or "all"
+                colour = GROUP_COLOURS[k % len(GROUP_COLOURS)]
+                ax.errorbar(xs, med, yerr=[np.subtract(med, lo), np.subtract(hi, med)], fmt="o-", color=colour, capsize=3, label=name)
+        ax.set_xlabel(key)
+        ax.set_title(m if m != "first_trial_success" else "first_trial_success (fraction)")
+        if m.startswith("nmse"):
+            ax.set_yscale("log")
+    axs[0][0].legend(fontsize="small")
+    fig.suptitle(f"the grid over {key}: median and interquartile range over the seeds")
+    fig.tight_layout()
+    save(fig, out_dir, "metrics_vs_" + key.replace(".", "_"), written)
+
+
 def plot_sweep(sweep_dir):
     table = os.path.join(sweep_dir, "table.csv")
     if not os.path.exists(table):
@@ -357,6 +442,7 @@ def plot_sweep(sweep_dir):
     fig.suptitle("per group: median and interquartile range (boxes), every run (points)")
     fig.tight_layout()
     save(fig, out_dir, "metrics", written)
+    plot_grid(sweep_dir, summaries, value, out_dir, written)
 
     # calibration on the trusted steps, pooled over the runs of each group that decides by the
     # bound (the random baselines never consult it)

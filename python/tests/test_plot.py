@@ -110,3 +110,16 @@ class ReportTest(unittest.TestCase):
         table["random"]["first_trial_success"] = cell(1, 1, 1, mean=0.9)
         table["random"]["samples_total"] = cell(2223.5, 2000, 2500)
         self.assertTrue(alm_report.results_table("particle", table)[1].startswith("active and random do equally well"))
+
+
+class GridTest(unittest.TestCase):
+    def test_the_keys_a_grid_varies_are_found_in_the_resolved_configurations(self):
+        configs = {
+            "a-theta_1": {"seed": 1, "theta": 1.0, "confidence": "sigma", "explore.cloud_size": 100},
+            "a-theta_2": {"seed": 1, "theta": 2.0, "confidence": "sigma", "explore.cloud_size": 100},
+            "a-theta_4": {"seed": 1, "theta": 4.0, "confidence": "sigma", "explore.cloud_size": 50},
+            "b-theta_4": {"seed": 2, "theta": 4.0, "confidence": "interval", "explore.cloud_size": 50},
+        }
+        # theta has three values; cloud_size two (a comparison, not a grid); seed and text keys never
+        self.assertEqual(alm_plot.grid_keys(configs), ["theta"])
+        self.assertEqual(alm_plot.grid_keys({}), [])
