@@ -1,6 +1,6 @@
 #include "session.hpp"
 
-#include "csv_row.hpp"
+#include <alm/io/csv_row.hpp>
 #include "nmse.hpp"
 
 #include <alm/sim/mujoco_plant.hpp>
@@ -331,7 +331,7 @@ Session::Visited Session::score_visited() {
   std::vector<std::string_view> cells;
   Eigen::VectorXd q(n), qd(n), qdd(n), x(3 * n);
   while (std::getline(in, line)) {
-    split_row(line, cells);
+    io::split_row(line, cells);
     if (cells.size() <= mode_col) throw std::runtime_error(log_.path() + ": a row with " + std::to_string(cells.size()) + " columns");
     auto number = [&](std::size_t c) {
       double v = 0;

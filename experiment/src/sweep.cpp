@@ -3,7 +3,7 @@
 #include "alm/experiment/config.hpp"
 #include "alm/experiment/run.hpp"
 
-#include "csv_row.hpp"
+#include <alm/io/csv_row.hpp>
 #include "nmse.hpp"
 #include "toml_text.hpp"
 
@@ -265,7 +265,7 @@ std::vector<Eigen::VectorXd> visited_states(const std::string& steps, std::size_
     if (line.empty()) continue;
     const std::size_t row = r++;
     if (row % stride != 0) continue;
-    split_row(line, cells);
+    io::split_row(line, cells);
     if (cells.size() < header.size()) throw std::runtime_error(steps + ": row " + std::to_string(row + 2) + " is short");
     Eigen::VectorXd x(3 * static_cast<Eigen::Index>(n));
     for (std::size_t i = 0; i < n; ++i) {

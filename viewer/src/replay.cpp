@@ -1,5 +1,6 @@
 #include "replay.hpp"
 
+#include <alm/io/csv_row.hpp>
 #include <alm/learn/learner.hpp>
 
 #include <cstdlib>
@@ -13,18 +14,6 @@ namespace alm::viewer {
 namespace fs = std::filesystem;
 
 namespace {
-
-std::vector<std::string_view> split(std::string_view row) {
-  std::vector<std::string_view> cells;
-  std::size_t start = 0;
-  for (std::size_t k = 0; k <= row.size(); ++k) {
-    if (k == row.size() || row[k] == ',') {
-      cells.emplace_back(row.data() + start, k - start);
-      start = k + 1;
-    }
-  }
-  return cells;
-}
 
 double number(std::string_view cell, const std::string& where) {
   const std::string text(cell);
@@ -49,7 +38,9 @@ void replay(RunThread& r, const learn::Learner& model, double after, bool want_s
   if (!in) throw std::runtime_error(path + ": cannot open");
   std::string line;
   if (!std::getline(in, line)) throw std::runtime_error(path + ": empty");
-  const auto header = split(line);
+  std::vector<std::string_view> header_cells, c;
+  io::split_row(line, header_cells);
+  const std::vector<std::string> header(header_cells.begin(), header_cells.end());
   // step, trial, time, then nine groups of dof columns, then trusted, mode, setpoint, rfs
   if (header.size() < 16 || (header.size() - 7) % 9 != 0 || header[0] != "step") throw std::runtime_error(path + ":1: not a run's steps.csv header");
   const int n = static_cast<int>((header.size() - 7) / 9);
@@ -62,7 +53,7 @@ void replay(RunThread& r, const learn::Learner& model, double after, bool want_s
   while (std::getline(in, line)) {
     ++line_no;
     if (r.s.stop.load()) return;
-    const auto c = split(line);
+    io::split_row(line, c);
     const std::string where = path + ":" + std::to_string(line_no);
     if (c.size() != header.size())
       throw std::runtime_error(where + ": " + std::to_string(c.size()) + " cells, the header has " + std::to_string(header.size()));
@@ -102,18 +93,9 @@ std::unique_ptr<RunThread> launch_replay(const std::string& run_dir, const exper
   r->start = Clock::now();
   auto model = std::shared_ptr<learn::Learner>(final_model(run_dir));  // before the thread: a missing model is the caller's error
   RunThread* self = r.get();
-  r->thread = std::thread([self, model, after, want_shot] {
-    try {
-      replay(*self, *model, after, want_shot);
-      std::lock_guard lock(self->s.m);
-      self->s.complete = true;
-    } catch (const std::exception& e) {
-      std::lock_guard lock(self->s.m);
-      self->s.error = e.what();
-    }
-    std::lock_guard lock(self->s.m);
-    self->s.finished = true;
-    self->s.cv.notify_all();
+  start_thread(*r, [self, model, after, want_shot] {
+    replay(*self, *model, after, want_shot);
+    return true;
   });
   return r;
 }

@@ -1,11 +1,10 @@
-// One row of a run's CSV records (steps.csv) split into its cells, without copying. Private to
-// the experiment module.
+// One row of a run's CSV records (steps.csv) split into its cells, without copying.
 #pragma once
 
 #include <string_view>
 #include <vector>
 
-namespace alm::experiment {
+namespace alm::io {
 
 /// cells: the row's comma-separated cells, views into `row` (cleared first).
 inline void split_row(std::string_view row, std::vector<std::string_view>& cells) {
@@ -19,4 +18,4 @@ inline void split_row(std::string_view row, std::vector<std::string_view>& cells
   }
 }
 
-}  // namespace alm::experiment
+}  // namespace alm::io
