@@ -366,6 +366,14 @@ TEST_F(Cli, RunsAndSweepsNeverOverwriteEarlierResults) {
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(alm::io::read_file(file("s/table.md")).find("active (2/2 runs)"), std::string::npos);
 
+  // a sweep in which no run finished writes no table (the runs fail at their start: the particle
+  // takes no pid_completion)
+  r = run("sweep " + file("s.toml") + " --set strategy=pid_completion --out " + file("failing"));
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_NE(r.err.find("no run finished; no table written"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(file("failing/table.md")));
+  EXPECT_FALSE(fs::exists(file("failing/table.csv")));
+
   r = run("--version");
   EXPECT_EQ(r.code, 0);
   EXPECT_EQ(r.out.rfind("alm ", 0), 0u) << r.out;

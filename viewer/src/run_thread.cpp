@@ -31,11 +31,17 @@ std::unique_ptr<RunThread> launch_run(experiment::Config config, std::string out
     self->s.pending.clear();
     return p;
   };
-  r->thread = std::thread([self] {
+  start_thread(*r, [self] { return experiment::run(self->config, self->options).complete; });
+  return r;
+}
+
+void start_thread(RunThread& r, std::function<bool()> work) {
+  RunThread* self = &r;
+  r.thread = std::thread([self, work = std::move(work)] {
     try {
-      const auto result = experiment::run(self->config, self->options);
+      const bool complete = work();
       std::lock_guard lock(self->s.m);
-      self->s.complete = result.complete;
+      self->s.complete = complete;
     } catch (const std::exception& e) {
       std::lock_guard lock(self->s.m);
       self->s.error = e.what();
@@ -44,7 +50,6 @@ std::unique_ptr<RunThread> launch_run(experiment::Config config, std::string out
     self->s.finished = true;
     self->s.cv.notify_all();
   });
-  return r;
 }
 
 void finish_run(RunThread& r, bool interrupt) {

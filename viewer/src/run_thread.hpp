@@ -8,6 +8,7 @@
 #include <alm/experiment/config.hpp>
 #include <alm/experiment/run.hpp>
 
+#include <functional>
 #include <memory>
 #include <string>
 #include <thread>
@@ -27,6 +28,10 @@ struct RunThread {
 /// for the window's screenshot when want_shot.
 std::unique_ptr<RunThread> launch_run(experiment::Config config, std::string out_dir, double speed, bool density, double after, bool want_shot,
                                       bool replace = false);
+
+/// Runs work() on r's thread: what it returns (whether it completed) or throws, and that it
+/// finished, go into r.s for the window.
+void start_thread(RunThread& r, std::function<bool()> work);
 
 /// Lets the run finish as fast as it can (interrupt: tells it to stop instead) and joins it.
 void finish_run(RunThread& r, bool interrupt);
