@@ -22,6 +22,7 @@ add_library(alm_warnings INTERFACE)
 target_compile_options(alm_warnings INTERFACE -Wall -Wextra -Wpedantic -ffp-contract=off)
 
 include(GNUInstallDirs)
+include(cmake/AlmExport.cmake)
 # where cmake --install puts the Python module and the shared data (models, configurations, sweeps,
 # the plotting scripts), relative to the prefix: an installed alm finds them beside itself
 set(ALM_PYTHON_INSTALL_DIR "lib/python3/dist-packages" CACHE STRING "where cmake --install puts the alm module, relative to the prefix")
@@ -36,6 +37,17 @@ add_subdirectory(learn)
 add_subdirectory(explore)
 add_subdirectory(experiment)
 add_subdirectory(viewer)
+
+# find_package(alm): every library above as alm::<name> (alm::lwpr needs only Eigen and pugixml;
+# the components above it find their own dependencies, see cmake/almConfig.cmake.in)
+include(CMakePackageConfigHelpers)
+install(EXPORT almTargets NAMESPACE alm:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/alm)
+configure_package_config_file(cmake/almConfig.cmake.in ${PROJECT_BINARY_DIR}/almConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/alm)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/almConfigVersion.cmake
+  VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/almConfig.cmake ${PROJECT_BINARY_DIR}/almConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/alm)
 
 if(ALM_BUILD_APP)
   add_subdirectory(app)

@@ -18,6 +18,7 @@
 #include <functional>
 #include <memory>
 #include <filesystem>
+#include <limits>
 #include <stdexcept>
 #include <vector>
 
@@ -114,6 +115,7 @@ void add_picture_commands(CLI::App& app, std::vector<Command>& out) {
     std::string config, out, shot;
     std::vector<std::string> sets;
     double speed = 1.0, after = 0.0, close = 0.0;
+    long scrub = -1;
     bool density = false, force = false;
   };
   auto v = std::make_shared<View>();
@@ -127,6 +129,9 @@ void add_picture_commands(CLI::App& app, std::vector<Command>& out) {
   view_cmd->add_option("--after", v->after, "simulated time of the screenshot, s")->capture_default_str();
   view_cmd->add_option("--close-after", v->close, "close the window after this many seconds (for tests and demos)");
   view_cmd->add_flag("--density", v->density, "show the explored space as a density (thesis Figs. 5.1a, 5.5)");
+  view_cmd
+      ->add_option("--scrub", v->scrub, "replay: show the first N samples, as the scrub slider does (with --screenshot: once every record is read)")
+      ->check(CLI::NonNegativeNumber);
   out.push_back({view_cmd, [v] {
                    auto options = [&](alm::experiment::Config config, std::string out_dir) {
                      alm::viewer::ViewOptions vo;
@@ -142,10 +147,14 @@ void add_picture_commands(CLI::App& app, std::vector<Command>& out) {
                    if (alm::viewer::is_replayable(v->config)) {  // a run directory: shown again from its records
                      if (!v->sets.empty() || !v->out.empty() || v->force)
                        throw std::runtime_error("alm view RUN_DIR replays a run: --set, --out and --force do not apply");
+                     if (v->scrub >= 0 && v->after > 0) throw std::runtime_error("--scrub and --after: give one (--scrub reads every record first)");
                      auto vo = options(alm::experiment::Config::load((std::filesystem::path(v->config) / "config.toml").string()), "");
                      vo.replay = v->config;
+                     vo.scrub = v->scrub;
+                     if (v->scrub >= 0) vo.after = std::numeric_limits<double>::infinity();
                      return alm::viewer::view(vo);
                    }
+                   if (v->scrub >= 0) throw std::runtime_error("--scrub: only a replay (alm view RUN_DIR) can be scrubbed");
                    auto vo = options(alm::experiment::Config::load(v->config, v->sets), v->out);
                    if (vo.out_dir.empty()) {
                      const std::string base =

@@ -2,5 +2,5 @@
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 add_library(alm_control src/bang_bang.cpp src/min_jerk.cpp src/pid.cpp src/computed_torque.cpp)
 add_library(alm::control ALIAS alm_control)
-target_include_directories(alm_control PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(alm_control PUBLIC Eigen3::Eigen PRIVATE alm_warnings)
+alm_export(alm_control control)
+target_link_libraries(alm_control PUBLIC Eigen3::Eigen PRIVATE $<BUILD_INTERFACE:alm_warnings>)

@@ -3,7 +3,7 @@ find_package(tomlplusplus REQUIRED)
 find_package(nlohmann_json REQUIRED)
 add_library(alm_experiment src/config.cpp src/params.cpp src/session.cpp src/particle_task.cpp src/arm_task.cpp src/run.cpp src/sweep.cpp src/toml_text.cpp src/step_log.cpp src/local_pool.cpp)
 add_library(alm::experiment ALIAS alm_experiment)
-target_include_directories(alm_experiment PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+alm_export(alm_experiment experiment)
 target_link_libraries(alm_experiment
   PUBLIC alm::learn alm::explore alm::sim alm::control nlohmann_json::nlohmann_json
-  PRIVATE tomlplusplus::tomlplusplus alm_io alm_warnings)
+  PRIVATE tomlplusplus::tomlplusplus $<BUILD_INTERFACE:alm_io> $<BUILD_INTERFACE:alm_warnings>)

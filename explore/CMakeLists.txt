@@ -9,5 +9,5 @@ add_library(alm_explore
   src/random_baseline.cpp
   src/none.cpp)
 add_library(alm::explore ALIAS alm_explore)
-target_include_directories(alm_explore PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(alm_explore PUBLIC Eigen3::Eigen PRIVATE alm::control alm_warnings)
+alm_export(alm_explore explore)
+target_link_libraries(alm_explore PUBLIC Eigen3::Eigen PRIVATE alm::control $<BUILD_INTERFACE:alm_warnings>)

@@ -25,8 +25,46 @@ INTRO = {
 THESIS = {
     "particle": "Thesis (one representative run): active, one trial, 4380 samples of which 900 exploratory "
     "(9 setpoints); random baseline, 4 trials, 3760 random actions, 57 local models.",
-    "arm2": "Thesis: active exploration needs fewer samples than random flailing (qualitative).",
+    "arm2": "Thesis: the text we work from ends before the arm's results (section 5.2); its abstract says the "
+    "algorithm \"is shown to be superior to simpler exploration schemes such as random flailing of the robot arm\", "
+    "without a number to set beside ALM's.",
 }
+# What a metric means where its name alone could mislead, under the results table.
+NOTES = {
+    "particle": ["setpoints: the data clouds a run collected; for random, the thesis's retraining clouds of 100 random "
+                 "points where a trial stuck or overshot (section 5.1), not setpoints of the confidence rule; "
+                 "for shifting-setpoint, the stages of its plan where it explored.",
+                 "samples_exploration: samples not taken by the task's controller (clouds and, for random, the action "
+                 "after every third controlled one).",
+                 "nmse_task: on the desired states of the movement to the goal; nmse_pooled: on the states every group "
+                 "visited, pooled (the same states for all)."],
+    "arm2": ["samples_high_gain: samples under high-gain PID (completion from a setpoint for active; every sample of "
+             "random flailing, which needs a stiff controller to stay in the workspace).",
+             "setpoints (full table): where a trial switched to PID completion; random has none.",
+             "nmse_task: on the desired states of the movement; nmse_pooled: on the states every group visited, pooled."],
+}
+# What each figure shows, by the name alm plot gives it.
+CAPTIONS = {
+    "calibration": "fraction of the errors within z sigma of the bound against a Gaussian's (the diagonal): above it the "
+                   "bound is too wide, below it too narrow",
+    "learning_curves": "nMSE on the task against samples, median and interquartile range over the runs (a median ends "
+                       "where fewer than half the runs go on)",
+    "metrics": "the main metrics of every run, a box per group",
+    "confidence_band": "the learned model with its bound along the path (thesis Fig. 5.3a)",
+    "explored_density": "where the samples were taken in position-velocity space (thesis Fig. 5.1a)",
+    "learned_vs_true": "the learned inverse dynamics at zero acceleration beside the true one (thesis Fig. 5.2)",
+    "nmse_over_time": "nMSE of the model's prediction of each sample before learning it (thesis Fig. 5.3b)",
+    "position_and_models": "position and number of local models over time (thesis Fig. 5.1b)",
+    "joint_trajectories": "desired and actual joint angles along the movement, per trial",
+    "torques_with_confidence": "torque predicted with its bound against the torque applied, last trial",
+    "tracking_per_trial": "tracking error and model error per trial",
+}
+
+
+def caption(name):
+    if name.startswith("metrics_vs_"):
+        return f"the main metrics against {name[len('metrics_vs_'):]}, median and interquartile range over the seeds"
+    return CAPTIONS.get(name, name.replace("_", " "))
 
 
 # The thesis's numbers, per sweep and metric, for the column beside ALM's (one representative run
@@ -34,7 +72,7 @@ THESIS = {
 THESIS_COLUMN = {
     "particle": {"first_trial_success": "active: yes; random: no", "trials": "active 1, random 4", "samples_total": "active 4380",
                  "samples_exploration": "active 900 (random: 3760 random actions)", "setpoints": "active 9", "n_rfs": "random 57"},
-    "arm2": {"samples_to_threshold": "fewer for active (no number)"},
+    "arm2": {"samples_to_threshold": "active superior to random flailing (abstract; no number)"},
 }
 # What each results table shows (the full table follows it).
 RESULT_METRICS = {
@@ -105,6 +143,25 @@ def results_table(sweep, table):
     return "\n".join(lines), sentence
 
 
+def calibration_sentence(md):
+    """Which bound's 1-sigma coverage is nearer the Gaussian's 0.683, setting by setting, from the
+    calibration table (columns: where, bound, pairs, within 1 sigma, ...)."""
+    rows = [[c.strip() for c in r.strip().strip("|").split("|")] for r in md.splitlines() if r.startswith("|")][2:]
+    by_where = {}
+    for r in rows:
+        try:
+            by_where.setdefault(r[0], {})[r[1]] = float(r[3])
+        except (IndexError, ValueError):
+            continue
+    pairs = {w: b for w, b in by_where.items() if "reference" in b and "calibrated" in b}
+    if not pairs:
+        return ""
+    nearer = [w for w, b in pairs.items() if abs(b["calibrated"] - 0.683) < abs(b["reference"] - 0.683)]
+    worst = max(pairs, key=lambda w: abs(pairs[w]["calibrated"] - 0.683))
+    return (f"The calibrated bound's 1-sigma coverage is nearer the Gaussian's 0.683 than the reference's in {len(nearer)} of "
+            f"{len(pairs)} settings; furthest off: {worst}, {pairs[worst]['calibrated']:.3f}.")
+
+
 def md_table_to_html(md):
     rows = [r for r in md.splitlines() if r.startswith("|")]
     out = ["<table>"]
@@ -128,6 +185,7 @@ def main(argv):
              "median [interquartile range]; the bound's calibration over 50 seeds.")
     md = ["# ALM report", "", intro, ""]
     body = ["<h1>ALM report</h1>", f"<p>{html.escape(intro)}</p>"]
+    figure = 0
     for sweep in sweeps:
         sd = os.path.join(results, sweep)
         table_path = os.path.join(sd, "table.md")
@@ -136,7 +194,8 @@ def main(argv):
             return 1
         with open(table_path) as f:
             table = f.read()
-        figs = []
+        # the sweep's own figures, then the seed-1 runs' figures side by side by kind
+        sweep_figs, run_figs = [], {}
         for root in [sd, os.path.join(sd, "figures")] + [os.path.join(sd, g, "seed1", "figures") for g in sorted(os.listdir(sd))]:
             if not os.path.isdir(root):
                 continue
@@ -145,23 +204,43 @@ def main(argv):
                     rel = os.path.relpath(root, sd).replace(os.sep, "_").replace("_figures", "").replace("figures", "sweep").replace(".", "all")
                     dest = f"{sweep}-{rel}-{name}"
                     shutil.copyfile(os.path.join(root, name), os.path.join(out, dest))
-                    figs.append((dest, f"{rel}: {name[:-4].replace('_', ' ')}"))
+                    if rel.endswith("_seed1"):
+                        run_figs.setdefault(name[:-4], []).append((dest, rel[:-len("_seed1")]))
+                    else:
+                        sweep_figs.append((dest, name[:-4]))
         summary_table, sentence = ("", "")
         if sweep in RESULT_METRICS and os.path.exists(os.path.join(sd, "table.csv")):
             summary_table, sentence = results_table(sweep, read_table_csv(os.path.join(sd, "table.csv")))
+        notes = NOTES.get(sweep, [])
         md += [f"## {sweep}", "", INTRO.get(sweep, ""), ""]
-        if summary_table:
-            md += [summary_table, "", f"**{sentence}**" if sentence else "", "", "Every metric:", ""]
-        md += [table, "", THESIS.get(sweep, ""), ""]
-        md += [f"![{c}]({f})" for f, c in figs] + [""]
         body += [f"<h2>{html.escape(sweep)}</h2>", f"<p>{html.escape(INTRO.get(sweep, ''))}</p>"]
         if summary_table:
-            body += [md_table_to_html(summary_table), f"<p><b>{html.escape(sentence)}</b></p>",
-                     f"<details><summary>every metric</summary>{md_table_to_html(table)}</details>"]
+            md += [summary_table, "", f"**{sentence}**" if sentence else ""]
+            body += [md_table_to_html(summary_table), f"<p><b>{html.escape(sentence)}</b></p>"]
         else:
-            body += [md_table_to_html(table)]
-        body += [f"<p>{html.escape(THESIS.get(sweep, ''))}</p>"]
-        body += [f'<figure><img src="{html.escape(f)}" width="560"><figcaption>{html.escape(c)}</figcaption></figure>' for f, c in figs]
+            sentence = calibration_sentence(table) if sweep == "calibration" else ""
+            md += [table, "", f"**{sentence}**" if sentence else ""]
+            body += [md_table_to_html(table), f"<p><b>{html.escape(sentence)}</b></p>" if sentence else ""]
+        md += [""] + [f"- {n}" for n in notes] + ["", THESIS.get(sweep, ""), ""]
+        body += ["<ul>" + "".join(f"<li>{html.escape(n)}</li>" for n in notes) + "</ul>" if notes else "",
+                 f"<p>{html.escape(THESIS.get(sweep, ''))}</p>"]
+        for dest, name in sweep_figs:
+            figure += 1
+            text = f"Figure {figure}: {caption(name)} ({'all runs' if sweep != 'calibration' else 'streams and runs'})."
+            md += [f"![{name}]({dest})", "", f"*{text}*", ""]
+            body += [f'<figure><img src="{html.escape(dest)}" width="560"><figcaption>{html.escape(text)}</figcaption></figure>']
+        if run_figs:
+            md += ["### Seed 1 of each group", ""]
+            body += ["<h3>Seed 1 of each group</h3>"]
+        for name, figs in run_figs.items():
+            figure += 1
+            text = f"Figure {figure}: {caption(name)}; seed 1 of " + ", ".join(g for _, g in figs) + " (left to right)."
+            md += [" ".join(f"![{g}]({dest})" for dest, g in figs), "", f"*{text}*", ""]
+            body += ["<figure>" + "".join(f'<img src="{html.escape(dest)}" width="{max(280, 1120 // len(figs))}">' for dest, _ in figs)
+                     + f"<figcaption>{html.escape(text)}</figcaption></figure>"]
+        if summary_table:
+            md += ["### Every metric", "", table, ""]
+            body += [f"<details><summary>every metric</summary>{md_table_to_html(table)}</details>"]
     with open(os.path.join(out, "README.md"), "w") as f:
         f.write("\n".join(md) + "\n")
     page = ("<!doctype html><html><head><meta charset='utf-8'><title>ALM report</title><style>"

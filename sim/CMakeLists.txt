@@ -14,7 +14,7 @@ add_library(alm_sim
   src/mujoco_plant.cpp
   src/ode_arm.cpp)
 add_library(alm::sim ALIAS alm_sim)
-target_include_directories(alm_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(alm_sim PUBLIC Eigen3::Eigen PRIVATE mujoco::mujoco muparser::muparser PkgConfig::ODE alm_warnings)
+alm_export(alm_sim sim)
+target_link_libraries(alm_sim PUBLIC Eigen3::Eigen PRIVATE mujoco::mujoco muparser::muparser PkgConfig::ODE $<BUILD_INTERFACE:alm_warnings>)
 # Where the shipped models live, for tests and defaults.
-target_compile_definitions(alm_sim PUBLIC ALM_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
+target_compile_definitions(alm_sim PUBLIC $<BUILD_INTERFACE:ALM_MODELS_DIR="${PROJECT_SOURCE_DIR}/models">)

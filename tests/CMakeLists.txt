@@ -34,7 +34,6 @@ alm_test(io_test io_test.cpp)
 alm_test(cli_test cli_test.cpp)
 add_dependencies(cli_test alm)
 
-# find_package(alm) from an installed tree: install into a scratch prefix, build a consumer.
 function(alm_sim_test name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE alm::sim alm::control alm_io GTest::gtest_main alm_warnings)
@@ -67,13 +66,17 @@ target_link_libraries(fuzz_replay_test PRIVATE alm::experiment alm_io GTest::gte
 target_compile_definitions(fuzz_replay_test PRIVATE ALM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(fuzz_replay_test DISCOVERY_TIMEOUT 60)
 
-add_test(NAME install_consumer
-  COMMAND ${CMAKE_COMMAND}
-    -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DBINARY_DIR=${PROJECT_BINARY_DIR}
-    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_consumer
-    -DCONSUMER_DIR=${CMAKE_CURRENT_SOURCE_DIR}/install_consumer
-    -P ${CMAKE_CURRENT_SOURCE_DIR}/install_consumer/run.cmake)
-set_tests_properties(install_consumer PROPERTIES LABELS "slow" TIMEOUT 300)
+# find_package(alm) from an installed tree: install into a scratch prefix, build a consumer of
+# the learner alone and one of the whole toolkit (alm::experiment, alm::viewer).
+foreach(consumer install_consumer install_toolkit_consumer)
+  add_test(NAME ${consumer}
+    COMMAND ${CMAKE_COMMAND}
+      -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DBINARY_DIR=${PROJECT_BINARY_DIR}
+      -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/${consumer}
+      -DCONSUMER_DIR=${CMAKE_CURRENT_SOURCE_DIR}/${consumer}
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/install_consumer/run.cmake)
+  set_tests_properties(${consumer} PROPERTIES LABELS "slow" TIMEOUT 300)
+endforeach()
 add_test(NAME install_relocatable COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_relocatable.sh ${PROJECT_BINARY_DIR}
                                           ${CMAKE_CURRENT_BINARY_DIR}/install_relocatable)
 set_tests_properties(install_relocatable PROPERTIES LABELS "slow" TIMEOUT 300)

@@ -9,6 +9,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <set>
+#include <sstream>
+#include <string>
 #include <sys/wait.h>
 
 namespace {
@@ -79,22 +81,47 @@ TEST_F(Viewer, ARunDirectoryIsReplayedFromItsRecords) {
   for (const auto& e : fs::directory_iterator(file("p"))) after.insert(e.path().filename().string());
   EXPECT_EQ(before, after);
   EXPECT_EQ(alm::io::read_file(file("p/steps.csv")), steps);
-  int w = 0, h = 0, n = 0, w2 = 0, h2 = 0;
-  unsigned char* live = stbi_load(file("live.png").c_str(), &w, &h, &n, 3);
-  unsigned char* again = stbi_load(file("replay.png").c_str(), &w2, &h2, &n, 3);
-  ASSERT_NE(live, nullptr);
-  ASSERT_NE(again, nullptr);
-  ASSERT_EQ(w, w2);
-  ASSERT_EQ(h, h2);
-  long same = 0, total = 0;  // the top-right panel: the explored space, drawn from the records alone
-  for (int y = 30; y < h / 2; ++y)
-    for (int x = w / 2; x < w; ++x, ++total) {
-      const std::size_t i = 3 * (static_cast<std::size_t>(y) * w + x);
-      same += live[i] == again[i] && live[i + 1] == again[i + 1] && live[i + 2] == again[i + 2];
+  // the fraction of the top-right panel (the explored space, drawn from the records alone) in
+  // which two screenshots agree
+  auto agreement = [&](const std::string& a, const std::string& b) {
+    int w = 0, h = 0, n = 0, w2 = 0, h2 = 0;
+    unsigned char* x1 = stbi_load(file(a).c_str(), &w, &h, &n, 3);
+    unsigned char* x2 = stbi_load(file(b).c_str(), &w2, &h2, &n, 3);
+    double f = -1;
+    if (x1 && x2 && w == w2 && h == h2) {
+      long same = 0, total = 0;
+      for (int y = 30; y < h / 2; ++y)
+        for (int x = w / 2; x < w; ++x, ++total) {
+          const std::size_t i = 3 * (static_cast<std::size_t>(y) * w + x);
+          same += x1[i] == x2[i] && x1[i + 1] == x2[i + 1] && x1[i + 2] == x2[i + 2];
+        }
+      f = static_cast<double>(same) / static_cast<double>(total);
     }
-  stbi_image_free(live);
-  stbi_image_free(again);
-  EXPECT_GT(same, total * 99 / 100) << same << " of " << total << " pixels agree";
+    stbi_image_free(x1);
+    stbi_image_free(x2);
+    return f;
+  };
+  EXPECT_GT(agreement("live.png", "replay.png"), 0.99);
+  // the scrub slider's state: every record read, the first N shown (N: the live window's samples
+  // at t = 3 s, up to the first at or after it) draws what the live window drew at t = 3 s
+  long shown = 0;
+  {
+    std::istringstream rows(steps);
+    std::string row;
+    std::getline(rows, row);
+    while (std::getline(rows, row)) {
+      ++shown;
+      const auto a = row.find(',') + 1;
+      if (std::stod(row.substr(row.find(',', a) + 1)) >= 3.0) break;
+    }
+  }
+  r = sh(kXvfb + kAlm + " view " + file("p") + " --screenshot " + file("scrubbed.png") + " --scrub " + std::to_string(shown));
+  ASSERT_EQ(r.code, 0) << r.err;
+  r = sh(kXvfb + kAlm + " view " + file("p") + " --screenshot " + file("whole.png") + " --scrub 1000000");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_GT(agreement("live.png", "scrubbed.png"), 0.99);
+  EXPECT_LT(agreement("live.png", "whole.png"), agreement("live.png", "scrubbed.png")) << "the whole run looks like its first 3 s";
+  EXPECT_NE(sh(kAlm + " view " + kConfigs + "particle.toml --scrub 10").err.find("only a replay"), std::string::npos);
   // a damaged record is an error naming the file and line
   fs::create_directories(file("bad"));
   fs::copy_file(file("p/config.toml"), file("bad/config.toml"));

@@ -112,6 +112,36 @@ class ReportTest(unittest.TestCase):
         self.assertTrue(alm_report.results_table("particle", table)[1].startswith("active and random do equally well"))
 
 
+    def test_the_calibration_table_gets_its_sentence(self):
+        import alm_report
+        md = ("| where | bound | pairs | within 1 sigma | within 2 sigma | median |\n|---|---|---|---|---|---|\n"
+              "| stream | reference | 10 | 0.930 | 0.99 | 0.3 |\n| stream | calibrated | 10 | 0.716 | 0.97 | 0.6 |\n"
+              "| runs | reference | 10 | 0.311 | 0.5 | 1.9 |\n| runs | calibrated | 10 | 0.520 | 0.8 | 0.4 |\n"
+              "| arm | reference | 10 | 0.700 | 0.9 | 0.4 |\n| arm | calibrated | 10 | 0.800 | 0.9 | 0.4 |\n")
+        self.assertEqual(alm_report.calibration_sentence(md), "The calibrated bound's 1-sigma coverage is nearer the Gaussian's 0.683 than "
+                         "the reference's in 2 of 3 settings; furthest off: runs, 0.520.")
+        self.assertEqual(alm_report.calibration_sentence("| a | b |\n|---|---|\n"), "")
+
+    def test_figures_are_numbered_with_captions_and_the_runs_figures_side_by_side(self):
+        import alm_report
+        with tempfile.TemporaryDirectory() as d:
+            sd = os.path.join(d, "results", "particle")
+            for sub in ["figures", "active/seed1/figures", "random/seed1/figures"]:
+                os.makedirs(os.path.join(sd, sub))
+            for f in ["figures/learning_curves.png", "active/seed1/figures/explored_density.png", "random/seed1/figures/explored_density.png"]:
+                open(os.path.join(sd, f), "wb").close()
+            with open(os.path.join(sd, "table.md"), "w") as f:
+                f.write("| metric | active | random |\n|---|---|---|\n| trials | 1 [1, 1] | 3 [2, 4] |\n")
+            self.assertEqual(alm_report.main(["alm_report.py", os.path.join(d, "report"), os.path.join(d, "results"), "particle"]), 0)
+            with open(os.path.join(d, "report", "README.md")) as f:
+                md = f.read()
+        self.assertIn("*Figure 1: nMSE on the task against samples", md)
+        self.assertIn("![active](particle-active_seed1-explored_density.png) ![random](particle-random_seed1-explored_density.png)", md)
+        self.assertIn("*Figure 2: where the samples were taken in position-velocity space (thesis Fig. 5.1a); seed 1 of active, random (left to right).*", md)
+        self.assertIn("- setpoints: the data clouds a run collected; for random, the thesis's retraining clouds", md)
+        self.assertNotIn("qualitative", md)
+
+
 class GridTest(unittest.TestCase):
     def test_the_keys_a_grid_varies_are_found_in_the_resolved_configurations(self):
         configs = {

@@ -1,4 +1,5 @@
-# Installs ALM's build into WORK_DIR/prefix, then configures, builds and runs the consumer.
+# Installs ALM's build into WORK_DIR/prefix, then configures, builds and runs the consumer
+# (its one argument: a scratch directory, WORK_DIR/out).
 file(REMOVE_RECURSE ${WORK_DIR})
 execute_process(COMMAND ${CMAKE_COMMAND} --install ${BINARY_DIR} --prefix ${WORK_DIR}/prefix
   RESULT_VARIABLE rc)
@@ -14,7 +15,7 @@ execute_process(COMMAND ${CMAKE_COMMAND} --build ${WORK_DIR}/build RESULT_VARIAB
 if(rc)
   message(FATAL_ERROR "building the consumer failed")
 endif()
-execute_process(COMMAND ${WORK_DIR}/build/consumer RESULT_VARIABLE rc)
+execute_process(COMMAND ${WORK_DIR}/build/consumer ${WORK_DIR}/out RESULT_VARIABLE rc)
 if(rc)
-  message(FATAL_ERROR "the consumer's prediction was wrong")
+  message(FATAL_ERROR "the consumer failed (${rc})")
 endif()

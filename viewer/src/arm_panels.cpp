@@ -16,7 +16,9 @@ void draw_arm(Shared& s, Scene& sc, float w, float h) {
   if (sc.mujoco) {
     // MuJoCo draws the arm itself in this panel (see view()); only a caption here
     begin_panel("Arm (MuJoCo's renderer)", 0, w, h, ImGuiWindowFlags_NoBackground);
-    ImGui::TextWrapped("the MJCF model at the last recorded state, seen along +y (the desired movement: top right)");
+    ImGui::TextWrapped(
+        "the MJCF model at the last recorded state, seen along +y; grey: the desired path of its tip; dots: the tip in this trial (blue controlled, "
+        "orange exploring)");
     ImGui::End();
   } else {
     begin_panel("Arm", 0, w, h);

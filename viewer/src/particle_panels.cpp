@@ -45,7 +45,7 @@ void draw_particle(Shared& s, Scene& sc, float w, float h) {
       const char* title = s.density
                               ? (panel == 0 ? "density of visited (x, xdot) (thesis Figs. 5.1a, 5.5)" : "density of visited (x, observed xddot)")
                               : (panel == 0 ? "visited (x, xdot) by mode (thesis Fig. 5.1a)" : "visited (x, observed xddot) by mode");
-      Plot p(title, "x (m)", panel == 0 ? "xdot (m/s)" : "xddot (m/s^2)", Range{-8, 8}, Range::of(ys), half);
+      Plot p(title, "x (m)", panel == 0 ? "xdot (m/s)" : "xddot (m/s^2)", Range{-8, 8}, Range::of(ys, 0.05, n), half);
       if (s.density) {
         p.density(std::vector<double>(s.q.begin(), s.q.begin() + static_cast<long>(n)),
                   std::vector<double>(ys.begin(), ys.begin() + static_cast<long>(n)), 1);

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -14,10 +15,11 @@ namespace alm::viewer {
 
 struct Range {
   double lo = 0, hi = 1;
-  static Range of(const std::vector<double>& v, double pad = 0.05) {
+  /// The range of v's first `count` values (all of them by default), padded.
+  static Range of(const std::vector<double>& v, double pad = 0.05, std::size_t count = SIZE_MAX) {
     Range r{INFINITY, -INFINITY};
-    for (double x : v)
-      if (std::isfinite(x)) r.lo = std::min(r.lo, x), r.hi = std::max(r.hi, x);
+    for (std::size_t i = 0; i < v.size() && i < count; ++i)
+      if (std::isfinite(v[i])) r.lo = std::min(r.lo, v[i]), r.hi = std::max(r.hi, v[i]);
     if (!(r.lo < r.hi)) {
       const double c = std::isfinite(r.lo) ? r.lo : 0.0;
       return {c - 1, c + 1};

@@ -82,13 +82,14 @@ bool replayable(const std::string& dir) {
 }
 
 std::unique_ptr<RunThread> launch_replay(const std::string& run_dir, const experiment::Config& config, double speed, bool density, double after,
-                                         bool want_shot) {
+                                         bool want_shot, long scrub) {
   auto r = std::make_unique<RunThread>();
   r->config = config;
   r->out_dir = run_dir;
   r->s.speed = speed;
   r->s.density = density;
   r->s.replay_of = run_dir;
+  r->s.shown = scrub;
   r->s.strategy = -1;
   r->start = Clock::now();
   auto model = std::shared_ptr<learn::Learner>(final_model(run_dir));  // before the thread: a missing model is the caller's error

@@ -15,6 +15,6 @@ bool replayable(const std::string& dir);
 /// Feeds the records of run_dir/steps.csv to the window, as a run's thread would; the panels that
 /// show the learned model show the run's final one (run_dir/model.alm or model.xml).
 std::unique_ptr<RunThread> launch_replay(const std::string& run_dir, const experiment::Config& config, double speed, bool density, double after,
-                                         bool want_shot);
+                                         bool want_shot, long scrub = -1);
 
 }  // namespace alm::viewer

@@ -64,7 +64,16 @@ class Window {
 struct MujocoRenderer {
   Scene& scene;
   MujocoRenderer(Scene& s, const Window&) : scene(s) {
-    if (auto* mj = dynamic_cast<const sim::MujocoPlant*>(scene.truth.get())) scene.mujoco = std::make_unique<MujocoView>(mj->model());
+    auto* mj = dynamic_cast<const sim::MujocoPlant*>(scene.truth.get());
+    if (!mj) return;
+    scene.mujoco = std::make_unique<MujocoView>(mj->model());
+    std::vector<std::vector<double>> postures;  // about 200 along the movement
+    const std::size_t stride = std::max<std::size_t>(1, scene.movement.size() / 200);
+    for (std::size_t i = 0; i < scene.movement.size(); i += stride) {
+      const auto& q = scene.movement[i].q;
+      postures.emplace_back(q.data(), q.data() + q.size());
+    }
+    scene.mujoco->set_movement(postures);
   }
   ~MujocoRenderer() { scene.mujoco.reset(); }
 };
@@ -112,8 +121,20 @@ void draw_mujoco(Shared& s, Scene& scene, int w, int h) {
   std::vector<double> q = n ? std::vector<double>(s.q.begin() + static_cast<long>((n - 1) * s.dof), s.q.begin() + static_cast<long>(n * s.dof))
                             : std::vector<double>(static_cast<std::size_t>(scene.truth->dof()), 0.0);
   if (!n && !scene.movement.empty()) q.assign(scene.movement.front().q.data(), scene.movement.front().q.data() + scene.movement.front().q.size());
-  const int title = 42;  // the panel's title bar and caption, in pixels
-  scene.mujoco->render(q.data(), static_cast<int>(q.size()), 0, h / 2, w / 2, h / 2 - title);
+  // the tip's path in the current trial, coloured by mode (about 300 points)
+  std::vector<MujocoView::TrailPoint> trail;
+  const int current = n ? s.trial[n - 1] : 0;
+  std::size_t first = n;
+  while (first > 0 && s.trial[first - 1] == current) --first;
+  const std::size_t stride = std::max<std::size_t>(1, (n - first) / 300);
+  for (std::size_t i = first; i < n; i += stride) {
+    MujocoView::TrailPoint t{scene.mujoco->tip(&s.q[i * s.dof], s.dof), {}};
+    const ImVec4 c = ImGui::ColorConvertU32ToFloat4(mode_colour(s.mode[i]));
+    t.rgba[0] = c.x, t.rgba[1] = c.y, t.rgba[2] = c.z, t.rgba[3] = c.w;
+    trail.push_back(t);
+  }
+  const int title = 60;  // the panel's title bar and caption, in pixels
+  scene.mujoco->render(q.data(), static_cast<int>(q.size()), trail, 0, h / 2, w / 2, h / 2 - title);
 }
 
 // The status panel's requests that need the drawn frame (save a screenshot, save the model);
@@ -160,7 +181,7 @@ int view(const ViewOptions& o) {
     Window window(o.width, o.height, /*vsync=*/!shot);
     MujocoRenderer renderer(scene, window);
     runner = o.replay.empty() ? launch_run(o.config, o.out_dir, shot ? 0.0 : o.speed, o.density, o.after, shot, o.replace)
-                              : launch_replay(o.replay, o.config, shot ? 0.0 : o.speed, o.density, o.after, shot);
+                              : launch_replay(o.replay, o.config, shot ? 0.0 : o.speed, o.density, o.after, shot, o.scrub);
     start = runner->start;
     bool shot_written = false, resized = false;
     RateMeter meter;
@@ -221,7 +242,10 @@ int view(const ViewOptions& o) {
   }
   finish_run(*runner, !shot);  // window closed mid-run: stop; the run directory is written
   if (!s.error.empty()) throw std::runtime_error(s.error);
-  if (shot) std::fprintf(stderr, "screenshot: %s at t = %.2f s; run directory: %s\n", o.screenshot.c_str(), o.after, runner->out_dir.c_str());
+  if (shot && o.scrub >= 0)
+    std::fprintf(stderr, "screenshot: %s of the first %ld samples; run directory: %s\n", o.screenshot.c_str(), o.scrub, runner->out_dir.c_str());
+  else if (shot)
+    std::fprintf(stderr, "screenshot: %s at t = %.2f s; run directory: %s\n", o.screenshot.c_str(), o.after, runner->out_dir.c_str());
   return s.complete ? 0 : 130;
 }
 

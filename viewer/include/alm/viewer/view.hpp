@@ -22,6 +22,7 @@ struct ViewOptions {
   bool density = false;      ///< start with the explored space shown as a density
   bool replace = false;      ///< replace out_dir if it is an earlier run's directory (--force)
   std::string replay;        ///< a run directory to show again from its records (out_dir unused)
+  long scrub = -1;           ///< replay: show only the first `scrub` samples (the scrub slider's state; -1: all)
   int width = 1400, height = 900;
 };
 
