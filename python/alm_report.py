@@ -157,9 +157,9 @@ def calibration_sentence(md):
     if not pairs:
         return ""
     nearer = [w for w, b in pairs.items() if abs(b["calibrated"] - 0.683) < abs(b["reference"] - 0.683)]
-    worst = max(pairs, key=lambda w: abs(pairs[w]["calibrated"] - 0.683))
+    losses = [f"{w} ({b['reference']:.3f} against {b['calibrated']:.3f})" for w, b in pairs.items() if w not in nearer]
     return (f"The calibrated bound's 1-sigma coverage is nearer the Gaussian's 0.683 than the reference's in {len(nearer)} of "
-            f"{len(pairs)} settings; furthest off: {worst}, {pairs[worst]['calibrated']:.3f}.")
+            f"{len(pairs)} settings" + (f"; the reference's is nearer in {'; '.join(losses)}" if losses else "") + ".")
 
 
 def md_table_to_html(md):

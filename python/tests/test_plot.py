@@ -119,7 +119,7 @@ class ReportTest(unittest.TestCase):
               "| runs | reference | 10 | 0.311 | 0.5 | 1.9 |\n| runs | calibrated | 10 | 0.520 | 0.8 | 0.4 |\n"
               "| arm | reference | 10 | 0.700 | 0.9 | 0.4 |\n| arm | calibrated | 10 | 0.800 | 0.9 | 0.4 |\n")
         self.assertEqual(alm_report.calibration_sentence(md), "The calibrated bound's 1-sigma coverage is nearer the Gaussian's 0.683 than "
-                         "the reference's in 2 of 3 settings; furthest off: runs, 0.520.")
+                         "the reference's in 2 of 3 settings; the reference's is nearer in arm (0.700 against 0.800).")
         self.assertEqual(alm_report.calibration_sentence("| a | b |\n|---|---|\n"), "")
 
     def test_figures_are_numbered_with_captions_and_the_runs_figures_side_by_side(self):
