@@ -12,7 +12,8 @@ add_library(alm_sim
   src/particle.cpp
   src/two_link_arm.cpp
   src/mujoco_plant.cpp
-  src/ode_arm.cpp)
+  src/ode_arm.cpp
+  src/ik.cpp)
 add_library(alm::sim ALIAS alm_sim)
 alm_export(alm_sim sim)
 target_link_libraries(alm_sim PUBLIC Eigen3::Eigen PRIVATE mujoco::mujoco muparser::muparser PkgConfig::ODE $<BUILD_INTERFACE:alm_warnings>)

@@ -40,6 +40,10 @@ function(alm_sim_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 alm_sim_test(sim_test sim_test.cpp)
+alm_sim_test(arm7_test arm7_test.cpp)
+find_package(mujoco 2.2 REQUIRED)
+find_package(pugixml REQUIRED)
+target_link_libraries(arm7_test PRIVATE mujoco::mujoco pugixml::pugixml)  # the oracle reads the MJCF file itself
 
 add_executable(viewer_test viewer_test.cpp)
 target_link_libraries(viewer_test PRIVATE alm_io alm_test_support GTest::gtest_main stb)

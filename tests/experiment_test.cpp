@@ -232,7 +232,7 @@ TEST_F(Experiment, SameSeedSameStepsDifferentSeedsDiffer) {
   for (const char* seed : {"seed=2", "seed=2", "seed=5"}) {
     RunOptions o;
     o.out_dir = path("arm." + std::to_string(steps.size()));
-    run(Config::load(kConfigs + "/arm2.toml", {seed, "max_trials=2", "arm.durations=[0.3, 0.3]"}), o);
+    run(Config::load(kConfigs + "/arm2.toml", {seed, "max_trials=2", "arm.durations=[0.3, 0.3]", "plant.max_force=100"}), o);
     steps.push_back(alm::io::read_file(o.out_dir + "/steps.csv"));
   }
   EXPECT_EQ(steps[0], steps[1]);
@@ -468,7 +468,7 @@ TEST_F(Experiment, AThreeLinkArmLearnsItsMovementOnTheSameKeys) {
   // the two-link model with three-angle waypoints
   std::string m = config_error([&] { make_plant(Config::load(kConfigs + "/arm3.toml", {"plant.model=../models/arm2.xml"})); });
   EXPECT_NE(m.find("key 'plant.model'"), std::string::npos) << m;
-  EXPECT_NE(m.find("has 2 motors; arm.waypoints (" + kConfigs + "/arm3.toml:21) have 3 angles"), std::string::npos) << m;
+  EXPECT_NE(m.find("has 2 motors; arm.waypoints (" + kConfigs + "/arm3.toml:21) has 3 angles"), std::string::npos) << m;
   // and with a start posture of the model's size, which used to be the message
   m = config_error([&] { make_plant(Config::load(kConfigs + "/arm3.toml", {"plant.model=../models/arm2.xml", "plant.q0=[0.0, 0.0, 0.0]"})); });
   EXPECT_NE(m.find("has 2 motors"), std::string::npos) << m;

@@ -15,7 +15,8 @@ echo "$version"
 cd "$work"
 "$alm" run moved/share/alm/configs/particle.toml --set max_trials=1 --out run > /dev/null
 "$alm" run moved/share/alm/configs/arm2.toml --set max_trials=1 --out arm > /dev/null  # the MJCF model from share/alm/models
-"$alm" plot run | grep -q "run/figures/nmse_over_time.png" || { echo "FAIL: alm plot drew no figures"; exit 1; }
+figures=$("$alm" plot run)  # whole, not piped into grep -q: that closes the pipe early and alm plot dies of SIGPIPE
+[[ "$figures" == *"run/figures/nmse_over_time.png"* ]] || { echo "FAIL: alm plot drew no figures"; exit 1; }
 PYTHONPATH="$work/moved/lib/python3/dist-packages" /usr/bin/python3 -c "
 import alm, sys
 assert alm.__file__.startswith('$work/moved/'), alm.__file__

@@ -1,12 +1,16 @@
 // alm::learn: the Learner interface over LWPR gives exactly what the model gives, snapshots are
 // independent, and models save and load through it in either format.
+#include <alm/learn/async_learner.hpp>
 #include <alm/learn/lwpr_learner.hpp>
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <filesystem>
+#include <array>
+#include <atomic>
 #include <random>
+#include <thread>
 #include <unistd.h>
 
 namespace {
@@ -73,6 +77,81 @@ TEST(Learn, ASnapshotIsIndependentAndFilesLoadInEitherFormat) {
   EXPECT_THROW(learner.save((dir / "m.bin").string(), "bin"), std::invalid_argument);
   EXPECT_THROW(alm::learn::load((dir / "missing.alm").string()), std::exception);
   fs::remove_all(dir);
+}
+
+// Issue 13, item 3: the asynchronous learner learns what it is given in order (with room for
+// every sample it ends as the synchronous model), accounts for every sample, and its reader never
+// sees a snapshot change while predicting.
+TEST(AsyncLearner, LearnsInOrderAndEndsAsTheSynchronousModel) {
+  std::mt19937_64 g(5);
+  std::uniform_real_distribution<double> u(-1, 1);
+  std::vector<std::array<double, 3>> samples;
+  for (int i = 0; i < 3000; ++i) {
+    const double a = u(g), b = u(g);
+    samples.push_back({a, b, target(a, b)});
+  }
+  LwprLearner sync(params());
+  alm::learn::AsyncLearner async(std::make_unique<LwprLearner>(params()), {.capacity = 4096, .max_lag = 4096});
+  for (const auto& s : samples) {
+    sync.update(Eigen::Vector2d(s[0], s[1]), Eigen::VectorXd::Constant(1, s[2]));
+    ASSERT_TRUE(async.push(std::span<const double>(s.data(), 2), std::span<const double>(s.data() + 2, 1)));
+  }
+  async.drain();
+  const auto c = async.counts();
+  EXPECT_EQ(c.pushed, 3000);
+  EXPECT_EQ(c.applied, 3000);
+  EXPECT_EQ(c.dropped_full + c.dropped_lag + c.rejected, 0);
+  EXPECT_GE(c.published, 1);
+  double worst = 0;
+  for (int i = 0; i < 200; ++i) {
+    const Eigen::Vector2d x(u(g), u(g));
+    const auto a = async.model().predict(x), b = sync.predict(x), l = async.learned().predict(x);
+    worst = std::max({worst, std::abs(a.y[0] - b.y[0]), std::abs(l.y[0] - b.y[0])});
+    EXPECT_EQ(a.conf[0], b.conf[0]);
+  }
+  EXPECT_EQ(worst, 0.0) << "the published model after drain() is the synchronous one";
+  EXPECT_FALSE(async.push(std::vector<double>(3), std::vector<double>(1)));  // wrong size: refused
+}
+
+TEST(AsyncLearner, FallingBehindDropsAndCountsAndTheReaderNeverWaits) {
+  alm::learn::AsyncLearner async(std::make_unique<LwprLearner>(params()), {.capacity = 64, .max_lag = 16, .publish_every = 5, .min_interval = 0});
+  std::mt19937_64 g(6);
+  std::uniform_real_distribution<double> u(-1, 1);
+  // a reader predicting as fast as it can while samples pour in: each snapshot it holds gives
+  // the same answer twice (nothing changes it under the reader)
+  std::atomic<bool> done{false};
+  std::atomic<long> reads{0}, changed{0};
+  long pushed = 0;
+  std::thread reader([&] {
+    const Eigen::Vector2d x(0.1, -0.2);
+    double y1[1], c1[1], y2[1], c2[1];
+    while (!done.load()) {
+      const alm::learn::Learner& m = async.model();
+      m.predict(std::span<const double>(x.data(), 2), y1, c1);
+      m.predict(std::span<const double>(x.data(), 2), y2, c2);
+      if (y1[0] != y2[0]) changed.fetch_add(1);
+      reads.fetch_add(1);
+    }
+  });
+  std::thread writer([&] {
+    for (int i = 0; i < 20000; ++i) {
+      const double x[2] = {u(g), u(g)}, y[1] = {target(x[0], x[1])};
+      pushed += async.push(x, y);
+    }
+  });
+  writer.join();
+  async.drain();
+  done.store(true);
+  reader.join();
+  const auto c = async.counts();
+  std::printf("async: %ld pushed, %ld refused (full), %ld skipped (lag), %ld learned, %ld published; %ld reads\n", c.pushed, c.dropped_full,
+              c.dropped_lag, c.applied, c.published, reads.load());
+  EXPECT_EQ(c.pushed, pushed);
+  EXPECT_EQ(c.pushed + c.dropped_full, 20000);
+  EXPECT_EQ(c.applied + c.dropped_lag + c.rejected, c.pushed);  // every accepted sample learned or skipped
+  EXPECT_GT(c.dropped_full + c.dropped_lag, 0) << "a writer without pauses outruns the learner";
+  EXPECT_EQ(changed.load(), 0);
+  EXPECT_GT(reads.load(), 0);
 }
 
 }  // namespace

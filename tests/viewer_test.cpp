@@ -33,17 +33,25 @@ class Viewer : public ::testing::Test {
     const int status = std::system((cmd + " >/dev/null 2>" + err).c_str());
     return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, fs::exists(err) ? alm::io::read_file(err) : ""};
   }
+  /// `alm ARGS` under xvfb-run: alm's own exit code (xvfb-run sometimes fails to clean up its
+  /// temporary directory after the command has finished, and then exits 5 instead).
+  Result xvfb(const std::string& args) const {
+    const std::string code = file("code.txt");
+    fs::remove(code);
+    Result r = sh("xvfb-run -a -s '-screen 0 1600x1000x24' sh -c '" + std::string(ALM_BINARY) + args + "; echo $? > " + code + "'");
+    if (fs::exists(code)) r.code = std::stoi(alm::io::read_file(code));
+    return r;
+  }
 };
 
 const std::string kAlm = ALM_BINARY;
 const std::string kConfigs = std::string(ALM_SOURCE_DIR) + "/configs/";
-const std::string kXvfb = "xvfb-run -a -s '-screen 0 1600x1000x24' ";
 
 TEST_F(Viewer, ScreenshotsShowTheRunAndTheRunIsTheHeadlessOne) {
   for (const char* config : {"particle", "particle-random", "arm2", "arm2-random"}) {
     const std::string c = std::string(config);
     const std::string extra = c == "arm2-random" ? " --set arm.flail_budget=3000" : "";
-    auto r = sh(kXvfb + kAlm + " view " + kConfigs + c + ".toml --screenshot " + file(c + ".png") + " --after 2 --out " + file(c + "-view") + extra);
+    auto r = xvfb(" view " + kConfigs + c + ".toml --screenshot " + file(c + ".png") + " --after 2 --out " + file(c + "-view") + extra);
     ASSERT_EQ(r.code, 0) << c << ": " << r.err;
     int w = 0, h = 0, n = 0;
     unsigned char* img = stbi_load(file(c + ".png").c_str(), &w, &h, &n, 3);
@@ -70,12 +78,12 @@ TEST_F(Viewer, ScreenshotsShowTheRunAndTheRunIsTheHeadlessOne) {
 // Issue 12, item 6: alm view RUN_DIR shows a finished run again from its records: the same
 // explored space at the same time as the live window drew it, and nothing written into the run.
 TEST_F(Viewer, ARunDirectoryIsReplayedFromItsRecords) {
-  auto r = sh(kXvfb + kAlm + " view " + kConfigs + "particle.toml --screenshot " + file("live.png") + " --after 3 --out " + file("p"));
+  auto r = xvfb(" view " + kConfigs + "particle.toml --screenshot " + file("live.png") + " --after 3 --out " + file("p"));
   ASSERT_EQ(r.code, 0) << r.err;
   std::set<std::string> before;
   for (const auto& e : fs::directory_iterator(file("p"))) before.insert(e.path().filename().string());
   const std::string steps = alm::io::read_file(file("p/steps.csv"));
-  r = sh(kXvfb + kAlm + " view " + file("p") + " --screenshot " + file("replay.png") + " --after 3");
+  r = xvfb(" view " + file("p") + " --screenshot " + file("replay.png") + " --after 3");
   ASSERT_EQ(r.code, 0) << r.err;
   std::set<std::string> after;
   for (const auto& e : fs::directory_iterator(file("p"))) after.insert(e.path().filename().string());
@@ -115,9 +123,9 @@ TEST_F(Viewer, ARunDirectoryIsReplayedFromItsRecords) {
       if (std::stod(row.substr(row.find(',', a) + 1)) >= 3.0) break;
     }
   }
-  r = sh(kXvfb + kAlm + " view " + file("p") + " --screenshot " + file("scrubbed.png") + " --scrub " + std::to_string(shown));
+  r = xvfb(" view " + file("p") + " --screenshot " + file("scrubbed.png") + " --scrub " + std::to_string(shown));
   ASSERT_EQ(r.code, 0) << r.err;
-  r = sh(kXvfb + kAlm + " view " + file("p") + " --screenshot " + file("whole.png") + " --scrub 1000000");
+  r = xvfb(" view " + file("p") + " --screenshot " + file("whole.png") + " --scrub 1000000");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_GT(agreement("live.png", "scrubbed.png"), 0.99);
   EXPECT_LT(agreement("live.png", "whole.png"), agreement("live.png", "scrubbed.png")) << "the whole run looks like its first 3 s";
@@ -127,13 +135,13 @@ TEST_F(Viewer, ARunDirectoryIsReplayedFromItsRecords) {
   fs::copy_file(file("p/config.toml"), file("bad/config.toml"));
   fs::copy_file(file("p/model.alm"), file("bad/model.alm"));
   alm::io::write_atomically(file("bad/steps.csv"), steps.substr(0, steps.find('\n', steps.find('\n') + 1)) + "\n1,1,0.02,oops\n");
-  r = sh(kXvfb + kAlm + " view " + file("bad") + " --screenshot " + file("bad.png") + " --after 5");
+  r = xvfb(" view " + file("bad") + " --screenshot " + file("bad.png") + " --after 5");
   EXPECT_NE(r.code, 0);
   EXPECT_NE(r.err.find("steps.csv:3"), std::string::npos) << r.err;
 }
 
 TEST_F(Viewer, ResizingThenClosingTheWindowMidRunLeavesAnIncompleteRunDirectory) {
-  const auto r = sh(kXvfb + kAlm + " view " + kConfigs + "arm2-random.toml --speed 1 --close-after 1.5 --out " + file("closed"));
+  const auto r = xvfb(" view " + kConfigs + "arm2-random.toml --speed 1 --close-after 1.5 --out " + file("closed"));
   EXPECT_EQ(r.code, 130) << r.err;
   EXPECT_TRUE(fs::exists(file("closed/INCOMPLETE")));
   EXPECT_TRUE(fs::exists(file("closed/steps.csv")));

@@ -9,23 +9,121 @@
 // samples (scoring only: what the run does is the same without it) and at the end of every trial.
 #include "session.hpp"
 
+#include <alm/control/cartesian.hpp>
 #include <alm/control/min_jerk.hpp>
 #include <alm/control/pid.hpp>
+#include <alm/sim/ik.hpp>
+#include <alm/sim/mujoco_plant.hpp>
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 namespace alm::experiment {
 
+namespace {
+
+Eigen::Vector3d point(const std::vector<double>& v) { return {v[0], v[1], v[2]}; }
+
+// The keys a movement is made of: the arm's, or the held-out movement's where it replaces them.
+struct MovementKeys {
+  std::string center = "arm.center", size = "arm.size", period = "arm.period", targets = "arm.targets", waypoints = "arm.waypoints";
+};
+
+MovementKeys heldout_keys(const Config& c) {
+  MovementKeys k;
+  if (!c.numbers("heldout.center").empty()) k.center = "heldout.center";
+  if (!c.numbers("heldout.size").empty()) k.size = "heldout.size";
+  if (c.number("heldout.period") > 0) k.period = "heldout.period";
+  if (!c.table("heldout.targets").empty()) k.targets = "heldout.targets";
+  if (!c.table("heldout.waypoints").empty()) k.waypoints = "heldout.waypoints";
+  return k;
+}
+
+bool has_heldout(const Config& c) {
+  const MovementKeys k = heldout_keys(c), a;
+  return k.center != a.center || k.size != a.size || k.period != a.period || k.targets != a.targets || k.waypoints != a.waypoints;
+}
+
+std::vector<control::TrajectoryPoint> movement_of(const Config& c, const sim::Plant& plant, const MovementKeys& k) {
+  const double dt = c.number("dt");
+  const std::string& kind = c.text("arm.movement");
+  if (kind == "waypoints") {
+    std::vector<Eigen::VectorXd> w;
+    for (const auto& row : c.table(k.waypoints)) w.push_back(Eigen::Map<const Eigen::VectorXd>(row.data(), static_cast<Eigen::Index>(row.size())));
+    return control::min_jerk(w, c.numbers("arm.durations"), dt);
+  }
+  // a Cartesian path of the tip, then the joints by inverse kinematics from plant.q0
+  const auto* mj = dynamic_cast<const sim::MujocoPlant*>(&plant);
+  if (!mj) throw ConfigError(c.origin("arm.movement") + ": key 'arm.movement': " + kind + " needs plant.engine = mujoco");
+  int site = -1;
+  try {
+    site = mj->site(c.text("arm.site"));
+  } catch (const sim::Error& e) {
+    throw ConfigError(c.origin("arm.site") + ": key 'arm.site': " + e.what());
+  }
+  const auto& q0v = c.numbers("plant.q0");
+  const Eigen::VectorXd q0 = Eigen::Map<const Eigen::VectorXd>(q0v.data(), static_cast<Eigen::Index>(q0v.size()));
+  const Eigen::Vector3d home = c.numbers(k.center).empty() ? mj->site_position(site, q0) : point(c.numbers(k.center));
+  std::vector<Eigen::Vector3d> path;
+  std::string key = k.center;
+  try {
+    if (kind == "figure8") {
+      const std::string& plane = c.text("arm.plane");
+      const Eigen::Vector3d x = Eigen::Vector3d::UnitX(), y = Eigen::Vector3d::UnitY(), z = Eigen::Vector3d::UnitZ();
+      const Eigen::Vector3d u = plane == "yz" ? y : x, v = plane == "xy" ? y : z;
+      const auto& size = c.numbers(k.size);
+      path = control::figure_eight(home, size[0], size[1], u, v, static_cast<int>(c.integer("arm.loops")), c.number(k.period), dt);
+    } else {
+      key = k.targets;
+      std::vector<Eigen::Vector3d> targets;
+      for (const auto& t : c.table(k.targets)) targets.push_back(point(t));
+      path = control::reaches(home, targets, c.number("arm.reach_duration"), dt);
+    }
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError(c.origin(key) + ": key '" + key + "': " + e.what());
+  }
+  try {
+    return control::from_samples(sim::follow_path(*mj, site, path, q0, q0), dt);
+  } catch (const sim::IkError& e) {
+    if (kind == "figure8" && c.origin(k.center) == "default") key = k.size;  // the eight around the start: its size is at fault
+    throw ConfigError(c.origin(key) + ": key '" + key + "': " + e.what() + " (inverse kinematics from plant.q0)");
+  }
+}
+
+}  // namespace
+
+std::vector<control::TrajectoryPoint> arm_movement(const Config& c, const sim::Plant& plant, bool heldout) {
+  if (heldout) return has_heldout(c) ? movement_of(c, plant, heldout_keys(c)) : std::vector<control::TrajectoryPoint>{};
+  return movement_of(c, plant, MovementKeys{});
+}
+
 std::vector<control::TrajectoryPoint> arm_movement(const Config& c) {
-  const ArmTaskParams t = arm_task_params(c);
-  return control::min_jerk(t.waypoints, t.durations, c.number("dt"));
+  if (c.text("arm.movement") == "waypoints") return movement_of(c, *make_plant(c), MovementKeys{});  // the plant is not needed, but checked
+  return arm_movement(c, *make_plant(c));
+}
+
+void check_torques(const Config& c, const sim::Plant& plant, const std::vector<control::TrajectoryPoint>& movement, const std::string& which) {
+  const Eigen::VectorXd limit = plant.torque_limit();
+  for (const auto& p : movement) {
+    const Eigen::VectorXd tau = plant.inverse_dynamics(p.q, p.qd, p.qdd);
+    for (int j = 0; j < tau.size(); ++j) {
+      if (std::abs(tau[j]) > limit[j]) {
+        char b[256];
+        std::snprintf(b, sizeof b, "the %s needs %.4g N m at joint %d (t = %.3f s), beyond its torque limit %.4g N m", which.c_str(), tau[j], j + 1,
+                      p.t, limit[j]);
+        const std::string key = c.text("arm.movement") == "waypoints" ? "arm.durations"
+                                : c.text("arm.movement") == "figure8" ? "arm.period"
+                                                                      : "arm.reach_duration";
+        throw ConfigError(c.origin(key) + ": key '" + key + "': " + b + " (slower, or plant.max_force / the model's ctrlrange)");
+      }
+    }
+  }
 }
 
 void run_arm(Session& s) {
   const ArmTaskParams t = arm_task_params(s.config);
   const RunParams& run = s.params;
-  s.set_movement(arm_movement(s.config), t.nmse_threshold);
   const auto& traj = s.movement();
   const int n = s.plant->dof();
   const Eigen::VectorXd none;
@@ -83,6 +181,7 @@ void run_arm(Session& s) {
     rec.tracking_rmse = std::sqrt(sq / static_cast<double>(traj.size() - 1));
     rec.reached = s.task_learned();
     rec.nmse_task = s.last_task_nmse();
+    if (s.has_heldout()) rec.nmse_heldout = s.nmse_on_heldout();
     rec.end = rec.reached ? "tracked" : "continue";
     explorer.end_trial(s, rec.end);
     rec.initial = s.samples(Mode::initial) - before[0];

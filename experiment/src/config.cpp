@@ -184,8 +184,19 @@ const std::vector<Schema>& schema() {
       {"random.retrain_points", Type::integer, std::int64_t{100}, "random actions where the particle got stuck or overshot (thesis: 100)",
        non_negative},
 
+      {"arm.movement", Type::text, std::string("waypoints"),
+       "waypoints (minimum jerk in joint space), figure8 or reach (the tip's Cartesian path, by inverse kinematics from plant.q0)",
+       one_of({"waypoints", "figure8", "reach"})},
       {"arm.waypoints", Type::table, NumberTable{{-M_PI / 2, 0.0}, {0.0, M_PI / 2}, {-M_PI / 2, 0.0}}, "joint-space waypoints, rad", {}},
       {"arm.durations", Type::numbers, NumberList{1.5, 1.5}, "minimum-jerk segment durations, s", {}},
+      {"arm.site", Type::text, std::string(""), "figure8, reach: the MJCF site that follows the path (empty: the model's last site)", {}},
+      {"arm.center", Type::numbers, NumberList{}, "figure8: its centre; reach: home, m, world frame (empty: the tip at plant.q0)", {}},
+      {"arm.size", Type::numbers, NumberList{0.1, 0.06}, "figure8: half-width and half-height, m", {}},
+      {"arm.plane", Type::text, std::string("yz"), "figure8: the plane it lies in (width along the first axis)", one_of({"yz", "xz", "xy"})},
+      {"arm.loops", Type::integer, std::int64_t{2}, "figure8: loops in one movement", positive},
+      {"arm.period", Type::number, 2.0, "figure8: seconds per loop (minimum-jerk timing over all loops)", positive_finite},
+      {"arm.targets", Type::table, NumberTable{}, "reach: targets (x, y, z), m, world frame, each reached from home and back", {}},
+      {"arm.reach_duration", Type::number, 1.0, "reach: seconds per straight leg, rest to rest", positive_finite},
       {"arm.kp", Type::number, 10.0, "low-gain feedback on the learned model, N m/rad", non_negative},
       {"arm.kd", Type::number, 1.0, "low-gain damping, N m s/rad", non_negative},
       {"arm.nmse_threshold", Type::number, 0.05, "stop once the model's nMSE on the movement is below this", positive},
@@ -193,6 +204,12 @@ const std::vector<Schema>& schema() {
       {"arm.flail_budget", Type::integer, std::int64_t{60000}, "random flailing: most samples", positive},
       {"arm.eval_every", Type::integer, std::int64_t{500},
        "samples between two checks of the nMSE on the movement (flailing, and within every trial)", positive},
+
+      {"heldout.center", Type::numbers, NumberList{}, "held-out movement of the same family: arm.center replaced (empty: not replaced)", {}},
+      {"heldout.size", Type::numbers, NumberList{}, "held-out movement: arm.size replaced", {}},
+      {"heldout.period", Type::number, 0.0, "held-out movement: arm.period replaced (0: not)", non_negative_finite},
+      {"heldout.targets", Type::table, NumberTable{}, "held-out movement: arm.targets replaced", {}},
+      {"heldout.waypoints", Type::table, NumberTable{}, "held-out movement: arm.waypoints replaced (arm.durations kept)", {}},
 
       {"output.model_format", Type::text, std::string("alm"), "final model file: alm or xml", one_of({"alm", "xml"})},
   };
@@ -348,8 +365,9 @@ Config Config::load(const std::string& path, const std::vector<std::string>& ove
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) {
     const bool run_dir = std::filesystem::exists(std::filesystem::path(path) / "config.toml", ec);
-    throw ConfigError(path + ": is a directory, not a configuration file" +
-                      (run_dir ? " (a run directory? its resolved configuration is " + (std::filesystem::path(path) / "config.toml").string() + ")" : ""));
+    throw ConfigError(
+        path + ": is a directory, not a configuration file" +
+        (run_dir ? " (a run directory? its resolved configuration is " + (std::filesystem::path(path) / "config.toml").string() + ")" : ""));
   }
   std::string text;
   try {
@@ -503,7 +521,57 @@ void Config::validate_all() const {
   }
   const auto& wp = std::get<NumberTable>(entry("arm.waypoints").value);
   const auto& du = std::get<NumberList>(entry("arm.durations").value);
-  if (task == "arm") {
+  const std::string& movement = std::get<std::string>(entry("arm.movement").value);
+  const auto& q0 = std::get<NumberList>(entry("plant.q0").value);
+  auto key_error = [&](const std::string& key, const std::string& what) { return ConfigError(entry(key).origin + ": key '" + key + "' " + what); };
+  auto check_points = [&](const std::string& key, const NumberTable& t) {
+    for (std::size_t k = 0; k < t.size(); ++k)
+      if (t[k].size() != 3)
+        throw key_error(key, "needs (x, y, z) per target: target " + std::to_string(k + 1) + " has " + std::to_string(t[k].size()));
+  };
+  auto check_waypoints = [&](const std::string& key, const NumberTable& w) {
+    if (w.size() < 2) throw key_error(key, "needs at least two waypoints");
+    if (w[0].empty()) throw key_error(key, "has a waypoint without angles");
+    for (std::size_t k = 1; k < w.size(); ++k) {
+      if (w[k].size() != w[0].size()) {
+        throw key_error(key, "has " + std::to_string(w[k].size()) + " angles in waypoint " + std::to_string(k + 1) + ", the first " +
+                                 std::to_string(w[0].size()) + " (one per joint)");
+      }
+    }
+  };
+  if (task == "arm" && movement != "waypoints") {
+    // a Cartesian movement: the joints are plant.q0's, where the inverse kinematics starts
+    if (std::get<std::string>(entry("plant.engine").value) != "mujoco")
+      throw key_error("arm.movement", "= " + movement + " needs plant.engine = mujoco (the tip's Jacobians come from MuJoCo)");
+    if (q0.empty()) throw key_error("plant.q0", "is needed for arm.movement = " + movement + ": the posture the movement starts from");
+    for (const char* key : {"arm.center", "heldout.center"}) {
+      const auto& c = std::get<NumberList>(entry(key).value);
+      if (!c.empty() && c.size() != 3) throw key_error(key, "needs (x, y, z), got " + std::to_string(c.size()) + " numbers");
+    }
+    for (const char* key : {"arm.size", "heldout.size"}) {
+      const auto& sz = std::get<NumberList>(entry(key).value);
+      if (sz.empty() && std::string(key) == "heldout.size") continue;
+      if (sz.size() != 2 || !(sz[0] > 0) || !(sz[1] > 0) || !std::isfinite(sz[0]) || !std::isfinite(sz[1]))
+        throw key_error(key, "needs two positive sizes (half-width, half-height), m");
+    }
+    if (movement == "reach" && std::get<NumberTable>(entry("arm.targets").value).empty())
+      throw key_error("arm.targets", "needs at least one target for arm.movement = reach");
+    check_points("arm.targets", std::get<NumberTable>(entry("arm.targets").value));
+    check_points("heldout.targets", std::get<NumberTable>(entry("heldout.targets").value));
+    if (!std::get<NumberTable>(entry("heldout.waypoints").value).empty()) throw key_error("heldout.waypoints", "is for arm.movement = waypoints");
+  } else if (task == "arm") {
+    for (const char* key : {"heldout.center", "heldout.size"})
+      if (!std::get<NumberList>(entry(key).value).empty()) throw key_error(key, "is for a Cartesian arm.movement (figure8, reach)");
+    if (!std::get<NumberTable>(entry("heldout.targets").value).empty()) throw key_error("heldout.targets", "is for arm.movement = reach");
+    const auto& hw = std::get<NumberTable>(entry("heldout.waypoints").value);
+    if (!hw.empty()) {
+      check_waypoints("heldout.waypoints", hw);
+      if (hw.size() != wp.size() || hw[0].size() != wp[0].size())
+        throw key_error("heldout.waypoints", "needs as many waypoints and angles as arm.waypoints (" + std::to_string(wp.size()) + " of " +
+                                                 std::to_string(wp.empty() ? 0 : wp[0].size()) + "), for arm.durations");
+    }
+  }
+  if (task == "arm" && movement == "waypoints") {
     if (wp.size() < 2) throw ConfigError(entry("arm.waypoints").origin + ": key 'arm.waypoints' needs at least two waypoints");
     if (wp[0].empty()) throw ConfigError(entry("arm.waypoints").origin + ": key 'arm.waypoints': a waypoint has no angles");
     for (std::size_t k = 1; k < wp.size(); ++k) {
@@ -518,13 +586,12 @@ void Config::validate_all() const {
     }
     for (double d : du)
       if (!(d > 0)) throw ConfigError(entry("arm.durations").origin + ": key 'arm.durations' must be positive");
-    const auto& q0 = std::get<NumberList>(entry("plant.q0").value);
     if (!q0.empty() && q0.size() != wp[0].size()) {
       throw ConfigError(entry("plant.q0").origin + ": key 'plant.q0' has " + std::to_string(q0.size()) + " angles; arm.waypoints (" +
                         entry("arm.waypoints").origin + ") have " + std::to_string(wp[0].size()) + " (one per joint)");
     }
   }
-  const int dof = task == "arm" ? static_cast<int>(wp[0].size()) : 1;
+  const int dof = task != "arm" ? 1 : movement == "waypoints" ? static_cast<int>(wp[0].size()) : static_cast<int>(q0.size());
   const int n_in = 3 * dof, n_out = dof;
   lwpr::Params p(n_in, n_out);
   p.conf_rate = kExperimentConfRate;

@@ -60,7 +60,5 @@ std::unique_ptr<explore::Explorer> make_explorer(const Config& c);
 
 /// The learner's parameters for a plant with `dof` joints: inputs (q, qd, qdd), outputs tau.
 lwpr::Params learner_params(const Config& c, int dof);
-/// The learner the configuration names (key `learner`), for a plant with `dof` joints.
-std::unique_ptr<learn::Learner> make_learner(const Config& c, int dof);
 
 }  // namespace alm::experiment

@@ -56,6 +56,11 @@ nlohmann::ordered_json summary_of(Session& s, double wall_seconds) {
     auto rmse = nlohmann::ordered_json::array();
     for (const auto& t : s.trials) rmse.push_back(number(t.tracking_rmse));
     j["tracking_rmse"] = rmse;
+    if (s.has_heldout()) {  // the model on a movement of the same family it never saw
+      auto held = nlohmann::ordered_json::array();
+      for (const auto& t : s.trials) held.push_back(number(t.nmse_heldout));
+      j["nmse_heldout"] = held;
+    }
     auto curve = nlohmann::ordered_json::array();
     for (const auto& [n, e] : s.task_curve) curve.push_back({n, number(e)});
     j["task_curve"] = curve;
@@ -162,6 +167,13 @@ RunResult run(const Config& config, const RunOptions& o) {
     if (!known) throw ConfigError(config.origin("output.model_format") + ": key 'output.model_format': " + learner->kind() + " writes " + formats);
   }
   const std::string task = config.text("task");
+  std::vector<control::TrajectoryPoint> movement, heldout;  // the arm's, checked before anything is written
+  if (task == "arm") {
+    movement = arm_movement(config, *plant);
+    check_torques(config, *plant, movement, "movement");
+    heldout = arm_movement(config, *plant, true);
+    check_torques(config, *plant, heldout, "held-out movement");
+  }
   if (o.out_dir.empty()) throw std::runtime_error("run: no output directory");
   const fs::path dir(o.out_dir);
   if (fs::exists(dir) && !fs::is_directory(dir)) throw std::runtime_error(o.out_dir + ": exists and is not a directory");
@@ -189,6 +201,10 @@ RunResult run(const Config& config, const RunOptions& o) {
     throw;
   }
   Session& s = *session;
+  if (task == "arm") {
+    s.set_movement(std::move(movement), arm_task_params(config).nmse_threshold);
+    if (!heldout.empty()) s.set_heldout(std::move(heldout));
+  }
   bool interrupted = false;
   auto write_records = [&] {
     s.finish_steps();

@@ -58,9 +58,12 @@ std::unique_ptr<sim::Plant> make_plant(const Config& c) {
     }
   }
   if (task != "arm") wrong("'" + engine + "' is a plant of task = \"arm\"");
-  // The arm has as many joints as the waypoints have angles (Config checked they agree).
-  const auto joints = static_cast<int>(c.table("arm.waypoints").front().size());
+  // The arm has as many joints as the waypoints have angles, or for a Cartesian movement as
+  // plant.q0 (Config checked they agree).
   const auto& q0 = c.numbers("plant.q0");
+  const bool cartesian = c.text("arm.movement") != "waypoints";
+  const std::string joints_key = cartesian ? "plant.q0" : "arm.waypoints";
+  const auto joints = static_cast<int>(cartesian ? q0.size() : c.table("arm.waypoints").front().size());
   const std::string integ = c.text("plant.integrator");
   if (engine == "mujoco") {
     sim::MujocoParams mp;
@@ -73,8 +76,8 @@ std::unique_ptr<sim::Plant> make_plant(const Config& c) {
     if (c.origin("plant.gravity") != "default") mp.gravity = c.number("plant.gravity");
     if (std::isfinite(c.number("plant.max_force"))) mp.torque_limit = c.number("plant.max_force");
     auto motors_differ = [&](int motors) {
-      return ConfigError(c.origin("plant.model") + ": key 'plant.model': " + mp.model + " has " + std::to_string(motors) +
-                         " motors; arm.waypoints (" + c.origin("arm.waypoints") + ") have " + std::to_string(joints) + " angles (one per joint)");
+      return ConfigError(c.origin("plant.model") + ": key 'plant.model': " + mp.model + " has " + std::to_string(motors) + " motors; " + joints_key +
+                         " (" + c.origin(joints_key) + ") has " + std::to_string(joints) + " angles (one per joint)");
     };
     if (!q0.empty()) mp.q0 = Eigen::Map<const Eigen::VectorXd>(q0.data(), static_cast<Eigen::Index>(q0.size()));
     std::unique_ptr<sim::MujocoPlant> p;
@@ -289,14 +292,24 @@ void Session::set_movement(std::vector<control::TrajectoryPoint> movement, doubl
   for (const auto& p : movement_) movement_truth_.push_back(plant->inverse_dynamics(p.q, p.qd, p.qdd));
 }
 
-double Session::nmse_on_movement() const {
+double Session::nmse_on(const std::vector<control::TrajectoryPoint>& points, const std::vector<Eigen::VectorXd>& truth) const {
   Nmse e;
-  for (std::size_t k = 0; k < movement_.size(); ++k) {
-    const auto& p = movement_[k];
-    e.add(movement_truth_[k], predict(p.q, p.qd, p.qdd).tau);
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    const auto& p = points[k];
+    e.add(truth[k], predict(p.q, p.qd, p.qdd).tau);
   }
   return e.value();
 }
+
+double Session::nmse_on_movement() const { return nmse_on(movement_, movement_truth_); }
+
+void Session::set_heldout(std::vector<control::TrajectoryPoint> movement) {
+  heldout_ = std::move(movement);
+  heldout_truth_.clear();
+  for (const auto& p : heldout_) heldout_truth_.push_back(plant->inverse_dynamics(p.q, p.qd, p.qdd));
+}
+
+double Session::nmse_on_heldout() const { return nmse_on(heldout_, heldout_truth_); }
 
 bool Session::task_learned() {
   last_task_nmse_ = nmse_on_movement();

@@ -33,6 +33,7 @@ struct TrialRecord {
   int setpoints = 0;
   double tracking_rmse = NAN;  ///< arm: along the movement, rad
   double nmse_task = NAN;      ///< model vs truth on the task's states (arm: the movement; particle: the plan to the goal)
+  double nmse_heldout = NAN;   ///< arm: the same on the held-out movement (NaN: none)
   double theta = NAN;          ///< the threshold in force during the trial
   std::string strategy;        ///< the strategy in force during the trial
 };
@@ -65,6 +66,10 @@ class Session final : public explore::Context {
   const std::vector<control::TrajectoryPoint>& movement() const { return movement_; }
   /// nMSE (eq. 5.2) of the model against the truth on the movement's desired states.
   double nmse_on_movement() const;
+  /// A held-out movement of the same family, scored (never learned from) at every trial's end.
+  void set_heldout(std::vector<control::TrajectoryPoint> movement);
+  bool has_heldout() const { return !heldout_.empty(); }
+  double nmse_on_heldout() const;
   /// The last nMSE task_learned() found (NaN before the first).
   double last_task_nmse() const { return last_task_nmse_; }
 
@@ -129,6 +134,9 @@ class Session final : public explore::Context {
   std::unique_ptr<explore::Explorer> explorer_;
   std::vector<control::TrajectoryPoint> movement_;
   std::vector<Eigen::VectorXd> movement_truth_;  ///< the true inverse dynamics along the movement
+  std::vector<control::TrajectoryPoint> heldout_;
+  std::vector<Eigen::VectorXd> heldout_truth_;
+  double nmse_on(const std::vector<control::TrajectoryPoint>& points, const std::vector<Eigen::VectorXd>& truth) const;
   double nmse_threshold_ = 0;
   double last_task_nmse_;
   const std::atomic<bool>* stop_;
@@ -147,5 +155,7 @@ class Session final : public explore::Context {
 /// Tasks: each runs its trials on the session until done, out of trials or interrupted.
 void run_particle(Session& s);
 void run_arm(Session& s);
+/// Throws ConfigError if the movement's true inverse dynamics exceed the plant's torque limits.
+void check_torques(const Config& c, const sim::Plant& plant, const std::vector<control::TrajectoryPoint>& movement, const std::string& which);
 
 }  // namespace alm::experiment

@@ -179,6 +179,44 @@ Eigen::VectorXd MujocoPlant::compute_inverse_dynamics(const Eigen::VectorXd& q, 
   return tau;
 }
 
+int MujocoPlant::site(const std::string& name) const {
+  if (m_->nsite == 0) throw Error(path_ + ": the model has no site to place the movement at (add a <site> at the arm's tip)");
+  if (name.empty()) return m_->nsite - 1;
+  const int id = mj_name2id(m_, mjOBJ_SITE, name.c_str());
+  if (id < 0) throw Error(path_ + ": the model has no site named '" + name + "'");
+  return id;
+}
+
+Eigen::Vector3d MujocoPlant::site_position(int site, const Eigen::VectorXd& q, Eigen::MatrixXd* jacobian) const {
+  if (site < 0 || site >= m_->nsite) throw Error(path_ + ": no site " + std::to_string(site));
+  check_vector("mujoco: site_position's q", q, dof_);
+  const std::lock_guard lock(scratch_mutex_);
+  for (int a = 0; a < dof_; ++a) scratch_->qpos[qpos_adr_[static_cast<std::size_t>(a)]] = q[a];
+  mj_kinematics(m_, scratch_);
+  const mjtNum* p = scratch_->site_xpos + 3 * site;
+  if (jacobian) {
+    mj_comPos(m_, scratch_);
+    std::vector<mjtNum> jacp(static_cast<std::size_t>(3 * m_->nv));
+    mj_jacSite(m_, scratch_, jacp.data(), nullptr, site);
+    jacobian->resize(3, dof_);
+    for (int r = 0; r < 3; ++r)
+      for (int a = 0; a < dof_; ++a) (*jacobian)(r, a) = jacp[static_cast<std::size_t>(r * m_->nv + dof_adr_[static_cast<std::size_t>(a)])];
+  }
+  return {p[0], p[1], p[2]};
+}
+
+Eigen::MatrixX2d MujocoPlant::joint_ranges() const {
+  Eigen::MatrixX2d r(dof_, 2);
+  for (int a = 0; a < dof_; ++a) {
+    const int j = m_->actuator_trnid[2 * a];
+    if (m_->jnt_limited[j])
+      r.row(a) << m_->jnt_range[2 * j], m_->jnt_range[2 * j + 1];
+    else
+      r.row(a) << -INFINITY, INFINITY;
+  }
+  return r;
+}
+
 std::optional<ArmParams> MujocoPlant::two_link_params() const {
   // Two hinges about -y (or +y, with angles then measured the other way: not accepted), body 2
   // a child of body 1 offset along +x, centres of mass on +x, principal axes aligned, gravity -z.

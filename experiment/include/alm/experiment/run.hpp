@@ -84,6 +84,14 @@ std::vector<control::TrajectoryPoint> arm_movement(const Config& config);
 /// The plant a configuration describes (plant.engine); throws ConfigError naming the key.
 std::unique_ptr<sim::Plant> make_plant(const Config& config);
 
+/// The learner the configuration names (key `learner`, its parameters in [lwpr]), new, for a
+/// plant with `dof` joints: inputs (q, qd, qdd), outputs tau.
+std::unique_ptr<learn::Learner> make_learner(const Config& config, int dof);
+
+/// The arm's movement and, if the configuration names one, its held-out movement (else empty)
+/// on this plant (Cartesian movements need its kinematics).
+std::vector<control::TrajectoryPoint> arm_movement(const Config& config, const sim::Plant& plant, bool heldout = false);
+
 /// Runs the experiment the configuration describes. Throws ConfigError (bad configuration,
 /// detected before anything is written), std::runtime_error (files, diverging plants).
 RunResult run(const Config& config, const RunOptions& options);

@@ -11,6 +11,7 @@
 #include <Eigen/Core>
 
 #include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -39,6 +40,9 @@ class Learner {
   virtual Eigen::VectorXd update(const Eigen::VectorXd& x, const Eigen::VectorXd& y) = 0;
   /// The prediction for x (N) with its bound.
   virtual Prediction predict(const Eigen::VectorXd& x) const = 0;
+  /// The same into y (M) and conf (M), for a control loop: a learner that can overrides it so
+  /// that it does not allocate (LWPR's never does for N <= 2048).
+  virtual void predict(std::span<const double> x, std::span<double> y, std::span<double> conf) const;
 
   /// How big the model has grown, per output (LWPR: receptive fields), and the unit's name.
   virtual std::vector<int> size() const = 0;

@@ -17,6 +17,7 @@ class LwprLearner final : public Learner {
   int n_out() const override { return model_.n_out(); }
   Eigen::VectorXd update(const Eigen::VectorXd& x, const Eigen::VectorXd& y) override { return model_.update(x, y); }
   Prediction predict(const Eigen::VectorXd& x) const override;
+  void predict(std::span<const double> x, std::span<double> y, std::span<double> conf) const override { model_.predict(x, y, conf); }
   std::vector<int> size() const override { return model_.num_fields(); }
   int total_size() const override;
   std::string size_unit() const override { return "receptive fields"; }

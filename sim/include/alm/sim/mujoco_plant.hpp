@@ -42,6 +42,15 @@ class MujocoPlant final : public Plant {
   /// axes, the second body on the first), its parameters for the closed form; else nothing.
   std::optional<ArmParams> two_link_params() const;
   const mjModel_* model() const { return m_; }
+
+  /// The id of the site named `name`; empty: the model's last site (the tip of a chain). Throws
+  /// Error naming the site (or saying that the model has none).
+  int site(const std::string& name) const;
+  /// Where site `site` is at posture q (dof, actuator order), m in the world frame, and if asked
+  /// its translational Jacobian (3 x dof). Const: on the scratch data, behind its mutex.
+  Eigen::Vector3d site_position(int site, const Eigen::VectorXd& q, Eigen::MatrixXd* jacobian = nullptr) const;
+  /// Each joint's range, rad or m (dof x 2, actuator order); -inf, inf where it has none.
+  Eigen::MatrixX2d joint_ranges() const;
   const mjData_* data() const { return d_; }
 
  protected:

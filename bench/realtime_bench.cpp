@@ -1,0 +1,170 @@
+// realtime_bench — an arm (the 7-DOF one of configs/arm7.toml by default) learning its inverse
+// dynamics online in a 1 kHz loop against the wall clock, with the asynchronous learner
+// (alm/learn/async_learner.hpp): the control thread predicts from the published model, applies
+// the composite controller or, where the bound exceeds theta, completes the movement with the
+// high-gain PID (pid_completion), steps the simulated plant and hands the sample over; the
+// learner thread learns. Prints one JSON line.
+//
+//   realtime_bench [--config CONFIG] [--seconds S] [--rate HZ] [--fifo]
+//
+// control_us_*: each tick's work (prediction with the bound, the control law, the plant's step,
+// the hand-over), from waking at the tick's deadline to the end of the work. A deadline is
+// missed when that work ends after the next tick's deadline. --fifo asks for SCHED_FIFO for the
+// control thread (root only; refused quietly otherwise, said in the JSON).
+#include <alm/experiment/config.hpp>
+#include <alm/experiment/run.hpp>
+#include <alm/learn/async_learner.hpp>
+#include <alm/sim/plant.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <ctime>
+#include <exception>
+#include <string>
+#include <vector>
+
+#include <pthread.h>
+#include <sched.h>
+
+namespace {
+
+struct Options {
+  std::string config = ALM_SOURCE_DIR "/configs/arm7.toml";
+  double seconds = 10, rate = 1000;
+  bool fifo = false;
+};
+
+Options parse(int argc, char** argv) {
+  Options o;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) throw std::runtime_error(a + " needs a value");
+      return argv[++i];
+    };
+    if (a == "--config")
+      o.config = value();
+    else if (a == "--seconds")
+      o.seconds = std::stod(value());
+    else if (a == "--rate")
+      o.rate = std::stod(value());
+    else if (a == "--fifo")
+      o.fifo = true;
+    else
+      throw std::runtime_error("unknown option '" + a + "' (--config CONFIG --seconds S --rate HZ --fifo)");
+  }
+  if (!(o.seconds > 0) || !(o.rate > 0)) throw std::runtime_error("--seconds and --rate must be positive");
+  return o;
+}
+
+double percentile(std::vector<double> v, double p) {
+  if (v.empty()) return NAN;
+  const auto k = static_cast<std::size_t>(std::min<double>(static_cast<double>(v.size() - 1), std::floor(p * static_cast<double>(v.size()))));
+  std::nth_element(v.begin(), v.begin() + static_cast<long>(k), v.end());
+  return v[k];
+}
+
+timespec add_ns(timespec t, long ns) {
+  t.tv_nsec += ns;
+  while (t.tv_nsec >= 1000000000L) t.tv_nsec -= 1000000000L, ++t.tv_sec;
+  return t;
+}
+
+double us_between(const timespec& a, const timespec& b) {
+  return static_cast<double>(b.tv_sec - a.tv_sec) * 1e6 + static_cast<double>(b.tv_nsec - a.tv_nsec) * 1e-3;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) try {
+  const Options o = parse(argc, argv);
+  using namespace alm;
+  const experiment::Config config = experiment::Config::load(o.config);
+  if (config.text("task") != "arm") throw std::runtime_error(o.config + ": realtime_bench runs the arm task (task = \"arm\")");
+  auto plant = experiment::make_plant(config);
+  const auto movement = experiment::arm_movement(config, *plant);
+  const int n = plant->dof();
+  learn::AsyncLearner learner(experiment::make_learner(config, n));
+  const double dt = config.number("dt"), theta = config.number("theta");
+  const bool interval = config.text("confidence") == "interval";
+  const double kp = config.number("arm.kp"), kd = config.number("arm.kd");
+  const double hkp = config.number("explore.completion_kp"), hkd = config.number("explore.completion_kd");
+  const Eigen::VectorXd limit = plant->torque_limit();
+
+  bool fifo = false;
+  if (o.fifo) {
+    sched_param sp{};
+    sp.sched_priority = 80;
+    fifo = pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp) == 0;
+  }
+
+  const long period_ns = std::lround(1e9 / o.rate);
+  const long ticks = std::lround(o.seconds * o.rate);
+  std::vector<double> control_us;
+  control_us.reserve(static_cast<std::size_t>(ticks));
+  std::vector<double> x(3 * static_cast<std::size_t>(n)), y(static_cast<std::size_t>(n)), pred(static_cast<std::size_t>(n)),
+      conf(static_cast<std::size_t>(n));
+  Eigen::VectorXd tau(n), q(n), qd(n);
+  long misses = 0, high_gain = 0, trials = 1;
+  std::size_t k = 0;
+  bool completing = false;
+  plant->set_state(movement.front().q, movement.front().qd);
+  timespec deadline{};
+  clock_gettime(CLOCK_MONOTONIC, &deadline);
+  deadline = add_ns(deadline, period_ns);
+  for (long tick = 0; tick < ticks; ++tick) {
+    clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &deadline, nullptr);
+    timespec start{};
+    clock_gettime(CLOCK_MONOTONIC, &start);
+    // --- the tick's work
+    if (k + 1 >= movement.size()) {  // the movement again, from its start (a new trial)
+      k = 0;
+      completing = false;
+      ++trials;
+      plant->set_state(movement.front().q, movement.front().qd);
+    }
+    const auto& d = movement[k];
+    q = plant->q();
+    qd = plant->qd();
+    for (int i = 0; i < n; ++i)
+      x[static_cast<std::size_t>(i)] = q[i], x[static_cast<std::size_t>(n + i)] = qd[i], x[static_cast<std::size_t>(2 * n + i)] = d.qdd[i];
+    learner.model().predict(x, pred, conf);
+    double worst = 0;
+    for (int i = 0; i < n; ++i) worst = std::max(worst, (interval ? 2.0 : 1.0) * conf[static_cast<std::size_t>(i)]);
+    completing = completing || !(worst <= theta);  // pid_completion: high gains for the rest of the trial
+    for (int i = 0; i < n; ++i) {
+      const double e = d.q[i] - q[i], ed = d.qd[i] - qd[i];
+      tau[i] = completing ? hkp * e + hkd * ed : pred[static_cast<std::size_t>(i)] + kp * e + kd * ed;
+      tau[i] = std::clamp(tau[i], -limit[i], limit[i]);
+    }
+    high_gain += completing;
+    plant->step(tau, dt);
+    const Eigen::VectorXd& a = plant->observed_acceleration();
+    const Eigen::VectorXd& applied = plant->applied_torque();
+    for (int i = 0; i < n; ++i) x[static_cast<std::size_t>(2 * n + i)] = a[i], y[static_cast<std::size_t>(i)] = applied[i];
+    learner.push(x, y);
+    ++k;
+    // ---
+    timespec end{};
+    clock_gettime(CLOCK_MONOTONIC, &end);
+    control_us.push_back(us_between(start, end));
+    const timespec next = add_ns(deadline, period_ns);
+    if (us_between(next, end) > 0) ++misses;
+    deadline = next;
+  }
+  const auto c = learner.counts();
+  std::printf(
+      "{\"config\": \"%s\", \"rate_hz\": %g, \"seconds\": %g, \"ticks\": %ld, \"deadline_misses\": %ld, \"control_us_p50\": %.1f, "
+      "\"control_us_p99\": %.1f, \"control_us_max\": %.1f, \"updates_applied\": %ld, \"updates_skipped\": %ld, \"samples_pushed\": %ld, "
+      "\"snapshots_published\": %ld, \"fields\": %d, \"trials\": %ld, \"samples_high_gain\": %ld, \"sched_fifo\": %s}\n",
+      o.config.c_str(), o.rate, o.seconds, ticks, misses, percentile(control_us, 0.5), percentile(control_us, 0.99),
+      *std::max_element(control_us.begin(), control_us.end()), c.applied, c.dropped_full + c.dropped_lag, c.pushed, c.published,
+      learner.model().total_size(), trials, high_gain, fifo ? "true" : "false");
+  return 0;
+} catch (const std::exception& e) {
+  std::fprintf(stderr, "error: %s\n", e.what());
+  return 1;
+}
