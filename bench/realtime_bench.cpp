@@ -5,12 +5,16 @@
 // high-gain PID (pid_completion), steps the simulated plant and hands the sample over; the
 // learner thread learns. Prints one JSON line.
 //
-//   realtime_bench [--config CONFIG] [--seconds S] [--rate HZ] [--fifo]
+//   realtime_bench [--config CONFIG] [--seconds S] [--rate HZ] [--publish-interval S] [--fifo]
 //
 // control_us_*: each tick's work (prediction with the bound, the control law, the plant's step,
 // the hand-over), from waking at the tick's deadline to the end of the work. A deadline is
-// missed when that work ends after the next tick's deadline. --fifo asks for SCHED_FIFO for the
-// control thread (root only; refused quietly otherwise, said in the JSON).
+// missed when that work ends after the next tick's deadline, which also happens when the loop
+// wakes late (wake_late_us_max; --idle runs the loop without its work, the machine's own floor);
+// work_over_period counts the ticks whose work alone took longer than the period. --fifo sets the loop up as real-time
+// loops are: memory locked (mlockall), no heap trimming, SCHED_FIFO for the control thread (root
+// only; refused quietly otherwise, said in the JSON). --publish-interval: the least time between
+// two snapshots of the model (each is a full copy, made on the learner thread), default 0.05 s.
 #include <alm/experiment/config.hpp>
 #include <alm/experiment/run.hpp>
 #include <alm/learn/async_learner.hpp>
@@ -26,15 +30,18 @@
 #include <string>
 #include <vector>
 
+#include <malloc.h>
 #include <pthread.h>
 #include <sched.h>
+#include <sys/mman.h>
 
 namespace {
 
 struct Options {
   std::string config = ALM_SOURCE_DIR "/configs/arm7.toml";
-  double seconds = 10, rate = 1000;
+  double seconds = 10, rate = 1000, publish_interval = 0.05;
   bool fifo = false;
+  bool idle = false;  // the loop without its work: the machine's own floor of late wake-ups
 };
 
 Options parse(int argc, char** argv) {
@@ -51,10 +58,14 @@ Options parse(int argc, char** argv) {
       o.seconds = std::stod(value());
     else if (a == "--rate")
       o.rate = std::stod(value());
+    else if (a == "--publish-interval")
+      o.publish_interval = std::stod(value());
+    else if (a == "--idle")
+      o.idle = true;
     else if (a == "--fifo")
       o.fifo = true;
     else
-      throw std::runtime_error("unknown option '" + a + "' (--config CONFIG --seconds S --rate HZ --fifo)");
+      throw std::runtime_error("unknown option '" + a + "' (--config CONFIG --seconds S --rate HZ --publish-interval S --fifo --idle)");
   }
   if (!(o.seconds > 0) || !(o.rate > 0)) throw std::runtime_error("--seconds and --rate must be positive");
   return o;
@@ -87,15 +98,20 @@ int main(int argc, char** argv) try {
   auto plant = experiment::make_plant(config);
   const auto movement = experiment::arm_movement(config, *plant);
   const int n = plant->dof();
-  learn::AsyncLearner learner(experiment::make_learner(config, n));
+  learn::AsyncLearner::Options ao;
+  ao.min_interval = o.publish_interval;
+  learn::AsyncLearner learner(experiment::make_learner(config, n), ao);
   const double dt = config.number("dt"), theta = config.number("theta");
   const bool interval = config.text("confidence") == "interval";
   const double kp = config.number("arm.kp"), kd = config.number("arm.kd");
   const double hkp = config.number("explore.completion_kp"), hkd = config.number("explore.completion_kd");
   const Eigen::VectorXd limit = plant->torque_limit();
 
-  bool fifo = false;
-  if (o.fifo) {
+  bool fifo = false, locked = false;
+  if (o.fifo) {  // the usual real-time set-up: memory locked, no heap trimming, a FIFO priority
+    locked = mlockall(MCL_CURRENT | MCL_FUTURE) == 0;
+    mallopt(M_TRIM_THRESHOLD, 1 << 30);
+    mallopt(M_MMAP_THRESHOLD, 1 << 30);
     sched_param sp{};
     sp.sched_priority = 80;
     fifo = pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp) == 0;
@@ -108,7 +124,8 @@ int main(int argc, char** argv) try {
   std::vector<double> x(3 * static_cast<std::size_t>(n)), y(static_cast<std::size_t>(n)), pred(static_cast<std::size_t>(n)),
       conf(static_cast<std::size_t>(n));
   Eigen::VectorXd tau(n), q(n), qd(n);
-  long misses = 0, high_gain = 0, trials = 1;
+  long misses = 0, work_misses = 0, high_gain = 0, trials = 1;
+  double predict_max = 0, step_max = 0, wake_max = 0;
   std::size_t k = 0;
   bool completing = false;
   plant->set_state(movement.front().q, movement.front().qd);
@@ -119,7 +136,17 @@ int main(int argc, char** argv) try {
     clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &deadline, nullptr);
     timespec start{};
     clock_gettime(CLOCK_MONOTONIC, &start);
+    wake_max = std::max(wake_max, us_between(deadline, start));  // how late the loop woke
     // --- the tick's work
+    if (o.idle) {
+      timespec end{};
+      clock_gettime(CLOCK_MONOTONIC, &end);
+      control_us.push_back(us_between(start, end));
+      const timespec next = add_ns(deadline, period_ns);
+      if (us_between(next, end) > 0) ++misses;
+      deadline = next;
+      continue;
+    }
     if (k + 1 >= movement.size()) {  // the movement again, from its start (a new trial)
       k = 0;
       completing = false;
@@ -131,7 +158,11 @@ int main(int argc, char** argv) try {
     qd = plant->qd();
     for (int i = 0; i < n; ++i)
       x[static_cast<std::size_t>(i)] = q[i], x[static_cast<std::size_t>(n + i)] = qd[i], x[static_cast<std::size_t>(2 * n + i)] = d.qdd[i];
+    timespec t_pred{}, t_pred_end{};
+    clock_gettime(CLOCK_MONOTONIC, &t_pred);
     learner.model().predict(x, pred, conf);
+    clock_gettime(CLOCK_MONOTONIC, &t_pred_end);
+    predict_max = std::max(predict_max, us_between(t_pred, t_pred_end));
     double worst = 0;
     for (int i = 0; i < n; ++i) worst = std::max(worst, (interval ? 2.0 : 1.0) * conf[static_cast<std::size_t>(i)]);
     completing = completing || !(worst <= theta);  // pid_completion: high gains for the rest of the trial
@@ -141,7 +172,11 @@ int main(int argc, char** argv) try {
       tau[i] = std::clamp(tau[i], -limit[i], limit[i]);
     }
     high_gain += completing;
+    timespec t_step{}, t_step_end{};
+    clock_gettime(CLOCK_MONOTONIC, &t_step);
     plant->step(tau, dt);
+    clock_gettime(CLOCK_MONOTONIC, &t_step_end);
+    step_max = std::max(step_max, us_between(t_step, t_step_end));
     const Eigen::VectorXd& a = plant->observed_acceleration();
     const Eigen::VectorXd& applied = plant->applied_torque();
     for (int i = 0; i < n; ++i) x[static_cast<std::size_t>(2 * n + i)] = a[i], y[static_cast<std::size_t>(i)] = applied[i];
@@ -153,16 +188,19 @@ int main(int argc, char** argv) try {
     control_us.push_back(us_between(start, end));
     const timespec next = add_ns(deadline, period_ns);
     if (us_between(next, end) > 0) ++misses;
+    if (us_between(start, end) * 1e3 > static_cast<double>(period_ns)) ++work_misses;
     deadline = next;
   }
   const auto c = learner.counts();
   std::printf(
-      "{\"config\": \"%s\", \"rate_hz\": %g, \"seconds\": %g, \"ticks\": %ld, \"deadline_misses\": %ld, \"control_us_p50\": %.1f, "
+      "{\"config\": \"%s\", \"rate_hz\": %g, \"seconds\": %g, \"ticks\": %ld, \"deadline_misses\": %ld, \"work_over_period\": %ld, "
+      "\"control_us_p50\": %.1f, "
       "\"control_us_p99\": %.1f, \"control_us_max\": %.1f, \"updates_applied\": %ld, \"updates_skipped\": %ld, \"samples_pushed\": %ld, "
-      "\"snapshots_published\": %ld, \"fields\": %d, \"trials\": %ld, \"samples_high_gain\": %ld, \"sched_fifo\": %s}\n",
-      o.config.c_str(), o.rate, o.seconds, ticks, misses, percentile(control_us, 0.5), percentile(control_us, 0.99),
-      *std::max_element(control_us.begin(), control_us.end()), c.applied, c.dropped_full + c.dropped_lag, c.pushed, c.published,
-      learner.model().total_size(), trials, high_gain, fifo ? "true" : "false");
+      "\"predict_us_max\": %.1f, \"step_us_max\": %.1f, \"wake_late_us_max\": %.1f, \"snapshots_published\": %ld, \"fields\": %d, \"trials\": %ld, "
+      "\"samples_high_gain\": %ld, \"sched_fifo\": %s, \"mlockall\": %s}\n",
+      o.config.c_str(), o.rate, o.seconds, ticks, misses, work_misses, percentile(control_us, 0.5), percentile(control_us, 0.99),
+      *std::max_element(control_us.begin(), control_us.end()), c.applied, c.dropped_full + c.dropped_lag, c.pushed, predict_max, step_max, wake_max,
+      c.published, learner.model().total_size(), trials, high_gain, fifo ? "true" : "false", locked ? "true" : "false");
   return 0;
 } catch (const std::exception& e) {
   std::fprintf(stderr, "error: %s\n", e.what());

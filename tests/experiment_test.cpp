@@ -482,6 +482,61 @@ TEST_F(Experiment, AThreeLinkArmLearnsItsMovementOnTheSameKeys) {
   EXPECT_NE(m.find("'ode' is the two-link arm"), std::string::npos) << m;
 }
 
+// Issue 13: the 7-DOF arm learns its figure-eight (Cartesian path, inverse kinematics) and is
+// scored on a held-out one; the movement family's bad input is refused, by key, before anything
+// is written.
+TEST_F(Experiment, TheSevenJointArmLearnsAFigureEightAndIsScoredOnAHeldOutOne) {
+  RunOptions o;
+  o.out_dir = path("arm7");
+  const auto r = run(Config::load(kConfigs + "/arm7.toml", {"max_trials=4"}), o);
+  EXPECT_TRUE(r.summary["reached_goal"].get<bool>()) << r.summary.dump();
+  EXPECT_EQ(r.summary["n_rfs"].size(), 7u);
+  EXPECT_LT(r.summary["nmse_task"].back().get<double>(), 0.01);
+  ASSERT_EQ(r.summary["nmse_heldout"].size(), r.summary["nmse_task"].size());
+  EXPECT_GT(r.summary["nmse_heldout"].back().get<double>(), r.summary["nmse_task"].back().get<double>());  // reported, not flattered
+  // the desired movement starts at the ready posture: the run's first recorded q is plant.q0
+  const std::string steps = alm::io::read_file(path("arm7/steps.csv"));
+  EXPECT_EQ(steps.rfind("step,trial,time,q0,q1,q2,q3,q4,q5,q6,qd0,", 0), 0u) << steps.substr(0, 80);
+  // reaching movements on the same keys
+  o.out_dir = path("arm7-reach");
+  const auto reach = run(Config::load(kConfigs + "/arm7-reach.toml", {"max_trials=1"}), o);
+  EXPECT_EQ(reach.summary["samples_total"].get<long>(), 100 + 6000);  // the initial cloud, then three targets and back, 1 s a leg
+  EXPECT_EQ(reach.summary["nmse_heldout"].size(), 1u);
+
+  auto refused = [&](const std::vector<std::string>& sets, const std::string& config = "arm7.toml") {
+    o.out_dir = path("refused");
+    const std::string m = config_error([&] { run(Config::load(kConfigs + "/" + config, sets), o); });
+    EXPECT_FALSE(fs::exists(path("refused"))) << "written before the check: " << m;
+    return m;
+  };
+  std::string m = refused({"arm.targets=[[1.5, 0.0, 0.5]]"}, "arm7-reach.toml");
+  EXPECT_NE(m.find("key 'arm.targets'"), std::string::npos) << m;
+  EXPECT_NE(m.find("the tip cannot reach"), std::string::npos) << m;
+  m = refused({"arm.size=[0.6, 0.3]"});  // an eight larger than the arm's reach
+  EXPECT_NE(m.find("key 'arm.size'"), std::string::npos) << m;
+  m = refused({"arm.period=0.3"});  // almost seven times as fast: beyond the torque limits
+  EXPECT_NE(m.find("key 'arm.period'"), std::string::npos) << m;
+  EXPECT_NE(m.find("beyond its torque limit"), std::string::npos) << m;
+  m = refused({"arm.site=wrist_camera"});
+  EXPECT_NE(m.find("no site named 'wrist_camera'"), std::string::npos) << m;
+  m = refused({"plant.q0=[0.0, 0.0, 0.0]"});  // three angles for a seven-joint learner and model
+  EXPECT_NE(m.find("key 'lwpr.norm_in'"), std::string::npos) << m;
+  m = refused({"plant.q0=[0.0, 0.0, 0.0]", "lwpr.norm_in=1"});
+  EXPECT_NE(m.find("has 7 motors; plant.q0 (--set plant.q0) has 3 angles"), std::string::npos) << m;
+  m = refused({"plant.model=../models/arm2.xml"});  // actuators that do not match the joints given
+  EXPECT_NE(m.find("has 2 motors"), std::string::npos) << m;
+  m = config_error([&] { Config::load(kConfigs + "/arm7.toml", {"plant.q0=[]"}); });
+  EXPECT_NE(m.find("key 'plant.q0' is needed for arm.movement = figure8"), std::string::npos) << m;
+  m = config_error([&] { Config::load(kConfigs + "/arm7.toml", {"plant.engine=ode"}); });
+  EXPECT_NE(m.find("needs plant.engine = mujoco"), std::string::npos) << m;
+  m = config_error([&] { Config::load(kConfigs + "/arm7.toml", {"arm.center=[0.3, 0.0]"}); });
+  EXPECT_NE(m.find("key 'arm.center' needs (x, y, z)"), std::string::npos) << m;
+  m = config_error([&] { Config::load(kConfigs + "/arm7-reach.toml", {"arm.targets=[]"}); });
+  EXPECT_NE(m.find("key 'arm.targets' needs at least one target"), std::string::npos) << m;
+  m = config_error([&] { Config::load(kConfigs + "/arm2.toml", {"heldout.center=[0.3, 0.0, 0.5]"}); });
+  EXPECT_NE(m.find("is for a Cartesian arm.movement"), std::string::npos) << m;
+}
+
 // pid_always tracks every step with the high gains: no step is controlled by the model, and
 // it learns the movement as pid_completion does.
 TEST_F(Experiment, PidAlwaysNeverTrustsTheModel) {

@@ -160,6 +160,7 @@ void run_arm(Session& s) {
     const long before[3] = {s.samples(Mode::initial), s.samples(Mode::controlled), s.samples(Mode::exploring)};
     const int setpoints_before = s.setpoints;
     double sq = 0;
+    Eigen::VectorXd sq_joint = Eigen::VectorXd::Zero(n);
     control::Pid feedback(control::PidGains::uniform(n, t.kp, 0.0, t.kd));  // the composite's low gains
     explore::Step step;
     for (std::size_t k = 0; k + 1 < traj.size(); ++k) {
@@ -172,13 +173,16 @@ void run_arm(Session& s) {
       step.p = s.predict(step.q, step.qd, d.qdd);
       step.command = feedback.update(step.p.tau, step.error, step.error_rate, run.dt);  // model torque + low-gain PD
       explorer.step(s, step);
-      const double err = (s.plant->q() - traj[k + 1].q).norm();
+      const Eigen::VectorXd e = s.plant->q() - traj[k + 1].q;
+      const double err = e.norm();
       sq += err * err;
+      sq_joint += e.cwiseAbs2();
       // Scoring only, as often as the flailing baseline is scored: samples_to_threshold counts
       // the samples up to the first check below the threshold, not up to the end of its trial.
       if ((k + 1) % static_cast<std::size_t>(t.eval_every) == 0 && k + 2 < traj.size()) s.task_learned();
     }
     rec.tracking_rmse = std::sqrt(sq / static_cast<double>(traj.size() - 1));
+    rec.tracking_rmse_joint = (sq_joint / static_cast<double>(traj.size() - 1)).cwiseSqrt();
     rec.reached = s.task_learned();
     rec.nmse_task = s.last_task_nmse();
     if (s.has_heldout()) rec.nmse_heldout = s.nmse_on_heldout();

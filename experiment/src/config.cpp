@@ -450,7 +450,8 @@ void Config::assign_override(const std::string& assignment) {
   toml::table t;
   bool parsed = false;
   try {
-    t = toml::parse("v = " + std::string(checked_toml_text(text, origin)));
+    const std::string assignment = "v = " + text;  // checked as it is parsed: "[]" alone would look like a table header
+    t = toml::parse(std::string(checked_toml_text(assignment, origin)));
     parsed = true;
   } catch (const toml::parse_error&) {
   } catch (const ConfigError&) {

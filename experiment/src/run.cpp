@@ -56,6 +56,13 @@ nlohmann::ordered_json summary_of(Session& s, double wall_seconds) {
     auto rmse = nlohmann::ordered_json::array();
     for (const auto& t : s.trials) rmse.push_back(number(t.tracking_rmse));
     j["tracking_rmse"] = rmse;
+    // the last tracked trial's, per joint (a random-flailing run's gathering trial has none)
+    for (auto t = s.trials.rbegin(); t != s.trials.rend(); ++t) {
+      if (t->tracking_rmse_joint.size() == 0) continue;
+      j["tracking_rmse_per_joint"] =
+          std::vector<double>(t->tracking_rmse_joint.data(), t->tracking_rmse_joint.data() + t->tracking_rmse_joint.size());
+      break;
+    }
     if (s.has_heldout()) {  // the model on a movement of the same family it never saw
       auto held = nlohmann::ordered_json::array();
       for (const auto& t : s.trials) held.push_back(number(t.nmse_heldout));

@@ -31,11 +31,12 @@ struct TrialRecord {
   std::string end;  ///< goal, stuck, overshoot, step_limit, explored, tracked, interrupted
   long steps = 0, controlled = 0, exploring = 0, initial = 0;
   int setpoints = 0;
-  double tracking_rmse = NAN;  ///< arm: along the movement, rad
-  double nmse_task = NAN;      ///< model vs truth on the task's states (arm: the movement; particle: the plan to the goal)
-  double nmse_heldout = NAN;   ///< arm: the same on the held-out movement (NaN: none)
-  double theta = NAN;          ///< the threshold in force during the trial
-  std::string strategy;        ///< the strategy in force during the trial
+  double tracking_rmse = NAN;           ///< arm: along the movement, rad (the joint vector's norm)
+  Eigen::VectorXd tracking_rmse_joint;  ///< arm: the same per joint, rad
+  double nmse_task = NAN;               ///< model vs truth on the task's states (arm: the movement; particle: the plan to the goal)
+  double nmse_heldout = NAN;            ///< arm: the same on the held-out movement (NaN: none)
+  double theta = NAN;                   ///< the threshold in force during the trial
+  std::string strategy;                 ///< the strategy in force during the trial
 };
 
 // The run's state, and the explore::Context through which a strategy acts on it.

@@ -336,12 +336,14 @@ SweepTable tabulate(const SweepPlan& plan, const std::vector<nlohmann::json>& su
                "samples_to_threshold",
                "tracking_rmse",
                "nmse_task",
+               "nmse_heldout",
                "peak_torque",
                "coverage_trusted_1sigma",
                "coverage_trusted_2sigma",
                "false_trust",
                "rejected_updates",
-               "wall_seconds"};
+               "wall_seconds",
+               "x_realtime"};
   for (const auto& g : plan.groups) {
     SweepTable::Row row;
     row.group = g;
@@ -407,7 +409,9 @@ std::string SweepTable::markdown() const {
     }
     out += "\n";
   }
-  out += "\nmedian [interquartile range] over the runs of each group, rounded (table.csv has six digits); reached_goal and first_trial_success count the runs.\n";
+  out +=
+      "\nmedian [interquartile range] over the runs of each group, rounded (table.csv has six digits); reached_goal and first_trial_success count "
+      "the runs.\n";
   return out;
 }
 

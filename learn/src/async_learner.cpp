@@ -96,8 +96,10 @@ void AsyncLearner::run() {
       }
       continue;
     }
-    // nothing to learn: publish what is unpublished, answer drain(), rest a little
-    if (since_publish > 0) {
+    // nothing to learn: publish what is unpublished (when it is time, or asked to by drain()),
+    // answer drain(), rest a little
+    const bool asked_to_drain = drained_done_.load(std::memory_order_relaxed) < drained_request_.load(std::memory_order_acquire);
+    if (since_publish > 0 && (asked_to_drain || Clock::now() - last_publish >= interval)) {
       publish();
       since_publish = 0;
       last_publish = Clock::now();

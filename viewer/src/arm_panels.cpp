@@ -17,7 +17,8 @@ void draw_arm(Shared& s, Scene& sc, float w, float h) {
     // MuJoCo draws the arm itself in this panel (see view()); only a caption here
     begin_panel("Arm (MuJoCo's renderer)", 0, w, h, ImGuiWindowFlags_NoBackground);
     ImGui::TextWrapped(
-        "the MJCF model at the last recorded state, seen along +y; grey: the desired path of its tip; dots: the tip in this trial (blue controlled, "
+        "the MJCF model at the last recorded state (planar arms seen along +y); grey: the desired path of its tip; dots: the tip in this trial (blue "
+        "controlled, "
         "orange exploring)");
     ImGui::End();
   } else {

@@ -54,7 +54,7 @@ class MujocoView {
   }
 
   /// The desired postures of the movement: their tip path is drawn, and the camera frames every
-  /// body and the tip along it (a view along +y, the plane of a planar arm).
+  /// body and the tip along it (along +y for an arm in the x-z plane, else obliquely).
   void set_movement(const std::vector<std::vector<double>>& postures) {
     desired_.clear();
     double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
@@ -68,9 +68,16 @@ class MujocoView {
     }
     if (postures.empty()) return;
     const double fovy = m_->vis.global.fovy * 3.14159265358979 / 180.0;
-    const double span = std::max({hi[0] - lo[0], hi[2] - lo[2], 0.1});
     for (int k = 0; k < 3; ++k) cam_.lookat[k] = 0.5 * (lo[k] + hi[k]);
-    cam_.distance = 0.5 * 1.3 * span / std::tan(0.5 * fovy) + 0.5 * (hi[1] - lo[1]);
+    if (hi[1] - lo[1] < 1e-3) {  // an arm in the x-z plane: seen square on, along +y
+      const double span = std::max({hi[0] - lo[0], hi[2] - lo[2], 0.1});
+      cam_.distance = 0.5 * 1.3 * span / std::tan(0.5 * fovy);
+    } else {  // a spatial arm: from the front left and above, framing the whole movement
+      cam_.azimuth = 150;
+      cam_.elevation = -20;
+      const double span = std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2], 0.1});
+      cam_.distance = 0.5 * 1.2 * span / std::tan(0.5 * fovy) + 0.25 * span;
+    }
   }
 
   /// Draws posture q (the latest state) with the desired tip path (grey) and `trail`.
