@@ -90,8 +90,8 @@ int run_sweep(const SweepCommand& o) {
           ++failed;
         const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         const std::string what = r.finished ? "done, " + outcome(summaries[r.index]) : "FAILED, see " + r.log;
-        std::fprintf(stderr, "[%zu/%zu] %s %s: %s (%.1f s elapsed)\n", done, plan.runs.size(), run.group.c_str(), run.sets.back().c_str(), what.c_str(),
-                     elapsed);
+        std::fprintf(stderr, "[%zu/%zu] %s %s: %s (%.1f s elapsed)\n", done, plan.runs.size(), run.group.c_str(), run.sets.back().c_str(),
+                     what.c_str(), elapsed);
       },
       &g_stop);
   if (!complete) {
@@ -103,7 +103,11 @@ int run_sweep(const SweepCommand& o) {
     return 1;
   }
   std::fprintf(stderr, "sweep: scoring every model on the states all runs of its seed visited (nmse_pooled)\n");
-  experiment::add_pooled_nmse(plan, summaries);
+  const auto pooled_start = std::chrono::steady_clock::now();
+  experiment::add_pooled_nmse(plan, summaries, [&](const std::string& what) {
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - pooled_start).count();
+    std::fprintf(stderr, "sweep: nmse_pooled: %s (%.1f s elapsed)\n", what.c_str(), s);
+  });
   const auto table = experiment::tabulate(plan, summaries);
   io::write_atomically(out + "/table.csv", table.csv());
   io::write_atomically(out + "/table.md", table.markdown());

@@ -284,12 +284,14 @@ std::vector<Eigen::VectorXd> visited_states(const std::string& steps, std::size_
 
 }  // namespace
 
-void add_pooled_nmse(const SweepPlan& plan, std::vector<nlohmann::json>& summaries) {
+void add_pooled_nmse(const SweepPlan& plan, std::vector<nlohmann::json>& summaries, const std::function<void(const std::string&)>& progress) {
   constexpr std::size_t kPerRun = 2000;
   std::map<std::int64_t, std::vector<std::size_t>> by_seed;
   for (std::size_t i = 0; i < plan.runs.size(); ++i)
     if (i < summaries.size() && !summaries[i].is_null()) by_seed[plan.runs[i].seed].push_back(i);
+  std::size_t done = 0;
   for (const auto& [seed, runs] : by_seed) {
+    if (progress) progress("seed " + std::to_string(seed) + " (" + std::to_string(++done) + " of " + std::to_string(by_seed.size()) + ")");
     std::vector<Eigen::VectorXd> pool;
     for (std::size_t i : runs) {
       auto states = visited_states((fs::path(plan.runs[i].out_dir) / "steps.csv").string(), kPerRun);
