@@ -98,10 +98,7 @@ std::vector<control::TrajectoryPoint> arm_movement(const Config& c, const sim::P
   return movement_of(c, plant, MovementKeys{});
 }
 
-std::vector<control::TrajectoryPoint> arm_movement(const Config& c) {
-  if (c.text("arm.movement") == "waypoints") return movement_of(c, *make_plant(c), MovementKeys{});  // the plant is not needed, but checked
-  return arm_movement(c, *make_plant(c));
-}
+std::vector<control::TrajectoryPoint> arm_movement(const Config& c) { return arm_movement(c, *make_plant(c)); }
 
 void check_torques(const Config& c, const sim::Plant& plant, const std::vector<control::TrajectoryPoint>& movement, const std::string& which) {
   const Eigen::VectorXd limit = plant.torque_limit();

@@ -535,8 +535,8 @@ void Config::validate_all() const {
     if (w[0].empty()) throw key_error(key, "has a waypoint without angles");
     for (std::size_t k = 1; k < w.size(); ++k) {
       if (w[k].size() != w[0].size()) {
-        throw key_error(key, "has " + std::to_string(w[k].size()) + " angles in waypoint " + std::to_string(k + 1) + ", the first " +
-                                 std::to_string(w[0].size()) + " (one per joint)");
+        throw ConfigError(entry(key).origin + ": key '" + key + "': waypoint " + std::to_string(k + 1) + " has " + std::to_string(w[k].size()) +
+                          " angles, the first " + std::to_string(w[0].size()) + " (one per joint)");
       }
     }
   };
@@ -573,14 +573,7 @@ void Config::validate_all() const {
     }
   }
   if (task == "arm" && movement == "waypoints") {
-    if (wp.size() < 2) throw ConfigError(entry("arm.waypoints").origin + ": key 'arm.waypoints' needs at least two waypoints");
-    if (wp[0].empty()) throw ConfigError(entry("arm.waypoints").origin + ": key 'arm.waypoints': a waypoint has no angles");
-    for (std::size_t k = 1; k < wp.size(); ++k) {
-      if (wp[k].size() != wp[0].size()) {
-        throw ConfigError(entry("arm.waypoints").origin + ": key 'arm.waypoints': waypoint " + std::to_string(k + 1) + " has " +
-                          std::to_string(wp[k].size()) + " angles, the first " + std::to_string(wp[0].size()) + " (one per joint)");
-      }
-    }
+    check_waypoints("arm.waypoints", wp);
     if (du.size() != wp.size() - 1) {
       throw ConfigError(entry("arm.durations").origin + ": key 'arm.durations' needs one duration per segment (" + std::to_string(wp.size() - 1) +
                         " for " + std::to_string(wp.size()) + " waypoints, got " + std::to_string(du.size()) + ")");

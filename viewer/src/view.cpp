@@ -171,7 +171,7 @@ int view(const ViewOptions& o) {
   if (!scene.particle) {
     if (auto* mj = dynamic_cast<const sim::MujocoPlant*>(scene.truth.get()))
       if (auto p = mj->two_link_params()) scene.arm = *p;
-    scene.movement = experiment::arm_movement(o.config);
+    scene.movement = experiment::arm_movement(o.config, *scene.truth);
   }
   const bool shot = !o.screenshot.empty();
   std::unique_ptr<RunThread> runner;

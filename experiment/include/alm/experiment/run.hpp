@@ -79,6 +79,7 @@ struct RunResult {
 explore::TaskKind task_kind(const Config& config);
 
 /// The arm's movement (arm.waypoints, arm.durations) sampled at every control step (dt).
+/// (Builds the configuration's plant for it; the overload below takes one already built.)
 std::vector<control::TrajectoryPoint> arm_movement(const Config& config);
 
 /// The plant a configuration describes (plant.engine); throws ConfigError naming the key.
