@@ -259,6 +259,7 @@ TEST_F(Cli, ASweepRunsItsGridScoresEveryModelOnCommonStatesAndStopsOnASignal) {
   auto r = run("sweep " + sweep_file("both.toml", true) + " --jobs 2 --out " + file("both"));
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.err.find("[4/4]"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("sweep: nmse_pooled: seed 2 (2 of 2)"), std::string::npos) << r.err;  // the scoring after the runs says where it is
   for (const char* run_dir : {"both/active/seed1", "both/active/seed2", "both/random/seed1", "both/random/seed2"})
     EXPECT_TRUE(fs::exists(file(std::string(run_dir) + "/summary.json"))) << run_dir;
   const std::string table = alm::io::read_file(file("both/table.md"));

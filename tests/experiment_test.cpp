@@ -494,6 +494,12 @@ TEST_F(Experiment, TheSevenJointArmLearnsAFigureEightAndIsScoredOnAHeldOutOne) {
   EXPECT_LT(r.summary["nmse_task"].back().get<double>(), 0.01);
   ASSERT_EQ(r.summary["nmse_heldout"].size(), r.summary["nmse_task"].size());
   EXPECT_GT(r.summary["nmse_heldout"].back().get<double>(), r.summary["nmse_task"].back().get<double>());  // reported, not flattered
+  // the last trial's tracking error per joint, whose norm is the trial's tracking_rmse
+  const auto per_joint = r.summary["tracking_rmse_per_joint"].get<std::vector<double>>();
+  ASSERT_EQ(per_joint.size(), 7u);
+  double sq = 0;
+  for (double e : per_joint) sq += e * e;
+  EXPECT_NEAR(std::sqrt(sq), r.summary["tracking_rmse"].back().get<double>(), 1e-12);
   // the desired movement starts at the ready posture: the run's first recorded q is plant.q0
   const std::string steps = alm::io::read_file(path("arm7/steps.csv"));
   EXPECT_EQ(steps.rfind("step,trial,time,q0,q1,q2,q3,q4,q5,q6,qd0,", 0), 0u) << steps.substr(0, 80);
