@@ -93,6 +93,7 @@ void rebuild_geometry(Model::State& m) {
   for (auto& o : m.outputs) {
     o.geo.reset(m.params.n_in, m.params.diag_only);
     for (std::size_t k = 0; k < o.fields.size(); ++k) o.geo.set(k, o.fields[k].c, o.fields[k].D);
+    o.geo.maybe_choose_screen(o.fields.size(), q_limit(m.params.kernel, 0.001));
   }
 }
 

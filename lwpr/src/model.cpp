@@ -20,6 +20,10 @@ using detail::Output;
 
 namespace {
 
+// Thresholds are compared on w itself; this margin only lets the distance pass skip the exp()
+// of fields that are certainly below them.
+inline double generous(double q) { return q * (1.0 + 1e-9) + 1e-12; }
+
 // The calibrated bound's online scale aims at |r| <= kappa sigma for 68.27 % of the residuals
 // (one standard deviation of a Gaussian); kappa stays within [1/1000, 1000].
 constexpr double kMissRate = 0.31731050786291415;
@@ -50,6 +54,7 @@ Model::State::State(const Params& p) : params(p) {
 void Model::State::derive() {
   kappa_up = std::exp(params.conf_rate * (1.0 - kMissRate));
   kappa_down = std::exp(-params.conf_rate * kMissRate);
+  q_rank = generous(std::max(detail::q_limit(params.kernel, 0.1 * params.w_gen), detail::q_limit(params.kernel, params.w_prune)));
 }
 
 Model::Model(const Params& params) {
@@ -117,10 +122,6 @@ void check_optional(const char* what, std::span<double> v, std::size_t expected)
   }
 }
 
-// Thresholds are compared on w itself; this margin only lets the distance pass skip the exp()
-// of fields that are certainly below them.
-inline double generous(double q) { return q * (1.0 + 1e-9) + 1e-12; }
-
 // A stack buffer for predict's scratch (32 KiB), so that predict never allocates for N <= 2048
 // and predict_jacobian for N <= 409.
 class Scratch {
@@ -166,16 +167,23 @@ double update_output(Model::State& m, Output& o, double yn, double s0_sq) {
   static const double q_gaussian = generous(detail::q_limit(Kernel::gaussian, 0.001));
   static const double q_bisquare = generous(detail::q_limit(Kernel::bisquare, 0.001));
   const double q_update = p.kernel == Kernel::gaussian ? q_gaussian : q_bisquare;
+  // Fields beyond q_update do not learn, but the nearest two of all decide creation and
+  // pruning: one activated above 0.1 w_gen can be a new field's template, a second one above
+  // w_prune is pruned. Every field that could be either is a candidate of the distance pass.
+  const double q_rank = std::max(q_update, m.q_rank);
   const std::size_t K = o.fields.size();
 
   // Distance pass. The two most activated fields decide creation and pruning; when two or
   // more fields are near enough to learn, those two are among them.
   if (ws.q.size() < K) {
     ws.q.resize(K);
+    ws.cand.resize(K);
+    ws.partial.resize(K);
     ws.learned.resize(K);
     ws.learned_w.resize(K);
   }
-  o.geo.distances<Nc>(xn, 0, K, ws.q.data());
+  o.geo.maybe_choose_screen(K, q_update);
+  const std::size_t n_cand = o.geo.candidates<Nc>(xn, 0, K, q_rank, ws.cand.data(), ws.q.data(), ws.partial.data());
   double q_max = INFINITY, q_sec = INFINITY;
   int ind_max = -1, ind_sec = -1, near = 0;
   auto rank = [&](double q, std::size_t k) {
@@ -194,11 +202,13 @@ double update_output(Model::State& m, Output& o, double yn, double s0_sq) {
   const bool calibrate = p.conf_rate > 0.0;
   double yp = 0.0, sum_w = 0.0, spread = 0.0, sum_wvar = 0.0;
   std::size_t learned = 0;
-  for (std::size_t k = 0; k < K; ++k) {
-    if (!(ws.q[k] < q_update)) continue;
-    rank(ws.q[k], k);
+  for (std::size_t j = 0; j < n_cand; ++j) {
+    const double q = ws.q[j];
+    if (!(q < q_update)) continue;
+    const std::size_t k = ws.cand[j];
+    rank(q, k);
     ++near;
-    const auto kv = detail::kernel(p.kernel, ws.q[k]);
+    const auto kv = detail::kernel(p.kernel, q);
     if (!(kv.w > 0.001)) continue;
     Field& f = o.fields[k];
     detail::save_snapshot<Nc>(f, p.n_in, p.diag_only, ws.snapshot);
@@ -273,9 +283,12 @@ double update_output(Model::State& m, Output& o, double yn, double s0_sq) {
   }
 
   if (near < 2) {
+    // Fewer than two fields learned: the two nearest of all decide. The screen left out only
+    // fields too weakly activated to be a template or pruned; where the nearest two are among
+    // them, neither makes a difference.
     q_max = q_sec = INFINITY;
     ind_max = ind_sec = -1;
-    for (std::size_t k = 0; k < K; ++k) rank(ws.q[k], k);
+    for (std::size_t j = 0; j < n_cand; ++j) rank(ws.q[j], ws.cand[j]);
   }
   const double w_max = ind_max >= 0 ? detail::kernel(p.kernel, q_max).w : 0.0;
   const double w_sec = ind_sec >= 0 ? detail::kernel(p.kernel, q_sec).w : 0.0;
@@ -401,15 +414,17 @@ void Model::predict(std::span<const double> x, std::span<double> y, std::span<do
     double sum_w = 0.0, mean = 0.0, spread = 0.0, sum_wvar = 0.0;
     // The distance pass runs over blocks of fields so that its scratch fits on the stack.
     constexpr std::size_t kBlock = 256;
-    std::array<double, kBlock> qs;
+    std::array<double, kBlock> qs, partial;
+    std::array<std::uint32_t, kBlock> idx;
     for (std::size_t k0 = 0; k0 < K; k0 += kBlock) {
       const std::size_t k1 = std::min(K, k0 + kBlock);
-      detail::with_dimension(n, [&](auto Nc) { o.geo.distances<Nc.value>(xn, k0, k1, qs.data()); });
-      for (std::size_t k = k0; k < k1; ++k) {
-        const double q = qs[k - k0];
+      const std::size_t n_cand = detail::with_dimension(
+          n, [&](auto Nc) { return o.geo.candidates<Nc.value>(xn, k0, k1, q_cut, idx.data(), qs.data(), partial.data()); });
+      for (std::size_t j = 0; j < n_cand; ++j) {
+        const double q = qs[j];
         q_min = std::min(q_min, q);
         if (!(q < q_cut)) continue;
-        const Field& f = o.fields[k];
+        const Field& f = o.fields[idx[j]];
         if (!f.trustworthy) continue;
         const double w = detail::kernel(p.kernel, q).w;
         if (!(w > cutoff)) continue;
@@ -435,7 +450,17 @@ void Model::predict(std::span<const double> x, std::span<double> y, std::span<do
       else
         conf[d] = no * std::sqrt(std::abs(spread + sum_wvar)) / sum_w;
     }
-    if (!max_w.empty()) max_w[d] = K > 0 ? detail::kernel(p.kernel, q_min).w : 0.0;
+    if (!max_w.empty()) {
+      // The screen leaves out only fields with q >= q_cut: below it, q_min is every field's.
+      if (K > 0 && !(q_min < q_cut) && o.geo.screens()) {
+        for (std::size_t k0 = 0; k0 < K; k0 += kBlock) {
+          const std::size_t k1 = std::min(K, k0 + kBlock);
+          o.geo.distances<0>(xn, k0, k1, qs.data());
+          for (std::size_t k = k0; k < k1; ++k) q_min = std::min(q_min, qs[k - k0]);
+        }
+      }
+      max_w[d] = K > 0 ? detail::kernel(p.kernel, q_min).w : 0.0;
+    }
   }
 }
 

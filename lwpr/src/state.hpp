@@ -124,7 +124,9 @@ struct Workspace {
   Eigen::VectorXd dx;                              ///< (N) x - c
   Eigen::VectorXd yres, ytarget, e_cv, Ps, Pse;    ///< (N) per projection
   Eigen::MatrixXd dwdM, dJ2dM, ddwdMdM, ddJ2dMdM;  ///< (N x N) metric derivatives
-  std::vector<double> q;                           ///< (K) squared Mahalanobis distances of the sample
+  std::vector<double> q;                           ///< (K) squared Mahalanobis distances of the candidates
+  std::vector<std::uint32_t> cand;                 ///< (K) the candidates (Geometry::candidates)
+  std::vector<double> partial;                     ///< (K) scratch of Geometry::candidates
   std::vector<int> learned;                        ///< (<= K) fields that learned the sample
   std::vector<double> learned_w;                   ///< their activations
   FieldSnapshot snapshot;                          ///< the field being updated, as it was (guard.hpp)
@@ -147,6 +149,7 @@ struct Model::State {
   std::vector<detail::Output> outputs;  ///< (M)
   detail::Workspace ws;
   double kappa_up = 1, kappa_down = 1;  ///< exp(eta (1 - 0.3173)), exp(-eta 0.3173): kappa's steps
+  double q_rank = 0;                    ///< beyond it a field is activated at most 0.1 w_gen and w_prune
 
   explicit State(const Params& p);
   /// Recomputes what follows from the parameters (kappa's steps); after any change of them.
