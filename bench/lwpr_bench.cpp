@@ -1,4 +1,5 @@
-// LWPR throughput on the three benchmark streams of alm/lwpr_streams.hpp (README, "Speed").
+// LWPR throughput on the three benchmark streams of alm/lwpr_streams.hpp and a dense 21 -> 7
+// case (README, "Speed").
 //
 //   update       one pass of a fresh model over the 20,000-sample training stream; per sample
 //   predict_conf prediction with confidence bounds on the test set of a trained model: the
@@ -25,11 +26,18 @@ namespace streams = alm::lwpr::streams;
 
 constexpr long kRows = 20000;
 
-// The parameters of each stream, as in the README: the cross benchmark's settings, and for the
-// joint streams init_D = 0.5 on inputs scaled by 1 (q), 3 (qdot) and 10 (qddot).
+// The stream a case runs on: "joints-7-dense" is the joints-7 stream with other parameters.
+std::string stream_of(const std::string& name) { return name == "joints-7-dense" ? "joints-7" : name; }
+
+// The parameters of each case, as in the README: the cross benchmark's settings; for the joint
+// streams init_D = 0.5 on inputs scaled by 1 (q), 3 (qdot) and 10 (qddot); and joints-7-dense,
+// the reference library's defaults but init_D = 8 on unscaled inputs: narrow fields, ~4,700 of
+// them after one pass (issue 13, item 4).
 Params params_for(const std::string& name, int n_in, int n_out) {
   Params p(n_in, n_out);
-  if (name == "cross") {
+  if (name == "joints-7-dense") {
+    p.set("init_D", "8");
+  } else if (name == "cross") {
     p.set("init_D", "50");
     p.set("init_alpha", "250");
     p.set("w_gen", "0.2");
@@ -52,7 +60,10 @@ struct Data {
 const Data& data(const std::string& name) {
   static std::map<std::string, Data> cache;
   auto it = cache.find(name);
-  if (it == cache.end()) it = cache.emplace(name, Data{streams::make(name, kRows, 1), streams::make(name, kRows, 1, true)}).first;
+  if (it == cache.end()) {
+    const std::string stream = stream_of(name);
+    it = cache.emplace(name, Data{streams::make(stream, kRows, 1), streams::make(stream, kRows, 1, true)}).first;
+  }
   return it->second;
 }
 
@@ -153,9 +164,11 @@ void predict(benchmark::State& state, const std::string& name, bool with_conf, b
 BENCHMARK_CAPTURE(update, cross_2to1, std::string("cross"))->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK_CAPTURE(update, joints_6to2, std::string("joints-2"))->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK_CAPTURE(update, joints_21to7, std::string("joints-7"))->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK_CAPTURE(update, joints_21to7_dense, std::string("joints-7-dense"))->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK_CAPTURE(predict, conf_cross_2to1, std::string("cross"), true);
 BENCHMARK_CAPTURE(predict, conf_joints_6to2, std::string("joints-2"), true);
 BENCHMARK_CAPTURE(predict, conf_joints_21to7, std::string("joints-7"), true);
+BENCHMARK_CAPTURE(predict, conf_joints_21to7_dense, std::string("joints-7-dense"), true);
 BENCHMARK_CAPTURE(predict, conf_reference_cross_2to1, std::string("cross"), true, true);
 BENCHMARK_CAPTURE(predict, conf_reference_joints_6to2, std::string("joints-2"), true, true);
 BENCHMARK_CAPTURE(predict, conf_reference_joints_21to7, std::string("joints-7"), true, true);

@@ -149,11 +149,11 @@ class Geometry {
   bool screens() const { return !screen_.empty(); }
 
   /// Chooses the screen of candidates() for the first K fields and cutoff q_cut, at the first
-  /// call with 64 fields or more and every 512th call after it: the coordinates are ranked by
+  /// call with 64 fields or more and every 1024th call after it: the coordinates are ranked by
   /// how far apart the centres lie along them on the scale of the metrics (mean D_ii times the
-  /// variance of c_i), and the screen takes as many of the first as minimises the estimated cost
-  /// per call, K (m + 1) for the pass plus 2 N per survivor, the survivors counted at 16 of the
-  /// fields' own centres; none when a plain pass is cheaper. Diagonal metrics and N >= 6 only.
+  /// variance of c_i), and the screen takes as many of the first (up to 8) as minimises the
+  /// estimated cost per call, K (m + 1) for the pass plus 2 N per survivor, the survivors counted
+  /// at 8 of the fields' own centres; none when a plain pass is cheaper. Diagonal metrics and N >= 6 only.
   /// Only the speed of an update or prediction depends on the choice, never its result.
   void maybe_choose_screen(std::size_t K, double q_cut) {
     if (!diag_ || n_ < 6 || K < 64) return;
@@ -161,7 +161,7 @@ class Geometry {
       screen_.clear();
       return;
     }
-    if (chosen_ && ++calls_ < 512) return;
+    if (chosen_ && ++calls_ < 1024) return;
     calls_ = 0;
     chosen_ = true;
     choose_screen(K, q_cut);

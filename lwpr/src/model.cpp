@@ -420,6 +420,12 @@ void Model::predict(std::span<const double> x, std::span<double> y, std::span<do
       const std::size_t k1 = std::min(K, k0 + kBlock);
       const std::size_t n_cand = detail::with_dimension(
           n, [&](auto Nc) { return o.geo.candidates<Nc.value>(xn, k0, k1, q_cut, idx.data(), qs.data(), partial.data()); });
+      // The fields near x live in separate heap blocks, mostly out of the cache: asking for all
+      // of them at once lets their misses overlap instead of coming one after the other.
+      for (std::size_t j = 0; j < n_cand; ++j)
+        if (qs[j] < q_cut) detail::prefetch_struct(o.fields[idx[j]]);
+      for (std::size_t j = 0; j < n_cand; ++j)
+        if (qs[j] < q_cut) detail::prefetch_prediction(o.fields[idx[j]], n);
       for (std::size_t j = 0; j < n_cand; ++j) {
         const double q = qs[j];
         q_min = std::min(q_min, q);

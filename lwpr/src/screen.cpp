@@ -72,11 +72,11 @@ void Geometry::choose_screen(std::size_t K, double q_cut) {
   std::vector<int> order(N);
   std::iota(order.begin(), order.end(), 0);
   std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return score[static_cast<std::size_t>(a)] > score[static_cast<std::size_t>(b)]; });
-  const std::size_t max_m = std::min<std::size_t>(ScreenRows::kMax, N);
+  const std::size_t max_m = std::min<std::size_t>(8, N);
 
   // survivors[m - 1]: fields whose partial sum over the first m ranked coordinates stays within
   // the cutoff, summed over the probes.
-  constexpr std::size_t kProbes = 16;
+  constexpr std::size_t kProbes = 8;
   std::vector<double> survivors(max_m, 0.0), partial(K);
   for (std::size_t p = 0; p < kProbes; ++p) {
     const std::size_t probe = (2 * p + 1) * K / (2 * kProbes);

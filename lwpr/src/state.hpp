@@ -10,6 +10,7 @@
 
 #include <Eigen/Core>
 
+#include <cstddef>
 #include <cstdint>
 #include <type_traits>
 #include <vector>
@@ -33,27 +34,28 @@ struct Field {
   double prior_w = 0;        ///< weight left of the prior on the error variance: conf_prior, forgotten
                              ///< like E_k and W_k (conf_prior conf_lambda^n after n residuals)
 
+  // What a prediction reads comes first, so that it shares the field's first cache lines.
+  Eigen::VectorXd mean_x;     ///< (N) weighted mean of the inputs
+  Eigen::MatrixXd U;          ///< (N x R) PLS projection directions (unit columns)
+  Eigen::MatrixXd P;          ///< (N x R) PLS input reductions
+  Eigen::VectorXd beta;       ///< (R) PLS regression coefficients
+  Eigen::VectorXd SSs2;       ///< (R) sum of w s^2
+  Eigen::VectorXd n_data;     ///< (R) forgetting-weighted number of samples
+  Eigen::VectorXd sum_w;      ///< (R) forgetting-weighted sum of activations
+  Eigen::VectorXd sum_e_cv2;  ///< (R) forgetting-weighted sum of w e_cv^2 (leave-one-out errors)
+
   Eigen::MatrixXd D;       ///< (N x N) distance metric, D = M^T M
   Eigen::MatrixXd M;       ///< (N x N) upper-triangular Cholesky factor of D
   Eigen::MatrixXd alpha;   ///< (N x N) learning rates of M (upper triangle)
   Eigen::MatrixXd h;       ///< (N x N) IDBD memory traces (upper triangle)
   Eigen::MatrixXd b;       ///< (N x N) IDBD log learning rates, alpha = exp(b)
   Eigen::VectorXd c;       ///< (N) centre (normalised input units)
-  Eigen::VectorXd mean_x;  ///< (N) weighted mean of the inputs
   Eigen::VectorXd var_x;   ///< (N) weighted variance of the inputs
-
   Eigen::MatrixXd SXresYres;  ///< (N x R) sufficient statistics of the projection directions U
   Eigen::MatrixXd SSXres;     ///< (N x R) sufficient statistics of the input reductions P
-  Eigen::MatrixXd U;          ///< (N x R) PLS projection directions (unit columns)
-  Eigen::MatrixXd P;          ///< (N x R) PLS input reductions
-  Eigen::VectorXd beta;       ///< (R) PLS regression coefficients
-  Eigen::VectorXd SSs2;       ///< (R) sum of w s^2
   Eigen::VectorXd SSYres;     ///< (R) sum of w s yres
   Eigen::VectorXd H;          ///< (R) sufficient statistics of the metric gradient
   Eigen::VectorXd r;          ///< (R) sufficient statistics of the metric gradient
-  Eigen::VectorXd sum_w;      ///< (R) forgetting-weighted sum of activations
-  Eigen::VectorXd sum_e_cv2;  ///< (R) forgetting-weighted sum of w e_cv^2 (leave-one-out errors)
-  Eigen::VectorXd n_data;     ///< (R) forgetting-weighted number of samples
   Eigen::VectorXd lambda;     ///< (R) forgetting factors
   Eigen::VectorXd s;          ///< (R) projections of the last sample
 
@@ -99,6 +101,26 @@ struct Field {
     return t * t * (prior_w * s0_sq + err_s2) * u;
   }
 };
+
+/// Cache hints for the memory Field::predict_local reads: the field itself, then (once that has
+/// arrived) the arrays its members point to.
+inline void prefetch_lines(const void* p, std::size_t bytes) {
+  const char* c = static_cast<const char*>(p);
+  for (std::size_t b = 0; b < bytes; b += 64) __builtin_prefetch(c + b);
+}
+inline void prefetch_struct(const Field& f) {
+  // the members up to D: those a prediction reads
+  prefetch_lines(&f, static_cast<std::size_t>(reinterpret_cast<const char*>(&f.D) - reinterpret_cast<const char*>(&f)));
+}
+inline void prefetch_prediction(const Field& f, int n) {
+  const auto N = static_cast<std::size_t>(n), R = static_cast<std::size_t>(f.n_reg);
+  prefetch_lines(f.mean_x.data(), 8 * N);
+  prefetch_lines(f.U.data(), 8 * N * R);
+  prefetch_lines(f.P.data(), 8 * N * R);
+  prefetch_lines(f.beta.data(), 8 * R);
+  prefetch_lines(f.SSs2.data(), 8 * R);
+  prefetch_lines(f.n_data.data(), 8 * R);
+}
 
 /// The fields of one output dimension, with a copy of their centres and metrics laid out for
 /// the distance pass over all fields (geo.set(k, ...) after any change of field k's c or D).
