@@ -5,8 +5,13 @@
 namespace alm::learn {
 
 Prediction LwprLearner::predict(const Eigen::VectorXd& x) const {
-  auto p = model_.predict(x);
-  return {std::move(p.y), std::move(p.conf)};
+  // y and the bound only: asking for max_w too would cost a pass over every field wherever none
+  // is near (LWPR's screening pass cannot bound the activation of the nearest one there).
+  Prediction p{Eigen::VectorXd(model_.n_out()), Eigen::VectorXd(model_.n_out())};
+  const auto M = static_cast<std::size_t>(model_.n_out());
+  model_.predict(std::span<const double>(x.data(), static_cast<std::size_t>(x.size())), std::span<double>(p.y.data(), M),
+                 std::span<double>(p.conf.data(), M));
+  return p;
 }
 
 int LwprLearner::total_size() const {

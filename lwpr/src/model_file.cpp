@@ -203,11 +203,29 @@ struct Writer {
     key(name);
     for (int i = 0; i < rows; ++i)
       for (int j = 0; j < cols; ++j) {
-        out += ' ';
-        put_double(out, m(i, j));
+        const double v = m(i, j);
+        if (v == 0.0 && !std::signbit(v)) {
+          out += " 0";  // what to_chars writes, without the call: most of a diagonal metric
+        } else {
+          out += ' ';
+          put_double(out, v);
+        }
       }
     out += '\n';
   }
+};
+
+// An upper bound on the bytes a Writer appends for what it visits (a double takes at most 24
+// characters and a separator), so that the text is allocated once: grown by doubling, a
+// model's tens of megabytes were copied and faulted in several times over.
+struct SizeBound {
+  std::size_t bytes = 0;
+  void line(std::size_t numbers) { bytes += 32 + 25 * numbers; }
+  void integer(const char*, std::int64_t&) { line(1); }
+  void flag(const char*, bool&) { line(1); }
+  void scalar(const char*, double&) { line(1); }
+  void vector(const char*, Eigen::VectorXd&, int len) { line(static_cast<std::size_t>(len)); }
+  void matrix(const char*, Eigen::MatrixXd&, int rows, int cols) { line(static_cast<std::size_t>(rows) * static_cast<std::size_t>(cols)); }
 };
 
 // Reads the format line by line; every message names the file and line.
@@ -329,7 +347,18 @@ void Model::save(const std::string& path) const { write_atomically(path, to_text
 
 std::string Model::to_text() const {
   State& m = *s_;  // visitors take references; the writer only reads
+  SizeBound bound;
+  visit_model_fields(m, bound);
+  visit_alm_model_fields(m, bound);
+  for (Output& o : m.outputs)
+    for (Field& f : o.fields) {
+      double act = 0.0;
+      visit_field_fields(f, m.params.n_in, act, bound);
+      visit_alm_field_fields(f, bound);
+      bound.line(1);
+    }
   std::string out;
+  out.reserve(bound.bytes + 1024 + 64 * m.outputs.size() + m.name.size() * 3);
   out += std::string(kMagic) + " " + std::to_string(kVersion) + "\n";
   out += "name " + encode_name(m.name) + "\n";
   out += "n_in " + std::to_string(m.params.n_in) + "\n";
