@@ -222,3 +222,58 @@ TEST(LwprScreen, AFarTemplateIsFoundThoughTheScreenAloneWouldRuleItOut) {
 }
 
 }  // namespace
+
+namespace {
+
+// A file may hold a metric with a negative diagonal entry (training never makes one): the
+// screen's lower bound would not hold, so such an output is not screened.
+TEST(LwprScreen, AModelWithANegativeMetricEntryIsNotScreened) {
+  Screening::enabled = true;
+  const Params p = dense_params();
+  const auto stream = streams::make("joints-7", 4500, 3);
+  Model a(p);
+  train(a, stream);
+  const auto path = std::filesystem::temp_directory_path() / ("alm_screen_" + std::to_string(::getpid()) + "_neg.xml");
+  a.save_xml(path.string());
+  std::string text;
+  {
+    std::ifstream in(path, std::ios::binary);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    text = ss.str();
+  }
+  std::filesystem::remove(path);
+  // Every field's D_00 (the first number after each D header) made negative.
+  const std::string header = "<matrix name='D' rows='21' columns='21'>\n";
+  int negated = 0;
+  for (std::size_t at = text.find(header); at != std::string::npos; at = text.find(header, at + 1)) {
+    std::size_t num = text.find_first_not_of(" \t", at + header.size());
+    ASSERT_NE(num, std::string::npos);
+    if (text[num] != '-') {
+      text.insert(num, "-");
+      ++negated;
+    }
+  }
+  ASSERT_GT(negated, 7 * 64);
+  {
+    std::ofstream out(path, std::ios::binary);
+    out << text;
+  }
+  const Model on = Model::load_xml(path.string());
+  Screening::enabled = false;
+  const Model off = Model::load_xml(path.string());
+  Screening::enabled = true;
+  std::filesystem::remove(path);
+  const auto test = streams::make("joints-7", 4500, 3, true);
+  std::vector<std::vector<double>> xs;
+  std::mt19937_64 g(5);
+  for (std::size_t i = 0; i < 300; ++i) {
+    std::vector<double> x(test.rows[i].begin(), test.rows[i].begin() + 21);
+    for (int j = 0; j < 21; ++j) x[static_cast<std::size_t>(j)] += p.norm_in[j] * 0.3 * (static_cast<double>(g() >> 11) * 0x1.0p-53 - 0.5);
+    x[0] += 0.5 * static_cast<double>(i % 7);  // along the negative entry: terms that lower q
+    xs.push_back(x);
+  }
+  EXPECT_TRUE(same_bits(predictions(on, xs), predictions(off, xs)));
+}
+
+}  // namespace

@@ -48,6 +48,7 @@ class Geometry {
     screen_.clear();
     calls_ = 0;
     chosen_ = false;
+    unscreenable_ = false;
   }
 
   /// Field k's centre c (N) and metric D (N x N); grows the storage as needed.
@@ -66,6 +67,13 @@ class Geometry {
     if (diag_) {
       for (int i = 0; i < n; ++i) metrics_[row(i) + k] = D(i, i);
       for (int i = 0; i < n; ++i) pairs_[pair(k, i) + 1] = D(i, i);
+      // The screen's bound needs every term of q to be non-negative. Updates keep D_ii > 0; a
+      // model read from a file may not: then this output is never screened (until reset).
+      for (int i = 0; i < n; ++i)
+        if (!(D(i, i) >= 0.0)) {
+          unscreenable_ = true;
+          screen_.clear();
+        }
     } else {
       double* out = metrics_.data() + k * static_cast<std::size_t>(n * n);
       const double* in = D.data();
@@ -156,7 +164,7 @@ class Geometry {
   /// at 8 of the fields' own centres; none when a plain pass is cheaper. Diagonal metrics and N >= 6 only.
   /// Only the speed of an update or prediction depends on the choice, never its result.
   void maybe_choose_screen(std::size_t K, double q_cut) {
-    if (!diag_ || n_ < 6 || K < 64) return;
+    if (!diag_ || n_ < 6 || K < 64 || unscreenable_) return;
     if (!Screening::enabled.load(std::memory_order_relaxed)) {
       screen_.clear();
       return;
@@ -220,6 +228,7 @@ class Geometry {
   std::vector<int> screen_;      ///< coordinates candidates() screens on (empty: none)
   int calls_ = 0;                ///< maybe_choose_screen calls since the last choice
   bool chosen_ = false;          ///< a choice was made since reset()
+  bool unscreenable_ = false;    ///< a metric had a negative (or NaN) diagonal entry since reset()
 
   void choose_screen(std::size_t K, double q_cut);  // screen.cpp
 };

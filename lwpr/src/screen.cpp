@@ -12,7 +12,8 @@ namespace alm::lwpr::detail {
 std::atomic<bool> Screening::enabled{true};
 std::atomic<long> Screening::chosen{0};
 
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__linux__)
+// target_clones needs ifunc: GCC on x86-64 with glibc (not clang, not musl).
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__GLIBC__)
 #define ALM_SCREEN_CLONES __attribute__((target_clones("avx2", "default")))
 #else
 #define ALM_SCREEN_CLONES
