@@ -97,6 +97,17 @@ void add_experiment_commands(CLI::App& app, std::vector<Command>& out) {
   sweep_cmd->add_option("--jobs", sweep->jobs, "parallel runs (default: one per core)");
   sweep_cmd->add_option("--set", sweep->sets, "override a key in every run: section.key=value (repeatable; after the groups' own)");
   sweep_cmd->add_flag("--force", sweep->force, "replace the sweep's run directories if they exist (only run directories are replaced)");
+  sweep_cmd->add_flag("--resume", sweep->resume, "run only the runs without a summary.json (an INCOMPLETE one from scratch); finished runs are untouched");
+  sweep_cmd->add_flag("--tabulate", sweep->tabulate, "run nothing: score and tabulate what --out holds (runs without a result are listed)");
+  sweep_cmd->add_flag("--slurm", sweep->slurm, "submit the runs to Slurm as one array job (a task per run), wait, then tabulate");
+  sweep_cmd->add_flag("--no-wait", sweep->no_wait, "with --slurm: submit, print the job id and return (then --tabulate)");
+  sweep_cmd->add_option("--slurm-partition", sweep->slurm_partition, "sbatch --partition");
+  sweep_cmd->add_option("--slurm-time", sweep->slurm_time, "sbatch --time, per run (e.g. 0:30:00)");
+  sweep_cmd->add_option("--slurm-mem", sweep->slurm_mem, "sbatch --mem, per run (e.g. 2G)");
+  sweep_cmd->add_option("--slurm-max-parallel", sweep->slurm_max_parallel, "at most N runs at once (the array's %N)");
+  sweep_cmd->add_option("--slurm-arg", sweep->slurm_args, "a further sbatch argument, passed as it is (repeatable), e.g. --slurm-arg=--qos=short")
+      ->allow_extra_args(false);
+  sweep_cmd->add_option("--slurm-poll", sweep->slurm_poll, "seconds between squeue calls while waiting (default 2)");
   out.push_back({sweep_cmd, [sweep] { return alm::app::run_sweep(*sweep); }});
 
   auto* keys_cmd = app.add_subcommand("config-keys", "list every configuration key (Markdown)");

@@ -1,6 +1,7 @@
 // `alm run`: one experiment from a configuration file, into a run directory.
 #include "run_command.hpp"
 
+#include <alm/experiment/executor.hpp>
 #include <alm/experiment/run.hpp>
 
 #include <atomic>
@@ -69,6 +70,7 @@ int run_experiment(const RunCommand& o) {
   experiment::RunOptions ro;
   ro.out_dir = out;
   ro.replace = o.force;
+  ro.placement = experiment::slurm_placement_from_environment();
   ro.stop = &g_stop;
   ro.progress = [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); };
   note_fatal_signals_in(out);

@@ -15,6 +15,9 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <map>
+#include <memory>
+#include <stdexcept>
 #include <thread>
 
 namespace alm::app {
@@ -47,58 +50,28 @@ std::string outcome(const nlohmann::json& s) {
 
 }  // namespace
 
-int run_sweep(const SweepCommand& o) {
-  std::string out = o.out.empty() ? "results/" + std::filesystem::path(o.sweep).stem().string() : o.out;
-  const auto plan = experiment::plan_sweep(o.sweep, out, o.sets);
-  // Every run directory is checked before anything starts: an earlier sweep's results are
-  // never mixed with new ones, and are replaced only when asked (--force).
-  std::size_t taken = 0;
-  std::string first;
-  for (const auto& r : plan.runs) {
-    std::error_code ec;
-    if (std::filesystem::exists(r.out_dir, ec) && !(std::filesystem::is_directory(r.out_dir, ec) && std::filesystem::is_empty(r.out_dir, ec))) {
-      if (!o.force) {
-        if (first.empty()) first = r.out_dir;
-        ++taken;
-      } else if (!experiment::is_run_directory(r.out_dir)) {
-        experiment::clear_run_directory(r.out_dir);  // throws, naming what no run writes
-      }
-    }
-  }
-  if (taken > 0) {
-    throw std::runtime_error(out + ": " + std::to_string(taken) + " of the sweep's " + std::to_string(plan.runs.size()) + " run directories exist (" +
-                             first + ", ...): nothing was run; --out DIR for a new sweep, or --force to replace them");
-  }
-  if (o.force)
-    for (const auto& r : plan.runs) experiment::clear_run_directory(r.out_dir);
-  const int jobs = o.jobs > 0 ? o.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  std::signal(SIGINT, on_sweep_signal);
-  std::signal(SIGTERM, on_sweep_signal);
-  std::fprintf(stderr, "sweep: %zu runs in %zu groups, %d at a time, into %s\n", plan.runs.size(), plan.groups.size(), jobs, out.c_str());
-  std::vector<nlohmann::json> summaries(plan.runs.size());
-  std::size_t done = 0, failed = 0;
-  const auto t0 = std::chrono::steady_clock::now();
-  experiment::LocalPool pool("/proc/self/exe", jobs);
-  const bool complete = pool.execute(
-      plan,
-      [&](const experiment::RunOutcome& r) {
-        ++done;
-        const auto& run = plan.runs[r.index];
-        if (r.finished)
-          summaries[r.index] = nlohmann::json::parse(io::read_file(run.out_dir + "/summary.json"));
-        else
-          ++failed;
-        const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        const std::string what = r.finished ? "done, " + outcome(summaries[r.index]) : "FAILED, see " + r.log;
-        std::fprintf(stderr, "[%zu/%zu] %s %s: %s (%.1f s elapsed)\n", done, plan.runs.size(), run.group.c_str(), run.sets.back().c_str(),
-                     what.c_str(), elapsed);
-      },
-      &g_stop);
-  if (!complete) {
-    std::fprintf(stderr, "interrupted: the sweep's table was not written\n");
-    return 130;
-  }
-  if (failed == plan.runs.size()) {
+namespace {
+
+// Refuses options that do not go together, before anything is read.
+void check_options(const SweepCommand& o) {
+  auto bad = [](const std::string& what) { throw std::invalid_argument("sweep: " + what); };
+  const bool slurm_opts = !o.slurm_partition.empty() || !o.slurm_time.empty() || !o.slurm_mem.empty() || o.slurm_max_parallel != 0 ||
+                          !o.slurm_args.empty() || o.no_wait;
+  if (slurm_opts && !o.slurm) bad("--no-wait and --slurm-* options need --slurm");
+  if (o.tabulate && (o.resume || o.force || o.slurm || o.jobs != 0)) bad("--tabulate runs nothing: it takes no --resume, --force, --slurm or --jobs");
+  if (o.resume && o.force) bad("--resume keeps finished runs and --force replaces them: choose one");
+  if (o.slurm && o.jobs != 0) bad("--jobs is for sweeps on this machine; on Slurm, --slurm-max-parallel limits the runs at once");
+  if (o.slurm_max_parallel < 0) bad("--slurm-max-parallel must be >= 0");
+  if (o.jobs < 0) bad("--jobs must be >= 1");
+}
+
+std::string run_label(const experiment::SweepRun& r) { return r.group + " seed" + std::to_string(r.seed); }
+
+// Scores the finished runs on common states and writes the tables. `missing` lists the runs
+// without a result; the exit code says whether there are any.
+int write_tables(const experiment::SweepPlan& plan, std::vector<nlohmann::json>& summaries, const std::vector<std::string>& missing,
+                 const std::string& out) {
+  if (missing.size() == plan.runs.size()) {
     std::fprintf(stderr, "sweep: no run finished; no table written (the run logs say why)\n");
     return 1;
   }
@@ -108,12 +81,168 @@ int run_sweep(const SweepCommand& o) {
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - pooled_start).count();
     std::fprintf(stderr, "sweep: nmse_pooled: %s (%.1f s elapsed)\n", what.c_str(), s);
   });
-  const auto table = experiment::tabulate(plan, summaries);
+  auto table = experiment::tabulate(plan, summaries);
+  table.missing = missing;
   io::write_atomically(out + "/table.csv", table.csv());
   io::write_atomically(out + "/table.md", table.markdown());
   std::cout << table.markdown();
-  std::fprintf(stderr, "table: %s/table.md (%zu of %zu runs complete)\n", out.c_str(), plan.runs.size() - failed, plan.runs.size());
-  return failed == 0 ? 0 : 1;
+  std::fprintf(stderr, "table: %s/table.md (%zu of %zu runs complete)\n", out.c_str(), plan.runs.size() - missing.size(), plan.runs.size());
+  if (!missing.empty()) {
+    std::fprintf(stderr, "error: sweep: %zu of %zu runs have no result (listed at the top of %s/table.md)\n", missing.size(), plan.runs.size(),
+                 out.c_str());
+  }
+  return missing.empty() ? 0 : 1;
+}
+
+nlohmann::json read_summary(const experiment::SweepRun& r) { return nlohmann::json::parse(io::read_file(r.out_dir + "/summary.json")); }
+
+}  // namespace
+
+int run_sweep(const SweepCommand& o) {
+  check_options(o);
+  std::string out = o.out.empty() ? "results/" + std::filesystem::path(o.sweep).stem().string() : o.out;
+  const auto plan = experiment::plan_sweep(o.sweep, out, o.sets);
+  std::vector<nlohmann::json> summaries(plan.runs.size());
+  std::vector<std::string> missing;
+
+  if (o.tabulate) {
+    // The tables of what the directory holds now; a run without a result says what it left.
+    experiment::SlurmArray slurm("", out, {});
+    slurm.recall();
+    const bool submitted = std::filesystem::exists(std::filesystem::path(out) / "slurm" / "jobs.txt");
+    std::map<std::size_t, std::string> queued;
+    if (submitted) {
+      std::string err;
+      if (const auto q = slurm.queue(&err))
+        queued = *q;
+      else
+        std::fprintf(stderr, "sweep: cannot ask Slurm which runs are still queued (%s)\n", err.c_str());
+    }
+    for (std::size_t i = 0; i < plan.runs.size(); ++i) {
+      const auto& r = plan.runs[i];
+      if (experiment::run_finished(r)) {
+        summaries[i] = read_summary(r);
+        continue;
+      }
+      std::string why = experiment::run_state(r);
+      if (const auto q = queued.find(i); q != queued.end())
+        why = "still in Slurm's queue (" + q->second + ")";
+      else if (submitted && std::filesystem::exists(std::filesystem::path(out) / "slurm" / "exit" / std::to_string(i)))
+        why += " (" + slurm.end_state(i) + ")";
+      missing.push_back(run_label(r) + ": " + why + ", log " + r.out_dir + ".log");
+    }
+    std::fprintf(stderr, "sweep: tabulating %s: %zu of %zu runs finished", out.c_str(), plan.runs.size() - missing.size(), plan.runs.size());
+    if (!queued.empty()) std::fprintf(stderr, ", %zu still queued or running on Slurm", queued.size());
+    std::fprintf(stderr, "\n");
+    return write_tables(plan, summaries, missing, out);
+  }
+
+  std::vector<std::size_t> todo;
+  if (o.resume) {
+    todo = experiment::unfinished_runs(plan);  // throws where a finished run no longer matches the sweep
+    // An unfinished run is redone from scratch; only run directories are ever cleared.
+    for (std::size_t i : todo)
+      if (!experiment::is_run_directory(plan.runs[i].out_dir)) experiment::clear_run_directory(plan.runs[i].out_dir);  // throws, naming it
+    std::fprintf(stderr, "sweep: resuming %s: %zu of %zu runs finished (left as they are), %zu to run\n", out.c_str(), plan.runs.size() - todo.size(),
+                 plan.runs.size(), todo.size());
+  } else {
+    // Every run directory is checked before anything starts: an earlier sweep's results are
+    // never mixed with new ones, and are replaced only when asked (--force).
+    std::size_t taken = 0;
+    std::string first;
+    for (const auto& r : plan.runs) {
+      std::error_code ec;
+      if (std::filesystem::exists(r.out_dir, ec) && !(std::filesystem::is_directory(r.out_dir, ec) && std::filesystem::is_empty(r.out_dir, ec))) {
+        if (!o.force) {
+          if (first.empty()) first = r.out_dir;
+          ++taken;
+        } else if (!experiment::is_run_directory(r.out_dir)) {
+          experiment::clear_run_directory(r.out_dir);  // throws, naming what no run writes
+        }
+      }
+    }
+    if (taken > 0) {
+      throw std::runtime_error(out + ": " + std::to_string(taken) + " of the sweep's " + std::to_string(plan.runs.size()) + " run directories exist (" +
+                               first + ", ...): nothing was run; --resume to finish that sweep, --out DIR for a new one, or --force to replace them");
+    }
+    for (std::size_t i = 0; i < plan.runs.size(); ++i) todo.push_back(i);
+  }
+
+  std::unique_ptr<experiment::Executor> executor;
+  experiment::SlurmArray* slurm = nullptr;
+  if (o.slurm) {
+    experiment::SlurmOptions so;
+    so.partition = o.slurm_partition;
+    so.time = o.slurm_time;
+    so.mem = o.slurm_mem;
+    so.max_parallel = o.slurm_max_parallel;
+    so.extra = o.slurm_args;
+    so.poll_seconds = o.slurm_poll;
+    auto s = std::make_unique<experiment::SlurmArray>(std::filesystem::canonical("/proc/self/exe").string(), out, so,
+                                                      [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); });
+    s->check_reachable();  // before any run directory is touched
+    slurm = s.get();
+    executor = std::move(s);
+  } else {
+    const int jobs = o.jobs > 0 ? o.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    std::fprintf(stderr, "sweep: %zu runs in %zu groups, %d at a time, into %s\n", todo.size(), plan.groups.size(), jobs, out.c_str());
+    executor = std::make_unique<experiment::LocalPool>("/proc/self/exe", jobs);
+  }
+  if (o.force)
+    for (const auto& r : plan.runs) experiment::clear_run_directory(r.out_dir);
+  else if (o.resume)
+    for (std::size_t i : todo) experiment::clear_run_directory(plan.runs[i].out_dir);
+
+  if (slurm && o.no_wait) {
+    const auto jobs = slurm->submit(plan, todo);
+    for (const auto& j : jobs) std::cout << j << "\n";
+    std::fprintf(stderr, "sweep: %zu runs submitted as array job%s", todo.size(), jobs.size() > 1 ? "s" : "");
+    for (const auto& j : jobs) std::fprintf(stderr, " %s", j.c_str());
+    std::fprintf(stderr, "; once they end: alm sweep %s --out %s --tabulate\n", o.sweep.c_str(), out.c_str());
+    return 0;
+  }
+
+  std::signal(SIGINT, on_sweep_signal);
+  std::signal(SIGTERM, on_sweep_signal);
+  std::size_t done = 0;
+  std::vector<bool> failed(plan.runs.size(), false);
+  std::vector<std::string> why(plan.runs.size());
+  const auto t0 = std::chrono::steady_clock::now();
+  const bool complete = executor->execute(
+      plan, todo,
+      [&](const experiment::RunOutcome& r) {
+        ++done;
+        const auto& run = plan.runs[r.index];
+        if (r.finished) {
+          summaries[r.index] = read_summary(run);
+        } else {
+          failed[r.index] = true;
+          why[r.index] = r.state + ", log " + r.log;
+        }
+        const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        const std::string what = r.finished ? "done, " + outcome(summaries[r.index]) : "FAILED (" + r.state + "), see " + r.log;
+        std::fprintf(stderr, "[%zu/%zu] %s %s: %s (%.1f s elapsed)\n", done, todo.size(), run.group.c_str(), run.sets.back().c_str(), what.c_str(),
+                     elapsed);
+      },
+      &g_stop);
+  if (!complete) {
+    if (slurm)
+      std::fprintf(stderr, "interrupted: stopped waiting; the Slurm jobs go on (scancel to stop them); once they end: alm sweep %s --out %s --tabulate\n",
+                   o.sweep.c_str(), out.c_str());
+    else
+      std::fprintf(stderr, "interrupted: the sweep's table was not written; the runs that were going are marked INCOMPLETE (--resume redoes them)\n");
+    return 130;
+  }
+  for (std::size_t i = 0; i < plan.runs.size(); ++i) {
+    const auto& r = plan.runs[i];
+    if (!summaries[i].is_null()) continue;
+    if (!failed[i] && experiment::run_finished(r)) {
+      summaries[i] = read_summary(r);  // finished by an earlier sweep (--resume)
+      continue;
+    }
+    missing.push_back(run_label(r) + ": " + (failed[i] ? why[i] : experiment::run_state(r)));
+  }
+  return write_tables(plan, summaries, missing, out);
 }
 
 }  // namespace alm::app

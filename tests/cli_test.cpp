@@ -9,6 +9,9 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <csignal>
+#include <fcntl.h>
+#include <spawn.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -296,6 +299,109 @@ TEST_F(Cli, ASweepRunsItsGridScoresEveryModelOnCommonStatesAndStopsOnASignal) {
     stopped += fs::exists(dir + "/INCOMPLETE") && alm::io::read_file(dir + "/INCOMPLETE").find("interrupted") != std::string::npos;
   }
   EXPECT_EQ(stopped, 2);  // the two that were running were told to stop, and said so
+}
+
+// Issue 14, item 2: a sweep stopped by SIGINT (its finished runs kept, the running ones marked
+// INCOMPLETE) and resumed gives the results of a sweep never stopped; finished runs are never
+// touched, and a resume that would mix configurations is refused. --tabulate lists what is missing.
+TEST_F(Cli, AnInterruptedSweepResumesToTheSameResults) {
+  const std::string configs = std::string(ALM_SOURCE_DIR) + "/configs/";
+  write("s.toml", "seeds = 2\n[[group]]\nname = \"quick\"\nconfig = \"" + configs +
+                      "particle.toml\"\n[[group]]\nname = \"slow\"\nconfig = \"" + configs +
+                      "arm2-random.toml\"\nset = [\"arm.flail_budget=20000\", \"arm.nmse_threshold=1e-9\"]\n");
+  auto r = run("sweep " + file("s.toml") + " --jobs 2 --out " + file("ref"));
+  ASSERT_EQ(r.code, 0) << r.err;
+
+  // The sweep in the background, SIGINT once the quick runs have finished and both slow ones run.
+  const std::string out = file("cut");
+  std::vector<std::string> args = {ALM_BINARY, "sweep", file("s.toml"), "--jobs", "2", "--out", out};
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, 2, file("cut.err").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
+  pid_t pid = 0;
+  ASSERT_EQ(posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), environ), 0);
+  posix_spawn_file_actions_destroy(&fa);
+  auto started = [&](const std::string& run) { return fs::exists(out + "/" + run + "/steps.csv"); };
+  for (int k = 0; k < 3000 && !(fs::exists(out + "/quick/seed1/summary.json") && fs::exists(out + "/quick/seed2/summary.json") &&
+                                 started("slow/seed1") && started("slow/seed2"));
+       ++k)
+    ::usleep(10000);
+  ::kill(pid, SIGINT);
+  int status = 0;
+  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFEXITED(status));
+  ASSERT_EQ(WEXITSTATUS(status), 130) << alm::io::read_file(file("cut.err"));
+  for (const char* slow : {"slow/seed1", "slow/seed2"}) {
+    ASSERT_TRUE(fs::exists(out + "/" + slow + "/INCOMPLETE")) << slow;  // the runs that were going were stopped and said so
+    EXPECT_NE(alm::io::read_file(out + "/" + slow + "/INCOMPLETE").find("interrupted"), std::string::npos);
+    EXPECT_FALSE(fs::exists(out + "/" + slow + "/summary.json"));
+  }
+  EXPECT_FALSE(fs::exists(out + "/table.md"));
+
+  // --tabulate now: a table, but one that says it is not complete, and a non-zero exit
+  r = run("sweep " + file("s.toml") + " --out " + out + " --tabulate");
+  EXPECT_EQ(r.code, 1) << r.err;
+  std::string table = alm::io::read_file(out + "/table.md");
+  EXPECT_EQ(table.rfind("**Incomplete sweep: 2 of 4 runs have no result**", 0), 0u) << table;
+  EXPECT_NE(table.find("- slow seed1: INCOMPLETE: interrupted after "), std::string::npos) << table;
+  EXPECT_NE(table.find("| slow (0/2 runs) |"), std::string::npos) << table;
+
+  // A resume with another configuration would mix results: refused, nothing touched.
+  const auto quick_summary = out + "/quick/seed1/summary.json";
+  const auto before = fs::last_write_time(quick_summary);
+  const std::string quick_text = alm::io::read_file(quick_summary);
+  r = run("sweep " + file("s.toml") + " --out " + out + " --resume --set max_trials=2");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("quick/seed1/config.toml: this finished run was made with another configuration"), std::string::npos) << r.err;
+  EXPECT_TRUE(fs::exists(out + "/slow/seed1/INCOMPLETE"));
+
+  sleep(1);  // a rewritten file would have a later time
+  r = run("sweep " + file("s.toml") + " --out " + out + " --resume --jobs 2");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("2 of 4 runs finished (left as they are), 2 to run"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("[2/2]"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("[3/"), std::string::npos) << r.err;
+  EXPECT_EQ(fs::last_write_time(quick_summary), before);
+  EXPECT_EQ(alm::io::read_file(quick_summary), quick_text);
+  auto untimed = [](const std::string& path) {
+    auto j = nlohmann::json::parse(alm::io::read_file(path));
+    j.erase("wall_seconds");
+    j.erase("x_realtime");
+    return j.dump();
+  };
+  for (const char* run_dir : {"quick/seed1", "quick/seed2", "slow/seed1", "slow/seed2"}) {
+    const std::string a = file(std::string("ref/") + run_dir), b = out + "/" + run_dir;
+    EXPECT_EQ(alm::io::read_file(a + "/steps.csv") == alm::io::read_file(b + "/steps.csv"), true) << run_dir;
+    EXPECT_EQ(untimed(a + "/summary.json"), untimed(b + "/summary.json")) << run_dir;
+    EXPECT_FALSE(fs::exists(b + "/INCOMPLETE")) << run_dir;
+  }
+  auto untimed_table = [](const std::string& path) {
+    std::istringstream in(alm::io::read_file(path));
+    std::string kept;
+    for (std::string line; std::getline(in, line);)
+      if (line.find("wall_seconds") == std::string::npos && line.find("x_realtime") == std::string::npos) kept += line + "\n";
+    return kept;
+  };
+  EXPECT_EQ(untimed_table(file("ref/table.md")), untimed_table(out + "/table.md"));
+  EXPECT_EQ(untimed_table(file("ref/table.csv")), untimed_table(out + "/table.csv"));
+
+  // a finished sweep resumed runs nothing and tabulates again
+  r = run("sweep " + file("s.toml") + " --out " + out + " --resume");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("4 of 4 runs finished (left as they are), 0 to run"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("[1/"), std::string::npos) << r.err;
+
+  // options that do not go together, refused before anything is read
+  for (const char* bad : {" --resume --force", " --no-wait", " --slurm-partition x", " --tabulate --resume", " --slurm --jobs 2"}) {
+    r = run("sweep " + file("s.toml") + " --out " + file("never") + bad);
+    EXPECT_EQ(r.code, 1) << bad;
+    EXPECT_EQ(r.err.rfind("error: sweep: ", 0), 0u) << bad << ": " << r.err;
+  }
+  EXPECT_FALSE(fs::exists(file("never")));
 }
 
 // Issue 12, items 2, 5 and 6: a second run never fails for its default directory and never

@@ -49,14 +49,15 @@ LocalPool::LocalPool(std::string program, int jobs) : program_(std::move(program
   if (jobs_ < 1) throw std::invalid_argument("sweep: jobs must be >= 1");
 }
 
-bool LocalPool::execute(const SweepPlan& plan, const std::function<void(const RunOutcome&)>& on_end, const std::atomic<bool>* stop) {
+bool LocalPool::execute(const SweepPlan& plan, const std::vector<std::size_t>& todo, const std::function<void(const RunOutcome&)>& on_end,
+                        const std::atomic<bool>* stop) {
   const auto stopped = [&] { return stop && stop->load(); };
   std::map<pid_t, std::size_t> running;
   std::size_t next = 0;
   bool told = false;  // the running children were sent SIGINT
   while (true) {
-    while (!stopped() && next < plan.runs.size() && static_cast<int>(running.size()) < jobs_) {
-      running[start(program_, plan.runs[next])] = next;
+    while (!stopped() && next < todo.size() && static_cast<int>(running.size()) < jobs_) {
+      running[start(program_, plan.runs.at(todo[next]))] = todo[next];
       ++next;
     }
     if (running.empty()) break;
@@ -84,6 +85,14 @@ bool LocalPool::execute(const SweepPlan& plan, const std::function<void(const Ru
     o.index = i;
     o.finished = WIFEXITED(status) && WEXITSTATUS(status) == 0 && fs::exists(fs::path(r.out_dir) / "summary.json");
     o.log = r.out_dir + ".log";
+    if (!o.finished) {
+      if (WIFSIGNALED(status))
+        o.state = "killed by signal " + std::to_string(WTERMSIG(status));
+      else if (WIFEXITED(status))
+        o.state = "exit status " + std::to_string(WEXITSTATUS(status));
+      else
+        o.state = "ended";
+    }
     on_end(o);
   }
   return !stopped();

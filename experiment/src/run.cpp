@@ -104,7 +104,7 @@ namespace {
 
 // What a run (and a sweep, beside its runs) writes: a directory holding only these may be replaced.
 bool written_by_runs(const std::string& name) {
-  static const char* exact[] = {"config.toml", "steps.csv", "trials.csv", "summary.json", "INCOMPLETE", "model.alm", "model.xml"};
+  static const char* exact[] = {"config.toml", "steps.csv", "trials.csv", "summary.json", "INCOMPLETE", "model.alm", "model.xml", "slurm.json"};
   for (const char* e : exact)
     if (name == e) return true;
   auto ends = [&](const char* suffix) {
@@ -192,6 +192,7 @@ RunResult run(const Config& config, const RunOptions& o) {
   auto file = [&](const char* name) { return (dir / name).string(); };
   io::write_atomically(file("INCOMPLETE"), "running\n");
   io::write_atomically(file("config.toml"), config.to_toml());
+  if (!o.placement.is_null()) io::write_atomically(file("slurm.json"), o.placement.dump(2) + "\n");
 
   // INCOMPLETE says why the run stopped whenever the process can still say it.
   auto incomplete = [&](const std::string& why) noexcept {

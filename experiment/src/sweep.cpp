@@ -3,6 +3,7 @@
 #include "alm/experiment/config.hpp"
 #include "alm/experiment/run.hpp"
 
+#include <alm/io/atomic_file.hpp>
 #include <alm/io/csv_row.hpp>
 #include "nmse.hpp"
 #include "toml_text.hpp"
@@ -321,6 +322,50 @@ void add_pooled_nmse(const SweepPlan& plan, std::vector<nlohmann::json>& summari
   }
 }
 
+bool run_finished(const SweepRun& r) {
+  std::error_code ec;
+  return fs::exists(fs::path(r.out_dir) / "summary.json", ec) && !fs::exists(fs::path(r.out_dir) / "INCOMPLETE", ec);
+}
+
+std::string run_state(const SweepRun& r) {
+  std::error_code ec;
+  const fs::path dir(r.out_dir);
+  if (!fs::exists(dir, ec) || (fs::is_directory(dir, ec) && fs::is_empty(dir, ec))) return "not started";
+  if (fs::exists(dir / "INCOMPLETE", ec)) {
+    std::string why;
+    try {
+      why = io::read_file((dir / "INCOMPLETE").string());
+    } catch (const std::exception&) {
+    }
+    why = why.substr(0, why.find('\n'));
+    return "INCOMPLETE" + (why.empty() ? std::string() : ": " + why);
+  }
+  return fs::exists(dir / "summary.json", ec) ? "finished" : "no summary.json";
+}
+
+std::vector<std::size_t> unfinished_runs(const SweepPlan& plan) {
+  std::vector<std::size_t> todo;
+  for (std::size_t i = 0; i < plan.runs.size(); ++i) {
+    const SweepRun& r = plan.runs[i];
+    if (!run_finished(r)) {
+      todo.push_back(i);
+      continue;
+    }
+    const std::string path = (fs::path(r.out_dir) / "config.toml").string();
+    std::string have;
+    try {
+      have = io::read_file(path);
+    } catch (const std::exception&) {
+      throw ConfigError(path + ": cannot be read; a finished run is never redone (remove " + r.out_dir + " to run it again)");
+    }
+    if (have != Config::load(r.config, r.sets).to_toml()) {
+      throw ConfigError(path + ": this finished run was made with another configuration than the sweep now gives it (the sweep file, " + r.config +
+                        " or --set changed): nothing was run; resume with the sweep as it was, or use a new --out");
+    }
+  }
+  return todo;
+}
+
 SweepTable tabulate(const SweepPlan& plan, const std::vector<nlohmann::json>& summaries) {
   SweepTable t;
   t.metrics = {"reached_goal",
@@ -384,8 +429,17 @@ std::string SweepTable::csv() const {
 }
 
 std::string SweepTable::markdown() const {
+  std::string out;
+  if (!missing.empty()) {
+    int runs = 0;
+    for (const auto& r : rows) runs += r.runs;
+    out += "**Incomplete sweep: " + std::to_string(missing.size()) + " of " + std::to_string(runs) +
+           " runs have no result**; the columns are over the runs that finished:\n\n";
+    for (const auto& m : missing) out += "- " + m + "\n";
+    out += "\n";
+  }
   // one column per group, one row per metric: median [q25, q75]
-  std::string out = "| metric |";
+  out += "| metric |";
   for (const auto& r : rows) {
     out += ' ';
     out += r.group;

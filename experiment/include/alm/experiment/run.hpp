@@ -8,6 +8,7 @@
 //   summary.json  written last: its presence means the run finished
 //   model.alm     the final model (the learner's own format; model.xml with output.model_format = "xml")
 //   INCOMPLETE    present while the run is going and after an interruption or failure
+//   slurm.json    where the run ran as a Slurm task: its job, array job and task id, node
 #pragma once
 
 #include "alm/experiment/config.hpp"
@@ -58,6 +59,9 @@ struct RunOptions {
   /// An out_dir that exists and is not empty is replaced (after the configuration has been
   /// checked) if it is a run directory; otherwise the run refuses to start.
   bool replace = false;
+  /// Where the scheduler placed the run (slurm_placement_from_environment()): written to
+  /// slurm.json when not null. Never part of the results.
+  nlohmann::json placement;
 };
 
 /// Whether `dir` holds only what runs write (config.toml and the files and logs beside it): a

@@ -39,6 +39,19 @@ struct SweepPlan {
 /// its group's own overrides and grid point. Throws ConfigError naming the key.
 SweepPlan plan_sweep(const std::string& path, const std::string& out_dir, const std::vector<std::string>& sets = {});
 
+/// Whether a run finished: its summary.json exists and no INCOMPLETE beside it.
+bool run_finished(const SweepRun& r);
+
+/// What a run that did not finish left, in a few words: "not started", "INCOMPLETE: interrupted
+/// after 120 samples", "no summary.json".
+std::string run_state(const SweepRun& r);
+
+/// For --resume: the runs that have not finished, in plan order. A finished run is never
+/// touched, so it must be what the sweep asks for now: a finished run whose config.toml is not
+/// the configuration its group, grid point, seed and `sets` resolve to (the sweep file, a
+/// configuration it names, or --set changed since) is refused with a ConfigError naming it.
+std::vector<std::size_t> unfinished_runs(const SweepPlan& plan);
+
 /// The table of a finished sweep: one row per group, per metric median, q25, q75 and n (runs
 /// that have the metric). `summaries[i]` belongs to plan.runs[i] (null if the run failed).
 struct SweepTable {
@@ -50,6 +63,8 @@ struct SweepTable {
     std::vector<int> n;
   };
   std::vector<Row> rows;
+  /// The runs without a result, each "<group> seed<k>: <why>"; markdown() puts them first.
+  std::vector<std::string> missing;
   std::string csv() const;
   std::string markdown() const;
 };
