@@ -36,6 +36,17 @@ alm_test(io_test io_test.cpp)
 alm_test(cli_test cli_test.cpp)
 add_dependencies(cli_test alm)
 
+# Sweeps on a real one-node Slurm cluster: the fixture starts scripts/slurm-local (and stops it if
+# it started it); where it cannot (not root, no packages) it is skipped, and so are the tests.
+add_executable(slurm_test slurm_test.cpp)
+target_link_libraries(slurm_test PRIVATE alm_io alm_test_support nlohmann_json::nlohmann_json GTest::gtest_main alm_warnings)
+add_dependencies(slurm_test alm)
+gtest_discover_tests(slurm_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS slurm FIXTURES_REQUIRED slurm_cluster RESOURCE_LOCK slurm TIMEOUT 300)
+add_test(NAME slurm_cluster_start COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_cluster.sh start ${CMAKE_CURRENT_BINARY_DIR}/slurm-started)
+add_test(NAME slurm_cluster_stop COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_cluster.sh stop ${CMAKE_CURRENT_BINARY_DIR}/slurm-started)
+set_tests_properties(slurm_cluster_start PROPERTIES FIXTURES_SETUP slurm_cluster SKIP_RETURN_CODE 77 LABELS slurm RESOURCE_LOCK slurm)
+set_tests_properties(slurm_cluster_stop PROPERTIES FIXTURES_CLEANUP slurm_cluster LABELS slurm RESOURCE_LOCK slurm)
+
 function(alm_sim_test name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE alm::sim alm::control alm_io GTest::gtest_main alm_warnings)
