@@ -2,6 +2,8 @@
 // scored on common states and tabulated.
 #include "sweep_command.hpp"
 
+#include "run_command.hpp"
+
 #include <alm/experiment/executor.hpp>
 #include <alm/experiment/run.hpp>
 #include <alm/experiment/sweep.hpp>
@@ -70,7 +72,7 @@ std::string run_label(const experiment::SweepRun& r) { return r.group + " seed" 
 // Scores the finished runs on common states and writes the tables. `missing` lists the runs
 // without a result; the exit code says whether there are any.
 int write_tables(const experiment::SweepPlan& plan, std::vector<nlohmann::json>& summaries, const std::vector<std::string>& missing,
-                 const std::string& out) {
+                 const std::string& out, int threads) {
   if (missing.size() == plan.runs.size()) {
     std::fprintf(stderr, "sweep: no run finished; no table written (the run logs say why)\n");
     return 1;
@@ -80,7 +82,7 @@ int write_tables(const experiment::SweepPlan& plan, std::vector<nlohmann::json>&
   experiment::add_pooled_nmse(plan, summaries, [&](const std::string& what) {
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - pooled_start).count();
     std::fprintf(stderr, "sweep: nmse_pooled: %s (%.1f s elapsed)\n", what.c_str(), s);
-  });
+  }, threads);
   auto table = experiment::tabulate(plan, summaries);
   table.missing = missing;
   io::write_atomically(out + "/table.csv", table.csv());
@@ -93,6 +95,8 @@ int write_tables(const experiment::SweepPlan& plan, std::vector<nlohmann::json>&
   }
   return missing.empty() ? 0 : 1;
 }
+
+int cores() { return static_cast<int>(std::max(1u, std::thread::hardware_concurrency())); }
 
 nlohmann::json read_summary(const experiment::SweepRun& r) { return nlohmann::json::parse(io::read_file(r.out_dir + "/summary.json")); }
 
@@ -134,7 +138,7 @@ int run_sweep(const SweepCommand& o) {
     std::fprintf(stderr, "sweep: tabulating %s: %zu of %zu runs finished", out.c_str(), plan.runs.size() - missing.size(), plan.runs.size());
     if (!queued.empty()) std::fprintf(stderr, ", %zu still queued or running on Slurm", queued.size());
     std::fprintf(stderr, "\n");
-    return write_tables(plan, summaries, missing, out);
+    return write_tables(plan, summaries, missing, out, cores());
   }
 
   std::vector<std::size_t> todo;
@@ -168,6 +172,7 @@ int run_sweep(const SweepCommand& o) {
     for (std::size_t i = 0; i < plan.runs.size(); ++i) todo.push_back(i);
   }
 
+  const int jobs = o.jobs > 0 ? o.jobs : cores();
   std::unique_ptr<experiment::Executor> executor;
   experiment::SlurmArray* slurm = nullptr;
   if (o.slurm) {
@@ -184,9 +189,17 @@ int run_sweep(const SweepCommand& o) {
     slurm = s.get();
     executor = std::move(s);
   } else {
-    const int jobs = o.jobs > 0 ? o.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
     std::fprintf(stderr, "sweep: %zu runs in %zu groups, %d at a time, into %s\n", todo.size(), plan.groups.size(), jobs, out.c_str());
-    executor = std::make_unique<experiment::LocalPool>("/proc/self/exe", jobs);
+    // Each run is a fork of this process doing what `alm run` does (no exec: see LocalPool).
+    executor = std::make_unique<experiment::LocalPool>(
+        [](const experiment::SweepRun& r) {
+          RunCommand c;
+          c.config = r.config;
+          c.sets = r.sets;
+          c.out = r.out_dir;
+          return run_experiment(c);
+        },
+        jobs);
   }
   if (o.force)
     for (const auto& r : plan.runs) experiment::clear_run_directory(r.out_dir);
@@ -242,7 +255,7 @@ int run_sweep(const SweepCommand& o) {
     }
     missing.push_back(run_label(r) + ": " + (failed[i] ? why[i] : experiment::run_state(r)));
   }
-  return write_tables(plan, summaries, missing, out);
+  return write_tables(plan, summaries, missing, out, o.slurm ? cores() : jobs);
 }
 
 }  // namespace alm::app

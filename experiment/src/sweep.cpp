@@ -11,6 +11,10 @@
 #include <alm/learn/learner.hpp>
 
 #include <algorithm>
+#include <thread>
+#include <mutex>
+#include <exception>
+#include <atomic>
 #include <charconv>
 #include <cmath>
 #include <fstream>
@@ -285,27 +289,42 @@ std::vector<Eigen::VectorXd> visited_states(const std::string& steps, std::size_
 
 }  // namespace
 
-void add_pooled_nmse(const SweepPlan& plan, std::vector<nlohmann::json>& summaries, const std::function<void(const std::string&)>& progress) {
+void add_pooled_nmse(const SweepPlan& plan, std::vector<nlohmann::json>& summaries, const std::function<void(const std::string&)>& progress,
+                     int threads) {
   constexpr std::size_t kPerRun = 2000;
   std::map<std::int64_t, std::vector<std::size_t>> by_seed;
   for (std::size_t i = 0; i < plan.runs.size(); ++i)
     if (i < summaries.size() && !summaries[i].is_null()) by_seed[plan.runs[i].seed].push_back(i);
-  std::size_t done = 0;
-  for (const auto& [seed, runs] : by_seed) {
-    if (progress) progress("seed " + std::to_string(seed) + " (" + std::to_string(++done) + " of " + std::to_string(by_seed.size()) + ")");
+  const std::vector<std::pair<std::int64_t, std::vector<std::size_t>>> seeds(by_seed.begin(), by_seed.end());
+  // Seeds are scored in parallel, each by one thread into its own runs' summaries (the same
+  // numbers with any number of threads). Plants are made one at a time (MuJoCo's parser is not
+  // known to be thread-safe); the models are read and the predictions made at once.
+  std::mutex make, say;
+  std::atomic<std::size_t> next{0}, started{0};
+  std::vector<std::exception_ptr> errors(seeds.size());
+  auto score = [&](std::size_t k) {
+    const auto& [seed, runs] = seeds[k];
+    if (progress) {
+      std::lock_guard<std::mutex> lock(say);
+      progress("seed " + std::to_string(seed) + " (" + std::to_string(++started) + " of " + std::to_string(seeds.size()) + ")");
+    }
     std::vector<Eigen::VectorXd> pool;
     for (std::size_t i : runs) {
       auto states = visited_states((fs::path(plan.runs[i].out_dir) / "steps.csv").string(), kPerRun);
       pool.insert(pool.end(), std::make_move_iterator(states.begin()), std::make_move_iterator(states.end()));
     }
-    if (pool.empty()) continue;
+    if (pool.empty()) return;
     const Eigen::Index n3 = pool.front().size();
-    if (std::any_of(pool.begin(), pool.end(), [&](const Eigen::VectorXd& x) { return x.size() != n3; })) continue;  // plants differ
+    if (std::any_of(pool.begin(), pool.end(), [&](const Eigen::VectorXd& x) { return x.size() != n3; })) return;  // plants differ
     const Eigen::Index n = n3 / 3;
     for (std::size_t i : runs) {
       const auto& r = plan.runs[i];
-      const auto plant = make_plant(Config::load(r.config, r.sets));
+      std::unique_ptr<sim::Plant> plant;
       std::unique_ptr<learn::Learner> model;
+      {
+        std::lock_guard<std::mutex> lock(make);
+        plant = make_plant(Config::load(r.config, r.sets));
+      }
       for (const char* name : {"model.alm", "model.xml"}) {
         const fs::path f = fs::path(r.out_dir) / name;
         if (fs::exists(f)) {
@@ -319,7 +338,22 @@ void add_pooled_nmse(const SweepPlan& plan, std::vector<nlohmann::json>& summari
       const double v = e.value();
       summaries[i]["nmse_pooled"] = std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
     }
-  }
+  };
+  auto work = [&] {
+    for (std::size_t k; (k = next++) < seeds.size();) {
+      try {
+        score(k);
+      } catch (...) {
+        errors[k] = std::current_exception();
+      }
+    }
+  };
+  std::vector<std::thread> pool_threads;
+  for (int t = 1; t < std::min<int>(std::max(threads, 1), static_cast<int>(seeds.size())); ++t) pool_threads.emplace_back(work);
+  work();
+  for (auto& t : pool_threads) t.join();
+  for (const auto& e : errors)
+    if (e) std::rethrow_exception(e);  // the first seed's error, whatever the threads' order
 }
 
 bool run_finished(const SweepRun& r) {

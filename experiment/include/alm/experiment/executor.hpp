@@ -36,17 +36,24 @@ class Executor {
                        const std::atomic<bool>* stop) = 0;
 };
 
-/// Child processes on this machine, `jobs` at a time (>= 1). `program` is the alm binary. On a
-/// stop, runs not started are not started and the running ones are sent SIGINT (each marks its
-/// directory INCOMPLETE) and waited for.
+/// Child processes on this machine, `jobs` at a time (>= 1). On a stop, runs not started are not
+/// started and the running ones are sent SIGINT (each marks its directory INCOMPLETE) and waited
+/// for.
 class LocalPool final : public Executor {
  public:
+  /// Each run is `program run ...` (program: the alm binary), started with exec.
   LocalPool(std::string program, int jobs);
+  /// Each run is a forked copy of this process calling `run_in_child(run)` (its exit code; an
+  /// exception is printed as `error: ...` and exits 1): the code `alm run` executes, without
+  /// loading the program anew, which on a small virtual machine costs ~20 ms a run and scales
+  /// badly with cores. The caller must be single-threaded when execute() forks.
+  LocalPool(std::function<int(const SweepRun&)> run_in_child, int jobs);
   bool execute(const SweepPlan& plan, const std::vector<std::size_t>& todo, const std::function<void(const RunOutcome&)>& on_end,
                const std::atomic<bool>* stop) override;
 
  private:
   std::string program_;
+  std::function<int(const SweepRun&)> run_in_child_;
   int jobs_;
 };
 

@@ -76,8 +76,10 @@ SweepTable tabulate(const SweepPlan& plan, const std::vector<nlohmann::json>& su
 /// spaced), and there the nMSE (eq. 5.2) of the run's model against its plant's true inverse
 /// dynamics, into summaries[i]["nmse_pooled"]. Runs of a seed whose plants differ in their
 /// number of joints are not pooled. Throws std::runtime_error naming an unreadable file.
-/// `progress`, if given, hears of each seed as it starts (large models make this slow).
-void add_pooled_nmse(const SweepPlan& plan, std::vector<nlohmann::json>& summaries, const std::function<void(const std::string&)>& progress = {});
+/// `progress`, if given, hears of each seed as it starts (large models make this slow), from
+/// any of the `threads` that score the seeds in parallel (the numbers do not depend on them).
+void add_pooled_nmse(const SweepPlan& plan, std::vector<nlohmann::json>& summaries, const std::function<void(const std::string&)>& progress = {},
+                     int threads = 1);
 
 /// Quantile q in [0, 1] of the values, linearly interpolated (NaN for none).
 double quantile(std::vector<double> values, double q);
