@@ -144,12 +144,14 @@ std::string ranges(const std::vector<std::size_t>& ids) {
 }
 
 constexpr const char* kTaskScript = R"SH(#!/bin/bash
-# Written by `alm sweep --slurm`. Array task T of a job submitted with ALM_SWEEP_OFFSET=K is run
+# Written by `alm sweep --slurm`. Array task T of an array submitted with the argument K is run
 # K + T of the sweep: tasks/<run> holds its log's path and its command line (NUL-separated);
-# the command's exit status goes into exit/<run>.
+# the command's exit status goes into exit/<run>. (K is an argument, not an --export variable:
+# sbatch --export=ALL,VAR=... makes slurmd build a login environment, ~1-2 s a task.)
 set -u
 dir=@DIR@
-i=$(( ${ALM_SWEEP_OFFSET:-0} + SLURM_ARRAY_TASK_ID ))
+export ALM_SWEEP_OFFSET=${1:-0}
+i=$(( ALM_SWEEP_OFFSET + SLURM_ARRAY_TASK_ID ))
 mapfile -d '' -t cmd < "$dir/tasks/$i" || { echo "error: $dir/tasks/$i: cannot be read" >&2; exit 2; }
 log=${cmd[0]}
 mkdir -p "$(dirname "$log")" || exit 2
@@ -275,8 +277,7 @@ std::vector<std::string> SlurmArray::submit(const SweepPlan& plan, const std::ve
                                      "--job-name=" + name,
                                      "--array=" + array,
                                      "--output=" + (base / "logs" / "%A_%a.out").string(),
-                                     "--chdir=" + fs::current_path().string(),
-                                     "--export=ALL,ALM_SWEEP_OFFSET=" + std::to_string(offset)};
+                                     "--chdir=" + fs::current_path().string()};
     if (!opt_.partition.empty()) args.push_back("--partition=" + opt_.partition);
     if (!opt_.time.empty()) args.push_back("--time=" + opt_.time);
     if (!opt_.mem.empty()) args.push_back("--mem=" + opt_.mem);
@@ -285,6 +286,7 @@ std::vector<std::string> SlurmArray::submit(const SweepPlan& plan, const std::ve
     if (opt_.max_parallel > 0 && !jobs.empty()) args.push_back("--dependency=afterany:" + jobs.back());
     args.insert(args.end(), opt_.extra.begin(), opt_.extra.end());
     args.push_back(script_path);
+    args.push_back(std::to_string(offset));
     const Output o = capture(args);
     const std::string id = trim(o.out.substr(0, o.out.find(';')));
     if (o.code != 0 || id.empty() || id.find_first_not_of("0123456789") != std::string::npos) {
