@@ -72,17 +72,21 @@ std::string run_label(const experiment::SweepRun& r) { return r.group + " seed" 
 // Scores the finished runs on common states and writes the tables. `missing` lists the runs
 // without a result; the exit code says whether there are any.
 int write_tables(const experiment::SweepPlan& plan, std::vector<nlohmann::json>& summaries, const std::vector<std::string>& missing,
-                 const std::string& out, int threads) {
+                 const std::string& out, int threads, bool pooled) {
   if (missing.size() == plan.runs.size()) {
     std::fprintf(stderr, "sweep: no run finished; no table written (the run logs say why)\n");
     return 1;
   }
-  std::fprintf(stderr, "sweep: scoring every model on the states all runs of its seed visited (nmse_pooled)\n");
-  const auto pooled_start = std::chrono::steady_clock::now();
-  experiment::add_pooled_nmse(plan, summaries, [&](const std::string& what) {
-    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - pooled_start).count();
-    std::fprintf(stderr, "sweep: nmse_pooled: %s (%.1f s elapsed)\n", what.c_str(), s);
-  }, threads);
+  if (pooled) {
+    std::fprintf(stderr, "sweep: scoring every model on the states all runs of its seed visited (nmse_pooled)\n");
+    const auto pooled_start = std::chrono::steady_clock::now();
+    experiment::add_pooled_nmse(plan, summaries, [&](const std::string& what) {
+      const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - pooled_start).count();
+      std::fprintf(stderr, "sweep: nmse_pooled: %s (%.1f s elapsed)\n", what.c_str(), s);
+    }, threads);
+  } else {
+    std::fprintf(stderr, "sweep: no common-states scoring (--no-pooled): the tables read only each run's summary.json\n");
+  }
   auto table = experiment::tabulate(plan, summaries);
   table.missing = missing;
   io::write_atomically(out + "/table.csv", table.csv());
@@ -138,7 +142,7 @@ int run_sweep(const SweepCommand& o) {
     std::fprintf(stderr, "sweep: tabulating %s: %zu of %zu runs finished", out.c_str(), plan.runs.size() - missing.size(), plan.runs.size());
     if (!queued.empty()) std::fprintf(stderr, ", %zu still queued or running on Slurm", queued.size());
     std::fprintf(stderr, "\n");
-    return write_tables(plan, summaries, missing, out, cores());
+    return write_tables(plan, summaries, missing, out, cores(), !o.no_pooled);
   }
 
   std::vector<std::size_t> todo;
@@ -255,7 +259,7 @@ int run_sweep(const SweepCommand& o) {
     }
     missing.push_back(run_label(r) + ": " + (failed[i] ? why[i] : experiment::run_state(r)));
   }
-  return write_tables(plan, summaries, missing, out, o.slurm ? cores() : jobs);
+  return write_tables(plan, summaries, missing, out, o.slurm ? cores() : jobs, !o.no_pooled);
 }
 
 }  // namespace alm::app

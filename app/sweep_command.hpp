@@ -20,6 +20,7 @@ struct SweepCommand {
   int slurm_max_parallel = 0;
   std::vector<std::string> slurm_args;  ///< passed to sbatch as they are
   double slurm_poll = 2.0;              ///< seconds between squeue calls while waiting
+  bool no_pooled = false;               ///< skip nmse_pooled (it reads every run's steps.csv)
 };
 
 /// Runs every run of a sweep (in parallel processes here, or as Slurm array tasks), then writes

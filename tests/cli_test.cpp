@@ -389,6 +389,14 @@ TEST_F(Cli, AnInterruptedSweepResumesToTheSameResults) {
   EXPECT_EQ(untimed_table(file("ref/table.md")), untimed_table(out + "/table.md"));
   EXPECT_EQ(untimed_table(file("ref/table.csv")), untimed_table(out + "/table.csv"));
 
+  // the tables from the summaries alone (a large grid): no nmse_pooled row, the rest the same
+  r = run("sweep " + file("s.toml") + " --out " + out + " --tabulate --no-pooled");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("no common-states scoring (--no-pooled)"), std::string::npos) << r.err;
+  table = alm::io::read_file(out + "/table.md");
+  EXPECT_EQ(table.find("nmse_pooled"), std::string::npos) << table;
+  EXPECT_NE(table.find("| nmse_task |"), std::string::npos) << table;
+
   // a finished sweep resumed runs nothing and tabulates again
   r = run("sweep " + file("s.toml") + " --out " + out + " --resume");
   ASSERT_EQ(r.code, 0) << r.err;
