@@ -1,6 +1,7 @@
 #include "lwpr_commands.hpp"
 
 #include "csv.hpp"
+#include "evaluate.hpp"
 #include "progress.hpp"
 
 #include <alm/io/atomic_file.hpp>
@@ -22,97 +23,12 @@ namespace alm::app {
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
 using lwpr::Model;
-
-double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
 bool ends_with(const std::string& s, const std::string& suffix) {
   return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
-void apply_sets(lwpr::Params& p, const std::vector<std::string>& sets) {
-  for (const auto& kv : sets) {
-    const auto eq = kv.find('=');
-    if (eq == std::string::npos || eq == 0) throw std::runtime_error("--set '" + kv + "': expected key=value");
-    try {
-      p.set(kv.substr(0, eq), kv.substr(eq + 1));
-    } catch (const lwpr::Error& e) {
-      throw std::runtime_error("--set " + kv + ": " + e.what());
-    }
-  }
-}
-
-struct Evaluation {
-  std::vector<double> nmse;
-  double nmse_mean = 0;
-  std::vector<double> coverage_1sigma, coverage_2sigma;  ///< per output: of the rows with a finite bound, the fraction with |error| <= k sigma
-  double conf_coverage = 0;                              ///< of the (row, output) pairs with a finite bound, the fraction within it
-  double conf_finite = 0;                                ///< fraction of (row, output) pairs with a finite bound
-  double predict_conf_us = 0;                            ///< mean time of one predict with confidence
-};
-
-// nMSE (thesis eq. 5.2) per output over a table whose rows are (x, y).
-Evaluation evaluate(const Model& m, const Table& t, bool time_it) {
-  const int n = m.n_in(), M = m.n_out();
-  const std::size_t rows = t.rows();
-  Evaluation ev;
-  ev.nmse.assign(static_cast<std::size_t>(M), 0.0);
-  if (rows == 0) throw std::runtime_error("test set has no rows");
-  std::vector<double> y(static_cast<std::size_t>(M)), conf(y.size()), sse(y.size(), 0.0), mean(y.size(), 0.0), var(y.size(), 0.0);
-  long finite = 0, within = 0;
-  std::vector<long> finite_d(y.size(), 0), within1(y.size(), 0), within2(y.size(), 0);
-  for (std::size_t i = 0; i < rows; ++i) {
-    const double* r = t.row(i);
-    m.predict(std::span<const double>(r, static_cast<std::size_t>(n)), y, conf);
-    for (int d = 0; d < M; ++d) {
-      const auto k = static_cast<std::size_t>(d);
-      const double truth = r[n + d];
-      const double err = y[k] - truth;
-      sse[k] += err * err;
-      mean[k] += truth;
-      if (std::isfinite(conf[k])) {
-        ++finite;
-        ++finite_d[k];
-        if (std::abs(err) <= conf[k]) ++within, ++within1[k];
-        if (std::abs(err) <= 2.0 * conf[k]) ++within2[k];
-      }
-    }
-  }
-  for (std::size_t k = 0; k < y.size(); ++k) {
-    const double f = static_cast<double>(finite_d[k]);
-    ev.coverage_1sigma.push_back(finite_d[k] ? static_cast<double>(within1[k]) / f : std::numeric_limits<double>::quiet_NaN());
-    ev.coverage_2sigma.push_back(finite_d[k] ? static_cast<double>(within2[k]) / f : std::numeric_limits<double>::quiet_NaN());
-  }
-  for (int d = 0; d < M; ++d) mean[static_cast<std::size_t>(d)] /= static_cast<double>(rows);
-  for (std::size_t i = 0; i < rows; ++i)
-    for (int d = 0; d < M; ++d) {
-      const double e = t.row(i)[n + d] - mean[static_cast<std::size_t>(d)];
-      var[static_cast<std::size_t>(d)] += e * e;
-    }
-  for (int d = 0; d < M; ++d) {
-    const auto k = static_cast<std::size_t>(d);
-    const double v = var[k] / static_cast<double>(rows);
-    ev.nmse[k] = v > 0 ? sse[k] / static_cast<double>(rows) / v : std::numeric_limits<double>::quiet_NaN();
-    ev.nmse_mean += ev.nmse[k] / M;
-  }
-  ev.conf_finite = static_cast<double>(finite) / static_cast<double>(rows * static_cast<std::size_t>(M));
-  ev.conf_coverage = finite > 0 ? static_cast<double>(within) / static_cast<double>(finite) : 0.0;
-
-  if (time_it) {
-    // Repeat whole passes until the total is long enough to time reliably.
-    long calls = 0;
-    const auto t0 = Clock::now();
-    double elapsed = 0;
-    do {
-      for (std::size_t i = 0; i < rows; ++i) m.predict(std::span<const double>(t.row(i), static_cast<std::size_t>(n)), y, conf);
-      calls += static_cast<long>(rows);
-      elapsed = seconds_since(t0);
-    } while (elapsed < 0.2 && calls < 50'000'000);
-    ev.predict_conf_us = 1e6 * elapsed / static_cast<double>(calls);
-  }
-  return ev;
-}
 
 Table table_of(const lwpr::streams::Stream& s) {
   Table t;
@@ -144,11 +60,6 @@ void write_predictions(const Model& m, const Table& t, const std::string& path) 
   io::write_atomically(path, header + "\n" + to_csv(rows));
 }
 
-nlohmann::ordered_json to_json(const std::vector<double>& v) {
-  auto a = nlohmann::ordered_json::array();
-  for (double x : v) a.push_back(x);
-  return a;
-}
 
 }  // namespace
 
@@ -170,7 +81,7 @@ int lwpr_fit(const FitOptions& o) {
                                std::to_string(o.inputs) + " --outputs " + std::to_string(o.outputs) + " were given");
     }
     lwpr::Params p = model->params();
-    apply_sets(p, o.sets);
+    apply_sets<lwpr::Error>(p, o.sets);
     try {
       model->set_params(p);
     } catch (const lwpr::Error& e) {
@@ -178,7 +89,7 @@ int lwpr_fit(const FitOptions& o) {
     }
   } else {
     lwpr::Params p(o.inputs, o.outputs);
-    apply_sets(p, o.sets);
+    apply_sets<lwpr::Error>(p, o.sets);
     try {
       model.emplace(p);
     } catch (const lwpr::Error& e) {

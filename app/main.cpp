@@ -2,6 +2,9 @@
 #include "lwpr_commands.hpp"
 #include "run_command.hpp"
 #include "sweep_command.hpp"
+#include "fit_command.hpp"
+
+#include <alm/ssgp.hpp>
 
 #include <alm/experiment/run.hpp>
 #include <alm/viewer/view.hpp>
@@ -40,6 +43,25 @@ struct Command {
   std::function<int()> run;
 };
 
+// The options of `alm lwpr fit` and `alm fit`.
+void add_fit_options(CLI::App* fit_cmd, alm::app::FitOptions& fit, const std::string& set_help) {
+  fit_cmd->add_option("--train", fit.train, "training CSV: x columns then y columns, rows in time order")->required();
+  fit_cmd->add_option("--test", fit.test, "test CSV, same columns")->required();
+  fit_cmd->add_option("--inputs", fit.inputs, "number of input columns N")->required();
+  fit_cmd->add_option("--outputs", fit.outputs, "number of output columns M")->required();
+  fit_cmd->add_option("--set", fit.sets, "learner parameter key=value (repeatable): " + set_help);
+  fit_cmd->add_option("--epochs", fit.epochs, "passes over TRAIN")->capture_default_str();
+  fit_cmd->add_option("--save", fit.save, "write the trained model (the learner's format; LWPR: .xml for the reference's XML)");
+  fit_cmd->add_option("--load", fit.load, "start from a saved model");
+  fit_cmd->add_option("--predictions", fit.predictions, "write the test set's predictions as CSV: y per output, conf per output (LWPR: max_w per output)");
+}
+
+std::string joined(const std::vector<std::string>& names) {
+  std::string s;
+  for (const auto& n : names) s += (s.empty() ? "" : ", ") + n;
+  return s;
+}
+
 // alm lwpr fit | demo | stream: the learner on its own.
 void add_lwpr_commands(CLI::App& app, std::vector<Command>& out) {
   auto* lwpr = app.add_subcommand("lwpr", "the LWPR learner on its own");
@@ -47,17 +69,7 @@ void add_lwpr_commands(CLI::App& app, std::vector<Command>& out) {
 
   auto fit = std::make_shared<alm::app::FitOptions>();
   auto* fit_cmd = lwpr->add_subcommand("fit", "train on a CSV stream, evaluate on another, print JSON");
-  fit_cmd->add_option("--train", fit->train, "training CSV: x columns then y columns, rows in time order")->required();
-  fit_cmd->add_option("--test", fit->test, "test CSV, same columns")->required();
-  fit_cmd->add_option("--inputs", fit->inputs, "number of input columns N")->required();
-  fit_cmd->add_option("--outputs", fit->outputs, "number of output columns M")->required();
-  std::string names;
-  for (const auto& n : alm::lwpr::Params::names()) names += (names.empty() ? "" : ", ") + n;
-  fit_cmd->add_option("--set", fit->sets, "learner parameter key=value (repeatable): " + names);
-  fit_cmd->add_option("--epochs", fit->epochs, "passes over TRAIN")->capture_default_str();
-  fit_cmd->add_option("--save", fit->save, "write the trained model (ALM format; .xml: reference LWPR XML)");
-  fit_cmd->add_option("--load", fit->load, "start from a saved model (ALM or reference XML)");
-  fit_cmd->add_option("--predictions", fit->predictions, "write the test set's predictions as CSV: y per output, conf per output, max_w per output");
+  add_fit_options(fit_cmd, *fit, joined(alm::lwpr::Params::names()));
   out.push_back({fit_cmd, [fit] { return alm::app::lwpr_fit(*fit); }});
 
   auto demo = std::make_shared<alm::app::DemoOptions>();
@@ -107,8 +119,17 @@ void add_experiment_commands(CLI::App& app, std::vector<Command>& out) {
   sweep_cmd->add_option("--slurm-max-parallel", sweep->slurm_max_parallel, "at most N runs at once (the array's %N)");
   sweep_cmd->add_option("--slurm-arg", sweep->slurm_args, "a further sbatch argument, passed as it is (repeatable), e.g. --slurm-arg=--qos=short")
       ->allow_extra_args(false);
+  sweep_cmd->add_flag("--no-pooled", sweep->no_pooled,
+                      "skip nmse_pooled, the scoring of every model on the states all runs of its seed visited (it reads every steps.csv)");
   sweep_cmd->add_option("--slurm-poll", sweep->slurm_poll, "seconds between squeue calls while waiting (default 2)");
   out.push_back({sweep_cmd, [sweep] { return alm::app::run_sweep(*sweep); }});
+
+  auto gfit = std::make_shared<alm::app::FitOptions>();
+  auto glearner = std::make_shared<std::string>("lwpr");
+  auto* gfit_cmd = app.add_subcommand("fit", "train either learner on a CSV stream, evaluate on another, print JSON (alm lwpr fit's keys)");
+  gfit_cmd->add_option("--learner", *glearner, "lwpr or ssgp")->capture_default_str();
+  add_fit_options(gfit_cmd, *gfit, "LWPR: " + joined(alm::lwpr::Params::names()) + "; SSGP: " + joined(alm::ssgp::Params::names()));
+  out.push_back({gfit_cmd, [gfit, glearner] { return alm::app::learner_fit(*gfit, *glearner); }});
 
   auto* keys_cmd = app.add_subcommand("config-keys", "list every configuration key (Markdown)");
   out.push_back({keys_cmd, [] {

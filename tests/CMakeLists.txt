@@ -33,6 +33,8 @@ alm_test(lwpr_calibration_test lwpr_calibration_test.cpp)
 alm_test(lwpr_screen_test lwpr_screen_test.cpp)
 target_include_directories(lwpr_screen_test PRIVATE ${PROJECT_SOURCE_DIR}/lwpr/src)  # the test hooks of geometry.hpp
 alm_test(io_test io_test.cpp)
+alm_test(ssgp_test ssgp_test.cpp)
+target_link_libraries(ssgp_test PRIVATE alm::ssgp)
 alm_test(cli_test cli_test.cpp)
 add_dependencies(cli_test alm)
 

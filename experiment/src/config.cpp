@@ -3,6 +3,7 @@
 #include <alm/explore/explorer.hpp>
 #include <alm/learn/learner.hpp>
 #include <alm/lwpr.hpp>
+#include <alm/ssgp.hpp>
 #include <alm/sim/surface.hpp>
 
 #include "toml_text.hpp"
@@ -211,7 +212,8 @@ const std::vector<Schema>& schema() {
       {"heldout.targets", Type::table, NumberTable{}, "held-out movement: arm.targets replaced", {}},
       {"heldout.waypoints", Type::table, NumberTable{}, "held-out movement: arm.waypoints replaced (arm.durations kept)", {}},
 
-      {"output.model_format", Type::text, std::string("alm"), "final model file: alm or xml", one_of({"alm", "xml"})},
+      {"output.model_format", Type::text, std::string("alm"), "final model file: alm or xml (LWPR), ssgp (SSGP); left at the default, the learner's own",
+       one_of({"alm", "xml", "ssgp"})},
   };
   return s;
 }
@@ -339,6 +341,20 @@ std::optional<std::string> lwpr_text(const toml::node& n) {
 
 std::string where(const toml::source_region& r, const std::string& path) { return path + ":" + std::to_string(r.begin.line); }
 
+// The learners' parameter sections ([lwpr], [ssgp]): their parameter names, nullptr for any
+// other section.
+const std::vector<std::string>* learner_parameter_names(const std::string& section) {
+  if (section == "lwpr") return &lwpr::Params::names();
+  if (section == "ssgp") return &ssgp::Params::names();
+  return nullptr;
+}
+
+std::string listed(const std::vector<std::string>& names) {
+  std::string all;
+  for (const auto& n : names) all += (all.empty() ? "" : ", ") + n;
+  return all;
+}
+
 }  // namespace
 
 Config::Config() {
@@ -386,17 +402,15 @@ Config Config::from_text(const std::string& text, const std::string& path, const
     for (const auto& [k, node] : t) {
       const std::string key = prefix + std::string(k.str());
       const std::string origin = where(node.source(), path);
-      if (prefix == "lwpr.") {
+      const std::string section = prefix.empty() ? "" : prefix.substr(0, prefix.size() - 1);
+      if (const auto* names = learner_parameter_names(section)) {
         auto text = lwpr_text(node);
-        const auto& names = lwpr::Params::names();
-        if (std::find(names.begin(), names.end(), std::string(k.str())) == names.end()) {
-          std::string all;
-          for (const auto& n : names) all += (all.empty() ? "" : ", ") + n;
-          throw ConfigError(origin + ": unknown key '" + key + "' (LWPR parameters: " + all + ")");
+        if (std::find(names->begin(), names->end(), std::string(k.str())) == names->end()) {
+          throw ConfigError(origin + ": unknown key '" + key + "' (" + (section == "lwpr" ? "LWPR" : "SSGP") + " parameters: " + listed(*names) + ")");
         }
         if (!text) throw ConfigError(origin + ": key '" + key + "' must be a number, boolean, string or array of numbers");
-        c.lwpr_[std::string(k.str())] = *text;
-        c.lwpr_origin_[std::string(k.str())] = origin;
+        c.learner_[section][std::string(k.str())] = *text;
+        c.learner_origin_[section][std::string(k.str())] = origin;
         continue;
       }
       if (const auto* sub = node.as_table()) {
@@ -433,15 +447,16 @@ void Config::assign_override(const std::string& assignment) {
   if (eq == std::string::npos || eq == 0) throw ConfigError("--set '" + assignment + "': expected key=value");
   const std::string key = assignment.substr(0, eq), text = assignment.substr(eq + 1);
   const std::string origin = "--set " + key;
-  if (key.rfind("lwpr.", 0) == 0) {
-    const std::string name = key.substr(5);
-    const auto& names = lwpr::Params::names();
-    if (std::find(names.begin(), names.end(), name) == names.end()) throw ConfigError(origin + ": unknown LWPR parameter '" + name + "'");
+  const auto dot = key.find('.');
+  if (const auto* names = dot == std::string::npos ? nullptr : learner_parameter_names(key.substr(0, dot))) {
+    const std::string section = key.substr(0, dot), name = key.substr(dot + 1);
+    if (std::find(names->begin(), names->end(), name) == names->end())
+      throw ConfigError(origin + ": unknown " + (section == "lwpr" ? "LWPR" : "SSGP") + " parameter '" + name + "' (there are: " + listed(*names) + ")");
     std::string value = text;
     if (value.size() >= 2 && value.front() == '[' && value.back() == ']') value = value.substr(1, value.size() - 2);
     if (value.size() >= 2 && value.front() == '"' && value.back() == '"') value = value.substr(1, value.size() - 2);
-    lwpr_[name] = value;
-    lwpr_origin_[name] = origin;
+    learner_[section][name] = value;
+    learner_origin_[section][name] = origin;
     return;
   }
   const Schema* s = find_key(key);
@@ -589,21 +604,41 @@ void Config::validate_all() const {
   const int n_in = 3 * dof, n_out = dof;
   lwpr::Params p(n_in, n_out);
   p.conf_rate = kExperimentConfRate;
-  for (const auto& [k, v] : lwpr_) {
+  const auto& lwpr_set = lwpr();
+  const auto& lwpr_from = learner_origin_.count("lwpr") ? learner_origin_.at("lwpr") : std::map<std::string, std::string>{};
+  for (const auto& [k, v] : lwpr_set) {
     try {
       p.set(k, v);
     } catch (const lwpr::Error& e) {
-      throw ConfigError(lwpr_origin_.at(k) + ": key 'lwpr." + k + "': " + e.what());
+      throw ConfigError(lwpr_from.at(k) + ": key 'lwpr." + k + "': " + e.what());
     }
   }
   try {
     p.validate();
   } catch (const lwpr::Error& e) {
     std::string origin = "lwpr";
-    for (const auto& [k, o] : lwpr_origin_)
+    for (const auto& [k, o] : lwpr_from)
       if (std::string(e.what()).find("'" + k + "'") != std::string::npos) origin = o;
     throw ConfigError(origin + ": " + e.what());
   }
+  // SSGP's parameters (each set() validates the whole set).
+  ssgp::Params q;
+  q.n_in = n_in;
+  q.n_out = n_out;
+  if (learner_.count("ssgp"))
+    for (const auto& [k, v] : learner_.at("ssgp")) {
+      try {
+        q.set(k, v);
+      } catch (const ssgp::Error& e) {
+        throw ConfigError(learner_origin_.at("ssgp").at(k) + ": key 'ssgp." + k + "': " + e.what());
+      }
+    }
+}
+
+const std::map<std::string, std::string>& Config::learner_section(const std::string& name) const {
+  static const std::map<std::string, std::string> none;
+  const auto it = learner_.find(name);
+  return it == learner_.end() ? none : it->second;
 }
 
 std::int64_t Config::integer(const std::string& key) const { return std::get<std::int64_t>(entry(key).value); }
@@ -641,8 +676,9 @@ std::string Config::to_toml() const {
     }
     emit(s.key, value_text(v));
   }
-  if (!lwpr_.empty()) {
-    o << "\n[lwpr]\n";
+  for (const auto& [section, values] : learner_) {
+    if (values.empty()) continue;
+    o << "\n[" << section << "]\n";
     // A value is written bare only where it reads back as itself (a string such as "7  ", "1."
     // or "1 2" stays a string): the resolved file reproduces itself.
     auto reads_back = [](const std::string& v, const std::string& written) {
@@ -655,7 +691,7 @@ std::string Config::to_toml() const {
         return false;
       }
     };
-    for (const auto& [k, v] : lwpr_) {
+    for (const auto& [k, v] : values) {
       if (reads_back(v, v))
         o << k << " = " << v << "\n";
       else if (reads_back(v, "[" + v + "]"))
@@ -673,6 +709,7 @@ std::vector<KeyDoc> documented_keys() {
   for (const auto& n : lwpr::Params::names()) {
     out.push_back({"lwpr." + n, "as alm lwpr fit --set", n == "conf_rate" ? "0 (experiments; library: 0.01)" : "library default", "LWPR parameter"});
   }
+  for (const auto& n : ssgp::Params::names()) out.push_back({"ssgp." + n, "as alm fit --learner ssgp --set", "library default", "SSGP parameter"});
   return out;
 }
 

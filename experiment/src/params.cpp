@@ -1,6 +1,7 @@
 #include "params.hpp"
 
 #include <alm/learn/lwpr_learner.hpp>
+#include <alm/learn/ssgp_learner.hpp>
 
 #include <stdexcept>
 
@@ -114,6 +115,13 @@ lwpr::Params learner_params(const Config& c, int dof) {
 std::unique_ptr<learn::Learner> make_learner(const Config& c, int dof) {
   const std::string& kind = c.text("learner");
   if (kind == "lwpr") return std::make_unique<learn::LwprLearner>(learner_params(c, dof));
+  if (kind == "ssgp") {
+    ssgp::Params p;
+    p.n_in = 3 * dof;
+    p.n_out = dof;
+    for (const auto& [k, v] : c.ssgp()) p.set(k, v);
+    return std::make_unique<learn::SsgpLearner>(p);
+  }
   throw ConfigError(c.origin("learner") + ": key 'learner': no learner '" + kind + "'");
 }
 

@@ -157,6 +157,23 @@ std::string free_run_directory(const std::string& base) {
   }
 }
 
+namespace {
+
+// output.model_format for this learner: as set, or, left at its default ("alm", LWPR's own), the
+// learner's own format. Throws ConfigError naming the key if the learner does not write it.
+std::string model_format(const Config& config, const learn::Learner& learner) {
+  const std::string& format = config.text("output.model_format");
+  std::string formats;
+  for (const auto& f : learner.formats()) {
+    if (f.first == format) return format;
+    formats += (formats.empty() ? "" : ", ") + f.first;
+  }
+  if (config.origin("output.model_format") == "default") return learner.formats().front().first;
+  throw ConfigError(config.origin("output.model_format") + ": key 'output.model_format': " + learner.kind() + " writes " + formats);
+}
+
+}  // namespace
+
 RunResult run(const Config& config, const RunOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
   // Everything that can be checked is checked before the run directory is touched.
@@ -164,14 +181,7 @@ RunResult run(const Config& config, const RunOptions& o) {
   make_explorer(config);  // the strategy suits the task
   {
     const auto learner = make_learner(config, plant->dof());  // and the model format the learner
-    const std::string& format = config.text("output.model_format");
-    bool known = false;
-    std::string formats;
-    for (const auto& f : learner->formats()) {
-      known |= f.first == format;
-      formats += (formats.empty() ? "" : ", ") + f.first;
-    }
-    if (!known) throw ConfigError(config.origin("output.model_format") + ": key 'output.model_format': " + learner->kind() + " writes " + formats);
+    (void)model_format(config, *learner);                     // writes
   }
   const std::string task = config.text("task");
   std::vector<control::TrajectoryPoint> movement, heldout;  // the arm's, checked before anything is written
@@ -217,7 +227,7 @@ RunResult run(const Config& config, const RunOptions& o) {
   auto write_records = [&] {
     s.finish_steps();
     s.write_trials();
-    const std::string& format = config.text("output.model_format");
+    const std::string format = model_format(config, *s.learner);
     for (const auto& [name, extension] : s.learner->formats())
       if (name == format) s.learner->save(file(("model." + extension).c_str()), format);
   };

@@ -53,8 +53,11 @@ class Config {
   const std::string& text(const std::string& key) const;
   const NumberList& numbers(const std::string& key) const;
   const NumberTable& table(const std::string& key) const;
-  /// The learner's parameters as set (section [lwpr]): name -> value in Params::set syntax.
-  const std::map<std::string, std::string>& lwpr() const { return lwpr_; }
+  /// A learner's parameters as set (its section, [lwpr] or [ssgp]): name -> value in the syntax
+  /// of its Params::set.
+  const std::map<std::string, std::string>& learner_section(const std::string& name) const;
+  const std::map<std::string, std::string>& lwpr() const { return learner_section("lwpr"); }
+  const std::map<std::string, std::string>& ssgp() const { return learner_section("ssgp"); }
 
   /// Where a key got its value: "FILE:LINE", "--set" or "default".
   std::string origin(const std::string& key) const;
@@ -77,7 +80,7 @@ class Config {
   void validate_all() const;
 
   std::map<std::string, Entry> entries_;
-  std::map<std::string, std::string> lwpr_, lwpr_origin_;
+  std::map<std::string, std::map<std::string, std::string>> learner_, learner_origin_;  ///< section -> name -> value, origin
   std::string path_;
 };
 

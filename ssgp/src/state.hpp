@@ -1,0 +1,63 @@
+// The state behind alm::ssgp::Model and the kernels that work on it.
+#pragma once
+
+#include "alm/ssgp.hpp"
+
+#include <Eigen/Core>
+
+#include <random>
+#include <vector>
+
+namespace alm::ssgp::detail {
+
+using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+}  // namespace alm::ssgp::detail
+
+namespace alm::ssgp {
+
+struct Model::State {
+  Params params;
+  std::int64_t n_data = 0;
+  long rejected = 0;
+  bool started = false;
+  // before the start: the samples that will set the standardisation and the length scales
+  std::vector<Eigen::VectorXd> buffer_x, buffer_y;
+  // after it
+  std::vector<double> scales;  ///< (N) length scales in use
+  double sf = 1.0, sn = 0.1;   ///< signal and noise standard deviations in use (standardised units)
+  Eigen::VectorXd mean_y, std_y;  ///< (M) output standardisation
+  detail::RowMatrix omega;     ///< (D/2 x N) frequencies
+  detail::RowMatrix R;         ///< (D x D) upper Cholesky factor of A = sn^2 I + sum phi phi^T (row-major: a row is contiguous)
+  detail::RowMatrix u;         ///< (D x M) R^-T b
+  // update scratch
+  Eigen::VectorXd phi, yn;
+};
+
+}  // namespace alm::ssgp
+
+namespace alm::ssgp::detail {
+
+using State = Model::State;
+
+void draw_frequencies(State& s);
+/// Fixes the standardisation and the scales from the buffered samples, draws the frequencies,
+/// and learns the buffer.
+void start(State& s);
+/// The D basis functions at x into phi.
+void features(const State& s, const double* x, double* phi);
+/// One sample into R and u (after the start); counts a rejected one.
+void learn(State& s, const Eigen::VectorXd& x, const Eigen::VectorXd& y);
+struct Hyper {
+  std::vector<double> ell;
+  double sf = 1.0, sn = 0.1;
+  double nlml = 0.0;  ///< the negative log marginal likelihood there (without its constant)
+};
+/// Maximises the exact GP's marginal likelihood on (X, Y) (Y: standardised, one column per
+/// output, all sharing K) from `start`; returns the best point found.
+Hyper fit_hyper(const std::vector<Eigen::VectorXd>& X, const Eigen::MatrixXd& Y, const Hyper& start, int iterations);
+
+/// z = R^-T phi; returns |z|^2.
+double solve_transposed(const State& s, const double* phi, double* z);
+
+}  // namespace alm::ssgp::detail

@@ -1,0 +1,348 @@
+// alm::ssgp: I-SSGPR against the exact batch posterior on the same features, the variance where
+// data arrive, files, and bad input.
+#include <alm/ssgp.hpp>
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Dense>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <thread>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// A smooth 3 -> 2 function with noise.
+struct Stream {
+  std::mt19937_64 rng{7};
+  std::normal_distribution<double> noise{0.0, 0.05};
+  std::uniform_real_distribution<double> u{-1.0, 1.0};
+  Eigen::VectorXd x() {
+    Eigen::VectorXd v(3);
+    for (int i = 0; i < 3; ++i) v[i] = u(rng);
+    return v;
+  }
+  static Eigen::VectorXd f(const Eigen::VectorXd& x) {
+    Eigen::VectorXd y(2);
+    y[0] = 3.0 * std::sin(2.0 * x[0]) + x[1] * x[2] + 10.0;
+    y[1] = std::exp(-x.squaredNorm()) - 0.5 * x[2];
+    return y;
+  }
+  Eigen::VectorXd y(const Eigen::VectorXd& x) {
+    Eigen::VectorXd v = f(x);
+    for (int i = 0; i < 2; ++i) v[i] += noise(rng);
+    return v;
+  }
+};
+
+alm::ssgp::Params small(double lambda = 1.0) {
+  alm::ssgp::Params p;
+  p.n_in = 3;
+  p.n_out = 2;
+  p.features = 60;
+  p.init_samples = 25;
+  p.noise_std = 0.2;
+  p.signal_std = 1.3;
+  p.lambda = lambda;
+  p.seed = 11;
+  p.fit_hyper = false;  // the exact comparisons use the parameters as given
+  return p;
+}
+
+// The posterior of Bayesian linear regression on the model's own features, computed in one go:
+// prior w ~ N(0, I), noise sn^2, sample t weighted lambda^(T - t) and the prior lambda^T (T
+// samples after the start; forgetting scales the information before each update).
+void expect_batch_posterior(double lambda) {
+  const auto p = small(lambda);
+  alm::ssgp::Model model(p);
+  Stream s;
+  std::vector<Eigen::VectorXd> xs, ys;
+  for (int t = 0; t < 400; ++t) {
+    xs.push_back(s.x());
+    ys.push_back(s.y(xs.back()));
+    model.update(xs.back(), ys.back());
+  }
+  ASSERT_TRUE(model.started());
+  const Eigen::VectorXd mean = model.output_mean(), scale = model.output_scale();
+  const int d = p.features, T = static_cast<int>(xs.size());
+  Eigen::MatrixXd A = std::pow(lambda, T) * p.noise_std * p.noise_std * Eigen::MatrixXd::Identity(d, d);
+  Eigen::MatrixXd b = Eigen::MatrixXd::Zero(d, 2);
+  for (int t = 0; t < T; ++t) {
+    const Eigen::VectorXd phi = model.features(xs[static_cast<std::size_t>(t)]);
+    const double w = std::pow(lambda, T - 1 - t);
+    A += w * phi * phi.transpose();
+    b += w * phi * ((ys[static_cast<std::size_t>(t)] - mean).cwiseQuotient(scale)).transpose();
+  }
+  const Eigen::LLT<Eigen::MatrixXd> llt(A);
+  const Eigen::MatrixXd weights = llt.solve(b);
+  double worst_mean = 0, worst_std = 0;
+  for (int k = 0; k < 60; ++k) {
+    const Eigen::VectorXd x = k < 30 ? xs[static_cast<std::size_t>(k * 7)] : 1.5 * s.x();  // on the data and beyond it
+    const Eigen::VectorXd phi = model.features(x);
+    const auto pred = model.predict(x);
+    for (int m = 0; m < 2; ++m) {
+      const double mu = mean[m] + scale[m] * phi.dot(weights.col(m));
+      const double sd = scale[m] * p.noise_std * std::sqrt(1.0 + phi.dot(llt.solve(phi)));
+      worst_mean = std::max(worst_mean, std::abs(pred.y[m] - mu) / (std::abs(mu) + scale[m]));
+      worst_std = std::max(worst_std, std::abs(pred.std[m] - sd) / sd);
+    }
+  }
+  EXPECT_LT(worst_mean, 1e-10) << "lambda " << lambda;
+  EXPECT_LT(worst_std, 1e-10) << "lambda " << lambda;
+}
+
+TEST(Ssgp, TheIncrementalPosteriorIsTheBatchPosterior) { expect_batch_posterior(1.0); }
+TEST(Ssgp, WithForgettingTooTheIncrementalPosteriorIsTheWeightedBatchPosterior) { expect_batch_posterior(0.995); }
+
+TEST(Ssgp, TheFeaturesApproximateTheSquaredExponentialKernel) {
+  alm::ssgp::Params p;
+  p.n_in = 2;
+  p.features = 4000;
+  p.init_samples = 1;
+  p.fit_hyper = false;
+  p.length_scales = {0.5, 2.0};
+  p.signal_std = 1.5;
+  alm::ssgp::Model model(p);
+  model.update(Eigen::Vector2d(0, 0), Eigen::VectorXd::Zero(1));
+  Stream s;
+  for (int k = 0; k < 20; ++k) {
+    const Eigen::Vector2d a(s.u(s.rng), s.u(s.rng)), b(s.u(s.rng), s.u(s.rng));
+    const double exact = 2.25 * std::exp(-0.5 * (std::pow((a[0] - b[0]) / 0.5, 2) + std::pow((a[1] - b[1]) / 2.0, 2)));
+    // Monte Carlo error of D/2 = 2000 frequencies: ~ sf^2 / sqrt(2000) = 0.05
+    EXPECT_NEAR(model.features(a).dot(model.features(b)), exact, 0.2) << k;
+  }
+}
+
+TEST(Ssgp, TheVarianceNarrowsWhereDataArriveAndStaysWideElsewhere) {
+  alm::ssgp::Params p;
+  p.n_in = 1;
+  p.features = 100;
+  p.init_samples = 20;
+  p.noise_std = 0.1;
+  p.fit_hyper = false;
+  alm::ssgp::Model model(p);
+  const Eigen::VectorXd here = Eigen::VectorXd::Constant(1, 0.5), far = Eigen::VectorXd::Constant(1, 40.0);
+  EXPECT_TRUE(std::isinf(model.predict(here).std[0]));  // nothing known yet
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  double last = INFINITY;
+  for (int block = 0; block < 6; ++block) {
+    for (int t = 0; t < 50; ++t) {
+      const double x = u(rng);
+      model.update(Eigen::VectorXd::Constant(1, x), Eigen::VectorXd::Constant(1, std::sin(6 * x)));
+    }
+    const double sd = model.predict(here).std[0];
+    EXPECT_LT(sd, last) << "block " << block;
+    last = sd;
+  }
+  const double scale = model.output_scale()[0];
+  // near the data: close to the noise; far from it: the prior, sqrt(sf^2 + sn^2), within the
+  // features' approximation
+  EXPECT_LT(last, 1.2 * 0.1 * scale);
+  EXPECT_NEAR(model.predict(far).std[0] / scale, std::sqrt(1.0 + 0.01), 0.3);
+  EXPECT_GT(model.predict(far).std[0], 5 * last);
+}
+
+// The marginal-likelihood fit at the start finds the noise level and the relevance of the inputs:
+// y = sin(3 x0) + noise 0.1, x1 irrelevant. With fit_hyper off, sn stays as given.
+TEST(Ssgp, TheHyperParameterFitFindsTheNoiseAndTheIrrelevantInput) {
+  alm::ssgp::Params p;
+  p.n_in = 2;
+  p.features = 200;
+  p.init_samples = 200;
+  p.noise_std = 0.5;  // a poor start
+  alm::ssgp::Model model(p);
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::normal_distribution<double> noise(0.0, 0.1);
+  for (int t = 0; t < 200; ++t) {
+    const Eigen::Vector2d x(u(rng), u(rng));
+    model.update(x, Eigen::VectorXd::Constant(1, std::sin(3 * x[0]) + noise(rng)));
+  }
+  ASSERT_TRUE(model.started());
+  const double sn = model.noise_std() * model.output_scale()[0];  // in the outputs' units
+  EXPECT_GT(sn, 0.07);
+  EXPECT_LT(sn, 0.14);
+  const auto ell = model.length_scales();
+  EXPECT_GT(ell[1], 3 * ell[0]) << ell[0] << " " << ell[1];  // the irrelevant input is made wide
+  p.fit_hyper = false;
+  alm::ssgp::Model fixed(p);
+  for (int t = 0; t < 200; ++t) fixed.update(Eigen::Vector2d(0.1 * t / 200.0, 0.0), Eigen::VectorXd::Constant(1, 1.0 * t));
+  EXPECT_EQ(fixed.noise_std(), 0.5);
+}
+
+TEST(Ssgp, BeforeItStartsItPredictsThePriorAndKeepsTheSamples) {
+  auto p = small();
+  alm::ssgp::Model model(p);
+  Stream s;
+  Eigen::VectorXd sum = Eigen::VectorXd::Zero(2);
+  for (int t = 0; t < 10; ++t) {
+    const auto x = s.x();
+    const auto y = s.y(x);
+    sum += y;
+    model.update(x, y);
+  }
+  EXPECT_FALSE(model.started());
+  const auto pred = model.predict(s.x());
+  EXPECT_TRUE((pred.y - sum / 10).norm() < 1e-12);
+  EXPECT_TRUE(std::isinf(pred.std[0]) && std::isinf(pred.std[1]));
+  // saved and loaded before the start, it goes on exactly as the original
+  alm::ssgp::Model copy = alm::ssgp::Model::from_text(model.to_text(), "copy");
+  for (int t = 0; t < 40; ++t) {
+    const auto x = s.x();
+    const auto y = s.y(x);
+    EXPECT_EQ(model.update(x, y), copy.update(x, y));
+  }
+  EXPECT_TRUE(model.started());
+  EXPECT_EQ(model.to_text(), copy.to_text());
+}
+
+TEST(Ssgp, AFileRoundTripsExactlyAndTheSameSeedGivesTheSameModel) {
+  const auto path = (fs::temp_directory_path() / ("alm_ssgp_test." + std::to_string(::getpid()) + ".ssgp")).string();
+  alm::ssgp::Model a(small()), b(small());
+  Stream s1, s2;
+  for (int t = 0; t < 200; ++t) {
+    const auto x = s1.x();
+    a.update(x, s1.y(x));
+    const auto x2 = s2.x();
+    b.update(x2, s2.y(x2));
+  }
+  EXPECT_EQ(a.to_text(), b.to_text());
+  a.save(path);
+  const auto c = alm::ssgp::Model::load(path);
+  fs::remove(path);
+  Stream s3;
+  for (int k = 0; k < 50; ++k) {
+    const Eigen::VectorXd x = 2.0 * s3.x();
+    const auto pa = a.predict(x), pc = c.predict(x);
+    EXPECT_EQ(pa.y, pc.y);
+    EXPECT_EQ(pa.std, pc.std);
+  }
+  EXPECT_EQ(c.to_text(), a.to_text());
+}
+
+TEST(Ssgp, ConcurrentPredictionsAreThoseOfOneThread) {
+  alm::ssgp::Model m(small());
+  Stream s;
+  for (int t = 0; t < 300; ++t) {
+    const auto x = s.x();
+    m.update(x, s.y(x));
+  }
+  std::vector<Eigen::VectorXd> xs;
+  for (int k = 0; k < 400; ++k) xs.push_back(s.x());
+  std::vector<Eigen::VectorXd> serial, a(xs.size()), b(xs.size());
+  for (const auto& x : xs) serial.push_back(m.predict(x).std);
+  std::thread t1([&] {
+    for (std::size_t k = 0; k < xs.size(); ++k) a[k] = m.predict(xs[k]).std;
+  });
+  std::thread t2([&] {
+    for (std::size_t k = 0; k < xs.size(); ++k) b[k] = m.predict(xs[k]).std;
+  });
+  t1.join();
+  t2.join();
+  EXPECT_EQ(a, serial);
+  EXPECT_EQ(b, serial);
+}
+
+TEST(Ssgp, BadParametersAndSamplesAreRefusedAndTheModelIsUnchanged) {
+  auto expect_error = [](const std::function<void()>& f, const std::string& says) {
+    try {
+      f();
+      ADD_FAILURE() << "no error; expected one saying " << says;
+    } catch (const alm::ssgp::Error& e) {
+      EXPECT_NE(std::string(e.what()).find(says), std::string::npos) << e.what();
+    }
+  };
+  auto with = [](auto change) {
+    auto p = small();
+    change(p);
+    return [p] { alm::ssgp::Model m(p); };
+  };
+  expect_error(with([](auto& p) { p.features = 0; }), "'features' must be even");
+  expect_error(with([](auto& p) { p.features = 7; }), "'features' must be even");
+  expect_error(with([](auto& p) { p.features = 1 << 20; }), "'features'");
+  expect_error(with([](auto& p) { p.noise_std = 0; }), "'noise_std' must be positive");
+  expect_error(with([](auto& p) { p.signal_std = NAN; }), "'signal_std'");
+  expect_error(with([](auto& p) { p.length_scales = {1.0, -1.0, 1.0}; }), "'length_scales' entry 1 must be positive");
+  expect_error(with([](auto& p) { p.length_scales = {1.0}; }), "'length_scales' needs n_in = 3 numbers");
+  expect_error(with([](auto& p) { p.lambda = 0; }), "'lambda' must be in (0, 1]");
+  expect_error(with([](auto& p) { p.init_samples = 0; }), "'init_samples'");
+  auto p = small();
+  expect_error([&] { p.set("features", "-4"); }, "'features'");
+  expect_error([&] { p.set("length_scales", "1, x, 2"); }, "takes a number, not 'x'");
+  expect_error([&] { p.set("bandwidth", "1"); }, "no parameter 'bandwidth' (there are: features, ");
+  EXPECT_EQ(p.features, small().features);  // a refused set() changes nothing
+
+  alm::ssgp::Model m(small());
+  Stream s;
+  for (int t = 0; t < 100; ++t) {
+    const auto x = s.x();
+    m.update(x, s.y(x));
+  }
+  const std::string before = m.to_text();
+  expect_error([&] { m.update(Eigen::VectorXd::Zero(2), Eigen::VectorXd::Zero(2)); }, "input has 2 entries, the model takes 3");
+  expect_error([&] { m.update(Eigen::VectorXd::Zero(3), Eigen::VectorXd::Zero(3)); }, "output has 3 entries, the model gives 2");
+  expect_error([&] { m.update(Eigen::Vector3d(0, NAN, 0), Eigen::VectorXd::Zero(2)); }, "input entry 1 is not finite");
+  expect_error([&] { m.update(Eigen::VectorXd::Zero(3), Eigen::Vector2d(0, INFINITY)); }, "output entry 1 is not finite");
+  expect_error([&] { (void)m.predict(Eigen::VectorXd::Zero(4)); }, "input has 4 entries");
+  // finite but so large that the features are not: refused and counted, nothing changed
+  m.update(Eigen::Vector3d(1e308, 1e308, 1e308), Eigen::VectorXd::Zero(2));
+  EXPECT_EQ(m.rejected_updates(), 1);
+  std::string after = m.to_text();
+  const auto strip = [](std::string t) {  // n_data and rejected count the refused sample
+    for (const char* key : {"n_data ", "rejected "}) {
+      const auto a = t.find(std::string("\n") + key);
+      t.erase(a + 1, t.find('\n', a + 1) - a);
+    }
+    return t;
+  };
+  EXPECT_EQ(strip(after), strip(before));
+}
+
+TEST(Ssgp, CorruptFilesAreRefusedNamingTheLine) {
+  alm::ssgp::Model m(small());
+  Stream s;
+  for (int t = 0; t < 100; ++t) {
+    const auto x = s.x();
+    m.update(x, s.y(x));
+  }
+  const std::string good = m.to_text();
+  auto expect_refused = [](const std::string& text, const std::string& says) {
+    try {
+      (void)alm::ssgp::Model::from_text(text, "f.ssgp");
+      ADD_FAILURE() << "accepted; expected an error saying " << says;
+    } catch (const alm::ssgp::Error& e) {
+      EXPECT_NE(std::string(e.what()).find(says), std::string::npos) << e.what();
+    }
+  };
+  auto replaced = [&](const std::string& from, const std::string& to) {
+    std::string t = good;
+    const auto at = t.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    return t.replace(at, from.size(), to);
+  };
+  expect_refused("", "f.ssgp:0: the file ends where the header belongs");
+  expect_refused("lwpr model\n", "f.ssgp:1: not an ALM SSGP model");
+  expect_refused(replaced("alm-ssgp 1", "alm-ssgp 9"), "f.ssgp:1: SSGP format version 9");
+  expect_refused(replaced("features 60", "features 61"), "f.ssgp:4: 'features' must be even");
+  expect_refused(replaced("features 60", "features 8000"), "too short for 8000 features");
+  expect_refused(replaced("noise_std 0.2", "noise_std nan"), "f.ssgp:6: ");
+  expect_refused(replaced("noise_std 0.2", "noise_std -0.2"), "'noise_std' must be positive");
+  expect_refused(good.substr(0, good.size() / 2), "f.ssgp:");
+  expect_refused(good.substr(0, good.size() - 4), "the file ends where end belongs");
+  const auto r = good.find("\nR\n") + 3;
+  std::string t = good;
+  t.replace(r, t.find(' ', r) - r, "-1");
+  expect_refused(t, "R's diagonal must be positive (row 0)");
+  t = good;
+  const auto om = good.find("\nomega\n") + 7;
+  t.insert(t.find('\n', om), " 5");
+  expect_refused(t, "a row of omega: needs 3 numbers, the line has 4");
+}
+
+}  // namespace
