@@ -3,7 +3,7 @@ find_package(Python 3 REQUIRED COMPONENTS Interpreter Development.Module)
 find_package(pybind11 CONFIG REQUIRED)
 pybind11_add_module(alm_python module.cpp)
 set_target_properties(alm_python PROPERTIES OUTPUT_NAME alm LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
-target_link_libraries(alm_python PRIVATE alm::lwpr alm::experiment alm_io)
+target_link_libraries(alm_python PRIVATE alm::lwpr alm::ssgp alm::experiment alm_io)
 
 if(ALM_BUILD_TESTS)
   add_test(NAME python_tests COMMAND ${Python_EXECUTABLE} -m unittest discover -v -s ${CMAKE_CURRENT_SOURCE_DIR}/tests)

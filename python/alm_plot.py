@@ -155,7 +155,7 @@ def plot_run(run_dir):
     if os.path.exists(os.path.join(run_dir, "INCOMPLETE")):
         print(f"note: {run_dir} is marked INCOMPLETE; plotting what was recorded", file=sys.stderr)
     s = read_steps(os.path.join(run_dir, "steps.csv"))
-    model_path = next((os.path.join(run_dir, m) for m in ("model.alm", "model.xml") if os.path.exists(os.path.join(run_dir, m))), None)
+    model_path = next((os.path.join(run_dir, m) for m in ("model.alm", "model.xml", "model.ssgp") if os.path.exists(os.path.join(run_dir, m))), None)
     config = os.path.join(run_dir, "config.toml")
     summary = {}
     if os.path.exists(os.path.join(run_dir, "summary.json")):
@@ -226,7 +226,7 @@ def plot_run(run_dir):
         save(fig, out_dir, "position_and_models", written)
 
         if model_path:
-            m = alm.Lwpr.load(model_path)
+            m = (alm.Ssgp if model_path.endswith(".ssgp") else alm.Lwpr).load(model_path)
             xs = np.linspace(-8, 8, 400)
             X = np.column_stack([xs, np.zeros_like(xs), np.zeros_like(xs)])
             Y, C = m.predict_batch(X)

@@ -11,6 +11,7 @@
 //   m.fields(out)                  # [{centre, metric, pls_dim, n_data, trustworthy}, ...]
 //   m.diagnostics()                # {rejected_updates, conf_scale, mean_y, var_y}
 //   summary, steps = alm.run("configs/particle.toml", out_dir="runs/x", seed=3)
+//   g = alm.Ssgp(21, 7, features=500)   # the sparse-spectrum GP: the same update/predict/save calls
 //
 // Misuse (wrong shapes, NaN, unknown parameters, unreadable files) raises ValueError or
 // RuntimeError with the library's message; nothing is left half-changed.
@@ -18,6 +19,7 @@
 #include <alm/experiment/run.hpp>
 #include <alm/io/atomic_file.hpp>
 #include <alm/lwpr.hpp>
+#include <alm/ssgp.hpp>
 
 #include <pybind11/eigen.h>
 #include <pybind11/numpy.h>
@@ -309,6 +311,161 @@ class PyLwpr {
   mutable std::shared_mutex mu_;
 };
 
+
+// The sparse-spectrum GP behind the same lock as PyLwpr (alm/ssgp.hpp's contract is the same):
+// the methods of Lwpr that belong to any learner, with the same names and shapes.
+class PySsgp {
+ private:
+  template <class F>
+  auto reading(F&& f) const {
+    py::gil_scoped_release release;
+    std::shared_lock lock(mu_);
+    return f();
+  }
+  template <class F>
+  auto writing(F&& f) {
+    py::gil_scoped_release release;
+    std::unique_lock lock(mu_);
+    return f();
+  }
+  static void check_rows(const Array& A, std::size_t cols, const char* name) {
+    for (py::ssize_t i = 0; i < A.size(); ++i)
+      if (!std::isfinite(A.data()[i])) throw py::value_error(std::string(name) + " row " + std::to_string(static_cast<std::size_t>(i) / cols) + " is not finite");
+  }
+
+ public:
+  PySsgp(int n_in, int n_out, const py::kwargs& params) : model_(make(n_in, n_out, params)) {}
+  explicit PySsgp(alm::ssgp::Model m) : model_(std::move(m)) {}
+  PySsgp(PySsgp&& o) noexcept : model_(std::move(o.model_)) {}
+
+  int n_in() const { return model_.n_in(); }
+  int n_out() const { return model_.n_out(); }
+  std::int64_t n_data() const {
+    return reading([&] { return model_.n_data(); });
+  }
+
+  py::array_t<double> update(const py::object& x_in, const py::object& y_in) {
+    const Array x = real_array(x_in, "x");
+    Array y = real_array(y_in, "y");
+    if (y.ndim() == 0 && n_out() == 1) y = Array(std::vector<py::ssize_t>{1}, y.data());
+    const auto xs = vector_arg(x, n_in(), "x");
+    const auto ys = vector_arg(y, n_out(), "y");
+    const Eigen::VectorXd xv = Eigen::Map<const Eigen::VectorXd>(xs.data(), n_in()), yv = Eigen::Map<const Eigen::VectorXd>(ys.data(), n_out());
+    const Eigen::VectorXd before = writing([&] { return model_.update(xv, yv); });
+    return py::array_t<double>(n_out(), before.data());
+  }
+
+  py::array_t<double> update_batch(const py::object& X_in, const py::object& Y_in) {
+    Array X = real_array(X_in, "X"), Y = real_array(Y_in, "Y");
+    if (X.ndim() == 1 && n_in() == 1) X = Array(std::vector<py::ssize_t>{X.shape(0), 1}, X.data());
+    if (Y.ndim() == 1 && n_out() == 1) Y = Array(std::vector<py::ssize_t>{Y.shape(0), 1}, Y.data());
+    matrix_arg(X, n_in(), "X");
+    matrix_arg(Y, n_out(), "Y");
+    if (X.shape(0) != Y.shape(0)) throw py::value_error("X and Y must have the same number of rows");
+    const auto n = static_cast<std::size_t>(X.shape(0));
+    const auto N = static_cast<std::size_t>(n_in()), M = static_cast<std::size_t>(n_out());
+    check_rows(X, N, "X");
+    check_rows(Y, M, "Y");
+    py::array_t<double> out({static_cast<py::ssize_t>(n), static_cast<py::ssize_t>(M)});
+    double* o = out.mutable_data();
+    writing([&] {
+      for (std::size_t i = 0; i < n; ++i) {
+        const Eigen::VectorXd b = model_.update(Eigen::Map<const Eigen::VectorXd>(X.data() + i * N, static_cast<Eigen::Index>(N)),
+                                                Eigen::Map<const Eigen::VectorXd>(Y.data() + i * M, static_cast<Eigen::Index>(M)));
+        for (std::size_t k = 0; k < M; ++k) o[i * M + k] = b[static_cast<Eigen::Index>(k)];
+      }
+    });
+    return out;
+  }
+
+  py::tuple predict(const py::object& x_in) const {
+    const Array x = real_array(x_in, "x");
+    const auto xs = vector_arg(x, n_in(), "x");
+    const auto M = static_cast<std::size_t>(n_out());
+    py::array_t<double> y(n_out()), sd(n_out());
+    double *yp = y.mutable_data(), *sp = sd.mutable_data();
+    reading([&] { model_.predict(xs, {yp, M}, {sp, M}); });
+    return py::make_tuple(y, sd);
+  }
+
+  py::tuple predict_batch(const py::object& X_in) const {
+    const Array X = real_array(X_in, "X");
+    matrix_arg(X, n_in(), "X");
+    const auto n = static_cast<std::size_t>(X.shape(0));
+    const auto N = static_cast<std::size_t>(n_in()), M = static_cast<std::size_t>(n_out());
+    check_rows(X, N, "X");
+    py::array_t<double> Y({static_cast<py::ssize_t>(n), static_cast<py::ssize_t>(M)}), S({static_cast<py::ssize_t>(n), static_cast<py::ssize_t>(M)});
+    double* y = Y.mutable_data();
+    double* sd = S.mutable_data();
+    reading([&] {
+      for (std::size_t i = 0; i < n; ++i) model_.predict({X.data() + i * N, N}, {y + i * M, M}, {sd + i * M, M});
+    });
+    return py::make_tuple(Y, S);
+  }
+
+  py::dict diagnostics() const {
+    py::dict out;
+    const auto [rejected, started, scales, sf, sn] = reading(
+        [&] { return std::make_tuple(model_.rejected_updates(), model_.started(), model_.length_scales(), model_.signal_std(), model_.noise_std()); });
+    out["rejected_updates"] = rejected;
+    out["started"] = started;
+    out["length_scales"] = scales;
+    out["signal_std"] = sf;
+    out["noise_std"] = sn;
+    return out;
+  }
+
+  py::dict params() const {
+    const alm::ssgp::Params p = reading([&] { return model_.params(); });
+    py::dict d;
+    d["features"] = p.features;
+    d["signal_std"] = p.signal_std;
+    d["noise_std"] = p.noise_std;
+    d["length_scales"] = p.length_scales;
+    d["length_scale_factor"] = p.length_scale_factor;
+    d["init_samples"] = p.init_samples;
+    d["fit_hyper"] = p.fit_hyper;
+    d["lambda"] = p.lambda;
+    d["seed"] = p.seed;
+    return d;
+  }
+
+  std::string repr() const {
+    const auto [n, started] = reading([&] { return std::make_pair(model_.n_data(), model_.started()); });
+    return "alm.Ssgp(n_in=" + std::to_string(n_in()) + ", n_out=" + std::to_string(n_out()) + ", n_data=" + std::to_string(n) +
+           ", features=" + std::to_string(model_.params().features) + (started ? "" : ", not started") + ")";
+  }
+  std::string text() const {
+    return reading([&] { return model_.to_text(); });
+  }
+  alm::ssgp::Model copy() const {
+    return reading([&] { return alm::ssgp::Model(model_); });
+  }
+  void save(const std::string& path) const {
+    reading([&] { model_.save(path); });
+  }
+
+ private:
+  static alm::ssgp::Model make(int n_in, int n_out, const py::kwargs& params) {
+    alm::ssgp::Params p;
+    p.n_in = n_in;
+    p.n_out = n_out;
+    for (const auto& [k, v] : params) {
+      const std::string key = k.cast<std::string>();
+      std::string text;
+      try {
+        text = as_param_text(v);
+      } catch (const py::value_error& e) {
+        throw py::value_error("parameter '" + key + "': " + e.what());
+      }
+      p.set(key, text);
+    }
+    return alm::ssgp::Model(p);
+  }
+  alm::ssgp::Model model_;
+  mutable std::shared_mutex mu_;
+};
+
 py::tuple run_experiment(const py::object& config, const std::string& out_dir, const py::kwargs& overrides) {
   namespace fs = std::filesystem;
   std::vector<std::string> sets;
@@ -519,6 +676,50 @@ updates. Picklable; copy.deepcopy makes an independent model.)")
                       [](const py::tuple& t) {
                         if (t.size() != 1) throw py::value_error("Lwpr: bad pickled state");
                         return PyLwpr(Model::from_text(t[0].cast<std::string>(), "(pickle)", Model::Format::alm));
+                      }));
+
+
+  py::register_exception<alm::ssgp::Error>(m, "SsgpError", PyExc_ValueError);
+  py::class_<PySsgp>(m, "Ssgp", R"(Incremental sparse-spectrum Gaussian-process regression (I-SSGPR, Gijsberts & Metta 2013):
+random Fourier features of a squared-exponential kernel, the exact posterior on them updated
+per sample, and a predictive standard deviation (noise plus the weights' uncertainty).
+
+Ssgp(n_in, n_out, **params)
+    params by name: features=500 (basis functions, even), signal_std, noise_std, length_scales
+    ([n_in numbers]; default: from the inputs' spread), length_scale_factor, init_samples=100
+    (the samples that set the standardisation and fit the hyper-parameters), fit_hyper=True,
+    lambda=1 (forgetting), seed.
+Methods as Lwpr's: update, update_batch, predict, predict_batch (no cutoff), save, load,
+diagnostics, params; pickle and copy.)")
+      .def(py::init<int, int, const py::kwargs&>(), py::arg("n_in"), py::arg("n_out"))
+      .def_property_readonly("n_in", &PySsgp::n_in)
+      .def_property_readonly("n_out", &PySsgp::n_out)
+      .def_property_readonly("n_data", &PySsgp::n_data)
+      .def("__repr__", &PySsgp::repr)
+      .def("update", &PySsgp::update, py::arg("x"), py::arg("y"), "update(x, y) -> the prediction for x made before learning it")
+      .def("update_batch", &PySsgp::update_batch, py::arg("X"), py::arg("Y"), "update_batch(X, Y): the rows in order; returns the predictions before")
+      .def("predict", &PySsgp::predict, py::arg("x"), "predict(x) -> (y, std): mean and predictive standard deviation (inf before the start)")
+      .def("predict_batch", &PySsgp::predict_batch, py::arg("X"), "predict_batch(X) -> (Y, STD)")
+      .def("diagnostics", &PySsgp::diagnostics, "{rejected_updates, started, length_scales, signal_std, noise_std} (the last three in use)")
+      .def("params", &PySsgp::params, "the parameters, by the names Ssgp(...) takes")
+      .def("save", &PySsgp::save, py::arg("path"), "save(path): ALM's SSGP format")
+      .def_static(
+          "load",
+          [](const std::string& path) {
+            if (!std::filesystem::exists(path)) {
+              PyErr_Format(PyExc_FileNotFoundError, "%s: no such model file", path.c_str());
+              throw py::error_already_set();
+            }
+            return PySsgp(alm::ssgp::Model::load(path));
+          },
+          py::arg("path"), "Ssgp.load(path) -> Ssgp")
+      .def("__copy__", [](const PySsgp& l) { return PySsgp(l.copy()); })
+      .def(
+          "__deepcopy__", [](const PySsgp& l, const py::dict&) { return PySsgp(l.copy()); }, py::arg("memo"))
+      .def(py::pickle([](const PySsgp& l) { return py::make_tuple(py::bytes(l.text())); },
+                      [](const py::tuple& t) {
+                        if (t.size() != 1) throw py::value_error("Ssgp: bad pickled state");
+                        return PySsgp(alm::ssgp::Model::from_text(t[0].cast<std::string>(), "(pickle)"));
                       }));
 
   m.def("load_run", &load_run, py::arg("run_dir"),

@@ -5,6 +5,7 @@
 #include <alm/experiment/config.hpp>
 #include <alm/io/atomic_file.hpp>
 #include <alm/lwpr.hpp>
+#include <alm/ssgp.hpp>
 
 #include <gtest/gtest.h>
 
@@ -43,6 +44,22 @@ void replay_models(const std::string& kind, alm::lwpr::Model::Format format) {
 
 TEST(FuzzReplay, AlmModelFiles) { replay_models("model_alm", alm::lwpr::Model::Format::alm); }
 TEST(FuzzReplay, XmlModelFiles) { replay_models("model_xml", alm::lwpr::Model::Format::xml); }
+
+TEST(FuzzReplay, SsgpModelFiles) {
+  const auto files = inputs("model_ssgp");
+  ASSERT_FALSE(files.empty());
+  int loaded = 0;
+  for (const auto& f : files) {
+    try {
+      const auto m = alm::ssgp::Model::from_text(alm::io::read_file(f.string()), f.filename().string());
+      EXPECT_EQ(alm::ssgp::Model::from_text(m.to_text(), "again").to_text(), m.to_text()) << f;
+      ++loaded;
+    } catch (const alm::ssgp::Error& e) {
+      EXPECT_NE(std::string(e.what()).find(f.filename().string()), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_GE(loaded, 2);  // the valid seeds load
+}
 
 TEST(FuzzReplay, Configurations) {
   const auto files = inputs("config");

@@ -326,7 +326,7 @@ TEST(Ssgp, CorruptFilesAreRefusedNamingTheLine) {
     EXPECT_NE(at, std::string::npos) << from;
     return t.replace(at, from.size(), to);
   };
-  expect_refused("", "f.ssgp:0: the file ends where the header belongs");
+  expect_refused("", "f.ssgp:1: the file ends where the header belongs");
   expect_refused("lwpr model\n", "f.ssgp:1: not an ALM SSGP model");
   expect_refused(replaced("alm-ssgp 1", "alm-ssgp 9"), "f.ssgp:1: SSGP format version 9");
   expect_refused(replaced("features 60", "features 61"), "f.ssgp:4: 'features' must be even");

@@ -104,7 +104,7 @@ namespace {
 
 // What a run (and a sweep, beside its runs) writes: a directory holding only these may be replaced.
 bool written_by_runs(const std::string& name) {
-  static const char* exact[] = {"config.toml", "steps.csv", "trials.csv", "summary.json", "INCOMPLETE", "model.alm", "model.xml", "slurm.json"};
+  static const char* exact[] = {"config.toml", "steps.csv", "trials.csv", "summary.json", "INCOMPLETE", "model.alm", "model.xml", "model.ssgp", "slurm.json"};
   for (const char* e : exact)
     if (name == e) return true;
   auto ends = [&](const char* suffix) {
@@ -112,7 +112,7 @@ bool written_by_runs(const std::string& name) {
     return name.size() >= s.size() && name.compare(name.size() - s.size(), s.size(), s) == 0;
   };
   if (const auto t = name.find(".tmp."); t != std::string::npos && t > 0) return written_by_runs(name.substr(0, t));  // a write cut short
-  return (name.rfind("screenshot-", 0) == 0 && ends(".png")) || (name.rfind("model-", 0) == 0 && (ends(".alm") || ends(".xml")));
+  return (name.rfind("screenshot-", 0) == 0 && ends(".png")) || (name.rfind("model-", 0) == 0 && (ends(".alm") || ends(".xml") || ends(".ssgp")));
 }
 
 std::string first_foreign(const fs::path& dir) {

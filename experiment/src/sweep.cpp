@@ -325,7 +325,7 @@ void add_pooled_nmse(const SweepPlan& plan, std::vector<nlohmann::json>& summari
         std::lock_guard<std::mutex> lock(make);
         plant = make_plant(Config::load(r.config, r.sets));
       }
-      for (const char* name : {"model.alm", "model.xml"}) {
+      for (const char* name : {"model.alm", "model.xml", "model.ssgp"}) {
         const fs::path f = fs::path(r.out_dir) / name;
         if (fs::exists(f)) {
           model = learn::load(f.string());

@@ -57,7 +57,10 @@ class Reader {
 
   // The next line's words.
   std::vector<std::string_view> next(const char* expecting) {
-    if (pos_ >= text_.size()) fail(std::string("the file ends where ") + expecting + " belongs");
+    if (pos_ >= text_.size()) {
+      ++line_;  // the line that is missing
+      fail(std::string("the file ends where ") + expecting + " belongs");
+    }
     std::size_t end = text_.find('\n', pos_);
     if (end == std::string::npos) end = text_.size();
     std::string_view l(text_.data() + pos_, end - pos_);
@@ -149,7 +152,7 @@ std::string Model::to_text() const {
     out += "omega\n";
     for (Eigen::Index j = 0; j < s.omega.rows(); ++j) row(out, s.omega.row(j).data(), n);
     out += "R\n";
-    for (std::size_t k = 0; k < d; ++k) row(out, s.R.row(static_cast<Eigen::Index>(k)).data() + k, d - k);
+    for (std::size_t k = 0; k < d; ++k) row(out, s.R_row(static_cast<int>(k)) + k, d - k);
     out += "u\n";
     for (std::size_t k = 0; k < d; ++k) row(out, s.u.row(static_cast<Eigen::Index>(k)).data(), m);
   } else {
@@ -234,9 +237,9 @@ Model Model::from_text(const std::string& text, const std::string& where) {
     s.omega.resize(static_cast<Eigen::Index>(d / 2), static_cast<Eigen::Index>(n));
     for (std::size_t j = 0; j < d / 2; ++j) r.numbers(s.omega.row(static_cast<Eigen::Index>(j)).data(), n, "a row of omega");
     r.word("R");
-    s.R = detail::RowMatrix::Zero(static_cast<Eigen::Index>(d), static_cast<Eigen::Index>(d));
+    s.R.assign(d * (d + 1) / 2, 0.0);
     for (std::size_t k = 0; k < d; ++k) {
-      double* rk = s.R.row(static_cast<Eigen::Index>(k)).data();
+      double* rk = s.R_row(static_cast<int>(k));
       r.numbers(rk + k, d - k, "a row of R");
       if (!(rk[k] > 0)) r.fail("R's diagonal must be positive (row " + std::to_string(k) + ")");
     }

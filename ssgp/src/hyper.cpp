@@ -15,6 +15,8 @@ namespace alm::ssgp::detail {
 
 namespace {
 
+constexpr double kMinNoise = 0.01;
+
 struct Eval {
   double nlml = std::numeric_limits<double>::infinity();
   Eigen::VectorXd grad;  // d nlml / d theta, theta = (log ell (N), log sf, log sn)
@@ -73,9 +75,12 @@ Hyper fit_hyper(const std::vector<Eigen::VectorXd>& X, const Eigen::MatrixXd& Y,
   }
   theta[d] = std::log(start.sf);
   theta[d + 1] = std::log(start.sn);
-  lo[d] = std::log(0.05);
-  hi[d] = std::log(20.0);
-  lo[d + 1] = std::log(1e-4);
+  // sf within [0.1, 10] and sn within [0.01, 2] of the outputs' spread: simulated samples carry
+  // no noise and would take sn to zero, where the feature-space posterior amplifies rounding
+  // and extrapolates wildly; 1 % keeps it well conditioned.
+  lo[d] = std::log(0.1);
+  hi[d] = std::log(10.0);
+  lo[d + 1] = std::log(kMinNoise);
   hi[d + 1] = std::log(2.0);
   theta = theta.cwiseMax(lo).cwiseMin(hi);
   Eval cur = evaluate(X, Y, theta);

@@ -7,6 +7,16 @@
 #include <cmath>
 #include <limits>
 
+// The two O(D^2) kernels are compiled for baseline x86-64 and for AVX2 without FMA
+// (target_clones, chosen at load time): the same operations in the same order per element,
+// so the same bits on every machine, four at a time where AVX2 exists. target_clones needs
+// ifunc: GCC on x86-64 with glibc.
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__GLIBC__)
+#define ALM_SSGP_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define ALM_SSGP_CLONES
+#endif
+
 namespace alm::ssgp {
 
 namespace detail {
@@ -88,7 +98,8 @@ void start(State& s) {
     s.sn = h.sn;
   }
   draw_frequencies(s);
-  s.R = RowMatrix::Identity(d, d) * s.sn;
+  s.R.assign(static_cast<std::size_t>(d) * static_cast<std::size_t>(d + 1) / 2, 0.0);
+  for (int k = 0; k < d; ++k) s.R_row(k)[k] = s.sn;
   s.u = RowMatrix::Zero(d, m);
   s.started = true;
   std::vector<Eigen::VectorXd> bx, by;
@@ -111,10 +122,10 @@ void features(const State& s, const double* x, double* phi) {
 
 // The square-root information update with the row [phi^T, y^T] (both overwritten, both finite):
 // D Givens rotations zero phi into R, the same rotations carry y into u.
-void rotate_in(State& s, double* __restrict phi, double* __restrict y) {
+ALM_SSGP_CLONES void rotate_in(State& s, double* __restrict phi, double* __restrict y) {
   const int d = s.params.features, m = s.params.n_out;
   for (int k = 0; k < d; ++k) {
-    double* __restrict rk = s.R.row(k).data();
+    double* __restrict rk = s.R_row(k);
     const double xk = phi[k];
     if (xk == 0.0) continue;
     const double r = std::sqrt(rk[k] * rk[k] + xk * xk);
@@ -148,19 +159,19 @@ void learn(State& s, const Eigen::VectorXd& x, const Eigen::VectorXd& y) {
   }
   if (p.lambda < 1.0) {
     const double f = std::sqrt(p.lambda);
-    s.R *= f;
+    for (double& v : s.R) v *= f;
     s.u *= f;
   }
   rotate_in(s, s.phi.data(), s.yn.data());
 }
 
 // z = R^-T phi by forward substitution, row by row of R (contiguous); returns |z|^2.
-double solve_transposed(const State& s, const double* phi, double* z) {
+ALM_SSGP_CLONES double solve_transposed(const State& s, const double* phi, double* z) {
   const int d = s.params.features;
   for (int k = 0; k < d; ++k) z[k] = phi[k];
   double zz = 0.0;
   for (int k = 0; k < d; ++k) {
-    const double* rk = s.R.row(k).data();
+    const double* rk = s.R_row(k);
     const double zk = z[k] / rk[k];
     z[k] = zk;
     zz += zk * zk;

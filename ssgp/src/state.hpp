@@ -28,7 +28,15 @@ struct Model::State {
   double sf = 1.0, sn = 0.1;   ///< signal and noise standard deviations in use (standardised units)
   Eigen::VectorXd mean_y, std_y;  ///< (M) output standardisation
   detail::RowMatrix omega;     ///< (D/2 x N) frequencies
-  detail::RowMatrix R;         ///< (D x D) upper Cholesky factor of A = sn^2 I + sum phi phi^T (row-major: a row is contiguous)
+  /// The upper Cholesky factor of A = sn^2 I + sum phi phi^T, packed by rows: row k's entries
+  /// k..D-1 are contiguous (D (D + 1) / 2 numbers); R_row(k)[j] is R(k, j) for j >= k.
+  std::vector<double> R;
+  double* R_row(int k) { return R.data() + row_offset(k); }
+  const double* R_row(int k) const { return R.data() + row_offset(k); }
+  std::size_t row_offset(int k) const {
+    const auto d = static_cast<std::size_t>(params.features), kk = static_cast<std::size_t>(k);
+    return kk * (d - 1) - kk * (kk - 1) / 2;  // (offset of row k) - k; 0 for k = 0
+  }
   detail::RowMatrix u;         ///< (D x M) R^-T b
   // update scratch
   Eigen::VectorXd phi, yn;

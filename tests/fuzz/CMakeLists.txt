@@ -1,5 +1,5 @@
 # libFuzzer targets for the readers of user input (issue 10, item 8): ALM model files, reference
-# XML model files, experiment configurations. Built by the `fuzz` preset (clang, ASan + UBSan,
+# XML model files, SSGP model files, experiment configurations. Built by the `fuzz` preset (clang, ASan + UBSan,
 # assertions on, so that toml++'s own checks run); scripts/fuzz runs them.
 if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
   message(FATAL_ERROR "the fuzz targets need clang (cmake --preset fuzz)")
@@ -17,6 +17,8 @@ alm_fuzz(fuzz_model_alm fuzz_model_alm.cpp)
 target_link_libraries(fuzz_model_alm PRIVATE alm::lwpr)
 alm_fuzz(fuzz_model_xml fuzz_model_xml.cpp)
 target_link_libraries(fuzz_model_xml PRIVATE alm::lwpr)
+alm_fuzz(fuzz_model_ssgp fuzz_model_ssgp.cpp)
+target_link_libraries(fuzz_model_ssgp PRIVATE alm::ssgp)
 # the configuration reader alone (the rest of alm::experiment needs the simulators; of them it
 # uses only the particle's surface, to check plant.slope against plant.surface)
 find_package(muparser REQUIRED)

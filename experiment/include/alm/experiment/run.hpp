@@ -6,7 +6,8 @@
 //   steps.csv     one row per control step (see README, "Run directory")
 //   trials.csv    one row per trial
 //   summary.json  written last: its presence means the run finished
-//   model.alm     the final model (the learner's own format; model.xml with output.model_format = "xml")
+//   model.alm     the final model in the learner's own format (LWPR: model.alm, or model.xml with
+//                 output.model_format = "xml"; SSGP: model.ssgp)
 //   INCOMPLETE    present while the run is going and after an interruption or failure
 //   slurm.json    where the run ran as a Slurm task: its job, array job and task id, node
 #pragma once

@@ -1,0 +1,146 @@
+// The sparse-spectrum GP (alm/ssgp.hpp) on the benchmark streams of alm/lwpr_streams.hpp, beside
+// LWPR's bench/lwpr_bench (README, "A second learner").
+//
+//   update/S/D      one pass of a fresh model with D basis functions over the 20,000-sample
+//                   training stream S; per sample (the start's hyper-parameter fit included)
+//   predict_var/S/D prediction with its standard deviation on the test set of a trained model
+//
+// Counters: us_per_sample; nmse (mean over outputs, on the test set, after one pass);
+// coverage_1sigma (the fraction of the noisy held-out samples, all outputs, within one
+// predicted standard deviation: calibrated at 0.683).
+#include <alm/lwpr_streams.hpp>
+#include <alm/ssgp.hpp>
+
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <map>
+#include <optional>
+
+namespace {
+
+namespace streams = alm::lwpr::streams;
+using alm::ssgp::Model;
+
+constexpr long kRows = 20000;
+
+struct Data {
+  streams::Stream train, test, held_out;
+};
+
+const Data& data(const std::string& name) {
+  static std::map<std::string, Data> cache;
+  auto it = cache.find(name);
+  if (it == cache.end())
+    it = cache
+             .emplace(name, Data{streams::make(name, kRows, 1, streams::Part::train), streams::make(name, kRows, 1, streams::Part::test),
+                                 streams::make(name, kRows, 1, streams::Part::held_out)})
+             .first;
+  return it->second;
+}
+
+alm::ssgp::Params params_for(const streams::Stream& s, int features) {
+  alm::ssgp::Params p;
+  p.n_in = s.n_in;
+  p.n_out = s.n_out;
+  p.features = features;
+  return p;
+}
+
+void train(Model& m, const streams::Stream& s) {
+  Eigen::VectorXd x(s.n_in), y(s.n_out);
+  for (const auto& r : s.rows) {
+    for (int i = 0; i < s.n_in; ++i) x[i] = r[static_cast<std::size_t>(i)];
+    for (int i = 0; i < s.n_out; ++i) y[i] = r[static_cast<std::size_t>(s.n_in + i)];
+    m.update(x, y);
+  }
+}
+
+double nmse(const Model& m, const streams::Stream& t) {
+  double total = 0;
+  std::vector<double> y(static_cast<std::size_t>(t.n_out));
+  const auto n = static_cast<std::size_t>(t.n_in);
+  for (int d = 0; d < t.n_out; ++d) {
+    const auto k = static_cast<std::size_t>(d);
+    double sse = 0, mean = 0, var = 0;
+    for (const auto& r : t.rows) mean += r[n + k];
+    mean /= static_cast<double>(t.rows.size());
+    for (const auto& r : t.rows) {
+      m.predict(std::span<const double>(r.data(), n), y, {});
+      sse += std::pow(y[k] - r[n + k], 2);
+      var += std::pow(r[n + k] - mean, 2);
+    }
+    total += sse / var;
+  }
+  return total / t.n_out;
+}
+
+double coverage(const Model& m, const streams::Stream& t) {
+  const auto n = static_cast<std::size_t>(t.n_in), M = static_cast<std::size_t>(t.n_out);
+  std::vector<double> y(M), sd(M);
+  long within = 0, all = 0;
+  for (const auto& r : t.rows) {
+    m.predict(std::span<const double>(r.data(), n), y, sd);
+    for (std::size_t k = 0; k < M; ++k) {
+      ++all;
+      within += std::abs(y[k] - r[n + k]) <= sd[k];
+    }
+  }
+  return all ? static_cast<double>(within) / static_cast<double>(all) : NAN;
+}
+
+const Model& trained(const std::string& name, int features) {
+  static std::map<std::pair<std::string, int>, Model> cache;
+  auto it = cache.find({name, features});
+  if (it == cache.end()) {
+    Model m(params_for(data(name).train, features));
+    train(m, data(name).train);
+    it = cache.emplace(std::make_pair(name, features), std::move(m)).first;
+  }
+  return it->second;
+}
+
+void update(benchmark::State& state, const std::string& name) {
+  const int features = static_cast<int>(state.range(0));
+  const Data& d = data(name);
+  std::optional<Model> last;
+  for (auto _ : state) {
+    Model m(params_for(d.train, features));
+    train(m, d.train);
+    benchmark::DoNotOptimize(m.n_data());
+    state.PauseTiming();
+    last = std::move(m);
+    state.ResumeTiming();
+  }
+  state.counters["us_per_sample"] =
+      benchmark::Counter(static_cast<double>(state.iterations() * kRows) * 1e-6, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["nmse"] = nmse(*last, d.test);
+  state.counters["coverage_1sigma"] = coverage(*last, d.held_out);
+}
+
+void predict_var(benchmark::State& state, const std::string& name) {
+  const int features = static_cast<int>(state.range(0));
+  const Model& m = trained(name, features);
+  const Data& d = data(name);
+  const auto n = static_cast<std::size_t>(d.test.n_in), M = static_cast<std::size_t>(d.test.n_out);
+  std::vector<double> y(M), sd(M);
+  std::size_t i = 0;
+  for (auto _ : state) {
+    m.predict(std::span<const double>(d.test.rows[i].data(), n), y, sd);
+    benchmark::DoNotOptimize(y.data());
+    if (++i == d.test.rows.size()) i = 0;
+  }
+  state.counters["us_per_sample"] =
+      benchmark::Counter(static_cast<double>(state.iterations()) * 1e-6, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+
+}  // namespace
+
+BENCHMARK_CAPTURE(update, cross_2to1, std::string("cross"))->Arg(500)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK_CAPTURE(update, joints_6to2, std::string("joints-2"))->Arg(500)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK_CAPTURE(update, joints_21to7, std::string("joints-7"))->Arg(200)->Arg(500)->Arg(1000)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK_CAPTURE(predict_var, cross_2to1, std::string("cross"))->Arg(500);
+BENCHMARK_CAPTURE(predict_var, joints_6to2, std::string("joints-2"))->Arg(500);
+BENCHMARK_CAPTURE(predict_var, joints_21to7, std::string("joints-7"))->Arg(200)->Arg(500)->Arg(1000);
+
+BENCHMARK_MAIN();
