@@ -21,6 +21,8 @@ namespace alm::ssgp {
 
 namespace detail {
 
+constexpr std::size_t kMaxHyperSamples = 300;
+
 // Normal deviates from mt19937_64 by Box-Muller (std::normal_distribution differs between
 // standard libraries; this is the same everywhere).
 void draw_frequencies(State& s) {
@@ -92,7 +94,20 @@ void start(State& s) {
     h0.ell = s.scales;
     h0.sf = s.sf;
     h0.sn = s.sn;
-    const Hyper h = fit_hyper(s.buffer_x, Y, h0, 100);
+    // The exact GP costs O(n^3) a step: at most kMaxHyperSamples of the buffer, evenly spaced.
+    std::vector<Eigen::VectorXd> X = s.buffer_x;
+    if (X.size() > kMaxHyperSamples) {
+      std::vector<Eigen::VectorXd> sub;
+      Eigen::MatrixXd Ysub(static_cast<Eigen::Index>(kMaxHyperSamples), m);
+      for (std::size_t k = 0; k < kMaxHyperSamples; ++k) {
+        const std::size_t t = k * X.size() / kMaxHyperSamples;
+        sub.push_back(X[t]);
+        Ysub.row(static_cast<Eigen::Index>(k)) = Y.row(static_cast<Eigen::Index>(t));
+      }
+      X.swap(sub);
+      Y = Ysub;
+    }
+    const Hyper h = fit_hyper(X, Y, h0, 100);
     s.scales = h.ell;
     s.sf = h.sf;
     s.sn = h.sn;

@@ -26,7 +26,8 @@
 // i over the first `init_samples` samples), sf and sn from `signal_std` and `noise_std`; with
 // `fit_hyper` (the default) they are then fitted to those samples by maximising the exact GP's
 // marginal likelihood (Rasmussen & Williams 2006, eq. 5.8; iRprop-, at most 100 steps; sf kept in
-// [0.1, 10] and sn in [0.01, 2] standardised units), and fixed from then on. Until those samples have arrived the model buffers them and predicts the prior
+// [0.1, 10] and sn in [0.01, 2] standardised units; on at most 300 of those samples, evenly
+// spaced, since each step costs O(n^3)), and fixed from then on. Until those samples have arrived the model buffers them and predicts the prior
 // (the outputs' mean so far; variance +inf: nothing is known); then it fixes the scales, draws the
 // frequencies and learns the buffered samples in order.
 //
