@@ -318,7 +318,9 @@ std::string SlurmArray::end_state(std::size_t index) const {
       code = std::stoi(v);
     } catch (...) {
     }
-    state = code > 128 ? "killed by signal " + std::to_string(code - 128) : "exit status " + v;
+    // bash reports a command killed by signal S as 128 + S, and alm itself exits 130 when
+    // interrupted: both readings are given.
+    state = "exit status " + v + (code > 128 ? " (128 + signal " + std::to_string(code - 128) + ")" : "");
   }
   const auto it = task_of_.find(index);
   if (it != task_of_.end()) {
