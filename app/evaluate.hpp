@@ -115,4 +115,29 @@ Evaluation evaluate(const M& m, const Table& t, bool time_it) {
 }
 
 
+/// The JSON line of `alm lwpr fit` and `alm fit`: the same keys, in the same order, for every
+/// learner. `sizes`: the model's size per output (n_rfs); `conf_scale`: LWPR's calibration
+/// scale per output, null for a learner without one.
+inline nlohmann::ordered_json fit_json(const Evaluation& ev, const std::vector<int>& sizes, double update_us, long rejected,
+                                       nlohmann::ordered_json conf_scale, std::size_t train_rows, std::size_t test_rows, int epochs) {
+  nlohmann::ordered_json j;
+  j["nmse"] = to_json(ev.nmse);
+  j["nmse_mean"] = ev.nmse_mean;
+  auto n = nlohmann::ordered_json::array();
+  for (int k : sizes) n.push_back(k);
+  j["n_rfs"] = n;
+  j["update_us"] = update_us;
+  j["predict_conf_us"] = ev.predict_conf_us;
+  j["conf_coverage"] = ev.conf_coverage;
+  j["coverage_1sigma"] = to_json(ev.coverage_1sigma);
+  j["coverage_2sigma"] = to_json(ev.coverage_2sigma);
+  j["conf_finite"] = ev.conf_finite;
+  j["rejected_updates"] = rejected;
+  j["conf_scale"] = std::move(conf_scale);
+  j["train_rows"] = train_rows;
+  j["test_rows"] = test_rows;
+  j["epochs"] = epochs;
+  return j;
+}
+
 }  // namespace alm::app

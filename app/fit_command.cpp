@@ -88,23 +88,9 @@ int ssgp_fit(const FitOptions& o) {
     io::write_atomically(o.predictions, header + "\n" + to_csv(rows));
   }
 
-  nlohmann::ordered_json j;
-  j["nmse"] = to_json(ev.nmse);
-  j["nmse_mean"] = ev.nmse_mean;
-  auto sizes = nlohmann::ordered_json::array();
-  for (int k : learner.size()) sizes.push_back(k);
-  j["n_rfs"] = sizes;  // the key of alm lwpr fit: here the basis functions per output
-  j["update_us"] = total > 0 ? 1e6 * update_s / static_cast<double>(total) : 0.0;
-  j["predict_conf_us"] = ev.predict_conf_us;
-  j["conf_coverage"] = ev.conf_coverage;
-  j["coverage_1sigma"] = to_json(ev.coverage_1sigma);
-  j["coverage_2sigma"] = to_json(ev.coverage_2sigma);
-  j["conf_finite"] = ev.conf_finite;
-  j["rejected_updates"] = model->rejected_updates();
-  j["conf_scale"] = nullptr;  // LWPR's calibration scale; the GP's variance has none
-  j["train_rows"] = train.rows();
-  j["test_rows"] = test.rows();
-  j["epochs"] = o.epochs;
+  // the keys of alm lwpr fit: n_rfs holds the basis functions per output; the GP has no conf_scale
+  auto j = fit_json(ev, learner.size(), total > 0 ? 1e6 * update_s / static_cast<double>(total) : 0.0, model->rejected_updates(), nullptr,
+                    train.rows(), test.rows(), o.epochs);
   j["learner"] = "ssgp";
   std::cout << j.dump() << std::endl;
   return 0;

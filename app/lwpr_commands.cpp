@@ -130,24 +130,10 @@ int lwpr_fit(const FitOptions& o) {
   }
   if (!o.predictions.empty()) write_predictions(*model, test, o.predictions);
 
-  nlohmann::ordered_json j;
-  j["nmse"] = to_json(ev.nmse);
-  j["nmse_mean"] = ev.nmse_mean;
-  auto rfs = nlohmann::ordered_json::array();
-  for (int k : model->num_fields()) rfs.push_back(k);
-  j["n_rfs"] = rfs;
-  j["update_us"] = total > 0 ? 1e6 * update_s / static_cast<double>(total) : 0.0;
-  j["predict_conf_us"] = ev.predict_conf_us;
-  j["conf_coverage"] = ev.conf_coverage;
-  j["coverage_1sigma"] = to_json(ev.coverage_1sigma);
-  j["coverage_2sigma"] = to_json(ev.coverage_2sigma);
-  j["conf_finite"] = ev.conf_finite;
   const auto diag = model->diagnostics();
-  j["rejected_updates"] = diag.rejected_updates;
-  j["conf_scale"] = to_json(std::vector<double>(diag.conf_scale.data(), diag.conf_scale.data() + diag.conf_scale.size()));
-  j["train_rows"] = train.rows();
-  j["test_rows"] = test.rows();
-  j["epochs"] = o.epochs;
+  auto j = fit_json(ev, model->num_fields(), total > 0 ? 1e6 * update_s / static_cast<double>(total) : 0.0, diag.rejected_updates,
+                    to_json(std::vector<double>(diag.conf_scale.data(), diag.conf_scale.data() + diag.conf_scale.size())), train.rows(),
+                    test.rows(), o.epochs);
   std::cout << j.dump() << std::endl;
   return 0;
 }

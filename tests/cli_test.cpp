@@ -301,6 +301,41 @@ TEST_F(Cli, ASweepRunsItsGridScoresEveryModelOnCommonStatesAndStopsOnASignal) {
   EXPECT_EQ(stopped, 2);  // the two that were running were told to stop, and said so
 }
 
+// Issue 15, item 2: `alm fit --learner ssgp` takes alm lwpr fit's options and prints its keys,
+// in its order; a saved model loads again; bad options are refused with the learner's message.
+TEST_F(Cli, FitTakesEitherLearnerWithTheSameKeys) {
+  make_cross();
+  const std::string data = " --train " + file("train.csv") + " --test " + file("test.csv") + " --inputs 2 --outputs 1";
+  auto lw = run("fit --learner lwpr" + data);
+  ASSERT_EQ(lw.code, 0) << lw.err;
+  auto gp = run("fit --learner ssgp --set features=40" + data + " --save " + file("m.ssgp") + " --predictions " + file("p.csv"));
+  ASSERT_EQ(gp.code, 0) << gp.err;
+  const auto a = nlohmann::ordered_json::parse(lw.out), b = nlohmann::ordered_json::parse(gp.out);
+  std::vector<std::string> ka, kb;
+  for (const auto& [k, v] : a.items()) ka.push_back(k);
+  for (const auto& [k, v] : b.items())
+    if (k != "learner") kb.push_back(k);
+  EXPECT_EQ(ka, kb);
+  EXPECT_EQ(b["n_rfs"][0], 40);
+  EXPECT_TRUE(b["conf_scale"].is_null());
+  EXPECT_LT(b["nmse_mean"].get<double>(), 0.5);
+  EXPECT_EQ(run("lwpr fit" + data).out.substr(0, 20), lw.out.substr(0, 20));  // alm fit --learner lwpr is alm lwpr fit
+  auto again = run("fit --learner ssgp --epochs 0 --load " + file("m.ssgp") + data);
+  ASSERT_EQ(again.code, 0) << again.err;
+  EXPECT_EQ(nlohmann::json::parse(again.out)["nmse_mean"], b["nmse_mean"]);
+  EXPECT_NE(alm::io::read_file(file("p.csv")).find("# y0,conf0\n"), std::string::npos);
+  for (const auto& [args, says] : std::vector<std::pair<std::string, std::string>>{
+           {"fit --learner gp" + data, "--learner: no learner 'gp' (lwpr, ssgp)"},
+           {"fit --learner ssgp --set features=7" + data, "'features' must be even"},
+           {"fit --learner ssgp --save " + file("m.xml") + data, "SSGP writes its own format only"},
+           {"fit --learner ssgp --set features=40 --load " + file("m.ssgp") + data, "--set with --load"},
+           {"fit --learner ssgp --epochs 0 --load " + file("test.csv") + data, "not an ALM SSGP model"}}) {
+    const auto r = run(args);
+    EXPECT_EQ(r.code, 1) << args;
+    EXPECT_NE(r.err.find(says), std::string::npos) << args << ": " << r.err;
+  }
+}
+
 // Issue 14, item 2: a sweep stopped by SIGINT (its finished runs kept, the running ones marked
 // INCOMPLETE) and resumed gives the results of a sweep never stopped; finished runs are never
 // touched, and a resume that would mix configurations is refused. --tabulate lists what is missing.
