@@ -95,10 +95,10 @@ void matrix_arg(const Array& a, int cols, const char* name) {
 // time because the batch calls release the GIL. So every call takes the lock, with the GIL
 // released while it waits and works (no Python object is touched then), and builds its Python
 // results afterwards: updates exclude everything, predictions and inspection share.
-class PyLwpr {
- private:
-  // f() under the shared (reading) or exclusive (writing) lock, with the GIL released meanwhile;
-  // exceptions pass through once the GIL is held again.
+// f() under the shared (reading) or exclusive (writing) lock, with the GIL released meanwhile;
+// exceptions pass through once the GIL is held again. The base of both learners' classes.
+class Locked {
+ protected:
   template <class F>
   auto reading(F&& f) const {
     py::gil_scoped_release release;
@@ -111,7 +111,17 @@ class PyLwpr {
     std::unique_lock lock(mu_);
     return f();
   }
+  // Every entry of a batch finite, or ValueError naming the first bad row.
+  static void check_rows(const Array& A, std::size_t cols, const char* name) {
+    for (py::ssize_t i = 0; i < A.size(); ++i)
+      if (!std::isfinite(A.data()[i])) throw py::value_error(std::string(name) + " row " + std::to_string(static_cast<std::size_t>(i) / cols) + " is not finite");
+  }
 
+ private:
+  mutable std::shared_mutex mu_;
+};
+
+class PyLwpr : private Locked {
  public:
   PyLwpr(int n_in, int n_out, const py::kwargs& params) : model_(make(n_in, n_out, params)) {}
   explicit PyLwpr(Model m) : model_(std::move(m)) {}
@@ -149,10 +159,8 @@ class PyLwpr {
     const auto n = static_cast<std::size_t>(X.shape(0));
     const auto N = static_cast<std::size_t>(n_in()), M = static_cast<std::size_t>(n_out());
     // Check every row first, so that a bad row leaves the model untouched.
-    for (std::size_t i = 0; i < n * N; ++i)
-      if (!std::isfinite(X.data()[i])) throw py::value_error("X row " + std::to_string(i / N) + " is not finite");
-    for (std::size_t i = 0; i < n * M; ++i)
-      if (!std::isfinite(Y.data()[i])) throw py::value_error("Y row " + std::to_string(i / M) + " is not finite");
+    check_rows(X, N, "X");
+    check_rows(Y, M, "Y");
     py::array_t<double> out({static_cast<py::ssize_t>(n), static_cast<py::ssize_t>(M)});
     double* o = out.mutable_data();
     writing([&] {
@@ -176,8 +184,7 @@ class PyLwpr {
     matrix_arg(X, n_in(), "X");
     const auto n = static_cast<std::size_t>(X.shape(0));
     const auto N = static_cast<std::size_t>(n_in()), M = static_cast<std::size_t>(n_out());
-    for (std::size_t i = 0; i < n * N; ++i)
-      if (!std::isfinite(X.data()[i])) throw py::value_error("X row " + std::to_string(i / N) + " is not finite");
+    check_rows(X, N, "X");
     py::array_t<double> Y({static_cast<py::ssize_t>(n), static_cast<py::ssize_t>(M)}), C({static_cast<py::ssize_t>(n), static_cast<py::ssize_t>(M)});
     double* y = Y.mutable_data();
     double* c = C.mutable_data();
@@ -308,31 +315,12 @@ class PyLwpr {
     return Model(p);
   }
   Model model_;
-  mutable std::shared_mutex mu_;
 };
 
 
 // The sparse-spectrum GP behind the same lock as PyLwpr (alm/ssgp.hpp's contract is the same):
 // the methods of Lwpr that belong to any learner, with the same names and shapes.
-class PySsgp {
- private:
-  template <class F>
-  auto reading(F&& f) const {
-    py::gil_scoped_release release;
-    std::shared_lock lock(mu_);
-    return f();
-  }
-  template <class F>
-  auto writing(F&& f) {
-    py::gil_scoped_release release;
-    std::unique_lock lock(mu_);
-    return f();
-  }
-  static void check_rows(const Array& A, std::size_t cols, const char* name) {
-    for (py::ssize_t i = 0; i < A.size(); ++i)
-      if (!std::isfinite(A.data()[i])) throw py::value_error(std::string(name) + " row " + std::to_string(static_cast<std::size_t>(i) / cols) + " is not finite");
-  }
-
+class PySsgp : private Locked {
  public:
   PySsgp(int n_in, int n_out, const py::kwargs& params) : model_(make(n_in, n_out, params)) {}
   explicit PySsgp(alm::ssgp::Model m) : model_(std::move(m)) {}
@@ -463,7 +451,6 @@ class PySsgp {
     return alm::ssgp::Model(p);
   }
   alm::ssgp::Model model_;
-  mutable std::shared_mutex mu_;
 };
 
 py::tuple run_experiment(const py::object& config, const std::string& out_dir, const py::kwargs& overrides) {
