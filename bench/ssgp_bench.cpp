@@ -2,7 +2,9 @@
 // LWPR's bench/lwpr_bench (README, "A second learner").
 //
 //   update/S/D      one pass of a fresh model with D basis functions over the 20,000-sample
-//                   training stream S; per sample (the start's hyper-parameter fit included)
+//                   training stream S; per sample, the hyper-parameter fits and rebuilds at 100,
+//                   200, ..., 12,800 samples included; worst_update_ms: the slowest single
+//                   update (the refit at 12,800), steady_us: the median update after the last refit
 //   predict_var/S/D prediction with its standard deviation on the test set of a trained model
 //
 // Counters: us_per_sample; nmse (mean over outputs, on the test set, after one pass);
@@ -13,6 +15,8 @@
 
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <map>
 #include <optional>
@@ -47,12 +51,19 @@ alm::ssgp::Params params_for(const streams::Stream& s, int features) {
   return p;
 }
 
-void train(Model& m, const streams::Stream& s) {
+// One pass; with `times`, each update's seconds.
+void train(Model& m, const streams::Stream& s, std::vector<double>* times = nullptr) {
   Eigen::VectorXd x(s.n_in), y(s.n_out);
   for (const auto& r : s.rows) {
     for (int i = 0; i < s.n_in; ++i) x[i] = r[static_cast<std::size_t>(i)];
     for (int i = 0; i < s.n_out; ++i) y[i] = r[static_cast<std::size_t>(s.n_in + i)];
-    m.update(x, y);
+    if (times) {
+      const auto t0 = std::chrono::steady_clock::now();
+      m.update(x, y);
+      times->push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    } else {
+      m.update(x, y);
+    }
   }
 }
 
@@ -104,9 +115,11 @@ void update(benchmark::State& state, const std::string& name) {
   const int features = static_cast<int>(state.range(0));
   const Data& d = data(name);
   std::optional<Model> last;
+  std::vector<double> times;
   for (auto _ : state) {
     Model m(params_for(d.train, features));
-    train(m, d.train);
+    times.clear();
+    train(m, d.train, &times);
     benchmark::DoNotOptimize(m.n_data());
     state.PauseTiming();
     last = std::move(m);
@@ -116,6 +129,12 @@ void update(benchmark::State& state, const std::string& name) {
       benchmark::Counter(static_cast<double>(state.iterations() * kRows) * 1e-6, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
   state.counters["nmse"] = nmse(*last, d.test);
   state.counters["coverage_1sigma"] = coverage(*last, d.held_out);
+  state.counters["worst_update_ms"] = 1e3 * *std::max_element(times.begin(), times.end());
+  std::int64_t after = last->params().init_samples;  // the last refit in the pass
+  while (after * 2 <= std::min<std::int64_t>(last->params().refit_until, kRows - 1)) after *= 2;
+  std::vector<double> steady(times.begin() + static_cast<std::ptrdiff_t>(after), times.end());
+  std::nth_element(steady.begin(), steady.begin() + static_cast<std::ptrdiff_t>(steady.size() / 2), steady.end());
+  state.counters["steady_us"] = 1e6 * steady[steady.size() / 2];
 }
 
 void predict_var(benchmark::State& state, const std::string& name) {

@@ -121,6 +121,21 @@ class Locked {
   mutable std::shared_mutex mu_;
 };
 
+// (y, J) or (y, J, conf, J_conf) for Python, the Jacobians (M x N, stored column by column as
+// both learners give them) as (M, N) arrays.
+py::tuple jacobian_tuple(const std::vector<double>& y, const std::vector<double>& J, const std::vector<double>& c,
+                         const std::vector<double>& Jc, std::size_t M, std::size_t N, bool with_conf) {
+  auto mat = [&](const std::vector<double>& colmajor) {
+    py::array_t<double> a({static_cast<py::ssize_t>(M), static_cast<py::ssize_t>(N)});
+    for (std::size_t i = 0; i < M; ++i)
+      for (std::size_t j = 0; j < N; ++j) a.mutable_at(i, j) = colmajor[i + j * M];
+    return a;
+  };
+  py::array_t<double> ya(static_cast<py::ssize_t>(M), y.data());
+  if (!with_conf) return py::make_tuple(ya, mat(J));
+  return py::make_tuple(ya, mat(J), py::array_t<double>(static_cast<py::ssize_t>(M), c.data()), mat(Jc));
+}
+
 class PyLwpr : private Locked {
  public:
   PyLwpr(int n_in, int n_out, const py::kwargs& params) : model_(make(n_in, n_out, params)) {}
@@ -205,15 +220,7 @@ class PyLwpr : private Locked {
       else
         model_.predict_jacobian(xs, y, J, {}, {}, cutoff);
     });
-    auto mat = [&](const std::vector<double>& colmajor) {
-      py::array_t<double> a({static_cast<py::ssize_t>(M), static_cast<py::ssize_t>(N)});
-      for (std::size_t i = 0; i < M; ++i)
-        for (std::size_t j = 0; j < N; ++j) a.mutable_at(i, j) = colmajor[i + j * M];
-      return a;
-    };
-    py::array_t<double> ya(static_cast<py::ssize_t>(M), y.data());
-    if (!with_conf) return py::make_tuple(ya, mat(J));
-    return py::make_tuple(ya, mat(J), py::array_t<double>(static_cast<py::ssize_t>(M), c.data()), mat(Jc));
+    return jacobian_tuple(y, J, c, Jc, M, N, with_conf);
   }
 
   py::list fields(int out) const {
@@ -391,6 +398,20 @@ class PySsgp : private Locked {
     return py::make_tuple(Y, S);
   }
 
+  py::tuple jacobian(const py::object& x_in, bool with_std) const {
+    const Array x = real_array(x_in, "x");
+    const auto xs = vector_arg(x, n_in(), "x");
+    const auto N = static_cast<std::size_t>(n_in()), M = static_cast<std::size_t>(n_out());
+    std::vector<double> y(M), J(M * N), c(M), Jc(M * N);
+    reading([&] {
+      if (with_std)
+        model_.predict_jacobian(xs, y, J, c, Jc);
+      else
+        model_.predict_jacobian(xs, y, J);
+    });
+    return jacobian_tuple(y, J, c, Jc, M, N, with_std);
+  }
+
   py::dict diagnostics() const {
     py::dict out;
     const auto [rejected, started, scales, sf, sn] = reading(
@@ -413,6 +434,7 @@ class PySsgp : private Locked {
     d["length_scale_factor"] = p.length_scale_factor;
     d["init_samples"] = p.init_samples;
     d["fit_hyper"] = p.fit_hyper;
+    d["refit_until"] = p.refit_until;
     d["lambda"] = p.lambda;
     d["seed"] = p.seed;
     return d;
@@ -675,9 +697,10 @@ Ssgp(n_in, n_out, **params)
     params by name: features=500 (basis functions, even), signal_std, noise_std, length_scales
     ([n_in numbers]; default: from the inputs' spread), length_scale_factor, init_samples=100
     (the samples that set the standardisation and fit the hyper-parameters), fit_hyper=True,
-    lambda=1 (forgetting), seed.
-Methods as Lwpr's: update, update_batch, predict, predict_batch (no cutoff), save, load,
-diagnostics, params; pickle and copy.)")
+    refit_until=25600 (refit at 2, 4, 8, ... x init_samples up to this many samples), lambda=1
+    (forgetting), seed.
+Methods as Lwpr's: update, update_batch, predict, predict_batch, jacobian (no cutoff), save,
+load, diagnostics, params; pickle and copy.)")
       .def(py::init<int, int, const py::kwargs&>(), py::arg("n_in"), py::arg("n_out"))
       .def_property_readonly("n_in", &PySsgp::n_in)
       .def_property_readonly("n_out", &PySsgp::n_out)
@@ -687,6 +710,8 @@ diagnostics, params; pickle and copy.)")
       .def("update_batch", &PySsgp::update_batch, py::arg("X"), py::arg("Y"), "update_batch(X, Y): the rows in order; returns the predictions before")
       .def("predict", &PySsgp::predict, py::arg("x"), "predict(x) -> (y, std): mean and predictive standard deviation (inf before the start)")
       .def("predict_batch", &PySsgp::predict_batch, py::arg("X"), "predict_batch(X) -> (Y, STD)")
+      .def("jacobian", &PySsgp::jacobian, py::arg("x"), py::arg("with_conf") = false,
+           "jacobian(x, with_conf=False) -> (y, J) or (y, J, std, J_std): J = dy/dx has shape (n_out, n_in)")
       .def("diagnostics", &PySsgp::diagnostics, "{rejected_updates, started, length_scales, signal_std, noise_std} (the last three in use)")
       .def("params", &PySsgp::params, "the parameters, by the names Ssgp(...) takes")
       .def("save", &PySsgp::save, py::arg("path"), "save(path): ALM's SSGP format")

@@ -54,24 +54,18 @@ alm::ssgp::Params small(double lambda = 1.0) {
   return p;
 }
 
-// The posterior of Bayesian linear regression on the model's own features, computed in one go:
-// prior w ~ N(0, I), noise sn^2, sample t weighted lambda^(T - t) and the prior lambda^T (T
-// samples after the start; forgetting scales the information before each update).
-void expect_batch_posterior(double lambda) {
-  const auto p = small(lambda);
-  alm::ssgp::Model model(p);
-  Stream s;
-  std::vector<Eigen::VectorXd> xs, ys;
-  for (int t = 0; t < 400; ++t) {
-    xs.push_back(s.x());
-    ys.push_back(s.y(xs.back()));
-    model.update(xs.back(), ys.back());
-  }
-  ASSERT_TRUE(model.started());
+// The posterior of Bayesian linear regression on the model's own features (and the sn and
+// output standardisation it uses), computed in one go from all samples: prior w ~ N(0, I), noise
+// sn^2, sample t weighted lambda^(T - 1 - t) and the prior lambda^T (forgetting scales the
+// information before each update). Returns the worst relative differences of the mean and the
+// standard deviation from the model's, on the data and beyond it.
+std::pair<double, double> batch_difference(const alm::ssgp::Model& model, const std::vector<Eigen::VectorXd>& xs,
+                                           const std::vector<Eigen::VectorXd>& ys, Stream& s) {
+  const double lambda = model.params().lambda, sn = model.noise_std();
   const Eigen::VectorXd mean = model.output_mean(), scale = model.output_scale();
-  const int d = p.features, T = static_cast<int>(xs.size());
-  Eigen::MatrixXd A = std::pow(lambda, T) * p.noise_std * p.noise_std * Eigen::MatrixXd::Identity(d, d);
-  Eigen::MatrixXd b = Eigen::MatrixXd::Zero(d, 2);
+  const int d = model.params().features, T = static_cast<int>(xs.size()), M = model.n_out();
+  Eigen::MatrixXd A = std::pow(lambda, T) * sn * sn * Eigen::MatrixXd::Identity(d, d);
+  Eigen::MatrixXd b = Eigen::MatrixXd::Zero(d, M);
   for (int t = 0; t < T; ++t) {
     const Eigen::VectorXd phi = model.features(xs[static_cast<std::size_t>(t)]);
     const double w = std::pow(lambda, T - 1 - t);
@@ -82,22 +76,156 @@ void expect_batch_posterior(double lambda) {
   const Eigen::MatrixXd weights = llt.solve(b);
   double worst_mean = 0, worst_std = 0;
   for (int k = 0; k < 60; ++k) {
-    const Eigen::VectorXd x = k < 30 ? xs[static_cast<std::size_t>(k * 7)] : 1.5 * s.x();  // on the data and beyond it
+    const Eigen::VectorXd x = k < 30 ? xs[static_cast<std::size_t>(k * (T / 30))] : 1.5 * s.x();  // on the data and beyond it
     const Eigen::VectorXd phi = model.features(x);
     const auto pred = model.predict(x);
-    for (int m = 0; m < 2; ++m) {
+    for (int m = 0; m < M; ++m) {
       const double mu = mean[m] + scale[m] * phi.dot(weights.col(m));
-      const double sd = scale[m] * p.noise_std * std::sqrt(1.0 + phi.dot(llt.solve(phi)));
+      const double sd = scale[m] * sn * std::sqrt(1.0 + phi.dot(llt.solve(phi)));
       worst_mean = std::max(worst_mean, std::abs(pred.y[m] - mu) / (std::abs(mu) + scale[m]));
       worst_std = std::max(worst_std, std::abs(pred.std[m] - sd) / sd);
     }
   }
+  return {worst_mean, worst_std};
+}
+
+void expect_batch_posterior(double lambda) {
+  alm::ssgp::Model model(small(lambda));
+  Stream s;
+  std::vector<Eigen::VectorXd> xs, ys;
+  for (int t = 0; t < 400; ++t) {
+    xs.push_back(s.x());
+    ys.push_back(s.y(xs.back()));
+    model.update(xs.back(), ys.back());
+  }
+  ASSERT_TRUE(model.started());
+  const auto [worst_mean, worst_std] = batch_difference(model, xs, ys, s);
   EXPECT_LT(worst_mean, 1e-10) << "lambda " << lambda;
   EXPECT_LT(worst_std, 1e-10) << "lambda " << lambda;
 }
 
 TEST(Ssgp, TheIncrementalPosteriorIsTheBatchPosterior) { expect_batch_posterior(1.0); }
 TEST(Ssgp, WithForgettingTooTheIncrementalPosteriorIsTheWeightedBatchPosterior) { expect_batch_posterior(0.995); }
+
+// With refits (init_samples 25, refit_until 100: fits at 25, 50 and 100 samples), each refit
+// changes the hyper-parameters and the standardisation, draws new frequencies and rebuilds the
+// posterior from every sample so far: after it, and after the samples rotated in since, the
+// model is the exact batch posterior on all samples with what it now uses.
+void expect_refits_exact(double lambda) {
+  auto p = small(lambda);
+  p.fit_hyper = true;
+  p.refit_until = 100;
+  alm::ssgp::Model model(p);
+  Stream s;
+  std::vector<Eigen::VectorXd> xs, ys;
+  std::vector<std::vector<double>> scales;  // after 25, 49, 50, 99, 100, 400 samples
+  for (int t = 1; t <= 400; ++t) {
+    xs.push_back(s.x());
+    // the first 49 samples see a quarter of the domain, then all of it
+    if (t < 50) xs.back() *= 0.25;
+    ys.push_back(s.y(xs.back()));
+    model.update(xs.back(), ys.back());
+    if (t == 25 || t == 49 || t == 50 || t == 99 || t == 100 || t == 400) scales.push_back(model.length_scales());
+    if (t == 50 || t == 100 || t == 400) {
+      const auto [worst_mean, worst_std] = batch_difference(model, xs, ys, s);
+      EXPECT_LT(worst_mean, 1e-9) << "lambda " << lambda << ", after " << t;
+      EXPECT_LT(worst_std, 1e-9) << "lambda " << lambda << ", after " << t;
+    }
+  }
+  EXPECT_EQ(scales[0], scales[1]);  // nothing between refits
+  EXPECT_NE(scales[1], scales[2]);  // the refit at 50
+  EXPECT_EQ(scales[2], scales[3]);
+  EXPECT_NE(scales[3], scales[4]);  // at 100, the last
+  EXPECT_EQ(scales[4], scales[5]);
+}
+
+TEST(Ssgp, ARefitRebuildsTheExactPosteriorOnAllSamples) { expect_refits_exact(1.0); }
+TEST(Ssgp, ARefitWithForgettingRebuildsTheWeightedPosterior) { expect_refits_exact(0.995); }
+
+// The first samples see x0 in [-0.01, 0.01], where y = sin(3 x0) + 2 sin(2 x1) hardly varies with
+// x0 against the noise: the fit at the start makes x0 irrelevant (a long length scale). Then x0
+// spreads to [-2, 2]. A model fitted only at the start keeps what the first samples said and
+// cannot represent sin(3 x0); one that refits as the data spread learns the length scale the
+// whole range needs and predicts held-out points on it far better. The refits' posterior is a function of all samples, so the same stream in
+// gives the same model out whether or not it was saved and loaded in between.
+TEST(Ssgp, RefitsFollowTheDataAsTheySpread) {
+  alm::ssgp::Params p;
+  p.n_in = 2;
+  p.n_out = 1;
+  p.features = 100;
+  p.init_samples = 100;
+  p.refit_until = 800;
+  auto once = p;
+  once.refit_until = 0;
+  alm::ssgp::Model refit(p), fixed(once);
+  std::mt19937_64 rng(9);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::normal_distribution<double> noise(0.0, 0.05);
+  std::vector<Eigen::VectorXd> xs, ys;
+  for (int t = 0; t < 1200; ++t) {
+    const double spread = t < 100 ? 0.01 : 2.0;
+    xs.emplace_back(Eigen::Vector2d(spread * u(rng), u(rng)));
+    ys.push_back(Eigen::VectorXd::Constant(1, std::sin(3 * xs.back()[0]) + 2 * std::sin(2 * xs.back()[1]) + noise(rng)));
+  }
+  std::string saved;
+  for (std::size_t t = 0; t < xs.size(); ++t) {
+    refit.update(xs[t], ys[t]);
+    fixed.update(xs[t], ys[t]);
+    if (t == 99) {
+      EXPECT_EQ(refit.length_scales(), fixed.length_scales());  // the same fit at the start
+    }
+    if (t == 500) saved = refit.to_text();  // between refits: 501 samples kept
+  }
+  EXPECT_LT(refit.length_scales()[0], fixed.length_scales()[0])
+      << refit.length_scales()[0] << " vs " << fixed.length_scales()[0];
+  double err_refit = 0, err_fixed = 0;
+  for (int k = 0; k < 200; ++k) {
+    const Eigen::Vector2d x(-2.0 + 4.0 * k / 199.0, 0.0);
+    const double truth = std::sin(3 * x[0]);  // x1 = 0
+    err_refit += std::pow(refit.predict(x).y[0] - truth, 2);
+    err_fixed += std::pow(fixed.predict(x).y[0] - truth, 2);
+  }
+  EXPECT_LT(err_refit, 0.25 * err_fixed) << err_refit / 200 << " vs " << err_fixed / 200;
+  EXPECT_LT(err_refit / 200, 0.01);
+  // From the file saved at 501 samples, the same 699 samples give the same model, bit for bit.
+  alm::ssgp::Model loaded = alm::ssgp::Model::from_text(saved, "saved");
+  for (std::size_t t = 501; t < xs.size(); ++t) loaded.update(xs[t], ys[t]);
+  EXPECT_EQ(loaded.to_text(), refit.to_text());
+}
+
+// The Jacobians of the mean and the standard deviation against central differences.
+TEST(Ssgp, TheJacobianIsTheDerivativeOfThePrediction) {
+  alm::ssgp::Model model(small());
+  Stream s;
+  std::vector<double> y(2), J(6), sd(2), Jsd(6);
+  model.predict_jacobian(std::vector<double>{0.1, 0.2, 0.3}, y, J, sd, Jsd);  // before the start
+  EXPECT_TRUE(std::isinf(sd[0]));
+  EXPECT_EQ(J, std::vector<double>(6, 0.0));
+  for (int t = 0; t < 300; ++t) {
+    const auto x = s.x();
+    model.update(x, s.y(x));
+  }
+  for (int k = 0; k < 5; ++k) {
+    const Eigen::VectorXd x = 1.2 * s.x();
+    model.predict_jacobian({x.data(), 3}, y, J, sd, Jsd);
+    const auto p = model.predict(x);
+    EXPECT_EQ(y[0], p.y[0]);
+    EXPECT_EQ(sd[1], p.std[1]);
+    for (int i = 0; i < 3; ++i) {
+      Eigen::VectorXd h = Eigen::VectorXd::Zero(3);
+      h[i] = 1e-6;
+      const auto up = model.predict(x + h), down = model.predict(x - h);
+      for (int m = 0; m < 2; ++m) {
+        const double fd = (up.y[m] - down.y[m]) / 2e-6, fds = (up.std[m] - down.std[m]) / 2e-6;
+        EXPECT_NEAR(J[static_cast<std::size_t>(m + 2 * i)], fd, 1e-5 * (1 + std::abs(fd))) << k << " " << i << " " << m;
+        EXPECT_NEAR(Jsd[static_cast<std::size_t>(m + 2 * i)], fds, 1e-5 * (1 + std::abs(fds))) << k << " " << i << " " << m;
+      }
+    }
+  }
+  std::vector<double> wrong(5);
+  EXPECT_THROW(model.predict_jacobian(std::vector<double>{0, 0, 0}, y, wrong), alm::ssgp::Error);
+  EXPECT_THROW(model.predict_jacobian(std::vector<double>{0, NAN, 0}, y, J), alm::ssgp::Error);
+}
 
 TEST(Ssgp, TheFeaturesApproximateTheSquaredExponentialKernel) {
   alm::ssgp::Params p;
@@ -272,6 +400,7 @@ TEST(Ssgp, BadParametersAndSamplesAreRefusedAndTheModelIsUnchanged) {
   expect_error(with([](auto& p) { p.length_scales = {1.0}; }), "'length_scales' needs n_in = 3 numbers");
   expect_error(with([](auto& p) { p.lambda = 0; }), "'lambda' must be in (0, 1]");
   expect_error(with([](auto& p) { p.init_samples = 0; }), "'init_samples'");
+  expect_error(with([](auto& p) { p.refit_until = -1; }), "'refit_until' must be in [0, 2^40]");
   auto p = small();
   expect_error([&] { p.set("features", "-4"); }, "'features'");
   expect_error([&] { p.set("length_scales", "1, x, 2"); }, "takes a number, not 'x'");
@@ -328,7 +457,18 @@ TEST(Ssgp, CorruptFilesAreRefusedNamingTheLine) {
   };
   expect_refused("", "f.ssgp:1: the file ends where the header belongs");
   expect_refused("lwpr model\n", "f.ssgp:1: not an ALM SSGP model");
-  expect_refused(replaced("alm-ssgp 1", "alm-ssgp 9"), "f.ssgp:1: SSGP format version 9");
+  expect_refused(replaced("alm-ssgp 2", "alm-ssgp 9"), "f.ssgp:1: SSGP format version 9");
+  expect_refused(replaced("buffer 0\nend", "buffer 1\n1 2 3 4 5\nend"), "a buffer of 1 samples after the start, but no refit is due");
+  {
+    // a version-1 file (no refit_until, no buffer after the start) is read as a model that does not refit
+    std::string v1 = replaced("alm-ssgp 2", "alm-ssgp 1");
+    for (const char* gone : {"refit_until 25600\n", "buffer 0\n"}) v1.erase(v1.find(gone), std::string(gone).size());
+    const auto old = alm::ssgp::Model::from_text(v1, "v1.ssgp");
+    EXPECT_EQ(old.params().refit_until, 0);
+    std::string expect = good;
+    expect.replace(expect.find("refit_until 25600"), 17, "refit_until 0");
+    EXPECT_EQ(old.to_text(), expect);
+  }
   expect_refused(replaced("features 60", "features 61"), "f.ssgp:4: 'features' must be even");
   expect_refused(replaced("features 60", "features 8000"), "too short for 8000 features");
   expect_refused(replaced("noise_std 0.2", "noise_std nan"), "f.ssgp:6: ");

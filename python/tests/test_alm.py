@@ -324,6 +324,24 @@ class SsgpTest(unittest.TestCase):
             other.update(X[0], Y[0])
             np.testing.assert_array_equal(a.predict_batch(G)[0], Yp)  # the original is independent
 
+    def test_jacobian_matches_finite_differences(self):
+        X, Y = cross_data(1000, 2)
+        m = alm.Ssgp(2, 1, features=200)
+        m.update_batch(X, Y)
+        x = np.array([0.2, -0.1])
+        y, J, s, Js = m.jacobian(x, with_conf=True)
+        self.assertEqual(J.shape, (1, 2))
+        self.assertEqual(Js.shape, (1, 2))
+        np.testing.assert_array_equal(y, m.predict(x)[0])
+        for i in range(2):
+            h = np.zeros(2)
+            h[i] = 1e-6
+            up, down = m.predict(x + h), m.predict(x - h)
+            self.assertAlmostEqual(J[0, i], (up[0] - down[0])[0] / 2e-6, places=4)
+            self.assertAlmostEqual(Js[0, i], (up[1] - down[1])[0] / 2e-6, places=4)
+        self.assertEqual(len(m.jacobian(x)), 2)
+        self.assertEqual(m.params()["refit_until"], 25600)
+
     def test_misuse_raises_and_changes_nothing(self):
         with self.assertRaisesRegex(ValueError, "'features' must be even"):
             alm.Ssgp(2, 1, features=7)

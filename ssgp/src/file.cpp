@@ -1,13 +1,18 @@
 // ALM's SSGP text format. One item per line, "name value ..."; numbers in shortest round-trip
 // form, so that a loaded model predicts bit for bit as the saved one:
 //
-//   alm-ssgp 1
+//   alm-ssgp 2
 //   n_in N / n_out M / features D / signal_std / noise_std / length_scale_factor / init_samples /
-//   fit_hyper / lambda / seed / length_scales (N numbers or "-") / n_data / rejected / started 0|1
+//   fit_hyper / refit_until / lambda / seed / length_scales (N numbers or "-") / n_data / rejected /
+//   started 0|1
 //   if started:  scales (N), sf, sn, mean_y (M), std_y (M), then "omega" and D/2 lines of N numbers,
 //                "R" and D lines (line k: R(k, k..D-1)), "u" and D lines of M numbers
-//   else:        buffer B, then B lines of N + M numbers (x, y)
+//   buffer B, then B lines of N + M numbers (x, y): before the start the buffered samples, after it
+//                the samples kept for the next refit (none once no refit is due)
 //   end
+//
+// Version 1 (before refits) had no refit_until line and no buffer after the start; it is read as
+// a model that does not refit.
 #include "alm/ssgp.hpp"
 
 #include "state.hpp"
@@ -23,7 +28,7 @@ namespace alm::ssgp {
 namespace {
 
 constexpr const char* kMagic = "alm-ssgp";
-constexpr int kVersion = 1;
+constexpr int kVersion = 2;
 
 void put(std::string& out, double v) {
   char buf[32];
@@ -128,7 +133,7 @@ std::string Model::to_text() const {
   const Params& p = s.params;
   std::string out;
   const auto d = static_cast<std::size_t>(p.features), n = static_cast<std::size_t>(p.n_in), m = static_cast<std::size_t>(p.n_out);
-  out.reserve(s.started ? 24 * (d * d / 2 + d * (m + n) + 64) : 24 * (s.buffer_x.size() * (n + m) + 64));
+  out.reserve(24 * ((s.started ? d * d / 2 + d * (m + n) : 0) + s.buffer_x.size() * (n + m) + 64));
   out += std::string(kMagic) + " " + std::to_string(kVersion) + "\n";
   out += "n_in " + std::to_string(p.n_in) + "\nn_out " + std::to_string(p.n_out) + "\nfeatures " + std::to_string(p.features) + "\n";
   line(out, "signal_std", &p.signal_std, 1);
@@ -136,6 +141,7 @@ std::string Model::to_text() const {
   line(out, "length_scale_factor", &p.length_scale_factor, 1);
   out += "init_samples " + std::to_string(p.init_samples) + "\n";
   out += std::string("fit_hyper ") + (p.fit_hyper ? "1" : "0") + "\n";
+  out += "refit_until " + std::to_string(p.refit_until) + "\n";
   line(out, "lambda", &p.lambda, 1);
   out += "seed " + std::to_string(p.seed) + "\n";
   if (p.length_scales.empty())
@@ -155,7 +161,8 @@ std::string Model::to_text() const {
     for (std::size_t k = 0; k < d; ++k) row(out, s.R_row(static_cast<int>(k)) + k, d - k);
     out += "u\n";
     for (std::size_t k = 0; k < d; ++k) row(out, s.u.row(static_cast<Eigen::Index>(k)).data(), m);
-  } else {
+  }
+  {
     out += "buffer " + std::to_string(s.buffer_x.size()) + "\n";
     std::vector<double> xy(n + m);
     for (std::size_t t = 0; t < s.buffer_x.size(); ++t) {
@@ -180,10 +187,12 @@ bool Model::looks_like(const std::string& text) { return text.rfind(std::string(
 
 Model Model::from_text(const std::string& text, const std::string& where) {
   Reader r(text, where);
+  int version = 0;
   {
     const auto w = r.next("the header");
     if (w.size() != 2 || w[0] != kMagic) r.fail("not an ALM SSGP model (it does not start with 'alm-ssgp 1')");
-    if (w[1] != std::to_string(kVersion)) r.fail("SSGP format version " + std::string(w[1]) + " (this ALM reads version 1)");
+    if (w[1] != "1" && w[1] != "2") r.fail("SSGP format version " + std::string(w[1].substr(0, 20)) + " (this ALM reads versions 1 and 2)");
+    version = w[1] == "1" ? 1 : 2;
   }
   Params p;
   p.n_in = static_cast<int>(r.integer("n_in", 1, 100000));
@@ -195,6 +204,7 @@ Model Model::from_text(const std::string& text, const std::string& where) {
   p.length_scale_factor = r.value("length_scale_factor");
   p.init_samples = static_cast<int>(r.integer("init_samples", 1, 1000000));
   p.fit_hyper = r.integer("fit_hyper", 0, 1) == 1;
+  p.refit_until = version == 1 ? 0 : r.integer("refit_until", 0, 1LL << 40);
   p.lambda = r.value("lambda");
   p.seed = static_cast<std::uint64_t>(r.integer("seed", 0, 9007199254740992LL));
   {
@@ -246,8 +256,20 @@ Model Model::from_text(const std::string& text, const std::string& where) {
     r.word("u");
     s.u.resize(static_cast<Eigen::Index>(d), static_cast<Eigen::Index>(m));
     for (std::size_t k = 0; k < d; ++k) r.numbers(s.u.row(static_cast<Eigen::Index>(k)).data(), m, "a row of u");
-  } else {
-    const long long b = r.integer("buffer", 0, p.init_samples - 1);
+  }
+  if (!s.started || version >= 2) {
+    // Before the start fewer than init_samples; after it every sample since the beginning while
+    // a refit is due (at least init_samples), else none.
+    long long b = 0;
+    if (!s.started) {
+      b = r.integer("buffer", 0, p.init_samples - 1);
+    } else {
+      b = r.integer("buffer", 0, std::max<std::int64_t>(p.refit_until, 0));
+      if (b > 0) {
+        s.next_refit = detail::next_refit(p, b);
+        if (b < p.init_samples || s.next_refit == 0) r.fail("a buffer of " + std::to_string(b) + " samples after the start, but no refit is due with it");
+      }
+    }
     if (r.bytes_left() < 2 * static_cast<std::size_t>(b) * (n + m)) r.fail("the file is too short for its buffer of " + std::to_string(b) + " samples");
     std::vector<double> xy(n + m);
     for (long long t = 0; t < b; ++t) {

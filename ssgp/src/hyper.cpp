@@ -22,44 +22,71 @@ struct Eval {
   Eigen::VectorXd grad;  // d nlml / d theta, theta = (log ell (N), log sf, log sn)
 };
 
-Eval evaluate(const std::vector<Eigen::VectorXd>& X, const Eigen::MatrixXd& Y, const Eigen::VectorXd& theta) {
-  const auto n = static_cast<Eigen::Index>(X.size());
-  const Eigen::Index d = X.front().size(), m = Y.cols();
+// The matrices of one evaluation, allocated once per fit (each is n x n: reallocating them every
+// step cost more than the arithmetic).
+struct Workspace {
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> X;  // n x N, the inputs, a row each
+  Eigen::MatrixXd Kf, K;  // the kernel matrix without and with the noise; K then holds its Cholesky factor
+  Eigen::MatrixXd W;      // M K^-1 - alpha alpha^T
+  Eigen::MatrixXd alpha;  // K^-1 Y
+  Workspace(const std::vector<Eigen::VectorXd>& xs, Eigen::Index m) {
+    const auto n = static_cast<Eigen::Index>(xs.size());
+    X.resize(n, xs.front().size());
+    for (Eigen::Index a = 0; a < n; ++a) X.row(a) = xs[static_cast<std::size_t>(a)].transpose();
+    Kf.resize(n, n);
+    K.resize(n, n);
+    W.resize(n, n);
+    alpha.resize(n, m);
+  }
+};
+
+Eval evaluate(Workspace& w, const Eigen::MatrixXd& Y, const Eigen::VectorXd& theta) {
+  const Eigen::Index n = w.X.rows(), d = w.X.cols(), m = Y.cols();
   const Eigen::VectorXd inv_ell2 = (-2.0 * theta.head(d)).array().exp();
   const double sf2 = std::exp(2.0 * theta[d]), sn2 = std::exp(2.0 * theta[d + 1]);
-  Eigen::MatrixXd Kf(n, n);
-  for (Eigen::Index a = 0; a < n; ++a) {
-    Kf(a, a) = sf2;
-    for (Eigen::Index b = 0; b < a; ++b) {
-      const double q = ((X[static_cast<std::size_t>(a)] - X[static_cast<std::size_t>(b)]).array().square() * inv_ell2.array()).sum();
-      Kf(a, b) = Kf(b, a) = sf2 * std::exp(-0.5 * q);
+  for (Eigen::Index b = 0; b < n; ++b) {  // column by column (column-major), lower triangle
+    w.Kf(b, b) = sf2;
+    for (Eigen::Index a = b + 1; a < n; ++a) {
+      double q = 0.0;
+      for (Eigen::Index i = 0; i < d; ++i) {
+        const double dx = w.X(a, i) - w.X(b, i);
+        q += dx * dx * inv_ell2[i];
+      }
+      w.Kf(a, b) = sf2 * std::exp(-0.5 * q);
     }
   }
-  Eigen::MatrixXd K = Kf;
-  K.diagonal().array() += sn2 + 1e-10 * sf2;
-  const Eigen::LLT<Eigen::MatrixXd> llt(K);
+  w.K.triangularView<Eigen::Lower>() = w.Kf.triangularView<Eigen::Lower>();
+  w.K.diagonal().array() += sn2 + 1e-10 * sf2;
+  Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>> llt(w.K);  // in place: K's lower triangle becomes L
   Eval e;
   if (llt.info() != Eigen::Success) return e;
-  const Eigen::MatrixXd alpha = llt.solve(Y);
+  w.alpha = llt.solve(Y);
   double logdet = 0.0;
-  for (Eigen::Index i = 0; i < n; ++i) logdet += std::log(llt.matrixL()(i, i));
-  e.nlml = 0.5 * (Y.array() * alpha.array()).sum() + static_cast<double>(m) * logdet;
+  for (Eigen::Index i = 0; i < n; ++i) logdet += std::log(w.K(i, i));
+  e.nlml = 0.5 * (Y.array() * w.alpha.array()).sum() + static_cast<double>(m) * logdet;
   if (!std::isfinite(e.nlml)) return e;
-  // W = M K^-1 - alpha alpha^T; d nlml / d theta = 1/2 tr(W dK/dtheta)
-  const Eigen::MatrixXd W = static_cast<double>(m) * llt.solve(Eigen::MatrixXd::Identity(n, n)) - alpha * alpha.transpose();
-  const Eigen::MatrixXd WK = W.cwiseProduct(Kf);
-  e.grad.resize(d + 2);
-  for (Eigen::Index i = 0; i < d; ++i) {
-    double g = 0.0;
-    for (Eigen::Index a = 0; a < n; ++a)
-      for (Eigen::Index b = 0; b < a; ++b) {
-        const double dx = X[static_cast<std::size_t>(a)][i] - X[static_cast<std::size_t>(b)][i];
-        g += WK(a, b) * dx * dx;
+  // W = M K^-1 - alpha alpha^T; d nlml / d theta = 1/2 tr(W dK/dtheta) (both symmetric: the
+  // lower triangle counted twice, the diagonal once)
+  w.W.setIdentity();
+  llt.solveInPlace(w.W);
+  w.W *= static_cast<double>(m);
+  w.W.noalias() -= w.alpha * w.alpha.transpose();
+  e.grad = Eigen::VectorXd::Zero(d + 2);
+  double sum_wk = 0.0;
+  for (Eigen::Index b = 0; b < n; ++b) {
+    sum_wk += w.W(b, b) * sf2;
+    for (Eigen::Index a = b + 1; a < n; ++a) {
+      const double wk = w.W(a, b) * w.Kf(a, b);
+      sum_wk += 2.0 * wk;
+      for (Eigen::Index i = 0; i < d; ++i) {
+        const double dx = w.X(a, i) - w.X(b, i);
+        e.grad[i] += wk * dx * dx;
       }
-    e.grad[i] = g * inv_ell2[i];  // both triangles: 2 x 1/2
+    }
   }
-  e.grad[d] = WK.sum();            // 1/2 tr(W 2 Kf)
-  e.grad[d + 1] = sn2 * W.trace();  // 1/2 tr(W 2 sn^2 I)
+  for (Eigen::Index i = 0; i < d; ++i) e.grad[i] *= inv_ell2[i];  // 2 (both triangles) x 1/2
+  e.grad[d] = sum_wk;                  // 1/2 tr(W 2 Kf)
+  e.grad[d + 1] = sn2 * w.W.trace();   // 1/2 tr(W 2 sn^2 I)
   return e;
 }
 
@@ -83,7 +110,8 @@ Hyper fit_hyper(const std::vector<Eigen::VectorXd>& X, const Eigen::MatrixXd& Y,
   lo[d + 1] = std::log(kMinNoise);
   hi[d + 1] = std::log(2.0);
   theta = theta.cwiseMax(lo).cwiseMin(hi);
-  Eval cur = evaluate(X, Y, theta);
+  Workspace w(X, Y.cols());
+  Eval cur = evaluate(w, Y, theta);
   Eigen::VectorXd best = theta;
   double best_nlml = cur.nlml;
   if (!std::isfinite(cur.nlml)) return start;
@@ -104,12 +132,12 @@ Hyper fit_hyper(const std::vector<Eigen::VectorXd>& X, const Eigen::MatrixXd& Y,
     }
     theta = theta.cwiseMax(lo).cwiseMin(hi);
     last = g;
-    Eval next = evaluate(X, Y, theta);
+    Eval next = evaluate(w, Y, theta);
     if (!std::isfinite(next.nlml)) {  // K not positive definite there: back to the best, smaller steps
       theta = best;
       step *= 0.5;
       last.setZero();
-      cur = evaluate(X, Y, theta);
+      cur = evaluate(w, Y, theta);
       continue;
     }
     cur = std::move(next);

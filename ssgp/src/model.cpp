@@ -3,6 +3,9 @@
 
 #include "state.hpp"
 
+#include <Eigen/Cholesky>
+#include <Eigen/Dense>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -48,11 +51,13 @@ void draw_frequencies(State& s) {
     }
 }
 
-void start(State& s) {
+// The outputs' standardisation, the length scales' starting point and (with fit_hyper) the
+// hyper-parameters from the kept samples; then new frequencies and the posterior rebuilt from
+// those samples at once.
+void fit_and_rebuild(State& s) {
   const Params& p = s.params;
-  const int n = p.n_in, m = p.n_out, d = p.features;
+  const int n = p.n_in, m = p.n_out;
   const auto count = static_cast<double>(s.buffer_x.size());
-  // The outputs' standardisation (and the inputs' spread) from the buffered samples.
   s.mean_y = Eigen::VectorXd::Zero(m);
   s.std_y = Eigen::VectorXd::Ones(m);
   Eigen::VectorXd mean_x = Eigen::VectorXd::Zero(n), var_x = Eigen::VectorXd::Zero(n);
@@ -79,7 +84,7 @@ void start(State& s) {
     if (!p.length_scales.empty()) {
       s.scales[static_cast<std::size_t>(i)] = p.length_scales[static_cast<std::size_t>(i)];
     } else {
-      // An input that did not vary in the first samples gets the scale 1: it will be wide or
+      // An input that did not vary in the kept samples gets the scale 1: it will be wide or
       // narrow depending on the units, and the user can set length_scales.
       const double sd = std::sqrt(var_x[i]);
       s.scales[static_cast<std::size_t>(i)] = sd > 0 && std::isfinite(sd) ? p.length_scale_factor * sd : 1.0;
@@ -88,39 +93,102 @@ void start(State& s) {
   s.sf = p.signal_std;
   s.sn = p.noise_std;
   if (p.fit_hyper && s.buffer_x.size() >= 2) {
-    Eigen::MatrixXd Y(static_cast<Eigen::Index>(s.buffer_y.size()), m);
-    for (std::size_t t = 0; t < s.buffer_y.size(); ++t) Y.row(static_cast<Eigen::Index>(t)) = (s.buffer_y[t] - s.mean_y).cwiseQuotient(s.std_y).transpose();
+    // The exact GP costs O(n^3) a step: at most kMaxHyperSamples of the kept samples, evenly spaced.
+    const std::size_t take = std::min(s.buffer_x.size(), kMaxHyperSamples);
+    std::vector<Eigen::VectorXd> X;
+    Eigen::MatrixXd Y(static_cast<Eigen::Index>(take), m);
+    for (std::size_t k = 0; k < take; ++k) {
+      const std::size_t t = k * s.buffer_x.size() / take;
+      X.push_back(s.buffer_x[t]);
+      Y.row(static_cast<Eigen::Index>(k)) = (s.buffer_y[t] - s.mean_y).cwiseQuotient(s.std_y).transpose();
+    }
     Hyper h0;
     h0.ell = s.scales;
     h0.sf = s.sf;
     h0.sn = s.sn;
-    // The exact GP costs O(n^3) a step: at most kMaxHyperSamples of the buffer, evenly spaced.
-    std::vector<Eigen::VectorXd> X = s.buffer_x;
-    if (X.size() > kMaxHyperSamples) {
-      std::vector<Eigen::VectorXd> sub;
-      Eigen::MatrixXd Ysub(static_cast<Eigen::Index>(kMaxHyperSamples), m);
-      for (std::size_t k = 0; k < kMaxHyperSamples; ++k) {
-        const std::size_t t = k * X.size() / kMaxHyperSamples;
-        sub.push_back(X[t]);
-        Ysub.row(static_cast<Eigen::Index>(k)) = Y.row(static_cast<Eigen::Index>(t));
-      }
-      X.swap(sub);
-      Y = Ysub;
-    }
     const Hyper h = fit_hyper(X, Y, h0, 100);
     s.scales = h.ell;
     s.sf = h.sf;
     s.sn = h.sn;
   }
   draw_frequencies(s);
-  s.R.assign(static_cast<std::size_t>(d) * static_cast<std::size_t>(d + 1) / 2, 0.0);
-  for (int k = 0; k < d; ++k) s.R_row(k)[k] = s.sn;
-  s.u = RowMatrix::Zero(d, m);
+  rebuild(s);
+}
+
+void start(State& s) {
   s.started = true;
-  std::vector<Eigen::VectorXd> bx, by;
-  bx.swap(s.buffer_x);
-  by.swap(s.buffer_y);
-  for (std::size_t t = 0; t < bx.size(); ++t) learn(s, bx[t], by[t]);
+  fit_and_rebuild(s);
+  s.next_refit = next_refit(s.params, static_cast<std::int64_t>(s.buffer_x.size()));
+  if (s.next_refit == 0) release_kept(s);
+}
+
+void release_kept(State& s) {
+  std::vector<Eigen::VectorXd>().swap(s.buffer_x);
+  std::vector<Eigen::VectorXd>().swap(s.buffer_y);
+}
+
+std::int64_t next_refit(const Params& p, std::int64_t kept) {
+  if (!p.fit_hyper) return 0;
+  std::int64_t next = p.init_samples;
+  while (next <= kept) next *= 2;
+  return next <= p.refit_until ? next : 0;
+}
+
+// R and u from the kept samples at once: A = sn^2 I + sum phi phi^T and B = sum phi y^T built a
+// block of rows at a time (with forgetting, A and B are scaled by lambda^rows before each block
+// and a block's rows by their own lambda^age: the weights of the per-sample update, rejected
+// samples skipped and not aged), then R = chol(A) and u = R^-T B. The same posterior as rotating
+// the samples in one by one, to rounding.
+void rebuild(State& s) {
+  const Params& p = s.params;
+  const int d = p.features, m = p.n_out;
+  constexpr Eigen::Index kBlock = 256;
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(d, d), B = Eigen::MatrixXd::Zero(d, m);
+  A.diagonal().setConstant(s.sn * s.sn);
+  Eigen::MatrixXd Phi(kBlock, d), Y(kBlock, m);
+  Eigen::VectorXd phi(d), yn(m);
+  Eigen::Index rows = 0;
+  auto flush = [&] {
+    if (rows == 0) return;
+    auto P = Phi.topRows(rows);
+    auto Q = Y.topRows(rows);
+    if (p.lambda < 1.0) {
+      const double decay = std::pow(p.lambda, static_cast<double>(rows));
+      A *= decay;
+      B *= decay;
+      for (Eigen::Index t = 0; t < rows; ++t) {
+        const double w = std::sqrt(std::pow(p.lambda, static_cast<double>(rows - 1 - t)));
+        P.row(t) *= w;
+        Q.row(t) *= w;
+      }
+    }
+    A.selfadjointView<Eigen::Lower>().rankUpdate(P.transpose());
+    B.noalias() += P.transpose() * Q;
+    rows = 0;
+  };
+  for (std::size_t t = 0; t < s.buffer_x.size(); ++t) {
+    features(s, s.buffer_x[t].data(), phi.data());
+    yn = (s.buffer_y[t] - s.mean_y).cwiseQuotient(s.std_y);
+    if (!phi.allFinite() || !yn.allFinite()) continue;  // refused when it came (and counted then)
+    Phi.row(rows) = phi.transpose();
+    Y.row(rows) = yn.transpose();
+    if (++rows == kBlock) flush();
+  }
+  flush();
+  const Eigen::LLT<Eigen::MatrixXd> llt(A.selfadjointView<Eigen::Lower>());
+  s.R.assign(static_cast<std::size_t>(d) * static_cast<std::size_t>(d + 1) / 2, 0.0);
+  s.u = RowMatrix::Zero(d, m);
+  if (llt.info() != Eigen::Success || !A.allFinite()) {
+    // Not for a positive prior in exact arithmetic; should rounding say otherwise, the samples
+    // go in one by one as they came.
+    for (int k = 0; k < d; ++k) s.R_row(k)[k] = s.sn;
+    for (std::size_t t = 0; t < s.buffer_x.size(); ++t) learn(s, s.buffer_x[t], s.buffer_y[t], false);
+    return;
+  }
+  const Eigen::MatrixXd L = llt.matrixL();
+  for (int k = 0; k < d; ++k)
+    for (int j = k; j < d; ++j) s.R_row(k)[j] = L(j, k);
+  s.u = L.triangularView<Eigen::Lower>().solve(B);
 }
 
 void features(const State& s, const double* x, double* phi) {
@@ -160,7 +228,7 @@ ALM_SSGP_CLONES void rotate_in(State& s, double* __restrict phi, double* __restr
   }
 }
 
-void learn(State& s, const Eigen::VectorXd& x, const Eigen::VectorXd& y) {
+void learn(State& s, const Eigen::VectorXd& x, const Eigen::VectorXd& y, bool count) {
   const Params& p = s.params;
   s.phi.resize(p.features);
   s.yn.resize(p.n_out);
@@ -169,7 +237,7 @@ void learn(State& s, const Eigen::VectorXd& x, const Eigen::VectorXd& y) {
   // Finite inputs can still give non-finite features (|omega x| beyond 1e308): such a sample is
   // refused before anything changes.
   if (!s.phi.allFinite() || !s.yn.allFinite()) {
-    ++s.rejected;
+    if (count) ++s.rejected;
     return;
   }
   if (p.lambda < 1.0) {
@@ -261,7 +329,16 @@ Eigen::VectorXd Model::update(const Eigen::VectorXd& x, const Eigen::VectorXd& y
     if (static_cast<int>(s.buffer_x.size()) >= s.params.init_samples) detail::start(s);
     return before;
   }
-  detail::learn(s, x, y);
+  detail::learn(s, x, y, true);
+  if (s.next_refit > 0) {
+    s.buffer_x.push_back(x);
+    s.buffer_y.push_back(y);
+    if (static_cast<std::int64_t>(s.buffer_x.size()) >= s.next_refit) {
+      detail::fit_and_rebuild(s);
+      s.next_refit = detail::next_refit(s.params, static_cast<std::int64_t>(s.buffer_x.size()));
+      if (s.next_refit == 0) detail::release_kept(s);
+    }
+  }
   return before;
 }
 
@@ -299,6 +376,60 @@ void Model::predict(std::span<const double> x, std::span<double> y, std::span<do
     for (int j = 0; j < d; ++j) mean += z[j] * s.u(j, k);
     y[static_cast<std::size_t>(k)] = s.mean_y[k] + s.std_y[k] * mean;
     if (!sd.empty()) sd[static_cast<std::size_t>(k)] = s.std_y[k] * s.sn * std::sqrt(1.0 + zz);
+  }
+}
+
+void Model::predict_jacobian(std::span<const double> x, std::span<double> y, std::span<double> J, std::span<double> sd,
+                             std::span<double> J_sd) const {
+  const State& s = *s_;
+  const int n = s.params.n_in, m = s.params.n_out, d = s.params.features, half = d / 2;
+  const auto nm = static_cast<std::size_t>(n) * static_cast<std::size_t>(m);
+  if (J.size() != nm || (!J_sd.empty() && J_sd.size() != nm))
+    throw Error("ssgp: Jacobian buffers must hold n_out x n_in = " + std::to_string(nm) + " entries");
+  if (!J_sd.empty() && sd.empty()) throw Error("ssgp: the standard deviation's Jacobian needs the standard deviation's buffer");
+  predict(x, y, sd);  // checks x and the other sizes
+  std::fill(J.begin(), J.end(), 0.0);
+  std::fill(J_sd.begin(), J_sd.end(), 0.0);
+  if (!s.started) return;
+  // dphi/dx_i: cos part -a sin(t_j) omega_ji, sin part a cos(t_j) omega_ji
+  std::vector<double> phi(static_cast<std::size_t>(d)), z(static_cast<std::size_t>(d)), dcos(static_cast<std::size_t>(half)),
+      dsin(static_cast<std::size_t>(half));
+  detail::features(s, x.data(), phi.data());
+  for (int j = 0; j < half; ++j) {
+    dcos[static_cast<std::size_t>(j)] = -phi[static_cast<std::size_t>(half + j)];  // -a sin(t)
+    dsin[static_cast<std::size_t>(j)] = phi[static_cast<std::size_t>(j)];          //  a cos(t)
+  }
+  // Back substitution R v = c for a D-vector c (in place), R packed by rows.
+  auto back = [&](std::vector<double>& c) {
+    for (int k = d - 1; k >= 0; --k) {
+      const double* rk = s.R_row(k);
+      double t = c[static_cast<std::size_t>(k)];
+      for (int j = k + 1; j < d; ++j) t -= rk[j] * c[static_cast<std::size_t>(j)];
+      c[static_cast<std::size_t>(k)] = t / rk[k];
+    }
+  };
+  // (dphi/dx_i)^T c for a D-vector c
+  auto along = [&](const std::vector<double>& c, int i) {
+    double g = 0.0;
+    for (int j = 0; j < half; ++j)
+      g += s.omega(j, i) * (dcos[static_cast<std::size_t>(j)] * c[static_cast<std::size_t>(j)] +
+                            dsin[static_cast<std::size_t>(j)] * c[static_cast<std::size_t>(half + j)]);
+    return g;
+  };
+  // dy_k/dx = std_y (dphi/dx)^T R^-1 u_k
+  std::vector<double> v(static_cast<std::size_t>(d));
+  for (int k = 0; k < m; ++k) {
+    for (int j = 0; j < d; ++j) v[static_cast<std::size_t>(j)] = s.u(j, k);
+    back(v);
+    for (int i = 0; i < n; ++i) J[static_cast<std::size_t>(k + i * m)] = s.std_y[k] * along(v, i);
+  }
+  if (J_sd.empty()) return;
+  // std = std_y sn sqrt(1 + |z|^2), z = R^-T phi: dstd/dx = std_y sn q^T dphi/dx / sqrt(1 + |z|^2), q = R^-1 z
+  const double zz = detail::solve_transposed(s, phi.data(), z.data());
+  back(z);
+  for (int i = 0; i < n; ++i) {
+    const double g = along(z, i);
+    for (int k = 0; k < m; ++k) J_sd[static_cast<std::size_t>(k + i * m)] = s.std_y[k] * s.sn * g / std::sqrt(1.0 + zz);
   }
 }
 

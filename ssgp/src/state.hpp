@@ -21,8 +21,10 @@ struct Model::State {
   std::int64_t n_data = 0;
   long rejected = 0;
   bool started = false;
-  // before the start: the samples that will set the standardisation and the length scales
+  // Before the start: the samples that will set the standardisation and the hyper-parameters;
+  // after it, while refits are due (next_refit > 0), every sample so far (the next refit's).
   std::vector<Eigen::VectorXd> buffer_x, buffer_y;
+  std::int64_t next_refit = 0;  ///< refit when this many samples are kept; 0: no more refits
   // after it
   std::vector<double> scales;  ///< (N) length scales in use
   double sf = 1.0, sn = 0.1;   ///< signal and noise standard deviations in use (standardised units)
@@ -50,12 +52,19 @@ using State = Model::State;
 
 void draw_frequencies(State& s);
 /// Fixes the standardisation and the scales from the buffered samples, draws the frequencies,
-/// and learns the buffer.
+/// and learns the buffer; keeps it if refits are due.
 void start(State& s);
+/// The standardisation and hyper-parameters from the kept samples, new frequencies, R and u rebuilt.
+void fit_and_rebuild(State& s);
+/// R and u from the kept samples (with the scales, sf, sn and frequencies in use).
+void rebuild(State& s);
+/// The kept-sample count at which the next refit is due after `kept`, 0 if none is.
+std::int64_t next_refit(const Params& p, std::int64_t kept);
+void release_kept(State& s);
 /// The D basis functions at x into phi.
 void features(const State& s, const double* x, double* phi);
-/// One sample into R and u (after the start); counts a rejected one.
-void learn(State& s, const Eigen::VectorXd& x, const Eigen::VectorXd& y);
+/// One sample into R and u (after the start); counts a rejected one if `count`.
+void learn(State& s, const Eigen::VectorXd& x, const Eigen::VectorXd& y, bool count);
 struct Hyper {
   std::vector<double> ell;
   double sf = 1.0, sn = 0.1;

@@ -20,16 +20,28 @@
 // by sqrt(lambda) before each update: old samples weigh lambda^age.
 //
 // Units: inputs as given; outputs are standardised per output by the mean and standard deviation
-// of the first `init_samples` samples (sf and sn are in those units), and predictions are given
-// back in the caller's. Hyper-parameters: the length scales start from `length_scales` or, by
+// of the samples the last fit saw (sf and sn are in those units), and predictions are given back
+// in the caller's. Hyper-parameters: the length scales start from `length_scales` or, by
 // default, from the inputs' spread (ℓᵢ = `length_scale_factor` × the standard deviation of input
-// i over the first `init_samples` samples), sf and sn from `signal_std` and `noise_std`; with
-// `fit_hyper` (the default) they are then fitted to those samples by maximising the exact GP's
-// marginal likelihood (Rasmussen & Williams 2006, eq. 5.8; iRprop-, at most 100 steps; sf kept in
-// [0.1, 10] and sn in [0.01, 2] standardised units; on at most 300 of those samples, evenly
-// spaced, since each step costs O(n^3)), and fixed from then on. Until those samples have arrived the model buffers them and predicts the prior
-// (the outputs' mean so far; variance +inf: nothing is known); then it fixes the scales, draws the
-// frequencies and learns the buffered samples in order.
+// i), sf and sn from `signal_std` and `noise_std`; with `fit_hyper` (the default) they are then
+// fitted by maximising the exact GP's marginal likelihood (Rasmussen & Williams 2006, eq. 5.8;
+// iRprop-, at most 100 steps; sf kept in [0.1, 10] and sn in [0.01, 2] standardised units; on at
+// most 300 of the samples, evenly spaced, since each step costs O(n^3)).
+//
+// Refits: a fit on the first samples sees only where the robot started — an input that has not
+// varied yet looks irrelevant and gets a long length scale, and the model then extrapolates
+// confidently along it. So the fit is redone as the data grow: at init_samples, 2 init_samples,
+// 4 init_samples, ... up to `refit_until` samples (25,600 by default; with fit_hyper only), each
+// time on all samples so far: new standardisation, new hyper-parameters, new frequencies (from
+// the same seed, scaled by the new length scales) and the posterior rebuilt from every sample at
+// once (A = sn² I + ΦᵀΦ by blocks, its Cholesky factor, u = R⁻ᵀΦᵀY; the per-sample update's
+// weights with forgetting), O(n D² + D³) — about 2× the per-sample updates' work over a run,
+// spent in steps at the refits. Until the last refit the model keeps every sample (n (N + M)
+// numbers, saved with it); then it frees them and costs O(D²) a sample from then on.
+//
+// Until the first init_samples samples have arrived the model buffers them and predicts the prior
+// (the outputs' mean so far; variance +inf: nothing is known); then it fits, draws the
+// frequencies and learns the buffered samples.
 //
 // Thread safety: const calls may run on several threads at once; update needs exclusive access.
 #pragma once
@@ -59,7 +71,8 @@ struct Params {
   std::vector<double> length_scales;  ///< (N) ℓ; empty: from the inputs' spread
   double length_scale_factor = 1.0;   ///< ℓᵢ = factor × std of input i, when length_scales is empty
   int init_samples = 100;          ///< samples that set the output standardisation (and the length scales)
-  bool fit_hyper = true;           ///< at the start, fit length scales, sf and sn to the first samples (marginal likelihood)
+  bool fit_hyper = true;           ///< fit length scales, sf and sn to the samples (marginal likelihood) at the start and at each refit
+  std::int64_t refit_until = 25600;  ///< with fit_hyper, refit when the samples reach init_samples x 2, x 4, ... up to this many; <= init_samples: only at the start
   double lambda = 1.0;             ///< forgetting factor in (0, 1]; 1: none
   std::uint64_t seed = 1;          ///< of the frequencies
 
@@ -99,6 +112,13 @@ class Model {
   Prediction predict(const Eigen::VectorXd& x) const;
   /// The same without allocating (M entries each), for a control loop; std may be empty.
   void predict(std::span<const double> x, std::span<double> y, std::span<double> std) const;
+
+  /// The prediction and its derivatives by x: J = dy/dx and J_std = dstd/dx, M x N stored column
+  /// by column (J[m + i M] = dy_m/dx_i, as lwpr::Model::predict_jacobian); std and J_std may be
+  /// empty. O(D^2 M + D N M). Before the start J is 0, std +inf and J_std 0. Throws Error on wrong
+  /// sizes or a non-finite x.
+  void predict_jacobian(std::span<const double> x, std::span<double> y, std::span<double> J, std::span<double> std = {},
+                        std::span<double> J_std = {}) const;
 
   /// The length scales in use (empty before the model starts).
   std::vector<double> length_scales() const;
