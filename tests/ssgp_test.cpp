@@ -93,11 +93,16 @@ void expect_batch_posterior(double lambda) {
   alm::ssgp::Model model(small(lambda));
   Stream s;
   std::vector<Eigen::VectorXd> xs, ys;
+  double worst_before = 0;
   for (int t = 0; t < 400; ++t) {
     xs.push_back(s.x());
     ys.push_back(s.y(xs.back()));
-    model.update(xs.back(), ys.back());
+    // update returns the prediction before (out of the rotations, not a second solve)
+    const Eigen::VectorXd predicted = model.predict(xs.back()).y, before = model.update(xs.back(), ys.back());
+    const Eigen::VectorXd scale = model.started() ? model.output_scale() : Eigen::VectorXd::Ones(2);
+    worst_before = std::max(worst_before, ((before - predicted).cwiseQuotient(scale)).cwiseAbs().maxCoeff());
   }
+  EXPECT_LT(worst_before, 1e-10) << "lambda " << lambda;
   ASSERT_TRUE(model.started());
   const auto [worst_mean, worst_std] = batch_difference(model, xs, ys, s);
   EXPECT_LT(worst_mean, 1e-10) << "lambda " << lambda;

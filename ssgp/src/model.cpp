@@ -182,7 +182,7 @@ void rebuild(State& s) {
     // Not for a positive prior in exact arithmetic; should rounding say otherwise, the samples
     // go in one by one as they came.
     for (int k = 0; k < d; ++k) s.R_row(k)[k] = s.sn;
-    for (std::size_t t = 0; t < s.buffer_x.size(); ++t) learn(s, s.buffer_x[t], s.buffer_y[t], false);
+    for (std::size_t t = 0; t < s.buffer_x.size(); ++t) learn(s, s.buffer_x[t], s.buffer_y[t], false, nullptr);
     return;
   }
   const Eigen::MatrixXd L = llt.matrixL();
@@ -204,15 +204,21 @@ void features(const State& s, const double* x, double* phi) {
 }
 
 // The square-root information update with the row [phi^T, y^T] (both overwritten, both finite):
-// D Givens rotations zero phi into R, the same rotations carry y into u.
-ALM_SSGP_CLONES void rotate_in(State& s, double* __restrict phi, double* __restrict y) {
+// D Givens rotations zero phi into R, the same rotations carry y into u. Returns the product of
+// the rotations' cosines, gamma: the rotations are an orthogonal Q with Q [R; phi^T] = [R'; 0],
+// whose last row is [-gamma z^T, gamma] (z = R^-T phi), so y ends as e = gamma (y - z^T u), the
+// a priori error scaled (QR recursive least squares; Haykin, Adaptive Filter Theory, ch. 15), and
+// gamma^2 (1 + |z|^2) = 1.
+ALM_SSGP_CLONES double rotate_in(State& s, double* __restrict phi, double* __restrict y) {
   const int d = s.params.features, m = s.params.n_out;
+  double gamma = 1.0;
   for (int k = 0; k < d; ++k) {
     double* __restrict rk = s.R_row(k);
     const double xk = phi[k];
     if (xk == 0.0) continue;
     const double r = std::sqrt(rk[k] * rk[k] + xk * xk);
     const double c = rk[k] / r, sn = xk / r;
+    gamma *= c;
     rk[k] = r;
     for (int j = k + 1; j < d; ++j) {
       const double a = rk[j], b = phi[j];
@@ -226,9 +232,10 @@ ALM_SSGP_CLONES void rotate_in(State& s, double* __restrict phi, double* __restr
       y[j] = c * b - sn * a;
     }
   }
+  return gamma;
 }
 
-void learn(State& s, const Eigen::VectorXd& x, const Eigen::VectorXd& y, bool count) {
+bool learn(State& s, const Eigen::VectorXd& x, const Eigen::VectorXd& y, bool count, Eigen::VectorXd* before) {
   const Params& p = s.params;
   s.phi.resize(p.features);
   s.yn.resize(p.n_out);
@@ -238,14 +245,20 @@ void learn(State& s, const Eigen::VectorXd& x, const Eigen::VectorXd& y, bool co
   // refused before anything changes.
   if (!s.phi.allFinite() || !s.yn.allFinite()) {
     if (count) ++s.rejected;
-    return;
+    return false;
   }
-  if (p.lambda < 1.0) {
+  if (p.lambda < 1.0) {  // the mean z^T u does not change with the scaling: before is the same
     const double f = std::sqrt(p.lambda);
     for (double& v : s.R) v *= f;
     s.u *= f;
   }
-  rotate_in(s, s.phi.data(), s.yn.data());
+  const double gamma = rotate_in(s, s.phi.data(), s.yn.data());
+  if (before) {
+    // the mean before, z^T u = y - e / gamma (standardised), without solving for z
+    before->resize(p.n_out);
+    for (int k = 0; k < p.n_out; ++k) (*before)[k] = y[k] - s.std_y[k] * s.yn[k] / gamma;
+  }
+  return true;
 }
 
 // z = R^-T phi by forward substitution, row by row of R (contiguous); returns |z|^2.
@@ -320,16 +333,20 @@ Eigen::VectorXd Model::features(const Eigen::VectorXd& x) const {
 
 Eigen::VectorXd Model::update(const Eigen::VectorXd& x, const Eigen::VectorXd& y) {
   check_sample(*s_, {x.data(), static_cast<std::size_t>(x.size())}, &y);
-  Eigen::VectorXd before = predict(x).y;
   State& s = *s_;
-  ++s.n_data;
   if (!s.started) {
+    Eigen::VectorXd before = predict(x).y;
+    ++s.n_data;
     s.buffer_x.push_back(x);
     s.buffer_y.push_back(y);
     if (static_cast<int>(s.buffer_x.size()) >= s.params.init_samples) detail::start(s);
     return before;
   }
-  detail::learn(s, x, y, true);
+  // The prediction before comes out of the rotations (O(D) more); a refused sample changes
+  // nothing, so predicting it after is predicting it before.
+  Eigen::VectorXd before;
+  ++s.n_data;
+  if (!detail::learn(s, x, y, true, &before)) before = predict(x).y;
   if (s.next_refit > 0) {
     s.buffer_x.push_back(x);
     s.buffer_y.push_back(y);

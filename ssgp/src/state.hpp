@@ -63,8 +63,9 @@ std::int64_t next_refit(const Params& p, std::int64_t kept);
 void release_kept(State& s);
 /// The D basis functions at x into phi.
 void features(const State& s, const double* x, double* phi);
-/// One sample into R and u (after the start); counts a rejected one if `count`.
-void learn(State& s, const Eigen::VectorXd& x, const Eigen::VectorXd& y, bool count);
+/// One sample into R and u (after the start); false (and counted if `count`) if it is refused.
+/// With `before`, the prediction's mean for x just before it, from the rotations.
+bool learn(State& s, const Eigen::VectorXd& x, const Eigen::VectorXd& y, bool count, Eigen::VectorXd* before);
 struct Hyper {
   std::vector<double> ell;
   double sf = 1.0, sn = 0.1;
