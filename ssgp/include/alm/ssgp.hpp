@@ -35,8 +35,9 @@
 // time on all samples so far: new standardisation, new hyper-parameters, new frequencies (from
 // the same seed, scaled by the new length scales) and the posterior rebuilt from every sample at
 // once (A = sn² I + ΦᵀΦ by blocks, its Cholesky factor, u = R⁻ᵀΦᵀY; the per-sample update's
-// weights with forgetting), O(n D² + D³) — about 2× the per-sample updates' work over a run,
-// spent in steps at the refits. Until the last refit the model keeps every sample (n (N + M)
+// weights with forgetting), O(n D² + D³), and the fit, 100 steps of O(300³): over a
+// 20,000-sample stream of 21 inputs the refits cost five times the per-sample updates, in steps
+// of up to 0.8 s (bench/ssgp_bench). Until the last refit the model keeps every sample (n (N + M)
 // numbers, saved with it); then it frees them and costs O(D²) a sample from then on.
 //
 // Until the first init_samples samples have arrived the model buffers them and predicts the prior
