@@ -30,7 +30,7 @@ struct Stream {
   static Eigen::VectorXd f(const Eigen::VectorXd& x) {
     Eigen::VectorXd y(2);
     y[0] = 3.0 * std::sin(2.0 * x[0]) + x[1] * x[2] + 10.0;
-    y[1] = std::exp(-x.squaredNorm()) - 0.5 * x[2];
+    y[1] = std::exp(-(x[0] * x[0] + x[1] * x[1] + x[2] * x[2])) - 0.5 * x[2];  // (squaredNorm: a false -Warray-bounds in GCC 12)
     return y;
   }
   Eigen::VectorXd y(const Eigen::VectorXd& x) {

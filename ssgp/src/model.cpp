@@ -136,8 +136,8 @@ std::int64_t next_refit(const Params& p, std::int64_t kept) {
 
 // R and u from the kept samples at once: A = sn^2 I + sum phi phi^T and B = sum phi y^T built a
 // block of rows at a time (with forgetting, A and B are scaled by lambda^rows before each block
-// and a block's rows by their own lambda^age: the weights of the per-sample update, rejected
-// samples skipped and not aged), then R = chol(A) and u = R^-T B. The same posterior as rotating
+// and a block's rows by their own lambda^age: the weights of the per-sample update, samples with
+// non-finite features skipped and not aged), then R = chol(A) and u = R^-T B. The same posterior as rotating
 // the samples in one by one, to rounding.
 void rebuild(State& s) {
   const Params& p = s.params;
@@ -169,7 +169,9 @@ void rebuild(State& s) {
   for (std::size_t t = 0; t < s.buffer_x.size(); ++t) {
     features(s, s.buffer_x[t].data(), phi.data());
     yn = (s.buffer_y[t] - s.mean_y).cwiseQuotient(s.std_y);
-    if (!phi.allFinite() || !yn.allFinite()) continue;  // refused when it came (and counted then)
+    // Not finite with these features: skipped (and not aged). Refused samples were counted when
+    // they came; one refused then may be learned now that the features differ, and the reverse.
+    if (!phi.allFinite() || !yn.allFinite()) continue;
     Phi.row(rows) = phi.transpose();
     Y.row(rows) = yn.transpose();
     if (++rows == kBlock) flush();
