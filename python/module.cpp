@@ -116,6 +116,33 @@ class Locked {
     for (py::ssize_t i = 0; i < A.size(); ++i)
       if (!std::isfinite(A.data()[i])) throw py::value_error(std::string(name) + " row " + std::to_string(static_cast<std::size_t>(i) / cols) + " is not finite");
   }
+  // A batch's rows, all checked before the model is touched: X (n, N) and, to learn, Y (n, M),
+  // where a single input or output column may also come as (n,). ValueError naming the
+  // argument or the first row that is not finite.
+  struct Batch {
+    Array X, Y;
+    std::size_t n = 0, N = 0, M = 0;
+  };
+  static Batch batch(const py::object& X_in, const py::object* Y_in, int n_in, int n_out) {
+    Batch b;
+    b.X = real_array(X_in, "X");
+    b.N = static_cast<std::size_t>(n_in);
+    b.M = static_cast<std::size_t>(n_out);
+    if (Y_in) {
+      b.Y = real_array(*Y_in, "Y");
+      if (b.X.ndim() == 1 && n_in == 1) b.X = Array(std::vector<py::ssize_t>{b.X.shape(0), 1}, b.X.data());  // one input: (n,) will do
+      if (b.Y.ndim() == 1 && n_out == 1) b.Y = Array(std::vector<py::ssize_t>{b.Y.shape(0), 1}, b.Y.data());  // one output: (n,) will do
+    }
+    matrix_arg(b.X, n_in, "X");
+    if (Y_in) {
+      matrix_arg(b.Y, n_out, "Y");
+      if (b.X.shape(0) != b.Y.shape(0)) throw py::value_error("X and Y must have the same number of rows");
+    }
+    b.n = static_cast<std::size_t>(b.X.shape(0));
+    check_rows(b.X, b.N, "X");
+    if (Y_in) check_rows(b.Y, b.M, "Y");
+    return b;
+  }
 
  private:
   mutable std::shared_mutex mu_;
@@ -165,17 +192,9 @@ class PyLwpr : private Locked {
   }
 
   py::array_t<double> update_batch(const py::object& X_in, const py::object& Y_in) {
-    Array X = real_array(X_in, "X"), Y = real_array(Y_in, "Y");
-    if (X.ndim() == 1 && n_in() == 1) X = Array(std::vector<py::ssize_t>{X.shape(0), 1}, X.data());   // one input: (N,) will do
-    if (Y.ndim() == 1 && n_out() == 1) Y = Array(std::vector<py::ssize_t>{Y.shape(0), 1}, Y.data());  // one output: (N,) will do
-    matrix_arg(X, n_in(), "X");
-    matrix_arg(Y, n_out(), "Y");
-    if (X.shape(0) != Y.shape(0)) throw py::value_error("X and Y must have the same number of rows");
-    const auto n = static_cast<std::size_t>(X.shape(0));
-    const auto N = static_cast<std::size_t>(n_in()), M = static_cast<std::size_t>(n_out());
-    // Check every row first, so that a bad row leaves the model untouched.
-    check_rows(X, N, "X");
-    check_rows(Y, M, "Y");
+    const Batch b = batch(X_in, &Y_in, n_in(), n_out());
+    const Array &X = b.X, &Y = b.Y;
+    const std::size_t n = b.n, N = b.N, M = b.M;
     py::array_t<double> out({static_cast<py::ssize_t>(n), static_cast<py::ssize_t>(M)});
     double* o = out.mutable_data();
     writing([&] {
@@ -195,11 +214,9 @@ class PyLwpr : private Locked {
   }
 
   py::tuple predict_batch(const py::object& X_in, double cutoff) const {
-    const Array X = real_array(X_in, "X");
-    matrix_arg(X, n_in(), "X");
-    const auto n = static_cast<std::size_t>(X.shape(0));
-    const auto N = static_cast<std::size_t>(n_in()), M = static_cast<std::size_t>(n_out());
-    check_rows(X, N, "X");
+    const Batch b = batch(X_in, nullptr, n_in(), n_out());
+    const Array& X = b.X;
+    const std::size_t n = b.n, N = b.N, M = b.M;
     py::array_t<double> Y({static_cast<py::ssize_t>(n), static_cast<py::ssize_t>(M)}), C({static_cast<py::ssize_t>(n), static_cast<py::ssize_t>(M)});
     double* y = Y.mutable_data();
     double* c = C.mutable_data();
@@ -351,16 +368,9 @@ class PySsgp : private Locked {
   }
 
   py::array_t<double> update_batch(const py::object& X_in, const py::object& Y_in) {
-    Array X = real_array(X_in, "X"), Y = real_array(Y_in, "Y");
-    if (X.ndim() == 1 && n_in() == 1) X = Array(std::vector<py::ssize_t>{X.shape(0), 1}, X.data());
-    if (Y.ndim() == 1 && n_out() == 1) Y = Array(std::vector<py::ssize_t>{Y.shape(0), 1}, Y.data());
-    matrix_arg(X, n_in(), "X");
-    matrix_arg(Y, n_out(), "Y");
-    if (X.shape(0) != Y.shape(0)) throw py::value_error("X and Y must have the same number of rows");
-    const auto n = static_cast<std::size_t>(X.shape(0));
-    const auto N = static_cast<std::size_t>(n_in()), M = static_cast<std::size_t>(n_out());
-    check_rows(X, N, "X");
-    check_rows(Y, M, "Y");
+    const Batch b = batch(X_in, &Y_in, n_in(), n_out());
+    const Array &X = b.X, &Y = b.Y;
+    const std::size_t n = b.n, N = b.N, M = b.M;
     py::array_t<double> out({static_cast<py::ssize_t>(n), static_cast<py::ssize_t>(M)});
     double* o = out.mutable_data();
     writing([&] {
@@ -384,11 +394,9 @@ class PySsgp : private Locked {
   }
 
   py::tuple predict_batch(const py::object& X_in) const {
-    const Array X = real_array(X_in, "X");
-    matrix_arg(X, n_in(), "X");
-    const auto n = static_cast<std::size_t>(X.shape(0));
-    const auto N = static_cast<std::size_t>(n_in()), M = static_cast<std::size_t>(n_out());
-    check_rows(X, N, "X");
+    const Batch b = batch(X_in, nullptr, n_in(), n_out());
+    const Array& X = b.X;
+    const std::size_t n = b.n, N = b.N, M = b.M;
     py::array_t<double> Y({static_cast<py::ssize_t>(n), static_cast<py::ssize_t>(M)}), S({static_cast<py::ssize_t>(n), static_cast<py::ssize_t>(M)});
     double* y = Y.mutable_data();
     double* sd = S.mutable_data();

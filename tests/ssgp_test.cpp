@@ -40,6 +40,14 @@ struct Stream {
   }
 };
 
+// n samples of the stream into the model.
+void feed(alm::ssgp::Model& model, Stream& s, int n) {
+  for (int t = 0; t < n; ++t) {
+    const auto x = s.x();
+    model.update(x, s.y(x));
+  }
+}
+
 alm::ssgp::Params small(double lambda = 1.0) {
   alm::ssgp::Params p;
   p.n_in = 3;
@@ -206,10 +214,7 @@ TEST(Ssgp, TheJacobianIsTheDerivativeOfThePrediction) {
   model.predict_jacobian(std::vector<double>{0.1, 0.2, 0.3}, y, J, sd, Jsd);  // before the start
   EXPECT_TRUE(std::isinf(sd[0]));
   EXPECT_EQ(J, std::vector<double>(6, 0.0));
-  for (int t = 0; t < 300; ++t) {
-    const auto x = s.x();
-    model.update(x, s.y(x));
-  }
+  feed(model, s, 300);
   for (int k = 0; k < 5; ++k) {
     const Eigen::VectorXd x = 1.2 * s.x();
     model.predict_jacobian({x.data(), 3}, y, J, sd, Jsd);
@@ -362,10 +367,7 @@ TEST(Ssgp, AFileRoundTripsExactlyAndTheSameSeedGivesTheSameModel) {
 TEST(Ssgp, ConcurrentPredictionsAreThoseOfOneThread) {
   alm::ssgp::Model m(small());
   Stream s;
-  for (int t = 0; t < 300; ++t) {
-    const auto x = s.x();
-    m.update(x, s.y(x));
-  }
+  feed(m, s, 300);
   std::vector<Eigen::VectorXd> xs;
   for (int k = 0; k < 400; ++k) xs.push_back(s.x());
   std::vector<Eigen::VectorXd> serial, a(xs.size()), b(xs.size());
@@ -414,10 +416,7 @@ TEST(Ssgp, BadParametersAndSamplesAreRefusedAndTheModelIsUnchanged) {
 
   alm::ssgp::Model m(small());
   Stream s;
-  for (int t = 0; t < 100; ++t) {
-    const auto x = s.x();
-    m.update(x, s.y(x));
-  }
+  feed(m, s, 100);
   const std::string before = m.to_text();
   expect_error([&] { m.update(Eigen::VectorXd::Zero(2), Eigen::VectorXd::Zero(2)); }, "input has 2 entries, the model takes 3");
   expect_error([&] { m.update(Eigen::VectorXd::Zero(3), Eigen::VectorXd::Zero(3)); }, "output has 3 entries, the model gives 2");
@@ -441,10 +440,7 @@ TEST(Ssgp, BadParametersAndSamplesAreRefusedAndTheModelIsUnchanged) {
 TEST(Ssgp, CorruptFilesAreRefusedNamingTheLine) {
   alm::ssgp::Model m(small());
   Stream s;
-  for (int t = 0; t < 100; ++t) {
-    const auto x = s.x();
-    m.update(x, s.y(x));
-  }
+  feed(m, s, 100);
   const std::string good = m.to_text();
   auto expect_refused = [](const std::string& text, const std::string& says) {
     try {
