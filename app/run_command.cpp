@@ -73,6 +73,7 @@ int run_experiment(const RunCommand& o) {
   ro.placement = experiment::slurm_placement_from_environment();
   ro.stop = &g_stop;
   ro.progress = [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); };
+  ro.warn = [](const std::string& line) { std::fprintf(stderr, "warning: %s\n", line.c_str()); };
   note_fatal_signals_in(out);
   const auto r = experiment::run(config, ro);
   g_incomplete[0] = '\0';  // the run is over: a later crash has nothing to note

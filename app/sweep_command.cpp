@@ -110,6 +110,7 @@ int run_sweep(const SweepCommand& o) {
   check_options(o);
   std::string out = o.out.empty() ? "results/" + std::filesystem::path(o.sweep).stem().string() : o.out;
   const auto plan = experiment::plan_sweep(o.sweep, out, o.sets);
+  for (const auto& w : plan.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
   std::vector<nlohmann::json> summaries(plan.runs.size());
   std::vector<std::string> missing;
 

@@ -16,6 +16,7 @@
 // only; refused quietly otherwise, said in the JSON). --publish-interval: the least time between
 // two snapshots of the model (each is a full copy, made on the learner thread), default 0.05 s.
 #include <alm/experiment/config.hpp>
+#include <alm/experiment/resolve.hpp>
 #include <alm/experiment/run.hpp>
 #include <alm/learn/async_learner.hpp>
 #include <alm/sim/plant.hpp>
@@ -93,10 +94,11 @@ double us_between(const timespec& a, const timespec& b) {
 int main(int argc, char** argv) try {
   const Options o = parse(argc, argv);
   using namespace alm;
-  const experiment::Config config = experiment::Config::load(o.config);
+  experiment::Resolved resolved = experiment::resolve(experiment::Config::load(o.config));  // as alm run would use it
+  const experiment::Config& config = resolved.config;
   if (config.text("task") != "arm") throw std::runtime_error(o.config + ": realtime_bench runs the arm task (task = \"arm\")");
-  auto plant = experiment::make_plant(config);
-  const auto movement = experiment::arm_movement(config, *plant);
+  auto plant = std::move(resolved.plant);
+  const auto movement = std::move(resolved.movement);
   const int n = plant->dof();
   learn::AsyncLearner::Options ao;
   ao.min_interval = o.publish_interval;

@@ -516,9 +516,15 @@ TEST_F(Cli, RunsAndSweepsNeverOverwriteEarlierResults) {
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(alm::io::read_file(file("s/table.md")).find("active (2/2 runs)"), std::string::npos);
 
-  // a sweep in which no run finished writes no table (the runs fail at their start: the particle
-  // takes no pid_completion)
-  r = run("sweep " + file("s.toml") + " --set strategy=pid_completion --out " + file("failing"));
+  // a configuration that cannot work is refused before any run starts (the particle takes no
+  // pid_completion)
+  r = run("sweep " + file("s.toml") + " --set strategy=pid_completion --out " + file("refused"));
+  EXPECT_NE(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("key 'strategy': pid_completion cannot explore the particle task"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(file("refused")));
+  // a sweep in which no run finished writes no table (the runs fail at their first step: the
+  // particle starts on the surface's pole)
+  r = run("sweep " + file("s.toml") + " --set 'plant.surface=1/(x-1)' --set 'plant.slope=-1/(x-1)^2' --set plant.x0=1 --out " + file("failing"));
   EXPECT_EQ(r.code, 1) << r.err;
   EXPECT_NE(r.err.find("no run finished; no table written"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(file("failing/table.md")));

@@ -172,7 +172,9 @@ TEST(Arm2, EnginesAgreeWithinTheirIntegratorsOrder) {
   const ArmParams A;
   const double T = 1.0;
   for (const double dt : {1e-3, 5e-4}) {
-    MujocoPlant mj_rk4(arm2("rk4")), mj_euler(arm2("euler"));
+    MujocoParams rk4_params = arm2("rk4"), euler_params = arm2("euler");
+    rk4_params.timestep = euler_params.timestep = dt;  // MuJoCo integrates at its own step
+    MujocoPlant mj_rk4(rk4_params), mj_euler(euler_params);
     AnalyticArm rk4(A, Integrator::rk4), euler(A, Integrator::semi_implicit_euler);
     EXPECT_LT((run(mj_rk4, dt, T) - run(rk4, dt, T)).norm(), 1e-10) << "dt " << dt;
     EXPECT_LT((run(mj_euler, dt, T) - run(euler, dt, T)).norm(), 1e-10) << "dt " << dt;
@@ -229,6 +231,64 @@ TEST(Arm2, ObservedAccelerationIsTheVelocityChange) {
   mj.reset();
   EXPECT_EQ(mj.time(), 0.0);
   EXPECT_LT((mj.q() - ArmParams{}.q0).norm(), 1e-15);
+}
+
+// A control step is a whole number of the model's integration steps with the torque held: the
+// same state, bit for bit, as those steps one by one; the observed acceleration is the velocity
+// change over the whole control step. A control step that is not a multiple is refused.
+TEST(Mujoco, AControlStepIsWholeIntegrationStepsWithTheTorqueHeld) {
+  MujocoPlant coarse(arm2("rk4")), fine(arm2("rk4"));
+  ASSERT_EQ(coarse.integration_step(), 0.001);
+  const Eigen::Vector2d tau(2.0, -0.7);
+  for (int k = 0; k < 5; ++k) coarse.step(tau, 0.003);  // 0.003 / 0.001 is 2.9999999999999996
+  Eigen::VectorXd qd_before;
+  for (int k = 0; k < 15; ++k) {
+    if (k == 12) qd_before = fine.qd();
+    fine.step(tau, 0.001);
+  }
+  EXPECT_EQ(coarse.q(), fine.q());
+  EXPECT_EQ(coarse.qd(), fine.qd());
+  EXPECT_NEAR(coarse.time(), 0.015, 1e-15);
+  EXPECT_LT((coarse.observed_acceleration() - (fine.qd() - qd_before) / 0.003).norm(), 1e-9);
+  const Eigen::VectorXd q = coarse.q();
+  for (const double dt : {0.0015, 0.0005}) {
+    const std::string msg = sim_error([&] { coarse.step(tau, dt); });
+    EXPECT_NE(msg.find("not a whole multiple of the plant's integration step 0.001 s"), std::string::npos) << msg;
+  }
+  EXPECT_EQ(coarse.q(), q);  // refused: nothing changed
+  EXPECT_EQ(substeps(0.01, 0.001), 10);
+  EXPECT_EQ(substeps(0.0105, 0.001), 0);
+  EXPECT_EQ(substeps(0.001, 0.002), 0);
+  EXPECT_EQ(Particle().integration_step(), 0.0);  // the particle takes any step
+}
+
+// M(q) from MuJoCo (mj_fullM, armature included) against the closed form of the two-link arm,
+// and against the inverse dynamics' response to unit accelerations on the three-joint arm whose
+// joints carry armature; the particle's is its mass.
+TEST(Plants, MassMatrixIsTheResponseOfTheInverseDynamicsToAcceleration) {
+  MujocoPlant mj(arm2());
+  const TwoLinkArm arm(*mj.two_link_params());
+  std::mt19937_64 g(3);
+  std::uniform_real_distribution<double> angle(-M_PI, M_PI);
+  MujocoParams p3;
+  p3.model = std::string(ALM_MODELS_DIR) + "/arm3.xml";
+  const MujocoPlant arm3(p3);
+  for (int t = 0; t < 50; ++t) {
+    const Eigen::Vector2d q(angle(g), angle(g));
+    EXPECT_LT((mj.mass_matrix(q) - arm.mass_matrix(q)).cwiseAbs().maxCoeff(), 1e-12);
+    const Eigen::Vector3d q3(angle(g), angle(g), angle(g));
+    const Eigen::MatrixXd M = arm3.mass_matrix(q3);
+    const Eigen::Vector3d zero = Eigen::Vector3d::Zero();
+    for (int j = 0; j < 3; ++j) {
+      const Eigen::VectorXd column = arm3.inverse_dynamics(q3, zero, Eigen::Vector3d::Unit(j)) - arm3.inverse_dynamics(q3, zero, zero);
+      EXPECT_LT((M.col(j) - column).cwiseAbs().maxCoeff(), 1e-12);
+    }
+    EXPECT_GE(M(2, 2), 0.02);  // the wrist's armature is in it
+  }
+  ParticleParams pp;
+  pp.mass = 2.5;
+  EXPECT_DOUBLE_EQ(Particle(pp).mass_matrix(Eigen::VectorXd::Constant(1, 0.3))(0, 0), 2.5);
+  EXPECT_NE(sim_error([&] { mj.mass_matrix(Eigen::Vector3d::Zero()); }).find("entries"), std::string::npos);
 }
 
 TEST(Arm2, TorqueLimitsSaturate) {

@@ -319,22 +319,29 @@ std::optional<Value> convert(const toml::node& n, Type t) {
 // An LWPR parameter from TOML: a number, a boolean, a string or an array of numbers, in the
 // syntax of alm::lwpr::Params::set.
 std::optional<std::string> lwpr_text(const toml::node& n) {
-  std::ostringstream o;
-  o.precision(17);
+  // numbers in their shortest round-trip form (0.1, not 0.10000000000000001): the text reads back
+  // as the same double and as itself
+  auto shortest = [](std::string& out, double x) {
+    char b[32];
+    const auto r = std::to_chars(b, b + sizeof b, x);
+    out.append(b, r.ptr);
+  };
   if (auto v = n.value_exact<bool>()) return std::string(*v ? "1" : "0");
   if (auto v = n.value_exact<std::int64_t>()) return std::to_string(*v);
+  std::string o;
   if (auto v = n.value_exact<double>()) {
-    o << *v;
-    return o.str();
+    shortest(o, *v);
+    return o;
   }
   if (auto v = n.value_exact<std::string>()) return *v;
   if (const auto* a = n.as_array()) {
     for (std::size_t i = 0; i < a->size(); ++i) {
       auto x = convert((*a)[i], Type::number);
       if (!x) return std::nullopt;
-      o << (i ? "," : "") << std::get<double>(*x);
+      if (i) o += ',';
+      shortest(o, std::get<double>(*x));
     }
-    return o.str();
+    return o;
   }
   return std::nullopt;
 }
@@ -432,15 +439,47 @@ Config Config::from_text(const std::string& text, const std::string& path, const
 
 void Config::set(const std::string& assignment) {
   assign_override(assignment);
-  derive();
+  derive_dependent();
   validate_all();
 }
 
 void Config::set(const std::vector<std::string>& assignments) {
   for (const auto& a : assignments) assign_override(a);
-  derive();
+  derive_dependent();
   validate_all();
 }
+
+bool Config::derive(const std::string& key, const Value& value, const std::string& why) {
+  if (entry(key).origin != "default") return false;
+  assign(key, value, why);
+  validate_all();
+  return true;
+}
+
+bool Config::derive_learner(const std::string& section, const std::string& name, const std::string& value, const std::string& why) {
+  const auto* names = learner_parameter_names(section);
+  if (!names || std::find(names->begin(), names->end(), name) == names->end()) throw ConfigError("config: no learner parameter '" + section + "." + name + "'");
+  if (learner_origin(section, name) != "default") return false;
+  learner_[section][name] = value;
+  learner_origin_[section][name] = why;
+  validate_all();
+  return true;
+}
+
+std::string Config::learner_origin(const std::string& section, const std::string& name) const {
+  const auto s = learner_origin_.find(section);
+  if (s == learner_origin_.end()) return "default";
+  const auto n = s->second.find(name);
+  return n == s->second.end() ? "default" : n->second;
+}
+
+std::vector<std::string> Config::keys() {
+  std::vector<std::string> out;
+  for (const auto& s : schema()) out.push_back(s.key);
+  return out;
+}
+
+std::string Config::value_toml(const std::string& key) const { return value_text(entry(key).value); }
 
 void Config::assign_override(const std::string& assignment) {
   const auto eq = assignment.find('=');
@@ -480,7 +519,7 @@ void Config::assign_override(const std::string& assignment) {
   assign(key, *v, origin);
 }
 
-void Config::derive() {
+void Config::derive_dependent() {
   Entry& slope = entries_.at("plant.slope");
   const Entry& surface = entries_.at("plant.surface");
   if (surface.origin != "default" && slope.origin == "default") {
@@ -653,6 +692,12 @@ std::string Config::to_toml() const {
   std::ostringstream o;
   o << "# resolved configuration: every key with its final value\n";
   std::string section;
+  // A derived value says where it came from: a run directory's configuration tells what it used.
+  auto note = [](std::string origin) {
+    if (!is_derived(origin)) return std::string();
+    std::replace(origin.begin(), origin.end(), '\n', ' ');  // a comment is one line
+    return "  # " + origin;
+  };
   auto emit = [&](const std::string& key, const std::string& value) {
     const auto dot = key.find('.');
     const std::string sec = dot == std::string::npos ? "" : key.substr(0, dot);
@@ -660,7 +705,7 @@ std::string Config::to_toml() const {
       o << "\n[" << sec << "]\n";
       section = sec;
     }
-    o << (dot == std::string::npos ? key : key.substr(dot + 1)) << " = " << value << "\n";
+    o << (dot == std::string::npos ? key : key.substr(dot + 1)) << " = " << value << note(entries_.at(key).origin) << "\n";
   };
   for (const auto& s : schema())
     if (s.key.find('.') == std::string::npos) emit(s.key, value_text(entries_.at(s.key).value));
@@ -692,12 +737,13 @@ std::string Config::to_toml() const {
       }
     };
     for (const auto& [k, v] : values) {
+      const std::string why = note(learner_origin(section, k));
       if (reads_back(v, v))
-        o << k << " = " << v << "\n";
+        o << k << " = " << v << why << "\n";
       else if (reads_back(v, "[" + v + "]"))
-        o << k << " = [" << v << "]\n";
+        o << k << " = [" << v << "]" << why << "\n";
       else
-        o << k << " = " << toml::value<std::string>(v) << "\n";
+        o << k << " = " << toml::value<std::string>(v) << why << "\n";
     }
   }
   return o.str();

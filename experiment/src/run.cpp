@@ -1,6 +1,7 @@
 #include "alm/experiment/run.hpp"
 
 #include "params.hpp"
+#include "alm/experiment/resolve.hpp"
 #include "session.hpp"
 
 #include <alm/io/atomic_file.hpp>
@@ -174,23 +175,22 @@ std::string model_format(const Config& config, const learn::Learner& learner) {
 
 }  // namespace
 
-RunResult run(const Config& config, const RunOptions& o) {
+RunResult run(const Config& given, const RunOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
-  // Everything that can be checked is checked before the run directory is touched.
-  std::unique_ptr<sim::Plant> plant = make_plant(config);
-  make_explorer(config);  // the strategy suits the task
+  // Everything that can be checked is checked before the run directory is touched: resolve()
+  // derives what the configuration leaves to the model and the task, and checks the movement
+  // and the feedback laws.
+  Resolved resolved = resolve(given);
+  const Config& config = resolved.config;
+  std::unique_ptr<sim::Plant> plant = std::move(resolved.plant);
   {
-    const auto learner = make_learner(config, plant->dof());  // and the model format the learner
+    const auto learner = make_learner(config, plant->dof());  // the model format the learner
     (void)model_format(config, *learner);                     // writes
   }
   const std::string task = config.text("task");
-  std::vector<control::TrajectoryPoint> movement, heldout;  // the arm's, checked before anything is written
-  if (task == "arm") {
-    movement = arm_movement(config, *plant);
-    check_torques(config, *plant, movement, "movement");
-    heldout = arm_movement(config, *plant, true);
-    check_torques(config, *plant, heldout, "held-out movement");
-  }
+  std::vector<control::TrajectoryPoint> movement = std::move(resolved.movement), heldout = std::move(resolved.heldout);
+  if (o.warn)
+    for (const auto& w : resolved.warnings) o.warn(w);
   if (o.out_dir.empty()) throw std::runtime_error("run: no output directory");
   const fs::path dir(o.out_dir);
   if (fs::exists(dir) && !fs::is_directory(dir)) throw std::runtime_error(o.out_dir + ": exists and is not a directory");

@@ -2,6 +2,7 @@
 
 #include <alm/io/csv_row.hpp>
 #include "nmse.hpp"
+#include "stability.hpp"
 
 #include <alm/sim/mujoco_plant.hpp>
 #include <alm/sim/ode_arm.hpp>
@@ -168,7 +169,11 @@ void Session::act(const Eigen::VectorXd& tau, Mode mode, const Eigen::VectorXd& 
   if (interrupted()) throw Interrupted{};
   const int n = plant->dof();
   const Eigen::VectorXd q = plant->q(), qd = plant->qd();
-  plant->step(tau, params.dt);
+  try {
+    plant->step(tau, params.dt);
+  } catch (const sim::Diverged& e) {  // say what the run can check of its causes
+    throw sim::Diverged(std::string(e.what()) + "; " + divergence_causes(config, *plant, q, gains));
+  }
   const Eigen::VectorXd& a = plant->observed_acceleration();
   const Eigen::VectorXd& applied = plant->applied_torque();
   Eigen::VectorXd x(3 * n);

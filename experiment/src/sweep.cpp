@@ -1,5 +1,7 @@
 #include "alm/experiment/sweep.hpp"
 
+#include "alm/experiment/resolve.hpp"
+
 #include "alm/experiment/config.hpp"
 #include "alm/experiment/run.hpp"
 
@@ -149,7 +151,8 @@ SweepPlan plan_sweep(const std::string& path, const std::string& out_dir, const 
       auto all = sets;
       all.insert(all.end(), point.begin(), point.end());
       all.insert(all.end(), extra.begin(), extra.end());
-      (void)Config::load(config_path, all);
+      for (const auto& w : resolve(Config::load(config_path, all)).warnings)  // what the runs will derive and check, too
+        plan.warnings.push_back(label + ": " + w);
       for (std::int64_t seed : seeds) {
         SweepRun r;
         r.group = label;
@@ -379,6 +382,19 @@ std::string run_state(const SweepRun& r) {
 
 std::vector<std::size_t> unfinished_runs(const SweepPlan& plan) {
   std::vector<std::size_t> todo;
+  // A finished run's config.toml is its configuration resolved; the seed (the last --set of a
+  // run) changes nothing else in it, so each group is resolved once.
+  std::map<std::string, Config> resolved;
+  auto expected = [&](const SweepRun& r) {
+    std::string group = r.config;
+    for (std::size_t k = 0; k + 1 < r.sets.size(); ++k) group += '\n' + r.sets[k];
+    auto it = resolved.find(group);
+    if (it == resolved.end())
+      it = resolved.emplace(group, resolve(Config::load(r.config, std::vector<std::string>(r.sets.begin(), r.sets.end() - 1))).config).first;
+    Config c = it->second;
+    c.set(r.sets.back());
+    return c.to_toml();
+  };
   for (std::size_t i = 0; i < plan.runs.size(); ++i) {
     const SweepRun& r = plan.runs[i];
     if (!run_finished(r)) {
@@ -392,7 +408,7 @@ std::vector<std::size_t> unfinished_runs(const SweepPlan& plan) {
     } catch (const std::exception&) {
       throw ConfigError(path + ": cannot be read; a finished run is never redone (remove " + r.out_dir + " to run it again)");
     }
-    if (have != Config::load(r.config, r.sets).to_toml()) {
+    if (have != expected(r)) {
       throw ConfigError(path + ": this finished run was made with another configuration than the sweep now gives it (the sweep file, " + r.config +
                         " or --set changed): nothing was run; resume with the sweep as it was, or use a new --out");
     }

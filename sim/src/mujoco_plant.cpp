@@ -153,16 +153,33 @@ void MujocoPlant::do_step(const Eigen::VectorXd& tau, double dt) {
   int before[mjNWARNING];
   for (int i = 0; i < mjNWARNING; ++i) before[i] = d_->warning[i].number;
   for (int a = 0; a < dof_; ++a) d_->ctrl[a] = tau[a] / gear_[a];
-  if (m_->opt.timestep != dt) m_->opt.timestep = dt;  // the model is written only when the step changes
-  mj_step(m_, d_);
   problem_.clear();
-  for (int i = 0; i < mjNWARNING; ++i) {
-    if (d_->warning[i].number > before[i]) {
-      problem_ = std::string("MuJoCo warning: ") + kWarningNames[i];
-      if (!g_last_warning.empty()) problem_ += " (" + g_last_warning + ")";
-      break;
+  const long n = substeps(dt, m_->opt.timestep);  // Plant::step checked that dt is a whole multiple
+  for (long k = 0; k < n && problem_.empty(); ++k) {
+    mj_step(m_, d_);
+    for (int i = 0; i < mjNWARNING; ++i) {  // MuJoCo resets its data after a bad state: stop there
+      if (d_->warning[i].number > before[i]) {
+        problem_ = std::string("MuJoCo warning: ") + kWarningNames[i];
+        if (!g_last_warning.empty()) problem_ += " (" + g_last_warning + ")";
+        break;
+      }
     }
   }
+}
+
+Eigen::MatrixXd MujocoPlant::compute_mass_matrix(const Eigen::VectorXd& q) const {
+  const std::lock_guard lock(scratch_mutex_);
+  for (int a = 0; a < dof_; ++a) scratch_->qpos[qpos_adr_[static_cast<std::size_t>(a)]] = q[a];
+  mj_kinematics(m_, scratch_);
+  mj_comPos(m_, scratch_);
+  mj_crb(m_, scratch_);  // qM: the composite-rigid-body inertia, armature added
+  std::vector<mjtNum> full(static_cast<std::size_t>(m_->nv) * static_cast<std::size_t>(m_->nv));
+  mj_fullM(m_, full.data(), scratch_->qM);
+  Eigen::MatrixXd M(dof_, dof_);
+  for (int r = 0; r < dof_; ++r)
+    for (int c = 0; c < dof_; ++c)
+      M(r, c) = full[static_cast<std::size_t>(dof_adr_[static_cast<std::size_t>(r)] * m_->nv + dof_adr_[static_cast<std::size_t>(c)])];
+  return M;
 }
 
 Eigen::VectorXd MujocoPlant::compute_inverse_dynamics(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, const Eigen::VectorXd& qdd) const {

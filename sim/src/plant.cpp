@@ -18,11 +18,32 @@ void check_vector(const std::string& what, const Eigen::VectorXd& v, int size) {
   }
 }
 
+long substeps(double dt, double h) {
+  if (!(dt > 0) || !(h > 0) || !std::isfinite(dt) || !std::isfinite(h)) return 0;
+  const double n = std::round(dt / h);
+  // within rounding of the decimal steps people write (0.003 / 0.001 = 2.9999999999999996)
+  return n >= 1 && n < 1e9 && std::abs(n * h - dt) <= 1e-9 * dt ? static_cast<long>(n) : 0;
+}
+
 Eigen::VectorXd Plant::inverse_dynamics(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, const Eigen::VectorXd& qdd) const {
   check_vector("inverse_dynamics: q", q, dof());
   check_vector("inverse_dynamics: qd", qd, dof());
   check_vector("inverse_dynamics: qdd", qdd, dof());
   return compute_inverse_dynamics(q, qd, qdd);
+}
+
+Eigen::MatrixXd Plant::mass_matrix(const Eigen::VectorXd& q) const {
+  check_vector("mass_matrix: q", q, dof());
+  return compute_mass_matrix(q);
+}
+
+Eigen::MatrixXd Plant::compute_mass_matrix(const Eigen::VectorXd& q) const {
+  const int n = dof();
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(n);
+  const Eigen::VectorXd bias = compute_inverse_dynamics(q, zero, zero);
+  Eigen::MatrixXd M(n, n);
+  for (int j = 0; j < n; ++j) M.col(j) = compute_inverse_dynamics(q, zero, Eigen::VectorXd::Unit(n, j)) - bias;
+  return M;
 }
 
 void Plant::init_common() {
@@ -54,6 +75,12 @@ void Plant::set_state(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) {
 void Plant::step(const Eigen::VectorXd& tau, double dt) {
   check_vector("step: tau", tau, dof());
   if (!(dt > 0.0) || !std::isfinite(dt)) throw Error("step: time step must be positive and finite (got " + std::to_string(dt) + ")");
+  if (const double h = integration_step(); h > 0 && substeps(dt, h) == 0) {
+    std::ostringstream msg;
+    msg.precision(6);
+    msg << "step: dt = " << dt << " s is not a whole multiple of the plant's integration step " << h << " s";
+    throw Error(msg.str());
+  }
   tau_ = tau.cwiseMax(-limit_).cwiseMin(limit_);
   q_before_ = q_;
   qd_before_ = qd_;
@@ -65,7 +92,7 @@ void Plant::step(const Eigen::VectorXd& tau, double dt) {
     write_state(q_before_, qd_before_);
     std::ostringstream msg;
     msg << "simulation diverged at t = " << time_ + dt << " s: " << problem << " (state restored to t = " << time_ << " s)";
-    throw Error(msg.str());
+    throw Diverged(msg.str());
   }
   observed_qdd_ = (qd_ - qd_before_) / dt;
   applied_tau_ = tau_;

@@ -8,6 +8,7 @@
 #include "window_state.hpp"
 
 #include <alm/experiment/run.hpp>
+#include <alm/experiment/resolve.hpp>
 #include <alm/sim/mujoco_plant.hpp>
 
 #include <GLFW/glfw3.h>
@@ -167,11 +168,14 @@ bool serve_requests(Shared& s, const std::string& out_dir, int w, int h) {
 bool is_replayable(const std::string& path) { return replayable(path); }
 
 int view(const ViewOptions& o) {
-  Scene scene{o.config, experiment::make_plant(o.config), o.config.text("task") == "particle", {}, {}, nullptr};
+  // the configuration as the run uses it: the same control step, movement and learner
+  experiment::Resolved resolved = experiment::resolve(o.config);
+  const experiment::Config& config = resolved.config;
+  Scene scene{config, std::move(resolved.plant), config.text("task") == "particle", {}, {}, nullptr};
   if (!scene.particle) {
     if (auto* mj = dynamic_cast<const sim::MujocoPlant*>(scene.truth.get()))
       if (auto p = mj->two_link_params()) scene.arm = *p;
-    scene.movement = experiment::arm_movement(o.config, *scene.truth);
+    scene.movement = std::move(resolved.movement);
   }
   const bool shot = !o.screenshot.empty();
   std::unique_ptr<RunThread> runner;
@@ -180,8 +184,8 @@ int view(const ViewOptions& o) {
   try {
     Window window(o.width, o.height, /*vsync=*/!shot);
     MujocoRenderer renderer(scene, window);
-    runner = o.replay.empty() ? launch_run(o.config, o.out_dir, shot ? 0.0 : o.speed, o.density, o.after, shot, o.replace)
-                              : launch_replay(o.replay, o.config, shot ? 0.0 : o.speed, o.density, o.after, shot, o.scrub);
+    runner = o.replay.empty() ? launch_run(config, o.out_dir, shot ? 0.0 : o.speed, o.density, o.after, shot, o.replace)
+                              : launch_replay(o.replay, config, shot ? 0.0 : o.speed, o.density, o.after, shot, o.scrub);
     start = runner->start;
     bool shot_written = false, resized = false;
     RateMeter meter;

@@ -59,8 +59,26 @@ class Config {
   const std::map<std::string, std::string>& lwpr() const { return learner_section("lwpr"); }
   const std::map<std::string, std::string>& ssgp() const { return learner_section("ssgp"); }
 
-  /// Where a key got its value: "FILE:LINE", "--set" or "default".
+  /// Gives `key` a value the run derives (the control step from the model's timestep, ...) where
+  /// the configuration left it at its default; `why` is its origin from then on ("derived from
+  /// the model: ..."). Returns whether it did. Throws ConfigError if the value fails a check.
+  bool derive(const std::string& key, const Value& value, const std::string& why);
+  /// The same for a learner parameter ([lwpr] or [ssgp], in the syntax of its Params::set) the
+  /// configuration did not set.
+  bool derive_learner(const std::string& section, const std::string& name, const std::string& value, const std::string& why);
+
+  /// Where a key got its value: "FILE:LINE", "--set", "default" or "derived ...".
   std::string origin(const std::string& key) const;
+  /// Where a learner parameter got its value; "default" where it was not set (the library's).
+  std::string learner_origin(const std::string& section, const std::string& name) const;
+  /// Whether an origin is one the run derived (Config::derive).
+  static bool is_derived(const std::string& origin) { return origin.rfind("derived", 0) == 0; }
+  /// Whether the user set it (a file or --set): neither the default nor derived.
+  static bool is_set(const std::string& origin) { return origin != "default" && !is_derived(origin); }
+  /// The schema's keys in order (the learners' sections not included).
+  static std::vector<std::string> keys();
+  /// A key's value as TOML text (as to_toml writes it).
+  std::string value_toml(const std::string& key) const;
   /// Every key with its final value, as TOML.
   std::string to_toml() const;
   /// The file this configuration was read from ("" for defaults only).
@@ -76,7 +94,7 @@ class Config {
   void assign_override(const std::string& assignment);
   /// Values that follow from others: plant.slope is derived (numerically) from a plant.surface
   /// set without it.
-  void derive();
+  void derive_dependent();
   void validate_all() const;
 
   std::map<std::string, Entry> entries_;

@@ -54,6 +54,7 @@ struct RunOptions {
   /// pausing or pacing the run) without changing what the run computes.
   std::function<void(const StepRecord&)> on_step;
   std::function<void(const std::string&)> progress;  ///< one line per finished trial, may be empty
+  std::function<void(const std::string&)> warn;      ///< each setting that may not work (resolve()), before the run starts; may be empty
   /// Called before every trial after the first; returns overrides ("theta=1.5", "strategy=none")
   /// to apply from that trial on (a viewer's controls). trials.csv records theta and strategy.
   std::function<std::vector<std::string>(int next_trial)> between_trials;
@@ -98,8 +99,9 @@ std::unique_ptr<learn::Learner> make_learner(const Config& config, int dof);
 /// on this plant (Cartesian movements need its kinematics).
 std::vector<control::TrajectoryPoint> arm_movement(const Config& config, const sim::Plant& plant, bool heldout = false);
 
-/// Runs the experiment the configuration describes. Throws ConfigError (bad configuration,
-/// detected before anything is written), std::runtime_error (files, diverging plants).
+/// Runs the experiment the configuration describes, resolved (resolve.hpp: config.toml holds the
+/// resolved configuration). Throws ConfigError (bad configuration, detected before anything is
+/// written), std::runtime_error (files, diverging plants).
 RunResult run(const Config& config, const RunOptions& options);
 
 }  // namespace alm::experiment

@@ -32,7 +32,8 @@ struct SweepRun {
 
 struct SweepPlan {
   std::vector<SweepRun> runs;
-  std::vector<std::string> groups;  ///< in file order
+  std::vector<std::string> groups;    ///< in file order
+  std::vector<std::string> warnings;  ///< "<group>: ..." for each setting that may not work (resolve.hpp), once per group
 };
 
 /// Reads a sweep file into the list of runs under out_dir; `sets` are applied to every run after

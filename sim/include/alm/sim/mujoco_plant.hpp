@@ -17,7 +17,7 @@ namespace alm::sim {
 
 struct MujocoParams {
   std::string model;                       ///< MJCF file
-  std::optional<double> timestep;          ///< s; default: the model's (step() may override per call)
+  std::optional<double> timestep;          ///< s, the integration step; default: the model's (a control step is a whole number of them)
   std::optional<std::string> integrator;   ///< "euler" or "rk4"; default: the model's
   std::optional<double> gravity;           ///< m/s^2 along -z; default: the model's gravity vector
   std::optional<Eigen::VectorXd> q0, qd0;  ///< initial state (dof); default: qpos0 and rest
@@ -36,8 +36,10 @@ class MujocoPlant final : public Plant {
   int dof() const override { return dof_; }
   Eigen::VectorXd torque_limit() const override { return limit_; }
 
-  /// The model's default time step, s.
+  /// The model's time step (or MujocoParams::timestep), s: the integration step. A step(tau, dt)
+  /// of the plant is dt / model_timestep() MuJoCo steps with tau held.
   double model_timestep() const;
+  double integration_step() const override { return model_timestep(); }
   /// If the model is a planar two-link chain like models/arm2.xml (two hinges about parallel
   /// axes, the second body on the first), its parameters for the closed form; else nothing.
   std::optional<ArmParams> two_link_params() const;
@@ -57,6 +59,8 @@ class MujocoPlant final : public Plant {
   /// mj_inverse at (q, qd, qdd), on one scratch mjData behind a mutex: const calls may come
   /// from several threads at once (they take turns); step and set_state need exclusive access.
   Eigen::VectorXd compute_inverse_dynamics(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, const Eigen::VectorXd& qdd) const override;
+  /// MuJoCo's joint-space inertia (mj_fullM: armature included, no friction), actuator order.
+  Eigen::MatrixXd compute_mass_matrix(const Eigen::VectorXd& q) const override;
   void do_step(const Eigen::VectorXd& tau, double dt) override;
   void do_set_state(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) override;
   void read_state(Eigen::VectorXd& q, Eigen::VectorXd& qd) const override;

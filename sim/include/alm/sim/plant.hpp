@@ -23,6 +23,13 @@ class Error : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// A step after which the state was not finite or the physics engine warned (the state was
+/// restored to what it was before the step).
+class Diverged : public Error {
+ public:
+  using Error::Error;
+};
+
 class Plant {
  public:
   virtual ~Plant() = default;
@@ -35,10 +42,11 @@ class Plant {
   /// Largest |tau| per degree of freedom (+inf where unlimited); step() saturates to it.
   virtual Eigen::VectorXd torque_limit() const = 0;
 
-  /// Applies tau (dof) for dt > 0 seconds. Throws Error for a wrong size, a non-finite tau or a
-  /// non-positive dt (the state is then unchanged), and when the simulation diverges (non-finite
-  /// state or a physics engine warning): the state is then restored to what it was before the
-  /// step, so a NaN never propagates.
+  /// Applies tau (dof) for dt > 0 seconds, held constant (zero-order hold) over the integration
+  /// steps dt is made of. Throws Error for a wrong size, a non-finite tau, a non-positive dt or
+  /// one that is not a whole multiple of integration_step() (the state is then unchanged), and
+  /// when the simulation diverges (non-finite state or a physics engine warning): the state is
+  /// then restored to what it was before the step, so a NaN never propagates.
   void step(const Eigen::VectorXd& tau, double dt);
 
   /// (qd after - qd before) / dt of the last step (zero before the first).
@@ -55,9 +63,23 @@ class Plant {
   /// for wrong sizes or non-finite values.
   Eigen::VectorXd inverse_dynamics(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, const Eigen::VectorXd& qdd) const;
 
+  /// M(q), the joint-space inertia (dof x dof, kg m^2 or kg) that relates a change of
+  /// acceleration to a change of torque: tau(q, qd, qdd + a) - tau(q, qd, qdd) = M(q) a. Ground
+  /// truth like inverse_dynamics, for checks (a sampled PD is stable only while kd dt
+  /// lambda_max(M^-1) < 2), never for learning. Throws Error for a wrong size or a non-finite q.
+  Eigen::MatrixXd mass_matrix(const Eigen::VectorXd& q) const;
+
+  /// The step of the integrator, s, where the plant has one of its own (an MJCF model's
+  /// timestep); step()'s dt must then be a whole multiple of it. 0: any dt.
+  virtual double integration_step() const { return 0.0; }
+
  protected:
   /// The inverse dynamics for already validated arguments.
   virtual Eigen::VectorXd compute_inverse_dynamics(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, const Eigen::VectorXd& qdd) const = 0;
+  /// M(q) for a validated q; by default column j is inverse_dynamics(q, 0, e_j) -
+  /// inverse_dynamics(q, 0, 0), exact for rigid bodies (tau is affine in qdd). Plants whose
+  /// inverse dynamics hold forces that are not (dry friction) override it.
+  virtual Eigen::MatrixXd compute_mass_matrix(const Eigen::VectorXd& q) const;
   /// Integrates one step with an already validated and saturated tau.
   virtual void do_step(const Eigen::VectorXd& tau, double dt) = 0;
   /// Writes the state; called with validated sizes and values.
@@ -82,6 +104,10 @@ class Plant {
   Eigen::VectorXd q_before_, qd_before_, tau_;  ///< step's scratch: the state before, the saturated tau
   Eigen::VectorXd limit_;                       ///< torque_limit()
 };
+
+/// How many integration steps of h seconds make a control step of dt seconds: dt / h where that
+/// is a whole number (to 1e-9 relative), else 0.
+long substeps(double dt, double h);
 
 /// Checks a vector's size and finiteness; `what` names it in the message.
 void check_vector(const std::string& what, const Eigen::VectorXd& v, int size);

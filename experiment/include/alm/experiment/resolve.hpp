@@ -1,0 +1,39 @@
+// alm/experiment/resolve.hpp — a configuration as a run uses it.
+//
+// Where a configuration leaves a value at its default that the robot or the task determines, the
+// run derives it, and the resolved configuration (config.toml in the run directory, `alm
+// doctor`) says where it came from beside the value:
+//   dt           the control step: the MJCF model's timestep (mujoco), 0.001 s for the two-link
+//                arm in closed form or on ODE, the schema's 0.01 s for the particle;
+//   lwpr.*, ssgp.*  on an arm, from the movement's ranges of q, qd, qdd (learner_defaults.hpp:
+//                LWPR's input scaling, initial field size and fixed metrics, SSGP's fit region).
+// It also checks what cannot work, before anything is written (ConfigError naming the key): a
+// dt that is not a whole multiple of the model's timestep, a movement the actuators cannot
+// deliver, a movement segment shorter than a control step, a PD law the control step makes
+// unstable (kd dt / m >= 2 on the lightest inertia it drives). What may not work is a warning.
+#pragma once
+
+#include "alm/experiment/config.hpp"
+
+#include <alm/control/min_jerk.hpp>
+#include <alm/sim/plant.hpp>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace alm::experiment {
+
+struct Resolved {
+  Config config;                                     ///< every derived value set, with its origin
+  std::unique_ptr<sim::Plant> plant;                 ///< the configuration's plant, at its start
+  std::vector<control::TrajectoryPoint> movement;    ///< arm: the movement at dt
+  std::vector<control::TrajectoryPoint> heldout;     ///< arm: the held-out movement (empty: none)
+  std::vector<std::string> warnings;                 ///< settings that may not work
+  std::vector<std::string> checks;                   ///< what was checked, with its margin (alm doctor)
+};
+
+/// The configuration as a run uses it (above). Throws ConfigError naming the key.
+Resolved resolve(const Config& config);
+
+}  // namespace alm::experiment

@@ -1,0 +1,105 @@
+#include "alm/experiment/resolve.hpp"
+
+#include "alm/experiment/run.hpp"
+#include "learner_defaults.hpp"
+#include "params.hpp"
+#include "session.hpp"
+#include "stability.hpp"
+
+#include <cmath>
+#include <cstdio>
+
+namespace alm::experiment {
+
+namespace {
+
+// "a, b, c": appends one item to a list written out.
+void add(std::string& list, const std::string& item) {
+  if (!list.empty()) list += ", ";
+  list += item;
+}
+
+std::string num(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.4g", v);
+  return b;
+}
+
+// dt: the model's timestep where the plant integrates at one of its own, and then a whole
+// multiple of it where the configuration sets it.
+void derive_control_step(Config& c, const sim::Plant& plant) {
+  const std::string& engine = c.text("plant.engine");
+  const double h = plant.integration_step();
+  if (h > 0) {
+    if (c.derive("dt", h, "derived from the model: the timestep of " + c.text("plant.model"))) return;
+    const double dt = c.number("dt");
+    if (sim::substeps(dt, h) == 0)
+      throw ConfigError(c.origin("dt") + ": key 'dt': " + num(dt) + " s is not a whole multiple of the model's timestep " + num(h) + " s (" +
+                        c.text("plant.model") + "): set dt to one (" + num(h) + ", " + num(2 * h) + ", ...), or leave dt out to control at the model's timestep");
+  } else if (engine == "ode" || engine == "analytic") {
+    c.derive("dt", 0.001, "derived from the plant: the two-link arm's step, 1 ms");
+  }
+}
+
+// Every segment of the movement must span control steps: fewer than two and the sampled movement
+// skips it (an error), fewer than twenty and the feedback cannot follow its accelerations.
+void check_segments(const Config& c, std::vector<std::string>& warnings, std::vector<std::string>& checks) {
+  const std::string& kind = c.text("arm.movement");
+  const std::string key = kind == "waypoints" ? "arm.durations" : kind == "figure8" ? "arm.period" : "arm.reach_duration";
+  const std::vector<double> segments = kind == "waypoints" ? c.numbers(key) : std::vector<double>{c.number(key)};
+  const double dt = c.number("dt");
+  std::size_t shortest = 0;
+  for (std::size_t k = 1; k < segments.size(); ++k)
+    if (segments[k] < segments[shortest]) shortest = k;
+  const double steps = segments[shortest] / dt;
+  const std::string what = kind == "waypoints" ? "segment " + std::to_string(shortest + 1) : kind == "figure8" ? "a loop" : "a leg";
+  checks.push_back("control steps: the shortest movement segment (" + what + ", " + num(segments[shortest]) + " s) is " + num(steps) +
+                   " control steps of dt = " + num(dt) + " s (20 or more follow it)");
+  if (steps < 2)
+    throw ConfigError(c.origin(key) + ": key '" + key + "': " + what + " lasts " + num(segments[shortest]) + " s, less than two control steps of dt = " +
+                      num(dt) + " s: the sampled movement skips it; lengthen it or set dt <= " + num(segments[shortest] / 20) + " s");
+  if (steps < 20)
+    warnings.push_back(key + ": " + what + " lasts " + num(segments[shortest]) + " s, only " + num(steps) + " control steps of dt = " + num(dt) +
+                       " s: the feedback cannot follow its accelerations (dt <= " + num(segments[shortest] / 20) + " s gives it 20)");
+}
+
+// How much of each actuator the movement itself takes (check_torques has refused more than all).
+void check_headroom(const sim::Plant& plant, const std::vector<control::TrajectoryPoint>& movement, std::vector<std::string>& warnings,
+                    std::vector<std::string>& checks) {
+  const Eigen::VectorXd limit = plant.torque_limit();
+  Eigen::VectorXd need = Eigen::VectorXd::Zero(plant.dof());
+  for (const auto& p : movement) need = need.cwiseMax(plant.inverse_dynamics(p.q, p.qd, p.qdd).cwiseAbs());
+  std::string needs, limits, unlimited;
+  for (int j = 0; j < need.size(); ++j) {
+    add(needs, num(need[j]));
+    add(limits, num(limit[j]));
+    if (!std::isfinite(limit[j])) add(unlimited, std::to_string(j + 1));
+    if (std::isfinite(limit[j]) && need[j] > 0.9 * limit[j])
+      warnings.push_back("joint " + std::to_string(j + 1) + ": the movement needs " + num(need[j]) + " N m of its " + num(limit[j]) + " N m (" +
+                         num(100 * need[j] / limit[j]) + " %): little is left for feedback (plant.max_force, the model's ctrlrange or a slower movement)");
+  }
+  checks.push_back("torques: the movement needs up to (" + needs + ") N m; limits (" + limits + ") N m" +
+                   (unlimited.empty() ? "" : "; joint " + unlimited + " unlimited (plant.max_force = inf and no ctrlrange): a diverging law is not stopped by saturation"));
+}
+
+}  // namespace
+
+Resolved resolve(const Config& config) {
+  Resolved r{config, make_plant(config), {}, {}, {}, {}};
+  Config& c = r.config;
+  (void)make_explorer(c);  // the strategy suits the task
+  derive_control_step(c, *r.plant);
+  if (c.text("task") == "arm") {
+    r.movement = arm_movement(c, *r.plant);
+    check_torques(c, *r.plant, r.movement, "movement");
+    r.heldout = arm_movement(c, *r.plant, true);
+    check_torques(c, *r.plant, r.heldout, "held-out movement");
+    check_segments(c, r.warnings, r.checks);
+    check_headroom(*r.plant, r.movement, r.warnings, r.checks);
+    derive_learner_defaults(c, r.movement);
+  }
+  check_feedback(c, *r.plant, r.movement, r.warnings, r.checks);
+  return r;
+}
+
+}  // namespace alm::experiment
