@@ -443,6 +443,9 @@ class PySsgp : private Locked {
     d["init_samples"] = p.init_samples;
     d["fit_hyper"] = p.fit_hyper;
     d["refit_until"] = p.refit_until;
+    std::vector<double> region(p.fit_lo);
+    region.insert(region.end(), p.fit_hi.begin(), p.fit_hi.end());
+    d["fit_region"] = region;
     d["lambda"] = p.lambda;
     d["seed"] = p.seed;
     return d;
@@ -705,8 +708,9 @@ Ssgp(n_in, n_out, **params)
     params by name: features=500 (basis functions, even), signal_std, noise_std, length_scales
     ([n_in numbers]; default: from the inputs' spread), length_scale_factor, init_samples=100
     (the samples that set the standardisation and fit the hyper-parameters), fit_hyper=True,
-    refit_until=25600 (refit at 2, 4, 8, ... x init_samples up to this many samples), lambda=1
-    (forgetting), seed.
+    refit_until=25600 (refit at 2, 4, 8, ... x init_samples up to this many samples),
+    fit_region ([lower bounds..., upper bounds...], 2 n_in numbers; default none: the fits learn
+    from the kept samples inside this box only), lambda=1 (forgetting), seed.
 Methods as Lwpr's: update, update_batch, predict, predict_batch, jacobian (no cutoff), save,
 load, diagnostics, params; pickle and copy.)")
       .def(py::init<int, int, const py::kwargs&>(), py::arg("n_in"), py::arg("n_out"))

@@ -206,6 +206,81 @@ TEST(Ssgp, RefitsFollowTheDataAsTheySpread) {
   EXPECT_EQ(loaded.to_text(), refit.to_text());
 }
 
+// A fit region keeps samples outside it out of the fits, not out of the posterior: a model that
+// learns 100 samples of the task and 20 of a runaway far outside the region fits exactly the
+// hyper-parameters and standardisation of a model that saw the 100 alone, and still predicts
+// what it learned of the runaway. Without the region the runaway, where the bowl dominates,
+// stretches x0's length scale beyond the wave's.
+TEST(Ssgp, AFitRegionKeepsARunawaysSamplesOutOfTheFits) {
+  alm::ssgp::Params p;
+  p.n_in = 2;
+  p.n_out = 1;
+  p.features = 80;
+  p.init_samples = 120;
+  p.refit_until = 0;
+  std::mt19937_64 rng(4);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  // a wave in a bowl: near the task the wave, far out the bowl (the fast-wave particle's surface)
+  auto f = [](const Eigen::Vector2d& x) { return Eigen::VectorXd::Constant(1, std::sin(3 * x[0]) + 0.2 * x[0] * x[0] + 0.5 * x[1]); };
+  std::vector<Eigen::Vector2d> task, runaway;
+  for (int t = 0; t < 100; ++t) task.emplace_back(u(rng), u(rng));
+  for (int t = 0; t < 20; ++t) runaway.emplace_back(15.0 + 10.0 * u(rng), u(rng));  // x0 in [5, 25]: far off
+  auto region = p;
+  region.set("fit_region", "-2, -2, 2, 2");
+  EXPECT_EQ(region.fit_lo, (std::vector<double>{-2, -2}));
+  EXPECT_EQ(region.fit_hi, (std::vector<double>{2, 2}));
+  auto alone = p;
+  alone.init_samples = 100;
+  alm::ssgp::Model with_region(region), without(p), reference(alone);
+  for (int t = 0, k = 0; t < 100; ++t) {  // a runaway sample after every fifth of the task
+    with_region.update(task[static_cast<std::size_t>(t)], f(task[static_cast<std::size_t>(t)]));
+    without.update(task[static_cast<std::size_t>(t)], f(task[static_cast<std::size_t>(t)]));
+    reference.update(task[static_cast<std::size_t>(t)], f(task[static_cast<std::size_t>(t)]));
+    if (t % 5 == 4) {
+      with_region.update(runaway[static_cast<std::size_t>(k)], f(runaway[static_cast<std::size_t>(k)]));
+      without.update(runaway[static_cast<std::size_t>(k)], f(runaway[static_cast<std::size_t>(k)]));
+      ++k;
+    }
+  }
+  ASSERT_TRUE(with_region.started() && reference.started() && without.started());
+  EXPECT_EQ(with_region.length_scales(), reference.length_scales());
+  EXPECT_EQ(with_region.signal_std(), reference.signal_std());
+  EXPECT_EQ(with_region.noise_std(), reference.noise_std());
+  EXPECT_EQ(with_region.output_mean(), reference.output_mean());
+  EXPECT_EQ(with_region.output_scale(), reference.output_scale());
+  EXPECT_GT(without.length_scales()[0], 1.5 * with_region.length_scales()[0])
+      << without.length_scales()[0] << " vs " << with_region.length_scales()[0];
+  // the posterior did learn the runaway: near its samples the band is narrower than the prior's
+  const Eigen::Vector2d far(runaway[0]);
+  EXPECT_LT(with_region.predict(far).std[0], reference.predict(far).std[0]);
+  // the region survives a file; bad regions are refused
+  EXPECT_EQ(alm::ssgp::Model::from_text(with_region.to_text(), "r").to_text(), with_region.to_text());
+  EXPECT_NE(with_region.to_text().find("\nfit_region -2 -2 2 2\n"), std::string::npos);
+  EXPECT_NE(without.to_text().find("\nfit_region -\n"), std::string::npos);
+  auto refused = [&](const std::string& value, const std::string& says) {
+    auto q = p;
+    try {
+      q.set("fit_region", value);
+      ADD_FAILURE() << value << " accepted";
+    } catch (const alm::ssgp::Error& e) {
+      EXPECT_NE(std::string(e.what()).find(says), std::string::npos) << e.what();
+    }
+  };
+  refused("1, 2, 3", "takes 2 n_in = 4 numbers");
+  refused("1, 0, 0, 1", "input 0: the lower bound must be at most the upper");
+  refused("inf, 0, inf, 1", "input 0");
+  refused("0, 0, nan, 1", "input 0");
+  auto open = p;
+  open.set("fit_region", "-2, -inf, 2, inf");  // x1 unbounded
+  alm::ssgp::Model open_model(open);
+  for (int t = 0; t < 120; ++t) open_model.update(task[static_cast<std::size_t>(t % 100)], f(task[static_cast<std::size_t>(t % 100)]));
+  EXPECT_NE(open_model.to_text().find("\nfit_region -2 -inf 2 inf\n"), std::string::npos);
+  EXPECT_EQ(alm::ssgp::Model::from_text(open_model.to_text(), "open").to_text(), open_model.to_text());
+  auto none = region;
+  none.set("fit_region", "");
+  EXPECT_TRUE(none.fit_lo.empty() && none.fit_hi.empty());
+}
+
 // The Jacobians of the mean and the standard deviation against central differences.
 TEST(Ssgp, TheJacobianIsTheDerivativeOfThePrediction) {
   alm::ssgp::Model model(small());
@@ -458,12 +533,21 @@ TEST(Ssgp, CorruptFilesAreRefusedNamingTheLine) {
   };
   expect_refused("", "f.ssgp:1: the file ends where the header belongs");
   expect_refused("lwpr model\n", "f.ssgp:1: not an ALM SSGP model");
-  expect_refused(replaced("alm-ssgp 2", "alm-ssgp 9"), "f.ssgp:1: SSGP format version 9");
+  expect_refused(replaced("alm-ssgp 3", "alm-ssgp 9"), "f.ssgp:1: SSGP format version 9");
+  expect_refused(replaced("fit_region -", "fit_region 1 2"), "'fit_region' needs 2 n_in numbers or '-'");
+  expect_refused(replaced("fit_region -", "fit_region 1 1 1 0 0 0"), "input 0: the lower bound must be at most the upper");
+  expect_refused(replaced("fit_region -", "fit_region 0 0 0 1 1 nan"), "f.ssgp:11: a number that is not finite");
+  {
+    // a version-2 file (no fit_region) is read as a model without one
+    std::string v2 = replaced("alm-ssgp 3", "alm-ssgp 2");
+    v2.erase(v2.find("fit_region -\n"), 13);
+    EXPECT_EQ(alm::ssgp::Model::from_text(v2, "v2.ssgp").to_text(), good);
+  }
   expect_refused(replaced("buffer 0\nend", "buffer 1\n1 2 3 4 5\nend"), "a buffer of 1 samples after the start, but no refit is due");
   {
     // a version-1 file (no refit_until, no buffer after the start) is read as a model that does not refit
-    std::string v1 = replaced("alm-ssgp 2", "alm-ssgp 1");
-    for (const char* gone : {"refit_until 25600\n", "buffer 0\n"}) v1.erase(v1.find(gone), std::string(gone).size());
+    std::string v1 = replaced("alm-ssgp 3", "alm-ssgp 1");
+    for (const char* gone : {"refit_until 25600\n", "fit_region -\n", "buffer 0\n"}) v1.erase(v1.find(gone), std::string(gone).size());
     const auto old = alm::ssgp::Model::from_text(v1, "v1.ssgp");
     EXPECT_EQ(old.params().refit_until, 0);
     std::string expect = good;

@@ -109,7 +109,10 @@ const std::vector<Schema>& schema() {
        "what is compared with theta: sigma (the model's one-sigma bound) or interval (its width, 2 sigma)", one_of({"sigma", "interval"})},
       {"max_trials", Type::integer, std::int64_t{10}, "trials before the run gives up", positive},
       {"max_steps", Type::integer, std::int64_t{20000}, "samples per trial (all modes) before it is abandoned", positive},
-      {"dt", Type::number, 0.01, "control period and simulation step, s", positive},
+      {"dt", Type::number, 0.01,
+       "control step, s: the torque is held over it; a whole multiple of an MJCF model's timestep (left out: the model's timestep on mujoco, 0.001 "
+       "on ode and analytic, 0.01 on the particle)",
+       positive},
       {"initial_cloud", Type::integer, std::int64_t{100}, "random actions that initialise the model at the start (thesis: 100)", non_negative},
       {"initial_std", Type::number, 1.0, "their standard deviation, N or N m (thesis: N(0, 1))", positive},
 
@@ -727,7 +730,7 @@ std::string Config::to_toml() const {
     // A value is written bare only where it reads back as itself (a string such as "7  ", "1."
     // or "1 2" stays a string): the resolved file reproduces itself.
     auto reads_back = [](const std::string& v, const std::string& written) {
-      if (v.empty() || v.find_first_not_of("0123456789+-.eE,") != std::string::npos) return false;
+      if (v.empty() || v.find_first_not_of("0123456789+-.eE,inf") != std::string::npos) return false;
       try {
         const auto t = toml::parse("v = " + written);
         const auto again = lwpr_text(*t.get("v"));
@@ -752,10 +755,15 @@ std::string Config::to_toml() const {
 std::vector<KeyDoc> documented_keys() {
   std::vector<KeyDoc> out;
   for (const auto& s : schema()) out.push_back({s.key, type_name(s.type), value_text(s.def), s.help});
-  for (const auto& n : lwpr::Params::names()) {
-    out.push_back({"lwpr." + n, "as alm lwpr fit --set", n == "conf_rate" ? "0 (experiments; library: 0.01)" : "library default", "LWPR parameter"});
-  }
-  for (const auto& n : ssgp::Params::names()) out.push_back({"ssgp." + n, "as alm fit --learner ssgp --set", "library default", "SSGP parameter"});
+  // what resolve() derives from the task where a configuration leaves them unset (learner_defaults.hpp)
+  auto lwpr_default = [](const std::string& n) -> std::string {
+    if (n == "conf_rate") return "0 (experiments; library: 0.01)";
+    if (n == "norm_in" || n == "init_D" || n == "update_D") return "arm: from the movement; else library default";
+    return "library default";
+  };
+  for (const auto& n : lwpr::Params::names()) out.push_back({"lwpr." + n, "as alm lwpr fit --set", lwpr_default(n), "LWPR parameter"});
+  for (const auto& n : ssgp::Params::names())
+    out.push_back({"ssgp." + n, "as alm fit --learner ssgp --set", n == "fit_region" ? "from the task's states" : "library default", "SSGP parameter"});
   return out;
 }
 

@@ -99,9 +99,10 @@ void derive_learner_defaults(Config& c, const std::vector<control::TrajectoryPoi
   if (movement.empty()) return;
   const int dof = static_cast<int>(movement.front().q.size());
   const Eigen::VectorXd s = input_scales(movement);
-  const std::string from = "derived from the movement: ";
+  const bool track = c.text("task") == "arm";
+  const std::string from = track ? "derived from the movement: " : "derived from the plan to the goal: ";
   const std::string& learner = c.text("learner");
-  if (learner == "lwpr") {
+  if (learner == "lwpr" && track) {
     c.derive_learner("lwpr", "norm_in", listed(s), from + "each input's range over it (q, qd, qdd), at least a tenth of its kind's largest");
     const lwpr::Params p = learner_params(c, dof);  // norm_in, w_gen and kernel as they now are
     const double q_gen = p.kernel == lwpr::Kernel::gaussian ? -2.0 * std::log(p.w_gen) : 4.0 * (1.0 - std::sqrt(p.w_gen));
@@ -109,6 +110,19 @@ void derive_learner_defaults(Config& c, const std::vector<control::TrajectoryPoi
     c.derive_learner("lwpr", "init_D", number(q_gen / (rho * rho)),
                      from + std::to_string(kFieldsPerMovement) + " fields along it by LWPR's rule for new fields (w_gen " + number(p.w_gen) + ")");
     c.derive_learner("lwpr", "update_D", "0", "derived from the task: fixed metrics along one movement");
+  } else if (learner == "ssgp") {
+    const auto x = states_of(movement);
+    Eigen::VectorXd lo = x.front(), hi = x.front();
+    for (const auto& v : x) {
+      lo = lo.cwiseMin(v);
+      hi = hi.cwiseMax(v);
+    }
+    // the states near the task; the accelerations stay open: exploring is varying them
+    Eigen::VectorXd box(2 * lo.size());
+    box << lo - 0.5 * s, hi + 0.5 * s;
+    box.segment(2 * dof, dof).setConstant(-INFINITY);
+    box.segment(5 * dof, dof).setConstant(INFINITY);
+    c.derive_learner("ssgp", "fit_region", listed(box), from + "its box of (q, qd), widened by half of each one's range either side; qdd open");
   }
 }
 

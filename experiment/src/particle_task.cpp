@@ -39,6 +39,17 @@ std::vector<Eigen::Vector3d> task_states(const ParticleTaskParams& t, double dt)
   return out;
 }
 
+}  // namespace
+
+std::vector<control::TrajectoryPoint> particle_plan(const Config& c) {
+  std::vector<control::TrajectoryPoint> out;
+  const double dt = c.number("dt");
+  for (const auto& x : task_states(particle_task_params(c), dt)) out.push_back({static_cast<double>(out.size()) * dt, one(x[0]), one(x[1]), one(x[2])});
+  return out;
+}
+
+namespace {
+
 // nMSE (eq. 5.2) of the model against the truth on the task's states.
 double nmse_on(const Session& s, const std::vector<Eigen::Vector3d>& states) {
   Nmse e;

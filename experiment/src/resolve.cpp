@@ -97,8 +97,12 @@ Resolved resolve(const Config& config) {
     check_segments(c, r.warnings, r.checks);
     check_headroom(*r.plant, r.movement, r.warnings, r.checks);
     derive_learner_defaults(c, r.movement);
+  } else {
+    derive_learner_defaults(c, particle_plan(c));
   }
   check_feedback(c, *r.plant, r.movement, r.warnings, r.checks);
+  // the model file in the learner's own format (so that config.toml repeats the run as it was)
+  c.derive("output.model_format", make_learner(c, r.plant->dof())->formats().front().first, "derived from the learner: its own format");
   return r;
 }
 

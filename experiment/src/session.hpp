@@ -156,6 +156,9 @@ class Session final : public explore::Context {
 /// Tasks: each runs its trials on the session until done, out of trials or interrupted.
 void run_particle(Session& s);
 void run_arm(Session& s);
+/// The particle's task states: the plan from the start to the goal (goal.duration, stretched
+/// until it asks no more than goal.max_accel) sampled at dt, (x, xdot, xddot).
+std::vector<control::TrajectoryPoint> particle_plan(const Config& c);
 /// Throws ConfigError if the movement's true inverse dynamics exceed the plant's torque limits.
 void check_torques(const Config& c, const sim::Plant& plant, const std::vector<control::TrajectoryPoint>& movement, const std::string& which);
 

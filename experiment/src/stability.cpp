@@ -53,7 +53,7 @@ std::vector<PdLaw> pd_laws(const Config& c) {
     if (strategy != "pid_always")
       laws.push_back({"the composite controller's low-gain PD", "arm.kp", "arm.kd", c.number("arm.kp"), c.number("arm.kd")});
     if (strategy == "pid_completion" || strategy == "pid_always" || strategy == "random")
-      laws.push_back({"the high-gain PD (" + strategy + ")", "explore.completion_kp", "explore.completion_kd", c.number("explore.completion_kp"),
+      laws.push_back({"the high-gain PD of " + strategy, "explore.completion_kp", "explore.completion_kd", c.number("explore.completion_kp"),
                       c.number("explore.completion_kd")});
   } else if (strategy == "setpoint_cloud" && c.text("explore.return") == "pid") {
     laws.push_back({"the PD return to the setpoint", "explore.return_kp", "explore.return_kd", c.number("explore.return_kp"), c.number("explore.return_kd")});
@@ -82,13 +82,13 @@ void check_feedback(const Config& c, const sim::Plant& plant, const std::vector<
   for (const auto& law : laws) {
     const double beta = velocity_gain(law, dt, l.inertia);
     notes.push_back(law.what + " (" + law.kp_key + " = " + num(law.kp) + ", " + law.kd_key + " = " + num(law.kd) + "): kd dt / m = " + num(beta) +
-                    " (stable below 2; lightest inertia m = " + num(l.inertia) + " " + where + ")" +
+                    " (stable below 2; lightest inertia m = " + num(l.inertia) + " kg m^2 " + where + ")" +
                     (law.kd > 0 ? ", kp dt / 2 kd = " + num(law.kp * dt / (2 * law.kd)) + " (below 1)" : ""));
     if (beta >= 2) {
       const std::string key = Config::is_set(c.origin("dt")) ? "dt" : law.kd_key;
       throw ConfigError(c.origin(key) + ": key '" + key + "': " + law.what + " (" + law.kd_key + " = " + num(law.kd) +
                         ") is unstable at the control step dt = " + num(dt) + " s: kd dt / m = " + num(beta) + " where the plant is lightest (inertia " +
-                        num(l.inertia) + " " + where + "), and a PD law held over a control step diverges from 2 on; " +
+                        num(l.inertia) + " kg m^2 " + where + "), and a PD law held over a control step diverges from 2 on; " +
                         remedy(law, dt, l.inertia, plant));
     }
     if (law.kp > 0 && law.kp * dt >= 2 * law.kd)
@@ -108,7 +108,7 @@ std::string divergence_causes(const Config& c, const sim::Plant& plant, const Ei
     if ((gains == explore::Gains::high) == (l.kp_key == "explore.completion_kp")) law = &l;
   if (law) {
     const double m = smallest_inertia(plant, q), beta = velocity_gain(*law, dt, m);
-    out += "; " + law->what + " (" + law->kd_key + " = " + num(law->kd) + "): kd dt / m = " + num(beta) + " at this posture (inertia " + num(m) + "), ";
+    out += "; " + law->what + " (" + law->kd_key + " = " + num(law->kd) + "): kd dt / m = " + num(beta) + " at this posture (inertia " + num(m) + " kg m^2), ";
     out += beta >= 2 ? "unstable (2 or more): " + remedy(*law, dt, m, plant) : "stable (below 2)";
   }
   const Eigen::VectorXd limit = plant.torque_limit();

@@ -1,18 +1,19 @@
 // ALM's SSGP text format. One item per line, "name value ..."; numbers in shortest round-trip
 // form, so that a loaded model predicts bit for bit as the saved one:
 //
-//   alm-ssgp 2
+//   alm-ssgp 3
 //   n_in N / n_out M / features D / signal_std / noise_std / length_scale_factor / init_samples /
-//   fit_hyper / refit_until / lambda / seed / length_scales (N numbers or "-") / n_data / rejected /
-//   started 0|1
+//   fit_hyper / refit_until / fit_region (2N numbers: fit_lo then fit_hi, or "-") / lambda / seed /
+//   length_scales (N numbers or "-") / n_data / rejected / started 0|1
 //   if started:  scales (N), sf, sn, mean_y (M), std_y (M), then "omega" and D/2 lines of N numbers,
 //                "R" and D lines (line k: R(k, k..D-1)), "u" and D lines of M numbers
 //   buffer B, then B lines of N + M numbers (x, y): before the start the buffered samples, after it
 //                the samples kept for the next refit (none once no refit is due)
 //   end
 //
-// Version 1 (before refits) had no refit_until line and no buffer after the start; it is read as
-// a model that does not refit.
+// Version 2 had no fit_region line (read as a model without one); version 1 (before refits) had
+// no refit_until line either and no buffer after the start, and is read as a model that does
+// not refit.
 #include "alm/ssgp.hpp"
 
 #include "state.hpp"
@@ -28,7 +29,7 @@ namespace alm::ssgp {
 namespace {
 
 constexpr const char* kMagic = "alm-ssgp";
-constexpr int kVersion = 2;
+constexpr int kVersion = 3;
 
 void put(std::string& out, double v) {
   char buf[32];
@@ -142,6 +143,13 @@ std::string Model::to_text() const {
   out += "init_samples " + std::to_string(p.init_samples) + "\n";
   out += std::string("fit_hyper ") + (p.fit_hyper ? "1" : "0") + "\n";
   out += "refit_until " + std::to_string(p.refit_until) + "\n";
+  if (p.fit_lo.empty()) {
+    out += "fit_region -\n";
+  } else {
+    std::vector<double> box(p.fit_lo);
+    box.insert(box.end(), p.fit_hi.begin(), p.fit_hi.end());
+    line(out, "fit_region", box.data(), box.size());
+  }
   line(out, "lambda", &p.lambda, 1);
   out += "seed " + std::to_string(p.seed) + "\n";
   if (p.length_scales.empty())
@@ -191,8 +199,8 @@ Model Model::from_text(const std::string& text, const std::string& where) {
   {
     const auto w = r.next("the header");
     if (w.size() != 2 || w[0] != kMagic) r.fail("not an ALM SSGP model (it does not start with 'alm-ssgp 1')");
-    if (w[1] != "1" && w[1] != "2") r.fail("SSGP format version " + std::string(w[1].substr(0, 20)) + " (this ALM reads versions 1 and 2)");
-    version = w[1] == "1" ? 1 : 2;
+    if (w[1] != "1" && w[1] != "2" && w[1] != "3") r.fail("SSGP format version " + std::string(w[1].substr(0, 20)) + " (this ALM reads versions 1 to 3)");
+    version = w[1][0] - '0';
   }
   Params p;
   p.n_in = static_cast<int>(r.integer("n_in", 1, 100000));
@@ -205,6 +213,15 @@ Model Model::from_text(const std::string& text, const std::string& where) {
   p.init_samples = static_cast<int>(r.integer("init_samples", 1, 1000000));
   p.fit_hyper = r.integer("fit_hyper", 0, 1) == 1;
   p.refit_until = version == 1 ? 0 : r.integer("refit_until", 0, 1LL << 40);
+  if (version >= 3) {
+    const auto w = r.next("fit_region");
+    if (w.empty() || w[0] != "fit_region") r.fail("expected 'fit_region'");
+    if (!(w.size() == 2 && w[1] == "-")) {
+      if (w.size() - 1 != 2 * static_cast<std::size_t>(p.n_in)) r.fail("'fit_region' needs 2 n_in numbers or '-'");
+      for (std::size_t i = 1; i < w.size(); ++i)  // a bound may be open: -inf, inf
+        (i <= static_cast<std::size_t>(p.n_in) ? p.fit_lo : p.fit_hi).push_back(w[i] == "inf" ? INFINITY : w[i] == "-inf" ? -INFINITY : r.number(w[i]));
+    }
+  }
   p.lambda = r.value("lambda");
   p.seed = static_cast<std::uint64_t>(r.integer("seed", 0, 9007199254740992LL));
   {

@@ -25,6 +25,7 @@ namespace alm::ssgp {
 namespace detail {
 
 constexpr std::size_t kMaxHyperSamples = 300;
+constexpr std::size_t kMinRegionSamples = 20;  // fewer inside the fit region: the fits use every sample
 
 // Normal deviates from mt19937_64 by Box-Muller (std::normal_distribution differs between
 // standard libraries; this is the same everywhere).
@@ -54,14 +55,36 @@ void draw_frequencies(State& s) {
 // The outputs' standardisation, the length scales' starting point and (with fit_hyper) the
 // hyper-parameters from the kept samples; then new frequencies and the posterior rebuilt from
 // those samples at once.
+// The kept samples the fits learn from: those inside the fit region, or all of them where it
+// holds fewer than kMinRegionSamples (or there is none).
+std::vector<std::size_t> fit_samples(const State& s) {
+  const Params& p = s.params;
+  std::vector<std::size_t> use;
+  use.reserve(s.buffer_x.size());
+  for (std::size_t t = 0; t < s.buffer_x.size(); ++t) {
+    bool inside = true;
+    for (std::size_t i = 0; i < p.fit_lo.size() && inside; ++i) {
+      const double x = s.buffer_x[t][static_cast<Eigen::Index>(i)];
+      inside = x >= p.fit_lo[i] && x <= p.fit_hi[i];
+    }
+    if (inside) use.push_back(t);
+  }
+  if (use.size() < kMinRegionSamples && use.size() < s.buffer_x.size()) {
+    use.resize(s.buffer_x.size());
+    for (std::size_t t = 0; t < use.size(); ++t) use[t] = t;
+  }
+  return use;
+}
+
 void fit_and_rebuild(State& s) {
   const Params& p = s.params;
   const int n = p.n_in, m = p.n_out;
-  const auto count = static_cast<double>(s.buffer_x.size());
+  const std::vector<std::size_t> use = fit_samples(s);
+  const auto count = static_cast<double>(use.size());
   s.mean_y = Eigen::VectorXd::Zero(m);
   s.std_y = Eigen::VectorXd::Ones(m);
   Eigen::VectorXd mean_x = Eigen::VectorXd::Zero(n), var_x = Eigen::VectorXd::Zero(n);
-  for (std::size_t t = 0; t < s.buffer_x.size(); ++t) {
+  for (std::size_t t : use) {
     mean_x += s.buffer_x[t];
     s.mean_y += s.buffer_y[t];
   }
@@ -70,7 +93,7 @@ void fit_and_rebuild(State& s) {
     s.mean_y /= count;
   }
   Eigen::VectorXd var_y = Eigen::VectorXd::Zero(m);
-  for (std::size_t t = 0; t < s.buffer_x.size(); ++t) {
+  for (std::size_t t : use) {
     var_x += (s.buffer_x[t] - mean_x).cwiseAbs2();
     var_y += (s.buffer_y[t] - s.mean_y).cwiseAbs2();
   }
@@ -92,13 +115,13 @@ void fit_and_rebuild(State& s) {
   }
   s.sf = p.signal_std;
   s.sn = p.noise_std;
-  if (p.fit_hyper && s.buffer_x.size() >= 2) {
-    // The exact GP costs O(n^3) a step: at most kMaxHyperSamples of the kept samples, evenly spaced.
-    const std::size_t take = std::min(s.buffer_x.size(), kMaxHyperSamples);
+  if (p.fit_hyper && use.size() >= 2) {
+    // The exact GP costs O(n^3) a step: at most kMaxHyperSamples of those samples, evenly spaced.
+    const std::size_t take = std::min(use.size(), kMaxHyperSamples);
     std::vector<Eigen::VectorXd> X;
     Eigen::MatrixXd Y(static_cast<Eigen::Index>(take), m);
     for (std::size_t k = 0; k < take; ++k) {
-      const std::size_t t = k * s.buffer_x.size() / take;
+      const std::size_t t = use[k * use.size() / take];
       X.push_back(s.buffer_x[t]);
       Y.row(static_cast<Eigen::Index>(k)) = (s.buffer_y[t] - s.mean_y).cwiseQuotient(s.std_y).transpose();
     }

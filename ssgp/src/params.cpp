@@ -47,14 +47,19 @@ void Params::validate() const {
       if (!(length_scales[i] > 0) || !std::isfinite(length_scales[i])) bad("length_scales", "entry " + std::to_string(i) + " must be positive and finite");
   }
   if (!(length_scale_factor > 0) || !std::isfinite(length_scale_factor)) bad("length_scale_factor", "must be positive and finite");
+  if (fit_lo.size() != fit_hi.size() || (!fit_lo.empty() && static_cast<int>(fit_lo.size()) != n_in))
+    bad("fit_region", "needs n_in = " + std::to_string(n_in) + " lower and as many upper bounds (fit_lo, fit_hi), or none");
+  for (std::size_t i = 0; i < fit_lo.size(); ++i)  // -inf and inf leave an input unbounded
+    if (!(fit_lo[i] <= fit_hi[i]) || fit_lo[i] == INFINITY || fit_hi[i] == -INFINITY)
+      bad("fit_region", "input " + std::to_string(i) + ": the lower bound must be at most the upper (-inf and inf leave it open)");
   if (init_samples < 1 || init_samples > 1000000) bad("init_samples", "must be in [1, 1000000]");
   if (refit_until < 0 || refit_until > (std::int64_t{1} << 40)) bad("refit_until", "must be in [0, 2^40] (0: fit only at the start)");
   if (!(lambda > 0 && lambda <= 1)) bad("lambda", "must be in (0, 1]");
 }
 
 const std::vector<std::string>& Params::names() {
-  static const std::vector<std::string> n = {"features",     "signal_std", "noise_std", "length_scales", "length_scale_factor",
-                                             "init_samples", "fit_hyper",  "refit_until", "lambda", "seed"};
+  static const std::vector<std::string> n = {"features",    "signal_std", "noise_std", "length_scales", "length_scale_factor", "init_samples",
+                                             "fit_hyper",   "refit_until", "fit_region", "lambda",            "seed"};
   return n;
 }
 
@@ -86,14 +91,22 @@ void Params::set(const std::string& name, const std::string& value) {
     const long long v = integer(name, value);
     if (v < 0) bad(name, "must be >= 0");
     p.seed = static_cast<std::uint64_t>(v);
-  } else if (name == "length_scales") {
-    p.length_scales.clear();
+  } else if (name == "length_scales" || name == "fit_region") {
+    std::vector<double> v;
     std::string t = value;
     for (char& c : t)
       if (c == ',') c = ' ';
     std::istringstream in(t);
-    for (std::string w; in >> w;) p.length_scales.push_back(number(name, w));
-    if (p.length_scales.empty()) bad(name, "takes n_in numbers separated by commas or spaces");
+    for (std::string w; in >> w;) v.push_back(number(name, w));
+    if (name == "length_scales") {
+      if (v.empty()) bad(name, "takes n_in numbers separated by commas or spaces");
+      p.length_scales = v;
+    } else {
+      if (v.size() != 2 * static_cast<std::size_t>(p.n_in) && !v.empty())
+        bad(name, "takes 2 n_in = " + std::to_string(2 * p.n_in) + " numbers (the lower bounds, then the upper), or none, not " + std::to_string(v.size()));
+      p.fit_lo.assign(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2));
+      p.fit_hi.assign(v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+    }
   } else {
     std::string all;
     for (const auto& k : names()) all += (all.empty() ? "" : ", ") + k;

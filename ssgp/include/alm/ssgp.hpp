@@ -74,13 +74,20 @@ struct Params {
   int init_samples = 100;          ///< samples that set the output standardisation (and the length scales)
   bool fit_hyper = true;           ///< fit length scales, sf and sn to the samples (marginal likelihood) at the start and at each refit
   std::int64_t refit_until = 25600;  ///< with fit_hyper, refit when the samples reach init_samples x 2, x 4, ... up to this many; <= init_samples: only at the start
+  /// (N each, or both empty) the box of inputs the fits learn from: the output standardisation,
+  /// the length scales' starting point and the hyper-parameter fit use only the kept samples
+  /// inside [fit_lo, fit_hi] (all of them when fewer than 20 lie inside); the posterior learns
+  /// every sample. A box around the task keeps a runaway trial from stretching the length
+  /// scales. -inf and inf leave an input open. By name: fit_region, 2N numbers (fit_lo, then
+  /// fit_hi), or "" for none.
+  std::vector<double> fit_lo, fit_hi;
   double lambda = 1.0;             ///< forgetting factor in (0, 1]; 1: none
   std::uint64_t seed = 1;          ///< of the frequencies
 
   /// Throws Error naming the first bad parameter.
   void validate() const;
-  /// Sets a parameter by its name (the members' names; length_scales as N numbers separated by
-  /// commas or spaces). Throws Error naming it and saying what it takes.
+  /// Sets a parameter by its name (the members' names, and fit_region; length_scales as N
+  /// numbers separated by commas or spaces, fit_region as 2N or none). Throws Error naming it and saying what it takes.
   void set(const std::string& name, const std::string& value);
   /// The names set() takes, in the order above.
   static const std::vector<std::string>& names();
