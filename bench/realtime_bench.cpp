@@ -15,6 +15,7 @@
 // loops are: memory locked (mlockall), no heap trimming, SCHED_FIFO for the control thread (root
 // only; refused quietly otherwise, said in the JSON). --publish-interval: the least time between
 // two snapshots of the model (each is a full copy, made on the learner thread), default 0.05 s.
+#include <alm/control/pid.hpp>
 #include <alm/experiment/config.hpp>
 #include <alm/experiment/resolve.hpp>
 #include <alm/experiment/run.hpp>
@@ -105,8 +106,10 @@ int main(int argc, char** argv) try {
   learn::AsyncLearner learner(experiment::make_learner(config, n), ao);
   const double dt = config.number("dt"), theta = config.number("theta");
   const bool interval = config.text("confidence") == "interval";
-  const double kp = config.number("arm.kp"), kd = config.number("arm.kd");
-  const double hkp = config.number("explore.completion_kp"), hkd = config.number("explore.completion_kd");
+  // the gains per joint (a configuration gives one for every joint or one per joint)
+  const auto low = control::PidGains::pd(n, config.numbers("arm.kp"), config.numbers("arm.kd"));
+  const auto high = control::PidGains::pd(n, config.numbers("explore.completion_kp"), config.numbers("explore.completion_kd"));
+  const Eigen::VectorXd &kp = low.kp, &kd = low.kd, &hkp = high.kp, &hkd = high.kd;
   const Eigen::VectorXd limit = plant->torque_limit();
 
   bool fifo = false, locked = false;
@@ -170,7 +173,7 @@ int main(int argc, char** argv) try {
     completing = completing || !(worst <= theta);  // pid_completion: high gains for the rest of the trial
     for (int i = 0; i < n; ++i) {
       const double e = d.q[i] - q[i], ed = d.qd[i] - qd[i];
-      tau[i] = completing ? hkp * e + hkd * ed : pred[static_cast<std::size_t>(i)] + kp * e + kd * ed;
+      tau[i] = completing ? hkp[i] * e + hkd[i] * ed : pred[static_cast<std::size_t>(i)] + kp[i] * e + kd[i] * ed;
       tau[i] = std::clamp(tau[i], -limit[i], limit[i]);
     }
     high_gain += completing;

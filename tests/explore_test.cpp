@@ -168,7 +168,7 @@ TEST(Explore, AVariableCloudStopsOnceTheBoundAtTheSetpointPasses) {
 
 TEST(Explore, PidCompletionHandsOverToTheHighGainsAtTheFirstUntrustedStep) {
   Params p;
-  p.completion = {100.0, 10.0};
+  p.completion = {{100.0}, {10.0}};
   auto e = make_explorer("pid_completion", p);
   Scripted c(TaskKind::track, 2);
   e->begin_trial(c);
@@ -195,7 +195,7 @@ TEST(Explore, PidCompletionHandsOverToTheHighGainsAtTheFirstUntrustedStep) {
 
 TEST(Explore, PidCompletionsVariantsAddTheModelAndHandBack) {
   Params p;
-  p.completion = {100.0, 10.0, /*feedforward=*/true, /*resume=*/true};
+  p.completion = {{100.0}, {10.0}, /*feedforward=*/true, /*resume=*/true};
   auto e = make_explorer("pid_completion", p);
   Scripted c(TaskKind::track, 1);
   e->begin_trial(c);

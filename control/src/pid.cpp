@@ -12,6 +12,19 @@ PidGains PidGains::uniform(int dof, double kp, double ki, double kd) {
           Eigen::VectorXd::Constant(dof, inf), Eigen::VectorXd::Constant(dof, inf)};
 }
 
+PidGains PidGains::pd(int dof, const std::vector<double>& kp, const std::vector<double>& kd) {
+  auto per_joint = [dof](const std::vector<double>& g, const char* name) {
+    if (g.size() == 1) return Eigen::VectorXd::Constant(dof, g[0]).eval();
+    if (static_cast<int>(g.size()) != dof)
+      throw std::invalid_argument(std::string("pd: ") + name + " needs one gain or one per joint (" + std::to_string(dof) + "), not " + std::to_string(g.size()));
+    return Eigen::Map<const Eigen::VectorXd>(g.data(), dof).eval();
+  };
+  PidGains out = uniform(dof, 0.0, 0.0, 0.0);
+  out.kp = per_joint(kp, "kp");
+  out.kd = per_joint(kd, "kd");
+  return out;
+}
+
 Pid::Pid(const PidGains& g) : g_(g) {
   const auto n = g.kp.size();
   if (n < 1) throw std::invalid_argument("pid: no joints");

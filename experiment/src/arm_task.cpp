@@ -158,7 +158,7 @@ void run_arm(Session& s) {
     const int setpoints_before = s.setpoints;
     double sq = 0;
     Eigen::VectorXd sq_joint = Eigen::VectorXd::Zero(n);
-    control::Pid feedback(control::PidGains::uniform(n, t.kp, 0.0, t.kd));  // the composite's low gains
+    control::Pid feedback(control::PidGains::pd(n, t.kp, t.kd));  // the composite's low gains
     explore::Step step;
     for (std::size_t k = 0; k + 1 < traj.size(); ++k) {
       const auto& d = traj[k];

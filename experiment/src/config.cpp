@@ -25,7 +25,7 @@ namespace alm::experiment {
 
 namespace {
 
-enum class Type { integer, number, boolean, text, numbers, table };
+enum class Type { integer, number, boolean, text, numbers, table, gains };
 
 struct Schema {
   std::string key;
@@ -49,6 +49,8 @@ std::string type_name(Type t) {
       return "array of numbers";
     case Type::table:
       return "array of arrays of numbers";
+    case Type::gains:
+      return "number or array of numbers";
   }
   return "?";
 }
@@ -82,6 +84,13 @@ auto fraction = [](const Value& v) -> std::string {
   return x > 0 && x <= 1 ? "" : "must be in (0, 1]";
 };
 auto finite = [](const Value& v) -> std::string { return std::isfinite(std::get<double>(v)) ? "" : "must be finite"; };
+auto gains = [](const Value& v) -> std::string {
+  const auto& g = std::get<NumberList>(v);
+  if (g.empty()) return "needs one gain for every joint or one per joint";
+  for (double x : g)
+    if (!(x >= 0) || !std::isfinite(x)) return "must be >= 0 and finite (every entry)";
+  return "";
+};
 auto one_of(std::vector<std::string> options) {
   return [options](const Value& v) -> std::string {
     const auto& s = std::get<std::string>(v);
@@ -147,9 +156,10 @@ const std::vector<Schema>& schema() {
       {"explore.return_steps", Type::integer, std::int64_t{50}, "pid return: steps per return", positive},
       {"explore.return_kp", Type::number, 20.0, "pid return gain, N/m or N m/rad", non_negative},
       {"explore.return_kd", Type::number, 5.0, "pid return damping, N s/m or N m s/rad", non_negative},
-      {"explore.completion_kp", Type::number, 100.0, "pid_completion and flailing: high gain, N m/rad", non_negative},
-      {"explore.completion_kd", Type::number, 10.0, "pid_completion and flailing: high damping, N m s/rad (kd dt / inertia must stay below 2)",
-       non_negative},
+      {"explore.completion_kp", Type::gains, NumberList{100.0},
+       "pid_completion and flailing: high gain, N m/rad, one or one per joint (left out: from the model's inertia, omega 20 rad/s)", gains},
+      {"explore.completion_kd", Type::gains, NumberList{10.0},
+       "pid_completion and flailing: high damping, N m s/rad, one or one per joint (left out: from the model's inertia, zeta 1)", gains},
       {"explore.completion_feedforward",
        Type::boolean,
        false,
@@ -201,8 +211,9 @@ const std::vector<Schema>& schema() {
       {"arm.period", Type::number, 2.0, "figure8: seconds per loop (minimum-jerk timing over all loops)", positive_finite},
       {"arm.targets", Type::table, NumberTable{}, "reach: targets (x, y, z), m, world frame, each reached from home and back", {}},
       {"arm.reach_duration", Type::number, 1.0, "reach: seconds per straight leg, rest to rest", positive_finite},
-      {"arm.kp", Type::number, 10.0, "low-gain feedback on the learned model, N m/rad", non_negative},
-      {"arm.kd", Type::number, 1.0, "low-gain damping, N m s/rad", non_negative},
+      {"arm.kp", Type::gains, NumberList{10.0},
+       "low-gain feedback on the learned model, N m/rad, one or one per joint (left out: from the model's inertia, omega 5 rad/s)", gains},
+      {"arm.kd", Type::gains, NumberList{1.0}, "low-gain damping, N m s/rad, one or one per joint (left out: from the model's inertia, zeta 0.5)", gains},
       {"arm.nmse_threshold", Type::number, 0.05, "stop once the model's nMSE on the movement is below this", positive},
       {"arm.flail_steps", Type::integer, std::int64_t{500}, "random flailing: steps per random target", positive},
       {"arm.flail_budget", Type::integer, std::int64_t{60000}, "random flailing: most samples", positive},
@@ -219,6 +230,12 @@ const std::vector<Schema>& schema() {
        one_of({"alm", "xml", "ssgp"})},
   };
   return s;
+}
+
+// A value as a file spells it: one gain for every joint as a number.
+Value as_written(const Schema& s, const Value& v) {
+  if (s.type == Type::gains && std::get<NumberList>(v).size() == 1) return std::get<NumberList>(v)[0];
+  return v;
 }
 
 const Schema* find_key(const std::string& key) {
@@ -303,6 +320,10 @@ std::optional<Value> convert(const toml::node& n, Type t) {
         out.push_back(std::get<double>(*x));
       }
       return Value(out);
+    }
+    case Type::gains: {  // one gain for every joint, or one per joint
+      if (auto v = convert(n, Type::number)) return Value(NumberList{std::get<double>(*v)});
+      return convert(n, Type::numbers);
     }
     case Type::table: {
       const auto* a = n.as_array();
@@ -482,7 +503,7 @@ std::vector<std::string> Config::keys() {
   return out;
 }
 
-std::string Config::value_toml(const std::string& key) const { return value_text(entry(key).value); }
+std::string Config::value_toml(const std::string& key) const { return value_text(as_written(*find_key(key), entry(key).value)); }
 
 void Config::assign_override(const std::string& assignment) {
   const auto eq = assignment.find('=');
@@ -715,6 +736,7 @@ std::string Config::to_toml() const {
   for (const auto& s : schema()) {
     if (s.key.find('.') == std::string::npos) continue;
     Value v = entries_.at(s.key).value;
+    v = as_written(s, v);
     // a file named relative to this configuration is written as an absolute path, so that the
     // resolved configuration repeats the run from wherever it lies (the run directory)
     if (s.key == "plant.model" && !path_.empty()) {
@@ -754,7 +776,7 @@ std::string Config::to_toml() const {
 
 std::vector<KeyDoc> documented_keys() {
   std::vector<KeyDoc> out;
-  for (const auto& s : schema()) out.push_back({s.key, type_name(s.type), value_text(s.def), s.help});
+  for (const auto& s : schema()) out.push_back({s.key, type_name(s.type), value_text(as_written(s, s.def)), s.help});
   // what resolve() derives from the task where a configuration leaves them unset (learner_defaults.hpp)
   auto lwpr_default = [](const std::string& n) -> std::string {
     if (n == "conf_rate") return "0 (experiments; library: 0.01)";

@@ -40,8 +40,8 @@ ArmTaskParams arm_task_params(const Config& c) {
   for (const auto& w : c.table("arm.waypoints"))
     p.waypoints.push_back(Eigen::Map<const Eigen::VectorXd>(w.data(), static_cast<Eigen::Index>(w.size())));
   p.durations = c.numbers("arm.durations");
-  p.kp = c.number("arm.kp");
-  p.kd = c.number("arm.kd");
+  p.kp = c.numbers("arm.kp");
+  p.kd = c.numbers("arm.kd");
   p.nmse_threshold = c.number("arm.nmse_threshold");
   p.eval_every = c.integer("arm.eval_every");
   return p;
@@ -57,8 +57,8 @@ explore::Params explore_params(const Config& c) {
   p.cloud.return_steps = c.integer("explore.return_steps");
   p.cloud.return_kp = c.number("explore.return_kp");
   p.cloud.return_kd = c.number("explore.return_kd");
-  p.completion.kp = c.number("explore.completion_kp");
-  p.completion.kd = c.number("explore.completion_kd");
+  p.completion.kp = c.numbers("explore.completion_kp");
+  p.completion.kd = c.numbers("explore.completion_kd");
   p.completion.feedforward = c.flag("explore.completion_feedforward");
   p.completion.resume = c.flag("explore.completion_resume");
   p.random.every = c.integer("random.every");

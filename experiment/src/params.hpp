@@ -44,7 +44,7 @@ struct ParticleTaskParams {
 struct ArmTaskParams {
   std::vector<Eigen::VectorXd> waypoints;  ///< joint-space waypoints (dof each), rad
   std::vector<double> durations;           ///< minimum-jerk segment durations, s
-  double kp = 10, kd = 1;                  ///< the composite controller's low gains
+  std::vector<double> kp{10}, kd{1};       ///< the composite controller's low gains: one for every joint or one per joint
   double nmse_threshold = 0.05;            ///< the task is learned below this nMSE on the movement
   long eval_every = 500;                   ///< samples between two checks of the nMSE within a trial
 };

@@ -96,6 +96,7 @@ Resolved resolve(const Config& config) {
     check_torques(c, *r.plant, r.heldout, "held-out movement");
     check_segments(c, r.warnings, r.checks);
     check_headroom(*r.plant, r.movement, r.warnings, r.checks);
+    derive_gains(c, *r.plant, r.movement);
     derive_learner_defaults(c, r.movement);
   } else {
     derive_learner_defaults(c, particle_plan(c));

@@ -1,5 +1,7 @@
 #include "stability.hpp"
 
+#include <alm/control/pid.hpp>
+
 #include <Eigen/Eigenvalues>
 
 #include <algorithm>
@@ -22,26 +24,34 @@ std::string num(double v) {
   return b;
 }
 
-// lambda_min of the symmetric part of M(q): the lightest direction a PD law drives.
-double smallest_inertia(const sim::Plant& plant, const Eigen::VectorXd& q) {
-  const Eigen::MatrixXd M = plant.mass_matrix(q);
-  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(0.5 * (M + M.transpose()), Eigen::EigenvaluesOnly);
-  return eig.eigenvalues().minCoeff();
+std::string gains_text(const std::vector<double>& g) {
+  std::string out;
+  for (double v : g) add(out, num(v));
+  return g.size() == 1 ? out : "[" + out + "]";
 }
 
-// kd dt / m: the sampled PD law is stable along a direction of inertia m only below 2.
-double velocity_gain(const PdLaw& law, double dt, double m) { return m > 0 ? law.kd * dt / m : INFINITY; }
+// lambda_max(M(q)^-1 Kd): the generalised eigenproblem Kd v = mu M v.
+double fastest_mode(const sim::Plant& plant, const Eigen::VectorXd& kd, const Eigen::VectorXd& q) {
+  const Eigen::MatrixXd M = plant.mass_matrix(q);
+  const Eigen::MatrixXd K = kd.asDiagonal();
+  const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> eig(K, 0.5 * (M + M.transpose()), Eigen::EigenvaluesOnly);
+  return eig.info() == Eigen::Success ? eig.eigenvalues().maxCoeff() : INFINITY;
+}
 
-// "set dt <= ... s, or kd_key < ...": the two ways out of an unstable law.
-std::string remedy(const PdLaw& law, double dt, double m, const sim::Plant& plant) {
-  const double h = plant.integration_step();
-  std::string dt_max = num(2 * m / law.kd) + " s";
+Eigen::VectorXd per_joint(const sim::Plant& plant, const std::vector<double>& g) { return control::PidGains::pd(plant.dof(), g, g).kp; }
+
+// "set dt <= ... s, or KEY < ...": the two ways out of an unstable law (dt mu >= 2).
+std::string remedy(const PdLaw& law, double dt, double mu, const sim::Plant& plant) {
+  const double h = plant.integration_step(), dt_max = 2.0 / mu;
+  std::string step = num(dt_max) + " s";
   if (h > 0) {
-    const long k = static_cast<long>(std::floor(2 * m / law.kd / h * (1 - 1e-12)));
-    dt_max = k >= 1 ? num(static_cast<double>(k) * h) + " s (a multiple of the model's timestep " + num(h) + " s)"
-                    : num(2 * m / law.kd) + " s, below the model's timestep " + num(h) + " s (a shorter timestep in the model)";
+    const long k = static_cast<long>(std::floor(dt_max / h * (1 - 1e-12)));
+    step = k >= 1 ? num(static_cast<double>(k) * h) + " s (a multiple of the model's timestep " + num(h) + " s)"
+                  : num(dt_max) + " s, below the model's timestep " + num(h) + " s (a shorter timestep in the model)";
   }
-  return "set dt <= " + dt_max + ", or " + law.kd_key + " < " + num(2 * m / dt);
+  std::vector<double> kd = law.kd;
+  for (double& v : kd) v *= 2.0 / (dt * mu);
+  return "set dt <= " + step + ", or " + law.kd_key + " < " + gains_text(kd) + (kd.size() > 1 ? " (each)" : "");
 }
 
 }  // namespace
@@ -51,50 +61,87 @@ std::vector<PdLaw> pd_laws(const Config& c) {
   const std::string& strategy = c.text("strategy");
   if (c.text("task") == "arm") {
     if (strategy != "pid_always")
-      laws.push_back({"the composite controller's low-gain PD", "arm.kp", "arm.kd", c.number("arm.kp"), c.number("arm.kd")});
+      laws.push_back({"the composite controller's low-gain PD", "arm.kp", "arm.kd", c.numbers("arm.kp"), c.numbers("arm.kd")});
     if (strategy == "pid_completion" || strategy == "pid_always" || strategy == "random")
-      laws.push_back({"the high-gain PD of " + strategy, "explore.completion_kp", "explore.completion_kd", c.number("explore.completion_kp"),
-                      c.number("explore.completion_kd")});
+      laws.push_back({"the high-gain PD of " + strategy, "explore.completion_kp", "explore.completion_kd", c.numbers("explore.completion_kp"),
+                      c.numbers("explore.completion_kd")});
   } else if (strategy == "setpoint_cloud" && c.text("explore.return") == "pid") {
-    laws.push_back({"the PD return to the setpoint", "explore.return_kp", "explore.return_kd", c.number("explore.return_kp"), c.number("explore.return_kd")});
+    laws.push_back({"the PD return to the setpoint", "explore.return_kp", "explore.return_kd", {c.number("explore.return_kp")}, {c.number("explore.return_kd")}});
   }
   return laws;
 }
 
-Lightest lightest(const sim::Plant& plant, const std::vector<control::TrajectoryPoint>& movement) {
-  if (movement.empty()) return {smallest_inertia(plant, plant.q()), 0.0};
-  Lightest l{INFINITY, 0.0};
+Fastest fastest(const sim::Plant& plant, const PdLaw& law, const std::vector<control::TrajectoryPoint>& movement) {
+  const Eigen::VectorXd kd = per_joint(plant, law.kd);
+  if (movement.empty()) return {fastest_mode(plant, kd, plant.q()), 0.0};
+  Fastest f{0.0, 0.0};
   const std::size_t every = std::max<std::size_t>(1, movement.size() / 200);  // M(q) changes slowly along a movement
   for (std::size_t k = 0; k < movement.size(); k += every) {
-    const double m = smallest_inertia(plant, movement[k].q);
-    if (m < l.inertia) l = {m, movement[k].t};
+    const double mu = fastest_mode(plant, kd, movement[k].q);
+    if (mu > f.mu) f = {mu, movement[k].t};
   }
-  return l;
+  return f;
+}
+
+void derive_gains(Config& c, const sim::Plant& plant, const std::vector<control::TrajectoryPoint>& movement) {
+  if (movement.empty()) return;
+  const int n = plant.dof();
+  Eigen::VectorXd m = Eigen::VectorXd::Zero(n);
+  const std::size_t every = std::max<std::size_t>(1, movement.size() / 200);
+  for (std::size_t k = 0; k < movement.size(); k += every) m = m.cwiseMax(plant.mass_matrix(movement[k].q).diagonal());
+  struct Law {
+    const char *kp_key, *kd_key;
+    double omega, zeta;
+  };
+  constexpr double kMaxStep = 0.5;  // dt lambda_max(M^-1 Kd): a quarter of the limit
+  const double dt = c.number("dt");
+  for (const Law& l : {Law{"explore.completion_kp", "explore.completion_kd", 20.0, 1.0}, Law{"arm.kp", "arm.kd", 5.0, 0.5}}) {
+    double omega = l.omega;
+    PdLaw law{"", l.kp_key, l.kd_key, {}, {}};
+    for (int j = 0; j < n; ++j) law.kd.push_back(2 * l.zeta * m[j] * omega);
+    const double beta = dt * fastest(plant, law, movement).mu;
+    if (beta > kMaxStep) omega *= kMaxStep / beta;  // kd is proportional to omega
+    NumberList kp, kd;
+    for (int j = 0; j < n; ++j) {
+      kp.push_back(m[j] * omega * omega);
+      kd.push_back(2 * l.zeta * m[j] * omega);
+    }
+    const std::string why = "derived from the model: per joint m = the largest M_jj along the movement, kp = m omega^2, kd = 2 zeta m omega, omega " +
+                            num(omega) + " rad/s" + (omega < l.omega ? " (lowered from " + num(l.omega) + " so that dt lambda_max(M^-1 Kd) <= " + num(kMaxStep) + ")" : "") +
+                            ", zeta " + num(l.zeta);
+    c.derive(l.kp_key, kp, why);
+    c.derive(l.kd_key, kd, why);
+  }
 }
 
 void check_feedback(const Config& c, const sim::Plant& plant, const std::vector<control::TrajectoryPoint>& movement, std::vector<std::string>& warnings,
                     std::vector<std::string>& notes) {
   const double dt = c.number("dt");
-  const auto laws = pd_laws(c);
-  if (laws.empty()) return;
-  const Lightest l = lightest(plant, movement);
-  const std::string where = movement.empty() ? "at the start" : "at t = " + num(l.t) + " s of the movement";
-  for (const auto& law : laws) {
-    const double beta = velocity_gain(law, dt, l.inertia);
-    notes.push_back(law.what + " (" + law.kp_key + " = " + num(law.kp) + ", " + law.kd_key + " = " + num(law.kd) + "): kd dt / m = " + num(beta) +
-                    " (stable below 2; lightest inertia m = " + num(l.inertia) + " kg m^2 " + where + ")" +
-                    (law.kd > 0 ? ", kp dt / 2 kd = " + num(law.kp * dt / (2 * law.kd)) + " (below 1)" : ""));
+  auto origin = [&](const std::string& key) { return Config::is_set(c.origin(key)) ? c.origin(key) + ": key '" + key + "'" : "key '" + key + "' (" + c.origin(key) + ")"; };
+  for (const auto& law : pd_laws(c)) {
+    for (const auto* key : {&law.kp_key, &law.kd_key}) {
+      const std::size_t size = (key == &law.kp_key ? law.kp : law.kd).size();
+      if (size != 1 && static_cast<int>(size) != plant.dof())
+        throw ConfigError(origin(*key) + ": needs one gain for every joint or one per joint (" + std::to_string(plant.dof()) + "), not " + std::to_string(size));
+    }
+    const Fastest f = fastest(plant, law, movement);
+    const double beta = dt * f.mu;
+    const std::string where = movement.empty() ? "at the start" : "at t = " + num(f.t) + " s of the movement";
+    notes.push_back(law.what + " (" + law.kp_key + " = " + gains_text(law.kp) + ", " + law.kd_key + " = " + gains_text(law.kd) +
+                    "): dt lambda_max(M^-1 Kd) = " + num(beta) + " " + where + " (stable below 2)");
     if (beta >= 2) {
       const std::string key = Config::is_set(c.origin("dt")) ? "dt" : law.kd_key;
-      throw ConfigError(c.origin(key) + ": key '" + key + "': " + law.what + " (" + law.kd_key + " = " + num(law.kd) +
-                        ") is unstable at the control step dt = " + num(dt) + " s: kd dt / m = " + num(beta) + " where the plant is lightest (inertia " +
-                        num(l.inertia) + " kg m^2 " + where + "), and a PD law held over a control step diverges from 2 on; " +
-                        remedy(law, dt, l.inertia, plant));
+      throw ConfigError(origin(key) + ": " + law.what + " (" + law.kd_key + " = " + gains_text(law.kd) + ") is unstable at the control step dt = " + num(dt) +
+                        " s: its fastest mode, dt lambda_max(M^-1 Kd) = " + num(beta) + " " + where +
+                        ", passes 2, beyond which a PD law held over a control step diverges; " + remedy(law, dt, f.mu, plant));
     }
-    if (law.kp > 0 && law.kp * dt >= 2 * law.kd)
-      warnings.push_back(law.what + " (" + law.kp_key + " = " + num(law.kp) + ", " + law.kd_key + " = " + num(law.kd) +
-                         ") has too little damping for dt = " + num(dt) + " s: kp dt >= 2 kd, so its error grows slowly; " + law.kd_key + " > " +
-                         num(law.kp * dt / 2) + " makes it stable");
+    const Eigen::VectorXd kp = per_joint(plant, law.kp), kd = per_joint(plant, law.kd);
+    for (int j = 0; j < plant.dof(); ++j)
+      if (kp[j] > 0 && kp[j] * dt >= 2 * kd[j]) {
+        warnings.push_back(law.what + " on joint " + std::to_string(j + 1) + " (kp " + num(kp[j]) + ", kd " + num(kd[j]) + ") has too little damping for dt = " +
+                           num(dt) + " s: kp dt >= 2 kd, so its error grows slowly; " + law.kd_key + " > " + num(kp[j] * dt / 2) + " there makes it stable");
+        break;
+      }
   }
 }
 
@@ -107,9 +154,9 @@ std::string divergence_causes(const Config& c, const sim::Plant& plant, const Ei
   for (const auto& l : laws)
     if ((gains == explore::Gains::high) == (l.kp_key == "explore.completion_kp")) law = &l;
   if (law) {
-    const double m = smallest_inertia(plant, q), beta = velocity_gain(*law, dt, m);
-    out += "; " + law->what + " (" + law->kd_key + " = " + num(law->kd) + "): kd dt / m = " + num(beta) + " at this posture (inertia " + num(m) + " kg m^2), ";
-    out += beta >= 2 ? "unstable (2 or more): " + remedy(*law, dt, m, plant) : "stable (below 2)";
+    const double mu = fastest_mode(plant, per_joint(plant, law->kd), q), beta = dt * mu;
+    out += "; " + law->what + " (" + law->kd_key + " = " + gains_text(law->kd) + "): dt lambda_max(M^-1 Kd) = " + num(beta) + " at this posture, ";
+    out += beta >= 2 ? "unstable (2 or more): " + remedy(*law, dt, mu, plant) : "stable (below 2)";
   }
   const Eigen::VectorXd limit = plant.torque_limit();
   std::string unlimited;

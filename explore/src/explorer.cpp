@@ -34,16 +34,20 @@ void Params::validate() const {
   positive("cloud.return_steps", static_cast<double>(cloud.return_steps));
   non_negative("cloud.return_kp", cloud.return_kp);
   non_negative("cloud.return_kd", cloud.return_kd);
-  non_negative("completion.kp", completion.kp);
-  non_negative("completion.kd", completion.kd);
+  auto gains = [&](const char* field, const std::vector<double>& g) {
+    if (g.empty()) throw std::invalid_argument(std::string(field) + " needs one gain or one per joint");
+    for (double v : g) non_negative(field, v);
+  };
+  gains("completion.kp", completion.kp);
+  gains("completion.kd", completion.kd);
   positive("random.every", static_cast<double>(random.every));
   positive("random.spread", random.spread);
   non_negative("random.retrain_points", static_cast<double>(random.retrain_points));
   positive("random.flail_steps", static_cast<double>(random.flail_steps));
   positive("random.flail_budget", static_cast<double>(random.flail_budget));
   positive("random.eval_every", static_cast<double>(random.eval_every));
-  non_negative("random.gains.kp", random.gains.kp);
-  non_negative("random.gains.kd", random.gains.kd);
+  gains("random.gains.kp", random.gains.kp);
+  gains("random.gains.kd", random.gains.kd);
   positive("shift.random_actions", static_cast<double>(shift.random_actions));
   positive("shift.spread", shift.spread);
   positive("shift.lq_actions", static_cast<double>(shift.lq_actions));

@@ -11,6 +11,7 @@
 #include <Eigen/Core>
 
 #include <limits>
+#include <vector>
 
 namespace alm::control {
 
@@ -21,6 +22,9 @@ struct PidGains {
 
   /// Same gains on every joint, no limits.
   static PidGains uniform(int dof, double kp, double ki, double kd);
+  /// A PD (no integral term, no limits) whose kp and kd each hold one gain for every joint or
+  /// one per joint. Throws std::invalid_argument for another size.
+  static PidGains pd(int dof, const std::vector<double>& kp, const std::vector<double>& kd);
 };
 
 class Pid {

@@ -125,7 +125,9 @@ struct CloudParams {
 
 /// pid_completion and pid_always (track tasks), and the flailing of random: the high gains.
 struct CompletionParams {
-  double kp = 100.0, kd = 10.0;  ///< N m/rad, N m s/rad (kd dt / inertia must stay below 2)
+  /// N m/rad, N m s/rad (N/m, N s/m on slide joints): one gain for every joint, or one per joint
+  /// (dt lambda_max(M^-1 Kd) must stay below 2)
+  std::vector<double> kp{100.0}, kd{10.0};
   /// ALM's variants of pid_completion (off: the thesis's algorithm). feedforward: the high-gain
   /// PD is added to the model's torque instead of replacing it; resume: the composite controller
   /// takes over again wherever the bound passes theta (the thesis completes the whole movement).
