@@ -3,6 +3,7 @@
 #include "run_command.hpp"
 #include "sweep_command.hpp"
 #include "fit_command.hpp"
+#include "doctor_command.hpp"
 
 #include <alm/ssgp.hpp>
 
@@ -91,7 +92,7 @@ void add_lwpr_commands(CLI::App& app, std::vector<Command>& out) {
   out.push_back({stream_cmd, [stream] { return alm::app::lwpr_stream(*stream); }});
 }
 
-// alm run | sweep | config-keys: experiments.
+// alm run | doctor | sweep | config-keys: experiments.
 void add_experiment_commands(CLI::App& app, std::vector<Command>& out) {
   auto run = std::make_shared<alm::app::RunCommand>();
   auto* run_cmd = app.add_subcommand("run", "run one experiment from a TOML configuration");
@@ -101,6 +102,16 @@ void add_experiment_commands(CLI::App& app, std::vector<Command>& out) {
   run_cmd->add_option("--seed", run->seed, "the run's seed (the same as --set seed=N)");
   run_cmd->add_flag("--force", run->force, "replace the run directory if it exists (only a run directory is replaced)");
   out.push_back({run_cmd, [run] { return alm::app::run_experiment(*run); }});
+
+  struct Doctor {
+    std::string config;
+    std::vector<std::string> sets;
+  };
+  auto doctor = std::make_shared<Doctor>();
+  auto* doctor_cmd = app.add_subcommand("doctor", "show a configuration as alm run would use it: every value, where it came from, what was checked");
+  doctor_cmd->add_option("config", doctor->config, "configuration file (configs/*.toml)")->required();
+  doctor_cmd->add_option("--set", doctor->sets, "override a key: section.key=value (repeatable)");
+  out.push_back({doctor_cmd, [doctor] { return alm::app::doctor(doctor->config, doctor->sets); }});
 
   auto sweep = std::make_shared<alm::app::SweepCommand>();
   auto* sweep_cmd = app.add_subcommand("sweep", "run a grid of experiments (seeds x groups x keys) and tabulate them");

@@ -99,3 +99,8 @@ endforeach()
 add_test(NAME install_relocatable COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_relocatable.sh ${PROJECT_BINARY_DIR}
                                           ${CMAKE_CURRENT_BINARY_DIR}/install_relocatable)
 set_tests_properties(install_relocatable PROPERTIES LABELS "slow" TIMEOUT 300)
+
+add_executable(resolve_test resolve_test.cpp)
+target_link_libraries(resolve_test PRIVATE alm::experiment alm::lwpr alm_io GTest::gtest_main alm_warnings)
+target_compile_definitions(resolve_test PRIVATE ALM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(resolve_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)

@@ -536,6 +536,37 @@ TEST_F(Cli, RunsAndSweepsNeverOverwriteEarlierResults) {
 }
 
 // The README's table of configuration keys is `alm config-keys`: a key added without it fails here.
+// alm doctor: the configuration as a run would use it, every value with its origin, what was
+// checked; a configuration that cannot work is an error naming the key; nothing is written.
+TEST_F(Cli, DoctorShowsEveryValueWhereItCameFromAndWhatWasChecked) {
+  const std::string arm = std::string(ALM_SOURCE_DIR) + "/examples/untuned/two-link-long.toml";
+  Result r = run("doctor " + arm + " --set max_trials=3");
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (const char* line : {"dt = 0.001  # derived from the model: the timestep of two-link-long.xml", "max_trials = 3  # set: --set max_trials",
+                           "seed = 1  # default", "strategy = 'pid_completion'  # set: ", "update_D = 0  # derived from the task",
+                           "completion_kp = [", "# checked:", "control step: dt = 0.001 s, 1 of the model's timestep",
+                           "torques: the movement needs up to (", "dt lambda_max(M^-1 Kd) = ", "# no warnings"})
+    EXPECT_NE(r.out.find(line), std::string::npos) << line << "\n" << r.out;
+  r = run("doctor " + arm + " --set dt=0.0015");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("error: --set dt: key 'dt': 0.0015 s is not a whole multiple of the model's timestep 0.001 s"), std::string::npos) << r.err;
+  // a warning goes to standard error too, and alm run says it before it starts
+  const std::string pause = " --set 'arm.waypoints=[[-1.5707963267948966, 0.0], [-1.5707963267948966, 0.0], [0.4, 0.3], [-1.5707963267948966, 0.0]]'"
+                            " --set 'arm.durations=[0.01, 1.5, 1.8]'";
+  r = run("doctor " + arm + pause);
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("# warnings: settings that may not work"), std::string::npos) << r.out;
+  EXPECT_NE(r.err.find("warning: arm.durations: segment 1 lasts 0.01 s, only 10 control steps"), std::string::npos) << r.err;
+  r = run("run " + arm + pause + " --set max_trials=1 --out " + file("paused"));
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("warning: arm.durations: segment 1 lasts 0.01 s"), std::string::npos) << r.err;
+  // the doctor writes nothing where it runs
+  fs::create_directories(file("cwd"));
+  r = run_raw("cd " + file("cwd") + " && " + std::string(ALM_BINARY) + " doctor " + arm);
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(fs::is_empty(file("cwd")));
+}
+
 TEST_F(Cli, TheReadmeListsEveryConfigurationKey) {
   const auto r = run("config-keys");
   ASSERT_EQ(r.code, 0) << r.err;

@@ -712,14 +712,16 @@ const NumberList& Config::numbers(const std::string& key) const { return std::ge
 const NumberTable& Config::table(const std::string& key) const { return std::get<NumberTable>(entry(key).value); }
 std::string Config::origin(const std::string& key) const { return entry(key).origin; }
 
-std::string Config::to_toml() const {
+std::string Config::to_toml(Origins origins) const {
   std::ostringstream o;
   o << "# resolved configuration: every key with its final value\n";
   std::string section;
-  // A derived value says where it came from: a run directory's configuration tells what it used.
-  auto note = [](std::string origin) {
-    if (!is_derived(origin)) return std::string();
+  // A derived value says where it came from: a run directory's configuration tells what it used;
+  // with Origins::every, every value does (alm doctor).
+  auto note = [origins](std::string origin) {
+    if (origins == Origins::derived && !is_derived(origin)) return std::string();
     std::replace(origin.begin(), origin.end(), '\n', ' ');  // a comment is one line
+    if (origin != "default" && !is_derived(origin)) origin = "set: " + origin;
     return "  # " + origin;
   };
   auto emit = [&](const std::string& key, const std::string& value) {

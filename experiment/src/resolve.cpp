@@ -27,15 +27,17 @@ std::string num(double v) {
 
 // dt: the model's timestep where the plant integrates at one of its own, and then a whole
 // multiple of it where the configuration sets it.
-void derive_control_step(Config& c, const sim::Plant& plant) {
+void derive_control_step(Config& c, const sim::Plant& plant, std::vector<std::string>& checks) {
   const std::string& engine = c.text("plant.engine");
   const double h = plant.integration_step();
   if (h > 0) {
-    if (c.derive("dt", h, "derived from the model: the timestep of " + c.text("plant.model"))) return;
+    c.derive("dt", h, "derived from the model: the timestep of " + c.text("plant.model"));
     const double dt = c.number("dt");
     if (sim::substeps(dt, h) == 0)
       throw ConfigError(c.origin("dt") + ": key 'dt': " + num(dt) + " s is not a whole multiple of the model's timestep " + num(h) + " s (" +
                         c.text("plant.model") + "): set dt to one (" + num(h) + ", " + num(2 * h) + ", ...), or leave dt out to control at the model's timestep");
+    checks.push_back("control step: dt = " + num(dt) + " s, " + std::to_string(sim::substeps(dt, h)) + " of the model's timestep " + num(h) +
+                     " s with the torque held");
   } else if (engine == "ode" || engine == "analytic") {
     c.derive("dt", 0.001, "derived from the plant: the two-link arm's step, 1 ms");
   }
@@ -88,13 +90,13 @@ Resolved resolve(const Config& config) {
   Resolved r{config, make_plant(config), {}, {}, {}, {}};
   Config& c = r.config;
   (void)make_explorer(c);  // the strategy suits the task
-  derive_control_step(c, *r.plant);
+  derive_control_step(c, *r.plant, r.checks);
   if (c.text("task") == "arm") {
+    check_segments(c, r.warnings, r.checks);
     r.movement = arm_movement(c, *r.plant);
     check_torques(c, *r.plant, r.movement, "movement");
     r.heldout = arm_movement(c, *r.plant, true);
     check_torques(c, *r.plant, r.heldout, "held-out movement");
-    check_segments(c, r.warnings, r.checks);
     check_headroom(*r.plant, r.movement, r.warnings, r.checks);
     derive_gains(c, *r.plant, r.movement);
     derive_learner_defaults(c, r.movement);

@@ -157,6 +157,13 @@ std::string divergence_causes(const Config& c, const sim::Plant& plant, const Ei
     const double mu = fastest_mode(plant, per_joint(plant, law->kd), q), beta = dt * mu;
     out += "; " + law->what + " (" + law->kd_key + " = " + gains_text(law->kd) + "): dt lambda_max(M^-1 Kd) = " + num(beta) + " at this posture, ";
     out += beta >= 2 ? "unstable (2 or more): " + remedy(*law, dt, mu, plant) : "stable (below 2)";
+    const Eigen::VectorXd kp = per_joint(plant, law->kp), kd = per_joint(plant, law->kd);
+    for (int j = 0; j < plant.dof(); ++j)
+      if (kp[j] > 0 && kp[j] * dt >= 2 * kd[j]) {
+        out += ", but on joint " + std::to_string(j + 1) + " kp dt >= 2 kd (kp " + num(kp[j]) + ", kd " + num(kd[j]) + "): too little damping, " + law->kd_key +
+               " > " + num(kp[j] * dt / 2) + " there is stable";
+        break;
+      }
   }
   const Eigen::VectorXd limit = plant.torque_limit();
   std::string unlimited;

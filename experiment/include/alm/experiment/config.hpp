@@ -79,8 +79,10 @@ class Config {
   static std::vector<std::string> keys();
   /// A key's value as TOML text (as to_toml writes it).
   std::string value_toml(const std::string& key) const;
-  /// Every key with its final value, as TOML.
-  std::string to_toml() const;
+  /// Which values to_toml() annotates with their origin in a comment.
+  enum class Origins { derived, every };
+  /// Every key with its final value, as TOML; derived values (or all) say where they came from.
+  std::string to_toml(Origins origins = Origins::derived) const;
   /// The file this configuration was read from ("" for defaults only).
   const std::string& path() const { return path_; }
 
