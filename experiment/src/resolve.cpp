@@ -5,6 +5,7 @@
 #include "params.hpp"
 #include "session.hpp"
 #include "stability.hpp"
+#include "wording.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -13,17 +14,7 @@ namespace alm::experiment {
 
 namespace {
 
-// "a, b, c": appends one item to a list written out.
-void add(std::string& list, const std::string& item) {
-  if (!list.empty()) list += ", ";
-  list += item;
-}
-
-std::string num(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.4g", v);
-  return b;
-}
+std::string num(double v) { return short_number(v, 4); }
 
 // dt: the model's timestep where the plant integrates at one of its own, and then a whole
 // multiple of it where the configuration sets it.
@@ -73,9 +64,9 @@ void check_headroom(const sim::Plant& plant, const std::vector<control::Trajecto
   for (const auto& p : movement) need = need.cwiseMax(plant.inverse_dynamics(p.q, p.qd, p.qdd).cwiseAbs());
   std::string needs, limits, unlimited;
   for (int j = 0; j < need.size(); ++j) {
-    add(needs, num(need[j]));
-    add(limits, num(limit[j]));
-    if (!std::isfinite(limit[j])) add(unlimited, std::to_string(j + 1));
+    add_item(needs, num(need[j]));
+    add_item(limits, num(limit[j]));
+    if (!std::isfinite(limit[j])) add_item(unlimited, std::to_string(j + 1));
     if (std::isfinite(limit[j]) && need[j] > 0.9 * limit[j])
       warnings.push_back("joint " + std::to_string(j + 1) + ": the movement needs " + num(need[j]) + " N m of its " + num(limit[j]) + " N m (" +
                          num(100 * need[j] / limit[j]) + " %): little is left for feedback (plant.max_force, the model's ctrlrange or a slower movement)");

@@ -1,4 +1,5 @@
 #include "stability.hpp"
+#include "wording.hpp"
 
 #include <alm/control/pid.hpp>
 
@@ -12,21 +13,11 @@ namespace alm::experiment {
 
 namespace {
 
-// "a, b, c": appends one item to a list written out.
-void add(std::string& list, const std::string& item) {
-  if (!list.empty()) list += ", ";
-  list += item;
-}
-
-std::string num(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.3g", v);
-  return b;
-}
+std::string num(double v) { return short_number(v, 3); }
 
 std::string gains_text(const std::vector<double>& g) {
   std::string out;
-  for (double v : g) add(out, num(v));
+  for (double v : g) add_item(out, num(v));
   return g.size() == 1 ? out : "[" + out + "]";
 }
 
@@ -168,7 +159,7 @@ std::string divergence_causes(const Config& c, const sim::Plant& plant, const Ei
   const Eigen::VectorXd limit = plant.torque_limit();
   std::string unlimited;
   for (int j = 0; j < limit.size(); ++j)
-    if (!std::isfinite(limit[j])) add(unlimited, std::to_string(j + 1));
+    if (!std::isfinite(limit[j])) add_item(unlimited, std::to_string(j + 1));
   if (!unlimited.empty())
     out += "; no torque limit on joint " + unlimited + " (plant.max_force is inf and the model gives no ctrlrange): nothing bounded the torques";
   else
