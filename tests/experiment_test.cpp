@@ -468,7 +468,7 @@ TEST_F(Experiment, AThreeLinkArmLearnsItsMovementOnTheSameKeys) {
   // the two-link model with three-angle waypoints
   std::string m = config_error([&] { make_plant(Config::load(kConfigs + "/arm3.toml", {"plant.model=../models/arm2.xml"})); });
   EXPECT_NE(m.find("key 'plant.model'"), std::string::npos) << m;
-  EXPECT_NE(m.find("has 2 motors; arm.waypoints (" + kConfigs + "/arm3.toml:21) has 3 angles"), std::string::npos) << m;
+  EXPECT_NE(m.find("has 2 motors; arm.waypoints (" + kConfigs + "/arm3.toml:20) has 3 angles"), std::string::npos) << m;
   // and with a start posture of the model's size, which used to be the message
   m = config_error([&] { make_plant(Config::load(kConfigs + "/arm3.toml", {"plant.model=../models/arm2.xml", "plant.q0=[0.0, 0.0, 0.0]"})); });
   EXPECT_NE(m.find("has 2 motors"), std::string::npos) << m;
@@ -525,10 +525,10 @@ TEST_F(Experiment, TheSevenJointArmLearnsAFigureEightAndIsScoredOnAHeldOutOne) {
   EXPECT_NE(m.find("beyond its torque limit"), std::string::npos) << m;
   m = refused({"arm.site=wrist_camera"});
   EXPECT_NE(m.find("no site named 'wrist_camera'"), std::string::npos) << m;
-  m = refused({"plant.q0=[0.0, 0.0, 0.0]"});  // three angles for a seven-joint learner and model
-  EXPECT_NE(m.find("key 'lwpr.norm_in'"), std::string::npos) << m;
-  m = refused({"plant.q0=[0.0, 0.0, 0.0]", "lwpr.norm_in=1"});
+  m = refused({"plant.q0=[0.0, 0.0, 0.0]"});  // three angles for a seven-joint model
   EXPECT_NE(m.find("has 7 motors; plant.q0 (--set plant.q0) has 3 angles"), std::string::npos) << m;
+  m = refused({"plant.q0=[0.0, 0.0, 0.0]", "lwpr.norm_in=1,1,1,1,1,1,1,1,1,1,1,1,1,1,1,1,1,1,1,1,1"});  // with a learner for seven
+  EXPECT_NE(m.find("key 'lwpr.norm_in'"), std::string::npos) << m;
   m = refused({"plant.model=../models/arm2.xml"});  // actuators that do not match the joints given
   EXPECT_NE(m.find("has 2 motors"), std::string::npos) << m;
   m = config_error([&] { Config::load(kConfigs + "/arm7.toml", {"plant.q0=[]"}); });
