@@ -230,7 +230,9 @@ int view(const ViewOptions& o) {
         continue;
       }
       std::lock_guard lock(s.m);
-      if (shot && (shot_written || s.finished)) break;  // the run finishes without a window
+      // with a screenshot the run finishes without a window, once the shot is written (a run that
+      // finished before it still gets its frame: the next one is drawn with s.finished set)
+      if (shot && shot_written) break;
     }
   } catch (...) {
     if (runner) finish_run(*runner, true);  // the run directory is written, marked incomplete
