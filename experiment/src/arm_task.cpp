@@ -100,10 +100,12 @@ std::vector<control::TrajectoryPoint> arm_movement(const Config& c, const sim::P
 
 std::vector<control::TrajectoryPoint> arm_movement(const Config& c) { return arm_movement(c, *make_plant(c)); }
 
-void check_torques(const Config& c, const sim::Plant& plant, const std::vector<control::TrajectoryPoint>& movement, const std::string& which) {
+Eigen::VectorXd check_torques(const Config& c, const sim::Plant& plant, const std::vector<control::TrajectoryPoint>& movement, const std::string& which) {
   const Eigen::VectorXd limit = plant.torque_limit();
+  Eigen::VectorXd peak = Eigen::VectorXd::Zero(plant.dof());
   for (const auto& p : movement) {
     const Eigen::VectorXd tau = plant.inverse_dynamics(p.q, p.qd, p.qdd);
+    peak = peak.cwiseMax(tau.cwiseAbs());
     for (int j = 0; j < tau.size(); ++j) {
       if (std::abs(tau[j]) > limit[j]) {
         char b[256];
@@ -116,6 +118,7 @@ void check_torques(const Config& c, const sim::Plant& plant, const std::vector<c
       }
     }
   }
+  return peak;
 }
 
 void run_arm(Session& s) {

@@ -8,7 +8,6 @@
 #include "wording.hpp"
 
 #include <cmath>
-#include <cstdio>
 
 namespace alm::experiment {
 
@@ -56,12 +55,9 @@ void check_segments(const Config& c, std::vector<std::string>& warnings, std::ve
                        " s: the feedback cannot follow its accelerations (dt <= " + num(segments[shortest] / 20) + " s gives it 20)");
 }
 
-// How much of each actuator the movement itself takes (check_torques has refused more than all).
-void check_headroom(const sim::Plant& plant, const std::vector<control::TrajectoryPoint>& movement, std::vector<std::string>& warnings,
-                    std::vector<std::string>& checks) {
+// How much of each actuator the movement itself takes, `need` (check_torques has refused more than all).
+void check_headroom(const sim::Plant& plant, const Eigen::VectorXd& need, std::vector<std::string>& warnings, std::vector<std::string>& checks) {
   const Eigen::VectorXd limit = plant.torque_limit();
-  Eigen::VectorXd need = Eigen::VectorXd::Zero(plant.dof());
-  for (const auto& p : movement) need = need.cwiseMax(plant.inverse_dynamics(p.q, p.qd, p.qdd).cwiseAbs());
   std::string needs, limits, unlimited;
   for (int j = 0; j < need.size(); ++j) {
     add_item(needs, num(need[j]));
@@ -85,10 +81,10 @@ Resolved resolve(const Config& config) {
   if (c.text("task") == "arm") {
     check_segments(c, r.warnings, r.checks);
     r.movement = arm_movement(c, *r.plant);
-    check_torques(c, *r.plant, r.movement, "movement");
+    const Eigen::VectorXd need = check_torques(c, *r.plant, r.movement, "movement");
     r.heldout = arm_movement(c, *r.plant, true);
     check_torques(c, *r.plant, r.heldout, "held-out movement");
-    check_headroom(*r.plant, r.movement, r.warnings, r.checks);
+    check_headroom(*r.plant, need, r.warnings, r.checks);
     derive_gains(c, *r.plant, r.movement);
     derive_learner_defaults(c, r.movement);
   } else {

@@ -159,7 +159,8 @@ void run_arm(Session& s);
 /// The particle's task states: the plan from the start to the goal (goal.duration, stretched
 /// until it asks no more than goal.max_accel) sampled at dt, (x, xdot, xddot).
 std::vector<control::TrajectoryPoint> particle_plan(const Config& c);
-/// Throws ConfigError if the movement's true inverse dynamics exceed the plant's torque limits.
-void check_torques(const Config& c, const sim::Plant& plant, const std::vector<control::TrajectoryPoint>& movement, const std::string& which);
+/// The largest |tau| per joint the movement's true inverse dynamics need; throws ConfigError
+/// (naming the movement's timing key) if that exceeds a torque limit of the plant.
+Eigen::VectorXd check_torques(const Config& c, const sim::Plant& plant, const std::vector<control::TrajectoryPoint>& movement, const std::string& which);
 
 }  // namespace alm::experiment
