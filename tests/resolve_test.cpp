@@ -237,6 +237,8 @@ TEST_F(Resolve, ConfigurationsThatCannotWorkAreRefusedNamingTheKey) {
   expect_refused_before_writing(Config::load(arm, {"arm.durations=[0.3, 0.3, 0.3]"}), "key 'arm.durations'");
   m = config_error([&] { resolve(Config::load(arm, {"arm.durations=[1.5, 0.0015, 1.8]"})); });
   EXPECT_NE(m.find("key 'arm.durations': segment 2 lasts 0.0015 s, less than two control steps"), std::string::npos) << m;
+  m = config_error([&] { resolve(Config::load(arm, {"arm.waypoints=[[0.1, 0.2], [0.1, 0.2]]", "arm.durations=[1.0]"})); });
+  EXPECT_NE(m.find("key 'arm.waypoints': the movement does not move any joint"), std::string::npos) << m;
   // a short segment that can be sampled is a warning
   const Resolved w = resolve(Config::load(arm, {"arm.waypoints=[[-1.5707963267948966, 0.0], [-1.5707963267948966, 0.0], [0.4, 0.3], [-1.5707963267948966, 0.0]]",
                                                 "arm.durations=[0.01, 1.5, 1.8]"}));  // a 10 ms pause

@@ -497,14 +497,6 @@ std::string Config::learner_origin(const std::string& section, const std::string
   return n == s->second.end() ? "default" : n->second;
 }
 
-std::vector<std::string> Config::keys() {
-  std::vector<std::string> out;
-  for (const auto& s : schema()) out.push_back(s.key);
-  return out;
-}
-
-std::string Config::value_toml(const std::string& key) const { return value_text(as_written(*find_key(key), entry(key).value)); }
-
 void Config::assign_override(const std::string& assignment) {
   const auto eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0) throw ConfigError("--set '" + assignment + "': expected key=value");

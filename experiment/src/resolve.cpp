@@ -55,6 +55,16 @@ void check_segments(const Config& c, std::vector<std::string>& warnings, std::ve
                        " s: the feedback cannot follow its accelerations (dt <= " + num(segments[shortest] / 20) + " s gives it 20)");
 }
 
+// A movement along which no joint moves gives nothing to learn (and no scale to derive).
+void check_moves(const Config& c, const std::vector<control::TrajectoryPoint>& movement) {
+  Eigen::VectorXd lo = movement.front().q, hi = lo;
+  for (const auto& p : movement) lo = lo.cwiseMin(p.q), hi = hi.cwiseMax(p.q);
+  if ((hi - lo).maxCoeff() > 0) return;
+  const std::string& kind = c.text("arm.movement");
+  const std::string key = kind == "waypoints" ? "arm.waypoints" : kind == "figure8" ? "arm.size" : "arm.targets";
+  throw ConfigError(c.origin(key) + ": key '" + key + "': the movement does not move any joint: there is nothing to learn along it");
+}
+
 // How much of each actuator the movement itself takes, `need` (check_torques has refused more than all).
 void check_headroom(const sim::Plant& plant, const Eigen::VectorXd& need, std::vector<std::string>& warnings, std::vector<std::string>& checks) {
   const Eigen::VectorXd limit = plant.torque_limit();
@@ -81,6 +91,7 @@ Resolved resolve(const Config& config) {
   if (c.text("task") == "arm") {
     check_segments(c, r.warnings, r.checks);
     r.movement = arm_movement(c, *r.plant);
+    check_moves(c, r.movement);
     const Eigen::VectorXd need = check_torques(c, *r.plant, r.movement, "movement");
     r.heldout = arm_movement(c, *r.plant, true);
     check_torques(c, *r.plant, r.heldout, "held-out movement");

@@ -75,10 +75,6 @@ class Config {
   static bool is_derived(const std::string& origin) { return origin.rfind("derived", 0) == 0; }
   /// Whether the user set it (a file or --set): neither the default nor derived.
   static bool is_set(const std::string& origin) { return origin != "default" && !is_derived(origin); }
-  /// The schema's keys in order (the learners' sections not included).
-  static std::vector<std::string> keys();
-  /// A key's value as TOML text (as to_toml writes it).
-  std::string value_toml(const std::string& key) const;
   /// Which values to_toml() annotates with their origin in a comment.
   enum class Origins { derived, every };
   /// Every key with its final value, as TOML; derived values (or all) say where they came from.
