@@ -52,6 +52,21 @@ class Cli : public ::testing::Test {
 
   void write(const std::string& name, const std::string& text) const { alm::io::write_atomically(file(name), text); }
 
+  // Runs `command` in the background and sends it `signal` once `path` holds more than `lines`
+  // lines (and `extra` seconds later), however slow the machine (sanitizers, a loaded CI host):
+  // a fixed timeout used to fire before a slow start had written anything. At most 120 s.
+  Result signal_when(const std::string& command, const std::string& signal, const std::string& path, long lines, double extra = 0.0) const {
+    const std::string wait = "n=0; until [ -f '" + path + "' ] && [ \"$(wc -l < '" + path + "')\" -gt " + std::to_string(lines) +
+                             " ]; do sleep 0.05; n=$((n+1)); [ $n -gt 2400 ] && break; done";
+    return run_raw("sh -c '" + escaped(command) + " & pid=$!; " + escaped(wait) + "; sleep " + std::to_string(extra) + "; kill -" + signal +
+                   " $pid; wait $pid'");
+  }
+  static std::string escaped(const std::string& s) {  // for a single-quoted sh -c argument
+    std::string out;
+    for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    return out;
+  }
+
   void make_cross() const {
     ASSERT_EQ(run("lwpr stream cross --rows 3000 --seed 2 --out " + file("train.csv")).code, 0);
     ASSERT_EQ(run("lwpr stream cross --test --out " + file("test.csv")).code, 0);
@@ -186,9 +201,10 @@ TEST_F(Cli, RunWritesARunDirectoryAndSigintLeavesItIncomplete) {
   EXPECT_NE(r.code, 0);
   EXPECT_NE(r.err.find("none.toml"), std::string::npos) << r.err;
 
-  // SIGINT half a second into a long run (random flailing with a large budget)
-  r = run_raw("timeout --preserve-status -s INT 0.5 " + std::string(ALM_BINARY) + " run " + configs +
-              "arm2-random.toml --set arm.flail_budget=10000000 --set arm.nmse_threshold=1e-9 --out " + file("run3"));
+  // SIGINT once a long run (random flailing with a large budget) has written its first steps
+  r = signal_when(std::string(ALM_BINARY) + " run " + configs + "arm2-random.toml --set arm.flail_budget=10000000 --set arm.nmse_threshold=1e-9 --out " +
+                      file("run3"),
+                  "INT", file("run3/steps.csv"), 1);
   EXPECT_EQ(r.code, 130) << r.err;
   EXPECT_TRUE(fs::exists(file("run3/INCOMPLETE")));
   EXPECT_FALSE(fs::exists(file("run3/summary.json")));
@@ -231,12 +247,12 @@ TEST_F(Cli, ARunStreamsItsStepsAndSaysWhyItStopped) {
   };
   const std::string longrun = std::string(ALM_BINARY) + " run " + arm + " --set max_trials=100000 --out ";
   // SIGKILL: nobody can write a note, but all but the last second of steps are on disk
-  run_raw("timeout -s KILL 2.5 " + longrun + file("killed"));
+  signal_when(longrun + file("killed"), "KILL", file("killed/steps.csv"), 1000);
   EXPECT_GT(rows("killed"), 1000);
   EXPECT_EQ(alm::io::read_file(file("killed/INCOMPLETE")), "running\n");
   EXPECT_FALSE(fs::exists(file("killed/summary.json")));
   // a crash: the note says so
-  run_raw("timeout -s SEGV 1.5 " + longrun + file("crashed"));
+  signal_when(longrun + file("crashed"), "SEGV", file("crashed/steps.csv"), 1);
   EXPECT_EQ(alm::io::read_file(file("crashed/INCOMPLETE")), "crashed: signal 11\n");
   EXPECT_GT(rows("crashed"), 0);
   // a write that fails (files limited to 200 KiB): the note says which and why
@@ -282,12 +298,13 @@ TEST_F(Cli, ASweepRunsItsGridScoresEveryModelOnCommonStatesAndStopsOnASignal) {
   EXPECT_NE(pooled(file("one/table.csv")), "(none)");
   EXPECT_NE(pooled(file("both/table.csv")), pooled(file("one/table.csv")));
 
-  // SIGTERM to the sweep process only (--foreground: not to its process group), mid-run
+  // SIGTERM to the sweep process only (not to its process group), once both of its first two runs
+  // have written steps
   const std::string slow = "seeds = 4\n[[group]]\nname = \"flail\"\nconfig = \"" + configs +
                            "arm2-random.toml\"\nset = [\"arm.flail_budget=10000000\", \"arm.nmse_threshold=1e-9\"]\n";
   write("slow.toml", slow);
-  r = run_raw("timeout --foreground --preserve-status -s TERM 1.5 " + std::string(ALM_BINARY) + " sweep " + file("slow.toml") + " --jobs 2 --out " +
-              file("slow"));
+  r = signal_when(std::string(ALM_BINARY) + " sweep " + file("slow.toml") + " --jobs 2 --out " + file("slow"), "TERM", file("slow/flail/seed2/steps.csv"), 1,
+                  0.2);
   EXPECT_EQ(r.code, 130) << r.err;
   EXPECT_NE(r.err.find("interrupted"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(file("slow/table.md")));
