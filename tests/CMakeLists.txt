@@ -67,7 +67,7 @@ gtest_discover_tests(viewer_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS gui TIME
 add_dependencies(viewer_test alm)
 
 add_executable(experiment_test experiment_test.cpp)
-target_link_libraries(experiment_test PRIVATE alm::experiment alm_io GTest::gtest_main alm_warnings)
+target_link_libraries(experiment_test PRIVATE alm::experiment alm_io alm_test_support GTest::gtest_main alm_warnings)
 target_compile_definitions(experiment_test PRIVATE ALM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(experiment_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 alm_sim_test(control_test control_test.cpp)
@@ -101,6 +101,6 @@ add_test(NAME install_relocatable COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/insta
 set_tests_properties(install_relocatable PROPERTIES LABELS "slow" TIMEOUT 300)
 
 add_executable(resolve_test resolve_test.cpp)
-target_link_libraries(resolve_test PRIVATE alm::experiment alm::lwpr alm_io GTest::gtest_main alm_warnings)
+target_link_libraries(resolve_test PRIVATE alm::experiment alm::lwpr alm_io alm_test_support GTest::gtest_main alm_warnings)
 target_compile_definitions(resolve_test PRIVATE ALM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(resolve_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)

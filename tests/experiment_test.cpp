@@ -8,6 +8,8 @@
 
 #include <gtest/gtest.h>
 
+#include "test_support.hpp"
+
 #include <cmath>
 #include <filesystem>
 #include <functional>
@@ -35,14 +37,7 @@ class Experiment : public ::testing::Test {
   }
 };
 
-std::string config_error(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const ConfigError& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
+std::string config_error(const std::function<void()>& f) { return alm::test::error_of<ConfigError>(f); }
 
 TEST_F(Experiment, BadConfigsNameTheKeyAndLine) {
   const auto unknown = write("unknown.toml", "seed = 1\n\n[plant]\nmas = 2.0\n");

@@ -10,6 +10,8 @@
 
 #include <gtest/gtest.h>
 
+#include "test_support.hpp"
+
 #include <Eigen/Eigenvalues>
 
 #include <cmath>
@@ -26,14 +28,7 @@ namespace fs = std::filesystem;
 
 const std::string kUntuned = std::string(ALM_SOURCE_DIR) + "/examples/untuned";
 
-std::string config_error(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const ConfigError& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
+std::string config_error(const std::function<void()>& f) { return alm::test::error_of<ConfigError>(f); }
 
 std::vector<double> numbers(const std::string& text) {
   std::vector<double> v;

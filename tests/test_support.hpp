@@ -8,11 +8,12 @@
 
 namespace alm::test {
 
-/// The message of the alm::lwpr::Error that f throws, or "(no error)".
-inline std::string error_of(const std::function<void()>& f) {
+/// The message of the error of type E that f throws, or "(no error)".
+template <class E = alm::lwpr::Error>
+std::string error_of(const std::function<void()>& f) {
   try {
     f();
-  } catch (const alm::lwpr::Error& e) {
+  } catch (const E& e) {
     return e.what();
   }
   return "(no error)";
