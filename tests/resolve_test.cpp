@@ -185,15 +185,22 @@ TEST_F(Resolve, GainsLeftOutComeFromTheModelsInertia) {
       EXPECT_GE(kp[static_cast<std::size_t>(j)], 0.99 * m[j] * l.omega * l.omega);
     }
   }
-  // a coarse control step lowers omega until dt lambda_max(M^-1 Kd) <= 0.5 along the movement
-  const Resolved coarse = resolve(Config::load(kUntuned + "/two-link-long.toml", {"dt=0.02"}));
+  // a coarse control step lowers omega until dt lambda_max(M^-1 Kd) <= 0.5 along the movement,
+  // and says so where that leaves less than half of it
+  const Resolved coarse = resolve(Config::load(kUntuned + "/two-link-long.toml", {"dt=0.01"}));
+  ASSERT_EQ(coarse.warnings.size(), 1u);
+  EXPECT_NE(coarse.warnings[0].find("--set dt: key 'dt': at dt = 0.01 s the high-gain PD, with gains derived from the model (explore.completion_kp, "
+                                    "explore.completion_kd), is stable only with a bandwidth of 5.98 rad/s instead of 20: it tracks the movement more loosely; "
+                                    "dt <= 0.002 s"),
+            std::string::npos)
+      << coarse.warnings[0];
   EXPECT_NE(coarse.config.origin("explore.completion_kd").find("lowered from 20"), std::string::npos) << coarse.config.origin("explore.completion_kd");
   const auto& kd = coarse.config.numbers("explore.completion_kd");
   const Eigen::MatrixXd K = Eigen::Map<const Eigen::VectorXd>(kd.data(), 2).asDiagonal();
   double worst = 0;
   for (const auto& p : coarse.movement) {
     const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> eig(K, coarse.plant->mass_matrix(p.q), Eigen::EigenvaluesOnly);
-    worst = std::max(worst, 0.02 * eig.eigenvalues().maxCoeff());
+    worst = std::max(worst, 0.01 * eig.eigenvalues().maxCoeff());
   }
   EXPECT_LE(worst, 0.5 * 1.02);  // the derivation looked at every ~N/200th posture
   EXPECT_GE(worst, 0.45);
@@ -218,6 +225,12 @@ TEST_F(Resolve, ConfigurationsThatCannotWorkAreRefusedNamingTheKey) {
   EXPECT_NE(m.find("is unstable at the control step dt = 0.001 s"), std::string::npos) << m;
   EXPECT_NE(m.find("set dt <= "), std::string::npos) << m;
   expect_refused_before_writing(Config::load(arm, {"explore.completion_kd=2000"}), "key 'explore.completion_kd'");
+  // derived high gains a coarse step would leave softer than the low gains: no completion
+  m = config_error([&] { resolve(Config::load(arm, {"dt=0.02"})); });
+  EXPECT_NE(m.find("--set dt: key 'dt': at dt = 0.02 s the high-gain PD, with gains derived from the model"), std::string::npos) << m;
+  EXPECT_NE(m.find("below the low gains' 5 rad/s: high-gain completion could not track the movement; dt <= 0.002 s"), std::string::npos) << m;
+  expect_refused_before_writing(Config::load(arm, {"dt=0.02"}), "key 'dt'");
+  EXPECT_NO_THROW(resolve(Config::load(arm, {"dt=0.02", "strategy=none"})));  // no high gains in force
   // the thesis's uniform gains on this arm at 20 ms: the control step is what the user set
   m = config_error([&] { resolve(Config::load(arm, {"dt=0.02", "explore.completion_kp=100", "explore.completion_kd=10"})); });
   EXPECT_NE(m.find("--set dt: key 'dt': the high-gain PD of pid_completion (explore.completion_kd = 10) is unstable"), std::string::npos) << m;

@@ -96,7 +96,7 @@ Resolved resolve(const Config& config) {
     r.heldout = arm_movement(c, *r.plant, true);
     check_torques(c, *r.plant, r.heldout, "held-out movement");
     check_headroom(*r.plant, need, r.warnings, r.checks);
-    derive_gains(c, *r.plant, r.movement);
+    derive_gains(c, *r.plant, r.movement, r.warnings);
     derive_learner_defaults(c, r.movement);
   } else {
     derive_learner_defaults(c, particle_plan(c));

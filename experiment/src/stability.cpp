@@ -31,15 +31,18 @@ double fastest_mode(const sim::Plant& plant, const Eigen::VectorXd& kd, const Ei
 
 Eigen::VectorXd per_joint(const sim::Plant& plant, const std::vector<double>& g) { return control::PidGains::pd(plant.dof(), g, g).kp; }
 
+// The largest control step up to dt_max, as text: a multiple of the model's timestep where it has one.
+std::string step_up_to(double dt_max, const sim::Plant& plant) {
+  const double h = plant.integration_step();
+  if (h <= 0) return num(dt_max) + " s";
+  const long k = static_cast<long>(std::floor(dt_max / h * (1 - 1e-12)));
+  return k >= 1 ? num(static_cast<double>(k) * h) + " s (a multiple of the model's timestep " + num(h) + " s)"
+                : num(dt_max) + " s, below the model's timestep " + num(h) + " s (a shorter timestep in the model)";
+}
+
 // "set dt <= ... s, or KEY < ...": the two ways out of an unstable law (dt mu >= 2).
 std::string remedy(const PdLaw& law, double dt, double mu, const sim::Plant& plant) {
-  const double h = plant.integration_step(), dt_max = 2.0 / mu;
-  std::string step = num(dt_max) + " s";
-  if (h > 0) {
-    const long k = static_cast<long>(std::floor(dt_max / h * (1 - 1e-12)));
-    step = k >= 1 ? num(static_cast<double>(k) * h) + " s (a multiple of the model's timestep " + num(h) + " s)"
-                  : num(dt_max) + " s, below the model's timestep " + num(h) + " s (a shorter timestep in the model)";
-  }
+  const std::string step = step_up_to(2.0 / mu, plant);
   std::vector<double> kd = law.kd;
   for (double& v : kd) v *= 2.0 / (dt * mu);
   return "set dt <= " + step + ", or " + law.kd_key + " < " + gains_text(kd) + (kd.size() > 1 ? " (each)" : "");
@@ -74,24 +77,42 @@ Fastest fastest(const sim::Plant& plant, const PdLaw& law, const std::vector<con
   return f;
 }
 
-void derive_gains(Config& c, const sim::Plant& plant, const std::vector<control::TrajectoryPoint>& movement) {
+void derive_gains(Config& c, const sim::Plant& plant, const std::vector<control::TrajectoryPoint>& movement, std::vector<std::string>& warnings) {
   if (movement.empty()) return;
   const int n = plant.dof();
   Eigen::VectorXd m = Eigen::VectorXd::Zero(n);
   const std::size_t every = std::max<std::size_t>(1, movement.size() / 200);
   for (std::size_t k = 0; k < movement.size(); k += every) m = m.cwiseMax(plant.mass_matrix(movement[k].q).diagonal());
   struct Law {
-    const char *kp_key, *kd_key;
+    const char *what, *kp_key, *kd_key;
     double omega, zeta;
+    bool high;
   };
   constexpr double kMaxStep = 0.5;  // dt lambda_max(M^-1 Kd): a quarter of the limit
+  constexpr double kLowOmega = 5.0;
   const double dt = c.number("dt");
-  for (const Law& l : {Law{"explore.completion_kp", "explore.completion_kd", 20.0, 1.0}, Law{"arm.kp", "arm.kd", 5.0, 0.5}}) {
+  const std::string dt_key = Config::is_set(c.origin("dt")) ? c.origin("dt") + ": key 'dt'" : "key 'dt' (" + c.origin("dt") + ")";
+  const auto laws = pd_laws(c);
+  for (const Law& l : {Law{"the high-gain PD", "explore.completion_kp", "explore.completion_kd", 20.0, 1.0, true},
+                       Law{"the composite controller's low-gain PD", "arm.kp", "arm.kd", kLowOmega, 0.5, false}}) {
     double omega = l.omega;
     PdLaw law{"", l.kp_key, l.kd_key, {}, {}};
     for (int j = 0; j < n; ++j) law.kd.push_back(2 * l.zeta * m[j] * omega);
     const double beta = dt * fastest(plant, law, movement).mu;
     if (beta > kMaxStep) omega *= kMaxStep / beta;  // kd is proportional to omega
+    // A law the step leaves less than half its bandwidth tracks loosely; high gains softer than
+    // the low ones are no high gains at all. Only where the gains are derived: set gains are
+    // checked as they are (check_feedback).
+    const bool derived = !Config::is_set(c.origin(l.kp_key)) && !Config::is_set(c.origin(l.kd_key));
+    const bool in_force = std::any_of(laws.begin(), laws.end(), [&](const PdLaw& p) { return p.kp_key == l.kp_key; });
+    if (derived && in_force && omega < 0.5 * l.omega) {
+      const std::string says = dt_key + ": at dt = " + num(dt) + " s " + l.what + ", with gains derived from the model (" + l.kp_key + ", " + l.kd_key +
+                               "), is stable only with a bandwidth of " + num(omega) + " rad/s instead of " + num(l.omega);
+      const std::string fix = "; dt <= " + step_up_to(dt * kMaxStep / beta, plant) + " gives it the full bandwidth, or set " + l.kp_key + " and " + l.kd_key;
+      if (l.high && omega < kLowOmega)
+        throw ConfigError(says + ", below the low gains' " + num(kLowOmega) + " rad/s: high-gain completion could not track the movement" + fix);
+      warnings.push_back(says + ": it tracks the movement more loosely" + fix);
+    }
     NumberList kp, kd;
     for (int j = 0; j < n; ++j) {
       kp.push_back(m[j] * omega * omega);

@@ -51,8 +51,9 @@ Fastest fastest(const sim::Plant& plant, const PdLaw& law, const std::vector<con
 /// flailing omega 20 rad/s, zeta 1; the composite controller's low gains omega 5 rad/s, zeta 0.5.
 /// Where the control step makes dt lambda_max(M^-1 Kd) exceed 0.5 somewhere along the movement,
 /// omega is lowered until it does not (a quarter of the stability limit). Each value's origin
-/// says so.
-void derive_gains(Config& c, const sim::Plant& plant, const std::vector<control::TrajectoryPoint>& movement);
+/// says so. A law left below half its omega is a warning; high gains left below the low gains'
+/// 5 rad/s throw ConfigError naming dt and the step that would keep them.
+void derive_gains(Config& c, const sim::Plant& plant, const std::vector<control::TrajectoryPoint>& movement, std::vector<std::string>& warnings);
 
 /// Throws ConfigError, naming dt where it was set and the law's damping key otherwise, when a PD
 /// law cannot be stable at the control step (dt mu >= 2), or when its gains are neither one nor
