@@ -64,7 +64,6 @@ int run_experiment(const RunCommand& o) {
     const std::string base = "runs/" + std::filesystem::path(o.config).stem().string() + "-seed" + std::to_string(config.integer("seed"));
     out = o.force ? base : experiment::free_run_directory(base);
   }
-  std::fprintf(stderr, "run: into %s\n", out.c_str());
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   experiment::RunOptions ro;

@@ -199,6 +199,7 @@ RunResult run(const Config& given, const RunOptions& o) {
     clear_run_directory(o.out_dir);
   }
   fs::create_directories(dir);
+  if (o.progress) o.progress("run: into " + o.out_dir);
   auto file = [&](const char* name) { return (dir / name).string(); };
   io::write_atomically(file("INCOMPLETE"), "running\n");
   io::write_atomically(file("config.toml"), config.to_toml());

@@ -53,7 +53,7 @@ struct RunOptions {
   /// Called after every step, on the run's thread. It only observes; it may block (a viewer
   /// pausing or pacing the run) without changing what the run computes.
   std::function<void(const StepRecord&)> on_step;
-  std::function<void(const std::string&)> progress;  ///< one line per finished trial, may be empty
+  std::function<void(const std::string&)> progress;  ///< "run: into DIR" once it is made, then one line per finished trial; may be empty
   std::function<void(const std::string&)> warn;      ///< each setting that may not work (resolve()), before the run starts; may be empty
   /// Called before every trial after the first; returns overrides ("theta=1.5", "strategy=none")
   /// to apply from that trial on (a viewer's controls). trials.csv records theta and strategy.
