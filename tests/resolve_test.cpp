@@ -228,7 +228,7 @@ TEST_F(Resolve, ConfigurationsThatCannotWorkAreRefusedNamingTheKey) {
   // derived high gains a coarse step would leave softer than the low gains: no completion
   m = config_error([&] { resolve(Config::load(arm, {"dt=0.02"})); });
   EXPECT_NE(m.find("--set dt: key 'dt': at dt = 0.02 s the high-gain PD, with gains derived from the model"), std::string::npos) << m;
-  EXPECT_NE(m.find("below the low gains' 5 rad/s: high-gain completion could not track the movement; dt <= 0.002 s"), std::string::npos) << m;
+  EXPECT_NE(m.find("below the low gains' 5 rad/s: these high gains could not track the movement; dt <= 0.002 s"), std::string::npos) << m;
   expect_refused_before_writing(Config::load(arm, {"dt=0.02"}), "key 'dt'");
   EXPECT_NO_THROW(resolve(Config::load(arm, {"dt=0.02", "strategy=none"})));  // no high gains in force
   // the thesis's uniform gains on this arm at 20 ms: the control step is what the user set

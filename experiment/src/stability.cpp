@@ -110,7 +110,7 @@ void derive_gains(Config& c, const sim::Plant& plant, const std::vector<control:
                                "), is stable only with a bandwidth of " + num(omega) + " rad/s instead of " + num(l.omega);
       const std::string fix = "; dt <= " + step_up_to(dt * kMaxStep / beta, plant) + " gives it the full bandwidth, or set " + l.kp_key + " and " + l.kd_key;
       if (l.high && omega < kLowOmega)
-        throw ConfigError(says + ", below the low gains' " + num(kLowOmega) + " rad/s: high-gain completion could not track the movement" + fix);
+        throw ConfigError(says + ", below the low gains' " + num(kLowOmega) + " rad/s: these high gains could not track the movement" + fix);
       warnings.push_back(says + ": it tracks the movement more loosely" + fix);
     }
     NumberList kp, kd;
