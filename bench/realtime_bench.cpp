@@ -104,8 +104,8 @@ int main(int argc, char** argv) try {
   learn::AsyncLearner::Options ao;
   ao.min_interval = o.publish_interval;
   learn::AsyncLearner learner(experiment::make_learner(config, n), ao);
-  const double dt = config.number("dt"), theta = config.number("theta");
-  const bool interval = config.text("confidence") == "interval";
+  const double dt = config.number("dt");
+  const explore::TrustRule trust = experiment::trust_rule(config);
   // the gains per joint (a configuration gives one for every joint or one per joint)
   const auto low = control::PidGains::pd(n, config.numbers("arm.kp"), config.numbers("arm.kd"));
   const auto high = control::PidGains::pd(n, config.numbers("explore.completion_kp"), config.numbers("explore.completion_kd"));
@@ -168,9 +168,9 @@ int main(int argc, char** argv) try {
     learner.model().predict(x, pred, conf);
     clock_gettime(CLOCK_MONOTONIC, &t_pred_end);
     predict_max = std::max(predict_max, us_between(t_pred, t_pred_end));
-    double worst = 0;
-    for (int i = 0; i < n; ++i) worst = std::max(worst, (interval ? 2.0 : 1.0) * conf[static_cast<std::size_t>(i)]);
-    completing = completing || !(worst <= theta);  // pid_completion: high gains for the rest of the trial
+    bool trusted = true;
+    for (int i = 0; i < n; ++i) trusted = trusted && trust.passes(conf[static_cast<std::size_t>(i)]);
+    completing = completing || !trusted;  // pid_completion: high gains for the rest of the trial
     for (int i = 0; i < n; ++i) {
       const double e = d.q[i] - q[i], ed = d.qd[i] - qd[i];
       tau[i] = completing ? hkp[i] * e + hkd[i] * ed : pred[static_cast<std::size_t>(i)] + kp[i] * e + kd[i] * ed;

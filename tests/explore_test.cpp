@@ -2,6 +2,7 @@
 // only records what was done to it, and a bound the test sets. Each test checks a strategy's
 // decisions as the thesis states them, and a case where the strategy must do otherwise.
 #include <alm/explore/explorer.hpp>
+#include <alm/explore/trust.hpp>
 
 #include <Eigen/LU>
 #include <gtest/gtest.h>
@@ -14,6 +15,30 @@
 namespace {
 
 using namespace alm::explore;
+
+// The trust rule every controller, the real-time loop and the live view share: finite and
+// strictly below theta on every output, the interval's width (2 sigma) where confidence =
+// "interval". (The real-time loop used to trust a bound equal to theta and one that was NaN; the
+// live view painted as trusted a band whose interval passed theta.)
+TEST(Trust, ABoundIsTrustedOnlyWhenFiniteAndStrictlyBelowTheta) {
+  const TrustRule sigma{1.5, false}, interval{1.5, true};
+  EXPECT_TRUE(sigma.passes(1.4999));
+  EXPECT_FALSE(sigma.passes(1.5));  // the boundary is not trusted
+  EXPECT_FALSE(sigma.passes(std::numeric_limits<double>::quiet_NaN()));
+  EXPECT_FALSE(sigma.passes(std::numeric_limits<double>::infinity()));
+  EXPECT_FALSE(sigma.passes(-std::numeric_limits<double>::infinity()));
+  EXPECT_TRUE(sigma.passes(0.0));
+  EXPECT_TRUE(interval.passes(0.7499));  // 2 sigma = 1.4998
+  EXPECT_FALSE(interval.passes(0.75));   // 2 sigma = theta
+  EXPECT_FALSE(interval.passes(1.0));    // sigma < theta, but not its interval
+  EXPECT_EQ(interval.factor(), 2.0);
+  EXPECT_EQ(sigma.factor(), 1.0);
+  // every output must pass
+  EXPECT_TRUE(sigma.trusted(Eigen::Vector3d(0.1, 1.2, 1.4)));
+  EXPECT_FALSE(sigma.trusted(Eigen::Vector3d(0.1, 1.5, 0.2)));
+  EXPECT_FALSE(sigma.trusted(Eigen::Vector2d(0.1, std::numeric_limits<double>::quiet_NaN())));
+  EXPECT_FALSE(interval.trusted(Eigen::Vector2d(0.1, 0.8)));
+}
 
 struct Act {
   Eigen::VectorXd tau;
@@ -48,7 +73,7 @@ class Scripted final : public Context {
     p.finite = std::isfinite(c);
     return p;
   }
-  bool trusted(const Prediction& p) const override { return p.finite && (p.conf.array() < theta).all(); }
+  bool trusted(const Prediction& p) const override { return TrustRule{theta, false}.trusted(p.conf); }
   void act(const Eigen::VectorXd& tau, Mode mode, const Eigen::VectorXd&, const Prediction* p, Gains gains) override {
     acts.push_back({tau, mode, setpoint_, p != nullptr, gains == Gains::high});
     q_.array() += 0.01;  // the plant moves a little with every action
@@ -306,7 +331,7 @@ class Linear final : public Context {
   Prediction predict(const Eigen::VectorXd&, const Eigen::VectorXd&, const Eigen::VectorXd&) const override {
     return {Eigen::VectorXd::Zero(2), Eigen::VectorXd::Constant(2, std::numeric_limits<double>::infinity()), false};
   }
-  bool trusted(const Prediction& p) const override { return p.finite && (p.conf.array() < theta).all(); }
+  bool trusted(const Prediction& p) const override { return TrustRule{theta, false}.trusted(p.conf); }
   void act(const Eigen::VectorXd& tau, Mode mode, const Eigen::VectorXd&, const Prediction*, Gains) override {
     const Eigen::Vector2d a = acceleration(tau);
     q_ += dt() * qd_;

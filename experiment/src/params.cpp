@@ -14,10 +14,11 @@ RunParams run_params(const Config& c) {
   p.dt = c.number("dt");
   p.initial_cloud = c.integer("initial_cloud");
   p.initial_std = c.number("initial_std");
-  p.theta = c.number("theta");
-  p.interval = c.text("confidence") == "interval";
+  p.trust = trust_rule(c);
   return p;
 }
+
+explore::TrustRule trust_rule(const Config& c) { return {c.number("theta"), c.text("confidence") == "interval"}; }
 
 ParticleTaskParams particle_task_params(const Config& c) {
   ParticleTaskParams p;

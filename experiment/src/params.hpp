@@ -7,6 +7,7 @@
 #include "alm/experiment/run.hpp"
 
 #include <alm/explore/explorer.hpp>
+#include <alm/explore/trust.hpp>
 #include <alm/learn/learner.hpp>
 #include <alm/lwpr.hpp>
 
@@ -24,8 +25,7 @@ struct RunParams {
   double dt = 0.01;          ///< s
   long initial_cloud = 100;  ///< random actions at the start (thesis step 1)
   double initial_std = 1.0;  ///< N or N m
-  double theta = 2.0;        ///< the bound's threshold, N or N m
-  bool interval = false;     ///< compare the interval 2 sigma (true) or sigma with theta
+  explore::TrustRule trust;  ///< theta and what is compared with it (keys theta, confidence)
 };
 
 /// The particle's reach task (keys goal.*, plant.x0, plant.v0, random.stuck_*).

@@ -159,11 +159,7 @@ Prediction Session::predict(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
   return {std::move(p.y), std::move(p.conf), finite};
 }
 
-bool Session::trusted(const Prediction& p) const {
-  if (!p.finite) return false;
-  const double factor = params.interval ? 2.0 : 1.0;
-  return (factor * p.conf.array() < params.theta).all();
-}
+bool Session::trusted(const Prediction& p) const { return params.trust.trusted(p.conf); }
 
 void Session::act(const Eigen::VectorXd& tau, Mode mode, const Eigen::VectorXd& qdd_desired, const Prediction* p, Gains gains) {
   if (interrupted()) throw Interrupted{};
@@ -190,7 +186,7 @@ void Session::act(const Eigen::VectorXd& tau, Mode mode, const Eigen::VectorXd& 
   const Eigen::VectorXd truth = asked ? plant->inverse_dynamics(q, qd, qdd_desired) : nan;
   const bool trust = asked && mode == Mode::controlled && trusted(*p);
   if (trust) {
-    const double theta = params.theta;
+    const double theta = params.trust.theta;
     ++calib_.steps;
     bool over = false;
     for (int i = 0; i < n; ++i) {

@@ -11,7 +11,7 @@ namespace alm::viewer {
 
 void draw_particle(Shared& s, Scene& sc, float w, float h) {
   const std::size_t n = s.visible();
-  const double theta = sc.config.number("theta");
+  const explore::TrustRule trust = experiment::trust_rule(sc.config);
   begin_panel("Particle on the surface", 0, w, h);
   {
     std::vector<double> xs, fs;
@@ -62,7 +62,7 @@ void draw_particle(Shared& s, Scene& sc, float w, float h) {
 
   begin_panel("Learned model and confidence", 2, w, h);
   {
-    std::vector<double> xs, truth, y, lo, hi, lo_t, hi_t;
+    std::vector<double> xs, truth, y, lo, hi, conf;
     for (double x = -8; x <= 8; x += 0.05) {
       xs.push_back(x);
       truth.push_back(sc.truth->inverse_dynamics(Eigen::VectorXd::Constant(1, x), Eigen::VectorXd::Zero(1), Eigen::VectorXd::Zero(1))[0]);
@@ -72,23 +72,24 @@ void draw_particle(Shared& s, Scene& sc, float w, float h) {
         y.push_back(finite ? pr.y[0] : NAN);
         lo.push_back(finite ? pr.y[0] - pr.conf[0] : NAN);
         hi.push_back(finite ? pr.y[0] + pr.conf[0] : NAN);
+        conf.push_back(pr.conf[0]);
       }
     }
     Range yr = Range::of(truth, 0.3);
     Plot p("g(x, xdot = 0, xddot = 0): learned +- sigma (the model's bound) and true (Figs. 5.2, 5.3a)", "x (m)", "u (N)", Range{-8, 8}, yr);
     if (s.model) {
-      // the band is drawn green where sigma < theta (trusted) and orange where it is not
+      // the band is drawn green where the run trusts the model (its trust rule) and orange where not
       std::vector<double> trusted_lo(lo.size(), NAN), trusted_hi(hi.size(), NAN);
       for (std::size_t i = 0; i < lo.size(); ++i)
-        if (hi[i] - lo[i] < 2 * theta) trusted_lo[i] = lo[i], trusted_hi[i] = hi[i];
+        if (trust.passes(conf[i])) trusted_lo[i] = lo[i], trusted_hi[i] = hi[i];
       p.band(xs, lo, hi, IM_COL32(230, 90, 30, 70));
       p.band(xs, trusted_lo, trusted_hi, IM_COL32(40, 170, 80, 90));
       p.line(xs, y, kControlled);
     }
     p.line(xs, truth, IM_COL32(20, 20, 20, 255), 1.5f);
     p.legend("learned g", kControlled);
-    p.legend("+- sigma, sigma < theta", IM_COL32(40, 170, 80, 160));
-    p.legend("+- sigma, sigma >= theta", IM_COL32(230, 90, 30, 160));
+    p.legend(trust.interval ? "+- sigma, 2 sigma < theta (trusted)" : "+- sigma, sigma < theta (trusted)", IM_COL32(40, 170, 80, 160));
+    p.legend(trust.interval ? "+- sigma, 2 sigma >= theta" : "+- sigma, sigma >= theta", IM_COL32(230, 90, 30, 160));
     p.legend("true g (eq. 5.1)", IM_COL32(20, 20, 20, 255));
   }
   ImGui::End();

@@ -16,6 +16,7 @@
 
 #include <alm/control/min_jerk.hpp>
 #include <alm/explore/explorer.hpp>
+#include <alm/explore/trust.hpp>
 #include <alm/learn/learner.hpp>
 #include <alm/sim/plant.hpp>
 
@@ -83,6 +84,9 @@ struct RunResult {
 
 /// The kind of task a configuration describes: the particle reaches a goal, the arm tracks.
 explore::TaskKind task_kind(const Config& config);
+
+/// When the run trusts its model (keys theta and confidence): the rule of alm/explore/trust.hpp.
+explore::TrustRule trust_rule(const Config& config);
 
 /// The arm's movement (arm.waypoints, arm.durations) sampled at every control step (dt).
 /// (Builds the configuration's plant for it; the overload below takes one already built.)

@@ -62,7 +62,7 @@ class Context {
   virtual Eigen::VectorXd qd() const = 0;
   /// The model at (q, qd, qdd).
   virtual Prediction predict(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, const Eigen::VectorXd& qdd) const = 0;
-  /// Whether the bound passes the threshold on every joint (theta, sigma or interval).
+  /// Whether the bound passes the threshold on every joint: the run's TrustRule (trust.hpp).
   virtual bool trusted(const Prediction& p) const = 0;
   /// Applies tau for one step, learns what happened, records it (qdd_desired and p, where the
   /// model was asked, go into the record; empty and null where it was not).
