@@ -5,6 +5,8 @@
 
 #include "csv.hpp"
 
+#include <alm/learn/nmse.hpp>
+
 #include <nlohmann/json.hpp>
 
 #include <chrono>
@@ -57,20 +59,18 @@ Evaluation evaluate(const M& m, const Table& t, bool time_it) {
   const int n = m.n_in(), M_out = m.n_out();
   const std::size_t rows = t.rows();
   Evaluation ev;
-  ev.nmse.assign(static_cast<std::size_t>(M_out), 0.0);
   if (rows == 0) throw std::runtime_error("test set has no rows");
-  std::vector<double> y(static_cast<std::size_t>(M_out)), conf(y.size()), sse(y.size(), 0.0), mean(y.size(), 0.0), var(y.size(), 0.0);
+  std::vector<double> y(static_cast<std::size_t>(M_out)), conf(y.size());
+  learn::Nmse score;
   long finite = 0, within = 0;
   std::vector<long> finite_d(y.size(), 0), within1(y.size(), 0), within2(y.size(), 0);
   for (std::size_t i = 0; i < rows; ++i) {
     const double* r = t.row(i);
     m.predict(std::span<const double>(r, static_cast<std::size_t>(n)), y, conf);
+    score.add(std::span<const double>(r + n, y.size()), y);
     for (int d = 0; d < M_out; ++d) {
       const auto k = static_cast<std::size_t>(d);
-      const double truth = r[n + d];
-      const double err = y[k] - truth;
-      sse[k] += err * err;
-      mean[k] += truth;
+      const double err = y[k] - r[n + d];
       if (std::isfinite(conf[k])) {
         ++finite;
         ++finite_d[k];
@@ -84,18 +84,8 @@ Evaluation evaluate(const M& m, const Table& t, bool time_it) {
     ev.coverage_1sigma.push_back(finite_d[k] ? static_cast<double>(within1[k]) / f : std::numeric_limits<double>::quiet_NaN());
     ev.coverage_2sigma.push_back(finite_d[k] ? static_cast<double>(within2[k]) / f : std::numeric_limits<double>::quiet_NaN());
   }
-  for (int d = 0; d < M_out; ++d) mean[static_cast<std::size_t>(d)] /= static_cast<double>(rows);
-  for (std::size_t i = 0; i < rows; ++i)
-    for (int d = 0; d < M_out; ++d) {
-      const double e = t.row(i)[n + d] - mean[static_cast<std::size_t>(d)];
-      var[static_cast<std::size_t>(d)] += e * e;
-    }
-  for (int d = 0; d < M_out; ++d) {
-    const auto k = static_cast<std::size_t>(d);
-    const double v = var[k] / static_cast<double>(rows);
-    ev.nmse[k] = v > 0 ? sse[k] / static_cast<double>(rows) / v : std::numeric_limits<double>::quiet_NaN();
-    ev.nmse_mean += ev.nmse[k] / M_out;
-  }
+  ev.nmse = score.per_output();
+  for (double v : ev.nmse) ev.nmse_mean += v / M_out;
   ev.conf_finite = static_cast<double>(finite) / static_cast<double>(rows * static_cast<std::size_t>(M_out));
   ev.conf_coverage = finite > 0 ? static_cast<double>(within) / static_cast<double>(finite) : 0.0;
 

@@ -1,9 +1,9 @@
 find_package(benchmark REQUIRED)
 add_executable(lwpr_bench lwpr_bench.cpp)
-target_link_libraries(lwpr_bench PRIVATE alm::lwpr benchmark::benchmark alm_warnings)
+target_link_libraries(lwpr_bench PRIVATE alm::lwpr alm::learn benchmark::benchmark alm_warnings)
 
 add_executable(ssgp_bench ssgp_bench.cpp)
-target_link_libraries(ssgp_bench PRIVATE alm::ssgp alm::lwpr benchmark::benchmark alm_warnings)
+target_link_libraries(ssgp_bench PRIVATE alm::ssgp alm::lwpr alm::learn benchmark::benchmark alm_warnings)
 
 add_executable(sim_bench sim_bench.cpp)
 target_link_libraries(sim_bench PRIVATE alm::sim benchmark::benchmark alm_warnings)

@@ -10,6 +10,7 @@
 // Counters: us_per_sample (wall-clock microseconds per sample), nmse (mean over outputs, on the
 // test set, after one pass), rfs (receptive fields, all outputs).
 #include <alm/lwpr.hpp>
+#include <alm/learn/nmse.hpp>
 #include <alm/lwpr_streams.hpp>
 
 #include <benchmark/benchmark.h>
@@ -73,20 +74,14 @@ void train(Model& m, const streams::Stream& s) {
 }
 
 double nmse(const Model& m, const streams::Stream& t) {
-  double total = 0;
+  alm::learn::Nmse score;  // thesis eq. 5.2, mean over the outputs
   std::vector<double> y(static_cast<std::size_t>(t.n_out));
-  for (int d = 0; d < t.n_out; ++d) {
-    double sse = 0, mean = 0, var = 0;
-    for (const auto& r : t.rows) mean += r[static_cast<std::size_t>(t.n_in + d)];
-    mean /= static_cast<double>(t.rows.size());
-    for (const auto& r : t.rows) {
-      m.predict(std::span<const double>(r.data(), static_cast<std::size_t>(t.n_in)), y);
-      sse += std::pow(y[static_cast<std::size_t>(d)] - r[static_cast<std::size_t>(t.n_in + d)], 2);
-      var += std::pow(r[static_cast<std::size_t>(t.n_in + d)] - mean, 2);
-    }
-    total += sse / var;
+  const auto n = static_cast<std::size_t>(t.n_in);
+  for (const auto& r : t.rows) {
+    m.predict(std::span<const double>(r.data(), n), y);
+    score.add(std::span<const double>(r.data() + n, y.size()), y);
   }
-  return total / t.n_out;
+  return score.value();
 }
 
 int total_fields(const Model& m) {

@@ -10,6 +10,7 @@
 // Counters: us_per_sample; nmse (mean over outputs, on the test set, after one pass);
 // coverage_1sigma (the fraction of the noisy held-out samples, all outputs, within one
 // predicted standard deviation: calibrated at 0.683).
+#include <alm/learn/nmse.hpp>
 #include <alm/lwpr_streams.hpp>
 #include <alm/ssgp.hpp>
 
@@ -68,22 +69,14 @@ void train(Model& m, const streams::Stream& s, std::vector<double>* times = null
 }
 
 double nmse(const Model& m, const streams::Stream& t) {
-  double total = 0;
+  alm::learn::Nmse score;  // thesis eq. 5.2, mean over the outputs
   std::vector<double> y(static_cast<std::size_t>(t.n_out));
   const auto n = static_cast<std::size_t>(t.n_in);
-  for (int d = 0; d < t.n_out; ++d) {
-    const auto k = static_cast<std::size_t>(d);
-    double sse = 0, mean = 0, var = 0;
-    for (const auto& r : t.rows) mean += r[n + k];
-    mean /= static_cast<double>(t.rows.size());
-    for (const auto& r : t.rows) {
-      m.predict(std::span<const double>(r.data(), n), y, {});
-      sse += std::pow(y[k] - r[n + k], 2);
-      var += std::pow(r[n + k] - mean, 2);
-    }
-    total += sse / var;
+  for (const auto& r : t.rows) {
+    m.predict(std::span<const double>(r.data(), n), y, {});
+    score.add(std::span<const double>(r.data() + n, y.size()), y);
   }
-  return total / t.n_out;
+  return score.value();
 }
 
 double coverage(const Model& m, const streams::Stream& t) {

@@ -23,6 +23,7 @@ function(alm_test name)
 endfunction()
 
 alm_test(lwpr_learning_test lwpr_learning_test.cpp)
+target_link_libraries(lwpr_learning_test PRIVATE alm::learn)
 alm_test(lwpr_confidence_test lwpr_confidence_test.cpp)
 alm_test(lwpr_jacobian_test lwpr_jacobian_test.cpp)
 alm_test(lwpr_file_test lwpr_file_test.cpp)

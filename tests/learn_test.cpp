@@ -2,6 +2,7 @@
 // independent, and models save and load through it in either format.
 #include <alm/learn/async_learner.hpp>
 #include <alm/learn/lwpr_learner.hpp>
+#include <alm/learn/nmse.hpp>
 
 #include <gtest/gtest.h>
 
@@ -26,6 +27,35 @@ alm::lwpr::Params params() {
 }
 
 double target(double a, double b) { return std::max({std::exp(-10 * a * a), std::exp(-50 * b * b), 1.25 * std::exp(-5 * (a * a + b * b))}); }
+
+// nMSE (thesis eq. 5.2) against a computation by hand. Output 1: truth 1, 2, 3, 4 (mean 2.5,
+// variance (2.25 + 0.25 + 0.25 + 2.25) / 4 = 1.25), predictions off by 0, 0, 0, 1: sum of squares 1,
+// nMSE 1 / (4 * 1.25) = 0.2. Output 2: truth 0, 0, 10, 10 (variance 25), predictions 1, -1, 9, 12:
+// 1 + 1 + 1 + 4 = 7, nMSE 7 / 100 = 0.07. Mean 0.135.
+TEST(Nmse, IsThesisEquation52) {
+  alm::learn::Nmse e;
+  const double truth[4][2] = {{1, 0}, {2, 0}, {3, 10}, {4, 10}}, pred[4][2] = {{1, 1}, {2, -1}, {3, 9}, {5, 12}};
+  EXPECT_TRUE(std::isnan(e.value()));
+  for (int i = 0; i < 4; ++i) {
+    e.add(std::span<const double>(truth[i], 2), std::span<const double>(pred[i], 2));
+    if (i == 0) EXPECT_TRUE(std::isnan(e.value()));  // one sample: no variance yet
+  }
+  EXPECT_EQ(e.count(), 4);
+  EXPECT_NEAR(e.output(0), 0.2, 1e-15);
+  EXPECT_NEAR(e.output(1), 0.07, 1e-15);
+  EXPECT_NEAR(e.value(), 0.135, 1e-15);
+  EXPECT_EQ(e.per_output().size(), 2u);
+  // the Eigen form and the batch helper agree with the span form to the last bit
+  std::vector<Eigen::VectorXd> t, p;
+  for (int i = 0; i < 4; ++i) t.emplace_back(Eigen::Vector2d(truth[i][0], truth[i][1])), p.emplace_back(Eigen::Vector2d(pred[i][0], pred[i][1]));
+  EXPECT_EQ(alm::learn::nmse(t, p), e.value());
+  // an output that does not vary has no nMSE, and neither has the mean
+  alm::learn::Nmse flat;
+  for (int i = 0; i < 3; ++i) flat.add(Eigen::Vector2d(i, 5.0), Eigen::Vector2d(i, 5.0 + i));
+  EXPECT_EQ(flat.output(0), 0.0);
+  EXPECT_TRUE(std::isnan(flat.output(1)));
+  EXPECT_TRUE(std::isnan(flat.value()));
+}
 
 TEST(Learn, TheLwprLearnerIsTheModel) {
   LwprLearner learner(params());

@@ -1,6 +1,7 @@
 // Learning behaviour: accuracy on the cross benchmark, field creation and pruning, PLS
 // projections, multiple outputs, normalisation and determinism.
 #include <alm/io/atomic_file.hpp>
+#include <alm/learn/nmse.hpp>
 #include <alm/lwpr.hpp>
 #include <alm/lwpr_streams.hpp>
 
@@ -24,18 +25,15 @@ void train(Model& m, const streams::Stream& s) {
   }
 }
 
-// nMSE (thesis eq. 5.2) of output d over a test stream.
+// nMSE (thesis eq. 5.2) of output d over a test stream: ALM's one definition (alm/learn/nmse.hpp).
 double nmse(const Model& m, const streams::Stream& test, int d) {
-  double sse = 0, mean = 0, var = 0;
+  alm::learn::Nmse score;
   std::vector<double> y(static_cast<std::size_t>(test.n_out));
   for (const auto& r : test.rows) {
     m.predict(std::span<const double>(r.data(), static_cast<std::size_t>(test.n_in)), y);
-    sse += std::pow(y[static_cast<std::size_t>(d)] - r[static_cast<std::size_t>(test.n_in + d)], 2);
-    mean += r[static_cast<std::size_t>(test.n_in + d)];
+    score.add(std::span<const double>(r.data() + test.n_in, y.size()), y);
   }
-  mean /= static_cast<double>(test.rows.size());
-  for (const auto& r : test.rows) var += std::pow(r[static_cast<std::size_t>(test.n_in + d)] - mean, 2);
-  return sse / var;
+  return score.output(d);
 }
 
 Params cross_params() {

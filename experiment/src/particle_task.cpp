@@ -10,7 +10,7 @@
 // active controller instead re-plans from wherever it is, as in the thesis).
 #include "session.hpp"
 
-#include "nmse.hpp"
+#include <alm/learn/nmse.hpp>
 
 #include <alm/control/bang_bang.hpp>
 
@@ -52,7 +52,7 @@ namespace {
 
 // nMSE (eq. 5.2) of the model against the truth on the task's states.
 double nmse_on(const Session& s, const std::vector<Eigen::Vector3d>& states) {
-  Nmse e;
+  learn::Nmse e;
   for (const auto& x : states) e.add(s.plant->inverse_dynamics(one(x[0]), one(x[1]), one(x[2])), s.predict(one(x[0]), one(x[1]), one(x[2])).tau);
   return e.value();
 }

@@ -1,7 +1,7 @@
 #include "session.hpp"
 
 #include <alm/io/csv_row.hpp>
-#include "nmse.hpp"
+#include <alm/learn/nmse.hpp>
 #include "stability.hpp"
 
 #include <alm/sim/mujoco_plant.hpp>
@@ -294,7 +294,7 @@ void Session::set_movement(std::vector<control::TrajectoryPoint> movement, doubl
 }
 
 double Session::nmse_on(const std::vector<control::TrajectoryPoint>& points, const std::vector<Eigen::VectorXd>& truth) const {
-  Nmse e;
+  learn::Nmse e;
   for (std::size_t k = 0; k < points.size(); ++k) {
     const auto& p = points[k];
     e.add(truth[k], predict(p.q, p.qd, p.qdd).tau);
@@ -340,7 +340,7 @@ Session::Visited Session::score_visited() {
   if (!in) throw std::runtime_error(log_.path() + ": cannot read back");
   std::string line;
   std::getline(in, line);  // header
-  Nmse all, controlled;
+  learn::Nmse all, controlled;
   long exploring = 0, in_region = 0;
   std::vector<std::string_view> cells;
   Eigen::VectorXd q(n), qd(n), qdd(n), x(3 * n);

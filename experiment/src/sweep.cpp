@@ -7,7 +7,7 @@
 
 #include <alm/io/atomic_file.hpp>
 #include <alm/io/csv_row.hpp>
-#include "nmse.hpp"
+#include <alm/learn/nmse.hpp>
 #include "toml_text.hpp"
 
 #include <alm/learn/learner.hpp>
@@ -336,7 +336,7 @@ void add_pooled_nmse(const SweepPlan& plan, std::vector<nlohmann::json>& summari
         }
       }
       if (!model || plant->dof() != n) continue;
-      Nmse e;
+      learn::Nmse e;
       for (const auto& x : pool) e.add(plant->inverse_dynamics(x.head(n), x.segment(n, n), x.tail(n)), model->predict(x).y);
       const double v = e.value();
       summaries[i]["nmse_pooled"] = std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);

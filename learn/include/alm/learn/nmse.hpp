@@ -1,0 +1,71 @@
+// alm/learn/nmse.hpp — the normalised mean squared error, thesis eq. 5.2, the one definition
+// every score in ALM uses (runs, sweeps, `alm lwpr fit` / `alm fit`, the benchmarks, the tests):
+//
+//     nMSE_d = sum_i (y_id - yhat_id)^2 / (N var_d),   var_d = (1/N) sum_i (y_id - mean_d)^2,
+//
+// per output d, and their mean over the outputs. NaN for fewer than two samples or an output
+// whose truth does not vary. Accumulated one sample at a time (the truth's variance by Welford's
+// update) in constant memory, so that a run's whole history can be scored from its file.
+#pragma once
+
+#include <Eigen/Core>
+
+#include <cstddef>
+#include <limits>
+#include <span>
+#include <vector>
+
+namespace alm::learn {
+
+class Nmse {
+ public:
+  /// Adds one sample: the truth and the prediction, one value per output.
+  void add(const Eigen::VectorXd& truth, const Eigen::VectorXd& pred) {
+    if (n_ == 0) {
+      mean_ = Eigen::VectorXd::Zero(truth.size());
+      m2_ = sse_ = mean_;
+    }
+    ++n_;
+    const Eigen::VectorXd delta = truth - mean_;
+    mean_ += delta / static_cast<double>(n_);
+    m2_ += delta.cwiseProduct(truth - mean_);
+    sse_ += (truth - pred).cwiseAbs2();
+  }
+  void add(std::span<const double> truth, std::span<const double> pred) {
+    const auto m = static_cast<Eigen::Index>(truth.size());
+    add(Eigen::Map<const Eigen::VectorXd>(truth.data(), m), Eigen::Map<const Eigen::VectorXd>(pred.data(), m));
+  }
+  /// Samples added.
+  long count() const { return n_; }
+  /// nMSE of output d.
+  double output(Eigen::Index d) const {
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    return n_ < 2 || !(m2_[d] > 0) ? nan : sse_[d] / m2_[d];
+  }
+  /// nMSE of every output.
+  std::vector<double> per_output() const {
+    std::vector<double> v;
+    for (Eigen::Index d = 0; d < m2_.size(); ++d) v.push_back(output(d));
+    return v;
+  }
+  /// The mean over the outputs (NaN if any output's is).
+  double value() const {
+    if (n_ < 2) return std::numeric_limits<double>::quiet_NaN();
+    double total = 0;
+    for (Eigen::Index d = 0; d < m2_.size(); ++d) total += output(d);
+    return total / static_cast<double>(m2_.size());
+  }
+
+ private:
+  long n_ = 0;
+  Eigen::VectorXd mean_, m2_, sse_;  ///< per output: running mean and sum of squares of the truth, squared errors
+};
+
+inline double nmse(const std::vector<Eigen::VectorXd>& truth, const std::vector<Eigen::VectorXd>& pred) {
+  if (truth.size() != pred.size()) return std::numeric_limits<double>::quiet_NaN();
+  Nmse a;
+  for (std::size_t i = 0; i < truth.size(); ++i) a.add(truth[i], pred[i]);
+  return a.value();
+}
+
+}  // namespace alm::learn
