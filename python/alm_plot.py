@@ -155,7 +155,7 @@ def plot_run(run_dir):
     if os.path.exists(os.path.join(run_dir, "INCOMPLETE")):
         print(f"note: {run_dir} is marked INCOMPLETE; plotting what was recorded", file=sys.stderr)
     s = read_steps(os.path.join(run_dir, "steps.csv"))
-    model_path = next((os.path.join(run_dir, m) for m in ("model.alm", "model.xml", "model.ssgp") if os.path.exists(os.path.join(run_dir, m))), None)
+    model_path = alm.model_file(run_dir)
     config = os.path.join(run_dir, "config.toml")
     summary = {}
     if os.path.exists(os.path.join(run_dir, "summary.json")):

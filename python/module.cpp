@@ -753,6 +753,12 @@ load, diagnostics, params; pickle and copy.)")
     (TOML text); trials, steps: trials.csv and steps.csv as structured arrays, one field per
     column (steps["q0"], steps["mode"], ...).
     Raises FileNotFoundError for a missing directory, ValueError for one that is not a run's.)");
+  m.def(
+      "model_file", [](const std::string& run_dir) -> py::object {
+        const std::string f = alm::experiment::model_file(run_dir);
+        return f.empty() ? py::object(py::none()) : py::object(py::str(f));
+      },
+      py::arg("run_dir"), "model_file(run_dir) -> str or None: the run's final model file (model.alm, model.xml or model.ssgp)");
   m.def("true_inverse_dynamics", &true_inverse_dynamics, py::arg("config"), py::arg("Q"), py::arg("QD"), py::arg("QDD"),
         "the plant's true tau at each row (for scoring and plots only)");
   m.def("run", &run_experiment, py::arg("config"), py::arg("out_dir"),

@@ -3,9 +3,11 @@
 #include <alm/learn/async_learner.hpp>
 #include <alm/learn/lwpr_learner.hpp>
 #include <alm/learn/nmse.hpp>
+#include <alm/learn/ssgp_learner.hpp>
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <array>
@@ -55,6 +57,24 @@ TEST(Nmse, IsThesisEquation52) {
   EXPECT_EQ(flat.output(0), 0.0);
   EXPECT_TRUE(std::isnan(flat.output(1)));
   EXPECT_TRUE(std::isnan(flat.value()));
+}
+
+// A run directory is searched for its model by learn::model_extensions(): every format any
+// learner writes must be in it, or a run's model would not be found (sweeps, replay, plots).
+TEST(Learn, EveryModelFormatIsAKnownModelFile) {
+  alm::ssgp::Params sp;
+  sp.n_in = 2;
+  sp.n_out = 1;
+  const LwprLearner lwpr(params());
+  const alm::learn::SsgpLearner ssgp(sp);
+  const auto& known = alm::learn::model_extensions();
+  std::size_t formats = 0;
+  for (const alm::learn::Learner* l : {static_cast<const alm::learn::Learner*>(&lwpr), static_cast<const alm::learn::Learner*>(&ssgp)})
+    for (const auto& [name, extension] : l->formats()) {
+      ++formats;
+      EXPECT_NE(std::find(known.begin(), known.end(), extension), known.end()) << l->kind() << " writes ." << extension;
+    }
+  EXPECT_EQ(formats, known.size());  // and nothing in the list that no learner writes
 }
 
 TEST(Learn, TheLwprLearnerIsTheModel) {

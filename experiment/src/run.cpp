@@ -105,16 +105,25 @@ namespace {
 
 // What a run (and a sweep, beside its runs) writes: a directory holding only these may be replaced.
 bool written_by_runs(const std::string& name) {
-  static const char* exact[] = {"config.toml", "steps.csv", "trials.csv", "summary.json", "INCOMPLETE", "model.alm", "model.xml", "model.ssgp", "slurm.json"};
+  static const char* exact[] = {"config.toml", "steps.csv", "trials.csv", "summary.json", "INCOMPLETE", "slurm.json"};
   for (const char* e : exact)
     if (name == e) return true;
-  auto ends = [&](const char* suffix) {
-    const std::string s(suffix);
-    return name.size() >= s.size() && name.compare(name.size() - s.size(), s.size(), s) == 0;
-  };
+  auto ends = [&](const std::string& s) { return name.size() >= s.size() && name.compare(name.size() - s.size(), s.size(), s) == 0; };
   if (const auto t = name.find(".tmp."); t != std::string::npos && t > 0) return written_by_runs(name.substr(0, t));  // a write cut short
-  return (name.rfind("screenshot-", 0) == 0 && ends(".png")) || (name.rfind("model-", 0) == 0 && (ends(".alm") || ends(".xml") || ends(".ssgp")));
+  for (const auto& ext : learn::model_extensions())  // the final model, and the viewer's saved ones (model-T.EXT)
+    if (name == "model." + ext || (name.rfind("model-", 0) == 0 && ends("." + ext))) return true;
+  return name.rfind("screenshot-", 0) == 0 && ends(".png");
 }
+
+}  // namespace
+
+std::string model_file(const std::string& run_dir) {
+  for (const auto& ext : learn::model_extensions())
+    if (const fs::path f = fs::path(run_dir) / ("model." + ext); fs::exists(f)) return f.string();
+  return {};
+}
+
+namespace {
 
 std::string first_foreign(const fs::path& dir) {
   for (const auto& e : fs::directory_iterator(dir)) {

@@ -328,13 +328,7 @@ void add_pooled_nmse(const SweepPlan& plan, std::vector<nlohmann::json>& summari
         std::lock_guard<std::mutex> lock(make);
         plant = make_plant(Config::load(r.config, r.sets));
       }
-      for (const char* name : {"model.alm", "model.xml", "model.ssgp"}) {
-        const fs::path f = fs::path(r.out_dir) / name;
-        if (fs::exists(f)) {
-          model = learn::load(f.string());
-          break;
-        }
-      }
+      if (const std::string f = model_file(r.out_dir); !f.empty()) model = learn::load(f);
       if (!model || plant->dof() != n) continue;
       learn::Nmse e;
       for (const auto& x : pool) e.add(plant->inverse_dynamics(x.head(n), x.segment(n, n), x.tail(n)), model->predict(x).y);

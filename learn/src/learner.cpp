@@ -11,6 +11,11 @@ const std::vector<std::string>& learner_kinds() {
   return kinds;
 }
 
+const std::vector<std::string>& model_extensions() {
+  static const std::vector<std::string> extensions{"alm", "xml", "ssgp"};
+  return extensions;
+}
+
 void Learner::predict(std::span<const double> x, std::span<double> y, std::span<double> conf) const {
   const Prediction p = predict(Eigen::Map<const Eigen::VectorXd>(x.data(), static_cast<Eigen::Index>(x.size())));
   for (std::size_t i = 0; i < y.size() && i < static_cast<std::size_t>(p.y.size()); ++i) y[i] = p.y[static_cast<Eigen::Index>(i)];

@@ -25,11 +25,10 @@ double number(std::string_view cell, const std::string& where) {
 
 // The run's final model: what the model panels show during a replay.
 std::unique_ptr<learn::Learner> final_model(const std::string& run_dir) {
-  for (const char* name : {"model.alm", "model.xml", "model.ssgp"}) {
-    const fs::path p = fs::path(run_dir) / name;
-    if (fs::exists(p)) return learn::load(p.string());
-  }
-  throw std::runtime_error(run_dir + ": no model.alm, model.xml or model.ssgp to replay with");
+  if (const std::string f = experiment::model_file(run_dir); !f.empty()) return learn::load(f);
+  std::string names;
+  for (const auto& ext : learn::model_extensions()) names += (names.empty() ? "model." : ", model.") + ext;
+  throw std::runtime_error(run_dir + ": no final model (" + names + ") to replay with");
 }
 
 void replay(RunThread& r, const learn::Learner& model, double after, bool want_shot) {

@@ -85,6 +85,10 @@ struct RunResult {
 /// The kind of task a configuration describes: the particle reaches a goal, the arm tracks.
 explore::TaskKind task_kind(const Config& config);
 
+/// A run directory's final model file: model.EXT for the first of learn::model_extensions() that
+/// exists, or "" where there is none.
+std::string model_file(const std::string& run_dir);
+
 /// When the run trusts its model (keys theta and confidence): the rule of alm/explore/trust.hpp.
 explore::TrustRule trust_rule(const Config& config);
 

@@ -64,6 +64,10 @@ class Learner {
 /// The learners a configuration may name.
 const std::vector<std::string>& learner_kinds();
 
+/// The file extension of every model format a learner writes (LWPR: alm, xml; SSGP: ssgp), in the
+/// order a run directory is searched for its final model.
+const std::vector<std::string>& model_extensions();
+
 /// Reads a model file of any learner (detected from its content). Throws std::runtime_error
 /// naming the file.
 std::unique_ptr<Learner> load(const std::string& path);
