@@ -45,6 +45,12 @@ TEST_F(Experiment, BadConfigsNameTheKeyAndLine) {
   EXPECT_NE(m.find("unknown.toml:4"), std::string::npos) << m;
   EXPECT_NE(m.find("'plant.mas'"), std::string::npos) << m;
   EXPECT_NE(m.find("plant.mass"), std::string::npos) << m;  // suggests the section's keys
+  // an infinite spread, mass or duration is refused against its own key (it used to pass the
+  // schema and fail later, against 'strategy' or 'plant.surface', or mid-run with no key at all)
+  for (const char* key : {"initial_std", "plant.mass", "goal.duration", "goal.min_horizon", "explore.cloud_std", "random.std", "random.stuck_speed"}) {
+    const std::string inf = config_error([&] { Config::load(std::string(ALM_SOURCE_DIR) + "/configs/particle.toml", {std::string(key) + "=inf"}); });
+    EXPECT_NE(inf.find("--set " + std::string(key) + ": key '" + key + "' must be > 0 and finite"), std::string::npos) << inf;
+  }
 
   m = config_error([&] { Config::load(write("type.toml", "theta = \"high\"\n")); });
   EXPECT_NE(m.find("type.toml:1"), std::string::npos) << m;
