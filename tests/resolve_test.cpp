@@ -245,6 +245,15 @@ TEST_F(Resolve, ConfigurationsThatCannotWorkAreRefusedNamingTheKey) {
   expect_refused_before_writing(Config::load(arm, {"arm.durations=[0.3, 0.3, 0.3]"}), "key 'arm.durations'");
   m = config_error([&] { resolve(Config::load(arm, {"arm.durations=[1.5, 0.0015, 1.8]"})); });
   EXPECT_NE(m.find("key 'arm.durations': segment 2 lasts 0.0015 s, less than two control steps"), std::string::npos) << m;
+  // not finite, or too long to sample in memory (it used to end in min-jerk's words without a key,
+  // or in std::bad_alloc)
+  m = config_error([&] { resolve(Config::load(arm, {"arm.durations=[inf, 1.5, 1.8]"})); });
+  EXPECT_NE(m.find("--set arm.durations: key 'arm.durations' must be positive and finite"), std::string::npos) << m;
+  m = config_error([&] { resolve(Config::load(arm, {"arm.waypoints=[[0.1, 0.2], [nan, 0.2], [0.3, 0.1], [0.1, 0.2]]"})); });
+  EXPECT_NE(m.find("key 'arm.waypoints' has an angle that is not finite in waypoint 2"), std::string::npos) << m;
+  m = config_error([&] { resolve(Config::load(arm, {"arm.durations=[1e7, 1.5, 1.8]"})); });
+  EXPECT_NE(m.find("key 'arm.durations': the movement lasts 1e+07 s, 1e+10 control steps of dt = 0.001 s: more than the 1e+07"), std::string::npos) << m;
+  expect_refused_before_writing(Config::load(arm, {"arm.durations=[1e7, 1.5, 1.8]"}), "key 'arm.durations'");
   m = config_error([&] { resolve(Config::load(arm, {"arm.waypoints=[[0.1, 0.2], [0.1, 0.2]]", "arm.durations=[1.0]"})); });
   EXPECT_NE(m.find("key 'arm.waypoints': the movement does not move any joint"), std::string::npos) << m;
   // a short segment that can be sampled is a warning

@@ -603,6 +603,9 @@ void Config::validate_all() const {
   auto check_waypoints = [&](const std::string& key, const NumberTable& w) {
     if (w.size() < 2) throw key_error(key, "needs at least two waypoints");
     if (w[0].empty()) throw key_error(key, "has a waypoint without angles");
+    for (std::size_t k = 0; k < w.size(); ++k)
+      for (double a : w[k])
+        if (!std::isfinite(a)) throw key_error(key, "has an angle that is not finite in waypoint " + std::to_string(k + 1));
     for (std::size_t k = 1; k < w.size(); ++k) {
       if (w[k].size() != w[0].size()) {
         throw ConfigError(entry(key).origin + ": key '" + key + "': waypoint " + std::to_string(k + 1) + " has " + std::to_string(w[k].size()) +
@@ -649,7 +652,7 @@ void Config::validate_all() const {
                         " for " + std::to_string(wp.size()) + " waypoints, got " + std::to_string(du.size()) + ")");
     }
     for (double d : du)
-      if (!(d > 0)) throw ConfigError(entry("arm.durations").origin + ": key 'arm.durations' must be positive");
+      if (!(d > 0) || !std::isfinite(d)) throw ConfigError(entry("arm.durations").origin + ": key 'arm.durations' must be positive and finite");
     if (!q0.empty() && q0.size() != wp[0].size()) {
       throw ConfigError(entry("plant.q0").origin + ": key 'plant.q0' has " + std::to_string(q0.size()) + " angles; arm.waypoints (" +
                         entry("arm.waypoints").origin + ") have " + std::to_string(wp[0].size()) + " (one per joint)");

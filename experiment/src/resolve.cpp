@@ -50,6 +50,19 @@ void check_segments(const Config& c, std::vector<std::string>& warnings, std::ve
   if (steps < 2)
     throw ConfigError(c.origin(key) + ": key '" + key + "': " + what + " lasts " + num(segments[shortest]) + " s, less than two control steps of dt = " +
                       num(dt) + " s: the sampled movement skips it; lengthen it or set dt <= " + num(segments[shortest] / 20) + " s");
+  // the whole movement is sampled at every control step, in memory: a bound on its length
+  constexpr double kMaxMovementSteps = 1e7;
+  double total = 0;
+  for (double s : segments) total += s;
+  if (kind == "figure8") total *= static_cast<double>(c.integer("arm.loops"));
+  if (kind == "reach") total *= 2.0 * static_cast<double>(c.table("arm.targets").size());
+  if (total / dt > kMaxMovementSteps) {
+    const std::string parts = kind == "figure8" ? " (arm.loops = " + std::to_string(c.integer("arm.loops")) + " loops)"
+                              : kind == "reach" ? " (to and from " + std::to_string(c.table("arm.targets").size()) + " arm.targets)"
+                                                : "";
+    throw ConfigError(c.origin(key) + ": key '" + key + "': the movement lasts " + num(total) + " s" + parts + ", " + num(total / dt) +
+                      " control steps of dt = " + num(dt) + " s: more than the " + num(kMaxMovementSteps) + " a movement may have");
+  }
   if (steps < 20)
     warnings.push_back(key + ": " + what + " lasts " + num(segments[shortest]) + " s, only " + num(steps) + " control steps of dt = " + num(dt) +
                        " s: the feedback cannot follow its accelerations (dt <= " + num(segments[shortest] / 20) + " s gives it 20)");
