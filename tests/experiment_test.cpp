@@ -5,6 +5,7 @@
 #include <alm/experiment/run.hpp>
 #include <alm/experiment/sweep.hpp>
 #include <alm/io/atomic_file.hpp>
+#include <alm/learn/learner.hpp>
 
 #include <gtest/gtest.h>
 
@@ -546,6 +547,32 @@ TEST_F(Experiment, TheSevenJointArmLearnsAFigureEightAndIsScoredOnAHeldOutOne) {
 
 // pid_always tracks every step with the high gains: no step is controlled by the model, and
 // it learns the movement as pid_completion does.
+// A whole experiment with the sparse-spectrum GP: the arm reaches its threshold, the run writes
+// the learner's own model file (and no other), that file loads as an SSGP model with the run's
+// fit region, and the same seed gives the same steps and model, byte for byte.
+TEST_F(Experiment, TheSparseSpectrumGpLearnsTheArmInAWholeRun) {
+  for (int seed : {3}) {  // one seed: each run refits its hyper-parameters (seconds under the sanitizers)
+    SCOPED_TRACE(seed);
+    const auto config = Config::load(kConfigs + "/arm2.toml", {"learner=ssgp", "seed=" + std::to_string(seed)});
+    RunOptions a, b;
+    a.out_dir = path("ssgp_a" + std::to_string(seed));
+    b.out_dir = path("ssgp_b" + std::to_string(seed));
+    const auto r = run(config, a);
+    run(config, b);
+    EXPECT_TRUE(r.summary["reached_goal"].get<bool>());
+    EXPECT_LT(r.summary["nmse_task"].back().get<double>(), 0.01);
+    EXPECT_EQ(model_file(a.out_dir), a.out_dir + "/model.ssgp");
+    EXPECT_FALSE(fs::exists(a.out_dir + "/model.alm"));
+    const auto model = alm::learn::load(model_file(a.out_dir));
+    EXPECT_EQ(model->kind(), "ssgp");
+    EXPECT_EQ(model->n_in(), 6);
+    EXPECT_EQ(model->n_out(), 2);
+    EXPECT_NE(alm::io::read_file(a.out_dir + "/config.toml").find("fit_region = "), std::string::npos);
+    for (const char* f : {"steps.csv", "trials.csv", "model.ssgp"})
+      EXPECT_EQ(alm::io::read_file(a.out_dir + "/" + f), alm::io::read_file(b.out_dir + "/" + f)) << f;
+  }
+}
+
 TEST_F(Experiment, PidAlwaysNeverTrustsTheModel) {
   RunOptions o;
   o.out_dir = path("always");
