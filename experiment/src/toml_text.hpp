@@ -8,7 +8,7 @@
 // Everything is reported with the file and line.
 #pragma once
 
-#include "alm/experiment/config.hpp"
+#include "alm/experiment/error.hpp"
 
 #include <toml++/toml.h>
 

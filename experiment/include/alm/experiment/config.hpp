@@ -7,6 +7,8 @@
 // directory, so a run can be repeated from it alone.
 #pragma once
 
+#include "alm/experiment/error.hpp"
+
 #include <cstdint>
 #include <map>
 #include <stdexcept>
@@ -22,11 +24,6 @@ namespace alm::experiment {
 /// the controller's queries; the scale learned from them halves the coverage on trusted steps
 /// (README, "A calibrated bound").
 inline constexpr double kExperimentConfRate = 0.0;
-
-class ConfigError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
 
 using NumberList = std::vector<double>;
 using NumberTable = std::vector<std::vector<double>>;
