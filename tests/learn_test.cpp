@@ -57,6 +57,10 @@ TEST(Nmse, IsThesisEquation52) {
   EXPECT_EQ(flat.output(0), 0.0);
   EXPECT_TRUE(std::isnan(flat.output(1)));
   EXPECT_TRUE(std::isnan(flat.value()));
+  // a sample whose sizes do not match is refused, not read past its end
+  EXPECT_THROW(flat.add(Eigen::VectorXd(Eigen::Vector2d(1, 2)), Eigen::VectorXd(Eigen::Vector3d(1, 2, 3))), std::invalid_argument);
+  EXPECT_THROW(flat.add(Eigen::VectorXd(Eigen::Vector3d(1, 2, 3)), Eigen::VectorXd(Eigen::Vector3d(1, 2, 3))), std::invalid_argument);
+  EXPECT_EQ(flat.count(), 3);
 }
 
 // A run directory is searched for its model by learn::model_extensions(): every format any

@@ -13,14 +13,21 @@
 #include <cstddef>
 #include <limits>
 #include <span>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 namespace alm::learn {
 
 class Nmse {
  public:
-  /// Adds one sample: the truth and the prediction, one value per output.
-  void add(const Eigen::VectorXd& truth, const Eigen::VectorXd& pred) {
+  /// Adds one sample: the truth and the prediction, one value per output (the same outputs for
+  /// every sample; std::invalid_argument otherwise).
+  template <class T, class P>
+  void add(const Eigen::MatrixBase<T>& truth, const Eigen::MatrixBase<P>& pred) {
+    if (truth.size() != pred.size() || (n_ > 0 && truth.size() != mean_.size()))
+      throw std::invalid_argument("nmse: a sample of " + std::to_string(truth.size()) + " truths and " + std::to_string(pred.size()) +
+                                  " predictions, after samples of " + std::to_string(mean_.size()));
     if (n_ == 0) {
       mean_ = Eigen::VectorXd::Zero(truth.size());
       m2_ = sse_ = mean_;
@@ -32,8 +39,8 @@ class Nmse {
     sse_ += (truth - pred).cwiseAbs2();
   }
   void add(std::span<const double> truth, std::span<const double> pred) {
-    const auto m = static_cast<Eigen::Index>(truth.size());
-    add(Eigen::Map<const Eigen::VectorXd>(truth.data(), m), Eigen::Map<const Eigen::VectorXd>(pred.data(), m));
+    add(Eigen::Map<const Eigen::VectorXd>(truth.data(), static_cast<Eigen::Index>(truth.size())),
+        Eigen::Map<const Eigen::VectorXd>(pred.data(), static_cast<Eigen::Index>(pred.size())));
   }
   /// Samples added.
   long count() const { return n_; }
