@@ -15,6 +15,7 @@
 // loops are: memory locked (mlockall), no heap trimming, SCHED_FIFO for the control thread (root
 // only; refused quietly otherwise, said in the JSON). --publish-interval: the least time between
 // two snapshots of the model (each is a full copy, made on the learner thread), default 0.05 s.
+#include <alm/control/composite.hpp>
 #include <alm/control/pid.hpp>
 #include <alm/experiment/config.hpp>
 #include <alm/experiment/resolve.hpp>
@@ -103,14 +104,19 @@ int main(int argc, char** argv) try {
   const int n = plant->dof();
   learn::AsyncLearner::Options ao;
   ao.min_interval = o.publish_interval;
-  learn::AsyncLearner learner(experiment::make_learner(config, n), ao);
+  learn::AsyncLearner learner(std::move(resolved.learner), ao);  // the run's learner, built once
   const double dt = config.number("dt");
   const explore::TrustRule trust = experiment::trust_rule(config);
   // the gains per joint (a configuration gives one for every joint or one per joint)
-  const auto low = control::PidGains::pd(n, config.numbers("arm.kp"), config.numbers("arm.kd"));
-  const auto high = control::PidGains::pd(n, config.numbers("explore.completion_kp"), config.numbers("explore.completion_kd"));
-  const Eigen::VectorXd &kp = low.kp, &kd = low.kd, &hkp = high.kp, &hkd = high.kd;
-  const Eigen::VectorXd limit = plant->torque_limit();
+  // the arm task's laws (alm/control/composite.hpp): the composite with the low gains while the model
+  // is trusted, the high-gain PD for the rest of the trial once it is not (PID completion), each
+  // bounded by the actuators' limits
+  auto low = control::PidGains::pd(n, config.numbers("arm.kp"), config.numbers("arm.kd"));
+  auto high = control::PidGains::pd(n, config.numbers("explore.completion_kp"), config.numbers("explore.completion_kd"));
+  low.output_limit = high.output_limit = plant->torque_limit();
+  control::Composite composite(low);
+  control::Pid completion(high);
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(n);
 
   bool fifo = false, locked = false;
   if (o.fifo) {  // the usual real-time set-up: memory locked, no heap trimming, a FIFO priority
@@ -128,7 +134,7 @@ int main(int argc, char** argv) try {
   control_us.reserve(static_cast<std::size_t>(ticks));
   std::vector<double> x(3 * static_cast<std::size_t>(n)), y(static_cast<std::size_t>(n)), pred(static_cast<std::size_t>(n)),
       conf(static_cast<std::size_t>(n));
-  Eigen::VectorXd tau(n), q(n), qd(n);
+  Eigen::VectorXd tau(n), q(n), qd(n), e(n), ed(n);
   long misses = 0, work_misses = 0, high_gain = 0, trials = 1;
   double predict_max = 0, step_max = 0, wake_max = 0;
   std::size_t k = 0;
@@ -171,11 +177,12 @@ int main(int argc, char** argv) try {
     bool trusted = true;
     for (int i = 0; i < n; ++i) trusted = trusted && trust.passes(conf[static_cast<std::size_t>(i)]);
     completing = completing || !trusted;  // pid_completion: high gains for the rest of the trial
-    for (int i = 0; i < n; ++i) {
-      const double e = d.q[i] - q[i], ed = d.qd[i] - qd[i];
-      tau[i] = completing ? hkp[i] * e + hkd[i] * ed : pred[static_cast<std::size_t>(i)] + kp[i] * e + kd[i] * ed;
-      tau[i] = std::clamp(tau[i], -limit[i], limit[i]);
-    }
+    e = d.q - q;
+    ed = d.qd - qd;
+    if (completing)
+      completion.update(zero, e, ed, dt, tau);
+    else
+      composite.control(Eigen::Map<const Eigen::VectorXd>(pred.data(), n), e, ed, dt, tau);
     high_gain += completing;
     timespec t_step{}, t_step_end{};
     clock_gettime(CLOCK_MONOTONIC, &t_step);

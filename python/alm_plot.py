@@ -12,7 +12,6 @@
 
 Uses Debian's matplotlib (Agg) and the alm module (for the model and the true dynamics).
 """
-import csv
 import json
 import math
 import os
@@ -36,30 +35,15 @@ class PlotError(Exception):
 
 
 def read_steps(path):
-    with open(path) as f:
-        reader = csv.reader(f)
-        header = next(reader, None)
-        if not header or header[0] != "step":
-            raise PlotError(f"{path}: not a steps.csv of this ALM (header {header[:3] if header else 'missing'})")
-        rows = list(reader)
-    for line, row in enumerate(rows, start=2):
-        if len(row) != len(header):
-            raise PlotError(f"{path}:{line}: {len(row)} columns, the header has {len(header)} (truncated file?)")
-    table = np.array(rows, dtype=object).reshape(len(rows), len(header))  # columns at once, not cell by cell
-    out = {}
-    for k, name in enumerate(header):
-        if name == "mode":
-            out[name] = table[:, k].astype(str)
-        else:
-            try:
-                out[name] = table[:, k].astype(float)
-            except ValueError as e:
-                raise PlotError(f"{path}: column {name}: {e}") from None
-    needed = ["q0", "qd0", "tau0", "tau_before0", "mode", "trial", "rfs", "time"]
-    missing = [n for n in needed if n not in out]
-    if missing:
-        raise PlotError(f"{path}: missing columns {missing}: the run was made by an older ALM; run it again")
-    return out
+    """A run's steps.csv as a dict of NumPy arrays (one per column), read by the runs' own reader
+    (alm.read_steps); a damaged or older file is a PlotError naming it."""
+    import alm  # the module built beside this script
+
+    try:
+        table = alm.read_steps(path)
+    except (ValueError, FileNotFoundError) as e:
+        raise PlotError(str(e)) from None
+    return {name: (table[name] if name == "mode" else table[name].astype(float)) for name in table.dtype.names}
 
 
 # Calibration: the observed fraction of |error| <= z sigma against the nominal Gaussian coverage
@@ -130,20 +114,11 @@ def column_quantiles(grid, qs):
 
 
 def running_nmse(pred, truth, window):
-    """nMSE (thesis eq. 5.2) of the predictions over a sliding window of samples."""
-    out = np.full(len(pred), np.nan)
-    var = np.nanvar(truth)
-    if var <= 0:
-        return out
-    err = (pred - truth) ** 2
-    ok = np.isfinite(err)
-    c = np.cumsum(np.where(ok, err, 0.0))
-    n = np.cumsum(ok)
-    for i in range(window, len(pred)):
-        k = n[i] - n[i - window]
-        if k > 0:
-            out[i] = (c[i] - c[i - window]) / k / var
-    return out
+    """nMSE (thesis eq. 5.2) of the predictions over a sliding window of samples: ALM's one
+    definition in C++ (alm.running_nmse, the live view's too)."""
+    import alm  # the module built beside this script
+
+    return alm.running_nmse(np.asarray(truth, dtype=float), np.asarray(pred, dtype=float), window)
 
 
 def plot_run(run_dir):

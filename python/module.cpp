@@ -18,6 +18,7 @@
 #include <alm/experiment/config.hpp>
 #include <alm/experiment/run.hpp>
 #include <alm/io/atomic_file.hpp>
+#include <alm/learn/nmse.hpp>
 #include <alm/lwpr.hpp>
 #include <alm/ssgp.hpp>
 
@@ -341,6 +342,53 @@ class PyLwpr : private Locked {
   Model model_;
 };
 
+// A run's steps.csv as a NumPy structured array, one field per column, read by the run's own
+// reader (alm/experiment/steps_csv.hpp): integers for step, trial, trusted, setpoint and rfs,
+// text for mode, floats for the rest. A damaged row is a ValueError naming steps.csv:LINE.
+py::object read_steps(const std::string& path) {
+  if (!std::filesystem::exists(path)) {
+    PyErr_Format(PyExc_FileNotFoundError, "%s: no such file", path.c_str());
+    throw py::error_already_set();
+  }
+  std::vector<std::string> columns;
+  std::vector<std::vector<double>> values;
+  std::vector<std::string> modes;
+  int n = 0;
+  try {
+    alm::experiment::StepsReader in(path);
+    columns = in.columns();
+    n = in.dof();
+    values.resize(columns.size());
+    alm::experiment::StepRecord r;
+    while (in.next(r)) {
+      std::size_t k = 0;
+      values[k++].push_back(static_cast<double>(r.step));
+      values[k++].push_back(r.trial);
+      values[k++].push_back(r.time);
+      for (const Eigen::VectorXd* v : {&r.q, &r.qd, &r.qdd_desired, &r.qdd_observed, &r.tau, &r.tau_predicted, &r.conf, &r.tau_before, &r.tau_true})
+        for (int i = 0; i < n; ++i) values[k++].push_back((*v)[i]);
+      values[k++].push_back(r.trusted);
+      modes.emplace_back(r.mode);
+      ++k;
+      values[k++].push_back(r.setpoint);
+      values[k++].push_back(r.rfs);
+    }
+  } catch (const std::runtime_error& e) {
+    throw py::value_error(e.what());
+  }
+  py::object np = py::module_::import("numpy");
+  py::list dtype;
+  auto integer = [](const std::string& c) { return c == "step" || c == "trial" || c == "trusted" || c == "setpoint" || c == "rfs"; };
+  for (const auto& c : columns) dtype.append(py::make_tuple(c, c == "mode" ? "U10" : integer(c) ? "i8" : "f8"));
+  py::object out = np.attr("zeros")(modes.size(), py::arg("dtype") = dtype);
+  for (std::size_t k = 0; k < columns.size(); ++k) {
+    if (columns[k] == "mode")
+      out[py::str(columns[k])] = py::cast(modes);
+    else
+      out[py::str(columns[k])] = py::array_t<double>(static_cast<py::ssize_t>(values[k].size()), values[k].data());
+  }
+  return out;
+}
 
 // The sparse-spectrum GP behind the same lock as PyLwpr (alm/ssgp.hpp's contract is the same):
 // the methods of Lwpr that belong to any learner, with the same names and shapes.
@@ -560,10 +608,7 @@ py::tuple run_experiment(const py::object& config, const std::string& out_dir, c
   py::object json = py::module_::import("json");
   py::object summary = json.attr("loads")(r.summary.dump());
   // the step log as NumPy arrays (one per column), read back from steps.csv
-  py::object np = py::module_::import("numpy");
-  const std::string steps_path = (fs::path(out_dir) / "steps.csv").string();
-  py::object table = np.attr("genfromtxt")(steps_path, py::arg("delimiter") = ",", py::arg("names") = true, py::arg("dtype") = py::none(),
-                                           py::arg("encoding") = "utf-8");
+  py::object table = read_steps((fs::path(out_dir) / "steps.csv").string());
   py::dict steps;
   for (const auto& name : table.attr("dtype").attr("names")) steps[name] = table[name];
   return py::make_tuple(summary, steps);
@@ -584,6 +629,7 @@ py::dict load_run(const std::string& dir) {
   auto table = [&](const char* name) -> py::object {
     const fs::path p = d / name;
     if (!fs::exists(p)) return py::none();
+    if (std::string(name) == "steps.csv") return read_steps(p.string());
     py::object ctx = warnings.attr("catch_warnings")();
     ctx.attr("__enter__")();
     warnings.attr("simplefilter")("ignore");  // a header without rows is an empty table, not a warning
@@ -746,12 +792,17 @@ load, diagnostics, params; pickle and copy.)")
                         return PySsgp(alm::ssgp::Model::from_text(t[0].cast<std::string>(), "(pickle)"));
                       }));
 
+  m.def("read_steps", &read_steps, py::arg("path"),
+        R"(read_steps(path) -> numpy structured array: a run's steps.csv, one field per column.
+    Integers for step, trial, trusted, setpoint and rfs, text for mode, floats for the rest (nan
+    where a step has no value). Read by the runs' own reader: a damaged file is a ValueError
+    naming steps.csv:LINE; a missing one FileNotFoundError.)");
   m.def("load_run", &load_run, py::arg("run_dir"),
         R"(load_run(run_dir) -> dict: a run directory as NumPy.
     summary: summary.json as a dict (None if the run did not finish); complete: whether it did;
     incomplete: why it stopped (INCOMPLETE's text) or None; config: the resolved configuration
     (TOML text); trials, steps: trials.csv and steps.csv as structured arrays, one field per
-    column (steps["q0"], steps["mode"], ...).
+    column (steps["q0"], steps["mode"], ...; steps as read_steps reads it).
     Raises FileNotFoundError for a missing directory, ValueError for one that is not a run's.)");
   m.def(
       "model_file", [](const std::string& run_dir) -> py::object {
@@ -759,6 +810,42 @@ load, diagnostics, params; pickle and copy.)")
         return f.empty() ? py::object(py::none()) : py::object(py::str(f));
       },
       py::arg("run_dir"), "model_file(run_dir) -> str or None: the run's final model file (model.alm, model.xml or model.ssgp)");
+  m.def(
+      "nmse",
+      [](const py::object& truth_in, const py::object& pred_in) {
+        const Array t = real_array(truth_in, "truth"), p = real_array(pred_in, "pred");
+        if (t.ndim() > 2 || t.ndim() != p.ndim() || t.size() != p.size())
+          throw py::value_error("nmse: truth and pred must have the same shape, (N,) or (N, M)");
+        const py::ssize_t rows = t.ndim() == 0 ? 1 : t.shape(0), cols = t.ndim() == 2 ? t.shape(1) : 1;
+        alm::learn::Nmse e;
+        for (py::ssize_t i = 0; i < rows; ++i)
+          e.add(std::span<const double>(t.data() + i * cols, static_cast<std::size_t>(cols)), std::span<const double>(p.data() + i * cols, static_cast<std::size_t>(cols)));
+        return e.value();
+      },
+      py::arg("truth"), py::arg("pred"),
+      R"(nmse(truth, pred) -> float: the normalised mean squared error of thesis eq. 5.2, ALM's one
+    definition (every score of a run, a sweep and `alm fit`): per output, the squared error's sum
+    over N var(truth) (the population variance), averaged over the outputs; NaN for fewer than
+    two rows or an output whose truth does not vary. truth, pred: (N,) or (N, M).)");
+  m.def(
+      "running_nmse",
+      [](const py::object& truth_in, const py::object& pred_in, std::size_t window) {
+        const Array t = real_array(truth_in, "truth"), p = real_array(pred_in, "pred");
+        if (t.ndim() != 1 || p.ndim() != 1 || t.size() != p.size()) throw py::value_error("running_nmse: truth and pred must be (N,) arrays of one length");
+        std::vector<double> out;
+        try {
+          out = alm::learn::running_nmse(std::span<const double>(t.data(), static_cast<std::size_t>(t.size())),
+                                         std::span<const double>(p.data(), static_cast<std::size_t>(p.size())), window);
+        } catch (const std::invalid_argument& e) {
+          throw py::value_error(e.what());
+        }
+        return py::array_t<double>(static_cast<py::ssize_t>(out.size()), out.data());
+      },
+      py::arg("truth"), py::arg("pred"), py::arg("window"),
+      R"(running_nmse(truth, pred, window) -> (N,) array: the learning curve of thesis Fig. 5.3b as
+    `alm plot` and the live view draw it: element i is the mean squared error over samples
+    (i - window, i] with a finite prediction, over the variance of truth over the whole series;
+    NaN for i < window and where the window has no prediction.)");
   m.def("true_inverse_dynamics", &true_inverse_dynamics, py::arg("config"), py::arg("Q"), py::arg("QD"), py::arg("QDD"),
         "the plant's true tau at each row (for scoring and plots only)");
   m.def("run", &run_experiment, py::arg("config"), py::arg("out_dir"),

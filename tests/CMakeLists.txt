@@ -67,6 +67,11 @@ target_include_directories(viewer_test PRIVATE /usr/include/stb)
 gtest_discover_tests(viewer_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS gui TIMEOUT 300 RUN_SERIAL TRUE)  # xvfb-run -a: two starting at once may pick the same display
 add_dependencies(viewer_test alm)
 
+add_executable(steps_csv_test steps_csv_test.cpp)
+target_link_libraries(steps_csv_test PRIVATE alm::experiment alm_io alm_test_support GTest::gtest_main alm_warnings)
+target_compile_definitions(steps_csv_test PRIVATE ALM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(steps_csv_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
 add_executable(experiment_test experiment_test.cpp)
 target_link_libraries(experiment_test PRIVATE alm::experiment alm_io alm_test_support GTest::gtest_main alm_warnings)
 target_compile_definitions(experiment_test PRIVATE ALM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

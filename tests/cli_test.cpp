@@ -552,7 +552,6 @@ TEST_F(Cli, RunsAndSweepsNeverOverwriteEarlierResults) {
   EXPECT_EQ(r.out.rfind("alm ", 0), 0u) << r.out;
 }
 
-// The README's table of configuration keys is `alm config-keys`: a key added without it fails here.
 // alm doctor: the configuration as a run would use it, every value with its origin, what was
 // checked; a configuration that cannot work is an error naming the key; nothing is written.
 TEST_F(Cli, DoctorShowsEveryValueWhereItCameFromAndWhatWasChecked) {
@@ -584,18 +583,22 @@ TEST_F(Cli, DoctorShowsEveryValueWhereItCameFromAndWhatWasChecked) {
   EXPECT_TRUE(fs::is_empty(file("cwd")));
 }
 
-TEST_F(Cli, TheReadmeListsEveryConfigurationKey) {
+// The configuration reference (docs/configuration.md) is `alm config-keys`, generated from the
+// schema: a key added, removed or redocumented without regenerating it fails here.
+TEST_F(Cli, TheConfigurationReferenceIsTheSchemasOwnListing) {
   const auto r = run("config-keys");
   ASSERT_EQ(r.code, 0) << r.err;
-  const std::string readme = alm::io::read_file(std::string(ALM_SOURCE_DIR) + "/README.md");
-  std::istringstream rows(r.out);
-  int n = 0;
-  for (std::string row; std::getline(rows, row);) {
-    if (row.empty()) continue;
-    ++n;
-    EXPECT_NE(readme.find(row + "\n"), std::string::npos) << "README.md lacks: " << row;
-  }
-  EXPECT_GT(n, 70);
+  const std::string doc = alm::io::read_file(std::string(ALM_SOURCE_DIR) + "/docs/configuration.md");
+  const std::string begin = "<!-- BEGIN alm config-keys -->\n", end = "<!-- END alm config-keys -->\n";
+  const auto b = doc.find(begin), e = doc.find(end);
+  ASSERT_NE(b, std::string::npos) << "docs/configuration.md lacks the line " << begin;
+  ASSERT_NE(e, std::string::npos) << "docs/configuration.md lacks the line " << end;
+  ASSERT_LT(b, e);
+  EXPECT_EQ(doc.substr(b + begin.size(), e - b - begin.size()), r.out)
+      << "docs/configuration.md is not current: regenerate the text between its markers with `alm config-keys`";
+  int keys = 0;
+  for (std::size_t p = r.out.find("\n| `"); p != std::string::npos; p = r.out.find("\n| `", p + 1)) ++keys;
+  EXPECT_GT(keys, 70);
 }
 
 TEST_F(Cli, StreamsAreReproducible) {

@@ -150,19 +150,19 @@ TEST(ComputedTorque, TrueModelBringsTheParticleToTheGoal) {
   EXPECT_LT(v_err, 1e-3);
 }
 
-// Issue 3, item 3: the MuJoCo arm tracks a minimum-jerk movement with the true model, in each
-// of the three modes of thesis section 2.1.2.
+// The MuJoCo arm tracks a minimum-jerk movement with the true model, in each of the three modes
+// of thesis section 2.1.2.
 TEST(ComputedTorque, TrueModelTracksAMinimumJerkArmMovement) {
   sim::MujocoParams mp;
   mp.model = std::string(ALM_MODELS_DIR) + "/arm2.xml";
   mp.q0 = Eigen::VectorXd(sim::ArmParams{}.q0);
   const double dt = 1e-3;
   const auto traj = min_jerk({Eigen::Vector2d(-M_PI / 2, 0), Eigen::Vector2d(0, M_PI / 2), Eigen::Vector2d(-M_PI / 2, 0)}, {1.5, 1.5}, dt);
-  for (const auto mode : {CompositeMode::open_loop, CompositeMode::feedforward_pid, CompositeMode::computed_torque}) {
+  for (const auto mode : {CompositeMode::open_loop, CompositeMode::composite, CompositeMode::computed_torque}) {
     sim::MujocoPlant arm(mp);
     const sim::TwoLinkArm truth(*arm.two_link_params());
     std::optional<PidGains> gains;
-    if (mode == CompositeMode::feedforward_pid) gains = PidGains::uniform(2, 50, 0, 5);    // N m / rad, N m s / rad
+    if (mode == CompositeMode::composite) gains = PidGains::uniform(2, 50, 0, 5);    // N m / rad, N m s / rad
     if (mode == CompositeMode::computed_torque) gains = PidGains::uniform(2, 100, 0, 20);  // 1/s^2, 1/s
     ComputedTorque ct([&](const auto& q, const auto& qd, const auto& qdd) -> Eigen::VectorXd { return truth.inverse_dynamics(q, qd, qdd); }, mode,
                       gains);
@@ -182,6 +182,37 @@ TEST(ComputedTorque, TrueModelTracksAMinimumJerkArmMovement) {
     EXPECT_LT(rmse, open ? 2e-2 : 1e-3);
     EXPECT_LT(worst, open ? 3e-2 : 2e-3);
   }
+}
+
+// The composite law is written once (composite.hpp): the model is asked at the actual state and
+// the desired acceleration, and its torque is summed with the low-gain PD; the allocation-free
+// form and ComputedTorque's composite mode give the same torque, bit for bit.
+TEST(Composite, AsksTheModelAtTheActualStateAndAddsTheFeedback) {
+  const Eigen::Vector2d q(0.1, -0.2), qd(0.3, 0.4), q_d(0.15, -0.1), qd_d(0.2, 0.5), qdd_d(1.0, -2.0);
+  Eigen::VectorXd asked_q, asked_qd, asked_qdd;
+  const auto model = [&](const Eigen::VectorXd& a, const Eigen::VectorXd& b, const Eigen::VectorXd& c) -> Eigen::VectorXd {
+    asked_q = a, asked_qd = b, asked_qdd = c;
+    return Eigen::Vector2d(3.0 * a[0] + c[0], b[1] - c[1]);
+  };
+  const PidGains g = PidGains::pd(2, {40.0, 20.0}, {4.0});
+  ComputedTorque ct(model, CompositeMode::composite, g);
+  const Eigen::VectorXd tau = ct.control(q, qd, q_d, qd_d, qdd_d, 1e-3);
+  EXPECT_EQ(asked_q, Eigen::VectorXd(q));  // not q_d: the bound the trust rule reads is the one at q
+  EXPECT_EQ(asked_qd, Eigen::VectorXd(qd));
+  EXPECT_EQ(asked_qdd, Eigen::VectorXd(qdd_d));
+  const Eigen::Vector2d e = q_d - q, ed = qd_d - qd, model_tau(3.0 * q[0] + qdd_d[0], qd[1] - qdd_d[1]);
+  EXPECT_DOUBLE_EQ(tau[0], model_tau[0] + 40.0 * e[0] + 4.0 * ed[0]);
+  EXPECT_DOUBLE_EQ(tau[1], model_tau[1] + 20.0 * e[1] + 4.0 * ed[1]);
+  Composite c(g);
+  Eigen::VectorXd into(2);
+  c.control(model_tau, e, ed, 1e-3, into);
+  EXPECT_EQ(into, tau);
+  EXPECT_EQ(Composite(g).control(model_tau, e, ed, 1e-3), tau);
+  // an output limit bounds the summed torque
+  PidGains limited = g;
+  limited.output_limit = Eigen::Vector2d(0.5, 0.5);
+  Composite(limited).control(model_tau, e, ed, 1e-3, into);
+  EXPECT_LE(into.cwiseAbs().maxCoeff(), 0.5);
 }
 
 }  // namespace

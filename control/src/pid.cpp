@@ -41,26 +41,31 @@ Pid::Pid(const PidGains& g) : g_(g) {
   has_output_limit_ = (g.output_limit.array() < std::numeric_limits<double>::infinity()).any();
 }
 
-void Pid::integrate(const Eigen::VectorXd& e, const Eigen::VectorXd& edot, double dt) {
+void Pid::integrate(const Eigen::Ref<const Eigen::VectorXd>& e, const Eigen::Ref<const Eigen::VectorXd>& edot, double dt) {
   if (e.size() != g_.kp.size() || edot.size() != g_.kp.size()) throw std::invalid_argument("pid: error vectors have the wrong size");
   if (!(dt > 0)) throw std::invalid_argument("pid: dt must be positive");
   integral_ = (integral_ + dt * e).cwiseMax(-g_.integral_limit).cwiseMin(g_.integral_limit);
 }
 
-Eigen::VectorXd Pid::limited(Eigen::VectorXd u) const {
-  if (!has_output_limit_) return u;
-  return u.cwiseMax(-g_.output_limit).cwiseMin(g_.output_limit);
+void Pid::update(const Eigen::Ref<const Eigen::VectorXd>& feedforward, const Eigen::Ref<const Eigen::VectorXd>& e,
+                 const Eigen::Ref<const Eigen::VectorXd>& edot, double dt, Eigen::Ref<Eigen::VectorXd> u) {
+  if (feedforward.size() != g_.kp.size() || u.size() != g_.kp.size()) throw std::invalid_argument("pid: the feedforward or the output has the wrong size");
+  integrate(e, edot, dt);
+  u = feedforward + g_.kp.cwiseProduct(e) + g_.ki.cwiseProduct(integral_) + g_.kd.cwiseProduct(edot);
+  if (has_output_limit_) u = u.cwiseMax(-g_.output_limit).cwiseMin(g_.output_limit);
 }
 
 Eigen::VectorXd Pid::update(const Eigen::VectorXd& e, const Eigen::VectorXd& edot, double dt) {
   integrate(e, edot, dt);
-  return limited(g_.kp.cwiseProduct(e) + g_.ki.cwiseProduct(integral_) + g_.kd.cwiseProduct(edot));
+  Eigen::VectorXd u = g_.kp.cwiseProduct(e) + g_.ki.cwiseProduct(integral_) + g_.kd.cwiseProduct(edot);
+  if (has_output_limit_) u = u.cwiseMax(-g_.output_limit).cwiseMin(g_.output_limit);
+  return u;
 }
 
 Eigen::VectorXd Pid::update(const Eigen::VectorXd& feedforward, const Eigen::VectorXd& e, const Eigen::VectorXd& edot, double dt) {
-  if (feedforward.size() != g_.kp.size()) throw std::invalid_argument("pid: the feedforward has the wrong size");
-  integrate(e, edot, dt);
-  return limited(feedforward + g_.kp.cwiseProduct(e) + g_.ki.cwiseProduct(integral_) + g_.kd.cwiseProduct(edot));
+  Eigen::VectorXd u(g_.kp.size());
+  update(feedforward, e, edot, dt, u);
+  return u;
 }
 
 }  // namespace alm::control

@@ -11,7 +11,7 @@
 
 #include <alm/control/cartesian.hpp>
 #include <alm/control/min_jerk.hpp>
-#include <alm/control/pid.hpp>
+#include <alm/control/composite.hpp>
 #include <alm/sim/ik.hpp>
 #include <alm/sim/mujoco_plant.hpp>
 
@@ -122,19 +122,19 @@ Eigen::VectorXd check_torques(const Config& c, const sim::Plant& plant, const st
 }
 
 void run_arm(Session& s) {
-  const ArmTaskParams t = arm_task_params(s.config);
-  const RunParams& run = s.params;
+  const ArmTaskParams t = arm_task_params(s.config());
+  const RunParams& run = s.params();
   const auto& traj = s.movement();
-  const int n = s.plant->dof();
+  const int n = s.dof();
   const Eigen::VectorXd none;
 
   // Thesis step 1: a random data cloud at the start.
-  s.trial = 1;
-  s.plant->reset();
-  s.plant->set_state(traj.front().q, traj.front().qd);
+  s.set_trial(1);
+  s.reset_plant();
+  s.set_state(traj.front().q, traj.front().qd);
   for (long k = 0; k < run.initial_cloud; ++k) {
     Eigen::VectorXd u(n);
-    for (int i = 0; i < n; ++i) u[i] = s.random.normal(0.0, run.initial_std);
+    for (int i = 0; i < n; ++i) u[i] = s.rng().normal(0.0, run.initial_std);
     s.act(u, Mode::initial, none, nullptr, Gains::low);
   }
 
@@ -154,26 +154,25 @@ void run_arm(Session& s) {
   for (int trial = first; trial <= last; ++trial) {
     s.begin_trial(trial);
     explore::Explorer& explorer = s.explorer();
-    s.plant->set_state(traj.front().q, traj.front().qd);
+    s.set_state(traj.front().q, traj.front().qd);
     TrialRecord rec;
     rec.trial = trial;
-    const long before[3] = {s.samples(Mode::initial), s.samples(Mode::controlled), s.samples(Mode::exploring)};
-    const int setpoints_before = s.setpoints;
+    const Session::TrialStart start = s.trial_start();
     double sq = 0;
     Eigen::VectorXd sq_joint = Eigen::VectorXd::Zero(n);
-    control::Pid feedback(control::PidGains::pd(n, t.kp, t.kd));  // the composite's low gains
+    control::Composite feedback(control::PidGains::pd(n, t.kp, t.kd));  // the composite law with its low gains
     explore::Step step;
     for (std::size_t k = 0; k + 1 < traj.size(); ++k) {
       const auto& d = traj[k];
-      step.q = s.plant->q();
-      step.qd = s.plant->qd();
+      step.q = s.q();
+      step.qd = s.qd();
       step.qdd_desired = d.qdd;
       step.error = d.q - step.q;
       step.error_rate = d.qd - step.qd;
       step.p = s.predict(step.q, step.qd, d.qdd);
-      step.command = feedback.update(step.p.tau, step.error, step.error_rate, run.dt);  // model torque + low-gain PD
+      step.command = feedback.control(step.p.tau, step.error, step.error_rate, run.dt);  // the model's torque at (q, qd, qdd_d) + low-gain PD
       explorer.step(s, step);
-      const Eigen::VectorXd e = s.plant->q() - traj[k + 1].q;
+      const Eigen::VectorXd e = s.q() - traj[k + 1].q;
       const double err = e.norm();
       sq += err * err;
       sq_joint += e.cwiseAbs2();
@@ -188,11 +187,7 @@ void run_arm(Session& s) {
     if (s.has_heldout()) rec.nmse_heldout = s.nmse_on_heldout();
     rec.end = rec.reached ? "tracked" : "continue";
     explorer.end_trial(s, rec.end);
-    rec.initial = s.samples(Mode::initial) - before[0];
-    rec.controlled = s.samples(Mode::controlled) - before[1];
-    rec.exploring = s.samples(Mode::exploring) - before[2];
-    rec.steps = rec.initial + rec.controlled + rec.exploring;
-    rec.setpoints = s.setpoints - setpoints_before;
+    s.count_trial(start, rec);
     s.trial_done(rec);
     if (rec.reached) break;
   }

@@ -53,15 +53,15 @@ namespace {
 // nMSE (eq. 5.2) of the model against the truth on the task's states.
 double nmse_on(const Session& s, const std::vector<Eigen::Vector3d>& states) {
   learn::Nmse e;
-  for (const auto& x : states) e.add(s.plant->inverse_dynamics(one(x[0]), one(x[1]), one(x[2])), s.predict(one(x[0]), one(x[1]), one(x[2])).tau);
+  for (const auto& x : states) e.add(s.plant().inverse_dynamics(one(x[0]), one(x[1]), one(x[2])), s.predict(one(x[0]), one(x[1]), one(x[2])).tau);
   return e.value();
 }
 
 }  // namespace
 
 void run_particle(Session& s) {
-  const ParticleTaskParams t = particle_task_params(s.config);
-  const RunParams& run = s.params;
+  const ParticleTaskParams t = particle_task_params(s.config());
+  const RunParams& run = s.params();
   const double direction = t.goal_x >= t.x0 ? 1.0 : -1.0;
   const Eigen::VectorXd none;
   const auto task = task_states(t, run.dt);
@@ -69,13 +69,12 @@ void run_particle(Session& s) {
   for (int trial = 1; trial <= run.max_trials; ++trial) {
     s.begin_trial(trial);
     explore::Explorer& explorer = s.explorer();
-    s.plant->reset();
+    s.reset_plant();
     TrialRecord rec;
     rec.trial = trial;
-    const long before[3] = {s.samples(Mode::initial), s.samples(Mode::controlled), s.samples(Mode::exploring)};
-    const int setpoints_before = s.setpoints;
+    const Session::TrialStart start = s.trial_start();
     if (trial == 1) {
-      for (long k = 0; k < run.initial_cloud; ++k) s.act(one(s.random.normal(0.0, run.initial_std)), Mode::initial, none, nullptr, Gains::low);
+      for (long k = 0; k < run.initial_cloud; ++k) s.act(one(s.rng().normal(0.0, run.initial_std)), Mode::initial, none, nullptr, Gains::low);
     }
     double t_task = 0.0;  // time spent on the way to the goal (exploration does not count)
     const long trial_start = s.samples_total();
@@ -83,7 +82,7 @@ void run_particle(Session& s) {
     explore::Step step;  // reused: its vectors keep their storage from step to step
     rec.end = "step_limit";
     while (s.samples_total() - trial_start < run.max_steps) {
-      const double x = s.plant->q()[0], v = s.plant->qd()[0];
+      const double x = s.q()[0], v = s.qd()[0];
       if (std::abs(x - t.goal_x) < t.tol_x && std::abs(v - t.goal_v) < t.tol_v) {
         rec.end = "goal";
         rec.reached = true;
@@ -101,19 +100,15 @@ void run_particle(Session& s) {
       // The bang-bang to the goal over the time left, but never asking more than max_accel: a
       // trial that has fallen behind its schedule re-plans a longer movement instead.
       const auto plan = plan_to_goal(x, v, t.goal_x, t.goal_v, std::max(t.duration - t_task, t.min_horizon), t.max_accel);
-      step.q = s.plant->q();
-      step.qd = s.plant->qd();
+      step.q = s.q();
+      step.qd = s.qd();
       step.qdd_desired = one(plan.acceleration(0.0));
       step.p = s.predict(step.q, step.qd, step.qdd_desired);
       step.command = step.p.tau;  // open-loop computed torque
       if (explorer.step(s, step)) t_task += run.dt;
     }
     explorer.end_trial(s, rec.end);
-    rec.initial = s.samples(Mode::initial) - before[0];
-    rec.controlled = s.samples(Mode::controlled) - before[1];
-    rec.exploring = s.samples(Mode::exploring) - before[2];
-    rec.steps = rec.initial + rec.controlled + rec.exploring;
-    rec.setpoints = s.setpoints - setpoints_before;
+    s.count_trial(start, rec);
     rec.nmse_task = nmse_on(s, task);
     s.trial_done(rec);
     if (rec.reached) break;

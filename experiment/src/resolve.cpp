@@ -97,9 +97,8 @@ void check_headroom(const sim::Plant& plant, const Eigen::VectorXd& need, std::v
 }  // namespace
 
 Resolved resolve(const Config& config) {
-  Resolved r{config, make_plant(config), {}, {}, {}, {}};
+  Resolved r{config, make_plant(config), {}, {}, {}, {}, {}, {}};
   Config& c = r.config;
-  (void)make_explorer(c);  // the strategy suits the task
   derive_control_step(c, *r.plant, r.checks);
   if (c.text("task") == "arm") {
     check_segments(c, r.warnings, r.checks);
@@ -116,7 +115,10 @@ Resolved resolve(const Config& config) {
   }
   check_feedback(c, *r.plant, r.movement, r.warnings, r.checks);
   // the model file in the learner's own format (so that config.toml repeats the run as it was)
-  c.derive("output.model_format", make_learner(c, r.plant->dof())->formats().front().first, "derived from the learner: its own format");
+  // the run's strategy (it must suit the task; its completion gains may be derived) and learner
+  r.explorer = make_explorer(c);
+  r.learner = make_learner(c, r.plant->dof());
+  c.derive("output.model_format", r.learner->formats().front().first, "derived from the learner: its own format");
   return r;
 }
 

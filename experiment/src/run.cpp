@@ -25,40 +25,40 @@ nlohmann::ordered_json number(double v) {
 nlohmann::ordered_json summary_of(Session& s, double wall_seconds) {
   nlohmann::ordered_json j;
   bool reached = false;
-  for (const auto& t : s.trials) reached |= t.reached;
-  j["task"] = s.config.text("task");
-  j["strategy"] = s.config.text("strategy");
-  j["seed"] = s.config.integer("seed");
+  for (const auto& t : s.trials()) reached |= t.reached;
+  j["task"] = s.config().text("task");
+  j["strategy"] = s.config().text("strategy");
+  j["seed"] = s.config().integer("seed");
   j["reached_goal"] = reached;
-  j["trials"] = s.trials.size();
+  j["trials"] = s.trials().size();
   j["samples_total"] = s.samples_total();
   j["samples_initial"] = s.samples(Mode::initial);
   j["samples_controlled"] = s.samples(Mode::controlled);
   j["samples_exploration"] = s.samples(Mode::exploring);
-  j["setpoints"] = s.setpoints;
+  j["setpoints"] = s.setpoints();
   // the thesis's case for active exploration is compliance: high gains only where the model is
   // not trusted
-  j["samples_high_gain"] = s.samples_high_gain();
-  const Eigen::VectorXd& peak = s.peak_torque();
+  j["samples_high_gain"] = s.scorer().samples_high_gain();
+  const Eigen::VectorXd& peak = s.scorer().peak_torque();
   j["peak_torque"] = std::vector<double>(peak.data(), peak.data() + peak.size());
   auto rfs = nlohmann::ordered_json::array();
-  for (int k : s.learner->size()) rfs.push_back(k);
+  for (int k : s.learner().size()) rfs.push_back(k);
   j["n_rfs"] = rfs;
   const auto visited = s.score_visited();
   j["nmse_all"] = number(visited.nmse_all);
   j["nmse_controlled"] = number(visited.nmse_controlled);
-  if (s.config.text("task") == "particle") j["exploration_in_x_-1_3"] = number(visited.exploring_in_region);
+  if (s.config().text("task") == "particle") j["exploration_in_x_-1_3"] = number(visited.exploring_in_region);
   // nMSE on the task's own states after every trial, the same states for every strategy: the
   // arm's desired movement; the particle's plan from the start to the goal.
   auto task = nlohmann::ordered_json::array();
-  for (const auto& t : s.trials) task.push_back(number(t.nmse_task));
+  for (const auto& t : s.trials()) task.push_back(number(t.nmse_task));
   j["nmse_task"] = task;
-  if (s.config.text("task") != "particle") {
+  if (s.config().text("task") != "particle") {
     auto rmse = nlohmann::ordered_json::array();
-    for (const auto& t : s.trials) rmse.push_back(number(t.tracking_rmse));
+    for (const auto& t : s.trials()) rmse.push_back(number(t.tracking_rmse));
     j["tracking_rmse"] = rmse;
     // the last tracked trial's, per joint (a random-flailing run's gathering trial has none)
-    for (auto t = s.trials.rbegin(); t != s.trials.rend(); ++t) {
+    for (auto t = s.trials().rbegin(); t != s.trials().rend(); ++t) {
       if (t->tracking_rmse_joint.size() == 0) continue;
       j["tracking_rmse_per_joint"] =
           std::vector<double>(t->tracking_rmse_joint.data(), t->tracking_rmse_joint.data() + t->tracking_rmse_joint.size());
@@ -66,33 +66,33 @@ nlohmann::ordered_json summary_of(Session& s, double wall_seconds) {
     }
     if (s.has_heldout()) {  // the model on a movement of the same family it never saw
       auto held = nlohmann::ordered_json::array();
-      for (const auto& t : s.trials) held.push_back(number(t.nmse_heldout));
+      for (const auto& t : s.trials()) held.push_back(number(t.nmse_heldout));
       j["nmse_heldout"] = held;
     }
     auto curve = nlohmann::ordered_json::array();
-    for (const auto& [n, e] : s.task_curve) curve.push_back({n, number(e)});
+    for (const auto& [n, e] : s.task_curve()) curve.push_back({n, number(e)});
     j["task_curve"] = curve;
-    if (s.samples_to_threshold >= 0)
-      j["samples_to_threshold"] = s.samples_to_threshold;
+    if (s.samples_to_threshold() >= 0)
+      j["samples_to_threshold"] = s.samples_to_threshold();
     else
       j["samples_to_threshold"] = nullptr;
   }
-  // How the bound held where the controller trusted it (issue 9): the fraction of (step, joint)
+  // How the bound held where the controller trusted it: the fraction of (step, joint)
   // pairs whose true error lies within 1 and 2 sigma, and of steps with an error above theta.
-  const auto& c = s.trusted_calibration();
+  const auto& c = s.scorer().trusted_calibration();
   const auto frac = [](long a, long b) { return b > 0 ? number(static_cast<double>(a) / static_cast<double>(b)) : nullptr; };
   j["trusted_steps"] = c.steps;
   j["coverage_trusted"] = {{"1sigma", frac(c.within_1sigma, c.pairs)}, {"2sigma", frac(c.within_2sigma, c.pairs)}};
   j["false_trust"] = frac(c.over_theta, c.steps);
-  j["rejected_updates"] = s.learner->diagnostics().rejected_updates;
+  j["rejected_updates"] = s.learner().diagnostics().rejected_updates;
   auto ends = nlohmann::ordered_json::array();
-  for (const auto& t : s.trials) ends.push_back(t.end);
+  for (const auto& t : s.trials()) ends.push_back(t.end);
   j["trial_ends"] = ends;
-  const Eigen::VectorXd q = s.plant->q(), qd = s.plant->qd();
+  const Eigen::VectorXd q = s.plant().q(), qd = s.plant().qd();
   j["final_q"] = std::vector<double>(q.data(), q.data() + q.size());
   j["final_qd"] = std::vector<double>(qd.data(), qd.data() + qd.size());
   j["wall_seconds"] = wall_seconds;
-  const double simulated = static_cast<double>(s.samples_total()) * s.params.dt;
+  const double simulated = static_cast<double>(s.samples_total()) * s.params().dt;
   j["simulated_seconds"] = simulated;
   j["x_realtime"] = wall_seconds > 0 ? number(simulated / wall_seconds) : nullptr;
   j["complete"] = true;
@@ -191,11 +191,7 @@ RunResult run(const Config& given, const RunOptions& o) {
   // and the feedback laws.
   Resolved resolved = resolve(given);
   const Config& config = resolved.config;
-  std::unique_ptr<sim::Plant> plant = std::move(resolved.plant);
-  {
-    const auto learner = make_learner(config, plant->dof());  // the model format the learner
-    (void)model_format(config, *learner);                     // writes
-  }
+  (void)model_format(config, *resolved.learner);  // the learner writes the format asked for
   const std::string task = config.text("task");
   std::vector<control::TrajectoryPoint> movement = std::move(resolved.movement), heldout = std::move(resolved.heldout);
   if (o.warn)
@@ -223,7 +219,7 @@ RunResult run(const Config& given, const RunOptions& o) {
   };
   std::optional<Session> session;
   try {
-    session.emplace(config, std::move(plant), o, dir.string());
+    session.emplace(config, std::move(resolved.plant), std::move(resolved.learner), std::move(resolved.explorer), o, dir.string());
   } catch (const std::exception& e) {
     incomplete(std::string("failed: ") + e.what());
     throw;
@@ -237,9 +233,9 @@ RunResult run(const Config& given, const RunOptions& o) {
   auto write_records = [&] {
     s.finish_steps();
     s.write_trials();
-    const std::string format = model_format(config, *s.learner);
-    for (const auto& [name, extension] : s.learner->formats())
-      if (name == format) s.learner->save(file(("model." + extension).c_str()), format);
+    const std::string format = model_format(config, s.learner());
+    for (const auto& [name, extension] : s.learner().formats())
+      if (name == format) s.learner().save(file(("model." + extension).c_str()), format);
   };
   try {
     try {

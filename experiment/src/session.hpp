@@ -5,7 +5,7 @@
 #include "alm/experiment/config.hpp"
 #include "alm/experiment/run.hpp"
 #include "params.hpp"
-#include "step_log.hpp"
+#include "recorders.hpp"
 
 #include <alm/control/min_jerk.hpp>
 #include <alm/explore/explorer.hpp>
@@ -16,6 +16,7 @@
 #include <atomic>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -39,25 +40,32 @@ struct TrialRecord {
   std::string strategy;                 ///< the strategy in force during the trial
 };
 
-// The run's state, and the explore::Context through which a strategy acts on it.
+// The run's state, and the explore::Context through which a strategy acts on it. A step flows one
+// way: act() steps the plant, the learner learns the sample, and the step's one StepRecord goes to
+// the recorders (recorders.hpp) — steps.csv, the scorer, an observer's feed. The tasks
+// (run_particle, run_arm) drive trials through the accessors below; the state is the session's own.
 class Session final : public explore::Context {
  public:
-  /// Writes steps.csv and trials.csv into run_dir as the run goes.
-  Session(const Config& c, std::unique_ptr<sim::Plant> plant, const RunOptions& options, const std::string& run_dir);
+  /// Takes the run's objects, each built once (resolve()); writes steps.csv and trials.csv into
+  /// run_dir as the run goes.
+  Session(Config config, std::unique_ptr<sim::Plant> plant, std::unique_ptr<learn::Learner> learner, std::unique_ptr<explore::Explorer> explorer,
+          const RunOptions& options, const std::string& run_dir);
 
-  Config config;  ///< the run's own copy: between_trials may change theta or the strategy
-  RunParams params;
-  std::function<void(const std::string&)> progress;
-  std::unique_ptr<sim::Plant> plant;
-  std::unique_ptr<learn::Learner> learner;
-  explore::Rng random;
-
-  int trial = 0;
-  int setpoint = -1;  ///< id of the current setpoint, -1 for none
-  int setpoints = 0;
-  std::vector<TrialRecord> trials;
-  long samples_to_threshold = -1;                   ///< arm: samples when the task nMSE first fell below the threshold
-  std::vector<std::pair<long, double>> task_curve;  ///< arm: (samples so far, nMSE on the movement) at every check
+  /// The configuration in force (between_trials may change theta or the strategy) and its parameters.
+  const Config& config() const { return config_; }
+  const RunParams& params() const { return params_; }
+  const sim::Plant& plant() const { return *plant_; }
+  const learn::Learner& learner() const { return *learner_; }
+  /// Puts the plant back at its start.
+  void reset_plant() { plant_->reset(); }
+  /// The trial the next steps belong to (begin_trial() sets it too).
+  void set_trial(int t) { trial_ = t; }
+  int setpoints() const { return setpoints_; }
+  const std::vector<TrialRecord>& trials() const { return trials_; }
+  /// arm: samples when the task nMSE first fell below the threshold (-1: never)
+  long samples_to_threshold() const { return samples_to_threshold_; }
+  /// arm: (samples so far, nMSE on the movement) at every check
+  const std::vector<std::pair<long, double>>& task_curve() const { return task_curve_; }
 
   /// The strategy in force (the configuration's; between_trials may switch it).
   explore::Explorer& explorer() { return *explorer_; }
@@ -76,48 +84,42 @@ class Session final : public explore::Context {
 
   // explore::Context
   explore::TaskKind task() const override { return kind_; }
-  int dof() const override { return plant->dof(); }
-  double dt() const override { return params.dt; }
-  Eigen::VectorXd q() const override { return plant->q(); }
-  Eigen::VectorXd qd() const override { return plant->qd(); }
+  int dof() const override { return plant_->dof(); }
+  double dt() const override { return params_.dt; }
+  Eigen::VectorXd q() const override { return plant_->q(); }
+  Eigen::VectorXd qd() const override { return plant_->qd(); }
   Prediction predict(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, const Eigen::VectorXd& qdd) const override;
   bool trusted(const Prediction& p) const override;
   void act(const Eigen::VectorXd& tau, Mode mode, const Eigen::VectorXd& qdd_desired, const Prediction* p, explore::Gains gains) override;
-  void set_state(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) override { plant->set_state(q, qd); }
-  explore::Rng& rng() override { return random; }
-  void begin_setpoint() override { setpoint = ++setpoints; }
-  void end_setpoint() override { setpoint = -1; }
+  void set_state(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) override { plant_->set_state(q, qd); }
+  explore::Rng& rng() override { return random_; }
+  void begin_setpoint() override { setpoint_ = ++setpoints_; }
+  void end_setpoint() override { setpoint_ = -1; }
   bool task_learned() override;
   std::pair<Eigen::VectorXd, Eigen::VectorXd> task_range() const override;
 
   bool interrupted() const { return stop_ && stop_->load(); }
 
-  /// How the bound held on the steps where the model was trusted (its prediction at the
-  /// desired acceleration against the true inverse dynamics there): (step, joint) pairs within
-  /// 1 and 2 sigma, and steps with any joint's error above theta.
-  struct TrustedCalibration {
-    long steps = 0, pairs = 0, within_1sigma = 0, within_2sigma = 0, over_theta = 0;
-  };
-  const TrustedCalibration& trusted_calibration() const { return calib_; }
-
-  long samples(Mode m) const { return counts_[static_cast<int>(m)]; }
-  /// Steps under the high-gain PID, and the largest |tau| applied on each joint.
-  long samples_high_gain() const { return high_gain_; }
-  const Eigen::VectorXd& peak_torque() const { return peak_torque_; }
-  long samples_total() const { return counts_[0] + counts_[1] + counts_[2]; }
-
-  /// Scores of the final model over everything the run visited, read back from steps.csv (the
-  /// run keeps no history in memory): nMSE (thesis eq. 5.2) against the true inverse dynamics on
-  /// all samples and on the controlled ones, and the fraction of exploring samples with q0 in
-  /// [-1, 3] (the particle's most nonlinear stretch, thesis section 5.1).
-  struct Visited {
-    double nmse_all, nmse_controlled, exploring_in_region;
-  };
+  const Scorer& scorer() const { return scorer_; }
+  long samples(Mode m) const { return scorer_.samples(m); }
+  long samples_total() const { return scorer_.samples_total(); }
+  /// The final model scored on every state the run visited (recorders.hpp), from steps.csv.
   Visited score_visited();
 
-  /// Applies the between-trials overrides (if any) before trial `trial` (a new strategy must
-  /// suit the task and cannot be one that gathers before the first trial: ConfigError), then
-  /// starts the strategy's trial.
+  /// The counts when a trial starts, and the trial's own from them (rec's steps per mode, its
+  /// setpoints).
+  struct TrialStart {
+    long samples[3];
+    int setpoints;
+  };
+  TrialStart trial_start() const {
+    return {{samples(Mode::initial), samples(Mode::controlled), samples(Mode::exploring)}, setpoints_};
+  }
+  void count_trial(const TrialStart& start, TrialRecord& rec) const;
+
+  /// Applies the between-trials overrides (if any) before trial `trial` through the
+  /// configuration's own validation (a new strategy must suit the task and cannot be one that
+  /// gathers before the first trial: ConfigError), then starts the strategy's trial.
   void begin_trial(int trial);
   /// Reports a finished trial to the run's progress callback, writes trials.csv and what steps.csv
   /// has buffered.
@@ -126,13 +128,27 @@ class Session final : public explore::Context {
   void write_trials() const;
   std::string trials_csv_text() const;
   /// Writes and closes steps.csv.
-  void finish_steps() { log_.close(); }
+  void finish_steps() { steps_.close(); }
 
   struct Interrupted {};
 
  private:
+  Config config_;
+  RunParams params_;
+  std::function<void(const std::string&)> progress_;
+  std::unique_ptr<sim::Plant> plant_;
+  std::unique_ptr<learn::Learner> learner_;
+  explore::Rng random_;
   explore::TaskKind kind_;
   std::unique_ptr<explore::Explorer> explorer_;
+
+  int trial_ = 0;
+  int setpoint_ = -1;  ///< id of the current setpoint, -1 for none
+  int setpoints_ = 0;
+  std::vector<TrialRecord> trials_;
+  long samples_to_threshold_ = -1;
+  std::vector<std::pair<long, double>> task_curve_;
+
   std::vector<control::TrajectoryPoint> movement_;
   std::vector<Eigen::VectorXd> movement_truth_;  ///< the true inverse dynamics along the movement
   std::vector<control::TrajectoryPoint> heldout_;
@@ -141,16 +157,16 @@ class Session final : public explore::Context {
   double nmse_threshold_ = 0;
   double last_task_nmse_;
   const std::atomic<bool>* stop_;
-  std::function<void(const StepRecord&)> on_step_;
   std::function<std::vector<std::string>(int)> between_trials_;
   std::string run_dir_;
-  StepLog log_;
-  std::string row_;  ///< the row being written (its capacity reused)
-  long counts_[3] = {0, 0, 0};
-  long high_gain_ = 0;
-  Eigen::VectorXd peak_torque_;
-  TrustedCalibration calib_;
+
+  // the step's record (its vectors' storage reused) and where it goes
+  StepRecord record_;
   long step_ = 0;
+  StepsCsvWriter steps_;
+  Scorer scorer_;
+  std::optional<StepFeed> feed_;
+  std::vector<Recorder*> recorders_;
 };
 
 /// Tasks: each runs its trials on the session until done, out of trials or interrupted.

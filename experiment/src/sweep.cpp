@@ -239,52 +239,20 @@ std::string rounded(double v) {
 
 namespace {
 
-// (q, qd, observed qdd) of at most `most` rows of a run's steps.csv, evenly spaced.
+// (q, qd, observed qdd) of at most `most` rows of a run's steps.csv, evenly spaced: two passes,
+// so that a long run's file is never held in memory (count the rows, then take every stride-th).
 std::vector<Eigen::VectorXd> visited_states(const std::string& steps, std::size_t most) {
-  std::ifstream in(steps);
-  if (!in) throw std::runtime_error(steps + ": cannot read");
-  std::string line;
-  std::getline(in, line);
-  std::vector<std::string> header;
-  {
-    std::stringstream h(line);
-    for (std::string cell; std::getline(h, cell, ',');) header.push_back(cell);
-  }
-  std::size_t n = 0;
-  while (std::find(header.begin(), header.end(), "q" + std::to_string(n)) != header.end()) ++n;
-  const auto column = [&](const std::string& name) {
-    const auto it = std::find(header.begin(), header.end(), name);
-    if (it == header.end()) throw std::runtime_error(steps + ": no column '" + name + "'");
-    return static_cast<std::size_t>(it - header.begin());
-  };
-  if (n == 0) throw std::runtime_error(steps + ": no column 'q0'");
-  const std::size_t q0 = column("q0"), qd0 = column("qd0"), a0 = column("qdd_observed0");
-  // two passes, so that a long run's file is never held in memory: count the rows, then read
-  // every stride-th
-  const std::streampos body = in.tellg();
+  StepRecord r;
   std::size_t rows = 0;
-  while (std::getline(in, line)) rows += !line.empty();
-  in.clear();
-  in.seekg(body);
+  for (StepsReader in(steps); in.next(r);) ++rows;
   const std::size_t stride = std::max<std::size_t>(1, (rows + most - 1) / most);
   std::vector<Eigen::VectorXd> out;
-  std::vector<std::string_view> cells;
-  for (std::size_t r = 0; std::getline(in, line);) {
-    if (line.empty()) continue;
-    const std::size_t row = r++;
+  StepsReader in(steps);
+  const Eigen::Index n = in.dof();
+  for (std::size_t row = 0; in.next(r); ++row) {
     if (row % stride != 0) continue;
-    io::split_row(line, cells);
-    if (cells.size() < header.size()) throw std::runtime_error(steps + ": row " + std::to_string(row + 2) + " is short");
-    Eigen::VectorXd x(3 * static_cast<Eigen::Index>(n));
-    for (std::size_t i = 0; i < n; ++i) {
-      const std::size_t col[3] = {q0 + i, qd0 + i, a0 + i};
-      for (std::size_t b = 0; b < 3; ++b) {
-        double v = 0;
-        const auto res = std::from_chars(cells[col[b]].data(), cells[col[b]].data() + cells[col[b]].size(), v);
-        if (res.ec != std::errc()) throw std::runtime_error(steps + ": row " + std::to_string(row + 2) + " holds a value that is not a number");
-        x[static_cast<Eigen::Index>(b * n + i)] = v;
-      }
-    }
+    Eigen::VectorXd x(3 * n);
+    x << r.q, r.qd, r.qdd_observed;
     if (x.allFinite()) out.push_back(std::move(x));
   }
   return out;

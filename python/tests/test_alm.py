@@ -370,3 +370,62 @@ class SsgpTest(unittest.TestCase):
                 alm.Ssgp.load(f.name)
         finally:
             os.remove(f.name)
+
+
+class OneDefinitionTest(unittest.TestCase):
+    """Python's scores and figures use the C++ definitions: nMSE (thesis eq. 5.2), the learning
+    curve of Fig. 5.3b, and steps.csv's reader."""
+
+    def test_nmse_is_equation_5_2_computed_by_hand(self):
+        rng = np.random.default_rng(4)
+        truth = rng.normal(size=(500, 3)) * [1.0, 10.0, 0.1]
+        pred = truth + rng.normal(scale=0.05, size=truth.shape)
+        by_hand = np.mean(np.sum((truth - pred) ** 2, axis=0) / (len(truth) * np.var(truth, axis=0)))
+        self.assertAlmostEqual(alm.nmse(truth, pred), by_hand, delta=1e-12 * by_hand)
+        self.assertAlmostEqual(alm.nmse(truth[:, 0], pred[:, 0]), np.sum((truth[:, 0] - pred[:, 0]) ** 2) / (500 * np.var(truth[:, 0])), places=12)
+        self.assertTrue(math.isnan(alm.nmse(np.ones(10), np.zeros(10))))  # a truth that does not vary
+        with self.assertRaises(ValueError):
+            alm.nmse(truth, pred[:, :2])
+
+    def test_the_learning_curve_agrees_with_a_computation_by_hand(self):
+        sys.path.insert(0, os.path.join(os.path.dirname(__file__), ".."))
+        import alm_plot
+
+        rng = np.random.default_rng(5)
+        n, window = 3000, 200
+        truth = np.sin(np.linspace(0, 20, n)) * 5
+        pred = truth + rng.normal(scale=np.linspace(2, 0.01, n))
+        pred[rng.random(n) < 0.1] = np.nan  # steps without a prediction do not count
+        curve = alm_plot.running_nmse(pred, truth, window)
+        var = np.var(truth)
+        for i in (window, window + 1, 1234, 2 * window, n - 1):
+            w = slice(i - window + 1, i + 1)
+            e = (pred[w] - truth[w]) ** 2
+            e = e[np.isfinite(e)]
+            self.assertAlmostEqual(curve[i], np.mean(e) / var, delta=1e-9 * curve[i])
+        self.assertTrue(np.all(np.isnan(curve[:window])))
+        with self.assertRaises(ValueError):
+            alm.running_nmse(truth, pred, 0)
+
+    def test_steps_csv_is_read_by_the_runs_reader_and_a_damaged_row_names_its_line(self):
+        with tempfile.TemporaryDirectory() as d:
+            out = os.path.join(d, "r")
+            summary, _ = alm.run(os.path.join(CONFIGS, "particle.toml"), out, max_trials=1, max_steps=300)
+            steps = alm.read_steps(os.path.join(out, "steps.csv"))
+            self.assertEqual(len(steps), summary["samples_total"])
+            self.assertEqual(steps["step"].dtype, np.int64)
+            self.assertEqual(set(steps["mode"]) - {"initial", "controlled", "exploring"}, set())
+            self.assertEqual(int(np.sum(steps["trusted"])), summary["trusted_steps"])
+            with open(os.path.join(out, "steps.csv")) as f:
+                lines = f.read().splitlines()
+            lines[5] = lines[5].replace(",", ",x", 1)
+            with open(os.path.join(out, "steps.csv"), "w") as f:
+                f.write("\n".join(lines) + "\n")
+            with self.assertRaises(ValueError) as e:
+                alm.read_steps(os.path.join(out, "steps.csv"))
+            self.assertIn("steps.csv:6: column trial", str(e.exception))
+            with self.assertRaises(ValueError) as e:
+                alm.load_run(out)
+            self.assertIn("steps.csv:6:", str(e.exception))
+            with self.assertRaises(FileNotFoundError):
+                alm.read_steps(os.path.join(d, "none.csv"))

@@ -3,6 +3,7 @@
 #include "window_state.hpp"
 
 #include <alm/explore/explorer.hpp>
+#include <alm/learn/nmse.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -83,33 +84,29 @@ void draw_status(Shared& s, Scene& sc, float w, float h, double fps, double sim_
       if (s.trial[i] != s.trial[i - 1]) p.vline(double(i), IM_COL32(120, 120, 120, 255));
     p.line(idx, fields, IM_COL32(20, 20, 20, 255));
   }
-  // nMSE of the predictions before each update over the last 200 samples (eq. 5.2), all and
-  // controlled (first joint); tracking errors per trial are in trials.csv and alm plot
+  // nMSE of the predictions before each update over the last 200 samples (eq. 5.2, as alm plot
+  // draws it: learn::running_nmse), all and controlled (the window over the controlled samples
+  // only), first joint; tracking errors per trial are in trials.csv and alm plot
   {
     const int d = s.dof;
-    std::vector<double> xs, all, ctrl, track;
-    double var = 0, mean = 0;
-    for (std::size_t i = 0; i < n; ++i) mean += s.tau[i * d];
-    if (n) mean /= double(n);
-    for (std::size_t i = 0; i < n; ++i) var += (s.tau[i * d] - mean) * (s.tau[i * d] - mean);
-    var = n > 1 ? var / double(n) : 1.0;
     const std::size_t window = 200;
-    for (std::size_t i = window; i < n; i += stride) {
-      double e_all = 0, e_ctrl = 0;
-      int k_ctrl = 0;
-      for (std::size_t j = i - window; j < i; ++j) {
-        const double e = s.tau_before[j * d] - s.tau[j * d];
-        e_all += e * e;
-        if (s.mode[j] == 'c') e_ctrl += e * e, ++k_ctrl;
-      }
-      xs.push_back(double(i));
-      all.push_back(var > 0 ? std::log10(e_all / window / var + 1e-12) : NAN);
-      ctrl.push_back(k_ctrl > 20 && var > 0 ? std::log10(e_ctrl / k_ctrl / var + 1e-12) : NAN);
+    std::vector<double> truth(n), pred(n), truth_c, pred_c;
+    std::vector<std::size_t> at_c;  // the sample of each controlled one
+    for (std::size_t i = 0; i < n; ++i) {
+      truth[i] = s.tau[i * d];
+      pred[i] = s.tau_before[i * d];
+      if (s.mode[i] == 'c') truth_c.push_back(truth[i]), pred_c.push_back(pred[i]), at_c.push_back(i);
     }
+    const std::vector<double> curve = learn::running_nmse(truth, pred, window), curve_c = learn::running_nmse(truth_c, pred_c, window);
+    auto log_of = [](double v) { return std::isfinite(v) ? std::log10(v + 1e-12) : NAN; };
+    std::vector<double> xs, all, xs_c, ctrl;
+    for (std::size_t i = window; i < n; i += stride) xs.push_back(double(i)), all.push_back(log_of(curve[i]));
+    const std::size_t stride_c = std::max<std::size_t>(1, at_c.size() / 2000);
+    for (std::size_t k = window; k < at_c.size(); k += stride_c) xs_c.push_back(double(at_c[k])), ctrl.push_back(log_of(curve_c[k]));
     Plot p("log10 nMSE of the predictions before each update (last 200 samples)", "sample", "log10 nMSE", Range{0, std::max(1.0, double(n))},
            Range{-6, 1}, half);
     p.line(xs, all, IM_COL32(60, 60, 60, 255));
-    p.line(xs, ctrl, kControlled);
+    p.line(xs_c, ctrl, kControlled);
     for (std::size_t i = 1; i < n; ++i)
       if (s.trial[i] != s.trial[i - 1]) p.vline(double(i), IM_COL32(120, 120, 120, 255));
     p.legend("all actions", IM_COL32(60, 60, 60, 255));

@@ -38,12 +38,14 @@ class Pid {
   Eigen::VectorXd update(const Eigen::VectorXd& e, const Eigen::VectorXd& edot, double dt);
   /// The same with a feedforward term u_ff (dof) added first.
   Eigen::VectorXd update(const Eigen::VectorXd& feedforward, const Eigen::VectorXd& e, const Eigen::VectorXd& edot, double dt);
+  /// The same into `u` (dof), allocating nothing (a real-time loop): u may not alias the inputs.
+  void update(const Eigen::Ref<const Eigen::VectorXd>& feedforward, const Eigen::Ref<const Eigen::VectorXd>& e,
+              const Eigen::Ref<const Eigen::VectorXd>& edot, double dt, Eigen::Ref<Eigen::VectorXd> u);
   void reset() { integral_.setZero(); }
   const Eigen::VectorXd& integral() const { return integral_; }
 
  private:
-  Eigen::VectorXd limited(Eigen::VectorXd u) const;
-  void integrate(const Eigen::VectorXd& e, const Eigen::VectorXd& edot, double dt);
+  void integrate(const Eigen::Ref<const Eigen::VectorXd>& e, const Eigen::Ref<const Eigen::VectorXd>& edot, double dt);
 
   PidGains g_;
   bool has_output_limit_ = false;  ///< any finite output limit (none: u is returned as summed, NaN and all)

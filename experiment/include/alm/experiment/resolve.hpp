@@ -16,6 +16,8 @@
 #include "alm/experiment/config.hpp"
 
 #include <alm/control/min_jerk.hpp>
+#include <alm/explore/explorer.hpp>
+#include <alm/learn/learner.hpp>
 #include <alm/sim/plant.hpp>
 
 #include <memory>
@@ -31,6 +33,8 @@ struct Resolved {
   std::vector<control::TrajectoryPoint> heldout;     ///< arm: the held-out movement (empty: none)
   std::vector<std::string> warnings;                 ///< settings that may not work
   std::vector<std::string> checks;                   ///< what was checked, with its margin (alm doctor)
+  std::unique_ptr<learn::Learner> learner;           ///< the configuration's learner, new
+  std::unique_ptr<explore::Explorer> explorer;       ///< the configuration's strategy, new
 };
 
 /// The configuration as a run uses it (above). Throws ConfigError naming the key.

@@ -3,7 +3,7 @@
 //
 // Run directory:
 //   config.toml   the resolved configuration (every key)
-//   steps.csv     one row per control step (see README, "Run directory")
+//   steps.csv     one row per control step (its columns: steps_csv.hpp)
 //   trials.csv    one row per trial
 //   summary.json  written last: its presence means the run finished
 //   model.alm     the final model in the learner's own format (LWPR: model.alm, or model.xml with
@@ -13,6 +13,7 @@
 #pragma once
 
 #include "alm/experiment/config.hpp"
+#include "alm/experiment/steps_csv.hpp"
 
 #include <alm/control/min_jerk.hpp>
 #include <alm/explore/explorer.hpp>
@@ -31,22 +32,6 @@
 #include <vector>
 
 namespace alm::experiment {
-
-/// One control step as it was recorded (steps.csv's row), for observers such as the viewer.
-struct StepRecord {
-  long step = 0;
-  int trial = 0;
-  double time = 0;                                                             ///< simulated s
-  Eigen::VectorXd q, qd, qdd_desired, qdd_observed, tau, tau_predicted, conf;  ///< (dof); NaN where none
-  Eigen::VectorXd tau_before;                                                  ///< (dof) the model's prediction of this sample before learning it
-  Eigen::VectorXd tau_true;  ///< (dof) true inverse dynamics where the model was asked (q, qd, qdd_desired); NaN where it was not
-  bool trusted = false;      ///< the bound passed the threshold where the model was asked
-  const char* mode = "";     ///< initial, controlled, exploring
-  int setpoint = -1;
-  int rfs = 0;
-  const learn::Learner* model = nullptr;  ///< the learner after this step: valid during the call only
-  const sim::Plant* plant = nullptr;      ///< the plant after this step: valid during the call only
-};
 
 struct RunOptions {
   std::string out_dir;

@@ -10,6 +10,8 @@
 
 #include <Eigen/Core>
 
+#include <algorithm>
+#include <cmath>
 #include <cstddef>
 #include <limits>
 #include <span>
@@ -73,6 +75,52 @@ inline double nmse(const std::vector<Eigen::VectorXd>& truth, const std::vector<
   Nmse a;
   for (std::size_t i = 0; i < truth.size(); ++i) a.add(truth[i], pred[i]);
   return a.value();
+}
+
+/// The learning curve of thesis Fig. 5.3b for one output, as the live view and `alm plot` draw
+/// it: element i is the mean squared error over the window of samples (i - window, i] whose
+/// prediction is finite, divided by the variance of the truth over the whole series (eq. 5.2
+/// with the series' variance: a window's own variance would make the curve jump wherever the
+/// torque is flat); NaN for i < window, where no sample of the window has a prediction, or where
+/// the truth does not vary. O(n): a running sum, summed afresh every `window` samples.
+inline std::vector<double> running_nmse(std::span<const double> truth, std::span<const double> pred, std::size_t window) {
+  if (truth.size() != pred.size()) throw std::invalid_argument("running nmse: " + std::to_string(truth.size()) + " truths, " + std::to_string(pred.size()) + " predictions");
+  if (window < 1) throw std::invalid_argument("running nmse: the window must hold at least one sample");
+  const std::size_t n = truth.size();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  std::vector<double> out(n, nan);
+  double mean = 0, m2 = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double delta = truth[i] - mean;
+    mean += delta / static_cast<double>(i + 1);
+    m2 += delta * (truth[i] - mean);
+  }
+  const double var = n > 0 ? m2 / static_cast<double>(n) : 0.0;
+  if (!(var > 0)) return out;
+  auto err = [&](std::size_t j, double& sq) {
+    const double e = pred[j] - truth[j];
+    if (!std::isfinite(e)) return 0;
+    sq += e * e;
+    return 1;
+  };
+  double sum = 0;
+  long count = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (i >= window && i % window == 0) {  // afresh: no cancellation carried along a long run
+      sum = 0;
+      count = 0;
+      for (std::size_t j = i - window + 1; j <= i; ++j) count += err(j, sum);
+    } else {
+      count += err(i, sum);
+      if (i >= window) {
+        double gone = 0;
+        count -= err(i - window, gone);
+        sum -= gone;
+      }
+    }
+    if (i >= window && count > 0) out[i] = std::max(0.0, sum) / static_cast<double>(count) / var;
+  }
+  return out;
 }
 
 }  // namespace alm::learn
