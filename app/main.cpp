@@ -1,4 +1,4 @@
-// alm — the command line. It only wires modules together; see the README for the commands.
+// alm — the command line. It only wires modules together; docs/getting-started.md lists the commands.
 #include "lwpr_commands.hpp"
 #include "run_command.hpp"
 #include "sweep_command.hpp"

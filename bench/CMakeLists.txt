@@ -16,7 +16,7 @@ add_executable(realtime_bench realtime_bench.cpp)
 target_link_libraries(realtime_bench PRIVATE alm::experiment alm_warnings)
 target_compile_definitions(realtime_bench PRIVATE ALM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # A short run of it in the tests: it starts, keeps its loop, and prints the JSON line it promises
-# (the goals themselves are measured by hand: README, "Seven joints").
+# (the goals themselves are measured by hand: docs/robots.md, "Seven joints").
 if(ALM_BUILD_TESTS)
   add_test(NAME realtime_bench_runs
     COMMAND ${CMAKE_COMMAND} -DBENCH=$<TARGET_FILE:realtime_bench> -P ${CMAKE_CURRENT_SOURCE_DIR}/realtime_bench_check.cmake)

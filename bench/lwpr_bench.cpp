@@ -1,5 +1,5 @@
 // LWPR throughput on the three benchmark streams of alm/lwpr_streams.hpp and a dense 21 -> 7
-// case (README, "Speed").
+// case (docs/learners.md, "Speed").
 //
 //   update       one pass of a fresh model over the 20,000-sample training stream; per sample
 //   predict_conf prediction with confidence bounds on the test set of a trained model: the
@@ -30,7 +30,7 @@ constexpr long kRows = 20000;
 // The stream a case runs on: "joints-7-dense" is the joints-7 stream with other parameters.
 std::string stream_of(const std::string& name) { return name == "joints-7-dense" ? "joints-7" : name; }
 
-// The parameters of each case, as in the README: the cross benchmark's settings; for the joint
+// The parameters of each case, as in docs/learners.md: the cross benchmark's settings; for the joint
 // streams init_D = 0.5 on inputs scaled by 1 (q), 3 (qdot) and 10 (qddot); and joints-7-dense,
 // the reference library's defaults but init_D = 8 on unscaled inputs: narrow fields, ~4,700 of
 // them after one pass (issue 13, item 4).

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Batch prediction from Python against the C++ per-sample cost (README, "Python").
+"""Batch prediction from Python against the C++ per-sample cost (docs/python.md).
 
 Trains the cross benchmark (the stream of bench/lwpr_bench.cpp, seed 1) from Python, then times
 predict_batch with confidence over the 41 x 41 test grid, repeated, and prints microseconds per

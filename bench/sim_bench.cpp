@@ -1,4 +1,4 @@
-// Plant steps per second (README, "Plants"): the particle at 10 ms, the arms at 1 ms. The goal:
+// Plant steps per second (docs/robots.md, "Plants"): the particle at 10 ms, the arms at 1 ms. The goal:
 // the arm simulates at least 200 times faster than real time, so that learning, not physics, is
 // what a run costs. Counter x_realtime = simulated seconds per wall-clock second.
 #include <alm/sim/mujoco_plant.hpp>

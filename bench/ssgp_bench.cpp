@@ -1,5 +1,5 @@
 // The sparse-spectrum GP (alm/ssgp.hpp) on the benchmark streams of alm/lwpr_streams.hpp, beside
-// LWPR's bench/lwpr_bench (README, "A second learner").
+// LWPR's bench/lwpr_bench (docs/learners.md, "A second learner").
 //
 //   update/S/D      one pass of a fresh model with D basis functions over the 20,000-sample
 //                   training stream S; per sample, the hyper-parameter fits and rebuilds at 100,

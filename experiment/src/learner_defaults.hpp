@@ -18,7 +18,7 @@
 //                 the stochastic leave-one-out gradient of the metric sees a field's samples in
 //                 runs from one side at a time (hundreds of them per pass at 1 kHz): with the
 //                 reference's rate (init_alpha 50) a field can widen until it spans every state
-//                 (README, "Any robot").
+//                 (docs/robots.md, "Any robot").
 //   ssgp.fit_region = the movement's box of x widened by s / 2 on either side: the
 //                 standardisation and the hyper-parameter fits learn from the samples near the
 //                 task only, so a runaway trial cannot stretch the length scales.

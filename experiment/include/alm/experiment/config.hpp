@@ -22,7 +22,7 @@ namespace alm::experiment {
 /// (conformal) scale. The residuals a learner sees in the closed loop, mostly exploration clouds
 /// and samples at the observed rather than the desired acceleration, are not exchangeable with
 /// the controller's queries; the scale learned from them halves the coverage on trusted steps
-/// (README, "A calibrated bound").
+/// (docs/experiments.md, "A calibrated bound").
 inline constexpr double kExperimentConfRate = 0.0;
 
 using NumberList = std::vector<double>;
@@ -97,7 +97,7 @@ class Config {
   std::string path_;
 };
 
-/// The documented keys: name, type, default, one line of help (for README and --help).
+/// The documented keys: name, type, default, one line of help (for docs/configuration.md and --help).
 struct KeyDoc {
   std::string key, type, default_value, help;
 };
