@@ -1,7 +1,7 @@
 # The alm Python module (pybind11 2.10, Debian's Python 3.11 with NumPy and matplotlib).
 find_package(Python 3 REQUIRED COMPONENTS Interpreter Development.Module)
 find_package(pybind11 CONFIG REQUIRED)
-pybind11_add_module(alm_python module.cpp)
+pybind11_add_module(alm_python module.cpp learners.cpp runs.cpp)
 set_target_properties(alm_python PROPERTIES OUTPUT_NAME alm LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 target_link_libraries(alm_python PRIVATE alm::lwpr alm::ssgp alm::experiment alm_io)
 

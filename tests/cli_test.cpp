@@ -2,6 +2,8 @@
 #include <alm/io/atomic_file.hpp>
 
 #include <gtest/gtest.h>
+
+#include "temp_dir.hpp"
 #include <nlohmann/json.hpp>
 
 #include <array>
@@ -27,12 +29,8 @@ struct Result {
   std::string out, err;
 };
 
-class Cli : public ::testing::Test {
+class Cli : public alm::test::TempDirTest {
  protected:
-  fs::path dir_ = fs::temp_directory_path() / ("alm_cli_test." + std::to_string(::getpid()));
-  void SetUp() override { fs::create_directories(dir_); }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string file(const std::string& n) const { return (dir_ / n).string(); }
 
   Result run(const std::string& args) const { return run_raw(std::string(ALM_BINARY) + " " + args); }
 

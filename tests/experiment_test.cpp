@@ -9,6 +9,8 @@
 
 #include <gtest/gtest.h>
 
+#include "temp_dir.hpp"
+
 #include "test_support.hpp"
 
 #include <cmath>
@@ -26,12 +28,8 @@ namespace fs = std::filesystem;
 
 const std::string kConfigs = std::string(ALM_SOURCE_DIR) + "/configs";
 
-class Experiment : public ::testing::Test {
+class Experiment : public alm::test::TempDirTest {
  protected:
-  fs::path dir_ = fs::temp_directory_path() / ("alm_experiment_test." + std::to_string(::getpid()));
-  void SetUp() override { fs::create_directories(dir_); }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string path(const std::string& n) const { return (dir_ / n).string(); }
   std::string write(const std::string& name, const std::string& text) const {
     alm::io::write_atomically(path(name), text);
     return path(name);

@@ -10,6 +10,8 @@
 
 #include <gtest/gtest.h>
 
+#include "temp_dir.hpp"
+
 #include "test_support.hpp"
 
 #include <Eigen/Eigenvalues>
@@ -51,12 +53,8 @@ std::vector<Eigen::VectorXd> states(const std::vector<alm::control::TrajectoryPo
   return x;
 }
 
-class Resolve : public ::testing::Test {
+class Resolve : public alm::test::TempDirTest {
  protected:
-  fs::path dir_ = fs::temp_directory_path() / ("alm_resolve_test." + std::to_string(::getpid()));
-  void SetUp() override { fs::create_directories(dir_); }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string path(const std::string& n) const { return (dir_ / n).string(); }
   // run() refuses before it writes anything: the run directory is never created
   void expect_refused_before_writing(const Config& c, const std::string& says) {
     RunOptions o;

@@ -8,6 +8,8 @@
 
 #include <gtest/gtest.h>
 
+#include "temp_dir.hpp"
+
 #include "test_support.hpp"
 
 #include <cmath>
@@ -20,12 +22,8 @@ namespace {
 using namespace alm::experiment;
 namespace fs = std::filesystem;
 
-class StepsCsv : public ::testing::Test {
+class StepsCsv : public alm::test::TempDirTest {
  protected:
-  fs::path dir_ = fs::temp_directory_path() / ("alm_steps_csv_test." + std::to_string(::getpid()));
-  void SetUp() override { fs::create_directories(dir_); }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string path(const std::string& n) const { return (dir_ / n).string(); }
 
   // A short arm run (two joints) whose steps reached the observer are kept.
   std::vector<StepRecord> run_arm(const std::string& out) {

@@ -4,6 +4,8 @@
 #include <alm/io/atomic_file.hpp>
 
 #include <gtest/gtest.h>
+
+#include "temp_dir.hpp"
 #include <stb_image.h>
 
 #include <cstdio>
@@ -22,12 +24,8 @@ struct Result {
   std::string err;
 };
 
-class Viewer : public ::testing::Test {
+class Viewer : public alm::test::TempDirTest {
  protected:
-  fs::path dir_ = fs::temp_directory_path() / ("alm_viewer_test." + std::to_string(::getpid()));
-  void SetUp() override { fs::create_directories(dir_); }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string file(const std::string& n) const { return (dir_ / n).string(); }
   Result sh(const std::string& cmd) const {
     const std::string err = file("err.txt");
     const int status = std::system((cmd + " >/dev/null 2>" + err).c_str());

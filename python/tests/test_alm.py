@@ -313,7 +313,7 @@ class SsgpTest(unittest.TestCase):
         d = a.diagnostics()
         self.assertTrue(d["started"])
         self.assertEqual(len(d["length_scales"]), 2)
-        self.assertEqual(a.params()["features"], 300)
+        self.assertEqual(a.params["features"], 300)
         with tempfile.TemporaryDirectory() as tmp:
             path = os.path.join(tmp, "m.ssgp")
             a.save(path)
@@ -342,7 +342,7 @@ class SsgpTest(unittest.TestCase):
             self.assertAlmostEqual(J[0, i], (up[0] - down[0])[0] / 2e-6, places=4)
             self.assertAlmostEqual(Js[0, i], (up[1] - down[1])[0] / 2e-6, places=4)
         self.assertEqual(len(m.jacobian(x)), 2)
-        self.assertEqual(m.params()["refit_until"], 25600)
+        self.assertEqual(m.params["refit_until"], 25600)
 
     def test_misuse_raises_and_changes_nothing(self):
         with self.assertRaisesRegex(ValueError, "'features' must be even"):
