@@ -1,4 +1,8 @@
-// `alm fit --learner lwpr|ssgp`: `alm lwpr fit` for either learner, the same options and JSON keys.
+// `alm fit --learner lwpr|ssgp` and `alm lwpr fit`: one pipeline over learn::Learner. What
+// differs between the learners is only how a model is made or loaded with --set (LWPR takes
+// new parameters on a loaded model; an SSGP model's are fixed once its features are drawn), the
+// extra columns of --predictions (LWPR: the largest activation) and LWPR's calibration scale in
+// the JSON line.
 #include "fit_command.hpp"
 
 #include "csv.hpp"
@@ -6,6 +10,7 @@
 #include "progress.hpp"
 
 #include <alm/io/atomic_file.hpp>
+#include <alm/learn/lwpr_learner.hpp>
 #include <alm/learn/ssgp_learner.hpp>
 
 #include <nlohmann/json.hpp>
@@ -18,7 +23,67 @@ namespace alm::app {
 
 namespace {
 
-int ssgp_fit(const FitOptions& o) {
+std::unique_ptr<learn::Learner> make_lwpr(const FitOptions& o) {
+  std::optional<lwpr::Model> loaded;
+  if (!o.load.empty()) loaded.emplace(lwpr::Model::load_any(o.load));
+  lwpr::Params p = loaded ? loaded->params() : lwpr::Params(o.inputs, o.outputs);
+  apply_sets<lwpr::Error>(p, o.sets);
+  try {
+    if (!loaded) return std::make_unique<learn::LwprLearner>(p);
+    loaded->set_params(p);
+    return std::make_unique<learn::LwprLearner>(std::move(*loaded));
+  } catch (const lwpr::Error& e) {
+    throw std::runtime_error(std::string("--set: ") + e.what());
+  }
+}
+
+std::unique_ptr<learn::Learner> make_ssgp(const FitOptions& o) {
+  if (o.load.empty()) {
+    ssgp::Params p;
+    p.n_in = o.inputs;
+    p.n_out = o.outputs;
+    apply_sets<ssgp::Error>(p, o.sets);
+    return std::make_unique<learn::SsgpLearner>(p);
+  }
+  if (!o.sets.empty()) throw std::runtime_error("--set with --load: an SSGP model's parameters are fixed when it starts (its features are drawn)");
+  return std::make_unique<learn::SsgpLearner>(ssgp::Model::load(o.load));
+}
+
+// One row per test row: y for every output, then conf (one standard deviation, inf where the
+// learner knows nothing), then, for LWPR, the largest activation per output.
+void write_predictions(const learn::Learner& m, const Table& t, const std::string& path) {
+  const auto N = static_cast<std::size_t>(m.n_in()), M = static_cast<std::size_t>(m.n_out());
+  const auto* lwpr = dynamic_cast<const learn::LwprLearner*>(&m);
+  std::vector<double> y(M), conf(M), w(M);
+  std::vector<std::vector<double>> rows;
+  rows.reserve(t.rows());
+  for (std::size_t i = 0; i < t.rows(); ++i) {
+    const std::span<const double> x(t.row(i), N);
+    if (lwpr)
+      lwpr->model().predict(x, y, conf, w);
+    else
+      m.predict(x, y, conf);
+    std::vector<double> r(y);
+    r.insert(r.end(), conf.begin(), conf.end());
+    if (lwpr) r.insert(r.end(), w.begin(), w.end());
+    rows.push_back(std::move(r));
+  }
+  std::string header = "#";
+  for (const char* what : {"y", "conf", "max_w"}) {
+    if (std::string(what) == "max_w" && !lwpr) break;
+    for (std::size_t d = 0; d < M; ++d) header += std::string(header.size() > 1 ? "," : " ") + what + std::to_string(d);
+  }
+  io::write_atomically(path, header + "\n" + to_csv(rows));
+}
+
+bool ends_with(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+}  // namespace
+
+int learner_fit(const FitOptions& o, const std::string& kind) {
+  if (kind != "lwpr" && kind != "ssgp") throw std::runtime_error("--learner: no learner '" + kind + "' (lwpr, ssgp)");
   if (o.inputs < 1 || o.outputs < 1) throw std::runtime_error("--inputs and --outputs must be >= 1");
   if (o.epochs < 0 || (o.epochs == 0 && o.load.empty())) throw std::runtime_error("--epochs must be >= 1 (or 0 with --load, to evaluate a saved model)");
   const int cols = o.inputs + o.outputs;
@@ -26,23 +91,21 @@ int ssgp_fit(const FitOptions& o) {
   const Table test = read_csv(o.test, cols);
   if (test.rows() == 0) throw std::runtime_error(o.test + ": no data rows");
 
-  std::optional<ssgp::Model> model;
-  if (!o.load.empty()) {
-    if (!o.sets.empty()) throw std::runtime_error("--set with --load: an SSGP model's parameters are fixed when it starts (its features are drawn)");
-    model.emplace(ssgp::Model::load(o.load));
-    if (model->n_in() != o.inputs || model->n_out() != o.outputs) {
-      throw std::runtime_error(o.load + ": model is " + std::to_string(model->n_in()) + " -> " + std::to_string(model->n_out()) + ", but --inputs " +
-                               std::to_string(o.inputs) + " --outputs " + std::to_string(o.outputs) + " were given");
-    }
-  } else {
-    ssgp::Params p;
-    p.n_in = o.inputs;
-    p.n_out = o.outputs;
-    apply_sets<ssgp::Error>(p, o.sets);
-    model.emplace(p);
+  const std::unique_ptr<learn::Learner> model = kind == "lwpr" ? make_lwpr(o) : make_ssgp(o);
+  if (model->n_in() != o.inputs || model->n_out() != o.outputs) {
+    throw std::runtime_error(o.load + ": model is " + std::to_string(model->n_in()) + " -> " + std::to_string(model->n_out()) + ", but --inputs " +
+                             std::to_string(o.inputs) + " --outputs " + std::to_string(o.outputs) + " were given");
   }
-  if (!o.save.empty() && o.save.size() >= 4 && o.save.compare(o.save.size() - 4, 4, ".xml") == 0)
-    throw std::runtime_error("--save " + o.save + ": SSGP writes its own format only (.ssgp)");
+  // the file format --save asks for, by its extension (the learner's own format otherwise)
+  std::string format;
+  if (!o.save.empty()) {
+    for (const auto& [name, ext] : model->formats())
+      if (ends_with(o.save, "." + ext)) format = name;
+    for (const auto& ext : learn::model_extensions())
+      if (format.empty() && ends_with(o.save, "." + ext) && ext != model->formats().front().second)
+        throw std::runtime_error("--save " + o.save + ": " + (kind == "ssgp" ? "SSGP" : "LWPR") + " writes its own format only (." +
+                                 model->formats().front().second + ")");
+  }
 
   const long total = static_cast<long>(train.rows()) * o.epochs;
   Progress bar("training", total);
@@ -52,56 +115,40 @@ int ssgp_fit(const FitOptions& o) {
   for (int e = 0; e < o.epochs; ++e) {
     for (std::size_t i = 0; i < train.rows(); ++i) {
       const double* r = train.row(i);
-      for (int k = 0; k < o.inputs; ++k) x[k] = r[k];
-      for (int k = 0; k < o.outputs; ++k) y[k] = r[o.inputs + k];
+      x = Eigen::Map<const Eigen::VectorXd>(r, o.inputs);
+      y = Eigen::Map<const Eigen::VectorXd>(r + o.inputs, o.outputs);
       try {
         model->update(x, y);
-      } catch (const ssgp::Error& err) {
+      } catch (const std::exception& err) {
         throw std::runtime_error(o.train + ":" + std::to_string(train.line[i]) + ": " + err.what());
       }
       bar.set(++done);
     }
   }
-  const double update_s = seconds_since(t_train);
+  const double update_s = seconds_since(t_train);  // includes the progress bar's counter check
   bar.finish();
-  const learn::SsgpLearner learner(*model);
+
   Evaluation ev;
   try {
-    ev = evaluate(learner, test, true);
-  } catch (const ssgp::Error& err) {
+    ev = evaluate(*model, test, true);
+  } catch (const std::exception& err) {
     throw std::runtime_error(o.test + ": " + err.what());
   }
-  if (!o.save.empty()) model->save(o.save);
-  if (!o.predictions.empty()) {
-    const auto M = static_cast<std::size_t>(o.outputs);
-    std::vector<std::vector<double>> rows;
-    std::vector<double> py(M), pc(M);
-    for (std::size_t i = 0; i < test.rows(); ++i) {
-      learner.predict(std::span<const double>(test.row(i), static_cast<std::size_t>(o.inputs)), py, pc);
-      std::vector<double> r(py);
-      r.insert(r.end(), pc.begin(), pc.end());
-      rows.push_back(std::move(r));
-    }
-    std::string header = "#";
-    for (const char* what : {"y", "conf"})
-      for (std::size_t d = 0; d < M; ++d) header += std::string(header.size() > 1 ? "," : " ") + what + std::to_string(d);
-    io::write_atomically(o.predictions, header + "\n" + to_csv(rows));
-  }
+  if (!o.save.empty()) model->save(o.save, format);
+  if (!o.predictions.empty()) write_predictions(*model, test, o.predictions);
 
-  // the keys of alm lwpr fit: n_rfs holds the basis functions per output; the GP has no conf_scale
-  auto j = fit_json(ev, learner.size(), total > 0 ? 1e6 * update_s / static_cast<double>(total) : 0.0, model->rejected_updates(), nullptr,
-                    train.rows(), test.rows(), o.epochs);
-  j["learner"] = "ssgp";
+  // n_rfs: the model's size per output (LWPR: receptive fields; SSGP: basis functions);
+  // conf_scale: LWPR's calibration scale per output, null for SSGP
+  nlohmann::ordered_json conf_scale = nullptr;
+  if (const auto* l = dynamic_cast<const learn::LwprLearner*>(model.get())) {
+    const auto d = l->model().diagnostics();
+    conf_scale = to_json(std::vector<double>(d.conf_scale.data(), d.conf_scale.data() + d.conf_scale.size()));
+  }
+  auto j = fit_json(ev, model->size(), total > 0 ? 1e6 * update_s / static_cast<double>(total) : 0.0, model->diagnostics().rejected_updates,
+                    std::move(conf_scale), train.rows(), test.rows(), o.epochs);
+  if (kind == "ssgp") j["learner"] = "ssgp";
   std::cout << j.dump() << std::endl;
   return 0;
-}
-
-}  // namespace
-
-int learner_fit(const FitOptions& o, const std::string& learner) {
-  if (learner == "lwpr") return lwpr_fit(o);
-  if (learner == "ssgp") return ssgp_fit(o);
-  throw std::runtime_error("--learner: no learner '" + learner + "' (lwpr, ssgp)");
 }
 
 }  // namespace alm::app

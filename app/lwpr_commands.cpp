@@ -2,6 +2,7 @@
 
 #include "csv.hpp"
 #include "evaluate.hpp"
+#include "fit_command.hpp"
 #include "progress.hpp"
 
 #include <alm/io/atomic_file.hpp>
@@ -25,11 +26,6 @@ namespace {
 
 using lwpr::Model;
 
-bool ends_with(const std::string& s, const std::string& suffix) {
-  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
-}
-
-
 Table table_of(const lwpr::streams::Stream& s) {
   Table t;
   t.cols = s.n_in + s.n_out;
@@ -40,103 +36,9 @@ Table table_of(const lwpr::streams::Stream& s) {
   return t;
 }
 
-// One row per test row: y_pred for every output, then conf (one standard deviation, inf where
-// no trusted field is active), then the largest activation.
-void write_predictions(const Model& m, const Table& t, const std::string& path) {
-  const auto M = static_cast<std::size_t>(m.n_out());
-  std::vector<double> y(M), conf(M), w(M);
-  std::vector<std::vector<double>> rows;
-  rows.reserve(t.rows());
-  for (std::size_t i = 0; i < t.rows(); ++i) {
-    m.predict(std::span<const double>(t.row(i), static_cast<std::size_t>(m.n_in())), y, conf, w);
-    std::vector<double> r(y);
-    r.insert(r.end(), conf.begin(), conf.end());
-    r.insert(r.end(), w.begin(), w.end());
-    rows.push_back(std::move(r));
-  }
-  std::string header = "#";
-  for (const char* what : {"y", "conf", "max_w"})
-    for (std::size_t d = 0; d < M; ++d) header += std::string(header.size() > 1 ? "," : " ") + what + std::to_string(d);
-  io::write_atomically(path, header + "\n" + to_csv(rows));
-}
-
-
 }  // namespace
 
-int lwpr_fit(const FitOptions& o) {
-  if (o.inputs < 1 || o.outputs < 1) throw std::runtime_error("--inputs and --outputs must be >= 1");
-  if (o.epochs < 0 || (o.epochs == 0 && o.load.empty())) {
-    throw std::runtime_error("--epochs must be >= 1 (or 0 with --load, to evaluate a saved model)");
-  }
-  const int cols = o.inputs + o.outputs;
-  const Table train = read_csv(o.train, cols);
-  const Table test = read_csv(o.test, cols);
-  if (test.rows() == 0) throw std::runtime_error(o.test + ": no data rows");
-
-  std::optional<Model> model;
-  if (!o.load.empty()) {
-    model.emplace(Model::load_any(o.load));
-    if (model->n_in() != o.inputs || model->n_out() != o.outputs) {
-      throw std::runtime_error(o.load + ": model is " + std::to_string(model->n_in()) + " -> " + std::to_string(model->n_out()) + ", but --inputs " +
-                               std::to_string(o.inputs) + " --outputs " + std::to_string(o.outputs) + " were given");
-    }
-    lwpr::Params p = model->params();
-    apply_sets<lwpr::Error>(p, o.sets);
-    try {
-      model->set_params(p);
-    } catch (const lwpr::Error& e) {
-      throw std::runtime_error(std::string("--set: ") + e.what());
-    }
-  } else {
-    lwpr::Params p(o.inputs, o.outputs);
-    apply_sets<lwpr::Error>(p, o.sets);
-    try {
-      model.emplace(p);
-    } catch (const lwpr::Error& e) {
-      throw std::runtime_error(std::string("--set: ") + e.what());
-    }
-  }
-
-  const long total = static_cast<long>(train.rows()) * o.epochs;
-  Progress bar("training", total);
-  long done = 0;
-  const auto t_train = Clock::now();
-  for (int e = 0; e < o.epochs; ++e) {
-    for (std::size_t i = 0; i < train.rows(); ++i) {
-      const double* r = train.row(i);
-      try {
-        model->update(std::span<const double>(r, static_cast<std::size_t>(o.inputs)),
-                      std::span<const double>(r + o.inputs, static_cast<std::size_t>(o.outputs)));
-      } catch (const lwpr::Error& err) {
-        throw std::runtime_error(o.train + ":" + std::to_string(train.line[i]) + ": " + err.what());
-      }
-      bar.set(++done);
-    }
-  }
-  const double update_s = seconds_since(t_train);  // includes the progress bar's counter check
-  bar.finish();
-
-  Evaluation ev;
-  try {
-    ev = evaluate(*model, test, true);
-  } catch (const lwpr::Error& err) {
-    throw std::runtime_error(o.test + ": " + err.what());
-  }
-  if (!o.save.empty()) {
-    if (ends_with(o.save, ".xml"))
-      model->save_xml(o.save);
-    else
-      model->save(o.save);
-  }
-  if (!o.predictions.empty()) write_predictions(*model, test, o.predictions);
-
-  const auto diag = model->diagnostics();
-  auto j = fit_json(ev, model->num_fields(), total > 0 ? 1e6 * update_s / static_cast<double>(total) : 0.0, diag.rejected_updates,
-                    to_json(std::vector<double>(diag.conf_scale.data(), diag.conf_scale.data() + diag.conf_scale.size())), train.rows(),
-                    test.rows(), o.epochs);
-  std::cout << j.dump() << std::endl;
-  return 0;
-}
+int lwpr_fit(const FitOptions& o) { return learner_fit(o, "lwpr"); }
 
 int lwpr_demo(const DemoOptions& o) {
   if (o.rows < 1 || o.every < 1) throw std::runtime_error("--rows and --every must be >= 1");

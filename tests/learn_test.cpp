@@ -1,5 +1,5 @@
-// alm::learn: the Learner interface over LWPR gives exactly what the model gives, snapshots are
-// independent, and models save and load through it in either format.
+// alm::learn: the Learner interface over LWPR and SSGP gives exactly what each model gives,
+// snapshots are independent, and models save and load through it in their formats.
 #include <alm/learn/async_learner.hpp>
 #include <alm/learn/lwpr_learner.hpp>
 #include <alm/learn/nmse.hpp>
@@ -106,6 +106,63 @@ TEST(Learn, TheLwprLearnerIsTheModel) {
   // far from the data nothing is known
   EXPECT_TRUE(std::isinf(learner.predict(Eigen::Vector2d(40, 40)).conf[0]));
   EXPECT_THROW(learner.update(Eigen::Vector2d(NAN, 0), Eigen::VectorXd::Zero(1)), std::exception);
+}
+
+// The SSGP adapter is the model too: the same predictions before each update, the same bound,
+// its size in basis functions, a snapshot that does not learn, and its one file format.
+TEST(Learn, TheSsgpLearnerIsTheModel) {
+  alm::ssgp::Params sp;
+  sp.n_in = 2;
+  sp.n_out = 1;
+  sp.features = 100;
+  sp.init_samples = 50;
+  sp.refit_until = 200;
+  alm::learn::SsgpLearner learner(sp);
+  alm::ssgp::Model model(sp);
+  std::mt19937_64 g(4);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (int k = 0; k < 600; ++k) {
+    const Eigen::Vector2d x(u(g), u(g));
+    const Eigen::VectorXd y = Eigen::VectorXd::Constant(1, target(x[0], x[1]));
+    const Eigen::VectorXd a = learner.update(x, y), b = model.update(x, y);
+    ASSERT_EQ(a[0], b[0]) << k;
+  }
+  const Eigen::Vector2d x(0.1, -0.2);
+  const auto p = learner.predict(x);
+  const auto q = model.predict(x);
+  EXPECT_EQ(p.y[0], q.y[0]);
+  EXPECT_EQ(p.conf[0], q.std[0]);
+  double y = 0, c = 0;
+  learner.predict(std::span<const double>(x.data(), 2), std::span<double>(&y, 1), std::span<double>(&c, 1));
+  EXPECT_EQ(y, q.y[0]);
+  EXPECT_EQ(c, q.std[0]);
+  EXPECT_GT(c, 0.0);
+  EXPECT_LT(std::abs(y - target(x[0], x[1])), 3 * c + 0.05);
+  EXPECT_EQ(learner.kind(), "ssgp");
+  EXPECT_EQ(learner.size(), std::vector<int>{100});
+  EXPECT_EQ(learner.total_size(), 100);
+  EXPECT_EQ(learner.size_unit(), "basis functions");
+  EXPECT_EQ(learner.diagnostics().rejected_updates, 0);
+  EXPECT_THROW(learner.update(Eigen::Vector2d(NAN, 0), Eigen::VectorXd::Zero(1)), std::exception);
+  // a snapshot does not learn what the learner learns after it
+  const auto snapshot = learner.clone();
+  const double before = snapshot->predict(x).y[0];
+  for (int k = 0; k < 200; ++k) learner.update(x, Eigen::VectorXd::Constant(1, 5.0));
+  EXPECT_EQ(snapshot->predict(x).y[0], before);
+  EXPECT_GT(learner.predict(x).y[0], before + 1.0);
+  // its own format, loaded back by content as the same learner
+  ASSERT_EQ(learner.formats().size(), 1u);
+  EXPECT_EQ(learner.formats().front().second, "ssgp");
+  const fs::path dir = fs::temp_directory_path() / ("alm_learn_ssgp_test_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::string file = (dir / "m.ssgp").string();
+  learner.save(file);
+  const auto back = alm::learn::load(file);
+  EXPECT_EQ(back->kind(), "ssgp");
+  EXPECT_EQ(back->predict(x).y[0], learner.predict(x).y[0]);
+  EXPECT_EQ(back->predict(x).conf[0], learner.predict(x).conf[0]);
+  EXPECT_THROW(learner.save((dir / "m.xml").string(), "xml"), std::invalid_argument);
+  fs::remove_all(dir);
 }
 
 TEST(Learn, ASnapshotIsIndependentAndFilesLoadInEitherFormat) {

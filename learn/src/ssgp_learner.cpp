@@ -5,7 +5,7 @@
 namespace alm::learn {
 
 void SsgpLearner::save(const std::string& path, const std::string& format) const {
-  if (!format.empty() && format != "ssgp") throw std::runtime_error("ssgp: no model format '" + format + "' (it writes: ssgp)");
+  if (!format.empty() && format != "ssgp") throw std::invalid_argument("ssgp: no model format '" + format + "' (it writes: ssgp)");
   model_.save(path);
 }
 
