@@ -201,7 +201,7 @@ void add_picture_commands(CLI::App& app, std::vector<Command>& out) {
                    auto vo = options(alm::experiment::Config::load(v->config, v->sets), v->out);
                    if (vo.out_dir.empty()) {
                      const std::string base =
-                         "runs/" + std::filesystem::path(v->config).stem().string() + "-seed" + std::to_string(vo.config.integer("seed")) + "-view";
+                         "runs/" + std::filesystem::path(v->config).stem().string() + "-seed" + std::to_string(vo.config.spec().seed) + "-view";
                      vo.out_dir = v->force ? base : alm::experiment::free_run_directory(base);
                    }
                    vo.replace = v->force;

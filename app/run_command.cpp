@@ -61,7 +61,7 @@ int run_experiment(const RunCommand& o) {
   const auto config = experiment::Config::load(o.config, sets);
   std::string out = o.out;
   if (out.empty()) {
-    const std::string base = "runs/" + std::filesystem::path(o.config).stem().string() + "-seed" + std::to_string(config.integer("seed"));
+    const std::string base = "runs/" + std::filesystem::path(o.config).stem().string() + "-seed" + std::to_string(config.spec().seed);
     out = o.force ? base : experiment::free_run_directory(base);
   }
   std::signal(SIGINT, on_signal);

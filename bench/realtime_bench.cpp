@@ -98,21 +98,21 @@ int main(int argc, char** argv) try {
   using namespace alm;
   experiment::Resolved resolved = experiment::resolve(experiment::Config::load(o.config));  // as alm run would use it
   const experiment::Config& config = resolved.config;
-  if (config.text("task") != "arm") throw std::runtime_error(o.config + ": realtime_bench runs the arm task (task = \"arm\")");
+  if (config.spec().task != "arm") throw std::runtime_error(o.config + ": realtime_bench runs the arm task (task = \"arm\")");
   auto plant = std::move(resolved.plant);
   const auto movement = std::move(resolved.movement);
   const int n = plant->dof();
   learn::AsyncLearner::Options ao;
   ao.min_interval = o.publish_interval;
   learn::AsyncLearner learner(std::move(resolved.learner), ao);  // the run's learner, built once
-  const double dt = config.number("dt");
+  const double dt = config.spec().dt;
   const explore::TrustRule trust = experiment::trust_rule(config);
   // the gains per joint (a configuration gives one for every joint or one per joint)
   // the arm task's laws (alm/control/composite.hpp): the composite with the low gains while the model
   // is trusted, the high-gain PD for the rest of the trial once it is not (PID completion), each
   // bounded by the actuators' limits
-  auto low = control::PidGains::pd(n, config.numbers("arm.kp"), config.numbers("arm.kd"));
-  auto high = control::PidGains::pd(n, config.numbers("explore.completion_kp"), config.numbers("explore.completion_kd"));
+  auto low = control::PidGains::pd(n, config.spec().arm.kp, config.spec().arm.kd);
+  auto high = control::PidGains::pd(n, config.spec().explore.completion.kp, config.spec().explore.completion.kd);
   low.output_limit = high.output_limit = plant->torque_limit();
   control::Composite composite(low);
   control::Pid completion(high);

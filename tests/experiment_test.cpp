@@ -107,7 +107,7 @@ TEST_F(Experiment, BadConfigsNameTheKeyAndLine) {
 // surface, and a slope that is not the surface's derivative is an error naming both.
 TEST_F(Experiment, ASurfaceWithoutItsSlopeGetsItsOwnDerivative) {
   const auto c = Config::load(kConfigs + "/particle.toml", {"plant.surface=2*sin(x)"});
-  EXPECT_EQ(c.text("plant.slope"), "");
+  EXPECT_EQ(c.spec().plant.slope, "");
   EXPECT_NE(c.origin("plant.slope").find("derived from plant.surface"), std::string::npos) << c.origin("plant.slope");
   const auto plant = make_plant(c);
   for (double x : {-5.0, 0.3, 1.0, 4.0}) {
@@ -116,7 +116,7 @@ TEST_F(Experiment, ASurfaceWithoutItsSlopeGetsItsOwnDerivative) {
   }
   // the resolved configuration says so, and reproduces it
   const auto again = Config::from_text(c.to_toml(), path("resolved.toml"));
-  EXPECT_EQ(again.text("plant.slope"), "");
+  EXPECT_EQ(again.spec().plant.slope, "");
   // a run on it is not the default surface's run
   RunOptions a, b;
   a.out_dir = path("surface_default");
@@ -130,7 +130,7 @@ TEST_F(Experiment, ASurfaceWithoutItsSlopeGetsItsOwnDerivative) {
   EXPECT_NE(m.find("is not the derivative of plant.surface"), std::string::npos) << m;
   m = config_error([&] { Config::load(kConfigs + "/particle.toml", {"plant.slope=cos(x)"}); });  // the default surface, a wrong slope
   EXPECT_NE(m.find("is not the derivative"), std::string::npos) << m;
-  EXPECT_EQ(Config::load(kConfigs + "/particle.toml", {"plant.surface=2*sin(x)", "plant.slope=2*cos(x)"}).text("plant.slope"), "2*cos(x)");
+  EXPECT_EQ(Config::load(kConfigs + "/particle.toml", {"plant.surface=2*sin(x)", "plant.slope=2*cos(x)"}).spec().plant.slope, "2*cos(x)");
   m = config_error([&] { Config::load(kConfigs + "/particle.toml", {"plant.surface=2*sin(y)"}); });
   EXPECT_NE(m.find("plant.s"), std::string::npos) << m;
 }
@@ -153,15 +153,15 @@ TEST_F(Experiment, AResolvedConfigurationRepeatsTheRunFromAnyDirectory) {
 TEST_F(Experiment, OverridesThatMustAgreeMayChangeTogether) {
   const auto c =
       Config::load(kConfigs + "/arm2.toml", {"arm.waypoints=[[-1.5, 0.0], [0.0, 1.5], [-1.5, 0.0], [0.0, 1.5]]", "arm.durations=[1.0, 1.0, 1.0]"});
-  EXPECT_EQ(c.table("arm.waypoints").size(), 4u);
-  EXPECT_EQ(c.numbers("arm.durations").size(), 3u);
+  EXPECT_EQ(c.spec().arm.waypoints.size(), 4u);
+  EXPECT_EQ(c.spec().arm.durations.size(), 3u);
   // the check still runs on the result
   const std::string m =
       config_error([&] { Config::load(kConfigs + "/arm2.toml", {"arm.waypoints=[[-1.5, 0.0], [0.0, 1.5], [-1.5, 0.0], [0.0, 1.5]]"}); });
   EXPECT_NE(m.find("needs one duration per segment"), std::string::npos) << m;
   Config d = Config::load(kConfigs + "/arm2.toml");
   d.set(std::vector<std::string>{"arm.waypoints=[[0.0, 0.0], [1.0, 1.0]]", "arm.durations=[2.0]"});
-  EXPECT_EQ(d.table("arm.waypoints").size(), 2u);
+  EXPECT_EQ(d.spec().arm.waypoints.size(), 2u);
 }
 
 TEST_F(Experiment, TomlThatTripsTheParserIsRefusedCleanly) {
@@ -191,16 +191,16 @@ TEST_F(Experiment, TomlThatTripsTheParserIsRefusedCleanly) {
                         "[plant]\nsurface = '4*exp(-(1-x)^2)+sin(x)' # \xC3\xA9\n[arm]\nwaypoints = [\n"
                         "  [-1.0, 0.0], # first\n  [ 0.5, 1.0],\n]\ndurations = [1.0]\n");
   const Config loaded = Config::load(ok);
-  EXPECT_EQ(loaded.integer("seed"), 3);
-  EXPECT_EQ(loaded.table("arm.waypoints").size(), 2u);
+  EXPECT_EQ(loaded.spec().seed, 3);
+  EXPECT_EQ(loaded.spec().arm.waypoints.size(), 2u);
   // a directory where a file belongs
   EXPECT_NE(config_error([&] { Config::load(path("")); }).find("is a directory"), std::string::npos);
 }
 
 TEST_F(Experiment, OverridesAndTheResolvedConfigReproduceTheRun) {
   const Config c = Config::load(kConfigs + "/particle.toml", {"seed=7", "explore.cloud_size=50", "lwpr.init_alpha=20"});
-  EXPECT_EQ(c.integer("seed"), 7);
-  EXPECT_EQ(c.integer("explore.cloud_size"), 50);
+  EXPECT_EQ(c.spec().seed, 7);
+  EXPECT_EQ(c.spec().explore.cloud.size, 50);
   EXPECT_EQ(c.origin("seed"), "--set seed");
   EXPECT_NE(c.origin("theta").find("particle.toml:"), std::string::npos);
   EXPECT_EQ(c.lwpr().at("init_alpha"), "20");

@@ -68,18 +68,18 @@ class Resolve : public alm::test::TempDirTest {
 TEST_F(Resolve, TheControlStepIsTheModelsTimestepOrAWholeMultipleOfIt) {
   const std::string scara = kUntuned + "/scara-slide.toml";  // its model steps at 2 ms
   Resolved r = resolve(Config::load(scara));
-  EXPECT_EQ(r.config.number("dt"), 0.002);
+  EXPECT_EQ(r.config.spec().dt, 0.002);
   EXPECT_EQ(r.config.origin("dt").rfind("derived from the model: the timestep of scara-slide.xml", 0), 0u) << r.config.origin("dt");
   EXPECT_NE(r.config.to_toml().find("dt = 0.002  # derived from the model"), std::string::npos);
   EXPECT_EQ(r.movement[1].t - r.movement[0].t, 0.002);  // the movement is sampled at the control step
-  EXPECT_EQ(resolve(Config::load(scara, {"dt=0.006"})).config.number("dt"), 0.006);
+  EXPECT_EQ(resolve(Config::load(scara, {"dt=0.006"})).config.spec().dt, 0.006);
   const std::string m = config_error([&] { resolve(Config::load(scara, {"dt=0.003"})); });
   EXPECT_NE(m.find("--set dt: key 'dt': 0.003 s is not a whole multiple of the model's timestep 0.002 s"), std::string::npos) << m;
   expect_refused_before_writing(Config::load(scara, {"dt=0.001"}), "key 'dt'");
   // the particle keeps the thesis's 10 ms; the two-link arm in closed form steps at 1 ms
-  EXPECT_EQ(resolve(Config::load(std::string(ALM_SOURCE_DIR) + "/configs/particle.toml")).config.number("dt"), 0.01);
+  EXPECT_EQ(resolve(Config::load(std::string(ALM_SOURCE_DIR) + "/configs/particle.toml")).config.spec().dt, 0.01);
   const auto analytic = resolve(Config::from_text("task = \"arm\"\nstrategy = \"none\"\n[plant]\nengine = \"analytic\"\nmax_force = 20.0\n", path("a.toml")));
-  EXPECT_EQ(analytic.config.number("dt"), 0.001);
+  EXPECT_EQ(analytic.config.spec().dt, 0.001);
 }
 
 // LWPR's scaling is each input's range over the movement (floored at a tenth of its kind's
@@ -173,8 +173,8 @@ TEST_F(Resolve, GainsLeftOutComeFromTheModelsInertia) {
   };
   for (const Law& l : {Law{"explore.completion_kp", "explore.completion_kd", 20, 1}, Law{"arm.kp", "arm.kd", 5, 0.5}}) {
     SCOPED_TRACE(l.kp);
-    const auto& kp = r.config.numbers(l.kp);
-    const auto& kd = r.config.numbers(l.kd);
+    const auto kp = std::get<alm::experiment::NumberList>(r.config.value(l.kp));
+    const auto kd = std::get<alm::experiment::NumberList>(r.config.value(l.kd));
     ASSERT_EQ(static_cast<int>(kp.size()), n);
     EXPECT_EQ(r.config.origin(l.kp).rfind("derived from the model", 0), 0u);
     for (int j = 0; j < n; ++j) {
@@ -193,7 +193,7 @@ TEST_F(Resolve, GainsLeftOutComeFromTheModelsInertia) {
             std::string::npos)
       << coarse.warnings[0];
   EXPECT_NE(coarse.config.origin("explore.completion_kd").find("lowered from 20"), std::string::npos) << coarse.config.origin("explore.completion_kd");
-  const auto& kd = coarse.config.numbers("explore.completion_kd");
+  const auto& kd = coarse.config.spec().explore.completion.kd;
   const Eigen::MatrixXd K = Eigen::Map<const Eigen::VectorXd>(kd.data(), 2).asDiagonal();
   double worst = 0;
   for (const auto& p : coarse.movement) {
@@ -204,8 +204,8 @@ TEST_F(Resolve, GainsLeftOutComeFromTheModelsInertia) {
   EXPECT_GE(worst, 0.45);
   // gains set by the configuration stay: one for every joint, or one per joint
   const Resolved set = resolve(Config::load(arm, {"explore.completion_kp=100", "explore.completion_kd=[10, 10, 4, 0.1, 0.1]"}));
-  EXPECT_EQ(set.config.numbers("explore.completion_kp"), std::vector<double>{100.0});
-  EXPECT_EQ(set.config.numbers("explore.completion_kd").size(), 5u);
+  EXPECT_EQ(set.config.spec().explore.completion.kp, std::vector<double>{100.0});
+  EXPECT_EQ(set.config.spec().explore.completion.kd.size(), 5u);
   EXPECT_NE(set.config.to_toml().find("\ncompletion_kp = 100.0\n"), std::string::npos);
   const std::string wrong = config_error([&] { resolve(Config::load(arm, {"explore.completion_kd=[1, 2]"})); });
   EXPECT_NE(wrong.find("--set explore.completion_kd: key 'explore.completion_kd': needs one gain for every joint or one per joint (5), not 2"),

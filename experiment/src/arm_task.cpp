@@ -25,60 +25,65 @@ namespace {
 
 Eigen::Vector3d point(const std::vector<double>& v) { return {v[0], v[1], v[2]}; }
 
-// The keys a movement is made of: the arm's, or the held-out movement's where it replaces them.
-struct MovementKeys {
-  std::string center = "arm.center", size = "arm.size", period = "arm.period", targets = "arm.targets", waypoints = "arm.waypoints";
+// What a movement is made of: the arm's values, or the held-out movement's where it replaces
+// them, each with the key it came from (for errors).
+struct MovementParts {
+  const NumberList* center;
+  const NumberList* size;
+  double period;
+  const NumberTable* targets;
+  const NumberTable* waypoints;
+  std::string center_key = "arm.center", size_key = "arm.size", period_key = "arm.period", targets_key = "arm.targets";
 };
 
-MovementKeys heldout_keys(const Config& c) {
-  MovementKeys k;
-  if (!c.numbers("heldout.center").empty()) k.center = "heldout.center";
-  if (!c.numbers("heldout.size").empty()) k.size = "heldout.size";
-  if (c.number("heldout.period") > 0) k.period = "heldout.period";
-  if (!c.table("heldout.targets").empty()) k.targets = "heldout.targets";
-  if (!c.table("heldout.waypoints").empty()) k.waypoints = "heldout.waypoints";
+MovementParts arm_parts(const Spec& s) { return {&s.arm.center, &s.arm.size, s.arm.period, &s.arm.targets, &s.arm.waypoints}; }
+
+MovementParts heldout_parts(const Spec& s) {
+  MovementParts k = arm_parts(s);
+  const HeldoutSpec& h = s.heldout;
+  if (!h.center.empty()) k.center = &h.center, k.center_key = "heldout.center";
+  if (!h.size.empty()) k.size = &h.size, k.size_key = "heldout.size";
+  if (h.period > 0) k.period = h.period, k.period_key = "heldout.period";
+  if (!h.targets.empty()) k.targets = &h.targets, k.targets_key = "heldout.targets";
+  if (!h.waypoints.empty()) k.waypoints = &h.waypoints;
   return k;
 }
 
-bool has_heldout(const Config& c) {
-  const MovementKeys k = heldout_keys(c), a;
-  return k.center != a.center || k.size != a.size || k.period != a.period || k.targets != a.targets || k.waypoints != a.waypoints;
-}
-
-std::vector<control::TrajectoryPoint> movement_of(const Config& c, const sim::Plant& plant, const MovementKeys& k) {
-  const double dt = c.number("dt");
-  const std::string& kind = c.text("arm.movement");
+std::vector<control::TrajectoryPoint> movement_of(const Config& c, const sim::Plant& plant, const MovementParts& k) {
+  const Spec& s = c.spec();
+  const double dt = s.dt;
+  const std::string& kind = s.arm.movement;
   if (kind == "waypoints") {
     std::vector<Eigen::VectorXd> w;
-    for (const auto& row : c.table(k.waypoints)) w.push_back(Eigen::Map<const Eigen::VectorXd>(row.data(), static_cast<Eigen::Index>(row.size())));
-    return control::min_jerk(w, c.numbers("arm.durations"), dt);
+    for (const auto& row : *k.waypoints) w.push_back(Eigen::Map<const Eigen::VectorXd>(row.data(), static_cast<Eigen::Index>(row.size())));
+    return control::min_jerk(w, s.arm.durations, dt);
   }
   // a Cartesian path of the tip, then the joints by inverse kinematics from plant.q0
   const auto* mj = dynamic_cast<const sim::MujocoPlant*>(&plant);
   if (!mj) throw ConfigError(c.origin("arm.movement") + ": key 'arm.movement': " + kind + " needs plant.engine = mujoco");
   int site = -1;
   try {
-    site = mj->site(c.text("arm.site"));
+    site = mj->site(s.arm.site);
   } catch (const sim::Error& e) {
     throw ConfigError(c.origin("arm.site") + ": key 'arm.site': " + e.what());
   }
-  const auto& q0v = c.numbers("plant.q0");
+  const auto& q0v = s.plant.q0;
   const Eigen::VectorXd q0 = Eigen::Map<const Eigen::VectorXd>(q0v.data(), static_cast<Eigen::Index>(q0v.size()));
-  const Eigen::Vector3d home = c.numbers(k.center).empty() ? mj->site_position(site, q0) : point(c.numbers(k.center));
+  const Eigen::Vector3d home = k.center->empty() ? mj->site_position(site, q0) : point(*k.center);
   std::vector<Eigen::Vector3d> path;
-  std::string key = k.center;
+  std::string key = k.center_key;
   try {
     if (kind == "figure8") {
-      const std::string& plane = c.text("arm.plane");
+      const std::string& plane = s.arm.plane;
       const Eigen::Vector3d x = Eigen::Vector3d::UnitX(), y = Eigen::Vector3d::UnitY(), z = Eigen::Vector3d::UnitZ();
       const Eigen::Vector3d u = plane == "yz" ? y : x, v = plane == "xy" ? y : z;
-      const auto& size = c.numbers(k.size);
-      path = control::figure_eight(home, size[0], size[1], u, v, static_cast<int>(c.integer("arm.loops")), c.number(k.period), dt);
+      const auto& size = *k.size;
+      path = control::figure_eight(home, size[0], size[1], u, v, static_cast<int>(s.arm.loops), k.period, dt);
     } else {
-      key = k.targets;
+      key = k.targets_key;
       std::vector<Eigen::Vector3d> targets;
-      for (const auto& t : c.table(k.targets)) targets.push_back(point(t));
-      path = control::reaches(home, targets, c.number("arm.reach_duration"), dt);
+      for (const auto& t : *k.targets) targets.push_back(point(t));
+      path = control::reaches(home, targets, s.arm.reach_duration, dt);
     }
   } catch (const std::invalid_argument& e) {
     throw ConfigError(c.origin(key) + ": key '" + key + "': " + e.what());
@@ -86,7 +91,7 @@ std::vector<control::TrajectoryPoint> movement_of(const Config& c, const sim::Pl
   try {
     return control::from_samples(sim::follow_path(*mj, site, path, q0, q0), dt);
   } catch (const sim::IkError& e) {
-    if (kind == "figure8" && c.origin(k.center) == "default") key = k.size;  // the eight around the start: its size is at fault
+    if (kind == "figure8" && c.origin(k.center_key) == "default") key = k.size_key;  // the eight around the start: its size is at fault
     throw ConfigError(c.origin(key) + ": key '" + key + "': " + e.what() + " (inverse kinematics from plant.q0)");
   }
 }
@@ -94,8 +99,8 @@ std::vector<control::TrajectoryPoint> movement_of(const Config& c, const sim::Pl
 }  // namespace
 
 std::vector<control::TrajectoryPoint> arm_movement(const Config& c, const sim::Plant& plant, bool heldout) {
-  if (heldout) return has_heldout(c) ? movement_of(c, plant, heldout_keys(c)) : std::vector<control::TrajectoryPoint>{};
-  return movement_of(c, plant, MovementKeys{});
+  if (heldout) return c.spec().heldout.any() ? movement_of(c, plant, heldout_parts(c.spec())) : std::vector<control::TrajectoryPoint>{};
+  return movement_of(c, plant, arm_parts(c.spec()));
 }
 
 std::vector<control::TrajectoryPoint> arm_movement(const Config& c) { return arm_movement(c, *make_plant(c)); }
@@ -111,9 +116,8 @@ Eigen::VectorXd check_torques(const Config& c, const sim::Plant& plant, const st
         char b[256];
         std::snprintf(b, sizeof b, "the %s needs %.4g N m at joint %d (t = %.3f s), beyond its torque limit %.4g N m", which.c_str(), tau[j], j + 1,
                       p.t, limit[j]);
-        const std::string key = c.text("arm.movement") == "waypoints" ? "arm.durations"
-                                : c.text("arm.movement") == "figure8" ? "arm.period"
-                                                                      : "arm.reach_duration";
+        const std::string& movement = c.spec().arm.movement;
+        const std::string key = movement == "waypoints" ? "arm.durations" : movement == "figure8" ? "arm.period" : "arm.reach_duration";
         throw ConfigError(c.origin(key) + ": key '" + key + "': " + b + " (slower, or plant.max_force / the model's ctrlrange)");
       }
     }
@@ -122,8 +126,8 @@ Eigen::VectorXd check_torques(const Config& c, const sim::Plant& plant, const st
 }
 
 void run_arm(Session& s) {
-  const ArmTaskParams t = arm_task_params(s.config());
-  const RunParams& run = s.params();
+  const Spec& run = s.spec();
+  const ArmSpec& t = run.arm;
   const auto& traj = s.movement();
   const int n = s.dof();
   const Eigen::VectorXd none;

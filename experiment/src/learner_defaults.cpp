@@ -99,9 +99,9 @@ void derive_learner_defaults(Config& c, const std::vector<control::TrajectoryPoi
   if (movement.empty()) return;
   const int dof = static_cast<int>(movement.front().q.size());
   const Eigen::VectorXd s = input_scales(movement);
-  const bool track = c.text("task") == "arm";
+  const bool track = c.spec().task == "arm";
   const std::string from = track ? "derived from the movement: " : "derived from the plan to the goal: ";
-  const std::string& learner = c.text("learner");
+  const std::string& learner = c.spec().learner;
   if (learner == "lwpr" && track) {
     c.derive_learner("lwpr", "norm_in", listed(s), from + "each input's range over it (q, qd, qdd), at least a tenth of its kind's largest");
     const lwpr::Params p = learner_params(c, dof);  // norm_in, w_gen and kernel as they now are

@@ -22,19 +22,19 @@ std::string resolve(const Config& c, const std::string& file) {
 }  // namespace
 
 std::unique_ptr<sim::Plant> make_plant(const Config& c) {
-  const std::string engine = c.text("plant.engine");
-  const std::string task = c.text("task");
+  const std::string engine = c.spec().plant.engine;
+  const std::string task = c.spec().task;
   auto wrong = [&](const std::string& why) { throw ConfigError(c.origin("plant.engine") + ": key 'plant.engine': " + why); };
   if (engine == "particle") {
     if (task != "particle") wrong("the particle is the plant of task = \"particle\"");
     sim::ParticleParams p;
-    p.mass = c.number("plant.mass");
-    p.drag = c.number("plant.drag");
-    p.surface = c.text("plant.surface");
-    p.slope = c.text("plant.slope");
-    p.x0 = c.number("plant.x0");
-    p.v0 = c.number("plant.v0");
-    p.torque_limit = c.number("plant.max_force");
+    p.mass = c.spec().plant.mass;
+    p.drag = c.spec().plant.drag;
+    p.surface = c.spec().plant.surface;
+    p.slope = c.spec().plant.slope;
+    p.x0 = c.spec().plant.x0;
+    p.v0 = c.spec().plant.v0;
+    p.torque_limit = c.spec().plant.max_force;
     try {
       return std::make_unique<sim::Particle>(p);
     } catch (const sim::Error& e) {
@@ -46,21 +46,21 @@ std::unique_ptr<sim::Plant> make_plant(const Config& c) {
   if (task != "arm") wrong("'" + engine + "' is a plant of task = \"arm\"");
   // The arm has as many joints as the waypoints have angles, or for a Cartesian movement as
   // plant.q0 (Config checked they agree).
-  const auto& q0 = c.numbers("plant.q0");
-  const bool cartesian = c.text("arm.movement") != "waypoints";
+  const auto& q0 = c.spec().plant.q0;
+  const bool cartesian = c.spec().arm.movement != "waypoints";
   const std::string joints_key = cartesian ? "plant.q0" : "arm.waypoints";
-  const auto joints = static_cast<int>(cartesian ? q0.size() : c.table("arm.waypoints").front().size());
-  const std::string integ = c.text("plant.integrator");
+  const auto joints = static_cast<int>(cartesian ? q0.size() : c.spec().arm.waypoints.front().size());
+  const std::string integ = c.spec().plant.integrator;
   if (engine == "mujoco") {
     sim::MujocoParams mp;
-    mp.model = resolve(c, c.text("plant.model"));
+    mp.model = resolve(c, c.spec().plant.model);
     if (integ != "model") {
       if (integ != "euler" && integ != "rk4")
         throw ConfigError(c.origin("plant.integrator") + ": key 'plant.integrator': MuJoCo offers model, euler or rk4");
       mp.integrator = integ;
     }
-    if (c.origin("plant.gravity") != "default") mp.gravity = c.number("plant.gravity");
-    if (std::isfinite(c.number("plant.max_force"))) mp.torque_limit = c.number("plant.max_force");
+    if (c.origin("plant.gravity") != "default") mp.gravity = c.spec().plant.gravity;
+    if (std::isfinite(c.spec().plant.max_force)) mp.torque_limit = c.spec().plant.max_force;
     auto motors_differ = [&](int motors) {
       return ConfigError(c.origin("plant.model") + ": key 'plant.model': " + mp.model + " has " + std::to_string(motors) + " motors; " + joints_key +
                          " (" + c.origin(joints_key) + ") has " + std::to_string(joints) + " angles (one per joint)");
@@ -90,8 +90,8 @@ std::unique_ptr<sim::Plant> make_plant(const Config& c) {
           " angles (an arm with other joints: engine = \"mujoco\" with its MJCF model)");
   }
   sim::ArmParams arm;
-  arm.gravity = c.number("plant.gravity");
-  arm.torque_limit = Eigen::Vector2d::Constant(c.number("plant.max_force"));
+  arm.gravity = c.spec().plant.gravity;
+  arm.torque_limit = Eigen::Vector2d::Constant(c.spec().plant.max_force);
   if (!q0.empty()) arm.q0 = Eigen::Vector2d(q0[0], q0[1]);
   if (engine == "ode") return std::make_unique<sim::OdeArm>(arm);
   sim::Integrator i = sim::Integrator::rk4;

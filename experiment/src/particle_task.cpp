@@ -32,8 +32,8 @@ control::BangBang plan_to_goal(double x, double v, double xg, double vg, double 
 
 // The task's own states, the same for every strategy: the movement a perfect model would make,
 // the plan from the start to the goal sampled at every control step. (x, xdot, xddot) each.
-std::vector<Eigen::Vector3d> task_states(const ParticleTaskParams& t, double dt) {
-  const auto plan = plan_to_goal(t.x0, t.v0, t.goal_x, t.goal_v, t.duration, t.max_accel);
+std::vector<Eigen::Vector3d> task_states(const Spec& t, double dt) {
+  const auto plan = plan_to_goal(t.plant.x0, t.plant.v0, t.goal.x, t.goal.v, t.goal.duration, t.goal.max_accel);
   std::vector<Eigen::Vector3d> out;
   for (double time = 0; time < plan.T; time += dt) out.emplace_back(plan.position(time), plan.velocity(time), plan.acceleration(time));
   return out;
@@ -43,8 +43,8 @@ std::vector<Eigen::Vector3d> task_states(const ParticleTaskParams& t, double dt)
 
 std::vector<control::TrajectoryPoint> particle_plan(const Config& c) {
   std::vector<control::TrajectoryPoint> out;
-  const double dt = c.number("dt");
-  for (const auto& x : task_states(particle_task_params(c), dt)) out.push_back({static_cast<double>(out.size()) * dt, one(x[0]), one(x[1]), one(x[2])});
+  const double dt = c.spec().dt;
+  for (const auto& x : task_states(c.spec(), dt)) out.push_back({static_cast<double>(out.size()) * dt, one(x[0]), one(x[1]), one(x[2])});
   return out;
 }
 
@@ -60,11 +60,11 @@ double nmse_on(const Session& s, const std::vector<Eigen::Vector3d>& states) {
 }  // namespace
 
 void run_particle(Session& s) {
-  const ParticleTaskParams t = particle_task_params(s.config());
-  const RunParams& run = s.params();
-  const double direction = t.goal_x >= t.x0 ? 1.0 : -1.0;
+  const Spec& run = s.spec();  // read once per trial: between trials theta or the strategy may change
+  const GoalSpec& t = run.goal;
+  const double direction = t.x >= run.plant.x0 ? 1.0 : -1.0;
   const Eigen::VectorXd none;
-  const auto task = task_states(t, run.dt);
+  const auto task = task_states(run, run.dt);
 
   for (int trial = 1; trial <= run.max_trials; ++trial) {
     s.begin_trial(trial);
@@ -83,12 +83,12 @@ void run_particle(Session& s) {
     rec.end = "step_limit";
     while (s.samples_total() - trial_start < run.max_steps) {
       const double x = s.q()[0], v = s.qd()[0];
-      if (std::abs(x - t.goal_x) < t.tol_x && std::abs(v - t.goal_v) < t.tol_v) {
+      if (std::abs(x - t.x) < t.tol_x && std::abs(v - t.v) < t.tol_v) {
         rec.end = "goal";
         rec.reached = true;
         break;
       }
-      if (explorer.gives_up() && (x - t.goal_x) * direction > t.tol_x) {
+      if (explorer.gives_up() && (x - t.x) * direction > t.tol_x) {
         rec.end = "overshoot";
         break;
       }
@@ -99,7 +99,7 @@ void run_particle(Session& s) {
       }
       // The bang-bang to the goal over the time left, but never asking more than max_accel: a
       // trial that has fallen behind its schedule re-plans a longer movement instead.
-      const auto plan = plan_to_goal(x, v, t.goal_x, t.goal_v, std::max(t.duration - t_task, t.min_horizon), t.max_accel);
+      const auto plan = plan_to_goal(x, v, t.x, t.v, std::max(t.duration - t_task, t.min_horizon), t.max_accel);
       step.q = s.q();
       step.qd = s.qd();
       step.qdd_desired = one(plan.acceleration(0.0));

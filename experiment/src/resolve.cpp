@@ -18,14 +18,14 @@ std::string num(double v) { return short_number(v, 4); }
 // dt: the model's timestep where the plant integrates at one of its own, and then a whole
 // multiple of it where the configuration sets it.
 void derive_control_step(Config& c, const sim::Plant& plant, std::vector<std::string>& checks) {
-  const std::string& engine = c.text("plant.engine");
+  const std::string& engine = c.spec().plant.engine;
   const double h = plant.integration_step();
   if (h > 0) {
-    c.derive("dt", h, "derived from the model: the timestep of " + c.text("plant.model"));
-    const double dt = c.number("dt");
+    c.derive("dt", h, "derived from the model: the timestep of " + c.spec().plant.model);
+    const double dt = c.spec().dt;
     if (sim::substeps(dt, h) == 0)
       throw ConfigError(c.origin("dt") + ": key 'dt': " + num(dt) + " s is not a whole multiple of the model's timestep " + num(h) + " s (" +
-                        c.text("plant.model") + "): set dt to one (" + num(h) + ", " + num(2 * h) + ", ...), or leave dt out to control at the model's timestep");
+                        c.spec().plant.model + "): set dt to one (" + num(h) + ", " + num(2 * h) + ", ...), or leave dt out to control at the model's timestep");
     checks.push_back("control step: dt = " + num(dt) + " s, " + std::to_string(sim::substeps(dt, h)) + " of the model's timestep " + num(h) +
                      " s with the torque held");
   } else if (engine == "ode" || engine == "analytic") {
@@ -36,10 +36,11 @@ void derive_control_step(Config& c, const sim::Plant& plant, std::vector<std::st
 // Every segment of the movement must span control steps: fewer than two and the sampled movement
 // skips it (an error), fewer than twenty and the feedback cannot follow its accelerations.
 void check_segments(const Config& c, std::vector<std::string>& warnings, std::vector<std::string>& checks) {
-  const std::string& kind = c.text("arm.movement");
+  const std::string& kind = c.spec().arm.movement;
   const std::string key = kind == "waypoints" ? "arm.durations" : kind == "figure8" ? "arm.period" : "arm.reach_duration";
-  const std::vector<double> segments = kind == "waypoints" ? c.numbers(key) : std::vector<double>{c.number(key)};
-  const double dt = c.number("dt");
+  const auto& arm = c.spec().arm;
+  const std::vector<double> segments = kind == "waypoints" ? arm.durations : std::vector<double>{kind == "figure8" ? arm.period : arm.reach_duration};
+  const double dt = c.spec().dt;
   std::size_t shortest = 0;
   for (std::size_t k = 1; k < segments.size(); ++k)
     if (segments[k] < segments[shortest]) shortest = k;
@@ -54,11 +55,11 @@ void check_segments(const Config& c, std::vector<std::string>& warnings, std::ve
   constexpr double kMaxMovementSteps = 1e7;
   double total = 0;
   for (double s : segments) total += s;
-  if (kind == "figure8") total *= static_cast<double>(c.integer("arm.loops"));
-  if (kind == "reach") total *= 2.0 * static_cast<double>(c.table("arm.targets").size());
+  if (kind == "figure8") total *= static_cast<double>(c.spec().arm.loops);
+  if (kind == "reach") total *= 2.0 * static_cast<double>(c.spec().arm.targets.size());
   if (total / dt > kMaxMovementSteps) {
-    const std::string parts = kind == "figure8" ? " (arm.loops = " + std::to_string(c.integer("arm.loops")) + " loops)"
-                              : kind == "reach" ? " (to and from " + std::to_string(c.table("arm.targets").size()) + " arm.targets)"
+    const std::string parts = kind == "figure8" ? " (arm.loops = " + std::to_string(c.spec().arm.loops) + " loops)"
+                              : kind == "reach" ? " (to and from " + std::to_string(c.spec().arm.targets.size()) + " arm.targets)"
                                                 : "";
     throw ConfigError(c.origin(key) + ": key '" + key + "': the movement lasts " + num(total) + " s" + parts + ", " + num(total / dt) +
                       " control steps of dt = " + num(dt) + " s: more than the " + num(kMaxMovementSteps) + " a movement may have");
@@ -73,7 +74,7 @@ void check_moves(const Config& c, const std::vector<control::TrajectoryPoint>& m
   Eigen::VectorXd lo = movement.front().q, hi = lo;
   for (const auto& p : movement) lo = lo.cwiseMin(p.q), hi = hi.cwiseMax(p.q);
   if ((hi - lo).maxCoeff() > 0) return;
-  const std::string& kind = c.text("arm.movement");
+  const std::string& kind = c.spec().arm.movement;
   const std::string key = kind == "waypoints" ? "arm.waypoints" : kind == "figure8" ? "arm.size" : "arm.targets";
   throw ConfigError(c.origin(key) + ": key '" + key + "': the movement does not move any joint: there is nothing to learn along it");
 }
@@ -100,7 +101,7 @@ Resolved resolve(const Config& config) {
   Resolved r{config, make_plant(config), {}, {}, {}, {}, {}, {}};
   Config& c = r.config;
   derive_control_step(c, *r.plant, r.checks);
-  if (c.text("task") == "arm") {
+  if (c.spec().task == "arm") {
     check_segments(c, r.warnings, r.checks);
     r.movement = arm_movement(c, *r.plant);
     check_moves(c, r.movement);

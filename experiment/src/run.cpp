@@ -26,9 +26,9 @@ nlohmann::ordered_json summary_of(Session& s, double wall_seconds) {
   nlohmann::ordered_json j;
   bool reached = false;
   for (const auto& t : s.trials()) reached |= t.reached;
-  j["task"] = s.config().text("task");
-  j["strategy"] = s.config().text("strategy");
-  j["seed"] = s.config().integer("seed");
+  j["task"] = s.spec().task;
+  j["strategy"] = s.spec().strategy;
+  j["seed"] = s.spec().seed;
   j["reached_goal"] = reached;
   j["trials"] = s.trials().size();
   j["samples_total"] = s.samples_total();
@@ -47,13 +47,13 @@ nlohmann::ordered_json summary_of(Session& s, double wall_seconds) {
   const auto visited = s.score_visited();
   j["nmse_all"] = number(visited.nmse_all);
   j["nmse_controlled"] = number(visited.nmse_controlled);
-  if (s.config().text("task") == "particle") j["exploration_in_x_-1_3"] = number(visited.exploring_in_region);
+  if (s.spec().task == "particle") j["exploration_in_x_-1_3"] = number(visited.exploring_in_region);
   // nMSE on the task's own states after every trial, the same states for every strategy: the
   // arm's desired movement; the particle's plan from the start to the goal.
   auto task = nlohmann::ordered_json::array();
   for (const auto& t : s.trials()) task.push_back(number(t.nmse_task));
   j["nmse_task"] = task;
-  if (s.config().text("task") != "particle") {
+  if (s.spec().task != "particle") {
     auto rmse = nlohmann::ordered_json::array();
     for (const auto& t : s.trials()) rmse.push_back(number(t.tracking_rmse));
     j["tracking_rmse"] = rmse;
@@ -92,7 +92,7 @@ nlohmann::ordered_json summary_of(Session& s, double wall_seconds) {
   j["final_q"] = std::vector<double>(q.data(), q.data() + q.size());
   j["final_qd"] = std::vector<double>(qd.data(), qd.data() + qd.size());
   j["wall_seconds"] = wall_seconds;
-  const double simulated = static_cast<double>(s.samples_total()) * s.params().dt;
+  const double simulated = static_cast<double>(s.samples_total()) * s.spec().dt;
   j["simulated_seconds"] = simulated;
   j["x_realtime"] = wall_seconds > 0 ? number(simulated / wall_seconds) : nullptr;
   j["complete"] = true;
@@ -172,7 +172,7 @@ namespace {
 // output.model_format for this learner: as set, or, left at its default ("alm", LWPR's own), the
 // learner's own format. Throws ConfigError naming the key if the learner does not write it.
 std::string model_format(const Config& config, const learn::Learner& learner) {
-  const std::string& format = config.text("output.model_format");
+  const std::string& format = config.spec().model_format;
   std::string formats;
   for (const auto& f : learner.formats()) {
     if (f.first == format) return format;
@@ -192,7 +192,7 @@ RunResult run(const Config& given, const RunOptions& o) {
   Resolved resolved = resolve(given);
   const Config& config = resolved.config;
   (void)model_format(config, *resolved.learner);  // the learner writes the format asked for
-  const std::string task = config.text("task");
+  const std::string task = config.spec().task;
   std::vector<control::TrajectoryPoint> movement = std::move(resolved.movement), heldout = std::move(resolved.heldout);
   if (o.warn)
     for (const auto& w : resolved.warnings) o.warn(w);
@@ -226,7 +226,7 @@ RunResult run(const Config& given, const RunOptions& o) {
   }
   Session& s = *session;
   if (task == "arm") {
-    s.set_movement(std::move(movement), arm_task_params(config).nmse_threshold);
+    s.set_movement(std::move(movement), config.spec().arm.nmse_threshold);
     if (!heldout.empty()) s.set_heldout(std::move(heldout));
   }
   bool interrupted = false;

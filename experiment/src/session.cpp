@@ -25,11 +25,10 @@ void put(std::string& out, double v) {
 Session::Session(Config c, std::unique_ptr<sim::Plant> plant, std::unique_ptr<learn::Learner> learner, std::unique_ptr<explore::Explorer> explorer,
                  const RunOptions& options, const std::string& run_dir)
     : config_(std::move(c)),
-      params_(run_params(config_)),
       progress_(options.progress),
       plant_(std::move(plant)),
       learner_(std::move(learner)),
-      random_(static_cast<std::uint64_t>(config_.integer("seed"))),
+      random_(static_cast<std::uint64_t>(config_.spec().seed)),
       kind_(task_kind(config_)),
       explorer_(std::move(explorer)),
       last_task_nmse_(std::numeric_limits<double>::quiet_NaN()),
@@ -37,7 +36,7 @@ Session::Session(Config c, std::unique_ptr<sim::Plant> plant, std::unique_ptr<le
       between_trials_(options.between_trials),
       run_dir_(run_dir),
       steps_((std::filesystem::path(run_dir) / "steps.csv").string(), plant_->dof()),
-      scorer_(params_.trust) {
+      scorer_(config_.spec().trust) {
   const int n = plant_->dof();
   for (auto* v : {&record_.q, &record_.qd, &record_.qdd_desired, &record_.qdd_observed, &record_.tau, &record_.tau_predicted, &record_.conf,
                   &record_.tau_before, &record_.tau_true})
@@ -55,7 +54,7 @@ Prediction Session::predict(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
   return {std::move(p.y), std::move(p.conf), finite};
 }
 
-bool Session::trusted(const Prediction& p) const { return params_.trust.trusted(p.conf); }
+bool Session::trusted(const Prediction& p) const { return config_.spec().trust.trusted(p.conf); }
 
 void Session::act(const Eigen::VectorXd& tau, Mode mode, const Eigen::VectorXd& qdd_desired, const Prediction* p, Gains gains) {
   if (interrupted()) throw Interrupted{};
@@ -65,7 +64,7 @@ void Session::act(const Eigen::VectorXd& tau, Mode mode, const Eigen::VectorXd& 
   r.qd = plant_->qd();
   // the plant steps
   try {
-    plant_->step(tau, params_.dt);
+    plant_->step(tau, config_.spec().dt);
   } catch (const sim::Diverged& e) {  // say what the run can check of its causes
     throw sim::Diverged(std::string(e.what()) + "; " + divergence_causes(config_, *plant_, r.q, gains));
   }
@@ -112,8 +111,7 @@ void Session::begin_trial(int t) {
   const std::vector<std::string> overrides = t > 1 && between_trials_ ? between_trials_(t) : std::vector<std::string>{};
   if (!overrides.empty()) {
     config_.set(overrides);
-    params_ = run_params(config_);
-    if (config_.text("strategy") != explorer_->name()) {
+    if (config_.spec().strategy != explorer_->name()) {
       auto next = make_explorer(config_);
       // a strategy that gathers before the first trial (the arm's flailing) cannot start later
       if (next->gathers(kind_)) {
@@ -136,8 +134,8 @@ void Session::count_trial(const TrialStart& start, TrialRecord& rec) const {
 
 void Session::trial_done(const TrialRecord& rec) {
   TrialRecord t = rec;
-  t.theta = config_.number("theta");
-  t.strategy = config_.text("strategy");
+  t.theta = config_.spec().trust.theta;
+  t.strategy = config_.spec().strategy;
   trials_.push_back(t);
   steps_.flush();
   write_trials();

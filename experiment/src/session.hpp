@@ -51,9 +51,10 @@ class Session final : public explore::Context {
   Session(Config config, std::unique_ptr<sim::Plant> plant, std::unique_ptr<learn::Learner> learner, std::unique_ptr<explore::Explorer> explorer,
           const RunOptions& options, const std::string& run_dir);
 
-  /// The configuration in force (between_trials may change theta or the strategy) and its parameters.
+  /// The configuration in force (between_trials may change theta or the strategy) and its
+  /// specification.
   const Config& config() const { return config_; }
-  const RunParams& params() const { return params_; }
+  const Spec& spec() const { return config_.spec(); }
   const sim::Plant& plant() const { return *plant_; }
   const learn::Learner& learner() const { return *learner_; }
   /// Puts the plant back at its start.
@@ -85,7 +86,7 @@ class Session final : public explore::Context {
   // explore::Context
   explore::TaskKind task() const override { return kind_; }
   int dof() const override { return plant_->dof(); }
-  double dt() const override { return params_.dt; }
+  double dt() const override { return config_.spec().dt; }
   Eigen::VectorXd q() const override { return plant_->q(); }
   Eigen::VectorXd qd() const override { return plant_->qd(); }
   Prediction predict(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, const Eigen::VectorXd& qdd) const override;
@@ -134,7 +135,6 @@ class Session final : public explore::Context {
 
  private:
   Config config_;
-  RunParams params_;
   std::function<void(const std::string&)> progress_;
   std::unique_ptr<sim::Plant> plant_;
   std::unique_ptr<learn::Learner> learner_;

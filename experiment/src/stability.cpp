@@ -52,15 +52,15 @@ std::string remedy(const PdLaw& law, double dt, double mu, const sim::Plant& pla
 
 std::vector<PdLaw> pd_laws(const Config& c) {
   std::vector<PdLaw> laws;
-  const std::string& strategy = c.text("strategy");
-  if (c.text("task") == "arm") {
+  const std::string& strategy = c.spec().strategy;
+  if (c.spec().task == "arm") {
     if (strategy != "pid_always")
-      laws.push_back({"the composite controller's low-gain PD", "arm.kp", "arm.kd", c.numbers("arm.kp"), c.numbers("arm.kd")});
+      laws.push_back({"the composite controller's low-gain PD", "arm.kp", "arm.kd", c.spec().arm.kp, c.spec().arm.kd});
     if (strategy == "pid_completion" || strategy == "pid_always" || strategy == "random")
-      laws.push_back({"the high-gain PD of " + strategy, "explore.completion_kp", "explore.completion_kd", c.numbers("explore.completion_kp"),
-                      c.numbers("explore.completion_kd")});
-  } else if (strategy == "setpoint_cloud" && c.text("explore.return") == "pid") {
-    laws.push_back({"the PD return to the setpoint", "explore.return_kp", "explore.return_kd", {c.number("explore.return_kp")}, {c.number("explore.return_kd")}});
+      laws.push_back({"the high-gain PD of " + strategy, "explore.completion_kp", "explore.completion_kd", c.spec().explore.completion.kp,
+                      c.spec().explore.completion.kd});
+  } else if (strategy == "setpoint_cloud" && !c.spec().explore.cloud.reset) {
+    laws.push_back({"the PD return to the setpoint", "explore.return_kp", "explore.return_kd", {c.spec().explore.cloud.return_kp}, {c.spec().explore.cloud.return_kd}});
   }
   return laws;
 }
@@ -90,7 +90,7 @@ void derive_gains(Config& c, const sim::Plant& plant, const std::vector<control:
   };
   constexpr double kMaxStep = 0.5;  // dt lambda_max(M^-1 Kd): a quarter of the limit
   constexpr double kLowOmega = 5.0;
-  const double dt = c.number("dt");
+  const double dt = c.spec().dt;
   const std::string dt_key = Config::is_set(c.origin("dt")) ? c.origin("dt") + ": key 'dt'" : "key 'dt' (" + c.origin("dt") + ")";
   const auto laws = pd_laws(c);
   for (const Law& l : {Law{"the high-gain PD", "explore.completion_kp", "explore.completion_kd", 20.0, 1.0, true},
@@ -128,7 +128,7 @@ void derive_gains(Config& c, const sim::Plant& plant, const std::vector<control:
 
 void check_feedback(const Config& c, const sim::Plant& plant, const std::vector<control::TrajectoryPoint>& movement, std::vector<std::string>& warnings,
                     std::vector<std::string>& notes) {
-  const double dt = c.number("dt");
+  const double dt = c.spec().dt;
   auto origin = [&](const std::string& key) { return Config::is_set(c.origin(key)) ? c.origin(key) + ": key '" + key + "'" : "key '" + key + "' (" + c.origin(key) + ")"; };
   for (const auto& law : pd_laws(c)) {
     for (const auto* key : {&law.kp_key, &law.kd_key}) {
@@ -158,7 +158,7 @@ void check_feedback(const Config& c, const sim::Plant& plant, const std::vector<
 }
 
 std::string divergence_causes(const Config& c, const sim::Plant& plant, const Eigen::VectorXd& q, explore::Gains gains) {
-  const double dt = c.number("dt"), h = plant.integration_step();
+  const double dt = c.spec().dt, h = plant.integration_step();
   std::string out = "the control step dt = " + num(dt) + " s";
   if (h > 0) out += " (" + std::to_string(sim::substeps(dt, h)) + " of the model's timestep " + num(h) + " s)";
   const auto laws = pd_laws(c);
@@ -185,7 +185,7 @@ std::string divergence_causes(const Config& c, const sim::Plant& plant, const Ei
     out += "; no torque limit on joint " + unlimited + " (plant.max_force is inf and the model gives no ctrlrange): nothing bounded the torques";
   else
     out += "; torques limited to " + num(limit.maxCoeff()) + " N m at most";
-  if (gains == explore::Gains::low && c.text("task") == "arm") out += "; the learned model's torque, added to the low gains, may be far off where it has no data";
+  if (gains == explore::Gains::low && c.spec().task == "arm") out += "; the learned model's torque, added to the low gains, may be far off where it has no data";
   return "likely causes it checked: " + out;
 }
 

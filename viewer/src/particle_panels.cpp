@@ -21,7 +21,7 @@ void draw_particle(Shared& s, Scene& sc, float w, float h) {
     }
     Plot p("surface f(x) (eq. 4.7), the particle, the goal and the setpoint", "x (m)", "f (m)", Range{-8, 8}, Range::of(fs, 0.15));
     p.line(xs, fs, IM_COL32(60, 60, 60, 255));
-    const double gx = sc.config.number("goal.x");
+    const double gx = sc.config.spec().goal.x;
     p.marker(gx, dynamic_cast<const sim::Particle&>(*sc.truth).surface().height(gx), IM_COL32(30, 160, 60, 255), 8);
     if (n) {
       const double x = s.q[n - 1];

@@ -12,10 +12,10 @@ std::unique_ptr<RunThread> launch_run(experiment::Config config, std::string out
   r->config = std::move(config);
   r->out_dir = std::move(out_dir);
   r->s.speed = speed;
-  r->s.theta = static_cast<float>(r->config.number("theta"));
+  r->s.theta = static_cast<float>(r->config.spec().trust.theta);
   {  // the strategy the run starts with (-1: one that cannot be switched to later)
     const auto& names = explore::switchable_strategies(experiment::task_kind(r->config));
-    const auto it = std::find(names.begin(), names.end(), r->config.text("strategy"));
+    const auto it = std::find(names.begin(), names.end(), r->config.spec().strategy);
     r->s.strategy = it == names.end() ? -1 : static_cast<int>(it - names.begin());
   }
   r->s.density = density;

@@ -14,8 +14,8 @@ namespace alm::viewer {
 void draw_status(Shared& s, Scene& sc, float w, float h, double fps, double sim_rate) {
   const std::size_t n = s.visible();
   begin_panel("Run", 3, w, h);
-  ImGui::Text("%s, strategy %s, theta %.3g, seed %lld", sc.config.text("task").c_str(), sc.config.text("strategy").c_str(), sc.config.number("theta"),
-              static_cast<long long>(sc.config.integer("seed")));
+  ImGui::Text("%s, strategy %s, theta %.3g, seed %lld", sc.config.spec().task.c_str(), sc.config.spec().strategy.c_str(), sc.config.spec().trust.theta,
+              static_cast<long long>(sc.config.spec().seed));
   long counts[3] = {0, 0, 0};
   for (std::size_t i = 0; i < n; ++i) ++counts[s.mode[i] == 'i' ? 0 : s.mode[i] == 'c' ? 1 : 2];
   ImGui::Text("t = %.2f s   trial %d   samples %zu (initial %ld, controlled %ld, exploring %ld)   fields %d", n ? s.time[n - 1] : 0.0,

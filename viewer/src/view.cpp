@@ -171,7 +171,7 @@ int view(const ViewOptions& o) {
   // the configuration as the run uses it: the same control step, movement and learner
   experiment::Resolved resolved = experiment::resolve(o.config);
   const experiment::Config& config = resolved.config;
-  Scene scene{config, std::move(resolved.plant), config.text("task") == "particle", {}, {}, nullptr};
+  Scene scene{config, std::move(resolved.plant), config.spec().task == "particle", {}, {}, nullptr};
   if (!scene.particle) {
     if (auto* mj = dynamic_cast<const sim::MujocoPlant*>(scene.truth.get()))
       if (auto p = mj->two_link_params()) scene.arm = *p;
@@ -224,7 +224,7 @@ int view(const ViewOptions& o) {
       if (restart && o.replay.empty()) {
         finish_run(*runner, true);
         experiment::Config next = runner->config;
-        const auto seed = next.integer("seed") + 1;
+        const auto seed = next.spec().seed + 1;
         next.set("seed=" + std::to_string(seed));
         runner = launch_run(next, o.out_dir + "-seed" + std::to_string(seed), runner->s.speed, o.density, o.after, shot);
         continue;

@@ -1,13 +1,17 @@
-// alm/experiment/config.hpp — experiment configurations: TOML files checked against one schema.
+// alm/experiment/config.hpp — experiment configurations: TOML files parsed once into a checked
+// specification (spec.hpp).
 //
-// Every key has a type, a default and a check; a file may set any of them, `--set key=value`
-// overrides any of them (key as section.name, value in TOML syntax or bare). Unknown keys, wrong
-// types and bad values are errors that name the key and where it was set (file and line, or the
-// command line). The resolved configuration (every key, final value) is written into each run
-// directory, so a run can be repeated from it alone.
+// Every key is declared once against a member of Spec, with its type, default and check; a file
+// may set any of them, `--set key=value` overrides any of them (key as section.name, value in
+// TOML syntax or bare). Unknown keys, wrong types and bad values are errors that name the key and
+// where it was set (file and line, or the command line). A Config is its Spec, every value's
+// origin, and the learners' own parameters; programs read spec(). The resolved configuration
+// (every key, final value) is written into each run directory, so a run can be repeated from it
+// alone.
 #pragma once
 
 #include "alm/experiment/error.hpp"
+#include "alm/experiment/spec.hpp"
 
 #include <cstdint>
 #include <map>
@@ -25,8 +29,6 @@ namespace alm::experiment {
 /// (docs/experiments.md, "A calibrated bound").
 inline constexpr double kExperimentConfRate = 0.0;
 
-using NumberList = std::vector<double>;
-using NumberTable = std::vector<std::vector<double>>;
 using Value = std::variant<std::int64_t, double, bool, std::string, NumberList, NumberTable>;
 
 class Config {
@@ -44,12 +46,10 @@ class Config {
   /// arm.waypoints and arm.durations, can change together); throws ConfigError naming the key.
   void set(const std::vector<std::string>& assignments);
 
-  std::int64_t integer(const std::string& key) const;
-  double number(const std::string& key) const;
-  bool flag(const std::string& key) const;
-  const std::string& text(const std::string& key) const;
-  const NumberList& numbers(const std::string& key) const;
-  const NumberTable& table(const std::string& key) const;
+  /// The specification: every key's value, typed, checked.
+  const Spec& spec() const { return spec_; }
+  /// One key's value by its name (what the configuration's own tools need: alm doctor, tests).
+  Value value(const std::string& key) const;
   /// A learner's parameters as set (its section, [lwpr] or [ssgp]): name -> value in the syntax
   /// of its Params::set.
   const std::map<std::string, std::string>& learner_section(const std::string& name) const;
@@ -80,11 +80,6 @@ class Config {
   const std::string& path() const { return path_; }
 
  private:
-  struct Entry {
-    Value value;
-    std::string origin = "default";
-  };
-  const Entry& entry(const std::string& key) const;
   void assign(const std::string& key, const Value& v, const std::string& origin);
   void assign_override(const std::string& assignment);
   /// Values that follow from others: plant.slope is derived (numerically) from a plant.surface
@@ -92,7 +87,8 @@ class Config {
   void derive_dependent();
   void validate_all() const;
 
-  std::map<std::string, Entry> entries_;
+  Spec spec_;
+  std::map<std::string, std::string> origin_;  ///< key -> where it was set; absent: "default"
   std::map<std::string, std::map<std::string, std::string>> learner_, learner_origin_;  ///< section -> name -> value, origin
   std::string path_;
 };
