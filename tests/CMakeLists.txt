@@ -61,6 +61,11 @@ find_package(mujoco 2.2 REQUIRED)
 find_package(pugixml REQUIRED)
 target_link_libraries(arm7_test PRIVATE mujoco::mujoco pugixml::pugixml)  # the oracle reads the MJCF file itself
 
+add_executable(viewer_band_test viewer_band_test.cpp)
+target_link_libraries(viewer_band_test PRIVATE alm::explore GTest::gtest_main alm_warnings)
+target_include_directories(viewer_band_test PRIVATE ${PROJECT_SOURCE_DIR}/viewer/src)
+gtest_discover_tests(viewer_band_test DISCOVERY_TIMEOUT 60)
+
 add_executable(viewer_test viewer_test.cpp)
 target_link_libraries(viewer_test PRIVATE alm_io alm_test_support GTest::gtest_main stb)
 target_include_directories(viewer_test PRIVATE /usr/include/stb)

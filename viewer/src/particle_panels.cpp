@@ -1,5 +1,6 @@
 // The particle's panels: the surface and the particle, the explored space (x, xdot) and (x,
 // xddot), the learned model with its band beside the true g (thesis Figs. 5.2, 5.3).
+#include "band.hpp"
 #include "window_state.hpp"
 
 #include <alm/sim/particle.hpp>
@@ -79,11 +80,9 @@ void draw_particle(Shared& s, Scene& sc, float w, float h) {
     Plot p("g(x, xdot = 0, xddot = 0): learned +- sigma (the model's bound) and true (Figs. 5.2, 5.3a)", "x (m)", "u (N)", Range{-8, 8}, yr);
     if (s.model) {
       // the band is drawn green where the run trusts the model (its trust rule) and orange where not
-      std::vector<double> trusted_lo(lo.size(), NAN), trusted_hi(hi.size(), NAN);
-      for (std::size_t i = 0; i < lo.size(); ++i)
-        if (trust.passes(conf[i])) trusted_lo[i] = lo[i], trusted_hi[i] = hi[i];
+      const TrustedBand trusted = trusted_band(lo, hi, conf, trust);
       p.band(xs, lo, hi, IM_COL32(230, 90, 30, 70));
-      p.band(xs, trusted_lo, trusted_hi, IM_COL32(40, 170, 80, 90));
+      p.band(xs, trusted.lo, trusted.hi, IM_COL32(40, 170, 80, 90));
       p.line(xs, y, kControlled);
     }
     p.line(xs, truth, IM_COL32(20, 20, 20, 255), 1.5f);
