@@ -36,8 +36,12 @@ target_include_directories(lwpr_screen_test PRIVATE ${PROJECT_SOURCE_DIR}/lwpr/s
 alm_test(io_test io_test.cpp)
 alm_test(ssgp_test ssgp_test.cpp)
 target_link_libraries(ssgp_test PRIVATE alm::ssgp)
+alm_test(ssgp_file_test ssgp_file_test.cpp)
+target_link_libraries(ssgp_file_test PRIVATE alm::ssgp)
 alm_test(cli_test cli_test.cpp)
 add_dependencies(cli_test alm)
+alm_test(cli_runs_test cli_runs_test.cpp)
+add_dependencies(cli_runs_test alm)
 
 # Sweeps on a real one-node Slurm cluster: the fixture starts scripts/slurm-local (and stops it if
 # it started it); where it cannot (not root, no packages) it is skipped, and so are the tests.
@@ -76,6 +80,11 @@ add_executable(steps_csv_test steps_csv_test.cpp)
 target_link_libraries(steps_csv_test PRIVATE alm::experiment alm_io alm_test_support GTest::gtest_main alm_warnings)
 target_compile_definitions(steps_csv_test PRIVATE ALM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(steps_csv_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+add_executable(config_test config_test.cpp)
+target_link_libraries(config_test PRIVATE alm::experiment alm_io alm_test_support GTest::gtest_main alm_warnings)
+target_compile_definitions(config_test PRIVATE ALM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(config_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
 add_executable(experiment_test experiment_test.cpp)
 target_link_libraries(experiment_test PRIVATE alm::experiment alm_io alm_test_support GTest::gtest_main alm_warnings)

@@ -1,4 +1,5 @@
-// ALM's own model file: a line-oriented text format that stores every double exactly
+// ALM's own model file, its reader and writer together so that they are read against each other
+// (over 400 lines on purpose): a line-oriented text format that stores every double exactly
 // (shortest round-trip decimal), names every field, and ends with a checksum line so that
 // truncated or altered files are refused.
 //

@@ -10,6 +10,7 @@ import unittest
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), ".."))
 import alm  # noqa: E402
 import alm_plot  # noqa: E402
+import alm_plot_sweep  # noqa: E402
 
 CONFIGS = os.path.join(os.path.dirname(__file__), "..", "..", "configs")
 
@@ -151,5 +152,5 @@ class GridTest(unittest.TestCase):
             "b-theta_4": {"seed": 2, "theta": 4.0, "confidence": "interval", "explore.cloud_size": 50},
         }
         # theta has three values; cloud_size two (a comparison, not a grid); seed and text keys never
-        self.assertEqual(alm_plot.grid_keys(configs), ["theta"])
-        self.assertEqual(alm_plot.grid_keys({}), [])
+        self.assertEqual(alm_plot_sweep.grid_keys(configs), ["theta"])
+        self.assertEqual(alm_plot_sweep.grid_keys({}), [])

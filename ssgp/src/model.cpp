@@ -1,4 +1,6 @@
-// I-SSGPR (alm/ssgp.hpp): the features, the square-root information update, prediction.
+// I-SSGPR (alm/ssgp.hpp): the features, the square-root information update, prediction. One
+// algorithm (Gijsberts & Metta 2013, Algorithm 1, with the hyper-parameter fits of alm/ssgp.hpp)
+// kept in one file to be read as one unit; it is over 400 lines on purpose.
 #include "alm/ssgp.hpp"
 
 #include "state.hpp"

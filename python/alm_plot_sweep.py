@@ -1,0 +1,217 @@
+"""A sweep directory's figures (alm plot SWEEP_DIR): every metric per group (box plots), the
+learning curves, the bound's calibration per group. The helpers are alm_plot's."""
+import json
+import math
+import os
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from alm_plot import PlotError, read_steps, trusted_pairs, calibration_axes, save, column_quantiles, running_nmse, GROUP_COLOURS  # noqa: E402
+
+
+def flat_config(path):
+    """A run's resolved config.toml as {dotted key: value}."""
+    import tomllib
+    with open(path, "rb") as f:
+        doc = tomllib.load(f)
+    out = {}
+    for k, v in doc.items():
+        if isinstance(v, dict):
+            out.update({f"{k}.{kk}": vv for kk, vv in v.items()})
+        else:
+            out[k] = v
+    return out
+
+
+def grid_keys(configs):
+    """The numeric keys a sweep's grid varies: {group: config} -> [key, ...], those with at least
+    three values across the groups (seed excluded)."""
+    keys = []
+    for k in sorted(set().union(*[set(c) for c in configs.values()])) if configs else []:
+        if k == "seed":
+            continue
+        vals = [c.get(k) for c in configs.values()]
+        if all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in vals) and len(set(vals)) >= 3:
+            keys.append(k)
+    return keys
+
+
+def plot_grid(sweep_dir, summaries, value, out_dir, written):
+    """A grid sweep (a numeric key with three or more values): each metric against that key, one
+    line per combination of the other keys, median and interquartile range over the seeds."""
+    base_value = value
+
+    def value(s, m):  # noqa: F811 - the fraction of first-trial successes, besides the summary's numbers
+        if m == "first_trial_success":
+            return float(bool(s.get("reached_goal")) and s.get("trials") == 1) if "reached_goal" in s else np.nan
+        return base_value(s, m)
+
+    configs = {}
+    for g, runs in summaries.items():
+        p = os.path.join(sweep_dir, g, runs[0][0], "config.toml")
+        if os.path.exists(p):
+            configs[g] = flat_config(p)
+    keys = grid_keys(configs)
+    if not keys:
+        return
+    key = keys[0]
+    varying = [k for k in sorted(set().union(*[set(c) for c in configs.values()])) if k not in (key, "seed")
+               and len({repr(c.get(k)) for c in configs.values()}) > 1]
+    lines = {}
+    for g, c in configs.items():
+        lines.setdefault(tuple(repr(c.get(k)) for k in varying), []).append((c[key], g))
+    metrics = [m for m in ("first_trial_success", "samples_total", "samples_to_threshold", "samples_exploration", "samples_high_gain", "nmse_task")
+               if any(np.isfinite(value(s, m)) for runs in summaries.values() for _, s in runs)]
+    cols = min(3, len(metrics))
+    rows = math.ceil(len(metrics) / cols)
+    fig, axs = plt.subplots(rows, cols, figsize=(4.4 * cols, 3.4 * rows), squeeze=False)
+    for j in range(len(metrics), rows * cols):
+        axs[j // cols][j % cols].axis("off")
+    for i, m in enumerate(metrics):
+        ax = axs[i // cols][i % cols]
+        for k, (label, pts) in enumerate(sorted(lines.items())):
+            pts.sort()
+            xs, med, lo, hi = [], [], [], []
+            for x, g in pts:
+                v = [value(s, m) for _, s in summaries[g] if np.isfinite(value(s, m))]
+                if not v:
+                    continue
+                xs.append(x)
+                med.append(np.median(v))
+                lo.append(np.percentile(v, 25))
+                hi.append(np.percentile(v, 75))
+            if xs:
+                name = ", ".join(f"{kk}={vv}" for kk, vv in zip(varying, label)) or "all"
+                colour = GROUP_COLOURS[k % len(GROUP_COLOURS)]
+                ax.errorbar(xs, med, yerr=[np.subtract(med, lo), np.subtract(hi, med)], fmt="o-", color=colour, capsize=3, label=name)
+        ax.set_xlabel(key)
+        ax.set_title(m if m != "first_trial_success" else "first_trial_success (fraction)")
+        if m.startswith("nmse"):
+            ax.set_yscale("log")
+    axs[0][0].legend(fontsize="small")
+    fig.suptitle(f"the grid over {key}: median and interquartile range over the seeds")
+    fig.tight_layout()
+    save(fig, out_dir, "metrics_vs_" + key.replace(".", "_"), written)
+
+
+def plot_sweep(sweep_dir):
+    table = os.path.join(sweep_dir, "table.csv")
+    if not os.path.exists(table):
+        raise PlotError(f"{sweep_dir}: no table.csv: not a finished sweep directory")
+    groups = sorted(d for d in os.listdir(sweep_dir) if os.path.isdir(os.path.join(sweep_dir, d)))
+    summaries = {}
+    for g in groups:
+        runs = []
+        for r in sorted(os.listdir(os.path.join(sweep_dir, g))):
+            p = os.path.join(sweep_dir, g, r, "summary.json")
+            if os.path.exists(p):
+                with open(p) as f:
+                    runs.append((r, json.load(f)))
+        if runs:
+            summaries[g] = runs
+    if not summaries:
+        raise PlotError(f"{sweep_dir}: no finished runs")
+    out_dir = os.path.join(sweep_dir, "figures")
+    os.makedirs(out_dir, exist_ok=True)
+    written = []
+    metrics = ["trials", "samples_total", "samples_exploration", "samples_high_gain", "peak_torque", "n_rfs", "nmse_task", "nmse_pooled",
+               "nmse_all", "nmse_controlled", "samples_to_threshold", "wall_seconds"]
+
+    def value(s, m):
+        v = s.get(m)
+        if isinstance(v, list):
+            if m == "n_rfs":
+                return float(sum(v))
+            if m == "peak_torque":  # the largest over the joints
+                return float(max(v)) if v and all(x is not None for x in v) else np.nan
+            return np.nan if not v or v[-1] is None else float(v[-1])
+        return np.nan if v is None or isinstance(v, bool) else float(v)
+
+    present = [m for m in metrics if any(np.isfinite(value(s, m)) for runs in summaries.values() for _, s in runs)]
+    cols = 3
+    rows = math.ceil(len(present) / cols)
+    fig, axs = plt.subplots(rows, cols, figsize=(4.2 * cols, 3.2 * rows), squeeze=False)
+    for i, m in enumerate(present):
+        ax = axs[i // cols][i % cols]
+        data = [[value(s, m) for _, s in summaries[g] if np.isfinite(value(s, m))] for g in summaries]
+        ax.boxplot([d if d else [np.nan] for d in data], labels=list(summaries), showmeans=False)
+        for k, d in enumerate(data):
+            ax.plot(np.full(len(d), k + 1) + np.linspace(-0.08, 0.08, len(d)), d, "o", ms=3, color="black", alpha=0.6)
+        ax.set_title(m)
+        if m.startswith("nmse"):
+            ax.set_yscale("log")
+        # group names side by side overlap once there are more than a few: slanted, and smaller
+        ax.tick_params(axis="x", labelrotation=30 if len(summaries) > 3 else 0, labelsize=8 if len(summaries) > 5 else 10)
+        for t in ax.get_xticklabels():
+            t.set_horizontalalignment("right" if len(summaries) > 3 else "center")
+    for j in range(len(present), rows * cols):
+        axs[j // cols][j % cols].axis("off")
+    fig.suptitle("per group: median and interquartile range (boxes), every run (points)")
+    fig.tight_layout()
+    save(fig, out_dir, "metrics", written)
+    plot_grid(sweep_dir, summaries, value, out_dir, written)
+
+    # calibration on the trusted steps, pooled over the runs of each group that decides by the
+    # bound (the random baselines never consult it)
+    calibration = []
+    for k, g in enumerate(summaries):
+        if any(s.get("strategy") == "random" for _, s in summaries[g]):
+            continue
+        pairs = [trusted_pairs(read_steps(os.path.join(sweep_dir, g, r, "steps.csv"))) for r, _ in summaries[g]]
+        if sum(len(e) for e, _ in pairs):
+            calibration.append((g, GROUP_COLOURS[k % len(GROUP_COLOURS)], np.concatenate([e for e, _ in pairs]),
+                                np.concatenate([c for _, c in pairs])))
+    if calibration:
+        fig, ax = plt.subplots(figsize=(5.5, 5.5))
+        calibration_axes(ax, calibration, "calibration on the trusted steps, all runs of each group")
+        save(fig, out_dir, "calibration", written)
+
+    # learning curves. The arm: nMSE on the movement (its desired states, against the truth)
+    # each time it was checked, per run. The particle: nMSE of the predictions before each update.
+    fig, ax = plt.subplots(figsize=(7, 4))
+    if all("task_curve" in s for runs in summaries.values() for _, s in runs):
+        for k, g in enumerate(summaries):
+            colour = GROUP_COLOURS[k % len(GROUP_COLOURS)]
+            for i, (_, s) in enumerate(summaries[g]):
+                pts = np.array([p for p in s["task_curve"] if p[1] is not None], dtype=float).reshape(-1, 2)
+                ax.plot(pts[:, 0], pts[:, 1], "o-" if len(pts) < 40 else "-", ms=3, color=colour, alpha=0.6, label=g if i == 0 else None)
+        ax.set_yscale("log")
+        ax.set_xscale("log")
+        ax.set_xlabel("samples")
+        ax.set_ylabel("nMSE on the movement (eq. 5.2)")
+        ax.set_title("learning curves on the task, every seed: active vs random")
+        ax.legend()
+        save(fig, out_dir, "learning_curves", written)
+        return written
+    for k, g in enumerate(summaries):
+        curves = []
+        for r, _ in summaries[g]:
+            s = read_steps(os.path.join(sweep_dir, g, r, "steps.csv"))
+            curves.append(running_nmse(s["tau_before0"], s["tau0"], 200))
+        n = max(len(c) for c in curves)
+        grid = np.full((len(curves), n), np.nan)
+        for i, c in enumerate(curves):
+            grid[i, : len(c)] = c
+        # a median is drawn only while at least half the runs still go on (runs end when they
+        # reach the goal): past that it would be the median of a few
+        alive = np.sum(~np.isnan(grid), axis=0)
+        keep = alive >= max(1, (len(curves) + 1) // 2)
+        last = int(np.nonzero(keep)[0].max()) + 1 if keep.any() else 0
+        lo, med, hi = column_quantiles(grid[:, :last], (0.25, 0.5, 0.75))
+        x = np.arange(last)
+        colour = GROUP_COLOURS[k % len(GROUP_COLOURS)]
+        ax.plot(x, med[:last], color=colour, label=f"{g} (median of {len(curves)})")
+        ax.fill_between(x, lo[:last], hi[:last], color=colour, alpha=0.2)
+        if 0 < last < n:
+            ax.plot([last - 1], [med[last - 1]], "|", color=colour, ms=12)
+    ax.set_yscale("log")
+    ax.set_xlabel("samples (each median drawn while at least half its runs go on; |: where it stops)")
+    ax.set_ylabel("nMSE over the last 200 samples")
+    ax.set_title("learning curves of every group (bands: interquartile range over seeds)")
+    ax.legend(fontsize="small", loc="lower right")
+    save(fig, out_dir, "learning_curves", written)
+    return written
