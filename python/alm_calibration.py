@@ -25,7 +25,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from alm_plot import PlotError, calibration_axes, read_steps, trusted_pairs  # noqa: E402
+from alm_figures import PlotError, calibration_axes, read_steps, trusted_pairs  # noqa: E402
 
 BOUNDS = [("reference", "#e65a1e"), ("calibrated", "#286edc")]
 STREAMS = {

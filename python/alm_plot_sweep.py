@@ -1,5 +1,5 @@
 """A sweep directory's figures (alm plot SWEEP_DIR): every metric per group (box plots), the
-learning curves, the bound's calibration per group. The helpers are alm_plot's."""
+learning curves, the bound's calibration per group. The helpers are alm_figures'."""
 import json
 import math
 import os
@@ -10,7 +10,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from alm_plot import PlotError, read_steps, trusted_pairs, calibration_axes, save, column_quantiles, running_nmse, GROUP_COLOURS  # noqa: E402
+from alm_figures import PlotError, read_steps, trusted_pairs, calibration_axes, save, column_quantiles, running_nmse, GROUP_COLOURS  # noqa: E402
 
 
 def flat_config(path):

@@ -222,6 +222,69 @@ const std::map<std::string, std::string>& Config::learner_section(const std::str
   return it == learner_.end() ? none : it->second;
 }
 
+std::string Config::to_toml(Origins origins) const {
+  std::ostringstream o;
+  o << "# resolved configuration: every key with its final value\n";
+  std::string section;
+  // A derived value says where it came from: a run directory's configuration tells what it used;
+  // with Origins::every, every value does (alm doctor).
+  auto note = [origins](std::string origin) {
+    if (origins == Origins::derived && !is_derived(origin)) return std::string();
+    std::replace(origin.begin(), origin.end(), '\n', ' ');  // a comment is one line
+    if (origin != "default" && !is_derived(origin)) origin = "set: " + origin;
+    return "  # " + origin;
+  };
+  auto emit = [&](const std::string& key, const std::string& value) {
+    const auto dot = key.find('.');
+    const std::string sec = dot == std::string::npos ? "" : key.substr(0, dot);
+    if (sec != section) {
+      o << "\n[" << sec << "]\n";
+      section = sec;
+    }
+    o << (dot == std::string::npos ? key : key.substr(dot + 1)) << " = " << value << note(origin(key)) << "\n";
+  };
+  for (const auto& k : keys())
+    if (k.name.find('.') == std::string::npos) emit(k.name, value_text(k.get(spec_)));
+  for (const auto& k : keys()) {
+    if (k.name.find('.') == std::string::npos) continue;
+    Value v = as_written(k, k.get(spec_));
+    // a file named relative to this configuration is written as an absolute path, so that the
+    // resolved configuration repeats the run from wherever it lies (the run directory)
+    if (k.name == "plant.model" && !path_.empty()) {
+      const std::string& file = std::get<std::string>(v);
+      if (!file.empty() && !std::filesystem::path(file).is_absolute())
+        v = std::filesystem::absolute(std::filesystem::path(path_).parent_path() / file).lexically_normal().string();
+    }
+    emit(k.name, value_text(v));
+  }
+  for (const auto& [section, values] : learner_) {
+    if (values.empty()) continue;
+    o << "\n[" << section << "]\n";
+    // A value is written bare only where it reads back as itself (a string such as "7  ", "1."
+    // or "1 2" stays a string): the resolved file reproduces itself.
+    auto reads_back = [](const std::string& v, const std::string& written) {
+      if (v.empty() || v.find_first_not_of("0123456789+-.eE,inf") != std::string::npos) return false;
+      try {
+        const auto t = toml::parse("v = " + written);
+        const auto again = lwpr_text(*t.get("v"));
+        return again && *again == v;
+      } catch (const toml::parse_error&) {
+        return false;
+      }
+    };
+    for (const auto& [k, v] : values) {
+      const std::string why = note(learner_origin(section, k));
+      if (reads_back(v, v))
+        o << k << " = " << v << why << "\n";
+      else if (reads_back(v, "[" + v + "]"))
+        o << k << " = [" << v << "]" << why << "\n";
+      else
+        o << k << " = " << toml::value<std::string>(v) << why << "\n";
+    }
+  }
+  return o.str();
+}
+
 std::vector<KeyDoc> documented_keys() {
   std::vector<KeyDoc> out;
   const Spec defaults;  // a key's default is its member's initialiser

@@ -3,7 +3,7 @@
 // the experiment module.
 #pragma once
 
-#include "alm/experiment/config.hpp"
+#include "alm/experiment/value.hpp"
 #include "keys.hpp"
 
 #include <optional>

@@ -4,8 +4,8 @@
 // only place where a key's name meets its member.
 #pragma once
 
-#include "alm/experiment/config.hpp"
 #include "alm/experiment/spec.hpp"
+#include "alm/experiment/value.hpp"
 
 #include <functional>
 #include <string>

@@ -1,4 +1,4 @@
-#include "alm/experiment/run.hpp"
+#include "alm/experiment/parts.hpp"
 
 #include <alm/sim/mujoco_plant.hpp>
 #include <alm/sim/ode_arm.hpp>

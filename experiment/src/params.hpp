@@ -3,7 +3,7 @@
 #pragma once
 
 #include "alm/experiment/config.hpp"
-#include "alm/experiment/run.hpp"
+#include "alm/experiment/parts.hpp"
 
 #include <alm/explore/explorer.hpp>
 #include <alm/explore/trust.hpp>

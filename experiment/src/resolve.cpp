@@ -1,9 +1,8 @@
 #include "alm/experiment/resolve.hpp"
 
-#include "alm/experiment/run.hpp"
+#include "alm/experiment/parts.hpp"
 #include "learner_defaults.hpp"
 #include "params.hpp"
-#include "session.hpp"
 #include "stability.hpp"
 #include "wording.hpp"
 

@@ -219,7 +219,8 @@ RunResult run(const Config& given, const RunOptions& o) {
   };
   std::optional<Session> session;
   try {
-    session.emplace(config, std::move(resolved.plant), std::move(resolved.learner), std::move(resolved.explorer), o, dir.string());
+    session.emplace(config, std::move(resolved.plant), std::move(resolved.learner), std::move(resolved.explorer),
+                    SessionHooks{o.stop, o.on_step, o.progress, o.between_trials}, dir.string());
   } catch (const std::exception& e) {
     incomplete(std::string("failed: ") + e.what());
     throw;

@@ -23,7 +23,7 @@ void put(std::string& out, double v) {
 }  // namespace
 
 Session::Session(Config c, std::unique_ptr<sim::Plant> plant, std::unique_ptr<learn::Learner> learner, std::unique_ptr<explore::Explorer> explorer,
-                 const RunOptions& options, const std::string& run_dir)
+                 const SessionHooks& options, const std::string& run_dir)
     : config_(std::move(c)),
       progress_(options.progress),
       plant_(std::move(plant)),

@@ -3,7 +3,7 @@
 #pragma once
 
 #include "alm/experiment/config.hpp"
-#include "alm/experiment/run.hpp"
+#include "alm/experiment/steps_csv.hpp"
 #include "params.hpp"
 #include "recorders.hpp"
 
@@ -44,12 +44,21 @@ struct TrialRecord {
 // way: act() steps the plant, the learner learns the sample, and the step's one StepRecord goes to
 // the recorders (recorders.hpp) — steps.csv, the scorer, an observer's feed. The tasks
 // (run_particle, run_arm) drive trials through the accessors below; the state is the session's own.
+/// What a run asks of its session beyond the configuration (run.hpp's RunOptions, as the run
+/// passes them on).
+struct SessionHooks {
+  const std::atomic<bool>* stop = nullptr;                             ///< set to interrupt
+  std::function<void(const StepRecord&)> on_step;                      ///< the observer's feed; may be empty
+  std::function<void(const std::string&)> progress;                    ///< one line per finished trial; may be empty
+  std::function<std::vector<std::string>(int next_trial)> between_trials;  ///< overrides before a trial; may be empty
+};
+
 class Session final : public explore::Context {
  public:
   /// Takes the run's objects, each built once (resolve()); writes steps.csv and trials.csv into
   /// run_dir as the run goes.
   Session(Config config, std::unique_ptr<sim::Plant> plant, std::unique_ptr<learn::Learner> learner, std::unique_ptr<explore::Explorer> explorer,
-          const RunOptions& options, const std::string& run_dir);
+          const SessionHooks& hooks, const std::string& run_dir);
 
   /// The configuration in force (between_trials may change theta or the strategy) and its
   /// specification.
@@ -172,11 +181,5 @@ class Session final : public explore::Context {
 /// Tasks: each runs its trials on the session until done, out of trials or interrupted.
 void run_particle(Session& s);
 void run_arm(Session& s);
-/// The particle's task states: the plan from the start to the goal (goal.duration, stretched
-/// until it asks no more than goal.max_accel) sampled at dt, (x, xdot, xddot).
-std::vector<control::TrajectoryPoint> particle_plan(const Config& c);
-/// The largest |tau| per joint the movement's true inverse dynamics need; throws ConfigError
-/// (naming the movement's timing key) if that exceeds a torque limit of the plant.
-Eigen::VectorXd check_torques(const Config& c, const sim::Plant& plant, const std::vector<control::TrajectoryPoint>& movement, const std::string& which);
 
 }  // namespace alm::experiment

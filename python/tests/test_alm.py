@@ -389,14 +389,14 @@ class OneDefinitionTest(unittest.TestCase):
 
     def test_the_learning_curve_agrees_with_a_computation_by_hand(self):
         sys.path.insert(0, os.path.join(os.path.dirname(__file__), ".."))
-        import alm_plot
+        import alm_figures
 
         rng = np.random.default_rng(5)
         n, window = 3000, 200
         truth = np.sin(np.linspace(0, 20, n)) * 5
         pred = truth + rng.normal(scale=np.linspace(2, 0.01, n))
         pred[rng.random(n) < 0.1] = np.nan  # steps without a prediction do not count
-        curve = alm_plot.running_nmse(pred, truth, window)
+        curve = alm_figures.running_nmse(pred, truth, window)
         var = np.var(truth)
         for i in (window, window + 1, 1234, 2 * window, n - 1):
             w = slice(i - window + 1, i + 1)

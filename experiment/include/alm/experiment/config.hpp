@@ -12,6 +12,7 @@
 
 #include "alm/experiment/error.hpp"
 #include "alm/experiment/spec.hpp"
+#include "alm/experiment/value.hpp"
 
 #include <cstdint>
 #include <map>
@@ -29,7 +30,6 @@ namespace alm::experiment {
 /// (docs/experiments.md, "A calibrated bound").
 inline constexpr double kExperimentConfRate = 0.0;
 
-using Value = std::variant<std::int64_t, double, bool, std::string, NumberList, NumberTable>;
 
 class Config {
  public:

@@ -13,6 +13,7 @@
 #pragma once
 
 #include "alm/experiment/config.hpp"
+#include "alm/experiment/parts.hpp"
 #include "alm/experiment/steps_csv.hpp"
 
 #include <alm/control/min_jerk.hpp>
@@ -67,30 +68,9 @@ struct RunResult {
   nlohmann::ordered_json summary;
 };
 
-/// The kind of task a configuration describes: the particle reaches a goal, the arm tracks.
-explore::TaskKind task_kind(const Config& config);
-
 /// A run directory's final model file: model.EXT for the first of learn::model_extensions() that
 /// exists, or "" where there is none.
 std::string model_file(const std::string& run_dir);
-
-/// When the run trusts its model (keys theta and confidence): the rule of alm/explore/trust.hpp.
-explore::TrustRule trust_rule(const Config& config);
-
-/// The arm's movement (arm.waypoints, arm.durations) sampled at every control step (dt).
-/// (Builds the configuration's plant for it; the overload below takes one already built.)
-std::vector<control::TrajectoryPoint> arm_movement(const Config& config);
-
-/// The plant a configuration describes (plant.engine); throws ConfigError naming the key.
-std::unique_ptr<sim::Plant> make_plant(const Config& config);
-
-/// The learner the configuration names (key `learner`, its parameters in [lwpr]), new, for a
-/// plant with `dof` joints: inputs (q, qd, qdd), outputs tau.
-std::unique_ptr<learn::Learner> make_learner(const Config& config, int dof);
-
-/// The arm's movement and, if the configuration names one, its held-out movement (else empty)
-/// on this plant (Cartesian movements need its kinematics).
-std::vector<control::TrajectoryPoint> arm_movement(const Config& config, const sim::Plant& plant, bool heldout = false);
 
 /// Runs the experiment the configuration describes, resolved (resolve.hpp: config.toml holds the
 /// resolved configuration). Throws ConfigError (bad configuration, detected before anything is

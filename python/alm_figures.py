@@ -1,0 +1,105 @@
+"""What ALM's figures share: steps.csv as arrays (the runs' own reader), the nMSE learning curve
+(ALM's C++ definition), the bound's calibration curves, the colours, and saving a figure as PNG
+and SVG. Used by alm_plot.py, alm_plot_sweep.py and alm_calibration.py."""
+import os
+import statistics
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+MODE_COLOURS = {"initial": "#787878", "controlled": "#286edc", "exploring": "#e65a1e"}
+GROUP_COLOURS = ["#286edc", "#e65a1e", "#2ca02c", "#9467bd"]  # one per sweep group
+
+
+class PlotError(Exception):
+    pass
+
+
+def read_steps(path):
+    """A run's steps.csv as a dict of NumPy arrays (one per column), read by the runs' own reader
+    (alm.read_steps); a damaged or older file is a PlotError naming it."""
+    import alm  # the module built beside this script
+
+    try:
+        table = alm.read_steps(path)
+    except (ValueError, FileNotFoundError) as e:
+        raise PlotError(str(e)) from None
+    return {name: (table[name] if name == "mode" else table[name].astype(float)) for name in table.dtype.names}
+
+
+# Calibration: the observed fraction of |error| <= z sigma against the nominal Gaussian coverage
+# of z sigma, at these nominal levels.
+NOMINAL = np.linspace(0.02, 0.99, 60)
+NOMINAL_Z = np.array([statistics.NormalDist().inv_cdf((1 + p) / 2) for p in NOMINAL])
+
+
+def coverage_curve(err, sigma):
+    return np.array([np.mean(err <= z * sigma) for z in NOMINAL_Z])
+
+
+def trusted_pairs(s):
+    """(|true error|, sigma) of the trusted steps of a run, every joint; empty if none."""
+    if "trusted" not in s:
+        return np.array([]), np.array([])
+    sel = s["trusted"] == 1
+    dof = sum(1 for k in s if k.startswith("tau_true"))
+    err = np.concatenate([np.abs(s[f"tau_true{d}"][sel] - s[f"tau_predicted{d}"][sel]) for d in range(dof)])
+    sig = np.concatenate([s[f"conf{d}"][sel] for d in range(dof)])
+    return err, sig
+
+
+def calibration_axes(ax, curves, title):
+    """curves: [(label, colour, err, sigma)]."""
+    ax.plot([0, 1], [0, 1], color="#999999", lw=1, ls="--", label="calibrated (diagonal)")
+    for label, colour, err, sig in curves:
+        c1, c2 = np.mean(err <= sig), np.mean(err <= 2 * sig)
+        ax.plot(NOMINAL, coverage_curve(err, sig), color=colour, label=f"{label}: {c1:.2f} within 1 sigma, {c2:.2f} within 2")
+    for p in (0.6827, 0.9545):
+        ax.axvline(p, color="#cccccc", lw=0.8)
+    ax.set_xlim(0, 1)
+    ax.set_ylim(0, 1)
+    ax.set_aspect("equal")
+    ax.set_xlabel("nominal coverage of z sigma (Gaussian)")
+    ax.set_ylabel("observed fraction with |error| <= z sigma")
+    ax.set_title(title, fontsize=10)
+    ax.legend(fontsize=7, loc="lower right")
+
+
+def save(fig, out_dir, name, written):
+    for ext in ("png", "svg"):
+        path = os.path.join(out_dir, f"{name}.{ext}")
+        fig.savefig(path, dpi=110, bbox_inches="tight")
+        written.append(path)
+    plt.close(fig)
+
+
+def column_quantiles(grid, qs):
+    """Per column of grid (runs x samples), the quantiles qs of its finite entries (NaN where a
+    column has none), as np.nanpercentile's linear interpolation, but vectorised: sorting puts the
+    NaNs last, and each column's k finite values are the first k."""
+    if grid.shape[1] == 0:
+        return [np.zeros(0) for _ in qs]
+    s = np.sort(grid, axis=0)
+    k = np.sum(~np.isnan(grid), axis=0)
+    out = []
+    cols = np.arange(grid.shape[1])
+    for q in qs:
+        pos = q * np.maximum(k - 1, 0)
+        i = np.floor(pos).astype(int)
+        j = np.minimum(i + 1, np.maximum(k - 1, 0))
+        with np.errstate(invalid="ignore"):
+            v = s[i, cols] + (pos - i) * (s[j, cols] - s[i, cols])
+        v[k == 0] = np.nan
+        out.append(v)
+    return out
+
+
+def running_nmse(pred, truth, window):
+    """nMSE (thesis eq. 5.2) of the predictions over a sliding window of samples: ALM's one
+    definition in C++ (alm.running_nmse, the live view's too)."""
+    import alm  # the module built beside this script
+
+    return alm.running_nmse(np.asarray(truth, dtype=float), np.asarray(pred, dtype=float), window)
