@@ -33,7 +33,7 @@ std::string stream_of(const std::string& name) { return name == "joints-7-dense"
 // The parameters of each case, as in docs/learners.md: the cross benchmark's settings; for the joint
 // streams init_D = 0.5 on inputs scaled by 1 (q), 3 (qdot) and 10 (qddot); and joints-7-dense,
 // the reference library's defaults but init_D = 8 on unscaled inputs: narrow fields, ~4,700 of
-// them after one pass (issue 13, item 4).
+// them after one pass.
 Params params_for(const std::string& name, int n_in, int n_out) {
   Params p(n_in, n_out);
   if (name == "joints-7-dense") {

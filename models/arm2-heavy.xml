@@ -1,4 +1,4 @@
-<!-- Held-out physics for the arm experiment (issue 11, item 4): the two-joint arm of
+<!-- Held-out physics for the arm experiment: the two-joint arm of
      models/arm2.xml with heavier links (2 kg and 1.5 kg instead of 1 kg each, I = m l^2 / 12
      about mid-link) and viscous joint damping of 0.2 N m s/rad. No strategy or parameter of
      ALM was tuned on it; it checks that a result on arm2.xml is not an artefact of that arm. -->

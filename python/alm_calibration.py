@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Calibration of the confidence bound, the reference's against the calibrated one (issue 9).
+"""Calibration of the confidence bound, the reference's against the calibrated one.
 
     alm_calibration.py ALM_BINARY OUT_DIR [RESULTS_DIR]
 

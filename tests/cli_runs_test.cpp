@@ -76,7 +76,7 @@ long max_rss_kib(const std::string& command) {
   return WIFEXITED(status) && WEXITSTATUS(status) == 0 ? ru.ru_maxrss : -1;
 }
 
-// Issue 10, item 6: steps.csv is written as the run goes, so memory stays bounded however long
+// steps.csv is written as the run goes, so memory stays bounded however long
 // a run is, a run killed outright keeps what it did up to about a second before, and INCOMPLETE
 // says why a run stopped whenever the process can still say it.
 TEST_F(Cli, ARunStreamsItsStepsAndSaysWhyItStopped) {
@@ -165,7 +165,7 @@ TEST_F(Cli, ASweepRunsItsGridScoresEveryModelOnCommonStatesAndStopsOnASignal) {
   EXPECT_EQ(stopped, 2);  // the two that were running were told to stop, and said so
 }
 
-// Issue 14, item 2: a sweep stopped by SIGINT (its finished runs kept, the running ones marked
+// A sweep stopped by SIGINT (its finished runs kept, the running ones marked
 // INCOMPLETE) and resumed gives the results of a sweep never stopped; finished runs are never
 // touched, and a resume that would mix configurations is refused. --tabulate lists what is missing.
 TEST_F(Cli, AnInterruptedSweepResumesToTheSameResults) {
@@ -276,7 +276,7 @@ TEST_F(Cli, AnInterruptedSweepResumesToTheSameResults) {
   EXPECT_FALSE(fs::exists(file("never")));
 }
 
-// Issue 12, items 2, 5 and 6: a second run never fails for its default directory and never
+// A second run never fails for its default directory and never
 // replaces an earlier one (it is numbered); --force replaces only a run directory; a sweep checks
 // every run directory before it starts anything, so a repeated sweep no longer fails all its runs
 // and rewrites the earlier tables as empty ones.

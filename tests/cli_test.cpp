@@ -62,7 +62,7 @@ TEST_F(Cli, BadInputGivesAClearErrorAndANonZeroExit) {
   EXPECT_NE(r.code, 0);
   EXPECT_NE(r.err.find("word.csv:1"), std::string::npos) << r.err;
 
-  // Issue 10, item 7: a huge token is quoted in part, a NUL byte is shown (not a cut message), a
+  // A huge token is quoted in part, a NUL byte is shown (not a cut message), a
   // byte-order mark is not data
   write("huge.csv", "0.1," + std::string(1000000, '7') + "x,0.3\n");
   r = run("lwpr fit --train " + file("huge.csv") + common);
@@ -129,7 +129,7 @@ TEST_F(Cli, DemoReportsProgressAndTheFinalError) {
   EXPECT_NE(r.out.find("   4000 "), std::string::npos) << r.out;
 }
 
-// Issue 15, item 2: `alm fit --learner ssgp` takes alm lwpr fit's options and prints its keys,
+// `alm fit --learner ssgp` takes alm lwpr fit's options and prints its keys,
 // in its order; a saved model loads again; bad options are refused with the learner's message.
 TEST_F(Cli, FitTakesEitherLearnerWithTheSameKeys) {
   make_cross();

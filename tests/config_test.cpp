@@ -84,11 +84,11 @@ TEST_F(Experiment, BadConfigsNameTheKeyAndLine) {
   EXPECT_NE(m.find("--set plant.slope: key 'plant.slope'"), std::string::npos) << m;
 }
 
-// Issue 10, items 5 and 7: the bytes that trip toml++ (an assertion on "[#" without NDEBUG; code
+// The bytes that trip toml++ (an assertion on "[#" without NDEBUG; code
 // it marks unreachable on U+034F outside a string, which UBSan stops at) are refused with the file
 // and line before toml++ sees them; so is text that is not UTF-8. Non-ASCII in strings and
 // comments, a byte-order mark and arrays of arrays over several lines are fine.
-// Issue 12, item 1: a surface set without its slope used to keep the default surface's slope
+// A surface set without its slope used to keep the default surface's slope
 // (the particle moved exactly as on the default surface). Now the slope is derived from the
 // surface, and a slope that is not the surface's derivative is an error naming both.
 TEST_F(Experiment, ASurfaceWithoutItsSlopeGetsItsOwnDerivative) {
@@ -134,7 +134,7 @@ TEST_F(Experiment, AResolvedConfigurationRepeatsTheRunFromAnyDirectory) {
   EXPECT_EQ(alm::io::read_file(path("arm_a/steps.csv")), alm::io::read_file(path("arm_b/steps.csv")));
 }
 
-// Issue 12, item 4: overrides are applied together, then checked, so that keys that must agree
+// Overrides are applied together, then checked, so that keys that must agree
 // can change together (they used to be checked one by one: "needs one duration per segment").
 TEST_F(Experiment, OverridesThatMustAgreeMayChangeTogether) {
   const auto c =

@@ -132,7 +132,7 @@ TEST(Pid, AddsAFeedforwardFirstAndLimitsTheWhole) {
   EXPECT_THROW(limited.update(Eigen::Vector3d(0, 0, 0), e, ed, 0.01), std::invalid_argument);
 }
 
-// Issue 3, item 3: the thesis's particle task with the true model: x = -6 to (6, 0), bang-bang
+// The thesis's particle task with the true model: x = -6 to (6, 0), bang-bang
 // re-planned at every step over the remaining time (at least 0.5 s), open-loop computed torque.
 TEST(ComputedTorque, TrueModelBringsTheParticleToTheGoal) {
   sim::Particle particle;

@@ -25,7 +25,7 @@
 
 namespace {
 
-// Issue 4, item 3: same config and seed, byte-identical steps.csv; different seeds differ.
+// Same config and seed, byte-identical steps.csv; different seeds differ.
 TEST_F(Experiment, SameSeedSameStepsDifferentSeedsDiffer) {
   for (const char* name : {"particle.toml", "particle-random.toml"}) {
     std::vector<std::string> steps;
@@ -119,7 +119,7 @@ TEST_F(Experiment, AnInterruptedRunIsMarkedIncomplete) {
   EXPECT_NE(alm::io::read_file(path("stopped/INCOMPLETE")).find("interrupted"), std::string::npos);
 }
 
-// Issue 4, item 1: over 10 seeds the active controller reaches the goal in one trial in at
+// Over 10 seeds the active controller reaches the goal in one trial in at
 // least 8, exploring more where the surface is most nonlinear, x in [-1, 3], than that third
 // of the way from -6 to 6 would get by itself. (With the reference bound, which trusts young
 // fields on the flanks, the median was 94 %; the calibrated bound also explores there.)
@@ -142,7 +142,7 @@ TEST_F(Experiment, ParticleReproducesTheThesisQualitatively) {
   EXPECT_GT(quantile(random_trials, 0.5), 1.0);  // the baseline needs more trials
 }
 
-// Issue 11: the shifting setpoint algorithm (thesis section 4.1.1) reaches the particle's goal in
+// The shifting setpoint algorithm (thesis section 4.1.1) reaches the particle's goal in
 // at least 8 of 10 seeds, exploring (its forward model's clouds), and refuses bad parameters by key.
 TEST_F(Experiment, ShiftingSetpointReachesTheParticlesGoal) {
   int reached = 0;
@@ -191,7 +191,7 @@ TEST_F(Experiment, StrategyVariantsOfTheParticleTask) {
   EXPECT_NE(config_error([&] { run(Config::load(kConfigs + "/arm2.toml", {"strategy=setpoint_cloud"}), o); }).find("strategy"), std::string::npos);
 }
 
-// Issue 4, item 2 (a quick form; the 10-seed comparison is scripts/run's): on the arm, PID
+// A quick form (the 10-seed comparison is scripts/run's): on the arm, PID
 // completion reaches the movement's nMSE threshold, random flailing with three times its
 // samples does not.
 TEST_F(Experiment, ArmActiveExplorationNeedsFewerSamplesThanFlailing) {
@@ -242,7 +242,7 @@ TEST_F(Experiment, ThetaAndStrategyCanChangeBetweenTrials) {
   EXPECT_GT(r.summary["samples_exploration"].get<long>(), 0);
 }
 
-// Issue 11: a strategy must suit its task, and one that gathers before the first trial (the
+// A strategy must suit its task, and one that gathers before the first trial (the
 // arm's flailing) cannot start later: both are errors naming the key, not a silent fallback.
 TEST_F(Experiment, AStrategyMustSuitItsTask) {
   RunOptions o;
@@ -264,7 +264,7 @@ TEST_F(Experiment, AStrategyMustSuitItsTask) {
   EXPECT_NE(alm::io::read_file(path("later/INCOMPLETE")).find("failed: "), std::string::npos);
 }
 
-// Issue 11, item 3: the arm task takes an arm with any number of joints; a model whose motors
+// The arm task takes an arm with any number of joints; a model whose motors
 // do not match the waypoints, or a start posture of the wrong size, is one message naming both.
 TEST_F(Experiment, AThreeLinkArmLearnsItsMovementOnTheSameKeys) {
   RunOptions o;
@@ -293,7 +293,7 @@ TEST_F(Experiment, AThreeLinkArmLearnsItsMovementOnTheSameKeys) {
   EXPECT_NE(m.find("'ode' is the two-link arm"), std::string::npos) << m;
 }
 
-// Issue 13: the 7-DOF arm learns its figure-eight (Cartesian path, inverse kinematics) and is
+// The 7-DOF arm learns its figure-eight (Cartesian path, inverse kinematics) and is
 // scored on a held-out one; the movement family's bad input is refused, by key, before anything
 // is written.
 TEST_F(Experiment, TheSevenJointArmLearnsAFigureEightAndIsScoredOnAHeldOutOne) {

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Issue 12, item 11: the toolkit installed into a scratch prefix, then moved elsewhere, still runs
+# The toolkit installed into a scratch prefix, then moved elsewhere, still runs
 # an experiment, draws its figures and loads it from Python, finding its data beside itself (not in
 # the source or build tree).   tests/install_relocatable.sh BUILD_DIR WORK_DIR
 set -euo pipefail

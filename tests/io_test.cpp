@@ -1,4 +1,4 @@
-// alm::io::write_atomically on every kind of target (issue 10, item 1): a regular file is
+// alm::io::write_atomically on every kind of target: a regular file is
 // replaced atomically (temp, fsync, rename) and keeps its permissions; a symbolic link keeps
 // being a link and its target is written; a device or a FIFO is written in place, never replaced;
 // a directory, a FIFO without a reader, a path with a NUL byte are refused; nothing is left behind.

@@ -190,7 +190,7 @@ TEST(Learn, ASnapshotIsIndependentAndFilesLoadInEitherFormat) {
   fs::remove_all(dir);
 }
 
-// Issue 13, item 3: the asynchronous learner learns what it is given in order (with room for
+// The asynchronous learner learns what it is given in order (with room for
 // every sample it ends as the synchronous model), accounts for every sample, and its reader never
 // sees a snapshot change while predicting.
 TEST(AsyncLearner, LearnsInOrderAndEndsAsTheSynchronousModel) {

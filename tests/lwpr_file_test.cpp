@@ -247,7 +247,7 @@ TEST(LwprFile, MissingTruncatedAndCorruptFilesAreRefused) {
   const auto b = nan.find("<scalar name='beta0'>");
   nan.replace(nan.find('>', b) + 1, 0, " nan ");
   EXPECT_THROW(Model::load_xml(write("nan.xml", nan)), Error);
-  // Issue 10, item 5: an integer that no 64-bit integer can hold (the conversion was undefined).
+  // An integer that no 64-bit integer can hold (the conversion was undefined).
   for (const char* v : {" nan ", " 1e30 ", " -1e300 "}) {
     std::string big = xml_text;
     const auto i = big.find("<integer name='n_data'>");
@@ -261,7 +261,7 @@ TEST(LwprFile, MissingTruncatedAndCorruptFilesAreRefused) {
   EXPECT_NE(error_of([&] { Model::load_xml(write("param.xml", bad_param)); }).find("w_gen"), std::string::npos);
 }
 
-// Issue 10, item 3: a few bytes that declare a huge model are refused before anything is
+// A few bytes that declare a huge model are refused before anything is
 // allocated (they used to cost two 10000 x 10000 factorisations and gigabytes first).
 TEST(LwprFile, TinyFilesDeclaringHugeModelsAreRefusedAtOnce) {
   TempDir dir;

@@ -87,7 +87,7 @@ TEST(LwprInput, InvalidParametersAreRefusedByName) {
   EXPECT_NE(msg([](Params& p) { p.penalty = -1; }).find("penalty"), std::string::npos);
   EXPECT_NE(msg([](Params& p) { p.meta_rate = 0; }).find("meta_rate"), std::string::npos);
   EXPECT_NE(msg([](Params& p) { p.add_threshold = 0; }).find("add_threshold"), std::string::npos);
-  // Issue 10, item 4: values that passed before and only broke the arithmetic.
+  // Values that passed before and only broke the arithmetic.
   EXPECT_NE(msg([](Params& p) { p.norm_in[0] = 5e-324; }).find("norm_in"), std::string::npos);
   EXPECT_NE(msg([](Params& p) { p.norm_in[1] = 1e-300; }).find("norm_in"), std::string::npos);
   EXPECT_NE(msg([](Params& p) { p.norm_out[0] = 1e-300; }).find("norm_out"), std::string::npos);

@@ -44,7 +44,7 @@ Params cross_params() {
   return p;
 }
 
-// Issue 2, item 1: nMSE <= 0.03 on the noise-free grid with <= 80 fields after one pass over
+// nMSE <= 0.03 on the noise-free grid with <= 80 fields after one pass over
 // 20,000 noisy samples. Checked on several independent streams, not one lucky seed.
 TEST(LwprLearning, CrossBenchmarkAccuracy) {
   const auto grid = streams::make("cross", 0, 0, true);

@@ -1,4 +1,4 @@
-// Numerical safety (issue 9, item 1): no sequence of finite samples leaves a value that is not
+// Numerical safety: no sequence of finite samples leaves a value that is not
 // finite in a model; every model ALM writes loads again; what the guard refused is counted.
 #include <alm/io/atomic_file.hpp>
 #include <alm/lwpr.hpp>

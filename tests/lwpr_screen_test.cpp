@@ -1,4 +1,4 @@
-// The screening pass (issue 13, item 4): skipping fields whose partial distance already rules
+// The screening pass: skipping fields whose partial distance already rules
 // them out must change nothing but the speed. Models trained with screening on and off are
 // compared bit for bit: every update's prediction, then predictions, bounds and activations
 // near the data, between data and far from it, and the saved files. Each case checks that

@@ -69,7 +69,7 @@ TEST(Arm2, MujocoModelIsTheClosedFormArm) {
   EXPECT_DOUBLE_EQ(mj.model_timestep(), 0.001);
 }
 
-// Issue 3, item 1: mj_inverse and the closed form agree to 1e-9 N m on random states.
+// mj_inverse and the closed form agree to 1e-9 N m on random states.
 TEST(Arm2, InverseDynamicsMatchesTheClosedForm) {
   MujocoPlant mj(arm2());
   const TwoLinkArm arm(*mj.two_link_params());
@@ -164,7 +164,7 @@ TEST(Arm3, InverseDynamicsMatchesPlanarNewtonEuler) {
   EXPECT_GT((mj.inverse_dynamics(q, z, z) - planar_rnea(l, heavier, r, I, 9.81, q, z, z)).norm(), 0.05);
 }
 
-// Issue 3, item 1: the same torque sequence for 1 s. MuJoCo's integrators are the closed form's
+// The same torque sequence for 1 s. MuJoCo's integrators are the closed form's
 // integrated the same way (RK4; semi-implicit Euler), so they agree to rounding. Against the
 // exact solution of the same zero-order-hold input, the error falls as dt^4 for RK4 and as dt
 // for MuJoCo's Euler and ODE's first-order step, which is what the tolerances below say.
@@ -195,7 +195,7 @@ TEST(Arm2, EnginesAgreeWithinTheirIntegratorsOrder) {
   EXPECT_NEAR(eu1 / eu2, 2.0, 0.4) << eu1 << " " << eu2;
 }
 
-// Issue 3, item 4: unforced and undamped, the arm keeps its energy to its integrator's accuracy.
+// Unforced and undamped, the arm keeps its energy to its integrator's accuracy.
 TEST(Arm2, UnforcedArmConservesEnergy) {
   ArmParams A;
   A.q0 = Eigen::Vector2d(0.3, 0.5);
@@ -299,7 +299,7 @@ TEST(Arm2, TorqueLimitsSaturate) {
   EXPECT_EQ(arm.applied_torque(), Eigen::VectorXd(Eigen::Vector2d(2.0, -1.0)));
 }
 
-// Issue 3, item 2: the particle's inverse dynamics is eq. 5.1, its step eq. 4.6 with Euler.
+// The particle's inverse dynamics is eq. 5.1, its step eq. 4.6 with Euler.
 TEST(Particle, FollowsEq46AndEq51) {
   ParticleParams p;
   p.mass = 2.0;
@@ -410,7 +410,7 @@ TEST(Divergence, IsDetectedAndTheStateRestored) {
   EXPECT_TRUE(ode.q().allFinite());
 }
 
-// Issue 11: const means thread-safe for plants as for the learner. Four threads ask for the
+// const means thread-safe for plants as for the learner. Four threads ask for the
 // inverse dynamics of MuJoCo's arm and of a formula surface at once; every answer equals the
 // one computed alone (MuJoCo's scratch data and muParser's variable used to be shared unguarded).
 TEST(Threads, ConstCallsMayRunAtOnce) {

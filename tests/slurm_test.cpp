@@ -98,7 +98,7 @@ class Slurm : public ::testing::Test {
   }
 };
 
-// Issue 14, items 1, 3 and 4: the same sweep with --jobs 1, --jobs 2 and on Slurm, the same
+// The same sweep with --jobs 1, --jobs 2 and on Slurm, the same
 // results; the array job's id in the output and in every run directory.
 TEST_F(Slurm, ASweepOnSlurmGivesTheResultsOfALocalSweep) {
   write("s.toml", "seeds = 2\n[[group]]\nname = \"active\"\nconfig = \"" + configs_ + "particle.toml\"\n[[group]]\nname = \"random\"\nconfig = \"" +
@@ -128,7 +128,7 @@ TEST_F(Slurm, ASweepOnSlurmGivesTheResultsOfALocalSweep) {
   expect_same_results(file("jobs1"), file("slurm"), runs);
 }
 
-// Issue 14, items 1 and 2: a task that dies on the cluster (here: cancelled while it runs) is
+// A task that dies on the cluster (here: cancelled while it runs) is
 // reported with its exit state and logs, the others go on, the table says what is missing; the
 // sweep resumed on Slurm redoes that run only and ends with the results of a local sweep.
 TEST_F(Slurm, ARunThatDiesOnTheClusterIsReportedAndResumed) {
@@ -180,7 +180,7 @@ TEST_F(Slurm, ARunThatDiesOnTheClusterIsReportedAndResumed) {
   expect_same_results(file("local"), out, runs);
 }
 
-// Issue 14, "bad input": each refused with a clear message and a non-zero exit, nothing submitted
+// Bad input: each refused with a clear message and a non-zero exit, nothing submitted
 // and no table.
 TEST_F(Slurm, BadInputIsRefusedBeforeAnythingIsSubmitted) {
   write("s.toml", "seeds = 1\n[[group]]\nname = \"active\"\nconfig = \"" + configs_ + "particle.toml\"\n");

@@ -73,7 +73,7 @@ TEST_F(Viewer, ScreenshotsShowTheRunAndTheRunIsTheHeadlessOne) {
   }
 }
 
-// Issue 12, item 6: alm view RUN_DIR shows a finished run again from its records: the same
+// alm view RUN_DIR shows a finished run again from its records: the same
 // explored space at the same time as the live window drew it, and nothing written into the run.
 TEST_F(Viewer, ARunDirectoryIsReplayedFromItsRecords) {
   auto r = xvfb(" view " + kConfigs + "particle.toml --screenshot " + file("live.png") + " --after 3 --out " + file("p"));

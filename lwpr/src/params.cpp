@@ -43,7 +43,7 @@ void check_range(const char* key, double v, double lo, double hi, bool lo_open, 
 }
 
 // Ranges outside of which a parameter has no physical meaning and only breaks the arithmetic
-// (issue 10): scales of inputs and outputs, metrics, learning rates, penalties; forgetting
+// as well: scales of inputs and outputs, metrics, learning rates, penalties; forgetting
 // factors below 0.5 (a memory of less than two samples).
 constexpr double kMinScale = 1e-30, kMaxScale = 1e30, kMaxRate = 1e10, kMaxPenalty = 1e6, kMinLambda = 0.5;
 

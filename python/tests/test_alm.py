@@ -71,7 +71,7 @@ class LwprTest(unittest.TestCase):
                 m.save(os.path.join(d, name))
                 back = alm.Lwpr.load(os.path.join(d, name))
                 np.testing.assert_array_equal(back.predict_batch(X[:200])[0], m.predict_batch(X[:200])[0])
-            with self.assertRaises(FileNotFoundError):  # a missing file is that, not a ValueError (issue 12, item 10)
+            with self.assertRaises(FileNotFoundError):  # a missing file is that, not a ValueError
                 alm.Lwpr.load(os.path.join(d, "missing.alm"))
             with open(os.path.join(d, "junk.alm"), "w") as f:
                 f.write("not a model\n")
@@ -112,7 +112,7 @@ class LwprTest(unittest.TestCase):
             alm.Lwpr(2, 1, init_D=-1)
         with self.assertRaises(ValueError):
             alm.Lwpr(0, 1)
-        # issue 10, item 7: no silent casts, readable messages, no truncated paths
+        # No silent casts, readable messages, no truncated paths
         for bad_x in (np.array([0.1 + 1j, 0.2]), np.array(["0.1", "0.2"]), [0.1, "a"]):
             with self.assertRaises(ValueError):
                 m.update(bad_x, [1.0])
@@ -152,7 +152,7 @@ class LwprTest(unittest.TestCase):
 
 
 class PythonFaceTest(unittest.TestCase):
-    """Issue 12, item 10: what a Python user expects of a model and of a run directory."""
+    """What a Python user expects of a model and of a run directory."""
 
     def test_repr_params_help_and_one_dimensional_data(self):
         m = alm.Lwpr(1, 1, init_D=20, w_gen=0.3, meta=True)
@@ -242,7 +242,7 @@ class RunTest(unittest.TestCase):
             self.assertEqual(summary2["seed"], 4)
 
     def test_threads_may_update_and_predict_at_once(self):
-        """One thread learns while three predict, query and save (issue 10, item 2): before the
+        """One thread learns while three predict, query and save: before the
         binding took a reader-writer lock this crashed the interpreter in 5 of 8 tries."""
         for attempt in range(2):
             # narrow fields: thousands of them, so the field arrays grow (and move) while others read

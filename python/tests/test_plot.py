@@ -87,7 +87,7 @@ if __name__ == "__main__":
 
 
 class ReportTest(unittest.TestCase):
-    """Issue 12, item 9: the report reads like a results section: rounded numbers, the thesis in a
+    """The report reads like a results section: rounded numbers, the thesis in a
     column beside ALM's groups, and a sentence computed from the numbers."""
 
     def test_results_table_rounds_adds_the_thesis_and_says_who_did_best(self):

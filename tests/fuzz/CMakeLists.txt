@@ -1,4 +1,4 @@
-# libFuzzer targets for the readers of user input (issue 10, item 8): ALM model files, reference
+# libFuzzer targets for the readers of user input: ALM model files, reference
 # XML model files, SSGP model files, experiment configurations. Built by the `fuzz` preset (clang, ASan + UBSan,
 # assertions on, so that toml++'s own checks run); scripts/fuzz runs them.
 if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")

@@ -1,4 +1,4 @@
-// alm/learn/async_learner.hpp — learning that never blocks control (issue 13).
+// alm/learn/async_learner.hpp — learning that never blocks control.
 //
 // A 1 kHz torque loop cannot wait for a model update. Here the control thread predicts from a
 // published snapshot of the model and hands each sample over; a learner thread updates its own
