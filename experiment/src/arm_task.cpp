@@ -18,6 +18,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <tuple>
 
 namespace alm::experiment {
 
@@ -132,8 +133,9 @@ void run_arm(Session& s) {
   const int n = s.dof();
   const Eigen::VectorXd none;
 
-  // Thesis step 1: a random data cloud at the start.
+  // Thesis step 1: a random data cloud at the start (of trial 1's movement).
   s.set_trial(1);
+  s.practise(1);
   s.reset_plant();
   s.set_state(traj.front().q, traj.front().qd);
   for (long k = 0; k < run.initial_cloud; ++k) {
@@ -148,6 +150,7 @@ void run_arm(Session& s) {
     rec.trial = 1;
     rec.end = gathered->learned ? "explored" : "budget";
     rec.nmse_task = s.last_task_nmse();
+    std::tie(rec.nmse_family, rec.nmse_family_worst) = s.last_family_nmse();
     rec.exploring = gathered->samples;
     rec.initial = s.samples(Mode::initial);
     rec.steps = rec.exploring + rec.initial;
@@ -157,6 +160,7 @@ void run_arm(Session& s) {
 
   for (int trial = first; trial <= last; ++trial) {
     s.begin_trial(trial);
+    s.practise(trial);  // the movement the curriculum chose (a family), else the configured one
     explore::Explorer& explorer = s.explorer();
     s.set_state(traj.front().q, traj.front().qd);
     TrialRecord rec;
@@ -187,6 +191,7 @@ void run_arm(Session& s) {
     rec.tracking_rmse = std::sqrt(sq / static_cast<double>(traj.size() - 1));
     rec.tracking_rmse_joint = (sq_joint / static_cast<double>(traj.size() - 1)).cwiseSqrt();
     rec.reached = s.task_learned();
+    std::tie(rec.nmse_family, rec.nmse_family_worst) = s.last_family_nmse();
     rec.nmse_task = s.last_task_nmse();
     if (s.has_heldout()) rec.nmse_heldout = s.nmse_on_heldout();
     rec.end = rec.reached ? "tracked" : "continue";

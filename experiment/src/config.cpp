@@ -147,6 +147,14 @@ void Config::set(const std::vector<std::string>& assignments) {
   validate_all();
 }
 
+Config Config::with(const std::vector<std::pair<std::string, Value>>& values, const std::string& origin) const {
+  Config c = *this;
+  for (const auto& [key, v] : values) c.assign(key, v, origin);
+  c.derive_dependent();
+  c.validate_all();
+  return c;
+}
+
 bool Config::derive(const std::string& key, const Value& value, const std::string& why) {
   if (origin(key) != "default") return false;
   assign(key, value, why);

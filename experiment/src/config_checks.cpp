@@ -7,6 +7,7 @@
 #include <alm/sim/surface.hpp>
 #include <alm/ssgp.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <optional>
 #include <sstream>
@@ -127,6 +128,26 @@ void Config::validate_all() const {
                         origin("arm.waypoints") + ") have " + std::to_string(wp[0].size()) + " (one per joint)");
     }
   }
+  // a family varies the arm's movement of its own kind; a curriculum other than fixed needs one
+  const FamilySpec& fam = sp.family;
+  auto kind_key = [&](const char* key, bool set, const char* kind) {
+    if (set && (task != "arm" || movement != kind))
+      throw key_error(key, std::string("varies an arm movement of kind ") + kind + " (task = \"arm\", arm.movement = \"" + kind + "\")");
+  };
+  auto nonzero = [](const NumberList& v) { return std::any_of(v.begin(), v.end(), [](double x) { return x != 0; }); };
+  kind_key("family.waypoint_range", fam.waypoint_range > 0, "waypoints");
+  kind_key("family.center_range", nonzero(fam.center_range), "figure8");
+  kind_key("family.size_range", nonzero(fam.size_range), "figure8");
+  kind_key("family.period_range", fam.period_range > 0, "figure8");
+  kind_key("family.target_box", !fam.target_box.empty(), "reach");
+  if (sp.curriculum != "fixed" && !fam.varies())
+    throw key_error("curriculum", "= " + sp.curriculum + " chooses among the movements of a family: set a range of [family] (family.waypoint_range, ...)");
+  if (movement == "figure8" && fam.period_range > 0 && !(fam.period_range < sp.arm.period))
+    throw key_error("family.period_range", "must stay below arm.period (" + std::to_string(sp.arm.period) + " s): a period must remain positive");
+  if (movement == "figure8" && nonzero(fam.size_range) && !fam.size_range.empty() && sp.arm.size.size() == 2 &&
+      !(fam.size_range[0] < sp.arm.size[0] && fam.size_range[1] < sp.arm.size[1]))
+    throw key_error("family.size_range", "must stay below arm.size: a size must remain positive");
+
   const int dof = task != "arm" ? 1 : movement == "waypoints" ? static_cast<int>(wp[0].size()) : static_cast<int>(q0.size());
   const int n_in = 3 * dof, n_out = dof;
   lwpr::Params p(n_in, n_out);

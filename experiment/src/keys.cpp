@@ -49,6 +49,36 @@ auto one_of(std::vector<std::string> options) {
   };
 }
 
+auto in_range(std::int64_t lo, std::int64_t hi) {
+  return [lo, hi](const Value& v) -> std::string {
+    const auto x = std::get<std::int64_t>(v);
+    return x >= lo && x <= hi ? "" : "must be from " + std::to_string(lo) + " to " + std::to_string(hi);
+  };
+}
+// Empty, or n half-widths, each >= 0 and finite.
+auto ranges(std::size_t n) {
+  return [n](const Value& v) -> std::string {
+    const auto& r = std::get<NumberList>(v);
+    if (r.empty()) return "";
+    if (r.size() != n) return "needs " + std::to_string(n) + " half-widths (or none), got " + std::to_string(r.size());
+    for (double x : r)
+      if (!(x >= 0) || !std::isfinite(x)) return "must be >= 0 and finite (every entry)";
+    return "";
+  };
+}
+// Empty, or a box: three lower bounds, then three upper bounds above them.
+auto box = [](const Value& v) -> std::string {
+  const auto& b = std::get<NumberList>(v);
+  if (b.empty()) return "";
+  if (b.size() != 6) return "needs (x, y, z) low then (x, y, z) high: 6 numbers, got " + std::to_string(b.size());
+  for (double x : b)
+    if (!std::isfinite(x)) return "must be finite (every entry)";
+  for (int i = 0; i < 3; ++i)
+    if (!(b[static_cast<std::size_t>(i)] < b[static_cast<std::size_t>(i + 3)]))
+      return "is an empty box: along " + std::string(1, "xyz"[i]) + " the low bound is not below the high one";
+  return "";
+};
+
 // A key whose value is the member `access` returns, of the type the member has (long: integer,
 // double: number, bool, std::string: text, NumberList: numbers, NumberTable: table).
 template <class Access>
@@ -299,6 +329,25 @@ const std::vector<Key>& keys() {
           "held-out movement: arm.targets replaced"),
       key("heldout.waypoints", [](Spec& s) -> auto& { return s.heldout.waypoints; },
           "held-out movement: arm.waypoints replaced (arm.durations kept)"),
+      key("curriculum", [](Spec& s) -> auto& { return s.curriculum; },
+          "what each trial practises: fixed (the movement), random (a fresh member of [family]) or cover (a low-discrepancy sequence over it)",
+          one_of({"fixed", "random", "cover"})),
+      key("family.seed", [](Spec& s) -> auto& { return s.family.seed; },
+          "the family's seed: its held-out movements depend on it alone (the run's seed varies what is practised)", non_negative),
+      key("family.heldout", [](Spec& s) -> auto& { return s.family.heldout; },
+          "K held-out movements of the family, never practised, scored after every trial (family.* ranges set)", in_range(1, 1000)),
+      key("family.waypoint_range", [](Spec& s) -> auto& { return s.family.waypoint_range; },
+          "waypoints family: each angle of each waypoint within +- this, rad (0: the movement alone)", non_negative_finite),
+      key("family.center_range", [](Spec& s) -> auto& { return s.family.center_range; },
+          "figure8 family: the centre within +- (x, y, z), m (empty: fixed)", ranges(3)),
+      key("family.size_range", [](Spec& s) -> auto& { return s.family.size_range; },
+          "figure8 family: half-width and half-height within +- these, m (empty: fixed)", ranges(2)),
+      key("family.period_range", [](Spec& s) -> auto& { return s.family.period_range; },
+          "figure8 family: the period within +- this, s", non_negative_finite),
+      key("family.target_box", [](Spec& s) -> auto& { return s.family.target_box; },
+          "reach family: targets drawn in this box, (x, y, z) low then high, m (empty: arm.targets)", box),
+      key("family.worst_threshold", [](Spec& s) -> auto& { return s.family.worst_threshold; },
+          "the family is learned when the held-out median nMSE <= arm.nmse_threshold and the worst <= this", positive_finite),
       key("output.model_format", [](Spec& s) -> auto& { return s.model_format; },
           "final model file: alm or xml (LWPR), ssgp (SSGP); left at the default, the learner's own", one_of({"alm", "xml", "ssgp"})),
   };

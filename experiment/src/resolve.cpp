@@ -2,6 +2,8 @@
 
 #include "alm/experiment/parts.hpp"
 #include "learner_defaults.hpp"
+#include "curriculum.hpp"
+#include "family.hpp"
 #include "params.hpp"
 #include "stability.hpp"
 #include "wording.hpp"
@@ -94,10 +96,29 @@ void check_headroom(const sim::Plant& plant, const Eigen::VectorXd& need, std::v
                    (unlimited.empty() ? "" : "; joint " + unlimited + " unlimited (plant.max_force = inf and no ctrlrange): a diverging law is not stopped by saturation"));
 }
 
+// A family's held-out movements, and what each trial practises: every member checked as the
+// movement is, before anything is written.
+void plan_family(const Config& c, const sim::Plant& plant, Resolved& r) {
+  const Family family(c, plant);
+  if (!family.varies()) return;
+  const auto points = heldout_points(c.spec(), family.dims());
+  for (std::size_t k = 0; k < points.size(); ++k)
+    r.family_heldout.push_back(member_movement(family, points[k], "held-out member " + std::to_string(k + 1), plant));
+  const auto curriculum = make_curriculum(c.spec(), family.dims());
+  // one more than max_trials: a strategy that gathers first tracks in trial 2
+  for (int t = 1; t <= static_cast<int>(c.spec().max_trials) + 1; ++t) {
+    const auto u = curriculum->next(t);
+    r.practice.push_back(u.empty() ? std::vector<control::TrajectoryPoint>{}
+                                   : member_movement(family, u, "member practised in trial " + std::to_string(t), plant));
+  }
+  r.checks.push_back("family: " + std::to_string(points.size()) + " held-out movements and " + std::to_string(r.practice.size()) +
+                     " practised ones (" + curriculum->name() + "), each within reach and the torque limits");
+}
+
 }  // namespace
 
 Resolved resolve(const Config& config) {
-  Resolved r{config, make_plant(config), {}, {}, {}, {}, {}, {}};
+  Resolved r{config, make_plant(config), {}, {}, {}, {}, {}, {}, {}, {}};
   Config& c = r.config;
   derive_control_step(c, *r.plant, r.checks);
   if (c.spec().task == "arm") {
@@ -110,6 +131,7 @@ Resolved resolve(const Config& config) {
     check_headroom(*r.plant, need, r.warnings, r.checks);
     derive_gains(c, *r.plant, r.movement, r.warnings);
     derive_learner_defaults(c, r.movement);
+    plan_family(c, *r.plant, r);
   } else {
     derive_learner_defaults(c, particle_plan(c));
   }

@@ -69,6 +69,19 @@ nlohmann::ordered_json summary_of(Session& s, double wall_seconds) {
       for (const auto& t : s.trials()) held.push_back(number(t.nmse_heldout));
       j["nmse_heldout"] = held;
     }
+    if (s.has_family()) {  // the model on K movements of the family it never practised
+      auto median = nlohmann::ordered_json::array(), worst = nlohmann::ordered_json::array(), fc = nlohmann::ordered_json::array();
+      for (const auto& t : s.trials()) median.push_back(number(t.nmse_family)), worst.push_back(number(t.nmse_family_worst));
+      for (const auto& c : s.family_curve()) fc.push_back({static_cast<long>(c[0]), number(c[1]), number(c[2])});
+      j["curriculum"] = s.spec().curriculum;
+      j["nmse_family"] = median;
+      j["nmse_family_worst"] = worst;
+      j["family_curve"] = fc;
+      if (s.samples_to_family_threshold() >= 0)
+        j["samples_to_family_threshold"] = s.samples_to_family_threshold();
+      else
+        j["samples_to_family_threshold"] = nullptr;
+    }
     auto curve = nlohmann::ordered_json::array();
     for (const auto& [n, e] : s.task_curve()) curve.push_back({n, number(e)});
     j["task_curve"] = curve;
@@ -229,6 +242,8 @@ RunResult run(const Config& given, const RunOptions& o) {
   if (task == "arm") {
     s.set_movement(std::move(movement), config.spec().arm.nmse_threshold);
     if (!heldout.empty()) s.set_heldout(std::move(heldout));
+    if (!resolved.family_heldout.empty())
+      s.set_family(std::move(resolved.family_heldout), config.spec().family.worst_threshold, std::move(resolved.practice));
   }
   bool interrupted = false;
   auto write_records = [&] {

@@ -5,6 +5,7 @@
 #include <alm/io/atomic_file.hpp>
 #include <alm/learn/nmse.hpp>
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <filesystem>
@@ -176,7 +177,40 @@ bool Session::task_learned() {
   task_curve_.emplace_back(samples_total(), last_task_nmse_);
   const bool learned = last_task_nmse_ < nmse_threshold_;
   if (learned && samples_to_threshold_ < 0) samples_to_threshold_ = samples_total();
-  return learned;
+  if (!has_family()) return learned;
+  // with a family, the task is the family: judged on movements never practised
+  last_family_ = nmse_family();
+  family_curve_.push_back({static_cast<double>(samples_total()), last_family_.first, last_family_.second});
+  const bool family_learned = last_family_.first <= nmse_threshold_ && last_family_.second <= family_worst_threshold_;
+  if (family_learned && samples_to_family_threshold_ < 0) samples_to_family_threshold_ = samples_total();
+  return family_learned;
+}
+
+void Session::set_family(std::vector<std::vector<control::TrajectoryPoint>> heldout, double worst_threshold,
+                         std::vector<std::vector<control::TrajectoryPoint>> practice) {
+  family_.clear();
+  for (auto& m : heldout) {
+    Scored f{std::move(m), {}};
+    for (const auto& p : f.points) f.truth.push_back(plant_->inverse_dynamics(p.q, p.qd, p.qdd));
+    family_.push_back(std::move(f));
+  }
+  family_worst_threshold_ = worst_threshold;
+  practice_ = std::move(practice);
+}
+
+void Session::practise(int trial) {
+  const auto k = static_cast<std::size_t>(trial - 1);
+  if (k < practice_.size() && !practice_[k].empty()) set_movement(practice_[k], nmse_threshold_);
+}
+
+std::pair<double, double> Session::nmse_family() const {
+  std::vector<double> v;
+  for (const auto& f : family_) v.push_back(nmse_on(f.points, f.truth));
+  if (v.empty()) return {NAN, NAN};
+  std::sort(v.begin(), v.end());  // NaN (a flat member) would be a defect: every member moves
+  const std::size_t n = v.size();
+  const double median = n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+  return {median, v.back()};
 }
 
 std::pair<Eigen::VectorXd, Eigen::VectorXd> Session::task_range() const {

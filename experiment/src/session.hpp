@@ -13,6 +13,7 @@
 #include <alm/learn/learner.hpp>
 #include <alm/sim/plant.hpp>
 
+#include <array>
 #include <atomic>
 #include <functional>
 #include <memory>
@@ -36,6 +37,8 @@ struct TrialRecord {
   Eigen::VectorXd tracking_rmse_joint;  ///< arm: the same per joint, rad
   double nmse_task = NAN;               ///< model vs truth on the task's states (arm: the movement; particle: the plan to the goal)
   double nmse_heldout = NAN;            ///< arm: the same on the held-out movement (NaN: none)
+  double nmse_family = NAN;             ///< arm with a family: the median nMSE over its held-out movements (NaN: no family)
+  double nmse_family_worst = NAN;       ///< and the worst of them
   double theta = NAN;                   ///< the threshold in force during the trial
   std::string strategy;                 ///< the strategy in force during the trial
 };
@@ -89,6 +92,21 @@ class Session final : public explore::Context {
   void set_heldout(std::vector<control::TrajectoryPoint> movement);
   bool has_heldout() const { return !heldout_.empty(); }
   double nmse_on_heldout() const;
+  /// A family's held-out movements (never practised) and its thresholds: with them,
+  /// task_learned() is the family's (median <= median_threshold, worst <= worst_threshold), and the
+  /// movements trials practise, by trial (an empty one: the configured movement).
+  void set_family(std::vector<std::vector<control::TrajectoryPoint>> heldout, double worst_threshold,
+                  std::vector<std::vector<control::TrajectoryPoint>> practice);
+  bool has_family() const { return !family_.empty(); }
+  /// Makes trial `trial`'s practised movement the movement (a family's curriculum; nothing else).
+  void practise(int trial);
+  /// The median and worst nMSE over the family's held-out movements.
+  std::pair<double, double> nmse_family() const;
+  /// arm with a family: samples when the family was first learned (-1: never), and (samples,
+  /// median, worst) at every check
+  long samples_to_family_threshold() const { return samples_to_family_threshold_; }
+  const std::vector<std::array<double, 3>>& family_curve() const { return family_curve_; }
+  std::pair<double, double> last_family_nmse() const { return last_family_; }
   /// The last nMSE task_learned() found (NaN before the first).
   double last_task_nmse() const { return last_task_nmse_; }
 
@@ -158,6 +176,16 @@ class Session final : public explore::Context {
   long samples_to_threshold_ = -1;
   std::vector<std::pair<long, double>> task_curve_;
 
+  struct Scored {  // a movement and the true inverse dynamics along it
+    std::vector<control::TrajectoryPoint> points;
+    std::vector<Eigen::VectorXd> truth;
+  };
+  std::vector<Scored> family_;
+  std::vector<std::vector<control::TrajectoryPoint>> practice_;
+  double family_worst_threshold_ = 0;
+  long samples_to_family_threshold_ = -1;
+  std::vector<std::array<double, 3>> family_curve_;
+  std::pair<double, double> last_family_{NAN, NAN};
   std::vector<control::TrajectoryPoint> movement_;
   std::vector<Eigen::VectorXd> movement_truth_;  ///< the true inverse dynamics along the movement
   std::vector<control::TrajectoryPoint> heldout_;

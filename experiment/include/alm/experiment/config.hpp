@@ -56,6 +56,9 @@ class Config {
   const std::map<std::string, std::string>& lwpr() const { return learner_section("lwpr"); }
   const std::map<std::string, std::string>& ssgp() const { return learner_section("ssgp"); }
 
+  /// A copy with each (key, value) assigned from `origin` (a family's member: "family member 3 of
+  /// family.waypoint_range") and checked as a file's values are; throws ConfigError naming the key.
+  Config with(const std::vector<std::pair<std::string, Value>>& values, const std::string& origin) const;
   /// Gives `key` a value the run derives (the control step from the model's timestep, ...) where
   /// the configuration left it at its default; `why` is its origin from then on ("derived from
   /// the model: ..."). Returns whether it did. Throws ConfigError if the value fails a check.

@@ -33,6 +33,9 @@ struct Resolved {
   std::vector<control::TrajectoryPoint> heldout;     ///< arm: the held-out movement (empty: none)
   std::vector<std::string> warnings;                 ///< settings that may not work
   std::vector<std::string> checks;                   ///< what was checked, with its margin (alm doctor)
+  /// arm with a [family]: its held-out movements (family.heldout of them, never practised) and the
+  /// movement each trial practises (by the curriculum; empty where it is the configured one)
+  std::vector<std::vector<control::TrajectoryPoint>> family_heldout, practice;
   std::unique_ptr<learn::Learner> learner;           ///< the configuration's learner, new
   std::unique_ptr<explore::Explorer> explorer;       ///< the configuration's strategy, new
 };

@@ -74,6 +74,29 @@ struct HeldoutSpec {
   bool any() const { return !center.empty() || !size.empty() || period > 0 || !targets.empty() || !waypoints.empty(); }
 };
 
+/// [family]: a distribution of movements around the arm's movement instead of the one movement.
+/// Every range left at 0 (or empty) gives the family of one: the movement itself, as before.
+struct FamilySpec {
+  long seed = 1;                ///< the family's own seed: its held-out movements are drawn from it alone
+  long heldout = 20;            ///< K held-out movements, never practised, scored after every trial
+  double waypoint_range = 0.0;  ///< waypoints: each angle of each waypoint within +- this, rad
+  NumberList center_range;      ///< figure8: the centre within +- these (x, y, z), m
+  NumberList size_range;        ///< figure8: half-width and half-height within +- these, m
+  double period_range = 0.0;    ///< figure8: the period within +- this, s
+  NumberList target_box;        ///< reach: targets drawn in this box (x, y, z low, then x, y, z high), m
+  double worst_threshold = 0.05;  ///< the family is learned when its median nMSE <= arm.nmse_threshold and its worst <= this
+
+  /// Whether any range makes more than one movement.
+  bool varies() const {
+    auto any = [](const NumberList& v) {
+      for (double x : v)
+        if (x != 0) return true;
+      return false;
+    };
+    return waypoint_range > 0 || any(center_range) || any(size_range) || period_range > 0 || !target_box.empty();
+  }
+};
+
 struct Spec {
   long seed = 1;
   std::string task = "particle";  ///< particle (reach a goal) or arm (track a movement)
@@ -93,6 +116,8 @@ struct Spec {
   explore::Params explore;
   ArmSpec arm;
   HeldoutSpec heldout;
+  FamilySpec family;
+  std::string curriculum = "fixed";  ///< what the next trial practises: fixed, random or cover
   std::string model_format = "alm";  ///< output.model_format
 
   explore::TaskKind task_kind() const { return task == "arm" ? explore::TaskKind::track : explore::TaskKind::reach; }

@@ -1,0 +1,106 @@
+#include "family.hpp"
+
+#include "alm/experiment/parts.hpp"
+
+#include <alm/explore/rng.hpp>
+#include <alm/sim/mujoco_plant.hpp>
+
+#include <cmath>
+
+namespace alm::experiment {
+
+namespace {
+
+bool nonzero(const NumberList& v) {
+  for (double x : v)
+    if (x != 0) return true;
+  return false;
+}
+
+// (2u - 1) r: u in [0, 1] across +- r
+double spread(double u, double r) { return (2.0 * u - 1.0) * r; }
+
+}  // namespace
+
+Family::Family(const Config& base, const sim::Plant& plant) : base_(base) {
+  const Spec& s = base.spec();
+  const FamilySpec& f = s.family;
+  if (s.task != "arm" || !f.varies()) return;
+  kind_ = s.arm.movement;
+  if (kind_ == "waypoints") {
+    key_ = "family.waypoint_range";
+    dims_ = s.arm.waypoints.size() * s.arm.waypoints.front().size();
+  } else if (kind_ == "figure8") {
+    key_ = nonzero(f.center_range) ? "family.center_range" : nonzero(f.size_range) ? "family.size_range" : "family.period_range";
+    dims_ = (nonzero(f.center_range) ? 3 : 0) + (nonzero(f.size_range) ? 2 : 0) + (f.period_range > 0 ? 1 : 0);
+    center_ = s.arm.center;
+    if (center_.empty()) {  // the tip at plant.q0, as the movement itself is centred
+      const auto* mj = dynamic_cast<const sim::MujocoPlant*>(&plant);
+      if (mj) {
+        const Eigen::VectorXd q0 = Eigen::Map<const Eigen::VectorXd>(s.plant.q0.data(), static_cast<Eigen::Index>(s.plant.q0.size()));
+        const Eigen::Vector3d home = mj->site_position(mj->site(s.arm.site), q0);
+        center_ = {home[0], home[1], home[2]};
+      }
+    }
+  } else {
+    key_ = "family.target_box";
+    dims_ = 3 * std::max<std::size_t>(1, s.arm.targets.size());
+  }
+}
+
+Config Family::member(const std::vector<double>& u, const std::string& name) const {
+  const Spec& s = base_.spec();
+  const FamilySpec& f = s.family;
+  std::vector<std::pair<std::string, Value>> values;
+  std::size_t k = 0;
+  if (kind_ == "waypoints") {
+    NumberTable w = s.arm.waypoints;
+    for (auto& row : w)
+      for (double& a : row) a += spread(u[k++], f.waypoint_range);
+    values.emplace_back("arm.waypoints", w);
+  } else if (kind_ == "figure8") {
+    if (nonzero(f.center_range)) {
+      NumberList c = center_;
+      for (std::size_t i = 0; i < 3; ++i) c[i] += spread(u[k++], f.center_range[i]);
+      values.emplace_back("arm.center", c);
+    }
+    if (nonzero(f.size_range)) {
+      NumberList z = s.arm.size;
+      for (std::size_t i = 0; i < 2; ++i) z[i] += spread(u[k++], f.size_range[i]);
+      values.emplace_back("arm.size", z);
+    }
+    if (f.period_range > 0) values.emplace_back("arm.period", s.arm.period + spread(u[k++], f.period_range));
+  } else if (kind_ == "reach") {
+    NumberTable targets;
+    for (std::size_t t = 0; t < dims_ / 3; ++t) {
+      NumberList p(3);
+      for (std::size_t i = 0; i < 3; ++i) p[i] = f.target_box[i] + u[k++] * (f.target_box[i + 3] - f.target_box[i]);
+      targets.push_back(p);
+    }
+    values.emplace_back("arm.targets", targets);
+  }
+  return base_.with(values, name + " of " + key_);
+}
+
+std::vector<std::vector<double>> heldout_points(const Spec& s, std::size_t dims) {
+  // family.seed's own stream (a constant apart from the practice streams, which mix in the run's seed)
+  explore::Rng rng(0x9e3779b97f4a7c15ULL ^ static_cast<std::uint64_t>(s.family.seed));
+  std::vector<std::vector<double>> out(static_cast<std::size_t>(s.family.heldout), std::vector<double>(dims));
+  for (auto& u : out)
+    for (double& x : u) x = rng.uniform();
+  return out;
+}
+
+std::vector<control::TrajectoryPoint> member_movement(const Family& f, const std::vector<double>& u, const std::string& name,
+                                                      const sim::Plant& plant) {
+  try {
+    const Config c = f.member(u, name);
+    auto movement = arm_movement(c, plant);
+    check_torques(c, plant, movement, "movement");
+    return movement;
+  } catch (const ConfigError& e) {  // said against the family's key: its range reaches where the arm cannot
+    throw ConfigError(f.origin() + ": key '" + f.key() + "': its " + name + " cannot be followed (" + e.what() + "); a smaller range");
+  }
+}
+
+}  // namespace alm::experiment

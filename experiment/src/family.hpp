@@ -1,0 +1,53 @@
+// A family of movements ([family]): the arm's movement with its waypoints, its figure-eight's
+// centre, size and period, or its reach targets drawn within ranges. A member is named by a point
+// u of [0, 1)^dims (one coordinate per varied number); u = 1/2 everywhere is the configured
+// movement. A configuration without ranges is the family of one (dims 0), and runs as before.
+//
+// Curricula choose which members a run practises (curriculum.hpp); the held-out members, drawn
+// from family.seed alone, are the same for every run of that seed and never practised.
+// Private to the experiment module.
+#pragma once
+
+#include "alm/experiment/config.hpp"
+
+#include <alm/control/min_jerk.hpp>
+#include <alm/sim/plant.hpp>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace alm::experiment {
+
+class Family {
+ public:
+  /// The family the configuration describes on this plant (a figure-eight without arm.center is
+  /// centred where the tip is at plant.q0).
+  Family(const Config& base, const sim::Plant& plant);
+  std::size_t dims() const { return dims_; }
+  bool varies() const { return dims_ > 0; }
+  /// The key that varies (named in errors about a member).
+  const std::string& key() const { return key_; }
+  /// Where that key was set (FILE:LINE, --set).
+  std::string origin() const { return base_.origin(key_); }
+  /// The member at u (dims() numbers in [0, 1]): the base configuration with the varied keys
+  /// replaced, checked; `name` says which member in errors ("held-out member 3").
+  Config member(const std::vector<double>& u, const std::string& name) const;
+
+ private:
+  const Config& base_;
+  std::string kind_, key_;
+  std::size_t dims_ = 0;
+  NumberList center_;  ///< figure8: the centre the ranges are around
+};
+
+/// K points of the family for its held-out movements: family.seed's own stream.
+std::vector<std::vector<double>> heldout_points(const Spec& s, std::size_t dims);
+
+/// A family's members as a run uses them: their movements, sampled at dt, each checked as a
+/// single movement is (inverse kinematics, torque limits); a member that fails is a ConfigError
+/// naming the family's key and the member.
+std::vector<control::TrajectoryPoint> member_movement(const Family& f, const std::vector<double>& u, const std::string& name,
+                                                      const sim::Plant& plant);
+
+}  // namespace alm::experiment
