@@ -89,6 +89,7 @@ gtest_discover_tests(config_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 add_executable(family_test family_test.cpp)
 target_link_libraries(family_test PRIVATE alm::experiment alm_io alm_test_support GTest::gtest_main alm_warnings)
 target_compile_definitions(family_test PRIVATE ALM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_include_directories(family_test PRIVATE ${PROJECT_SOURCE_DIR}/experiment/src)
 gtest_discover_tests(family_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
 add_executable(experiment_test experiment_test.cpp)

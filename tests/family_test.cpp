@@ -4,6 +4,9 @@
 #include "experiment_fixture.hpp"
 
 #include <alm/experiment/resolve.hpp>
+#include <alm/learn/lwpr_learner.hpp>
+
+#include "curriculum.hpp"  // experiment/src: the scores the curricula choose by
 
 namespace {
 
@@ -92,6 +95,36 @@ TEST_F(Family, CurriculaPractiseMembersAndTheHeldOutSetDependsOnTheFamilySeedAlo
   const auto result = run_in(path("random"), config("random", 1, 7));
   EXPECT_EQ(result.summary["trials"].get<int>(), 3);
   EXPECT_EQ(result.summary["family_curve"].size(), result.summary["task_curve"].size());
+}
+
+// max_uncertainty practises the member the model knows least: a movement it has learned scores
+// below one it has never seen, a model that knows nothing scores 1 everywhere; the choice is
+// made anew before every trial, the same for the same seed.
+TEST_F(Family, MaxUncertaintyPractisesWhatTheModelKnowsLeast) {
+  const auto c = Config::load(kArm, {"family.waypoint_range=0.4", "family.heldout=3", "curriculum=max_uncertainty", "family.candidates=6",
+                                     "max_trials=2", "arm.nmse_threshold=1e-6", "seed=5"});
+  const Resolved r = resolve(c);
+  ASSERT_TRUE(static_cast<bool>(r.choose));
+  EXPECT_TRUE(r.practice.empty());
+  const auto fresh = make_learner(r.config, 2);
+  EXPECT_DOUBLE_EQ(uncertainty(r.movement, *fresh), 1.0);
+  // a model taught the configured movement's states knows them better than a held-out member's
+  auto taught = make_learner(r.config, 2);
+  for (int pass = 0; pass < 3; ++pass)
+    for (std::size_t k = 0; k < r.movement.size(); k += 2) {
+      const auto& p = r.movement[k];
+      Eigen::VectorXd x(6);
+      x << p.q, p.qd, p.qdd;
+      taught->update(x, r.plant->inverse_dynamics(p.q, p.qd, p.qdd));
+    }
+  EXPECT_LT(uncertainty(r.movement, *taught), uncertainty(r.family_heldout[0], *taught));
+  // the choice is one of the family's members, and a run makes it the same way twice
+  const auto chosen = r.choose(1, *fresh, *r.plant);
+  EXPECT_FALSE(same(chosen, r.movement));
+  const auto a = run_in(path("mu_a"), c), b = run_in(path("mu_b"), c);
+  EXPECT_EQ(alm::io::read_file(path("mu_a/steps.csv")), alm::io::read_file(path("mu_b/steps.csv")));
+  EXPECT_EQ(a.summary["curriculum"], "max_uncertainty");
+  EXPECT_EQ(a.summary["nmse_family"].size(), 2u);
 }
 
 TEST_F(Family, AFamilyTheArmCannotFollowIsRefusedBeforeAnythingIsWritten) {

@@ -2,11 +2,35 @@
 
 #include <alm/explore/rng.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <stdexcept>
 
 namespace alm::experiment {
+
+double uncertainty(const std::vector<control::TrajectoryPoint>& movement, const learn::Learner& model) {
+  if (movement.empty()) return 0;
+  const std::size_t stride = std::max<std::size_t>(1, movement.size() / 200);
+  const auto n = movement.front().q.size();
+  Eigen::VectorXd x(3 * n);
+  long points = 0, unknown = 0, finite = 0;
+  double sum = 0;
+  for (std::size_t k = 0; k < movement.size(); k += stride) {
+    const auto& p = movement[k];
+    x << p.q, p.qd, p.qdd;
+    const auto pred = model.predict(x);
+    ++points;
+    if (!pred.conf.allFinite()) {
+      ++unknown;
+      continue;
+    }
+    sum += pred.conf.mean();
+    ++finite;
+  }
+  const double mean = finite ? sum / static_cast<double>(finite) : 0.0;
+  return static_cast<double>(unknown) / static_cast<double>(points) + (mean / (1.0 + mean)) / static_cast<double>(points + 1);
+}
 
 namespace {
 
@@ -73,12 +97,33 @@ class Cover final : public Curriculum {
   std::vector<std::uint64_t> primes_;
 };
 
+class MaxUncertainty final : public Curriculum {
+ public:
+  MaxUncertainty(const Spec& s, std::size_t dims) : draws_(s, dims) {}
+  std::string name() const override { return "max_uncertainty"; }
+  bool adaptive() const override { return true; }
+  std::vector<double> next(int trial) override { return draws_.next(trial); }
+  std::size_t choose(const std::vector<std::vector<control::TrajectoryPoint>>& candidates, const learn::Learner& model) override {
+    std::size_t best = 0;
+    double best_score = -1;
+    for (std::size_t k = 0; k < candidates.size(); ++k) {
+      const double u = uncertainty(candidates[k], model);
+      if (u > best_score) best = k, best_score = u;  // the first of equals: the same choice on every machine
+    }
+    return best;
+  }
+
+ private:
+  Random draws_;  // the candidates: fresh members from the practice stream
+};
+
 }  // namespace
 
 std::unique_ptr<Curriculum> make_curriculum(const Spec& s, std::size_t dims) {
   if (s.curriculum == "fixed" || dims == 0) return std::make_unique<Fixed>();
   if (s.curriculum == "random") return std::make_unique<Random>(s, dims);
   if (s.curriculum == "cover") return std::make_unique<Cover>(s, dims);
+  if (s.curriculum == "max_uncertainty") return std::make_unique<MaxUncertainty>(s, dims);
   throw std::invalid_argument("curriculum: no curriculum '" + s.curriculum + "'");  // the key's check comes first
 }
 

@@ -35,7 +35,7 @@ class Family {
   Config member(const std::vector<double>& u, const std::string& name) const;
 
  private:
-  const Config& base_;
+  Config base_;
   std::string kind_, key_;
   std::size_t dims_ = 0;
   NumberList center_;  ///< figure8: the centre the ranges are around

@@ -104,7 +104,27 @@ void plan_family(const Config& c, const sim::Plant& plant, Resolved& r) {
   const auto points = heldout_points(c.spec(), family.dims());
   for (std::size_t k = 0; k < points.size(); ++k)
     r.family_heldout.push_back(member_movement(family, points[k], "held-out member " + std::to_string(k + 1), plant));
-  const auto curriculum = make_curriculum(c.spec(), family.dims());
+  std::shared_ptr<Curriculum> curriculum = make_curriculum(c.spec(), family.dims());
+  if (curriculum->adaptive()) {  // chosen by the model before each trial, among fresh candidates
+    auto f = std::make_shared<const Family>(family);
+    const long m = c.spec().family.candidates;
+    r.choose = [f, curriculum, m](int trial, const learn::Learner& model, const sim::Plant& on) {
+      std::vector<std::vector<control::TrajectoryPoint>> candidates;
+      for (long k = 0; k < m; ++k) {
+        try {
+          candidates.push_back(member_movement(*f, curriculum->next(trial), "candidate " + std::to_string(k + 1), on));
+        } catch (const ConfigError&) {  // a candidate the arm cannot follow is not a candidate
+        }
+      }
+      if (candidates.empty())
+        throw ConfigError(f->origin() + ": key '" + f->key() + "': none of the " + std::to_string(m) + " candidates for trial " +
+                          std::to_string(trial) + " can be followed (a smaller range)");
+      return std::move(candidates[curriculum->choose(candidates, model)]);
+    };
+    r.checks.push_back("family: " + std::to_string(points.size()) + " held-out movements within reach and the torque limits; " +
+                       std::to_string(m) + " candidates before each trial (" + curriculum->name() + ")");
+    return;
+  }
   // one more than max_trials: a strategy that gathers first tracks in trial 2
   for (int t = 1; t <= static_cast<int>(c.spec().max_trials) + 1; ++t) {
     const auto u = curriculum->next(t);

@@ -244,6 +244,7 @@ RunResult run(const Config& given, const RunOptions& o) {
     if (!heldout.empty()) s.set_heldout(std::move(heldout));
     if (!resolved.family_heldout.empty())
       s.set_family(std::move(resolved.family_heldout), config.spec().family.worst_threshold, std::move(resolved.practice));
+    if (resolved.choose) s.set_chooser(std::move(resolved.choose));
   }
   bool interrupted = false;
   auto write_records = [&] {

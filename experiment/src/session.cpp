@@ -199,6 +199,10 @@ void Session::set_family(std::vector<std::vector<control::TrajectoryPoint>> held
 }
 
 void Session::practise(int trial) {
+  if (choose_) {
+    set_movement(choose_(trial, *learner_, *plant_), nmse_threshold_);
+    return;
+  }
   const auto k = static_cast<std::size_t>(trial - 1);
   if (k < practice_.size() && !practice_[k].empty()) set_movement(practice_[k], nmse_threshold_);
 }

@@ -98,6 +98,10 @@ class Session final : public explore::Context {
   void set_family(std::vector<std::vector<control::TrajectoryPoint>> heldout, double worst_threshold,
                   std::vector<std::vector<control::TrajectoryPoint>> practice);
   bool has_family() const { return !family_.empty(); }
+  /// An adaptive curriculum's choice before each trial (it replaces the list of practised movements).
+  void set_chooser(std::function<std::vector<control::TrajectoryPoint>(int, const learn::Learner&, const sim::Plant&)> choose) {
+    choose_ = std::move(choose);
+  }
   /// Makes trial `trial`'s practised movement the movement (a family's curriculum; nothing else).
   void practise(int trial);
   /// The median and worst nMSE over the family's held-out movements.
@@ -182,6 +186,7 @@ class Session final : public explore::Context {
   };
   std::vector<Scored> family_;
   std::vector<std::vector<control::TrajectoryPoint>> practice_;
+  std::function<std::vector<control::TrajectoryPoint>(int, const learn::Learner&, const sim::Plant&)> choose_;
   double family_worst_threshold_ = 0;
   long samples_to_family_threshold_ = -1;
   std::vector<std::array<double, 3>> family_curve_;

@@ -20,6 +20,7 @@
 #include <alm/learn/learner.hpp>
 #include <alm/sim/plant.hpp>
 
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -36,6 +37,9 @@ struct Resolved {
   /// arm with a [family]: its held-out movements (family.heldout of them, never practised) and the
   /// movement each trial practises (by the curriculum; empty where it is the configured one)
   std::vector<std::vector<control::TrajectoryPoint>> family_heldout, practice;
+  /// an adaptive curriculum (max_uncertainty): the movement trial `trial` practises, chosen by the
+  /// model as it is then on this plant (empty function: the curriculum is not adaptive)
+  std::function<std::vector<control::TrajectoryPoint>(int trial, const learn::Learner&, const sim::Plant&)> choose;
   std::unique_ptr<learn::Learner> learner;           ///< the configuration's learner, new
   std::unique_ptr<explore::Explorer> explorer;       ///< the configuration's strategy, new
 };
