@@ -40,6 +40,10 @@ namespace {
 // ones take the last trial; booleans count as 0/1.
 double metric_of(const nlohmann::json& s, const std::string& m) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
+  if (m == "family_learned") {  // a family run reached its threshold (counted like reached_goal)
+    if (!s.contains("nmse_family")) return nan;
+    return s.contains("samples_to_family_threshold") && !s["samples_to_family_threshold"].is_null() ? 1.0 : 0.0;
+  }
   if (m == "first_trial_success") {
     if (!s.contains("reached_goal") || !s.contains("trials")) return nan;
     return s["reached_goal"].get<bool>() && s["trials"].get<int>() == 1 ? 1.0 : 0.0;
@@ -195,6 +199,10 @@ SweepTable tabulate(const SweepPlan& plan, const std::vector<nlohmann::json>& su
                "tracking_rmse",
                "nmse_task",
                "nmse_heldout",
+               "family_learned",
+               "samples_to_family_threshold",
+               "nmse_family",
+               "nmse_family_worst",
                "peak_torque",
                "coverage_trusted_1sigma",
                "coverage_trusted_2sigma",
@@ -265,7 +273,7 @@ std::string SweepTable::markdown() const {
     if (!any) continue;
     out.append("| ").append(metrics[m]).append(" |");
     for (const auto& r : rows) {
-      const bool fraction = metrics[m] == "reached_goal" || metrics[m] == "first_trial_success";
+      const bool fraction = metrics[m] == "reached_goal" || metrics[m] == "first_trial_success" || metrics[m] == "family_learned";
       std::string cell;
       if (fraction && r.n[m] > 0) {
         cell = std::to_string(static_cast<int>(std::lround(r.mean[m] * r.n[m]))) + "/" + std::to_string(r.n[m]);
@@ -277,8 +285,8 @@ std::string SweepTable::markdown() const {
     out += "\n";
   }
   out +=
-      "\nmedian [interquartile range] over the runs of each group, rounded (table.csv has six digits); reached_goal and first_trial_success count "
-      "the runs.\n";
+      "\nmedian [interquartile range] over the runs of each group, rounded (table.csv has six digits); reached_goal, first_trial_success and "
+      "family_learned count the runs.\n";
   return out;
 }
 
