@@ -2,7 +2,7 @@
 # (find_package(alm) then link alm::ssgp).
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 
-add_library(alm_ssgp src/params.cpp src/model.cpp src/hyper.cpp src/file.cpp)
+add_library(alm_ssgp src/params.cpp src/model.cpp src/hyper.cpp src/file.cpp src/information.cpp)
 add_library(alm::ssgp ALIAS alm_ssgp)
 set_target_properties(alm_ssgp PROPERTIES POSITION_INDEPENDENT_CODE ON)
 alm_export(alm_ssgp ssgp)

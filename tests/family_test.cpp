@@ -7,6 +7,7 @@
 #include <alm/learn/lwpr_learner.hpp>
 
 #include "curriculum.hpp"  // experiment/src: the scores the curricula choose by
+#include "tracking.hpp"    // experiment/src: the held-out movements followed on a twin
 
 namespace {
 
@@ -83,14 +84,14 @@ TEST_F(Family, CurriculaPractiseMembersAndTheHeldOutSetDependsOnTheFamilySeedAlo
     EXPECT_FALSE(same(r1.family_heldout[k], r3.family_heldout[k])) << k;  // another family seed: another set
   }
   // fixed practises the configured movement; random and cover a member per trial, each different
-  for (const auto& m : f1.practice) EXPECT_TRUE(m.empty());
+  for (const auto& m : f1.practice) EXPECT_TRUE(m.movement.empty());
   for (const Resolved* r : {&r1, &c1}) {
     ASSERT_GE(r->practice.size(), 3u);
-    EXPECT_FALSE(r->practice[0].empty());
-    EXPECT_FALSE(same(r->practice[0], r->practice[1]));
-    EXPECT_FALSE(same(r->practice[0], r1.movement));
+    EXPECT_FALSE(r->practice[0].movement.empty());
+    EXPECT_FALSE(same(r->practice[0].movement, r->practice[1].movement));
+    EXPECT_FALSE(same(r->practice[0].movement, r1.movement));
   }
-  EXPECT_FALSE(same(r1.practice[0], r2.practice[0]));  // the run's seed varies what is practised
+  EXPECT_FALSE(same(r1.practice[0].movement, r2.practice[0].movement));  // the run's seed varies what is practised
   // a run practises them: the trials' movements start where the members start
   const auto result = run_in(path("random"), config("random", 1, 7));
   EXPECT_EQ(result.summary["trials"].get<int>(), 3);
@@ -119,7 +120,7 @@ TEST_F(Family, MaxUncertaintyPractisesWhatTheModelKnowsLeast) {
     }
   EXPECT_LT(uncertainty(r.movement, *taught), uncertainty(r.family_heldout[0], *taught));
   // the choice is one of the family's members, and a run makes it the same way twice
-  const auto chosen = r.choose(1, *fresh, *r.plant);
+  const auto chosen = r.choose(1, *fresh, *r.plant, NAN).movement;
   EXPECT_FALSE(same(chosen, r.movement));
   const auto a = run_in(path("mu_a"), c), b = run_in(path("mu_b"), c);
   EXPECT_EQ(alm::io::read_file(path("mu_a/steps.csv")), alm::io::read_file(path("mu_b/steps.csv")));
@@ -134,6 +135,99 @@ TEST_F(Family, AFamilyTheArmCannotFollowIsRefusedBeforeAnythingIsWritten) {
   EXPECT_NE(m.find("--set family.center_range: key 'family.center_range': its held-out member "), std::string::npos) << m;
   EXPECT_NE(m.find("cannot be followed"), std::string::npos) << m;
   EXPECT_FALSE(fs::exists(path("never")));
+}
+
+// The held-out movements are followed on a twin of the plant: the true model with the low gains
+// is the limit, the high-gain PD alone is worse, and the low gains without a model worse still;
+// a run reports all three and the bound's coverage on the held-out states.
+TEST_F(Family, HeldOutMovementsAreTrackedWithTheLearnedModelTheTrueOneAndThePdAlone) {
+  const auto c = Config::load(kArm, {"max_trials=2", "family.waypoint_range=0.2", "family.heldout=3", "curriculum=random"});
+  const Resolved r = resolve(c);
+  const Spec& s = r.config.spec();
+  const TrackingGains gains{alm::control::PidGains::pd(2, s.arm.kp, s.arm.kd),
+                            alm::control::PidGains::pd(2, s.explore.completion.kp, s.explore.completion.kd)};
+  auto twin = make_plant(r.config);
+  const auto empty = make_learner(r.config, 2);
+  const double truth = track(*twin, r.family_heldout[0], s.dt, TrackingLaw::truth, gains, nullptr);
+  const double pd = track(*twin, r.family_heldout[0], s.dt, TrackingLaw::pid, gains, nullptr);
+  const double unlearned = track(*twin, r.family_heldout[0], s.dt, TrackingLaw::learned, gains, empty.get());
+  EXPECT_LT(truth, 0.01);
+  EXPECT_LT(truth, pd);
+  EXPECT_LT(pd, unlearned);
+  EXPECT_EQ(track(*twin, r.family_heldout[0], s.dt, TrackingLaw::truth, gains, nullptr), truth);  // the twin starts afresh each time
+
+  const auto a = run_in(path("tracked"), c);
+  const auto& j = a.summary;
+  ASSERT_EQ(j["tracking_family"].size(), j["trials"].get<std::size_t>());
+  for (const auto& t : j["tracking_family"]) EXPECT_GT(t.get<double>(), j["tracking_family_true"].get<double>());
+  EXPECT_LT(j["tracking_family_true"].get<double>(), j["tracking_family_pid"].get<double>());
+  for (const char* k : {"bounded", "1sigma", "2sigma"}) {
+    EXPECT_GE(j["coverage_family"][k].get<double>(), 0.0) << k;
+    EXPECT_LE(j["coverage_family"][k].get<double>(), 1.0) << k;
+  }
+  EXPECT_LE(j["coverage_family"]["1sigma"].get<double>(), j["coverage_family"]["2sigma"].get<double>());
+  ASSERT_EQ(j["family_points"].size(), j["trials"].get<std::size_t>());
+  for (const auto& u : j["family_points"]) EXPECT_EQ(u.size(), 6u);  // three waypoints of two angles
+}
+
+// track_every thins the trackings out; the last trial is always tracked.
+TEST_F(Family, TrackEveryTracksEveryNthTrialAndTheLast) {
+  const auto c = Config::load(kArm, {"max_trials=3", "family.waypoint_range=0.2", "family.heldout=2", "curriculum=random", "family.track_every=2",
+                                     "arm.nmse_threshold=1e-9"});
+  const auto a = run_in(path("every2"), c);
+  const auto& t = a.summary["tracking_family"];
+  ASSERT_EQ(t.size(), 3u);
+  EXPECT_TRUE(t[0].is_null());
+  EXPECT_TRUE(t[1].is_number());
+  EXPECT_TRUE(t[2].is_number());
+}
+
+TEST_F(Family, HeldOutMembersThatAreTheSameMovementAreRefused) {
+  // a range far below what tells two movements apart gives one movement K times
+  const auto c = Config::load(kArm, {"family.waypoint_range=1e-13", "family.heldout=5"});
+  const std::string m = config_error([&] { run_in(path("same"), c); });
+  EXPECT_NE(m.find("--set family.heldout: key 'family.heldout': 5 held-out movements, but the family gives only 1 distinct ones"), std::string::npos)
+      << m;
+  EXPECT_FALSE(fs::exists(path("same")));
+}
+
+// learning_progress practises where the robot's error changes: a region whose error keeps falling
+// is chosen far more often than one whose error stands still, once each has been tried.
+TEST_F(Family, LearningProgressPractisesWhereTheErrorChanges) {
+  Spec s;
+  s.curriculum = "learning_progress";
+  s.family.regions = 2;  // anchors: the Halton points 1/2 and 1/4
+  auto lp = make_curriculum(s, 1);
+  ASSERT_TRUE(lp->adaptive());
+  const std::vector<Candidate> candidates{{{0.1}, {}}, {{0.9}, {}}};  // in the regions of 1/4 and 1/2
+  const auto model = make_learner(Config::load(kArm, {}), 2);
+  double falling = 1.0;
+  int chose_falling = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    const std::size_t k = lp->choose(candidates, *model);
+    if (k == 1) {
+      falling *= 0.7;
+      lp->practised(falling);
+      if (trial >= 4) ++chose_falling;
+    } else {
+      lp->practised(0.3);
+    }
+  }
+  EXPECT_GT(chose_falling, 40);  // of 56: the random share goes to the first candidate
+}
+
+// The adaptive curricula choose the same way on every run of a configuration.
+TEST_F(Family, InfoGainAndLearningProgressRunTheSameTwice) {
+  for (const char* curriculum : {"info_gain", "learning_progress"}) {
+    const auto c = Config::load(kArm, {"family.waypoint_range=0.3", "family.heldout=2", std::string("curriculum=") + curriculum, "family.candidates=4",
+                                       "family.reference=2", "max_trials=3", "arm.nmse_threshold=1e-9"});
+    const std::string a = path(std::string(curriculum) + "_a"), b = path(std::string(curriculum) + "_b");
+    const auto ra = run_in(a, c);
+    run_in(b, c);
+    EXPECT_EQ(alm::io::read_file(a + "/steps.csv"), alm::io::read_file(b + "/steps.csv")) << curriculum;
+    EXPECT_EQ(ra.summary["curriculum"], curriculum);
+    EXPECT_EQ(ra.summary["family_points"].size(), 3u);
+  }
 }
 
 }  // namespace

@@ -40,7 +40,9 @@ TEST(Nmse, IsThesisEquation52) {
   EXPECT_TRUE(std::isnan(e.value()));
   for (int i = 0; i < 4; ++i) {
     e.add(std::span<const double>(truth[i], 2), std::span<const double>(pred[i], 2));
-    if (i == 0) EXPECT_TRUE(std::isnan(e.value()));  // one sample: no variance yet
+    if (i == 0) {
+      EXPECT_TRUE(std::isnan(e.value()));  // one sample: no variance yet
+    }
   }
   EXPECT_EQ(e.count(), 4);
   EXPECT_NEAR(e.output(0), 0.2, 1e-15);

@@ -144,6 +144,11 @@ void run_arm(Session& s) {
     s.act(u, Mode::initial, none, nullptr, Gains::low);
   }
 
+  // the held-out movements tracked on the twin (scoring only) every family.track_every trials and after the last
+  auto tracks = [&](int trial, bool final_trial) {
+    const long every = run.family.track_every;
+    return s.has_family() && (final_trial || (every > 0 && trial % every == 0));
+  };
   int first = 1, last = run.max_trials;
   if (const auto gathered = s.explorer().gather(s)) {
     TrialRecord rec;
@@ -151,6 +156,8 @@ void run_arm(Session& s) {
     rec.end = gathered->learned ? "explored" : "budget";
     rec.nmse_task = s.last_task_nmse();
     std::tie(rec.nmse_family, rec.nmse_family_worst) = s.last_family_nmse();
+    if (tracks(1, false)) rec.tracking_family = s.tracking_family();
+    rec.family_point = s.practised_point();
     rec.exploring = gathered->samples;
     rec.initial = s.samples(Mode::initial);
     rec.steps = rec.exploring + rec.initial;
@@ -186,12 +193,15 @@ void run_arm(Session& s) {
       sq_joint += e.cwiseAbs2();
       // Scoring only, as often as the flailing baseline is scored: samples_to_threshold counts
       // the samples up to the first check below the threshold, not up to the end of its trial.
-      if ((k + 1) % static_cast<std::size_t>(t.eval_every) == 0 && k + 2 < traj.size()) s.task_learned();
+      // A family is judged after each trial (its held-out movements, not the one practised).
+      if (!s.has_family() && (k + 1) % static_cast<std::size_t>(t.eval_every) == 0 && k + 2 < traj.size()) s.task_learned();
     }
     rec.tracking_rmse = std::sqrt(sq / static_cast<double>(traj.size() - 1));
     rec.tracking_rmse_joint = (sq_joint / static_cast<double>(traj.size() - 1)).cwiseSqrt();
     rec.reached = s.task_learned();
     std::tie(rec.nmse_family, rec.nmse_family_worst) = s.last_family_nmse();
+    if (tracks(trial, rec.reached || trial == last)) rec.tracking_family = s.tracking_family();
+    rec.family_point = s.practised_point();
     rec.nmse_task = s.last_task_nmse();
     if (s.has_heldout()) rec.nmse_heldout = s.nmse_on_heldout();
     rec.end = rec.reached ? "tracked" : "continue";

@@ -1,21 +1,38 @@
 // What each trial practises (key `curriculum`): a member of the arm's movement family
 // (family.hpp), chosen before the trial. The strategies still decide the gains inside the
-// movement practised. Private to the experiment module.
+// movement practised. One file each in curricula/; private to the experiment module.
 //
-//   fixed   the configured movement every trial (the thesis's protocol)
-//   random  a fresh member, uniformly over the family's ranges
-//   cover   members along a low-discrepancy (Halton) sequence over the ranges, shifted by the
-//           run's seed: the family covered evenly, trial after trial
+//   fixed     the configured movement every trial (the thesis's protocol)
+//   random    a fresh member, uniformly over the family's ranges
+//   cover     members along a low-discrepancy (Halton) sequence over the ranges, shifted by the
+//             run's seed: the family covered evenly, trial after trial
 //   max_uncertainty
-//           of family.candidates members drawn afresh before each trial, the one whose desired
-//           states the model knows least: the largest share of states with no bound at all
-//           (sigma = inf), then the largest mean sigma over them
+//             of family.candidates members drawn afresh before each trial, the one whose desired
+//             states the model knows least: the largest share of states with no bound at all
+//             (sigma = inf), then the largest mean sigma over them
+//   info_gain of the candidates, the one whose samples would most reduce the model's predictive
+//             variance summed over a reference sample of the family's states (drawn once per run
+//             from its own stream, never the held-out set): learn::Learner::information_gain,
+//             exact for SSGP, an approximation for LWPR; states without a bound that it would give
+//             one count first
+//   learning_progress
+//             explauto's interest model (Oudeyer, Kaplan & Hafner 2007; Baranes & Oudeyer 2013):
+//             the family's parameters split into family.regions regions (the nearest of as many
+//             Halton anchors); after each trial, the robot's own error on the movement it practised
+//             (the nMSE of the model's predictions just before each update, against the torques
+//             applied) joins its region's history; a region's interest is how fast that error
+//             changed lately (|mean of the older half - mean of the newer half| of its last four;
+//             a region seen once: its error, never: first); of the candidates, the one in the most
+//             interesting region, or with probability 0.2 a random one
 #pragma once
 
+#include "alm/experiment/resolve.hpp"
 #include "alm/experiment/spec.hpp"
 
 #include <alm/control/min_jerk.hpp>
 #include <alm/learn/learner.hpp>
+
+#include <Eigen/Core>
 
 #include <memory>
 #include <string>
@@ -23,24 +40,37 @@
 
 namespace alm::experiment {
 
+/// A member an adaptive curriculum may choose.
+using Candidate = FamilyMember;
+
 class Curriculum {
  public:
   virtual ~Curriculum() = default;
   virtual std::string name() const = 0;
-  /// Whether it chooses by the model (then choose(), else next()).
+  /// Whether it chooses among candidates before each trial (then choose(), else next() alone).
   virtual bool adaptive() const { return false; }
+  /// Whether it needs set_reference() (a sample of the family's states) before choosing.
+  virtual bool wants_reference() const { return false; }
   /// The family point trial `trial` (1, 2, ...) practises; empty: the configured movement. An
-  /// adaptive curriculum: the next candidate point.
+  /// adaptive curriculum: the next candidate's point.
   virtual std::vector<double> next(int trial) = 0;
-  /// An adaptive curriculum's choice among candidate movements (their desired states), by the
-  /// model as it is: the index of the one to practise.
-  virtual std::size_t choose(const std::vector<std::vector<control::TrajectoryPoint>>&, const learn::Learner&) { return 0; }
+  /// An adaptive curriculum's choice among the candidates, by the model as it is: the index of
+  /// the one to practise.
+  virtual std::size_t choose(const std::vector<Candidate>&, const learn::Learner&) { return 0; }
+  /// After the trial that practised the last choice: the robot's own error on it.
+  virtual void practised(double /*error*/) {}
+  /// The family's states info_gain scores by (one per column: q, qd, qdd).
+  virtual void set_reference(Eigen::MatrixXd) {}
 };
 
 /// How little the model knows a movement's desired states (max_uncertainty's score): the share
 /// of up to 200 evenly spaced states with no bound (sigma = inf), and between equal shares the
 /// larger mean finite sigma (added as s / (1 + s) / (states + 1), less than one state's share).
 double uncertainty(const std::vector<control::TrajectoryPoint>& movement, const learn::Learner& model);
+
+/// Up to `points` evenly spaced states of a movement as a learner's inputs (q, qd, qdd per
+/// column), each standing for its share of the movement's samples.
+learn::Samples movement_samples(const std::vector<control::TrajectoryPoint>& movement, std::size_t points);
 
 /// The curriculum the specification names, over a family of `dims` numbers.
 std::unique_ptr<Curriculum> make_curriculum(const Spec& s, std::size_t dims);

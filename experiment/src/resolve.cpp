@@ -8,6 +8,9 @@
 #include "stability.hpp"
 #include "wording.hpp"
 
+#include <alm/explore/rng.hpp>
+
+#include <algorithm>
 #include <cmath>
 
 namespace alm::experiment {
@@ -96,6 +99,47 @@ void check_headroom(const sim::Plant& plant, const Eigen::VectorXd& need, std::v
                    (unlimited.empty() ? "" : "; joint " + unlimited + " unlimited (plant.max_force = inf and no ctrlrange): a diverging law is not stopped by saturation"));
 }
 
+// Held-out movements that are the same movement would count it twice: K distinct ones or an
+// error naming family.heldout (a range too small to tell members apart).
+void check_distinct(const Config& c, const Family& family, const std::vector<std::vector<control::TrajectoryPoint>>& movements) {
+  std::vector<std::vector<double>> seen;
+  for (const auto& m : movements) {
+    std::vector<double> print;  // 16 states along it, to a nanoradian
+    for (std::size_t k = 0; k < 16; ++k)
+      for (double q : m[k * (m.size() - 1) / 15].q) print.push_back(std::round(q * 1e9));
+    if (std::find(seen.begin(), seen.end(), print) == seen.end()) seen.push_back(std::move(print));
+  }
+  if (seen.size() < movements.size())
+    throw ConfigError(c.origin("family.heldout") + ": key 'family.heldout': " + std::to_string(movements.size()) +
+                      " held-out movements, but the family gives only " + std::to_string(seen.size()) + " distinct ones among them (" +
+                      family.key() + " = " + family.origin() + "): a wider range or fewer held-out movements");
+}
+
+// info_gain's reference: family.reference members from a stream of their own (never the held-out
+// ones), 16 states of each, one per column (q, qd, qdd).
+Eigen::MatrixXd reference_states(const Config& c, const Family& family, const sim::Plant& plant) {
+  const Spec& s = c.spec();
+  explore::Rng rng((static_cast<std::uint64_t>(s.family.seed) * 0x100000001b3ULL) ^ (static_cast<std::uint64_t>(s.seed) + 0x7f4a7c15ULL) ^ 0xc2b2ae3d27d4eb4fULL);
+  std::vector<learn::Samples> parts;
+  Eigen::Index cols = 0;
+  for (long k = 0; k < s.family.reference; ++k) {
+    std::vector<double> u(family.dims());
+    for (double& x : u) x = rng.uniform();
+    try {
+      parts.push_back(movement_samples(member_movement(family, u, "reference member " + std::to_string(k + 1), plant), 16));
+      cols += parts.back().x.cols();
+    } catch (const ConfigError&) {  // a member the arm cannot follow is not part of the family it can learn
+    }
+  }
+  if (parts.empty())
+    throw ConfigError(family.origin() + ": key '" + family.key() + "': none of the " + std::to_string(s.family.reference) +
+                      " reference members can be followed (a smaller range)");
+  Eigen::MatrixXd out(parts.front().x.rows(), cols);
+  Eigen::Index at = 0;
+  for (const auto& p : parts) out.middleCols(at, p.x.cols()) = p.x, at += p.x.cols();
+  return out;
+}
+
 // A family's held-out movements, and what each trial practises: every member checked as the
 // movement is, before anything is written.
 void plan_family(const Config& c, const sim::Plant& plant, Resolved& r) {
@@ -104,15 +148,20 @@ void plan_family(const Config& c, const sim::Plant& plant, Resolved& r) {
   const auto points = heldout_points(c.spec(), family.dims());
   for (std::size_t k = 0; k < points.size(); ++k)
     r.family_heldout.push_back(member_movement(family, points[k], "held-out member " + std::to_string(k + 1), plant));
+  check_distinct(c, family, r.family_heldout);
   std::shared_ptr<Curriculum> curriculum = make_curriculum(c.spec(), family.dims());
   if (curriculum->adaptive()) {  // chosen by the model before each trial, among fresh candidates
+    if (curriculum->wants_reference()) curriculum->set_reference(reference_states(c, family, plant));
     auto f = std::make_shared<const Family>(family);
     const long m = c.spec().family.candidates;
-    r.choose = [f, curriculum, m](int trial, const learn::Learner& model, const sim::Plant& on) {
-      std::vector<std::vector<control::TrajectoryPoint>> candidates;
+    r.choose = [f, curriculum, m](int trial, const learn::Learner& model, const sim::Plant& on, double last_error) {
+      if (trial > 1) curriculum->practised(last_error);
+      std::vector<Candidate> candidates;
       for (long k = 0; k < m; ++k) {
+        auto u = curriculum->next(trial);
         try {
-          candidates.push_back(member_movement(*f, curriculum->next(trial), "candidate " + std::to_string(k + 1), on));
+          auto movement = member_movement(*f, u, "candidate " + std::to_string(k + 1), on);
+          candidates.push_back({std::move(u), std::move(movement)});
         } catch (const ConfigError&) {  // a candidate the arm cannot follow is not a candidate
         }
       }
@@ -121,24 +170,24 @@ void plan_family(const Config& c, const sim::Plant& plant, Resolved& r) {
                           std::to_string(trial) + " can be followed (a smaller range)");
       return std::move(candidates[curriculum->choose(candidates, model)]);
     };
-    r.checks.push_back("family: " + std::to_string(points.size()) + " held-out movements within reach and the torque limits; " +
+    r.checks.push_back("family: " + std::to_string(points.size()) + " distinct held-out movements within reach and the torque limits; " +
                        std::to_string(m) + " candidates before each trial (" + curriculum->name() + ")");
     return;
   }
   // one more than max_trials: a strategy that gathers first tracks in trial 2
   for (int t = 1; t <= static_cast<int>(c.spec().max_trials) + 1; ++t) {
     const auto u = curriculum->next(t);
-    r.practice.push_back(u.empty() ? std::vector<control::TrajectoryPoint>{}
-                                   : member_movement(family, u, "member practised in trial " + std::to_string(t), plant));
+    r.practice.push_back({u, u.empty() ? std::vector<control::TrajectoryPoint>{}
+                                       : member_movement(family, u, "member practised in trial " + std::to_string(t), plant)});
   }
-  r.checks.push_back("family: " + std::to_string(points.size()) + " held-out movements and " + std::to_string(r.practice.size()) +
+  r.checks.push_back("family: " + std::to_string(points.size()) + " distinct held-out movements and " + std::to_string(r.practice.size()) +
                      " practised ones (" + curriculum->name() + "), each within reach and the torque limits");
 }
 
 }  // namespace
 
 Resolved resolve(const Config& config) {
-  Resolved r{config, make_plant(config), {}, {}, {}, {}, {}, {}, {}, {}};
+  Resolved r{config, make_plant(config), {}, {}, {}, {}, {}, {}, {}, {}, {}};
   Config& c = r.config;
   derive_control_step(c, *r.plant, r.checks);
   if (c.spec().task == "arm") {

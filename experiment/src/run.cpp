@@ -81,6 +81,19 @@ nlohmann::ordered_json summary_of(Session& s, double wall_seconds) {
         j["samples_to_family_threshold"] = s.samples_to_family_threshold();
       else
         j["samples_to_family_threshold"] = nullptr;
+      // the held-out movements followed with the learned model (after each trial), the true one and the PD alone
+      auto tracking = nlohmann::ordered_json::array();
+      for (const auto& t : s.trials()) tracking.push_back(number(t.tracking_family));  // null where not tracked
+      j["tracking_family"] = tracking;
+      j["tracking_family_true"] = number(s.tracking_family_true());
+      j["tracking_family_pid"] = number(s.tracking_family_pid());
+      // the bound on movements never practised, with the final model
+      const auto cal = s.family_calibration();
+      j["coverage_family"] = {{"bounded", number(cal.bounded)}, {"1sigma", number(cal.within_1sigma)}, {"2sigma", number(cal.within_2sigma)}};
+      // the family point each trial practised (empty: the configured movement)
+      auto points = nlohmann::ordered_json::array();
+      for (const auto& t : s.trials()) points.push_back(t.family_point);
+      j["family_points"] = points;
     }
     auto curve = nlohmann::ordered_json::array();
     for (const auto& [n, e] : s.task_curve()) curve.push_back({n, number(e)});
@@ -242,8 +255,12 @@ RunResult run(const Config& given, const RunOptions& o) {
   if (task == "arm") {
     s.set_movement(std::move(movement), config.spec().arm.nmse_threshold);
     if (!heldout.empty()) s.set_heldout(std::move(heldout));
-    if (!resolved.family_heldout.empty())
-      s.set_family(std::move(resolved.family_heldout), config.spec().family.worst_threshold, std::move(resolved.practice));
+    if (!resolved.family_heldout.empty()) {
+      const Spec& sp = config.spec();
+      const TrackingGains gains{control::PidGains::pd(s.dof(), sp.arm.kp, sp.arm.kd),
+                                control::PidGains::pd(s.dof(), sp.explore.completion.kp, sp.explore.completion.kd)};
+      s.set_family(std::move(resolved.family_heldout), sp.family.worst_threshold, std::move(resolved.practice), gains);
+    }
     if (resolved.choose) s.set_chooser(std::move(resolved.choose));
   }
   bool interrupted = false;

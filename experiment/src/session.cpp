@@ -1,5 +1,6 @@
 #include "session.hpp"
 
+#include "alm/experiment/parts.hpp"
 #include "stability.hpp"
 
 #include <alm/io/atomic_file.hpp>
@@ -75,6 +76,7 @@ void Session::act(const Eigen::VectorXd& tau, Mode mode, const Eigen::VectorXd& 
   Eigen::VectorXd x(3 * n);
   x << r.q, r.qd, r.qdd_observed;
   r.tau_before = learner_->update(x, r.tau);  // the model's guess for this sample
+  practice_error_.add(r.tau, r.tau_before);
   // scoring only: the truth where the model was asked, and whether the run trusted it there
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const bool asked = p && qdd_desired.size() == n;
@@ -186,30 +188,87 @@ bool Session::task_learned() {
   return family_learned;
 }
 
-void Session::set_family(std::vector<std::vector<control::TrajectoryPoint>> heldout, double worst_threshold,
-                         std::vector<std::vector<control::TrajectoryPoint>> practice) {
+void Session::set_family(std::vector<std::vector<control::TrajectoryPoint>> heldout, double worst_threshold, std::vector<FamilyMember> practice,
+                         const TrackingGains& gains) {
   family_.clear();
   for (auto& m : heldout) {
-    Scored f{std::move(m), {}};
-    for (const auto& p : f.points) f.truth.push_back(plant_->inverse_dynamics(p.q, p.qd, p.qdd));
+    HeldOut f{std::move(m), {}, {}};
+    const std::size_t n = std::min(f.points.size(), kFamilyStates);  // evenly spaced, the first included
+    for (std::size_t k = 0; k < n; ++k) f.scored.push_back(f.points[k * f.points.size() / n]);
+    for (const auto& p : f.scored) f.truth.push_back(plant_->inverse_dynamics(p.q, p.qd, p.qdd));
     family_.push_back(std::move(f));
   }
   family_worst_threshold_ = worst_threshold;
   practice_ = std::move(practice);
+  twin_ = make_plant(config_);
+  tracking_gains_ = gains;
+  truth_tracking_.clear();
+  pid_tracking_.clear();
+  for (const auto& f : family_) {
+    truth_tracking_.push_back(track(*twin_, f.points, config_.spec().dt, TrackingLaw::truth, gains, nullptr));
+    pid_tracking_.push_back(track(*twin_, f.points, config_.spec().dt, TrackingLaw::pid, gains, nullptr));
+  }
+  tracking_true_ = median(truth_tracking_);
+  tracking_pid_ = median(pid_tracking_);
+}
+
+std::vector<std::array<double, 3>> Session::tracking_family_members() const {
+  std::vector<std::array<double, 3>> out;
+  for (std::size_t k = 0; k < family_.size(); ++k)
+    out.push_back({track(*twin_, family_[k].points, config_.spec().dt, TrackingLaw::learned, tracking_gains_, learner_.get()), truth_tracking_[k],
+                   pid_tracking_[k]});
+  return out;
+}
+
+double Session::tracking_family() const {
+  std::vector<double> v;
+  for (const auto& f : family_) v.push_back(track(*twin_, f.points, config_.spec().dt, TrackingLaw::learned, tracking_gains_, learner_.get()));
+  return median(v);
 }
 
 void Session::practise(int trial) {
+  if (trial == practised_) return;
+  practised_ = trial;
+  const double error = practice_error();
+  practice_error_ = learn::Nmse{};
   if (choose_) {
-    set_movement(choose_(trial, *learner_, *plant_), nmse_threshold_);
+    FamilyMember m = choose_(trial, *learner_, *plant_, error);
+    practised_point_ = std::move(m.u);
+    set_movement(std::move(m.movement), nmse_threshold_);
     return;
   }
   const auto k = static_cast<std::size_t>(trial - 1);
-  if (k < practice_.size() && !practice_[k].empty()) set_movement(practice_[k], nmse_threshold_);
+  if (k < practice_.size() && !practice_[k].movement.empty()) {
+    practised_point_ = practice_[k].u;
+    set_movement(practice_[k].movement, nmse_threshold_);
+  }
+}
+
+Session::Calibration Session::family_calibration() const {
+  long pairs = 0, bounded = 0, within1 = 0, within2 = 0;
+  for (const auto& f : family_) {
+    for (std::size_t k = 0; k < f.scored.size(); ++k) {
+      const auto& p = f.scored[k];
+      const Prediction pred = predict(p.q, p.qd, p.qdd);
+      for (Eigen::Index j = 0; j < pred.conf.size(); ++j) {
+        ++pairs;
+        if (!std::isfinite(pred.conf[j])) continue;
+        ++bounded;
+        const double e = std::abs(f.truth[k][j] - pred.tau[j]);
+        within1 += e <= pred.conf[j];
+        within2 += e <= 2 * pred.conf[j];
+      }
+    }
+  }
+  Calibration c;
+  if (pairs > 0) c.bounded = static_cast<double>(bounded) / static_cast<double>(pairs);
+  if (bounded > 0) c.within_1sigma = static_cast<double>(within1) / static_cast<double>(bounded), c.within_2sigma = static_cast<double>(within2) / static_cast<double>(bounded);
+  return c;
 }
 
 std::pair<double, double> Session::nmse_family() const {
   std::vector<double> v;
-  for (const auto& f : family_) v.push_back(nmse_on(f.points, f.truth));
+  for (const auto& f : family_) v.push_back(nmse_on(f.scored, f.truth));
   if (v.empty()) return {NAN, NAN};
   std::sort(v.begin(), v.end());  // NaN (a flat member) would be a defect: every member moves
   const std::size_t n = v.size();

@@ -3,14 +3,17 @@
 #pragma once
 
 #include "alm/experiment/config.hpp"
+#include "alm/experiment/resolve.hpp"
 #include "alm/experiment/steps_csv.hpp"
 #include "params.hpp"
 #include "recorders.hpp"
+#include "tracking.hpp"
 
 #include <alm/control/min_jerk.hpp>
 #include <alm/explore/explorer.hpp>
 #include <alm/explore/rng.hpp>
 #include <alm/learn/learner.hpp>
+#include <alm/learn/nmse.hpp>
 #include <alm/sim/plant.hpp>
 
 #include <array>
@@ -39,6 +42,8 @@ struct TrialRecord {
   double nmse_heldout = NAN;            ///< arm: the same on the held-out movement (NaN: none)
   double nmse_family = NAN;             ///< arm with a family: the median nMSE over its held-out movements (NaN: no family)
   double nmse_family_worst = NAN;       ///< and the worst of them
+  std::vector<double> family_point;     ///< arm with a family: the point of the member practised (empty: the configured movement)
+  double tracking_family = NAN;         ///< arm with a family: the median tracking RMSE over its held-out movements with the learned model, rad
   double theta = NAN;                   ///< the threshold in force during the trial
   std::string strategy;                 ///< the strategy in force during the trial
 };
@@ -95,16 +100,40 @@ class Session final : public explore::Context {
   /// A family's held-out movements (never practised) and its thresholds: with them,
   /// task_learned() is the family's (median <= median_threshold, worst <= worst_threshold), and the
   /// movements trials practise, by trial (an empty one: the configured movement).
+  /// The held-out movements are tracked on a twin of the plant (tracking.hpp) with `gains`: once
+  /// with the true model and with the PD alone, here, and with the learned model after each trial.
   void set_family(std::vector<std::vector<control::TrajectoryPoint>> heldout, double worst_threshold,
-                  std::vector<std::vector<control::TrajectoryPoint>> practice);
+                  std::vector<FamilyMember> practice, const TrackingGains& gains);
   bool has_family() const { return !family_.empty(); }
+  /// The median tracking RMSE over the held-out movements with the learned model as it is (rad).
+  double tracking_family() const;
+  /// The same with the true inverse dynamics, and with the high-gain PD alone (fixed by the family).
+  double tracking_family_true() const { return tracking_true_; }
+  double tracking_family_pid() const { return tracking_pid_; }
+  /// Each held-out movement's tracking RMSE by the three laws (learned: with the model as it is).
+  std::vector<std::array<double, 3>> tracking_family_members() const;
   /// An adaptive curriculum's choice before each trial (it replaces the list of practised movements).
-  void set_chooser(std::function<std::vector<control::TrajectoryPoint>(int, const learn::Learner&, const sim::Plant&)> choose) {
-    choose_ = std::move(choose);
-  }
-  /// Makes trial `trial`'s practised movement the movement (a family's curriculum; nothing else).
+  /// Its arguments: the trial, the model, the plant, and the robot's own error on the movement the
+  /// previous trial practised (NaN before the first).
+  using Chooser = std::function<FamilyMember(int, const learn::Learner&, const sim::Plant&, double)>;
+  void set_chooser(Chooser choose) { choose_ = std::move(choose); }
+  /// Makes trial `trial`'s practised movement the movement (a family's curriculum; nothing else),
+  /// once per trial.
   void practise(int trial);
-  /// The median and worst nMSE over the family's held-out movements.
+  /// The robot's own error since the last practise(): the nMSE (eq. 5.2) of the model's predictions
+  /// just before each update against the torques applied (what a robot measures; NaN: no samples).
+  double practice_error() const { return practice_error_.count() > 0 ? practice_error_.value() : NAN; }
+  /// The family point the last practise() chose (empty: the configured movement).
+  const std::vector<double>& practised_point() const { return practised_point_; }
+  /// How the bound holds on the held-out movements with the model as it is: of the (state, joint)
+  /// pairs, the share with a finite bound, and of those the shares whose true error is within 1
+  /// and 2 sigma.
+  struct Calibration {
+    double bounded = NAN, within_1sigma = NAN, within_2sigma = NAN;
+  };
+  Calibration family_calibration() const;
+  /// The median and worst nMSE over the family's held-out movements (each on 300 evenly spaced
+  /// states of its desired movement).
   std::pair<double, double> nmse_family() const;
   /// arm with a family: samples when the family was first learned (-1: never), and (samples,
   /// median, worst) at every check
@@ -180,13 +209,21 @@ class Session final : public explore::Context {
   long samples_to_threshold_ = -1;
   std::vector<std::pair<long, double>> task_curve_;
 
-  struct Scored {  // a movement and the true inverse dynamics along it
-    std::vector<control::TrajectoryPoint> points;
+  struct HeldOut {  // a held-out movement, the states its nMSE is scored on and the truth there
+    std::vector<control::TrajectoryPoint> points, scored;
     std::vector<Eigen::VectorXd> truth;
   };
-  std::vector<Scored> family_;
-  std::vector<std::vector<control::TrajectoryPoint>> practice_;
-  std::function<std::vector<control::TrajectoryPoint>(int, const learn::Learner&, const sim::Plant&)> choose_;
+  static constexpr std::size_t kFamilyStates = 300;  ///< scored states per held-out movement, evenly spaced
+  std::vector<HeldOut> family_;
+  std::unique_ptr<sim::Plant> twin_;  ///< the plant's twin, for tracking the held-out movements
+  TrackingGains tracking_gains_;
+  std::vector<double> truth_tracking_, pid_tracking_;
+  double tracking_true_ = NAN, tracking_pid_ = NAN;
+  std::vector<FamilyMember> practice_;
+  std::vector<double> practised_point_;
+  Chooser choose_;
+  int practised_ = 0;            ///< the trial practise() chose for last
+  learn::Nmse practice_error_;   ///< since then
   double family_worst_threshold_ = 0;
   long samples_to_family_threshold_ = -1;
   std::vector<std::array<double, 3>> family_curve_;

@@ -44,16 +44,21 @@ double metric_of(const nlohmann::json& s, const std::string& m) {
     if (!s.contains("nmse_family")) return nan;
     return s.contains("samples_to_family_threshold") && !s["samples_to_family_threshold"].is_null() ? 1.0 : 0.0;
   }
+  if (m == "tracking_family_vs_true") {  // the learned model's held-out tracking over the true model's
+    const double learned = metric_of(s, "tracking_family"), truth = metric_of(s, "tracking_family_true");
+    return learned / truth;
+  }
   if (m == "first_trial_success") {
     if (!s.contains("reached_goal") || !s.contains("trials")) return nan;
     return s["reached_goal"].get<bool>() && s["trials"].get<int>() == 1 ? 1.0 : 0.0;
   }
-  for (const char* k : {"1sigma", "2sigma"}) {
-    if (m == std::string("coverage_trusted_") + k) {
-      if (!s.contains("coverage_trusted") || !s["coverage_trusted"].contains(k) || s["coverage_trusted"][k].is_null()) return nan;
-      return s["coverage_trusted"][k].get<double>();
+  for (const char* table : {"coverage_trusted", "coverage_family"})
+    for (const char* k : {"1sigma", "2sigma", "bounded"}) {
+      if (m == std::string(table) + "_" + k) {
+        if (!s.contains(table) || !s[table].contains(k) || s[table][k].is_null()) return nan;
+        return s[table][k].get<double>();
+      }
     }
-  }
   if (!s.contains(m) || s[m].is_null()) return nan;
   const auto& v = s[m];
   if (v.is_boolean()) return v.get<bool>() ? 1.0 : 0.0;
@@ -203,9 +208,15 @@ SweepTable tabulate(const SweepPlan& plan, const std::vector<nlohmann::json>& su
                "samples_to_family_threshold",
                "nmse_family",
                "nmse_family_worst",
+               "tracking_family",
+               "tracking_family_true",
+               "tracking_family_pid",
+               "tracking_family_vs_true",
                "peak_torque",
                "coverage_trusted_1sigma",
                "coverage_trusted_2sigma",
+               "coverage_family_1sigma",
+               "coverage_family_2sigma",
                "false_trust",
                "rejected_updates",
                "wall_seconds",

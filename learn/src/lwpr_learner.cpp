@@ -1,6 +1,11 @@
 #include "alm/learn/lwpr_learner.hpp"
 
+#include <Eigen/Cholesky>
+
+#include <algorithm>
+#include <cmath>
 #include <stdexcept>
+#include <string>
 
 namespace alm::learn {
 
@@ -33,6 +38,85 @@ void LwprLearner::save(const std::string& path, const std::string& format) const
     model_.save_xml(path);
   else
     throw std::invalid_argument("lwpr: no model format '" + format + "' (alm or xml)");
+}
+
+std::vector<InformationGain> LwprLearner::information_gain(const std::vector<Samples>& candidates, const Eigen::MatrixXd& reference) const {
+  const lwpr::Params& p = model_.params();
+  const int N = p.n_in, M = p.n_out;
+  auto check = [&](const Eigen::MatrixXd& x) {
+    if (x.rows() != N) throw std::invalid_argument("lwpr: information_gain: " + std::to_string(x.rows()) + " rows; the model has " + std::to_string(N) + " inputs");
+    if (!x.allFinite()) throw std::invalid_argument("lwpr: information_gain: a value that is not finite");
+  };
+  check(reference);
+  for (const auto& c : candidates) check(c.x);
+  const double trusted_after = 2.0 * N;  // a field predicts once it has seen more than 2N samples
+  // init_D's kernel between two points: q = d^T init_D d (normalised units) = |L^T d|^2, D = L L^T
+  const Eigen::MatrixXd L = p.init_D.llt().matrixL();
+  auto whitened = [&](const Eigen::MatrixXd& x) -> Eigen::MatrixXd { return L.transpose() * (p.norm_in.cwiseInverse().asDiagonal() * x); };
+  auto kernel = [&](double q) {
+    if (p.kernel == lwpr::Kernel::gaussian) return std::exp(-0.5 * q);
+    const double a = 1.0 - 0.25 * q;
+    return a > 0 ? a * a : 0.0;
+  };
+  const Eigen::Index R = reference.cols();
+  const Eigen::MatrixXd yr = whitened(reference);
+  // the reference points as the model sees them now: their bounds and the fields active there
+  std::vector<std::vector<std::vector<lwpr::Model::Activation>>> at_ref(static_cast<std::size_t>(M), std::vector<std::vector<lwpr::Model::Activation>>(static_cast<std::size_t>(R)));
+  Eigen::MatrixXd conf(M, R);
+  Eigen::VectorXd y(M), sd(M);
+  for (Eigen::Index r = 0; r < R; ++r) {
+    const std::span<const double> x(reference.col(r).data(), static_cast<std::size_t>(N));
+    model_.predict(x, std::span<double>(y.data(), static_cast<std::size_t>(M)), std::span<double>(sd.data(), static_cast<std::size_t>(M)));
+    conf.col(r) = sd;
+    for (int d = 0; d < M; ++d) model_.activations(x, d, at_ref[static_cast<std::size_t>(d)][static_cast<std::size_t>(r)]);
+  }
+  std::vector<InformationGain> out(candidates.size());
+  std::vector<lwpr::Model::Activation> act;
+  std::vector<double> m;  // per field: the weighted samples the batch would give it
+  std::vector<int> touched;
+  std::vector<Eigen::Index> fresh;  // the batch's columns that no field reaches above w_gen
+  for (std::size_t c = 0; c < candidates.size(); ++c) {
+    const Samples& batch = candidates[c];
+    const Eigen::MatrixXd yc = whitened(batch.x);
+    for (int d = 0; d < M; ++d) {
+      m.assign(static_cast<std::size_t>(model_.num_fields(d)), 0.0);
+      touched.clear();
+      fresh.clear();
+      for (Eigen::Index k = 0; k < batch.x.cols(); ++k) {
+        model_.activations(std::span<const double>(batch.x.col(k).data(), static_cast<std::size_t>(N)), d, act);
+        double most = 0;
+        for (const auto& a : act) {
+          m[static_cast<std::size_t>(a.field)] += batch.weight * a.w;
+          most = std::max(most, a.w);
+        }
+        if (!(most > p.w_gen)) fresh.push_back(k);
+      }
+      for (Eigen::Index r = 0; r < R; ++r) {
+        const auto& here = at_ref[static_cast<std::size_t>(d)][static_cast<std::size_t>(r)];
+        const double s = conf(d, r);
+        if (std::isfinite(s)) {
+          double sum_w = 0, share = 0;
+          for (const auto& a : here) {
+            if (!a.trustworthy) continue;
+            const double mk = m[static_cast<std::size_t>(a.field)];
+            sum_w += a.w;
+            share += a.w * mk / (a.n_data + mk);
+          }
+          if (sum_w > 0) out[c].variance_reduction += s * s * share / sum_w;
+          continue;
+        }
+        bool bounded = false;
+        for (const auto& a : here) bounded = bounded || a.n_data + m[static_cast<std::size_t>(a.field)] > trusted_after;
+        if (!bounded) {
+          double mass = 0;
+          for (Eigen::Index k : fresh) mass += batch.weight * kernel((yr.col(r) - yc.col(k)).squaredNorm());
+          bounded = mass > trusted_after;
+        }
+        if (bounded) out[c].newly_bounded += 1;
+      }
+    }
+  }
+  return out;
 }
 
 }  // namespace alm::learn

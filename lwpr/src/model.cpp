@@ -656,4 +656,35 @@ FieldInfo Model::field(int out, int k) const {
   return info;
 }
 
+void Model::activations(std::span<const double> x, int out, std::vector<Activation>& active, double cutoff) const {
+  const State& m = *s_;
+  const Params& p = m.params;
+  const int n = p.n_in;
+  check_vector("activations: x", x, n, true);
+  check_cutoff("activations", cutoff);
+  if (out < 0 || out >= p.n_out) throw Error("lwpr: activations: output " + std::to_string(out) + " out of range");
+  active.clear();
+  Scratch scratch(static_cast<std::size_t>(n));
+  double* xn = scratch.data();
+  for (int i = 0; i < n; ++i) xn[i] = x[i] / p.norm_in[i];
+  const double q_cut = generous(detail::q_limit(p.kernel, cutoff));
+  const Output& o = m.outputs[static_cast<std::size_t>(out)];
+  const std::size_t K = o.fields.size();
+  constexpr std::size_t kBlock = 256;
+  std::array<double, kBlock> qs, partial;
+  std::array<std::uint32_t, kBlock> idx;
+  for (std::size_t k0 = 0; k0 < K; k0 += kBlock) {
+    const std::size_t k1 = std::min(K, k0 + kBlock);
+    const std::size_t n_cand = detail::with_dimension(
+        n, [&](auto Nc) { return o.geo.candidates<Nc.value>(xn, k0, k1, q_cut, idx.data(), qs.data(), partial.data()); });
+    for (std::size_t j = 0; j < n_cand; ++j) {
+      if (!(qs[j] < q_cut)) continue;
+      const double w = detail::kernel(p.kernel, qs[j]).w;
+      if (!(w > cutoff)) continue;
+      const Field& f = o.fields[idx[j]];
+      active.push_back({static_cast<int>(idx[j]), w, f.n_data[0], f.trustworthy});
+    }
+  }
+}
+
 }  // namespace alm::lwpr

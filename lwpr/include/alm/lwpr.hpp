@@ -188,6 +188,16 @@ class Model {
   int num_fields(int out) const;          ///< RFs of output `out`
   std::vector<int> num_fields() const;    ///< (M) RFs per output
   FieldInfo field(int out, int k) const;  ///< k-th RF of output `out`
+  /// The fields of output `out` that x activates above `cutoff`, trustworthy or not, in the
+  /// order predict() visits them: which fields a sample at x would teach (for analysis and for
+  /// choosing what to learn next). Throws Error on a wrong size or a non-finite x.
+  struct Activation {
+    int field = 0;             ///< its index (field(out, k))
+    double w = 0;              ///< its activation at x
+    double n_data = 0;         ///< the samples it has seen (FieldInfo::n_data)
+    bool trustworthy = false;  ///< whether it predicts yet
+  };
+  void activations(std::span<const double> x, int out, std::vector<Activation>& active, double cutoff = 0.001) const;
   std::int64_t n_data() const;            ///< samples learned so far
   Diagnostics diagnostics() const;
   int n_pruned(int out) const;  ///< RFs pruned so far for output `out`

@@ -139,6 +139,16 @@ class Model {
   /// The basis functions at x (D), as the model uses them (for tests and analysis).
   Eigen::VectorXd features(const Eigen::VectorXd& x) const;
 
+  /// For each batch (columns of x, N rows, each standing for `weight` samples), the predictive
+  /// variance that learning it would remove, summed over the points `reference` (columns) and
+  /// the outputs, in the caller's squared output units. Exact for the posterior as it is
+  /// (forgetting aside): with z = R^-T phi, Z = R^-T Phi_batch and A' = A + weight Phi Phi^T,
+  ///   sigma^2(r) - sigma'^2(r) = sn^2 weight (Z^T z_r)^T (I + weight Z^T Z)^-1 (Z^T z_r)
+  /// (the Woodbury identity), per output times its scale^2. O(D^2 (n + R) + n^2 D + n D R) for n
+  /// columns. All zero before the start (no posterior yet). Throws Error on a wrong number of rows
+  /// or a non-finite value.
+  std::vector<double> variance_reduction(const std::vector<std::pair<Eigen::MatrixXd, double>>& batches, const Eigen::MatrixXd& reference) const;
+
   /// ALM's SSGP text format: a header line, the parameters, the standardisation, the frequencies,
   /// R and u, written exactly (shortest round-trip digits). Crash-safe (temporary file, rename).
   void save(const std::string& path) const;

@@ -27,6 +27,12 @@
 
 namespace alm::experiment {
 
+/// A member of a movement family: its point in the family's [0, 1]^dims and its movement at dt.
+struct FamilyMember {
+  std::vector<double> u;
+  std::vector<control::TrajectoryPoint> movement;
+};
+
 struct Resolved {
   Config config;                                     ///< every derived value set, with its origin
   std::unique_ptr<sim::Plant> plant;                 ///< the configuration's plant, at its start
@@ -36,10 +42,12 @@ struct Resolved {
   std::vector<std::string> checks;                   ///< what was checked, with its margin (alm doctor)
   /// arm with a [family]: its held-out movements (family.heldout of them, never practised) and the
   /// movement each trial practises (by the curriculum; empty where it is the configured one)
-  std::vector<std::vector<control::TrajectoryPoint>> family_heldout, practice;
-  /// an adaptive curriculum (max_uncertainty): the movement trial `trial` practises, chosen by the
-  /// model as it is then on this plant (empty function: the curriculum is not adaptive)
-  std::function<std::vector<control::TrajectoryPoint>(int trial, const learn::Learner&, const sim::Plant&)> choose;
+  std::vector<std::vector<control::TrajectoryPoint>> family_heldout;
+  std::vector<FamilyMember> practice;
+  /// an adaptive curriculum (max_uncertainty, info_gain, learning_progress): the movement trial
+  /// `trial` practises, chosen by the model as it is then on this plant, given the robot's own
+  /// error on the previous trial's movement (empty function: the curriculum is not adaptive)
+  std::function<FamilyMember(int trial, const learn::Learner&, const sim::Plant&, double last_error)> choose;
   std::unique_ptr<learn::Learner> learner;           ///< the configuration's learner, new
   std::unique_ptr<explore::Explorer> explorer;       ///< the configuration's strategy, new
 };

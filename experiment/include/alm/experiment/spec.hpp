@@ -85,7 +85,10 @@ struct FamilySpec {
   double period_range = 0.0;    ///< figure8: the period within +- this, s
   NumberList target_box;        ///< reach: targets drawn in this box (x, y, z low, then x, y, z high), m
   double worst_threshold = 0.05;  ///< the family is learned when its median nMSE <= arm.nmse_threshold and its worst <= this
-  long candidates = 64;           ///< max_uncertainty: members drawn before each trial, of which one is practised
+  long candidates = 64;           ///< adaptive curricula: members drawn before each trial, of which one is practised
+  long reference = 16;            ///< info_gain: members (never the held-out ones) whose states it scores by, 16 states each
+  long regions = 8;               ///< learning_progress: regions of the family's parameters
+  long track_every = 1;           ///< trials between two trackings of the held-out movements (0: only after the last trial)
 
   /// Whether any range makes more than one movement.
   bool varies() const {
@@ -118,7 +121,7 @@ struct Spec {
   ArmSpec arm;
   HeldoutSpec heldout;
   FamilySpec family;
-  std::string curriculum = "fixed";  ///< what the next trial practises: fixed, random, cover or max_uncertainty
+  std::string curriculum = "fixed";  ///< what the next trial practises: fixed, random, cover, max_uncertainty, info_gain, learning_progress
   std::string model_format = "alm";  ///< output.model_format
 
   explore::TaskKind task_kind() const { return task == "arm" ? explore::TaskKind::track : explore::TaskKind::reach; }

@@ -26,6 +26,26 @@ struct Diagnostics {
   long rejected_updates = 0;  ///< updates undone because they would have left a non-finite state
 };
 
+/// Samples a learner might be given: one per column of x (N rows), each standing for `weight`
+/// samples (a movement sampled sparsely stands for all of its samples).
+struct Samples {
+  Eigen::MatrixXd x;
+  double weight = 1.0;
+};
+
+/// What learning a batch of samples would tell about a set of reference points (their outputs
+/// unknown): the quantity an information-driven curriculum maximises.
+struct InformationGain {
+  /// (reference point, output) pairs with no bound now (sigma = inf) that the samples would give one
+  double newly_bounded = 0;
+  /// the predictive variance they would remove at the other pairs, summed, in squared output units
+  double variance_reduction = 0;
+  /// Ordered by newly_bounded, then variance_reduction.
+  bool operator<(const InformationGain& o) const {
+    return newly_bounded < o.newly_bounded || (newly_bounded == o.newly_bounded && variance_reduction < o.variance_reduction);
+  }
+};
+
 class Learner {
  public:
   virtual ~Learner() = default;
@@ -59,6 +79,12 @@ class Learner {
 
   /// An independent copy (a snapshot for another thread).
   virtual std::unique_ptr<Learner> clone() const = 0;
+
+  /// For each candidate batch, what learning it (alone, from the model as it is) would tell
+  /// about `reference` (one point per column). Each learner says how exactly (SSGP: exact for
+  /// its Bayesian linear regression; LWPR: an approximation from the fields the batch reaches).
+  /// Throws std::invalid_argument on a wrong number of rows.
+  virtual std::vector<InformationGain> information_gain(const std::vector<Samples>& candidates, const Eigen::MatrixXd& reference) const = 0;
 };
 
 /// The learners a configuration may name.

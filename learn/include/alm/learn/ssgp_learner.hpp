@@ -31,6 +31,10 @@ class SsgpLearner final : public Learner {
   void save(const std::string& path, const std::string& format = "") const override;
   std::vector<std::pair<std::string, std::string>> formats() const override { return {{"ssgp", "ssgp"}}; }
   std::unique_ptr<Learner> clone() const override { return std::make_unique<SsgpLearner>(model_); }
+  /// Exact for the model's Bayesian linear regression (ssgp::Model::variance_reduction); before
+  /// the model starts every bound is +inf: a batch that would start it (init_samples reached)
+  /// bounds every reference pair.
+  std::vector<InformationGain> information_gain(const std::vector<Samples>& candidates, const Eigen::MatrixXd& reference) const override;
 
   const ssgp::Model& model() const { return model_; }
 

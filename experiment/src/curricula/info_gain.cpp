@@ -1,0 +1,40 @@
+// info_gain: of fresh candidates, the one whose samples would most reduce the model's predictive
+// variance over a reference sample of the family's states (learn::Learner::information_gain).
+#include "curricula.hpp"
+
+namespace alm::experiment::curricula {
+
+namespace {
+
+// Each candidate's movement enters as this many evenly spaced states, each standing for its share
+// of the movement's samples (a movement is smooth: its neighbouring states teach the same).
+constexpr std::size_t kStatesPerCandidate = 64;
+
+class InfoGain final : public Curriculum {
+ public:
+  InfoGain(const Spec& s, std::size_t dims) : draws_(practice_seed(s), dims) {}
+  std::string name() const override { return "info_gain"; }
+  bool adaptive() const override { return true; }
+  bool wants_reference() const override { return true; }
+  void set_reference(Eigen::MatrixXd reference) override { reference_ = std::move(reference); }
+  std::vector<double> next(int) override { return draws_.next(); }
+  std::size_t choose(const std::vector<Candidate>& candidates, const learn::Learner& model) override {
+    std::vector<learn::Samples> batches;
+    for (const auto& c : candidates) batches.push_back(movement_samples(c.movement, kStatesPerCandidate));
+    const std::vector<learn::InformationGain> gain = model.information_gain(batches, reference_);
+    std::size_t best = 0;
+    for (std::size_t k = 1; k < gain.size(); ++k)
+      if (gain[best] < gain[k]) best = k;  // the first of equals
+    return best;
+  }
+
+ private:
+  Draws draws_;
+  Eigen::MatrixXd reference_;
+};
+
+}  // namespace
+
+std::unique_ptr<Curriculum> make_info_gain(const Spec& s, std::size_t dims) { return std::make_unique<InfoGain>(s, dims); }
+
+}  // namespace alm::experiment::curricula

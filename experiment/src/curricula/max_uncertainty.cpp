@@ -1,0 +1,33 @@
+// max_uncertainty: of fresh candidates, the one whose desired states the model knows least
+// (uncertainty(), curriculum.hpp).
+#include "curricula.hpp"
+
+namespace alm::experiment::curricula {
+
+namespace {
+
+class MaxUncertainty final : public Curriculum {
+ public:
+  MaxUncertainty(const Spec& s, std::size_t dims) : draws_(practice_seed(s), dims) {}
+  std::string name() const override { return "max_uncertainty"; }
+  bool adaptive() const override { return true; }
+  std::vector<double> next(int) override { return draws_.next(); }
+  std::size_t choose(const std::vector<Candidate>& candidates, const learn::Learner& model) override {
+    std::size_t best = 0;
+    double best_score = -1;
+    for (std::size_t k = 0; k < candidates.size(); ++k) {
+      const double u = uncertainty(candidates[k].movement, model);
+      if (u > best_score) best = k, best_score = u;  // the first of equals: the same choice on every machine
+    }
+    return best;
+  }
+
+ private:
+  Draws draws_;  // the candidates: fresh members from the practice stream
+};
+
+}  // namespace
+
+std::unique_ptr<Curriculum> make_max_uncertainty(const Spec& s, std::size_t dims) { return std::make_unique<MaxUncertainty>(s, dims); }
+
+}  // namespace alm::experiment::curricula
