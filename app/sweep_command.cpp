@@ -30,13 +30,22 @@ std::atomic<bool> g_stop{false};
 extern "C" void on_sweep_signal(int) { g_stop.store(true); }
 
 // What a finished run found, in a few words for the progress line: the particle's goal and
-// samples, the arm's threshold and its final nMSE on the movement.
+// samples, the arm's threshold and its final nMSE on the movement (with a family: on its held-out
+// movements).
 std::string outcome(const nlohmann::json& s) {
   auto num = [&](const char* key) { return s.contains(key) && s[key].is_number() ? s[key].get<double>() : NAN; };
   char buf[160];
   if (s.value("task", std::string()) == "particle") {
     std::snprintf(buf, sizeof buf, "%s in %d trial(s), %.0f samples", s.value("reached_goal", false) ? "goal" : "no goal", s.value("trials", 0),
                   num("samples_total"));
+  } else if (s.contains("nmse_family")) {  // a family: judged on its held-out movements
+    const double at = num("samples_to_family_threshold");
+    double last = NAN;
+    if (s["nmse_family"].is_array() && !s["nmse_family"].empty() && s["nmse_family"].back().is_number()) last = s["nmse_family"].back().get<double>();
+    if (std::isfinite(at))
+      std::snprintf(buf, sizeof buf, "family learned at %.0f samples, held-out median nMSE %.3g", at, last);
+    else
+      std::snprintf(buf, sizeof buf, "family not learned in %.0f samples, held-out median nMSE %.3g", num("samples_total"), last);
   } else {
     const double at = num("samples_to_threshold");
     double last = NAN;

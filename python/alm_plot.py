@@ -178,7 +178,47 @@ def plot_run(run_dir):
         axs[-1].set_xlabel("step of the trial")
         axs[0].legend(fontsize=8)
         save(fig, out_dir, "torques_with_confidence", written)
+    if summary.get("family_curve"):
+        plot_run_family(run_dir, summary, dof, out_dir, written)
     return written
+
+
+def plot_run_family(run_dir, summary, dof, out_dir, written):
+    """A run judged on a movement family: the held-out movements' median and worst nMSE after
+    each check, and the first held-out movement followed with the learned model, the true one and
+    the PD alone (family_tracking.csv)."""
+    pts = np.array([[np.nan if v is None else v for v in p] for p in summary["family_curve"]], dtype=float).reshape(-1, 3)
+    fig, ax = plt.subplots(figsize=(7, 4))
+    ax.plot(pts[:, 0], pts[:, 1], "o-", ms=3, color=MODE_COLOURS["controlled"], label="median over the held-out movements")
+    ax.plot(pts[:, 0], pts[:, 2], "s--", ms=3, color="black", label="worst held-out movement")
+    for key, label in (("family_threshold", "median"), ("family_worst_threshold", "worst")):
+        if summary.get(key) is not None:
+            ax.axhline(summary[key], color="grey", lw=0.8, ls=":")
+            ax.annotate(f"{label} threshold {summary[key]:g}", (pts[-1, 0], summary[key]), ha="right", va="bottom", fontsize=8)
+    ax.set_yscale("log")
+    ax.set_xlabel("samples")
+    ax.set_ylabel("nMSE on held-out movements (eq. 5.2)")
+    ax.set_title(f"the family, never practised ({summary.get('curriculum', '')} curriculum)")
+    ax.legend(fontsize=8)
+    save(fig, out_dir, "family_nmse", written)
+    path = os.path.join(run_dir, "family_tracking.csv")
+    if not os.path.exists(path):
+        return
+    t = np.genfromtxt(path, delimiter=",", names=True)
+    fig, axs = plt.subplots(dof, 1, figsize=(9, 2.4 * dof), sharex=True, squeeze=False)
+    laws = (("q_desired", "desired", "black", "-"), ("q_learned", "learned model + low-gain PD", MODE_COLOURS["controlled"], "-"),
+            ("q_true", "true model + low-gain PD", "#2ca02c", "--"), ("q_pid", "high-gain PD alone", MODE_COLOURS["exploring"], ":"))
+    for d in range(dof):
+        ax = axs[d][0]
+        for col, label, colour, style in laws:
+            ax.plot(t["t"], t[f"{col}{d}"], style, color=colour, lw=1.2, label=label)
+        ax.set_ylabel(f"q{d + 1} (rad)")
+    rmse = [summary.get("tracking_family", [None])[-1], summary.get("tracking_family_true"), summary.get("tracking_family_pid")]
+    text = ", ".join(f"{n} {v * 1000:.3g} mrad" for n, v in zip(("learned", "true", "PD"), rmse) if v is not None)
+    axs[0][0].set_title(f"the first held-out movement, followed on a twin (median RMSE over the held-out set: {text})", fontsize=9)
+    axs[-1][0].set_xlabel("t (s)")
+    axs[0][0].legend(fontsize=7, ncol=2)
+    save(fig, out_dir, "family_tracking", written)
 
 
 def main(argv):

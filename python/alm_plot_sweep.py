@@ -98,6 +98,48 @@ def plot_grid(sweep_dir, summaries, value, out_dir, written):
     save(fig, out_dir, "metrics_vs_" + key.replace(".", "_"), written)
 
 
+def family_grid(runs, x):
+    """Per run (rows), its held-out family's median nMSE at the samples x: the last check at or
+    before each x (the model as it was then), NaN before the first; a run that stopped keeps its
+    last value (its model learns no more)."""
+    grid = np.full((len(runs), len(x)), np.nan)
+    for i, s in enumerate(runs):
+        pts = np.array([(p[0], p[1]) for p in s["family_curve"] if p[1] is not None], dtype=float).reshape(-1, 2)
+        if len(pts) == 0:
+            continue
+        k = np.searchsorted(pts[:, 0], x, side="right") - 1
+        grid[i] = np.where(k >= 0, pts[np.maximum(k, 0), 1], np.nan)
+    return grid
+
+
+def plot_family(summaries, out_dir, written):
+    """Held-out family nMSE against samples, per group: the median over seeds and the
+    interquartile band, with the threshold that decides whether a family is learned."""
+    groups = [g for g in summaries if all("family_curve" in s for _, s in summaries[g])]
+    if not groups:
+        return
+    runs = {g: [s for _, s in summaries[g]] for g in groups}
+    end = max(p[0] for g in groups for s in runs[g] for p in s["family_curve"])
+    x = np.linspace(0, end, 400)
+    colours = GROUP_COLOURS if len(groups) <= len(GROUP_COLOURS) else [plt.get_cmap("tab20")(k % 20) for k in range(len(groups))]
+    fig, ax = plt.subplots(figsize=(8, 4.8))
+    for k, g in enumerate(groups):
+        lo, med, hi = column_quantiles(family_grid(runs[g], x), (0.25, 0.5, 0.75))
+        ax.plot(x, med, color=colours[k], lw=1.6, label=f"{g} ({len(runs[g])} seeds)", ls="-" if k < 10 else "--")
+        ax.fill_between(x, lo, hi, color=colours[k], alpha=0.12)
+    thresholds = {s.get("family_threshold") for g in groups for s in runs[g]} - {None}
+    for t in sorted(thresholds):
+        ax.axhline(t, color="black", lw=0.8, ls=":")
+        ax.annotate(f"threshold {t:g}", (x[-1], t), ha="right", va="bottom", fontsize=8)
+    ax.set_yscale("log")
+    ax.set_xlabel("samples")
+    ax.set_ylabel("held-out family: median nMSE (eq. 5.2)")
+    ax.set_title("the family learned from each curriculum: median over seeds, interquartile band")
+    ax.legend(fontsize="x-small", ncol=2 if len(groups) > 6 else 1, loc="upper right")
+    fig.tight_layout()
+    save(fig, out_dir, "family_curves", written)
+
+
 def plot_sweep(sweep_dir):
     table = os.path.join(sweep_dir, "table.csv")
     if not os.path.exists(table):
@@ -169,6 +211,8 @@ def plot_sweep(sweep_dir):
         fig, ax = plt.subplots(figsize=(5.5, 5.5))
         calibration_axes(ax, calibration, "calibration on the trusted steps, all runs of each group")
         save(fig, out_dir, "calibration", written)
+
+    plot_family(summaries, out_dir, written)
 
     # learning curves. The arm: nMSE on the movement (its desired states, against the truth)
     # each time it was checked, per run. The particle: nMSE of the predictions before each update.

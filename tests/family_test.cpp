@@ -199,7 +199,7 @@ TEST_F(Family, LearningProgressPractisesWhereTheErrorChanges) {
   s.family.regions = 2;  // anchors: the Halton points 1/2 and 1/4
   auto lp = make_curriculum(s, 1);
   ASSERT_TRUE(lp->adaptive());
-  const std::vector<Candidate> candidates{{{0.1}, {}}, {{0.9}, {}}};  // in the regions of 1/4 and 1/2
+  const std::vector<Candidate> candidates{{{0.1}, {}, nullptr}, {{0.9}, {}, nullptr}};  // in the regions of 1/4 and 1/2
   const auto model = make_learner(Config::load(kArm, {}), 2);
   double falling = 1.0;
   int chose_falling = 0;
@@ -228,6 +228,39 @@ TEST_F(Family, InfoGainAndLearningProgressRunTheSameTwice) {
     EXPECT_EQ(ra.summary["curriculum"], curriculum);
     EXPECT_EQ(ra.summary["family_points"].size(), 3u);
   }
+}
+
+// The particle's family: each trial goes from its member's start; the run ends when the held-out
+// members are learned; a member whose goal is its start is refused; the ranges are the particle's.
+TEST_F(Family, TheParticlesStartsAndGoalsAreAFamily) {
+  const std::string particle = kConfigs + "/particle.toml";
+  const auto c = Config::load(particle, {"family.start_range=2", "family.goal_range=2", "family.heldout=4", "curriculum=cover", "max_trials=4"});
+  const auto a = run_in(path("particle"), c);
+  const auto& j = a.summary;
+  ASSERT_TRUE(j.contains("nmse_family"));
+  EXPECT_FALSE(j.contains("tracking_family"));  // tracking is the arm's
+  EXPECT_DOUBLE_EQ(j["family_threshold"].get<double>(), 0.01);
+  const auto& points = j["family_points"];
+  ASSERT_EQ(points.size(), j["trials"].get<std::size_t>());
+  // the first step of each trial after the first (trial 1 starts with the initial cloud) is at its member's start
+  const Spec& s = c.spec();
+  alm::experiment::StepsReader in(path("particle/steps.csv"));
+  alm::experiment::StepRecord r;
+  int seen = 1;
+  while (in.next(r)) {
+    if (r.trial <= seen) continue;
+    seen = r.trial;
+    const double u = points[static_cast<std::size_t>(r.trial - 1)][0].get<double>();
+    EXPECT_NEAR(r.q[0], s.plant.x0 + (2 * u - 1) * 2.0, 1e-12) << "trial " << r.trial;
+  }
+  EXPECT_EQ(seen, j["trials"].get<int>());
+  // goals all within goal.tol_x = 0.1 m of the start: nothing to move; ranges that are not the particle's
+  std::string m = config_error([&] { run_in(path("never"), Config::load(particle, {"family.goal_range=0.04", "plant.x0=0", "goal.x=0.05"})); });
+  EXPECT_NE(m.find("key 'family.goal_range': its held-out member"), std::string::npos) << m;
+  EXPECT_NE(m.find("within goal.tol_x of its start"), std::string::npos) << m;
+  EXPECT_FALSE(fs::exists(path("never")));
+  m = config_error([&] { Config::load(kArm, {"family.start_range=1"}); });
+  EXPECT_NE(m.find("key 'family.start_range' varies the particle's start or goal"), std::string::npos) << m;
 }
 
 }  // namespace

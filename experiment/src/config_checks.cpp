@@ -140,6 +140,10 @@ void Config::validate_all() const {
   kind_key("family.size_range", nonzero(fam.size_range), "figure8");
   kind_key("family.period_range", fam.period_range > 0, "figure8");
   kind_key("family.target_box", !fam.target_box.empty(), "reach");
+  for (const auto& [key, set] : {std::pair{"family.start_range", fam.start_range > 0}, std::pair{"family.goal_range", fam.goal_range > 0}})
+    if (set && task != "particle") throw key_error(key, "varies the particle's start or goal (task = \"particle\")");
+  if (fam.varies() && fam.threshold == 0 && origin("family.threshold") != "default")
+    throw key_error("family.threshold", "must be > 0: a family is learned when its median nMSE is at most this (leave it out for the task's)");
   if (sp.curriculum != "fixed" && !fam.varies())
     throw key_error("curriculum", "= " + sp.curriculum + " chooses among the movements of a family: set a range of [family] (family.waypoint_range, ...)");
   if (movement == "figure8" && fam.period_range > 0 && !(fam.period_range < sp.arm.period))

@@ -25,7 +25,13 @@ double spread(double u, double r) { return (2.0 * u - 1.0) * r; }
 Family::Family(const Config& base, const sim::Plant& plant) : base_(base) {
   const Spec& s = base.spec();
   const FamilySpec& f = s.family;
-  if (s.task != "arm" || !f.varies()) return;
+  if (!f.varies()) return;
+  if (s.task == "particle") {
+    kind_ = "particle";
+    key_ = f.start_range > 0 ? "family.start_range" : "family.goal_range";
+    dims_ = (f.start_range > 0 ? 1 : 0) + (f.goal_range > 0 ? 1 : 0);
+    return;
+  }
   kind_ = s.arm.movement;
   if (kind_ == "waypoints") {
     key_ = "family.waypoint_range";
@@ -53,7 +59,10 @@ Config Family::member(const std::vector<double>& u, const std::string& name) con
   const FamilySpec& f = s.family;
   std::vector<std::pair<std::string, Value>> values;
   std::size_t k = 0;
-  if (kind_ == "waypoints") {
+  if (kind_ == "particle") {
+    if (f.start_range > 0) values.emplace_back("plant.x0", s.plant.x0 + spread(u[k++], f.start_range));
+    if (f.goal_range > 0) values.emplace_back("goal.x", s.goal.x + spread(u[k++], f.goal_range));
+  } else if (kind_ == "waypoints") {
     NumberTable w = s.arm.waypoints;
     for (auto& row : w)
       for (double& a : row) a += spread(u[k++], f.waypoint_range);
@@ -91,14 +100,19 @@ std::vector<std::vector<double>> heldout_points(const Spec& s, std::size_t dims)
   return out;
 }
 
-std::vector<control::TrajectoryPoint> member_movement(const Family& f, const std::vector<double>& u, const std::string& name,
-                                                      const sim::Plant& plant) {
+FamilyMember make_member(const Family& f, const std::vector<double>& u, const std::string& name, const sim::Plant& plant) {
   try {
-    const Config c = f.member(u, name);
-    auto movement = arm_movement(c, plant);
-    check_torques(c, plant, movement, "movement");
-    return movement;
-  } catch (const ConfigError& e) {  // said against the family's key: its range reaches where the arm cannot
+    auto c = std::make_shared<const Config>(f.member(u, name));
+    const Spec& s = c->spec();
+    if (s.task == "particle") {
+      if (std::abs(s.goal.x - s.plant.x0) <= s.goal.tol_x)
+        throw ConfigError("its goal " + std::to_string(s.goal.x) + " m is within goal.tol_x of its start " + std::to_string(s.plant.x0) + " m: nothing to move");
+      return {u, particle_plan(*c), c};
+    }
+    auto movement = arm_movement(*c, plant);
+    check_torques(*c, plant, movement, "movement");
+    return {u, std::move(movement), c};
+  } catch (const ConfigError& e) {  // said against the family's key: its range reaches where the plant cannot
     throw ConfigError(f.origin() + ": key '" + f.key() + "': its " + name + " cannot be followed (" + e.what() + "); a smaller range");
   }
 }

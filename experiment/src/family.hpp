@@ -1,5 +1,6 @@
 // A family of movements ([family]): the arm's movement with its waypoints, its figure-eight's
-// centre, size and period, or its reach targets drawn within ranges. A member is named by a point
+// centre, size and period, or its reach targets drawn within ranges; the particle's start and
+// goal within ranges. A member is named by a point
 // u of [0, 1)^dims (one coordinate per varied number); u = 1/2 everywhere is the configured
 // movement. A configuration without ranges is the family of one (dims 0), and runs as before.
 //
@@ -9,6 +10,7 @@
 #pragma once
 
 #include "alm/experiment/config.hpp"
+#include "alm/experiment/resolve.hpp"
 
 #include <alm/control/min_jerk.hpp>
 #include <alm/sim/plant.hpp>
@@ -44,10 +46,9 @@ class Family {
 /// K points of the family for its held-out movements: family.seed's own stream.
 std::vector<std::vector<double>> heldout_points(const Spec& s, std::size_t dims);
 
-/// A family's members as a run uses them: their movements, sampled at dt, each checked as a
-/// single movement is (inverse kinematics, torque limits); a member that fails is a ConfigError
-/// naming the family's key and the member.
-std::vector<control::TrajectoryPoint> member_movement(const Family& f, const std::vector<double>& u, const std::string& name,
-                                                      const sim::Plant& plant);
+/// A family's member as a run uses it: its movement, sampled at dt, checked as a single movement
+/// is (the arm: inverse kinematics, torque limits; the particle: a goal away from the start); a
+/// member that fails is a ConfigError naming the family's key and the member.
+FamilyMember make_member(const Family& f, const std::vector<double>& u, const std::string& name, const sim::Plant& plant);
 
 }  // namespace alm::experiment

@@ -7,7 +7,9 @@
 // xddot_desired) and its bound, and let the strategy (alm::explore: setpoint_cloud, random, none)
 // trust it or explore. A trial ends at the goal or after max_steps; for the strategies that give
 // up (the random baseline, pure exploitation) also when the particle stalls or overshoots (the
-// active controller instead re-plans from wherever it is, as in the thesis).
+// active controller instead re-plans from wherever it is, as in the thesis). With a [family] of
+// starts and goals, each trial goes from the start to the goal of the member its curriculum chose,
+// and the run ends once the family's held-out members are learned (or after max_trials).
 #include "session.hpp"
 
 #include <alm/learn/nmse.hpp>
@@ -15,6 +17,7 @@
 #include <alm/control/bang_bang.hpp>
 
 #include <cmath>
+#include <tuple>
 
 namespace alm::experiment {
 
@@ -61,15 +64,19 @@ double nmse_on(const Session& s, const std::vector<Eigen::Vector3d>& states) {
 
 void run_particle(Session& s) {
   const Spec& run = s.spec();  // read once per trial: between trials theta or the strategy may change
-  const GoalSpec& t = run.goal;
-  const double direction = t.x >= run.plant.x0 ? 1.0 : -1.0;
   const Eigen::VectorXd none;
-  const auto task = task_states(run, run.dt);
 
   for (int trial = 1; trial <= run.max_trials; ++trial) {
     s.begin_trial(trial);
+    // with a family, the start and goal of the member the curriculum chose; else the run's
+    s.practise(trial);
+    const Spec& member = s.practised_spec();
+    const GoalSpec& t = member.goal;
+    const double direction = t.x >= member.plant.x0 ? 1.0 : -1.0;
+    const auto task = task_states(member, run.dt);
     explore::Explorer& explorer = s.explorer();
     s.reset_plant();
+    if (s.has_family()) s.set_state(one(member.plant.x0), one(member.plant.v0));
     TrialRecord rec;
     rec.trial = trial;
     const Session::TrialStart start = s.trial_start();
@@ -110,8 +117,12 @@ void run_particle(Session& s) {
     explorer.end_trial(s, rec.end);
     s.count_trial(start, rec);
     rec.nmse_task = nmse_on(s, task);
+    // a family is learned on its held-out members, each trial reaching its own goal
+    const bool done = s.has_family() ? s.task_learned() : rec.reached;
+    std::tie(rec.nmse_family, rec.nmse_family_worst) = s.last_family_nmse();
+    rec.family_point = s.practised_point();
     s.trial_done(rec);
-    if (rec.reached) break;
+    if (done) break;
   }
 }
 

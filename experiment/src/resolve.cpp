@@ -126,7 +126,7 @@ Eigen::MatrixXd reference_states(const Config& c, const Family& family, const si
     std::vector<double> u(family.dims());
     for (double& x : u) x = rng.uniform();
     try {
-      parts.push_back(movement_samples(member_movement(family, u, "reference member " + std::to_string(k + 1), plant), 16));
+      parts.push_back(movement_samples(make_member(family, u, "reference member " + std::to_string(k + 1), plant).movement, 16));
       cols += parts.back().x.cols();
     } catch (const ConfigError&) {  // a member the arm cannot follow is not part of the family it can learn
     }
@@ -142,12 +142,16 @@ Eigen::MatrixXd reference_states(const Config& c, const Family& family, const si
 
 // A family's held-out movements, and what each trial practises: every member checked as the
 // movement is, before anything is written.
-void plan_family(const Config& c, const sim::Plant& plant, Resolved& r) {
+void plan_family(Config& c, const sim::Plant& plant, Resolved& r) {
   const Family family(c, plant);
   if (!family.varies()) return;
+  if (c.spec().family.threshold == 0) {  // left out (or 0): the task's
+    const bool arm = c.spec().task == "arm";
+    c.derive("family.threshold", arm ? c.spec().arm.nmse_threshold : 0.01, arm ? "derived from arm.nmse_threshold" : "derived: the particle's default");
+  }
   const auto points = heldout_points(c.spec(), family.dims());
   for (std::size_t k = 0; k < points.size(); ++k)
-    r.family_heldout.push_back(member_movement(family, points[k], "held-out member " + std::to_string(k + 1), plant));
+    r.family_heldout.push_back(make_member(family, points[k], "held-out member " + std::to_string(k + 1), plant).movement);
   check_distinct(c, family, r.family_heldout);
   std::shared_ptr<Curriculum> curriculum = make_curriculum(c.spec(), family.dims());
   if (curriculum->adaptive()) {  // chosen by the model before each trial, among fresh candidates
@@ -158,10 +162,8 @@ void plan_family(const Config& c, const sim::Plant& plant, Resolved& r) {
       if (trial > 1) curriculum->practised(last_error);
       std::vector<Candidate> candidates;
       for (long k = 0; k < m; ++k) {
-        auto u = curriculum->next(trial);
         try {
-          auto movement = member_movement(*f, u, "candidate " + std::to_string(k + 1), on);
-          candidates.push_back({std::move(u), std::move(movement)});
+          candidates.push_back(make_member(*f, curriculum->next(trial), "candidate " + std::to_string(k + 1), on));
         } catch (const ConfigError&) {  // a candidate the arm cannot follow is not a candidate
         }
       }
@@ -170,18 +172,17 @@ void plan_family(const Config& c, const sim::Plant& plant, Resolved& r) {
                           std::to_string(trial) + " can be followed (a smaller range)");
       return std::move(candidates[curriculum->choose(candidates, model)]);
     };
-    r.checks.push_back("family: " + std::to_string(points.size()) + " distinct held-out movements within reach and the torque limits; " +
+    r.checks.push_back("family: " + std::to_string(points.size()) + " distinct held-out movements, each checked as the movement is; " +
                        std::to_string(m) + " candidates before each trial (" + curriculum->name() + ")");
     return;
   }
   // one more than max_trials: a strategy that gathers first tracks in trial 2
   for (int t = 1; t <= static_cast<int>(c.spec().max_trials) + 1; ++t) {
     const auto u = curriculum->next(t);
-    r.practice.push_back({u, u.empty() ? std::vector<control::TrajectoryPoint>{}
-                                       : member_movement(family, u, "member practised in trial " + std::to_string(t), plant)});
+    r.practice.push_back(u.empty() ? FamilyMember{} : make_member(family, u, "member practised in trial " + std::to_string(t), plant));
   }
   r.checks.push_back("family: " + std::to_string(points.size()) + " distinct held-out movements and " + std::to_string(r.practice.size()) +
-                     " practised ones (" + curriculum->name() + "), each within reach and the torque limits");
+                     " practised ones (" + curriculum->name() + "), each checked as the movement is");
 }
 
 }  // namespace
@@ -203,6 +204,7 @@ Resolved resolve(const Config& config) {
     plan_family(c, *r.plant, r);
   } else {
     derive_learner_defaults(c, particle_plan(c));
+    plan_family(c, *r.plant, r);
   }
   check_feedback(c, *r.plant, r.movement, r.warnings, r.checks);
   // the model file in the learner's own format (so that config.toml repeats the run as it was)

@@ -69,32 +69,6 @@ nlohmann::ordered_json summary_of(Session& s, double wall_seconds) {
       for (const auto& t : s.trials()) held.push_back(number(t.nmse_heldout));
       j["nmse_heldout"] = held;
     }
-    if (s.has_family()) {  // the model on K movements of the family it never practised
-      auto median = nlohmann::ordered_json::array(), worst = nlohmann::ordered_json::array(), fc = nlohmann::ordered_json::array();
-      for (const auto& t : s.trials()) median.push_back(number(t.nmse_family)), worst.push_back(number(t.nmse_family_worst));
-      for (const auto& c : s.family_curve()) fc.push_back({static_cast<long>(c[0]), number(c[1]), number(c[2])});
-      j["curriculum"] = s.spec().curriculum;
-      j["nmse_family"] = median;
-      j["nmse_family_worst"] = worst;
-      j["family_curve"] = fc;
-      if (s.samples_to_family_threshold() >= 0)
-        j["samples_to_family_threshold"] = s.samples_to_family_threshold();
-      else
-        j["samples_to_family_threshold"] = nullptr;
-      // the held-out movements followed with the learned model (after each trial), the true one and the PD alone
-      auto tracking = nlohmann::ordered_json::array();
-      for (const auto& t : s.trials()) tracking.push_back(number(t.tracking_family));  // null where not tracked
-      j["tracking_family"] = tracking;
-      j["tracking_family_true"] = number(s.tracking_family_true());
-      j["tracking_family_pid"] = number(s.tracking_family_pid());
-      // the bound on movements never practised, with the final model
-      const auto cal = s.family_calibration();
-      j["coverage_family"] = {{"bounded", number(cal.bounded)}, {"1sigma", number(cal.within_1sigma)}, {"2sigma", number(cal.within_2sigma)}};
-      // the family point each trial practised (empty: the configured movement)
-      auto points = nlohmann::ordered_json::array();
-      for (const auto& t : s.trials()) points.push_back(t.family_point);
-      j["family_points"] = points;
-    }
     auto curve = nlohmann::ordered_json::array();
     for (const auto& [n, e] : s.task_curve()) curve.push_back({n, number(e)});
     j["task_curve"] = curve;
@@ -102,6 +76,35 @@ nlohmann::ordered_json summary_of(Session& s, double wall_seconds) {
       j["samples_to_threshold"] = s.samples_to_threshold();
     else
       j["samples_to_threshold"] = nullptr;
+  }
+  if (s.has_family()) {  // the model on K movements of the family it never practised
+    auto median = nlohmann::ordered_json::array(), worst = nlohmann::ordered_json::array(), fc = nlohmann::ordered_json::array();
+    for (const auto& t : s.trials()) median.push_back(number(t.nmse_family)), worst.push_back(number(t.nmse_family_worst));
+    for (const auto& c : s.family_curve()) fc.push_back({static_cast<long>(c[0]), number(c[1]), number(c[2])});
+    j["curriculum"] = s.spec().curriculum;
+    j["family_threshold"] = s.spec().family.threshold;  // median and worst over the held-out movements
+    j["family_worst_threshold"] = s.spec().family.worst_threshold;
+    j["nmse_family"] = median;
+    j["nmse_family_worst"] = worst;
+    j["family_curve"] = fc;
+    if (s.samples_to_family_threshold() >= 0)
+      j["samples_to_family_threshold"] = s.samples_to_family_threshold();
+    else
+      j["samples_to_family_threshold"] = nullptr;
+    if (s.tracks_family()) {  // the held-out movements followed with the learned model (after each trial), the true one and the PD alone
+      auto tracking = nlohmann::ordered_json::array();
+      for (const auto& t : s.trials()) tracking.push_back(number(t.tracking_family));  // null where not tracked
+      j["tracking_family"] = tracking;
+      j["tracking_family_true"] = number(s.tracking_family_true());
+      j["tracking_family_pid"] = number(s.tracking_family_pid());
+    }
+    // the bound on movements never practised, with the final model
+    const auto cal = s.family_calibration();
+    j["coverage_family"] = {{"bounded", number(cal.bounded)}, {"1sigma", number(cal.within_1sigma)}, {"2sigma", number(cal.within_2sigma)}};
+    // the family point each trial practised (empty: the configured movement)
+    auto points = nlohmann::ordered_json::array();
+    for (const auto& t : s.trials()) points.push_back(t.family_point);
+    j["family_points"] = points;
   }
   // How the bound held where the controller trusted it: the fraction of (step, joint)
   // pairs whose true error lies within 1 and 2 sigma, and of steps with an error above theta.
@@ -131,7 +134,7 @@ namespace {
 
 // What a run (and a sweep, beside its runs) writes: a directory holding only these may be replaced.
 bool written_by_runs(const std::string& name) {
-  static const char* exact[] = {"config.toml", "steps.csv", "trials.csv", "summary.json", "INCOMPLETE", "slurm.json"};
+  static const char* exact[] = {"config.toml", "steps.csv", "trials.csv", "summary.json", "INCOMPLETE", "slurm.json", "family_tracking.csv"};
   for (const char* e : exact)
     if (name == e) return true;
   auto ends = [&](const std::string& s) { return name.size() >= s.size() && name.compare(name.size() - s.size(), s.size(), s) == 0; };
@@ -255,14 +258,16 @@ RunResult run(const Config& given, const RunOptions& o) {
   if (task == "arm") {
     s.set_movement(std::move(movement), config.spec().arm.nmse_threshold);
     if (!heldout.empty()) s.set_heldout(std::move(heldout));
-    if (!resolved.family_heldout.empty()) {
-      const Spec& sp = config.spec();
-      const TrackingGains gains{control::PidGains::pd(s.dof(), sp.arm.kp, sp.arm.kd),
-                                control::PidGains::pd(s.dof(), sp.explore.completion.kp, sp.explore.completion.kd)};
-      s.set_family(std::move(resolved.family_heldout), sp.family.worst_threshold, std::move(resolved.practice), gains);
-    }
-    if (resolved.choose) s.set_chooser(std::move(resolved.choose));
   }
+  if (!resolved.family_heldout.empty()) {  // the arm's held-out movements are tracked on a twin too
+    const Spec& sp = config.spec();
+    std::optional<TrackingGains> gains;
+    if (task == "arm")
+      gains = TrackingGains{control::PidGains::pd(s.dof(), sp.arm.kp, sp.arm.kd),
+                            control::PidGains::pd(s.dof(), sp.explore.completion.kp, sp.explore.completion.kd)};
+    s.set_family(std::move(resolved.family_heldout), sp.family.threshold, sp.family.worst_threshold, std::move(resolved.practice), gains);
+  }
+  if (resolved.choose) s.set_chooser(std::move(resolved.choose));
   bool interrupted = false;
   auto write_records = [&] {
     s.finish_steps();
@@ -270,6 +275,7 @@ RunResult run(const Config& given, const RunOptions& o) {
     const std::string format = model_format(config, s.learner());
     for (const auto& [name, extension] : s.learner().formats())
       if (name == format) s.learner().save(file(("model." + extension).c_str()), format);
+    if (s.tracks_family()) io::write_atomically(file("family_tracking.csv"), s.family_tracking_csv());  // for alm plot
   };
   try {
     try {

@@ -183,13 +183,14 @@ bool Session::task_learned() {
   // with a family, the task is the family: judged on movements never practised
   last_family_ = nmse_family();
   family_curve_.push_back({static_cast<double>(samples_total()), last_family_.first, last_family_.second});
-  const bool family_learned = last_family_.first <= nmse_threshold_ && last_family_.second <= family_worst_threshold_;
+  const bool family_learned = last_family_.first <= family_threshold_ && last_family_.second <= family_worst_threshold_;
   if (family_learned && samples_to_family_threshold_ < 0) samples_to_family_threshold_ = samples_total();
   return family_learned;
 }
 
-void Session::set_family(std::vector<std::vector<control::TrajectoryPoint>> heldout, double worst_threshold, std::vector<FamilyMember> practice,
-                         const TrackingGains& gains) {
+void Session::set_family(std::vector<std::vector<control::TrajectoryPoint>> heldout, double median_threshold, double worst_threshold,
+                         std::vector<FamilyMember> practice,
+                         std::optional<TrackingGains> gains) {
   family_.clear();
   for (auto& m : heldout) {
     HeldOut f{std::move(m), {}, {}};
@@ -198,15 +199,18 @@ void Session::set_family(std::vector<std::vector<control::TrajectoryPoint>> held
     for (const auto& p : f.scored) f.truth.push_back(plant_->inverse_dynamics(p.q, p.qd, p.qdd));
     family_.push_back(std::move(f));
   }
+  family_threshold_ = median_threshold;
   family_worst_threshold_ = worst_threshold;
   practice_ = std::move(practice);
-  twin_ = make_plant(config_);
-  tracking_gains_ = gains;
   truth_tracking_.clear();
   pid_tracking_.clear();
+  twin_.reset();
+  if (!gains) return;
+  twin_ = make_plant(config_);
+  tracking_gains_ = *gains;
   for (const auto& f : family_) {
-    truth_tracking_.push_back(track(*twin_, f.points, config_.spec().dt, TrackingLaw::truth, gains, nullptr));
-    pid_tracking_.push_back(track(*twin_, f.points, config_.spec().dt, TrackingLaw::pid, gains, nullptr));
+    truth_tracking_.push_back(track(*twin_, f.points, config_.spec().dt, TrackingLaw::truth, *gains, nullptr));
+    pid_tracking_.push_back(track(*twin_, f.points, config_.spec().dt, TrackingLaw::pid, *gains, nullptr));
   }
   tracking_true_ = median(truth_tracking_);
   tracking_pid_ = median(pid_tracking_);
@@ -214,13 +218,42 @@ void Session::set_family(std::vector<std::vector<control::TrajectoryPoint>> held
 
 std::vector<std::array<double, 3>> Session::tracking_family_members() const {
   std::vector<std::array<double, 3>> out;
+  if (!twin_) return out;
   for (std::size_t k = 0; k < family_.size(); ++k)
     out.push_back({track(*twin_, family_[k].points, config_.spec().dt, TrackingLaw::learned, tracking_gains_, learner_.get()), truth_tracking_[k],
                    pid_tracking_[k]});
   return out;
 }
 
+std::string Session::family_tracking_csv() const {
+  if (family_.empty() || !twin_) return {};
+  const auto& m = family_.front().points;
+  std::vector<Eigen::VectorXd> learned, truth, pid;
+  const double dt = config_.spec().dt;
+  track(*twin_, m, dt, TrackingLaw::learned, tracking_gains_, learner_.get(), &learned);
+  track(*twin_, m, dt, TrackingLaw::truth, tracking_gains_, nullptr, &truth);
+  track(*twin_, m, dt, TrackingLaw::pid, tracking_gains_, nullptr, &pid);
+  const int n = plant_->dof();
+  std::string out = "t";
+  for (const char* what : {"q_desired", "q_learned", "q_true", "q_pid"})
+    for (int j = 0; j < n; ++j) out += "," + std::string(what) + std::to_string(j);
+  out += "\n";
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (std::size_t k = 0; k + 1 < m.size(); ++k) {
+    put(out, m[k + 1].t);
+    const std::array<const std::vector<Eigen::VectorXd>*, 4> paths{nullptr, &learned, &truth, &pid};
+    for (const auto* path : paths)
+      for (int j = 0; j < n; ++j) {
+        out += ",";
+        put(out, !path ? m[k + 1].q[j] : k < path->size() ? (*path)[k][j] : nan);  // NaN past a divergence
+      }
+    out += "\n";
+  }
+  return out;
+}
+
 double Session::tracking_family() const {
+  if (!twin_) return NAN;
   std::vector<double> v;
   for (const auto& f : family_) v.push_back(track(*twin_, f.points, config_.spec().dt, TrackingLaw::learned, tracking_gains_, learner_.get()));
   return median(v);
@@ -234,12 +267,14 @@ void Session::practise(int trial) {
   if (choose_) {
     FamilyMember m = choose_(trial, *learner_, *plant_, error);
     practised_point_ = std::move(m.u);
+    practised_config_ = std::move(m.config);
     set_movement(std::move(m.movement), nmse_threshold_);
     return;
   }
   const auto k = static_cast<std::size_t>(trial - 1);
   if (k < practice_.size() && !practice_[k].movement.empty()) {
     practised_point_ = practice_[k].u;
+    practised_config_ = practice_[k].config;
     set_movement(practice_[k].movement, nmse_threshold_);
   }
 }

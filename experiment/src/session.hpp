@@ -100,10 +100,12 @@ class Session final : public explore::Context {
   /// A family's held-out movements (never practised) and its thresholds: with them,
   /// task_learned() is the family's (median <= median_threshold, worst <= worst_threshold), and the
   /// movements trials practise, by trial (an empty one: the configured movement).
-  /// The held-out movements are tracked on a twin of the plant (tracking.hpp) with `gains`: once
-  /// with the true model and with the PD alone, here, and with the learned model after each trial.
-  void set_family(std::vector<std::vector<control::TrajectoryPoint>> heldout, double worst_threshold,
-                  std::vector<FamilyMember> practice, const TrackingGains& gains);
+  /// With `gains` (the arm), the held-out movements are tracked on a twin of the plant
+  /// (tracking.hpp): once with the true model and with the PD alone, here, and with the learned
+  /// model after each trial; without, they are not (the tracking calls give NaN).
+  void set_family(std::vector<std::vector<control::TrajectoryPoint>> heldout, double median_threshold, double worst_threshold,
+                  std::vector<FamilyMember> practice, std::optional<TrackingGains> gains);
+  bool tracks_family() const { return static_cast<bool>(twin_); }
   bool has_family() const { return !family_.empty(); }
   /// The median tracking RMSE over the held-out movements with the learned model as it is (rad).
   double tracking_family() const;
@@ -112,6 +114,9 @@ class Session final : public explore::Context {
   double tracking_family_pid() const { return tracking_pid_; }
   /// Each held-out movement's tracking RMSE by the three laws (learned: with the model as it is).
   std::vector<std::array<double, 3>> tracking_family_members() const;
+  /// The first held-out movement as the three laws follow it, as CSV: t, the desired angles, then
+  /// the angles reached with the learned model, the true one and the PD alone (rad).
+  std::string family_tracking_csv() const;
   /// An adaptive curriculum's choice before each trial (it replaces the list of practised movements).
   /// Its arguments: the trial, the model, the plant, and the robot's own error on the movement the
   /// previous trial practised (NaN before the first).
@@ -125,6 +130,8 @@ class Session final : public explore::Context {
   double practice_error() const { return practice_error_.count() > 0 ? practice_error_.value() : NAN; }
   /// The family point the last practise() chose (empty: the configured movement).
   const std::vector<double>& practised_point() const { return practised_point_; }
+  /// The specification of the member the last practise() chose (the run's for the configured movement).
+  const Spec& practised_spec() const { return practised_config_ ? practised_config_->spec() : spec(); }
   /// How the bound holds on the held-out movements with the model as it is: of the (state, joint)
   /// pairs, the share with a finite bound, and of those the shares whose true error is within 1
   /// and 2 sigma.
@@ -221,10 +228,11 @@ class Session final : public explore::Context {
   double tracking_true_ = NAN, tracking_pid_ = NAN;
   std::vector<FamilyMember> practice_;
   std::vector<double> practised_point_;
+  std::shared_ptr<const Config> practised_config_;
   Chooser choose_;
   int practised_ = 0;            ///< the trial practise() chose for last
   learn::Nmse practice_error_;   ///< since then
-  double family_worst_threshold_ = 0;
+  double family_threshold_ = 0, family_worst_threshold_ = 0;
   long samples_to_family_threshold_ = -1;
   std::vector<std::array<double, 3>> family_curve_;
   std::pair<double, double> last_family_{NAN, NAN};

@@ -9,9 +9,10 @@
 namespace alm::experiment {
 
 double track(sim::Plant& twin, const std::vector<control::TrajectoryPoint>& movement, double dt, TrackingLaw law, const TrackingGains& gains,
-             const learn::Learner* model) {
+             const learn::Learner* model, std::vector<Eigen::VectorXd>* path) {
   if (movement.size() < 2) return std::numeric_limits<double>::quiet_NaN();
   const int n = twin.dof();
+  if (path) path->clear();
   twin.reset();
   twin.set_state(movement.front().q, movement.front().qd);
   control::Composite composite(gains.low);
@@ -36,6 +37,7 @@ double track(sim::Plant& twin, const std::vector<control::TrajectoryPoint>& move
       }
       twin.step(tau, dt);
       sq += (twin.q() - movement[k + 1].q).squaredNorm();
+      if (path) path->push_back(twin.q());
     }
   } catch (const sim::Diverged&) {
     return std::numeric_limits<double>::infinity();

@@ -25,9 +25,11 @@ struct TrackingGains {
 };
 
 /// The RMSE of the joint-vector error (rad) along `movement` followed from its first state on
-/// `twin` with `law` (`model`: the learned one's). A twin that diverges scores +inf.
+/// `twin` with `law` (`model`: the learned one's). A twin that diverges scores +inf. With `path`,
+/// the angles reached after each step (as many as the movement has points, less one, or fewer
+/// where it diverged).
 double track(sim::Plant& twin, const std::vector<control::TrajectoryPoint>& movement, double dt, TrackingLaw law, const TrackingGains& gains,
-             const learn::Learner* model);
+             const learn::Learner* model, std::vector<Eigen::VectorXd>* path = nullptr);
 
 /// The median of finite and infinite scores alike (NaN for none).
 double median(std::vector<double> v);

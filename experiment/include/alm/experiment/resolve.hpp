@@ -27,10 +27,13 @@
 
 namespace alm::experiment {
 
-/// A member of a movement family: its point in the family's [0, 1]^dims and its movement at dt.
+/// A member of a movement family: its point in the family's [0, 1]^dims, its movement at dt (the
+/// arm's desired movement; the particle's plan from its start to its goal) and its configuration
+/// (the base one with the family's keys replaced).
 struct FamilyMember {
   std::vector<double> u;
   std::vector<control::TrajectoryPoint> movement;
+  std::shared_ptr<const Config> config;
 };
 
 struct Resolved {

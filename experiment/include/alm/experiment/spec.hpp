@@ -74,7 +74,8 @@ struct HeldoutSpec {
   bool any() const { return !center.empty() || !size.empty() || period > 0 || !targets.empty() || !waypoints.empty(); }
 };
 
-/// [family]: a distribution of movements around the arm's movement instead of the one movement.
+/// [family]: a distribution of movements around the task's own instead of the one movement (the
+/// arm's movement; the particle's start and goal).
 /// Every range left at 0 (or empty) gives the family of one: the movement itself, as before.
 struct FamilySpec {
   long seed = 1;                ///< the family's own seed: its held-out movements are drawn from it alone
@@ -84,7 +85,10 @@ struct FamilySpec {
   NumberList size_range;        ///< figure8: half-width and half-height within +- these, m
   double period_range = 0.0;    ///< figure8: the period within +- this, s
   NumberList target_box;        ///< reach: targets drawn in this box (x, y, z low, then x, y, z high), m
-  double worst_threshold = 0.05;  ///< the family is learned when its median nMSE <= arm.nmse_threshold and its worst <= this
+  double start_range = 0.0;     ///< particle: plant.x0 within +- this, m
+  double goal_range = 0.0;      ///< particle: goal.x within +- this, m
+  double threshold = 0.0;         ///< the family is learned when its median nMSE <= this (left out, 0: arm.nmse_threshold for the arm, 0.01 for the particle)
+  double worst_threshold = 0.05;  ///< and its worst <= this
   long candidates = 64;           ///< adaptive curricula: members drawn before each trial, of which one is practised
   long reference = 16;            ///< info_gain: members (never the held-out ones) whose states it scores by, 16 states each
   long regions = 8;               ///< learning_progress: regions of the family's parameters
@@ -97,7 +101,8 @@ struct FamilySpec {
         if (x != 0) return true;
       return false;
     };
-    return waypoint_range > 0 || any(center_range) || any(size_range) || period_range > 0 || !target_box.empty();
+    return waypoint_range > 0 || any(center_range) || any(size_range) || period_range > 0 || !target_box.empty() || start_range > 0 ||
+           goal_range > 0;
   }
 };
 
