@@ -11,6 +11,11 @@ target_link_libraries(sim_bench PRIVATE alm::sim benchmark::benchmark alm_warnin
 add_executable(lwpr_cost lwpr_cost.cpp)
 target_link_libraries(lwpr_cost PRIVATE alm::lwpr alm_warnings)
 
+# what an adaptive curriculum's choice costs against a trial, on the 7-DOF arm's family
+add_executable(curriculum_bench curriculum_bench.cpp)
+target_link_libraries(curriculum_bench PRIVATE alm::experiment alm_warnings)
+target_compile_definitions(curriculum_bench PRIVATE ALM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
 # the 7-DOF arm learning online in a 1 kHz loop against the wall clock
 add_executable(realtime_bench realtime_bench.cpp)
 target_link_libraries(realtime_bench PRIVATE alm::experiment alm_warnings)

@@ -15,6 +15,7 @@
 #include <alm/sim/ik.hpp>
 #include <alm/sim/mujoco_plant.hpp>
 
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -50,9 +51,8 @@ MovementParts heldout_parts(const Spec& s) {
   return k;
 }
 
-std::vector<control::TrajectoryPoint> movement_of(const Config& c, const sim::Plant& plant, const MovementParts& k) {
+std::vector<control::TrajectoryPoint> movement_of(const Config& c, const sim::Plant& plant, const MovementParts& k, double dt) {
   const Spec& s = c.spec();
-  const double dt = s.dt;
   const std::string& kind = s.arm.movement;
   if (kind == "waypoints") {
     std::vector<Eigen::VectorXd> w;
@@ -99,9 +99,19 @@ std::vector<control::TrajectoryPoint> movement_of(const Config& c, const sim::Pl
 
 }  // namespace
 
-std::vector<control::TrajectoryPoint> arm_movement(const Config& c, const sim::Plant& plant, bool heldout) {
-  if (heldout) return c.spec().heldout.any() ? movement_of(c, plant, heldout_parts(c.spec())) : std::vector<control::TrajectoryPoint>{};
-  return movement_of(c, plant, arm_parts(c.spec()));
+std::vector<control::TrajectoryPoint> arm_movement(const Config& c, const sim::Plant& plant, bool heldout, double sample_dt) {
+  const double dt = sample_dt > 0 ? sample_dt : c.spec().dt;
+  if (heldout) return c.spec().heldout.any() ? movement_of(c, plant, heldout_parts(c.spec()), dt) : std::vector<control::TrajectoryPoint>{};
+  return movement_of(c, plant, arm_parts(c.spec()), dt);
+}
+
+double arm_movement_duration(const Spec& s) {
+  const ArmSpec& a = s.arm;
+  if (a.movement == "figure8") return a.period * static_cast<double>(a.loops);
+  if (a.movement == "reach") return 2.0 * a.reach_duration * static_cast<double>(a.targets.size());
+  double total = 0;
+  for (double d : a.durations) total += d;
+  return total;
 }
 
 std::vector<control::TrajectoryPoint> arm_movement(const Config& c) { return arm_movement(c, *make_plant(c)); }
@@ -177,6 +187,7 @@ void run_arm(Session& s) {
     Eigen::VectorXd sq_joint = Eigen::VectorXd::Zero(n);
     control::Composite feedback(control::PidGains::pd(n, t.kp, t.kd));  // the composite law with its low gains
     explore::Step step;
+    const auto t0 = std::chrono::steady_clock::now();
     for (std::size_t k = 0; k + 1 < traj.size(); ++k) {
       const auto& d = traj[k];
       step.q = s.q();
@@ -196,6 +207,8 @@ void run_arm(Session& s) {
       // A family is judged after each trial (its held-out movements, not the one practised).
       if (!s.has_family() && (k + 1) % static_cast<std::size_t>(t.eval_every) == 0 && k + 2 < traj.size()) s.task_learned();
     }
+    rec.trial_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    rec.choose_seconds = s.choose_seconds();
     rec.tracking_rmse = std::sqrt(sq / static_cast<double>(traj.size() - 1));
     rec.tracking_rmse_joint = (sq_joint / static_cast<double>(traj.size() - 1)).cwiseSqrt();
     rec.reached = s.task_learned();

@@ -69,8 +69,8 @@ class Curriculum {
 double uncertainty(const std::vector<control::TrajectoryPoint>& movement, const learn::Learner& model);
 
 /// Up to `points` evenly spaced states of a movement as a learner's inputs (q, qd, qdd per
-/// column), each standing for its share of the movement's samples.
-learn::Samples movement_samples(const std::vector<control::TrajectoryPoint>& movement, std::size_t points);
+/// column), each standing for its share of the movement's `samples` (0: as many as it holds).
+learn::Samples movement_samples(const std::vector<control::TrajectoryPoint>& movement, std::size_t points, std::size_t samples = 0);
 
 /// The curriculum the specification names, over a family of `dims` numbers.
 std::unique_ptr<Curriculum> make_curriculum(const Spec& s, std::size_t dims);

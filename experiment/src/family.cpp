@@ -100,21 +100,43 @@ std::vector<std::vector<double>> heldout_points(const Spec& s, std::size_t dims)
   return out;
 }
 
-FamilyMember make_member(const Family& f, const std::vector<double>& u, const std::string& name, const sim::Plant& plant) {
+namespace {
+
+FamilyMember member_at(const Family& f, const std::vector<double>& u, const std::string& name, const sim::Plant& plant, std::size_t preview) {
   try {
     auto c = std::make_shared<const Config>(f.member(u, name));
     const Spec& s = c->spec();
     if (s.task == "particle") {
       if (std::abs(s.goal.x - s.plant.x0) <= s.goal.tol_x)
         throw ConfigError("its goal " + std::to_string(s.goal.x) + " m is within goal.tol_x of its start " + std::to_string(s.plant.x0) + " m: nothing to move");
-      return {u, particle_plan(*c), c};
+      auto plan = particle_plan(*c);
+      const std::size_t n = plan.size();
+      return {u, std::move(plan), c, n};
     }
-    auto movement = arm_movement(*c, plant);
+    double sample_dt = 0;  // dt: the movement itself
+    std::size_t samples = 0;
+    if (preview > 0 && s.arm.movement != "waypoints") {
+      const double steps = arm_movement_duration(s) / s.dt;
+      sample_dt = std::max(1.0, std::floor(steps / static_cast<double>(preview))) * s.dt;
+      samples = static_cast<std::size_t>(std::floor(steps + 1e-9)) + 1;
+    }
+    auto movement = arm_movement(*c, plant, false, sample_dt);
     check_torques(*c, plant, movement, "movement");
-    return {u, std::move(movement), c};
+    if (samples == 0) samples = movement.size();
+    return {u, std::move(movement), c, samples};
   } catch (const ConfigError& e) {  // said against the family's key: its range reaches where the plant cannot
     throw ConfigError(f.origin() + ": key '" + f.key() + "': its " + name + " cannot be followed (" + e.what() + "); a smaller range");
   }
+}
+
+}  // namespace
+
+FamilyMember make_member(const Family& f, const std::vector<double>& u, const std::string& name, const sim::Plant& plant) {
+  return member_at(f, u, name, plant, 0);
+}
+
+FamilyMember preview_member(const Family& f, const std::vector<double>& u, const std::string& name, const sim::Plant& plant, std::size_t states) {
+  return member_at(f, u, name, plant, std::max<std::size_t>(1, states));
 }
 
 }  // namespace alm::experiment

@@ -140,6 +140,9 @@ Eigen::MatrixXd reference_states(const Config& c, const Family& family, const si
   return out;
 }
 
+// The states of a candidate's preview (family.hpp, preview_member).
+constexpr std::size_t kPreviewStates = 256;
+
 // A family's held-out movements, and what each trial practises: every member checked as the
 // movement is, before anything is written.
 void plan_family(Config& c, const sim::Plant& plant, Resolved& r) {
@@ -160,17 +163,24 @@ void plan_family(Config& c, const sim::Plant& plant, Resolved& r) {
     const long m = c.spec().family.candidates;
     r.choose = [f, curriculum, m](int trial, const learn::Learner& model, const sim::Plant& on, double last_error) {
       if (trial > 1) curriculum->practised(last_error);
+      // previews to choose among (a Cartesian path solved at a few hundred points), then the one chosen in full
       std::vector<Candidate> candidates;
       for (long k = 0; k < m; ++k) {
         try {
-          candidates.push_back(make_member(*f, curriculum->next(trial), "candidate " + std::to_string(k + 1), on));
+          candidates.push_back(preview_member(*f, curriculum->next(trial), "candidate " + std::to_string(k + 1), on, kPreviewStates));
         } catch (const ConfigError&) {  // a candidate the arm cannot follow is not a candidate
         }
       }
-      if (candidates.empty())
-        throw ConfigError(f->origin() + ": key '" + f->key() + "': none of the " + std::to_string(m) + " candidates for trial " +
-                          std::to_string(trial) + " can be followed (a smaller range)");
-      return std::move(candidates[curriculum->choose(candidates, model)]);
+      while (!candidates.empty()) {
+        const std::size_t chosen = curriculum->choose(candidates, model);
+        try {
+          return make_member(*f, candidates[chosen].u, "candidate chosen for trial " + std::to_string(trial), on);
+        } catch (const ConfigError&) {  // followed at a few hundred points but not at every step: the next best
+          candidates.erase(candidates.begin() + static_cast<std::ptrdiff_t>(chosen));
+        }
+      }
+      throw ConfigError(f->origin() + ": key '" + f->key() + "': none of the " + std::to_string(m) + " candidates for trial " +
+                        std::to_string(trial) + " can be followed (a smaller range)");
     };
     r.checks.push_back("family: " + std::to_string(points.size()) + " distinct held-out movements, each checked as the movement is; " +
                        std::to_string(m) + " candidates before each trial (" + curriculum->name() + ")");

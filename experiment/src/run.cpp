@@ -105,6 +105,11 @@ nlohmann::ordered_json summary_of(Session& s, double wall_seconds) {
     auto points = nlohmann::ordered_json::array();
     for (const auto& t : s.trials()) points.push_back(t.family_point);
     j["family_points"] = points;
+    // wall time (not a result: it varies from run to run): choosing each trial's movement, and the trial's own steps
+    auto choose = nlohmann::ordered_json::array(), trial = nlohmann::ordered_json::array();
+    for (const auto& t : s.trials()) choose.push_back(t.choose_seconds), trial.push_back(number(t.trial_seconds));
+    j["choose_seconds"] = choose;
+    j["trial_seconds"] = trial;
   }
   // How the bound held where the controller trusted it: the fraction of (step, joint)
   // pairs whose true error lies within 1 and 2 sigma, and of steps with an error above theta.

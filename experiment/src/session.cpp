@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <charconv>
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <limits>
@@ -236,7 +237,7 @@ std::string Session::family_tracking_csv() const {
   const int n = plant_->dof();
   std::string out = "t";
   for (const char* what : {"q_desired", "q_learned", "q_true", "q_pid"})
-    for (int j = 0; j < n; ++j) out += "," + std::string(what) + std::to_string(j);
+    for (int j = 0; j < n; ++j) out.append(",").append(what).append(std::to_string(j));  // (not + on temporaries: a false -Wrestrict in GCC 12)
   out += "\n";
   const double nan = std::numeric_limits<double>::quiet_NaN();
   for (std::size_t k = 0; k + 1 < m.size(); ++k) {
@@ -264,8 +265,11 @@ void Session::practise(int trial) {
   practised_ = trial;
   const double error = practice_error();
   practice_error_ = learn::Nmse{};
+  choose_seconds_ = 0;
   if (choose_) {
+    const auto t0 = std::chrono::steady_clock::now();
     FamilyMember m = choose_(trial, *learner_, *plant_, error);
+    choose_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     practised_point_ = std::move(m.u);
     practised_config_ = std::move(m.config);
     set_movement(std::move(m.movement), nmse_threshold_);

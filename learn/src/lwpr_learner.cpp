@@ -70,17 +70,42 @@ std::vector<InformationGain> LwprLearner::information_gain(const std::vector<Sam
     conf.col(r) = sd;
     for (int d = 0; d < M; ++d) model_.activations(x, d, at_ref[static_cast<std::size_t>(d)][static_cast<std::size_t>(r)]);
   }
+  // the samples the model has near each bounded reference point: its trustworthy fields' counts,
+  // weighted by their activations there
+  Eigen::MatrixXd seen = Eigen::MatrixXd::Zero(M, R);
+  std::vector<bool> unbounded(static_cast<std::size_t>(M), false);
+  for (int d = 0; d < M; ++d)
+    for (Eigen::Index r = 0; r < R; ++r) {
+      if (!std::isfinite(conf(d, r))) {
+        unbounded[static_cast<std::size_t>(d)] = true;
+        continue;
+      }
+      double sum_w = 0, sum = 0;
+      for (const auto& a : at_ref[static_cast<std::size_t>(d)][static_cast<std::size_t>(r)])
+        if (a.trustworthy) sum_w += a.w, sum += a.w * a.n_data;
+      seen(d, r) = sum_w > 0 ? sum / sum_w : 0.0;
+    }
   std::vector<InformationGain> out(candidates.size());
   std::vector<lwpr::Model::Activation> act;
   std::vector<double> m;  // per field: the weighted samples the batch would give it
-  std::vector<int> touched;
   std::vector<Eigen::Index> fresh;  // the batch's columns that no field reaches above w_gen
+  Eigen::VectorXd near(R);
   for (std::size_t c = 0; c < candidates.size(); ++c) {
     const Samples& batch = candidates[c];
     const Eigen::MatrixXd yc = whitened(batch.x);
+    // the batch's samples near each reference point, under init_D's kernel (the size of a field)
+    for (Eigen::Index r = 0; r < R; ++r) {
+      double sum = 0;
+      for (Eigen::Index k = 0; k < yc.cols(); ++k) sum += kernel((yr.col(r) - yc.col(k)).squaredNorm());
+      near[r] = batch.weight * sum;
+    }
     for (int d = 0; d < M; ++d) {
+      for (Eigen::Index r = 0; r < R; ++r) {  // a bounded point's variance shrinks as a mean's does: n / (n + m)
+        const double s = conf(d, r);
+        if (std::isfinite(s) && near[r] > 0) out[c].variance_reduction += s * s * near[r] / (seen(d, r) + near[r]);
+      }
+      if (!unbounded[static_cast<std::size_t>(d)]) continue;
       m.assign(static_cast<std::size_t>(model_.num_fields(d)), 0.0);
-      touched.clear();
       fresh.clear();
       for (Eigen::Index k = 0; k < batch.x.cols(); ++k) {
         model_.activations(std::span<const double>(batch.x.col(k).data(), static_cast<std::size_t>(N)), d, act);
@@ -92,19 +117,8 @@ std::vector<InformationGain> LwprLearner::information_gain(const std::vector<Sam
         if (!(most > p.w_gen)) fresh.push_back(k);
       }
       for (Eigen::Index r = 0; r < R; ++r) {
+        if (std::isfinite(conf(d, r))) continue;
         const auto& here = at_ref[static_cast<std::size_t>(d)][static_cast<std::size_t>(r)];
-        const double s = conf(d, r);
-        if (std::isfinite(s)) {
-          double sum_w = 0, share = 0;
-          for (const auto& a : here) {
-            if (!a.trustworthy) continue;
-            const double mk = m[static_cast<std::size_t>(a.field)];
-            sum_w += a.w;
-            share += a.w * mk / (a.n_data + mk);
-          }
-          if (sum_w > 0) out[c].variance_reduction += s * s * share / sum_w;
-          continue;
-        }
         bool bounded = false;
         for (const auto& a : here) bounded = bounded || a.n_data + m[static_cast<std::size_t>(a.field)] > trusted_after;
         if (!bounded) {

@@ -52,7 +52,7 @@ double uncertainty(const std::vector<control::TrajectoryPoint>& movement, const 
   return static_cast<double>(unknown) / static_cast<double>(points) + (mean / (1.0 + mean)) / static_cast<double>(points + 1);
 }
 
-learn::Samples movement_samples(const std::vector<control::TrajectoryPoint>& movement, std::size_t points) {
+learn::Samples movement_samples(const std::vector<control::TrajectoryPoint>& movement, std::size_t points, std::size_t samples) {
   learn::Samples s;
   if (movement.empty() || points == 0) return s;
   const auto n = movement.front().q.size();
@@ -62,7 +62,7 @@ learn::Samples movement_samples(const std::vector<control::TrajectoryPoint>& mov
     const auto& p = movement[c * movement.size() / cols];  // evenly spaced, the first state included
     s.x.col(static_cast<Eigen::Index>(c)) << p.q, p.qd, p.qdd;
   }
-  s.weight = static_cast<double>(movement.size()) / static_cast<double>(cols);
+  s.weight = static_cast<double>(samples > 0 ? samples : movement.size()) / static_cast<double>(cols);
   return s;
 }
 

@@ -20,7 +20,7 @@ class InfoGain final : public Curriculum {
   std::vector<double> next(int) override { return draws_.next(); }
   std::size_t choose(const std::vector<Candidate>& candidates, const learn::Learner& model) override {
     std::vector<learn::Samples> batches;
-    for (const auto& c : candidates) batches.push_back(movement_samples(c.movement, kStatesPerCandidate));
+    for (const auto& c : candidates) batches.push_back(movement_samples(c.movement, kStatesPerCandidate, c.samples));
     const std::vector<learn::InformationGain> gain = model.information_gain(batches, reference_);
     std::size_t best = 0;
     for (std::size_t k = 1; k < gain.size(); ++k)

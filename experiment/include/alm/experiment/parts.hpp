@@ -37,8 +37,11 @@ std::unique_ptr<sim::Plant> make_plant(const Config& config);
 std::unique_ptr<learn::Learner> make_learner(const Config& config, int dof);
 
 /// The arm's movement and, if the configuration names one, its held-out movement (else empty)
-/// on this plant (Cartesian movements need its kinematics).
-std::vector<control::TrajectoryPoint> arm_movement(const Config& config, const sim::Plant& plant, bool heldout = false);
+/// on this plant (Cartesian movements need its kinematics). `sample_dt` (> 0) samples it at that
+/// step instead of dt: a preview (a Cartesian path's inverse kinematics solved at fewer points).
+std::vector<control::TrajectoryPoint> arm_movement(const Config& config, const sim::Plant& plant, bool heldout = false, double sample_dt = 0);
+/// How long the arm's movement lasts, s (every segment, loop or reach).
+double arm_movement_duration(const Spec& s);
 
 /// The particle's task states: the plan from the start to the goal (goal.duration, stretched
 /// until it asks no more than goal.max_accel) sampled at dt, (x, xdot, xddot).

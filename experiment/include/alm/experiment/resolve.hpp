@@ -34,6 +34,7 @@ struct FamilyMember {
   std::vector<double> u;
   std::vector<control::TrajectoryPoint> movement;
   std::shared_ptr<const Config> config;
+  std::size_t samples = 0;  ///< the samples of its movement at dt (a preview's movement holds fewer states)
 };
 
 struct Resolved {

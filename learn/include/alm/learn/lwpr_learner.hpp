@@ -27,14 +27,15 @@ class LwprLearner final : public Learner {
   std::vector<std::pair<std::string, std::string>> formats() const override { return {{"alm", "alm"}, {"xml", "xml"}}; }
   std::unique_ptr<Learner> clone() const override { return std::make_unique<LwprLearner>(model_); }
   /// An approximation (LWPR has no posterior to update exactly), per output d:
-  ///  - a field k whose activation at a candidate sample is w takes w of a sample from it:
-  ///    m_k = sum weight w_k(x) over the batch; its local variance shrinks by n_k / (n_k + m_k)
-  ///    (n_k the samples it has seen), as a mean's does;
-  ///  - a bounded reference point r loses that share of its variance, averaged over the
-  ///    trustworthy fields active there: sigma_d(r)^2 sum_k w_k(r) m_k / (n_k + m_k) / sum_k w_k(r);
+  ///  - near a reference point r the model has seen n(r) = sum_k w_k(r) n_k / sum_k w_k(r)
+  ///    samples (its trustworthy fields' counts n_k, weighted by their activations at r), and the
+  ///    batch would add m(r) = weight sum_x K(x, r), K init_D's kernel (the size of a new field):
+  ///    only samples near r teach r;
+  ///  - a bounded r loses the share of its variance a mean's would: sigma_d(r)^2 m / (n + m);
   ///  - an unbounded one is newly bounded when a field active there would pass 2N samples
-  ///    (trustworthy) with the batch's, or when the batch's samples that no field reaches above
-  ///    w_gen (each would start a field) weigh more than 2N at r under init_D's kernel.
+  ///    (trustworthy) with the batch's (m_k = weight sum_x w_k(x)), or when the batch's samples
+  ///    that no field reaches above w_gen (each would start a field) weigh more than 2N at r
+  ///    under init_D's kernel.
   std::vector<InformationGain> information_gain(const std::vector<Samples>& candidates, const Eigen::MatrixXd& reference) const override;
 
   /// LWPR's own calls (fields, Jacobians, parameters).
