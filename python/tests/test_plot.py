@@ -36,6 +36,37 @@ class PlotTest(unittest.TestCase):
                         path = os.path.join(run, "figures", f"{n}.{ext}")
                         self.assertTrue(os.path.getsize(path) > 1000, path)
 
+    def test_a_familys_figures_show_its_held_out_movements_and_the_threshold(self):
+        with tempfile.TemporaryDirectory() as d:
+            run = os.path.join(d, "family")
+            summary, _ = alm.run(os.path.join(CONFIGS, "arm2.toml"), run, max_trials=2, family__waypoint_range=0.2, family__heldout=3,
+                                 curriculum="random")
+            code, err = plot(run)
+            self.assertEqual(code, 0, err)
+            for n in ("family_nmse", "family_tracking"):
+                self.assertTrue(os.path.getsize(os.path.join(run, "figures", f"{n}.png")) > 1000, n)
+            # the sweep's family curves: the median of the runs at every sample, the threshold drawn
+            runs = [summary, dict(summary, family_curve=[[p[0], 2 * p[1], p[2]] for p in summary["family_curve"]])]
+            x = [0, summary["family_curve"][0][0], summary["family_curve"][-1][0] + 10]
+            grid = alm_plot_sweep.family_grid(runs, x)
+            self.assertTrue(all(v != v for v in grid[:, 0]))  # NaN before the first check
+            self.assertAlmostEqual(grid[0, 1], summary["family_curve"][0][1])
+            self.assertAlmostEqual(grid[1, 2], 2 * summary["family_curve"][-1][1])  # a run that stopped keeps its last value
+            written = []
+            import matplotlib.pyplot as plt
+            captured = {}
+            original = alm_plot_sweep.save
+            alm_plot_sweep.save = lambda fig, out, name, w: captured.setdefault(name, fig)
+            try:
+                alm_plot_sweep.plot_family({"a": [("seed1", runs[0])], "b": [("seed1", runs[1])]}, d, written)
+            finally:
+                alm_plot_sweep.save = original
+            ax = captured["family_curves"].axes[0]
+            self.assertEqual([t.get_text() for t in ax.get_legend().get_texts()], ["a (1 seeds)", "b (1 seeds)"])
+            self.assertIn(summary["family_threshold"], [line.get_ydata()[0] for line in ax.get_lines()])
+            self.assertEqual(ax.get_yscale(), "log")
+            plt.close("all")
+
     def test_bad_directories_get_a_clear_message(self):
         with tempfile.TemporaryDirectory() as d:
             code, err = plot(os.path.join(d, "nowhere"))
