@@ -121,11 +121,12 @@ def plot_family(summaries, out_dir, written):
     runs = {g: [s for _, s in summaries[g]] for g in groups}
     end = max(p[0] for g in groups for s in runs[g] for p in s["family_curve"])
     x = np.linspace(0, end, 400)
-    colours = GROUP_COLOURS if len(groups) <= len(GROUP_COLOURS) else [plt.get_cmap("tab20")(k % 20) for k in range(len(groups))]
+    colours = GROUP_COLOURS if len(groups) <= len(GROUP_COLOURS) else [plt.get_cmap("tab10")(k % 10) for k in range(len(groups))]
+    styles = ["-", "--", ":", "-."]  # past ten groups the colours repeat: the line style tells them apart
     fig, ax = plt.subplots(figsize=(8, 4.8))
     for k, g in enumerate(groups):
         lo, med, hi = column_quantiles(family_grid(runs[g], x), (0.25, 0.5, 0.75))
-        ax.plot(x, med, color=colours[k], lw=1.6, label=f"{g} ({len(runs[g])} seeds)", ls="-" if k < 10 else "--")
+        ax.plot(x, med, color=colours[k], lw=1.6, label=f"{g} ({len(runs[g])} seeds)", ls=styles[(k // 10) % len(styles)])
         ax.fill_between(x, lo, hi, color=colours[k], alpha=0.12)
     thresholds = {s.get("family_threshold") for g in groups for s in runs[g]} - {None}
     for t in sorted(thresholds):
@@ -134,8 +135,8 @@ def plot_family(summaries, out_dir, written):
     ax.set_yscale("log")
     ax.set_xlabel("samples")
     ax.set_ylabel("held-out family: median nMSE (eq. 5.2)")
-    ax.set_title("the family learned from each curriculum: median over seeds, interquartile band")
-    ax.legend(fontsize="x-small", ncol=2 if len(groups) > 6 else 1, loc="upper right")
+    ax.set_title("held-out family nMSE: median over seeds, interquartile band\n(a run that has learned the family stops: its last value is kept)", fontsize=10)
+    ax.legend(fontsize="small", loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0)  # beside the curves, not on them
     fig.tight_layout()
     save(fig, out_dir, "family_curves", written)
 
