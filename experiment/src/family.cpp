@@ -121,7 +121,7 @@ FamilyMember member_at(const Family& f, const std::vector<double>& u, const std:
       samples = static_cast<std::size_t>(std::floor(steps + 1e-9)) + 1;
     }
     auto movement = arm_movement(*c, plant, false, sample_dt);
-    check_torques(*c, plant, movement, "movement");
+    if (preview == 0) check_torques(*c, plant, movement, "movement");  // a preview's: when it is chosen (make_member)
     if (samples == 0) samples = movement.size();
     return {u, std::move(movement), c, samples};
   } catch (const ConfigError& e) {  // said against the family's key: its range reaches where the plant cannot

@@ -50,10 +50,12 @@ std::vector<std::vector<double>> heldout_points(const Spec& s, std::size_t dims)
 /// is (the arm: inverse kinematics, torque limits; the particle: a goal away from the start); a
 /// member that fails is a ConfigError naming the family's key and the member.
 FamilyMember make_member(const Family& f, const std::vector<double>& u, const std::string& name, const sim::Plant& plant);
-/// The same for choosing among candidates: where a movement is a Cartesian path (figure8, reach),
-/// its inverse kinematics solved at about `states` evenly spaced times only (the most of a
-/// movement's cost), checked against the torque limits there; elsewhere the member itself.
-/// samples is the full movement's; make_member() makes the one chosen, with every check.
+/// The same for choosing among candidates, at a fraction of the cost: where a movement is a
+/// Cartesian path (figure8, reach), its inverse kinematics solved at about `states` evenly spaced
+/// times only; the torque limits (the true inverse dynamics at every step, the rest of the cost)
+/// not checked. samples is the full movement's; make_member() makes the one chosen, with every
+/// check (one that fails is dropped and the next best chosen: the same choice as among the
+/// candidates that pass, for a curriculum that scores each candidate on its own).
 FamilyMember preview_member(const Family& f, const std::vector<double>& u, const std::string& name, const sim::Plant& plant, std::size_t states);
 
 }  // namespace alm::experiment
