@@ -51,6 +51,9 @@ class Curriculum {
   virtual bool adaptive() const { return false; }
   /// Whether it needs set_reference() (a sample of the family's states) before choosing.
   virtual bool wants_reference() const { return false; }
+  /// Whether choose() reads the candidates' movements (else only their points: no movement is
+  /// made but the chosen one's).
+  virtual bool reads_movements() const { return true; }
   /// The family point trial `trial` (1, 2, ...) practises; empty: the configured movement. An
   /// adaptive curriculum: the next candidate's point.
   virtual std::vector<double> next(int trial) = 0;

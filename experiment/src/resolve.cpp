@@ -166,6 +166,10 @@ void plan_family(Config& c, const sim::Plant& plant, Resolved& r) {
       // previews to choose among (a Cartesian path solved at a few hundred points), then the one chosen in full
       std::vector<Candidate> candidates;
       for (long k = 0; k < m; ++k) {
+        if (!curriculum->reads_movements()) {  // only the points: the movement of the one chosen is made below
+          candidates.push_back({curriculum->next(trial), {}, nullptr, 0});
+          continue;
+        }
         try {
           candidates.push_back(preview_member(*f, curriculum->next(trial), "candidate " + std::to_string(k + 1), on, kPreviewStates));
         } catch (const ConfigError&) {  // a candidate the arm cannot follow is not a candidate

@@ -20,6 +20,7 @@ class LearningProgress final : public Curriculum {
   }
   std::string name() const override { return "learning_progress"; }
   bool adaptive() const override { return true; }
+  bool reads_movements() const override { return false; }  // it chooses by the points' regions
   std::vector<double> next(int) override { return draws_.next(); }
   std::size_t choose(const std::vector<Candidate>& candidates, const learn::Learner&) override {
     std::size_t best = 0;
