@@ -9,6 +9,7 @@
 #include <stb_image.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <set>
 #include <sstream>
@@ -71,6 +72,32 @@ TEST_F(Viewer, ScreenshotsShowTheRunAndTheRunIsTheHeadlessOne) {
     EXPECT_EQ(alm::io::read_file(file(c + "-view/steps.csv")), alm::io::read_file(file(c + "-headless/steps.csv"))) << c;
     EXPECT_TRUE(fs::exists(file(c + "-view/summary.json")));
   }
+}
+
+// A family's held-out movements are drawn in the explored space and each one's nMSE in the run
+// panel, coloured by the thresholds (early in a run: above them, red); the run stays the headless one.
+TEST_F(Viewer, AFamilysHeldOutMovementsAreShownWithTheirNmse) {
+  auto red_pixels = [](const std::string& png) {
+    int w = 0, h = 0, n = 0;
+    unsigned char* img = stbi_load(png.c_str(), &w, &h, &n, 3);
+    long red = 0;
+    for (int i = 0; img && i < w * h; ++i) {
+      const int r = img[3 * i], g = img[3 * i + 1], b = img[3 * i + 2];
+      red += r > 150 && g < 110 && b < 110 && std::abs(g - b) < 25;  // the held-out colour above the thresholds, not the orange of exploring
+    }
+    stbi_image_free(img);
+    return red;
+  };
+  const std::string family = " --set family.waypoint_range=0.3 --set family.heldout=6 --set curriculum=cover --set max_trials=2";
+  auto r = xvfb(" view " + kConfigs + "arm2.toml --screenshot " + file("family.png") + " --after 5 --out " + file("family-view") + family);
+  ASSERT_EQ(r.code, 0) << r.err;
+  r = xvfb(" view " + kConfigs + "arm2.toml --screenshot " + file("plain.png") + " --after 5 --out " + file("plain-view") + " --set max_trials=2");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_GT(red_pixels(file("family.png")), 2000);
+  EXPECT_LT(red_pixels(file("plain.png")), 200);
+  r = sh(kAlm + " run " + kConfigs + "arm2.toml --out " + file("family-headless") + family);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(alm::io::read_file(file("family-view/steps.csv")), alm::io::read_file(file("family-headless/steps.csv")));
 }
 
 // alm view RUN_DIR shows a finished run again from its records: the same

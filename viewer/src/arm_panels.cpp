@@ -70,10 +70,26 @@ void draw_arm(Shared& s, Scene& sc, float w, float h) {
         const double c = 0.5 * (r->lo + r->hi);
         *r = Range{c - 0.25, c + 0.25};
       }
-    Plot p("visited joint states by mode", "q1 (rad)", two ? "q2 (rad)" : "q1dot (rad/s)", rx, rz);
+    score_family(s, sc);
+    const FamilyView& fam = sc.family;
+    for (const auto& m : fam.members)
+      for (const auto& t : m) ax.push_back(t.q[0]), az.push_back(two ? t.q[1] : t.qd[0]);
+    if (!fam.members.empty()) rx = Range::of(ax, 0.15), rz = Range::of(az, 0.15);
+    Plot p(fam.members.empty() ? "visited joint states by mode" : "visited joint states by mode; the held-out movements by their nMSE", "q1 (rad)",
+           two ? "q2 (rad)" : "q1dot (rad/s)", rx, rz);
     for (std::size_t i = 0; i < n; i += stride) p.point(s.q[i * d], two ? s.q[i * d + 1] : s.qd[i * d], mode_colour(s.mode[i]), 1.8f);
+    for (std::size_t m = 0; m < fam.members.size(); ++m) {  // the family's held-out movements, never practised
+      std::vector<double> mx, mz;
+      for (const auto& t : fam.members[m]) mx.push_back(t.q[0]), mz.push_back(two ? t.q[1] : t.qd[0]);
+      p.line(mx, mz, family_colour(fam, fam.nmse[m]), 1.2f);
+    }
     p.line(dx, dz, IM_COL32(20, 20, 20, 255), 2);
-    p.legend("desired movement", IM_COL32(20, 20, 20, 255));
+    p.legend(fam.members.empty() ? "desired movement" : "the configured movement", IM_COL32(20, 20, 20, 255));
+    if (!fam.members.empty()) {
+      p.legend("held-out: learned (nMSE <= family.threshold)", family_colour(fam, 0));
+      p.legend("held-out: at most family.worst_threshold", family_colour(fam, 0.5 * (fam.threshold + fam.worst_threshold)));
+      p.legend("held-out: above family.worst_threshold", family_colour(fam, 1e300));
+    }
     mode_legend(p);
   }
   ImGui::End();

@@ -71,7 +71,8 @@ void draw_status(Shared& s, Scene& sc, float w, float h, double fps, double sim_
   }
   s.cv.notify_all();
   // receptive fields and mode over the samples
-  const float half = ImGui::GetContentRegionAvail().y / 2 - 4;
+  const FamilyView& fam = sc.family;
+  const float half = ImGui::GetContentRegionAvail().y / (fam.members.empty() ? 2 : 3) - 4;
   std::vector<double> idx, fields;
   const std::size_t stride = std::max<std::size_t>(1, n / 2000);
   for (std::size_t i = 0; i < n; i += stride) idx.push_back(static_cast<double>(i)), fields.push_back(s.rfs[i]);
@@ -111,6 +112,26 @@ void draw_status(Shared& s, Scene& sc, float w, float h, double fps, double sim_
       if (s.trial[i] != s.trial[i - 1]) p.vline(double(i), IM_COL32(120, 120, 120, 255));
     p.legend("all actions", IM_COL32(60, 60, 60, 255));
     p.legend("controlled actions", kControlled);
+  }
+  // a family: each held-out movement's nMSE with the model as it is now, and the thresholds
+  if (!fam.members.empty()) {
+    std::vector<double> v;
+    for (double e : fam.nmse)
+      if (std::isfinite(e)) v.push_back(e);
+    std::sort(v.begin(), v.end());
+    const double median = v.empty() ? NAN : v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+    char title[160];
+    std::snprintf(title, sizeof title, "held-out family, never practised: log10 nMSE per member (median %.3g)", median);
+    Plot p(title, "held-out member", "log10 nMSE", Range{0, static_cast<double>(fam.members.size()) + 1}, Range{-5, 1}, half);
+    for (std::size_t m = 0; m < fam.nmse.size(); ++m) {
+      if (!std::isfinite(fam.nmse[m])) continue;
+      const double x = static_cast<double>(m) + 1, top = std::log10(fam.nmse[m] + 1e-12);
+      p.draw_list()->AddRectFilled(p.at(x - 0.35, -5), p.at(x + 0.35, top), family_colour(fam, fam.nmse[m]));
+    }
+    p.hline(std::log10(fam.threshold), IM_COL32(40, 160, 70, 255));
+    p.hline(std::log10(fam.worst_threshold), IM_COL32(210, 40, 40, 255));
+    p.legend("family.threshold (the median's)", IM_COL32(40, 160, 70, 255));
+    p.legend("family.worst_threshold", IM_COL32(210, 40, 40, 255));
   }
   ImGui::End();
 }

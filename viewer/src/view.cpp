@@ -171,11 +171,12 @@ int view(const ViewOptions& o) {
   // the configuration as the run uses it: the same control step, movement and learner
   experiment::Resolved resolved = experiment::resolve(o.config);
   const experiment::Config& config = resolved.config;
-  Scene scene{config, std::move(resolved.plant), config.spec().task == "particle", {}, {}, nullptr};
+  Scene scene{config, std::move(resolved.plant), config.spec().task == "particle", {}, {}, nullptr, {}};
   if (!scene.particle) {
     if (auto* mj = dynamic_cast<const sim::MujocoPlant*>(scene.truth.get()))
       if (auto p = mj->two_link_params()) scene.arm = *p;
     scene.movement = std::move(resolved.movement);
+    set_family(scene, resolved.family_heldout);
   }
   const bool shot = !o.screenshot.empty();
   std::unique_ptr<RunThread> runner;

@@ -2,15 +2,58 @@
 #include "window_state.hpp"
 
 #include <alm/io/atomic_file.hpp>
+#include <alm/learn/nmse.hpp>
 
 #include <GLFW/glfw3.h>
 #include <stb_image_write.h>
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 #include <thread>
 
 namespace alm::viewer {
+
+void set_family(Scene& sc, const std::vector<std::vector<control::TrajectoryPoint>>& heldout) {
+  FamilyView& f = sc.family;
+  f.threshold = sc.config.spec().family.threshold;
+  f.worst_threshold = sc.config.spec().family.worst_threshold;
+  for (const auto& m : heldout) {
+    const std::size_t n = std::min<std::size_t>(100, m.size());
+    std::vector<control::TrajectoryPoint> pts;
+    std::vector<Eigen::VectorXd> truth;
+    for (std::size_t k = 0; k < n; ++k) {
+      pts.push_back(m[k * m.size() / n]);
+      truth.push_back(sc.truth->inverse_dynamics(pts.back().q, pts.back().qd, pts.back().qdd));
+    }
+    f.members.push_back(std::move(pts));
+    f.truth.push_back(std::move(truth));
+  }
+  f.nmse.assign(f.members.size(), NAN);
+}
+
+void score_family(Shared& s, Scene& sc) {
+  FamilyView& f = sc.family;
+  if (f.members.empty() || !s.model || Clock::now() - f.scored < std::chrono::milliseconds(500)) return;
+  f.scored = Clock::now();
+  for (std::size_t m = 0; m < f.members.size(); ++m) {
+    learn::Nmse e;
+    for (std::size_t k = 0; k < f.members[m].size(); ++k) {
+      const auto& p = f.members[m][k];
+      Eigen::VectorXd x(3 * p.q.size());
+      x << p.q, p.qd, p.qdd;
+      e.add(f.truth[m][k], s.model->predict(x).y);
+    }
+    f.nmse[m] = e.value();
+  }
+}
+
+ImU32 family_colour(const FamilyView& f, double nmse) {
+  if (!std::isfinite(nmse)) return IM_COL32(150, 150, 150, 200);
+  if (nmse <= f.threshold) return IM_COL32(40, 160, 70, 220);
+  if (nmse <= f.worst_threshold) return IM_COL32(230, 150, 30, 220);
+  return IM_COL32(210, 40, 40, 220);
+}
 
 void observe(Shared& s, const experiment::StepRecord& r, double after, bool want_shot, Clock::time_point start) {
   std::unique_lock lock(s.m);

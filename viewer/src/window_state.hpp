@@ -70,6 +70,16 @@ void observe(Shared& s, const experiment::StepRecord& r, double after, bool want
 
 class MujocoView;
 
+/// A family's held-out movements as the window scores them: about 100 states of each, the true
+/// torques there, and each one's nMSE with the model snapshot (refreshed twice a second).
+struct FamilyView {
+  std::vector<std::vector<control::TrajectoryPoint>> members;
+  std::vector<std::vector<Eigen::VectorXd>> truth;
+  std::vector<double> nmse;
+  double threshold = 0, worst_threshold = 0;
+  Clock::time_point scored{};
+};
+
 struct Scene {
   const experiment::Config& config;
   std::unique_ptr<sim::Plant> truth;  // the viewer's own plant, for the true inverse dynamics
@@ -77,7 +87,15 @@ struct Scene {
   sim::ArmParams arm;
   std::vector<control::TrajectoryPoint> movement;
   std::unique_ptr<MujocoView> mujoco;  ///< MJCF plants: MuJoCo's renderer (made once there is a GL context)
+  FamilyView family;                   ///< empty without a [family]
 };
+
+/// Takes the held-out movements of a family (resolve()'s) into the scene.
+void set_family(Scene& sc, const std::vector<std::vector<control::TrajectoryPoint>>& heldout);
+/// Each held-out member's nMSE with the model snapshot, at most twice a second; green where it
+/// is learned (at most the family's threshold), orange up to the worst's, red beyond.
+void score_family(Shared& s, Scene& sc);
+ImU32 family_colour(const FamilyView& f, double nmse);
 
 /// One of the four fixed panels: quadrant 0 top-left, 1 top-right, 2 bottom-left, 3 bottom-right.
 void begin_panel(const char* title, int quadrant, float w, float h, ImGuiWindowFlags extra = 0);
