@@ -217,15 +217,6 @@ void Session::set_family(std::vector<std::vector<control::TrajectoryPoint>> held
   tracking_pid_ = median(pid_tracking_);
 }
 
-std::vector<std::array<double, 3>> Session::tracking_family_members() const {
-  std::vector<std::array<double, 3>> out;
-  if (!twin_) return out;
-  for (std::size_t k = 0; k < family_.size(); ++k)
-    out.push_back({track(*twin_, family_[k].points, config_.spec().dt, TrackingLaw::learned, tracking_gains_, learner_.get()), truth_tracking_[k],
-                   pid_tracking_[k]});
-  return out;
-}
-
 std::string Session::family_tracking_csv() const {
   if (family_.empty() || !twin_) return {};
   const auto& m = family_.front().points;
@@ -309,10 +300,7 @@ std::pair<double, double> Session::nmse_family() const {
   std::vector<double> v;
   for (const auto& f : family_) v.push_back(nmse_on(f.scored, f.truth));
   if (v.empty()) return {NAN, NAN};
-  std::sort(v.begin(), v.end());  // NaN (a flat member) would be a defect: every member moves
-  const std::size_t n = v.size();
-  const double median = n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-  return {median, v.back()};
+  return {median(v), *std::max_element(v.begin(), v.end())};  // NaN (a flat member) would be a defect: every member moves
 }
 
 std::pair<Eigen::VectorXd, Eigen::VectorXd> Session::task_range() const {

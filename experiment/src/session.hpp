@@ -114,8 +114,6 @@ class Session final : public explore::Context {
   /// The same with the true inverse dynamics, and with the high-gain PD alone (fixed by the family).
   double tracking_family_true() const { return tracking_true_; }
   double tracking_family_pid() const { return tracking_pid_; }
-  /// Each held-out movement's tracking RMSE by the three laws (learned: with the model as it is).
-  std::vector<std::array<double, 3>> tracking_family_members() const;
   /// The first held-out movement as the three laws follow it, as CSV: t, the desired angles, then
   /// the angles reached with the learned model, the true one and the PD alone (rad).
   std::string family_tracking_csv() const;
