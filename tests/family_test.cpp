@@ -7,6 +7,7 @@
 #include <alm/learn/lwpr_learner.hpp>
 
 #include "curriculum.hpp"  // experiment/src: the scores the curricula choose by
+#include "family.hpp"      // experiment/src: members and their previews
 #include "tracking.hpp"    // experiment/src: the held-out movements followed on a twin
 
 namespace {
@@ -261,6 +262,29 @@ TEST_F(Family, TheParticlesStartsAndGoalsAreAFamily) {
   EXPECT_FALSE(fs::exists(path("never")));
   m = config_error([&] { Config::load(kArm, {"family.start_range=1"}); });
   EXPECT_NE(m.find("key 'family.start_range' varies the particle's start or goal"), std::string::npos) << m;
+}
+
+// A candidate with a Cartesian path is previewed at about 256 states of the same movement (its
+// inverse kinematics solved there only), standing for the full movement's samples.
+TEST_F(Family, APreviewIsTheMovementAtFewerStates) {
+  const auto c = Config::load(kConfigs + "/arm7.toml", {"family.center_range=[0.03, 0.03, 0.03]", "family.heldout=2"});
+  const Resolved r = resolve(c);
+  const alm::experiment::Family family(r.config, *r.plant);
+  const std::vector<double> u(family.dims(), 0.3);
+  const auto full = make_member(family, u, "candidate", *r.plant), preview = preview_member(family, u, "candidate", *r.plant, 256);
+  EXPECT_EQ(preview.samples, full.movement.size());
+  EXPECT_GE(preview.movement.size(), 256u);
+  EXPECT_LE(preview.movement.size(), 300u);
+  // at the same times the joints agree with the full movement's (the path is the same; the
+  // redundant arm's posture may drift a little between coarser inverse-kinematics steps)
+  const double dt = r.config.spec().dt;
+  double worst = 0;
+  for (const auto& p : preview.movement) {
+    const auto k = static_cast<std::size_t>(std::lround(p.t / dt));
+    if (k >= full.movement.size()) continue;  // the coarse sampling may end one coarse step past the movement's end
+    worst = std::max(worst, (p.q - full.movement[k].q).cwiseAbs().maxCoeff());
+  }
+  EXPECT_LT(worst, 0.05) << "rad";
 }
 
 }  // namespace
