@@ -4,6 +4,7 @@
 // identity with friction and limits on, and the inverse kinematics that turn the tip's
 // Cartesian paths into joint movements.
 #include <alm/control/cartesian.hpp>
+#include <alm/io/atomic_file.hpp>
 #include <alm/sim/ik.hpp>
 #include <alm/sim/mujoco_plant.hpp>
 
@@ -14,10 +15,13 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <random>
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include <unistd.h>
 
 namespace {
 
@@ -273,6 +277,38 @@ TEST(Arm7, UnreachableTargetsAndJointRangesAreErrors) {
   }
   EXPECT_THROW(plant.site("wrist_camera"), Error);
   EXPECT_THROW(follow_path(plant, site, far, Eigen::VectorXd::Zero(6), kReady), Error);
+}
+
+// A planar arm cannot move its tip along the plane's normal (J J^T has an eigenvalue of 0 at every
+// posture): the other directions' null-space projector stays exact, so the posture term does not
+// push the tip off the path. A three-link arm in the horizontal plane, its figure-eight well away
+// from the rest posture and the workspace's edge (reach 0.75 m, the path within 0.38-0.6 m).
+TEST(Ik, APlanarArmFollowsPathsAwayFromItsRestPosture) {
+  const std::string model = (std::filesystem::temp_directory_path() / ("alm_ik_planar." + std::to_string(::getpid()) + ".xml")).string();
+  alm::io::write_atomically(model,
+                            "<mujoco><compiler angle='radian' inertiafromgeom='false'/><option timestep='0.001'/>"
+                            "<default><joint type='hinge' axis='0 0 1'/><geom type='capsule' size='0.02'/></default><worldbody>"
+                            "<body><joint name='a'/><inertial pos='0.15 0 0' mass='2' diaginertia='0.001 0.015 0.015'/><geom fromto='0 0 0 0.3 0 0'/>"
+                            "<body pos='0.3 0 0'><joint name='b'/><inertial pos='0.125 0 0' mass='1.2' diaginertia='0.0006 0.006 0.006'/><geom fromto='0 0 0 0.25 0 0'/>"
+                            "<body pos='0.25 0 0'><joint name='c'/><inertial pos='0.1 0 0' mass='0.6' diaginertia='0.0003 0.002 0.002'/><geom fromto='0 0 0 0.2 0 0'/>"
+                            "<site name='tip' pos='0.2 0 0'/></body></body></body></worldbody>"
+                            "<actuator><motor joint='a'/><motor joint='b'/><motor joint='c'/></actuator></mujoco>");
+  MujocoParams p;
+  p.model = model;
+  MujocoPlant plant(p);
+  std::filesystem::remove(model);
+  const int site = plant.site("tip");
+  const Eigen::VectorXd rest = (Eigen::VectorXd(3) << 0.3, 1.2, 1.0).finished();
+  const Eigen::Vector3d home = plant.site_position(site, rest);
+  double worst = 0;
+  for (const Eigen::Vector3d& shift : {Eigen::Vector3d(0.02, 0.02, 0), Eigen::Vector3d(-0.03, 0.01, 0), Eigen::Vector3d(0.0, -0.03, 0)}) {
+    const auto path = alm::control::figure_eight(home + shift, 0.09, 0.06, Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(), 1, 2.5, 0.001);
+    const auto q = follow_path(plant, site, path, rest, rest);
+    ASSERT_EQ(q.size(), path.size());
+    for (std::size_t k = 0; k < q.size(); ++k) worst = std::max(worst, (plant.site_position(site, q[k]) - path[k]).norm());
+  }
+  std::printf("planar three-link arm: the tip within %.1e m of three shifted figure-eights\n", worst);
+  EXPECT_LE(worst, 1e-9);
 }
 
 }  // namespace

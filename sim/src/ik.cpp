@@ -35,13 +35,28 @@ std::vector<Eigen::VectorXd> follow_path(const MujocoPlant& plant, int site, con
     for (int it = 0; it < params.max_iterations; ++it) {
       const Eigen::Vector3d e = target - plant.site_position(site, q, &J);
       error = e.norm();
-      // the task step damped (robust near singularities); the null-space projector exact where
-      // J J^T is well conditioned, else the task would be pushed off by the posture term
+      // the task step damped (robust near singularities); the null-space projector exact in every
+      // direction of the tip where J J^T is well conditioned, else the task would be pushed off by
+      // the posture term. An arm that cannot move its tip along some direction (a planar arm's
+      // normal: an eigenvalue of 0) has that direction damped and the others exact.
       const Eigen::Matrix3d JJ = J * J.transpose();
       const Eigen::MatrixXd damped = J.transpose() * (JJ + lambda2 * Eigen::Matrix3d::Identity()).ldlt().solve(Eigen::Matrix3d::Identity());
+      const double conditioned = 1e3 * lambda2;
       const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(JJ, Eigen::EigenvaluesOnly);
-      const Eigen::MatrixXd exact =
-          eig.eigenvalues()[0] > 1e3 * lambda2 ? Eigen::MatrixXd(J.transpose() * JJ.ldlt().solve(Eigen::Matrix3d::Identity())) : damped;
+      Eigen::MatrixXd exact;
+      if (eig.eigenvalues()[0] > conditioned) {
+        exact = J.transpose() * JJ.ldlt().solve(Eigen::Matrix3d::Identity());
+      } else if (eig.eigenvalues()[2] > conditioned) {
+        const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> full(JJ);
+        Eigen::Vector3d w;
+        for (int i = 0; i < 3; ++i) {
+          const double ev = full.eigenvalues()[i];
+          w[i] = ev > conditioned ? 1 / ev : 1 / (ev + lambda2);
+        }
+        exact = J.transpose() * full.eigenvectors() * w.asDiagonal() * full.eigenvectors().transpose();
+      } else {
+        exact = damped;
+      }
       const Eigen::VectorXd null_step = (Eigen::MatrixXd::Identity(n, n) - exact * J) * (q_rest - q);
       const Eigen::VectorXd step = damped * e + null_step;
       q += step;
