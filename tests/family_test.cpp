@@ -6,6 +6,9 @@
 #include <alm/experiment/resolve.hpp>
 #include <alm/learn/lwpr_learner.hpp>
 
+#include <algorithm>
+#include <cstdio>
+
 #include "curriculum.hpp"  // experiment/src: the scores the curricula choose by
 #include "family.hpp"      // experiment/src: members and their previews
 #include "tracking.hpp"    // experiment/src: the held-out movements followed on a twin
@@ -120,9 +123,20 @@ TEST_F(Family, MaxUncertaintyPractisesWhatTheModelKnowsLeast) {
       taught->update(x, r.plant->inverse_dynamics(p.q, p.qd, p.qdd));
     }
   EXPECT_LT(uncertainty(r.movement, *taught), uncertainty(r.family_heldout[0], *taught));
-  // the choice is one of the family's members, and a run makes it the same way twice
-  const auto chosen = r.choose(1, *fresh, *r.plant, NAN).movement;
+  // the choice is one of the family's members, the candidate of the largest score among those
+  // it saw, and a run makes it the same way twice
+  FamilyChoice seen;
+  const auto chosen = r.choose(1, *taught, *r.plant, NAN, seen, false).movement;
   EXPECT_FALSE(same(chosen, r.movement));
+  ASSERT_EQ(seen.points.size(), 6u);
+  ASSERT_EQ(seen.scores.size(), 6u);
+  ASSERT_EQ(seen.previews.size(), 6u);
+  for (std::size_t k = 0; k < 6; ++k) {
+    EXPECT_LE(seen.scores[k], seen.scores[seen.chosen]) << k;
+    EXPECT_DOUBLE_EQ(seen.scores[k], uncertainty(seen.previews[k], *taught)) << k;
+  }
+  EXPECT_LT(*std::min_element(seen.scores.begin(), seen.scores.end()), seen.scores[seen.chosen]);  // a real choice, not a tie
+  EXPECT_NEAR(chosen.front().q[0], seen.previews[seen.chosen].front().q[0], 1e-12);
   const auto a = run_in(path("mu_a"), c), b = run_in(path("mu_b"), c);
   EXPECT_EQ(alm::io::read_file(path("mu_a/steps.csv")), alm::io::read_file(path("mu_b/steps.csv")));
   EXPECT_EQ(a.summary["curriculum"], "max_uncertainty");
@@ -205,7 +219,7 @@ TEST_F(Family, LearningProgressPractisesWhereTheErrorChanges) {
   double falling = 1.0;
   int chose_falling = 0;
   for (int trial = 0; trial < 60; ++trial) {
-    const std::size_t k = lp->choose(candidates, *model);
+    const std::size_t k = lp->choose(candidates, *model).index;
     if (k == 1) {
       falling *= 0.7;
       lp->practised(falling);
@@ -215,6 +229,54 @@ TEST_F(Family, LearningProgressPractisesWhereTheErrorChanges) {
     }
   }
   EXPECT_GT(chose_falling, 40);  // of 56: the random share goes to the first candidate
+}
+
+// Every adaptive choice is recorded (family_choices.csv: each candidate's score and point, the one
+// chosen) and shown to an observer; a curriculum that reads no movement has its candidates
+// previewed for a watcher only, and a watcher changes nothing the run computes.
+TEST_F(Family, EveryAdaptiveChoiceIsRecordedWithEachCandidatesScore) {
+  for (const char* curriculum : {"info_gain", "learning_progress"}) {
+    const auto c = Config::load(kArm, {"family.waypoint_range=0.3", "family.heldout=2", std::string("curriculum=") + curriculum, "family.candidates=5",
+                                       "family.reference=2", "max_trials=3", "arm.nmse_threshold=1e-9"});
+    const std::string quiet = path(std::string(curriculum) + "_quiet"), watched = path(std::string(curriculum) + "_watched");
+    run_in(quiet, c);
+    std::vector<FamilyChoice> seen;
+    RunOptions o;
+    o.out_dir = watched;
+    o.on_choice = [&](const FamilyChoice& f) { seen.push_back(f); };
+    run(c, o);
+    EXPECT_EQ(alm::io::read_file(quiet + "/steps.csv"), alm::io::read_file(watched + "/steps.csv")) << curriculum;
+    const std::string csv = alm::io::read_file(quiet + "/family_choices.csv");
+    EXPECT_EQ(csv, alm::io::read_file(watched + "/family_choices.csv")) << curriculum;
+    ASSERT_EQ(seen.size(), 3u) << curriculum;
+    std::istringstream in(csv);
+    std::string line;
+    std::getline(in, line);
+    EXPECT_EQ(line, "trial,candidate,chosen,score,u1,u2,u3,u4,u5,u6");
+    std::vector<int> chosen(4, 0);
+    int rows = 0;
+    while (std::getline(in, line)) {
+      int trial = 0, candidate = 0, was = 0;
+      ASSERT_EQ(std::sscanf(line.c_str(), "%d,%d,%d,", &trial, &candidate, &was), 3) << line;
+      ASSERT_GE(trial, 1);
+      ASSERT_LE(trial, 3);
+      chosen[static_cast<std::size_t>(trial)] += was;
+      const FamilyChoice& f = seen[static_cast<std::size_t>(trial - 1)];
+      EXPECT_EQ(f.trial, trial);
+      EXPECT_EQ(was == 1, static_cast<std::size_t>(candidate - 1) == f.chosen) << line;
+      ++rows;
+    }
+    EXPECT_EQ(rows, 15) << curriculum;
+    for (int t = 1; t <= 3; ++t) EXPECT_EQ(chosen[static_cast<std::size_t>(t)], 1) << curriculum << " trial " << t;
+    for (const auto& f : seen) {
+      ASSERT_EQ(f.points.size(), 5u);
+      ASSERT_EQ(f.previews.size(), 5u);
+      for (const auto& p : f.previews) EXPECT_GT(p.size(), 100u) << curriculum;  // drawn for the watcher
+      if (std::string(curriculum) == "info_gain") {
+        for (double s : f.scores) EXPECT_LE(s, f.scores[f.chosen]);
+      }
+    }
+  }
 }
 
 // The adaptive curricula choose the same way on every run of a configuration.

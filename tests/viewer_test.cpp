@@ -98,6 +98,21 @@ TEST_F(Viewer, AFamilysHeldOutMovementsAreShownWithTheirNmse) {
   r = sh(kAlm + " run " + kConfigs + "arm2.toml --out " + file("family-headless") + family);
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(alm::io::read_file(file("family-view/steps.csv")), alm::io::read_file(file("family-headless/steps.csv")));
+  // an adaptive curriculum's candidates, the one chosen in magenta (its path and its score's bar)
+  auto magenta_pixels = [](const std::string& png) {
+    int w = 0, h = 0, n = 0;
+    unsigned char* img = stbi_load(png.c_str(), &w, &h, &n, 3);
+    long m = 0;
+    for (int i = 0; img && i < w * h; ++i) m += img[3 * i] > 200 && img[3 * i + 1] < 40 && img[3 * i + 2] > 160;
+    stbi_image_free(img);
+    return m;
+  };
+  const std::string adaptive = " --set family.waypoint_range=0.3 --set family.heldout=6 --set curriculum=max_uncertainty --set family.candidates=16 --set max_trials=3";
+  r = xvfb(" view " + kConfigs + "arm2.toml --screenshot " + file("choice.png") + " --after 5 --out " + file("choice-view") + adaptive);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_GT(magenta_pixels(file("choice.png")), 400);
+  EXPECT_LT(magenta_pixels(file("family.png")), 20);  // cover chooses nothing
+  EXPECT_TRUE(fs::exists(file("choice-view/family_choices.csv")));
 }
 
 // alm view RUN_DIR shows a finished run again from its records: the same

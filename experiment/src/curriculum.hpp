@@ -43,6 +43,16 @@ namespace alm::experiment {
 /// A member an adaptive curriculum may choose.
 using Candidate = FamilyMember;
 
+/// An adaptive curriculum's choice: the candidate practised, and how strongly it prefers each
+/// candidate (larger: preferred; the chosen one's the largest unless it was chosen at random).
+struct Choice {
+  std::size_t index = 0;
+  std::vector<double> scores;
+};
+
+/// The first candidate of the largest score (the same choice on every machine).
+Choice best_of(std::vector<double> scores);
+
 class Curriculum {
  public:
   virtual ~Curriculum() = default;
@@ -57,9 +67,8 @@ class Curriculum {
   /// The family point trial `trial` (1, 2, ...) practises; empty: the configured movement. An
   /// adaptive curriculum: the next candidate's point.
   virtual std::vector<double> next(int trial) = 0;
-  /// An adaptive curriculum's choice among the candidates, by the model as it is: the index of
-  /// the one to practise.
-  virtual std::size_t choose(const std::vector<Candidate>&, const learn::Learner&) { return 0; }
+  /// An adaptive curriculum's choice among the candidates, by the model as it is.
+  virtual Choice choose(const std::vector<Candidate>& candidates, const learn::Learner&) { return {0, std::vector<double>(candidates.size(), 0.0)}; }
   /// After the trial that practised the last choice: the robot's own error on it.
   virtual void practised(double /*error*/) {}
   /// The family's states info_gain scores by (one per column: q, qd, qdd).

@@ -161,7 +161,7 @@ void plan_family(Config& c, const sim::Plant& plant, Resolved& r) {
     if (curriculum->wants_reference()) curriculum->set_reference(reference_states(c, family, plant));
     auto f = std::make_shared<const Family>(family);
     const long m = c.spec().family.candidates;
-    r.choose = [f, curriculum, m](int trial, const learn::Learner& model, const sim::Plant& on, double last_error) {
+    r.choose = [f, curriculum, m](int trial, const learn::Learner& model, const sim::Plant& on, double last_error, FamilyChoice& seen, bool watched) {
       if (trial > 1) curriculum->practised(last_error);
       // previews to choose among (a Cartesian path solved at a few hundred points), then the one chosen in full
       std::vector<Candidate> candidates;
@@ -176,11 +176,23 @@ void plan_family(Config& c, const sim::Plant& plant, Resolved& r) {
         }
       }
       while (!candidates.empty()) {
-        const std::size_t chosen = curriculum->choose(candidates, model);
+        const Choice choice = curriculum->choose(candidates, model);
         try {
-          return make_member(*f, candidates[chosen].u, "candidate chosen for trial " + std::to_string(trial), on);
+          FamilyMember member = make_member(*f, candidates[choice.index].u, "candidate chosen for trial " + std::to_string(trial), on);
+          seen = FamilyChoice{trial, {}, choice.scores, {}, choice.index};
+          for (auto& c : candidates) {
+            if (c.movement.empty() && watched) {  // a preview for the window only: the choice is made
+              try {
+                c.movement = preview_member(*f, c.u, "candidate", on, kPreviewStates).movement;
+              } catch (const ConfigError&) {
+              }
+            }
+            seen.points.push_back(std::move(c.u));
+            seen.previews.push_back(std::move(c.movement));
+          }
+          return member;
         } catch (const ConfigError&) {  // followed at a few hundred points but not at every step: the next best
-          candidates.erase(candidates.begin() + static_cast<std::ptrdiff_t>(chosen));
+          candidates.erase(candidates.begin() + static_cast<std::ptrdiff_t>(choice.index));
         }
       }
       throw ConfigError(f->origin() + ": key '" + f->key() + "': none of the " + std::to_string(m) + " candidates for trial " +

@@ -139,7 +139,7 @@ namespace {
 
 // What a run (and a sweep, beside its runs) writes: a directory holding only these may be replaced.
 bool written_by_runs(const std::string& name) {
-  static const char* exact[] = {"config.toml", "steps.csv", "trials.csv", "summary.json", "INCOMPLETE", "slurm.json", "family_tracking.csv"};
+  static const char* exact[] = {"config.toml", "steps.csv", "trials.csv", "summary.json", "INCOMPLETE", "slurm.json", "family_tracking.csv", "family_choices.csv"};
   for (const char* e : exact)
     if (name == e) return true;
   auto ends = [&](const std::string& s) { return name.size() >= s.size() && name.compare(name.size() - s.size(), s.size(), s) == 0; };
@@ -254,7 +254,7 @@ RunResult run(const Config& given, const RunOptions& o) {
   std::optional<Session> session;
   try {
     session.emplace(config, std::move(resolved.plant), std::move(resolved.learner), std::move(resolved.explorer),
-                    SessionHooks{o.stop, o.on_step, o.progress, o.between_trials}, dir.string());
+                    SessionHooks{o.stop, o.on_step, o.progress, o.between_trials, o.on_choice}, dir.string());
   } catch (const std::exception& e) {
     incomplete(std::string("failed: ") + e.what());
     throw;
@@ -281,6 +281,7 @@ RunResult run(const Config& given, const RunOptions& o) {
     for (const auto& [name, extension] : s.learner().formats())
       if (name == format) s.learner().save(file(("model." + extension).c_str()), format);
     if (s.tracks_family()) io::write_atomically(file("family_tracking.csv"), s.family_tracking_csv());  // for alm plot
+    if (!s.family_choices_csv().empty()) io::write_atomically(file("family_choices.csv"), s.family_choices_csv());
   };
   try {
     try {

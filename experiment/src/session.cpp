@@ -34,6 +34,7 @@ Session::Session(Config c, std::unique_ptr<sim::Plant> plant, std::unique_ptr<le
       random_(static_cast<std::uint64_t>(config_.spec().seed)),
       kind_(task_kind(config_)),
       explorer_(std::move(explorer)),
+      on_choice_(options.on_choice),
       last_task_nmse_(std::numeric_limits<double>::quiet_NaN()),
       stop_(options.stop),
       between_trials_(options.between_trials),
@@ -259,8 +260,21 @@ void Session::practise(int trial) {
   choose_seconds_ = 0;
   if (choose_) {
     const auto t0 = std::chrono::steady_clock::now();
-    FamilyMember m = choose_(trial, *learner_, *plant_, error);
+    FamilyChoice seen;
+    FamilyMember m = choose_(trial, *learner_, *plant_, error, seen, static_cast<bool>(on_choice_));
     choose_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (choices_csv_.empty() && !seen.points.empty()) {
+      choices_csv_ = "trial,candidate,chosen,score";
+      for (std::size_t i = 1; i <= seen.points.front().size(); ++i) choices_csv_.append(",u").append(std::to_string(i));
+      choices_csv_ += "\n";
+    }
+    for (std::size_t k = 0; k < seen.points.size(); ++k) {
+      choices_csv_.append(std::to_string(trial)).append(",").append(std::to_string(k + 1)).append(k == seen.chosen ? ",1," : ",0,");
+      put(choices_csv_, k < seen.scores.size() ? seen.scores[k] : NAN);
+      for (double u : seen.points[k]) choices_csv_ += ",", put(choices_csv_, u);
+      choices_csv_ += "\n";
+    }
+    if (on_choice_) on_choice_(seen);
     practised_point_ = std::move(m.u);
     practised_config_ = std::move(m.config);
     set_movement(std::move(m.movement), nmse_threshold_);

@@ -61,6 +61,7 @@ struct SessionHooks {
   std::function<void(const StepRecord&)> on_step;                      ///< the observer's feed; may be empty
   std::function<void(const std::string&)> progress;                    ///< one line per finished trial; may be empty
   std::function<std::vector<std::string>(int next_trial)> between_trials;  ///< overrides before a trial; may be empty
+  std::function<void(const FamilyChoice&)> on_choice;                  ///< what an adaptive curriculum chose among; may be empty
 };
 
 class Session final : public explore::Context {
@@ -120,7 +121,7 @@ class Session final : public explore::Context {
   /// An adaptive curriculum's choice before each trial (it replaces the list of practised movements).
   /// Its arguments: the trial, the model, the plant, and the robot's own error on the movement the
   /// previous trial practised (NaN before the first).
-  using Chooser = std::function<FamilyMember(int, const learn::Learner&, const sim::Plant&, double)>;
+  using Chooser = std::function<FamilyMember(int, const learn::Learner&, const sim::Plant&, double, FamilyChoice&, bool)>;
   void set_chooser(Chooser choose) { choose_ = std::move(choose); }
   /// Makes trial `trial`'s practised movement the movement (a family's curriculum; nothing else),
   /// once per trial.
@@ -130,6 +131,9 @@ class Session final : public explore::Context {
   double practice_error() const { return practice_error_.count() > 0 ? practice_error_.value() : NAN; }
   /// The family point the last practise() chose (empty: the configured movement).
   const std::vector<double>& practised_point() const { return practised_point_; }
+  /// Every adaptive choice so far as CSV: trial, candidate (1, 2, ...), chosen (0/1), score, then
+  /// the candidate's point in the family's [0, 1]^dims (empty: no adaptive curriculum).
+  std::string family_choices_csv() const { return choices_csv_; }
   /// The wall time the last practise() took to choose (0: nothing to choose), s.
   double choose_seconds() const { return choose_seconds_; }
   /// The specification of the member the last practise() chose (the run's for the configured movement).
@@ -233,6 +237,8 @@ class Session final : public explore::Context {
   double choose_seconds_ = 0;
   std::shared_ptr<const Config> practised_config_;
   Chooser choose_;
+  std::function<void(const FamilyChoice&)> on_choice_;
+  std::string choices_csv_;
   int practised_ = 0;            ///< the trial practise() chose for last
   learn::Nmse practice_error_;   ///< since then
   double family_threshold_ = 0, family_worst_threshold_ = 0;

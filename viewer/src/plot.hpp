@@ -34,10 +34,11 @@ struct Range {
 
 class Plot {
  public:
-  /// Reserves the rest of the current window's content region (or `height` px) for a plot.
-  Plot(const char* title, const char* xlabel, const char* ylabel, Range x, Range y, float height = 0) : x_(x), y_(y) {
+  /// Reserves the rest of the current window's content region (or `height` px, `width` px) for a plot.
+  Plot(const char* title, const char* xlabel, const char* ylabel, Range x, Range y, float height = 0, float width = 0) : x_(x), y_(y) {
     ImVec2 avail = ImGui::GetContentRegionAvail();
     if (height > 0) avail.y = std::min(avail.y, height);
+    if (width > 0) avail.x = std::min(avail.x, width);
     avail.y = std::max(avail.y, 60.0f);
     const ImVec2 origin = ImGui::GetCursorScreenPos();
     ImGui::Dummy(avail);

@@ -25,6 +25,7 @@ std::unique_ptr<RunThread> launch_run(experiment::Config config, std::string out
   r->start = Clock::now();
   RunThread* self = r.get();
   r->options.on_step = [self, after, want_shot](const experiment::StepRecord& rec) { observe(self->s, rec, after, want_shot, self->start); };
+  r->options.on_choice = [self](const experiment::FamilyChoice& c) { observe_choice(self->s, c); };
   r->options.between_trials = [self](int) {
     std::lock_guard lock(self->s.m);
     auto p = std::move(self->s.pending);

@@ -72,7 +72,10 @@ void draw_status(Shared& s, Scene& sc, float w, float h, double fps, double sim_
   s.cv.notify_all();
   // receptive fields and mode over the samples
   const FamilyView& fam = sc.family;
-  const float half = ImGui::GetContentRegionAvail().y / (fam.members.empty() ? 2 : 3) - 4;
+  const experiment::FamilyChoice& choice = s.choice;
+  const float half = ImGui::GetContentRegionAvail().y / (fam.members.empty() && choice.scores.empty() ? 2 : 3) - 4;
+  // the held-out family and the last choice share the third row
+  const float row_width = ImGui::GetContentRegionAvail().x, shared_width = fam.members.empty() || choice.scores.empty() ? 0 : row_width / 2 - 4;
   std::vector<double> idx, fields;
   const std::size_t stride = std::max<std::size_t>(1, n / 2000);
   for (std::size_t i = 0; i < n; i += stride) idx.push_back(static_cast<double>(i)), fields.push_back(s.rfs[i]);
@@ -121,8 +124,8 @@ void draw_status(Shared& s, Scene& sc, float w, float h, double fps, double sim_
     std::sort(v.begin(), v.end());
     const double median = v.empty() ? NAN : v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
     char title[160];
-    std::snprintf(title, sizeof title, "held-out family, never practised: log10 nMSE per member (median %.3g)", median);
-    Plot p(title, "held-out member", "log10 nMSE", Range{0, static_cast<double>(fam.members.size()) + 1}, Range{-5, 1}, half);
+    std::snprintf(title, sizeof title, shared_width > 0 ? "held-out (median %.3g)" : "held-out family, never practised: log10 nMSE per member (median %.3g)", median);
+    Plot p(title, "held-out member", "log10 nMSE", Range{0, static_cast<double>(fam.members.size()) + 1}, Range{-5, 1}, half, shared_width);
     for (std::size_t m = 0; m < fam.nmse.size(); ++m) {
       if (!std::isfinite(fam.nmse[m])) continue;
       const double x = static_cast<double>(m) + 1, top = std::log10(fam.nmse[m] + 1e-12);
@@ -130,8 +133,30 @@ void draw_status(Shared& s, Scene& sc, float w, float h, double fps, double sim_
     }
     p.hline(std::log10(fam.threshold), IM_COL32(40, 160, 70, 255));
     p.hline(std::log10(fam.worst_threshold), IM_COL32(210, 40, 40, 255));
-    p.legend("family.threshold (the median's)", IM_COL32(40, 160, 70, 255));
-    p.legend("family.worst_threshold", IM_COL32(210, 40, 40, 255));
+    p.legend(shared_width > 0 ? "threshold" : "family.threshold (the median's)", IM_COL32(40, 160, 70, 255));
+    p.legend(shared_width > 0 ? "worst" : "family.worst_threshold", IM_COL32(210, 40, 40, 255));
+  }
+  // an adaptive curriculum's last choice: every candidate's score, most preferred first
+  if (!choice.scores.empty()) {
+    if (shared_width > 0) ImGui::SameLine();
+    std::vector<std::size_t> order(choice.scores.size());
+    for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return choice.scores[a] > choice.scores[b]; });
+    double lo = INFINITY, hi = -INFINITY;
+    for (double v : choice.scores)
+      if (std::isfinite(v)) lo = std::min(lo, v), hi = std::max(hi, v);
+    if (!(lo <= hi)) lo = 0, hi = 1;
+    const double floor = std::min(0.0, lo), top = hi > floor ? hi + 0.08 * (hi - floor) : floor + 1;
+    char title[200];
+    std::snprintf(title, sizeof title, "%s, trial %d's candidates", sc.config.spec().curriculum.c_str(), choice.trial);
+    Plot p(title, "candidate, most preferred first", "score", Range{0, static_cast<double>(order.size()) + 1}, Range{floor, top}, half, shared_width);
+    for (std::size_t r = 0; r < order.size(); ++r) {
+      const double v = choice.scores[order[r]];
+      if (std::isnan(v)) continue;
+      const double x = static_cast<double>(r) + 1, y = std::isfinite(v) ? v : top;
+      p.draw_list()->AddRectFilled(p.at(x - 0.4, floor), p.at(x + 0.4, y), order[r] == choice.chosen ? kChosen : candidate_colour(choice.scores, v));
+    }
+    p.legend("chosen", kChosen);
   }
   ImGui::End();
 }

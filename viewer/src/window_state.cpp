@@ -48,6 +48,27 @@ void score_family(Shared& s, Scene& sc) {
   }
 }
 
+void observe_choice(Shared& s, const experiment::FamilyChoice& choice) {
+  experiment::FamilyChoice thin{choice.trial, choice.points, choice.scores, {}, choice.chosen};
+  for (const auto& p : choice.previews) {
+    std::vector<control::TrajectoryPoint> few;
+    const std::size_t n = std::min<std::size_t>(64, p.size());
+    for (std::size_t k = 0; k < n; ++k) few.push_back(p[k * (p.size() - 1) / std::max<std::size_t>(1, n - 1)]);
+    thin.previews.push_back(std::move(few));
+  }
+  std::lock_guard lock(s.m);
+  s.choice = std::move(thin);
+}
+
+ImU32 candidate_colour(const std::vector<double>& scores, double score) {
+  double lo = INFINITY, hi = -INFINITY;
+  for (double v : scores)
+    if (std::isfinite(v)) lo = std::min(lo, v), hi = std::max(hi, v);
+  const double t = !std::isfinite(score) ? (score > 0 ? 1.0 : 0.0) : hi > lo ? (score - lo) / (hi - lo) : 0.5;
+  auto mix = [t](int a, int b) { return static_cast<int>(std::lround(a + t * (b - a))); };
+  return IM_COL32(mix(205, 70), mix(200, 20), mix(235, 140), 230);
+}
+
 ImU32 family_colour(const FamilyView& f, double nmse) {
   if (!std::isfinite(nmse)) return IM_COL32(150, 150, 150, 200);
   if (nmse <= f.threshold) return IM_COL32(40, 160, 70, 220);

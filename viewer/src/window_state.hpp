@@ -6,6 +6,7 @@
 #include "plot.hpp"
 
 #include <alm/control/min_jerk.hpp>
+#include <alm/experiment/resolve.hpp>
 #include <alm/experiment/run.hpp>
 #include <alm/learn/learner.hpp>
 #include <alm/sim/plant.hpp>
@@ -57,6 +58,7 @@ struct Shared {
   bool save_screenshot = false, save_model = false, restart = false;
   bool density = false;  ///< explored space as a density instead of points
   std::string message;
+  experiment::FamilyChoice choice;  ///< an adaptive curriculum's last choice (previews thinned to ~64 states); trial 0: none yet
   std::string replay_of;  ///< a replay (alm view RUN_DIR): the run directory; empty for a live run
   long shown = -1;        ///< a replay scrubbed back: the panels show the first `shown` steps (-1: all)
   /// How many of the recorded steps the panels show.
@@ -67,6 +69,13 @@ struct Shared {
 /// window is paused, paces the run to real time times the speed, and waits at the screenshot's
 /// time until the window has drawn it.
 void observe(Shared& s, const experiment::StepRecord& r, double after, bool want_shot, Clock::time_point start);
+
+/// Copies an adaptive curriculum's choice into the window's state; on the run's thread.
+void observe_choice(Shared& s, const experiment::FamilyChoice& choice);
+/// The colour of a candidate of score `score` among `scores` (pale: the least preferred, dark
+/// violet: the most) and of the one chosen.
+ImU32 candidate_colour(const std::vector<double>& scores, double score);
+constexpr ImU32 kChosen = IM_COL32(230, 0, 190, 255);
 
 class MujocoView;
 

@@ -1,5 +1,6 @@
 #include "curricula.hpp"
 
+#include <cmath>
 #include <stdexcept>
 
 namespace alm::experiment {
@@ -28,6 +29,13 @@ std::vector<double> halton(std::uint64_t i, std::size_t dims) {
 }
 
 }  // namespace curricula
+
+Choice best_of(std::vector<double> scores) {
+  Choice c{0, std::move(scores)};
+  for (std::size_t k = 0; k < c.scores.size(); ++k)
+    if (c.scores[k] > c.scores[c.index] || std::isnan(c.scores[c.index])) c.index = k;
+  return c;
+}
 
 double uncertainty(const std::vector<control::TrajectoryPoint>& movement, const learn::Learner& model) {
   if (movement.empty()) return 0;

@@ -2,6 +2,8 @@
 // variance over a reference sample of the family's states (learn::Learner::information_gain).
 #include "curricula.hpp"
 
+#include <algorithm>
+
 namespace alm::experiment::curricula {
 
 namespace {
@@ -18,14 +20,20 @@ class InfoGain final : public Curriculum {
   bool wants_reference() const override { return true; }
   void set_reference(Eigen::MatrixXd reference) override { reference_ = std::move(reference); }
   std::vector<double> next(int) override { return draws_.next(); }
-  std::size_t choose(const std::vector<Candidate>& candidates, const learn::Learner& model) override {
+  // A candidate's score: the states it would newly bound, and between equals the share of the
+  // reference's variance it would remove (less than one state: the order of InformationGain).
+  Choice choose(const std::vector<Candidate>& candidates, const learn::Learner& model) override {
     std::vector<learn::Samples> batches;
     for (const auto& c : candidates) batches.push_back(movement_samples(c.movement, kStatesPerCandidate, c.samples));
     const std::vector<learn::InformationGain> gain = model.information_gain(batches, reference_);
-    std::size_t best = 0;
-    for (std::size_t k = 1; k < gain.size(); ++k)
-      if (gain[best] < gain[k]) best = k;  // the first of equals
-    return best;
+    double most = 0;
+    for (const auto& g : gain) most = std::max(most, g.variance_reduction);
+    Choice choice;
+    for (std::size_t k = 0; k < gain.size(); ++k) {
+      choice.scores.push_back(gain[k].newly_bounded + (most > 0 ? 0.5 * gain[k].variance_reduction / most : 0.0));
+      if (gain[choice.index] < gain[k]) choice.index = k;  // the first of equals, by the gains themselves
+    }
+    return choice;
   }
 
  private:

@@ -22,17 +22,15 @@ class LearningProgress final : public Curriculum {
   bool adaptive() const override { return true; }
   bool reads_movements() const override { return false; }  // it chooses by the points' regions
   std::vector<double> next(int) override { return draws_.next(); }
-  std::size_t choose(const std::vector<Candidate>& candidates, const learn::Learner&) override {
-    std::size_t best = 0;
-    if (coin_.uniform() >= kExploreShare) {
-      double most = -1;
-      for (std::size_t k = 0; k < candidates.size(); ++k) {
-        const double i = interest(region(candidates[k].u));
-        if (i > most) best = k, most = i;  // the first of equals
-      }
-    }
-    last_ = region(candidates[best].u);
-    return best;
+  // A candidate's score: its region's interest (+inf: a region never practised).
+  Choice choose(const std::vector<Candidate>& candidates, const learn::Learner&) override {
+    std::vector<double> scores;
+    for (const auto& c : candidates) scores.push_back(interest(region(c.u)));
+    Choice choice = best_of(scores);
+    if (coin_.uniform() < kExploreShare) choice.index = 0;  // a random member: the candidates are fresh draws
+    choice.scores = std::move(scores);
+    last_ = region(candidates[choice.index].u);
+    return choice;
   }
   void practised(double error) override {
     if (last_ >= history_.size() || !std::isfinite(error)) return;

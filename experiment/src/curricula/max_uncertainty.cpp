@@ -12,14 +12,10 @@ class MaxUncertainty final : public Curriculum {
   std::string name() const override { return "max_uncertainty"; }
   bool adaptive() const override { return true; }
   std::vector<double> next(int) override { return draws_.next(); }
-  std::size_t choose(const std::vector<Candidate>& candidates, const learn::Learner& model) override {
-    std::size_t best = 0;
-    double best_score = -1;
-    for (std::size_t k = 0; k < candidates.size(); ++k) {
-      const double u = uncertainty(candidates[k].movement, model);
-      if (u > best_score) best = k, best_score = u;  // the first of equals: the same choice on every machine
-    }
-    return best;
+  Choice choose(const std::vector<Candidate>& candidates, const learn::Learner& model) override {
+    std::vector<double> scores;
+    for (const auto& c : candidates) scores.push_back(uncertainty(c.movement, model));
+    return best_of(std::move(scores));
   }
 
  private:

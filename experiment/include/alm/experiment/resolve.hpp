@@ -37,6 +37,17 @@ struct FamilyMember {
   std::size_t samples = 0;  ///< the samples of its movement at dt (a preview's movement holds fewer states)
 };
 
+/// What an adaptive curriculum chose among before a trial: each candidate's point, its score
+/// (larger: preferred by the curriculum) and, where made, its preview (a few hundred states of its
+/// movement); the index of the one practised.
+struct FamilyChoice {
+  int trial = 0;
+  std::vector<std::vector<double>> points;
+  std::vector<double> scores;
+  std::vector<std::vector<control::TrajectoryPoint>> previews;  ///< empty where the curriculum reads none and no one watches
+  std::size_t chosen = 0;
+};
+
 struct Resolved {
   Config config;                                     ///< every derived value set, with its origin
   std::unique_ptr<sim::Plant> plant;                 ///< the configuration's plant, at its start
@@ -50,8 +61,9 @@ struct Resolved {
   std::vector<FamilyMember> practice;
   /// an adaptive curriculum (max_uncertainty, info_gain, learning_progress): the movement trial
   /// `trial` practises, chosen by the model as it is then on this plant, given the robot's own
-  /// error on the previous trial's movement (empty function: the curriculum is not adaptive)
-  std::function<FamilyMember(int trial, const learn::Learner&, const sim::Plant&, double last_error)> choose;
+  /// error on the previous trial's movement (empty function: the curriculum is not adaptive); what
+  /// it chose among into `seen` (previews made for every candidate when `watched`: a viewer)
+  std::function<FamilyMember(int trial, const learn::Learner&, const sim::Plant&, double last_error, FamilyChoice& seen, bool watched)> choose;
   std::unique_ptr<learn::Learner> learner;           ///< the configuration's learner, new
   std::unique_ptr<explore::Explorer> explorer;       ///< the configuration's strategy, new
 };

@@ -14,6 +14,7 @@
 
 #include "alm/experiment/config.hpp"
 #include "alm/experiment/parts.hpp"
+#include "alm/experiment/resolve.hpp"
 #include "alm/experiment/steps_csv.hpp"
 
 #include <alm/control/min_jerk.hpp>
@@ -45,6 +46,9 @@ struct RunOptions {
   /// Called before every trial after the first; returns overrides ("theta=1.5", "strategy=none")
   /// to apply from that trial on (a viewer's controls). trials.csv records theta and strategy.
   std::function<std::vector<std::string>(int next_trial)> between_trials;
+  /// Called after an adaptive curriculum chose a trial's movement, on the run's thread: the
+  /// candidates, their scores and previews, and the one chosen. It only observes.
+  std::function<void(const FamilyChoice&)> on_choice;
   /// An out_dir that exists and is not empty is replaced (after the configuration has been
   /// checked) if it is a run directory; otherwise the run refuses to start.
   bool replace = false;
