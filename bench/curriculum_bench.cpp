@@ -2,7 +2,9 @@
 // members before each trial, against the trial's own time (its control steps, the plant, the
 // learning; the family's scoring is not part of it), on the 7-DOF arm's figure-eight family by
 // default. Runs each curriculum with each learner for a few trials and prints one JSON line per
-// pair: the median choice, the median trial, their ratio, and the slowest choice.
+// pair: the median choice (previews and scores), the slowest, the median making of the chosen
+// movement in full (what a fixed sequence pays before the run), the median trial, and the ratio
+// of choice to trial.
 //
 //   curriculum_bench [--config CONFIG] [--trials N] [--set KEY=VALUE ...]
 //
@@ -58,16 +60,17 @@ int main(int argc, char** argv) {
         alm::experiment::RunOptions o;
         o.out_dir = (dir / (std::string(learner) + "-" + curriculum)).string();
         const auto r = alm::experiment::run(alm::experiment::Config::load(config, s), o);
-        std::vector<double> choose, trial;
+        std::vector<double> choose, member, trial;
         for (std::size_t t = 1; t < r.summary["choose_seconds"].size(); ++t) {  // trial 1's choice: before anything is known
           choose.push_back(r.summary["choose_seconds"][t].get<double>());
+          member.push_back(r.summary["member_seconds"][t].get<double>());
           trial.push_back(r.summary["trial_seconds"][t].get<double>());
         }
         const double c = median(choose), t = median(trial);
         const std::string candidates = std::to_string(alm::experiment::Config::load(config, s).spec().family.candidates);
         std::printf("{\"learner\": \"%s\", \"curriculum\": \"%s\", \"candidates\": %s, \"trials\": %zu, \"choose_s_median\": %.4f, "
-                    "\"choose_s_max\": %.4f, \"trial_s_median\": %.4f, \"choose_over_trial\": %.4f}\n",
-                    learner, curriculum, candidates.c_str(), choose.size(), c, *std::max_element(choose.begin(), choose.end()), t,
+                    "\"choose_s_max\": %.4f, \"member_s_median\": %.4f, \"trial_s_median\": %.4f, \"choose_over_trial\": %.4f}\n",
+                    learner, curriculum, candidates.c_str(), choose.size(), c, *std::max_element(choose.begin(), choose.end()), median(member), t,
                     c / t);
         std::fflush(stdout);
       }

@@ -349,4 +349,41 @@ TEST_F(Family, APreviewIsTheMovementAtFewerStates) {
   EXPECT_LT(worst, 0.05) << "rad";
 }
 
+// What a curriculum chooses by, a preview of 64 states scores the candidates as their full
+// movements do: with a model taught the configured movement, max_uncertainty's scores of eight
+// 7-DOF figure-eights rank them the same way from their previews as from every step.
+TEST_F(Family, CandidatesRankTheSameFromTheirPreviews) {
+  const auto c = Config::load(kConfigs + "/arm7.toml", {"family.center_range=[0.03, 0.03, 0.03]", "family.size_range=[0.03, 0.02]", "family.heldout=2"});
+  const Resolved r = resolve(c);
+  const alm::experiment::Family family(r.config, *r.plant);
+  auto model = make_learner(r.config, 7);
+  for (std::size_t k = 0; k < r.movement.size(); k += 2) {
+    const auto& p = r.movement[k];
+    Eigen::VectorXd x(21);
+    x << p.q, p.qd, p.qdd;
+    model->update(x, r.plant->inverse_dynamics(p.q, p.qd, p.qdd));
+  }
+  std::vector<double> full, preview;
+  for (int m = 0; m < 8; ++m) {
+    std::vector<double> u(family.dims());
+    for (std::size_t i = 0; i < u.size(); ++i) u[i] = std::fmod(0.137 + 0.618034 * (m * 7 + static_cast<int>(i)), 1.0);
+    full.push_back(uncertainty(make_member(family, u, "candidate", *r.plant).movement, *model));
+    preview.push_back(uncertainty(preview_member(family, u, "candidate", *r.plant, 64).movement, *model));
+  }
+  auto ranks = [](const std::vector<double>& v) {
+    std::vector<double> r(v.size());
+    for (std::size_t i = 0; i < v.size(); ++i)
+      for (std::size_t j = 0; j < v.size(); ++j) r[i] += v[j] < v[i];
+    return r;
+  };
+  const auto a = ranks(full), b = ranks(preview);
+  double d2 = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) d2 += (a[i] - b[i]) * (a[i] - b[i]);
+  const double n = static_cast<double>(a.size()), spearman = 1 - 6 * d2 / (n * (n * n - 1));
+  std::printf("max_uncertainty from 64-state previews against full movements: Spearman %.3f, the best %s\n", spearman,
+              std::max_element(full.begin(), full.end()) - full.begin() == std::max_element(preview.begin(), preview.end()) - preview.begin() ? "the same" : "differs");
+  EXPECT_GT(spearman, 0.8);
+  EXPECT_EQ(std::max_element(full.begin(), full.end()) - full.begin(), std::max_element(preview.begin(), preview.end()) - preview.begin());
+}
+
 }  // namespace

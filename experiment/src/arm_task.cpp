@@ -51,7 +51,7 @@ MovementParts heldout_parts(const Spec& s) {
   return k;
 }
 
-std::vector<control::TrajectoryPoint> movement_of(const Config& c, const sim::Plant& plant, const MovementParts& k, double dt) {
+std::vector<control::TrajectoryPoint> movement_of(const Config& c, const sim::Plant& plant, const MovementParts& k, double dt, const sim::IkParams& ik = {}) {
   const Spec& s = c.spec();
   const std::string& kind = s.arm.movement;
   if (kind == "waypoints") {
@@ -90,7 +90,7 @@ std::vector<control::TrajectoryPoint> movement_of(const Config& c, const sim::Pl
     throw ConfigError(c.origin(key) + ": key '" + key + "': " + e.what());
   }
   try {
-    return control::from_samples(sim::follow_path(*mj, site, path, q0, q0), dt);
+    return control::from_samples(sim::follow_path(*mj, site, path, q0, q0, ik), dt);
   } catch (const sim::IkError& e) {
     if (kind == "figure8" && c.origin(k.center_key) == "default") key = k.size_key;  // the eight around the start: its size is at fault
     throw ConfigError(c.origin(key) + ": key '" + key + "': " + e.what() + " (inverse kinematics from plant.q0)");
@@ -102,7 +102,12 @@ std::vector<control::TrajectoryPoint> movement_of(const Config& c, const sim::Pl
 std::vector<control::TrajectoryPoint> arm_movement(const Config& c, const sim::Plant& plant, bool heldout, double sample_dt) {
   const double dt = sample_dt > 0 ? sample_dt : c.spec().dt;
   if (heldout) return c.spec().heldout.any() ? movement_of(c, plant, heldout_parts(c.spec()), dt) : std::vector<control::TrajectoryPoint>{};
-  return movement_of(c, plant, arm_parts(c.spec()), dt);
+  if (sample_dt <= 0) return movement_of(c, plant, arm_parts(c.spec()), dt);
+  // a preview, to choose by: each posture to a micrometre (its states are a few hundred of the
+  // movement's; the one chosen is solved in full)
+  sim::IkParams loose;
+  loose.tolerance = 1e-7;
+  return movement_of(c, plant, arm_parts(c.spec()), dt, loose);
 }
 
 double arm_movement_duration(const Spec& s) {
@@ -209,6 +214,7 @@ void run_arm(Session& s) {
     }
     rec.trial_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     rec.choose_seconds = s.choose_seconds();
+    rec.member_seconds = s.member_seconds();
     rec.tracking_rmse = std::sqrt(sq / static_cast<double>(traj.size() - 1));
     rec.tracking_rmse_joint = (sq_joint / static_cast<double>(traj.size() - 1)).cwiseSqrt();
     rec.reached = s.task_learned();

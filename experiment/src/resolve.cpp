@@ -11,6 +11,7 @@
 #include <alm/explore/rng.hpp>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 
 namespace alm::experiment {
@@ -141,7 +142,7 @@ Eigen::MatrixXd reference_states(const Config& c, const Family& family, const si
 }
 
 // The states of a candidate's preview (family.hpp, preview_member).
-constexpr std::size_t kPreviewStates = 256;
+constexpr std::size_t kPreviewStates = 64;
 
 // A family's held-out movements, and what each trial practises: every member checked as the
 // movement is, before anything is written.
@@ -178,8 +179,9 @@ void plan_family(Config& c, const sim::Plant& plant, Resolved& r) {
       while (!candidates.empty()) {
         const Choice choice = curriculum->choose(candidates, model);
         try {
+          const auto t0 = std::chrono::steady_clock::now();
           FamilyMember member = make_member(*f, candidates[choice.index].u, "candidate chosen for trial " + std::to_string(trial), on);
-          seen = FamilyChoice{trial, {}, choice.scores, {}, choice.index};
+          seen = FamilyChoice{trial, {}, choice.scores, {}, choice.index, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()};
           for (auto& c : candidates) {
             if (c.movement.empty() && watched) {  // a preview for the window only: the choice is made
               try {

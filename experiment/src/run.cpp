@@ -106,9 +106,10 @@ nlohmann::ordered_json summary_of(Session& s, double wall_seconds) {
     for (const auto& t : s.trials()) points.push_back(t.family_point);
     j["family_points"] = points;
     // wall time (not a result: it varies from run to run): choosing each trial's movement, and the trial's own steps
-    auto choose = nlohmann::ordered_json::array(), trial = nlohmann::ordered_json::array();
-    for (const auto& t : s.trials()) choose.push_back(t.choose_seconds), trial.push_back(number(t.trial_seconds));
+    auto choose = nlohmann::ordered_json::array(), member = nlohmann::ordered_json::array(), trial = nlohmann::ordered_json::array();
+    for (const auto& t : s.trials()) choose.push_back(t.choose_seconds), member.push_back(t.member_seconds), trial.push_back(number(t.trial_seconds));
     j["choose_seconds"] = choose;
+    j["member_seconds"] = member;
     j["trial_seconds"] = trial;
   }
   // How the bound held where the controller trusted it: the fraction of (step, joint)

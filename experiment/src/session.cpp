@@ -257,12 +257,13 @@ void Session::practise(int trial) {
   practised_ = trial;
   const double error = practice_error();
   practice_error_ = learn::Nmse{};
-  choose_seconds_ = 0;
+  choose_seconds_ = member_seconds_ = 0;
   if (choose_) {
     const auto t0 = std::chrono::steady_clock::now();
     FamilyChoice seen;
     FamilyMember m = choose_(trial, *learner_, *plant_, error, seen, static_cast<bool>(on_choice_));
-    choose_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    member_seconds_ = seen.member_seconds;
+    choose_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() - member_seconds_;
     if (choices_csv_.empty() && !seen.points.empty()) {
       choices_csv_ = "trial,candidate,chosen,score";
       for (std::size_t i = 1; i <= seen.points.front().size(); ++i) choices_csv_.append(",u").append(std::to_string(i));

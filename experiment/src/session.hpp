@@ -44,7 +44,8 @@ struct TrialRecord {
   double nmse_family_worst = NAN;       ///< and the worst of them
   std::vector<double> family_point;     ///< arm with a family: the point of the member practised (empty: the configured movement)
   double tracking_family = NAN;         ///< arm with a family: the median tracking RMSE over its held-out movements with the learned model, rad
-  double choose_seconds = 0;            ///< wall time an adaptive curriculum took to choose the trial's movement
+  double choose_seconds = 0;            ///< wall time an adaptive curriculum took to choose the trial's movement (previews, scores)
+  double member_seconds = 0;            ///< and to make the chosen movement in full
   double trial_seconds = NAN;           ///< wall time of the trial's own steps (control, plant, learning; no scoring)
   double theta = NAN;                   ///< the threshold in force during the trial
   std::string strategy;                 ///< the strategy in force during the trial
@@ -136,6 +137,8 @@ class Session final : public explore::Context {
   std::string family_choices_csv() const { return choices_csv_; }
   /// The wall time the last practise() took to choose (0: nothing to choose), s.
   double choose_seconds() const { return choose_seconds_; }
+  /// Of it, the time making the chosen movement in full (not part of choose_seconds()), s.
+  double member_seconds() const { return member_seconds_; }
   /// The specification of the member the last practise() chose (the run's for the configured movement).
   const Spec& practised_spec() const { return practised_config_ ? practised_config_->spec() : spec(); }
   /// How the bound holds on the held-out movements with the model as it is: of the (state, joint)
@@ -234,7 +237,7 @@ class Session final : public explore::Context {
   double tracking_true_ = NAN, tracking_pid_ = NAN;
   std::vector<FamilyMember> practice_;
   std::vector<double> practised_point_;
-  double choose_seconds_ = 0;
+  double choose_seconds_ = 0, member_seconds_ = 0;
   std::shared_ptr<const Config> practised_config_;
   Chooser choose_;
   std::function<void(const FamilyChoice&)> on_choice_;

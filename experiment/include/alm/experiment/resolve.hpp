@@ -46,6 +46,9 @@ struct FamilyChoice {
   std::vector<double> scores;
   std::vector<std::vector<control::TrajectoryPoint>> previews;  ///< empty where the curriculum reads none and no one watches
   std::size_t chosen = 0;
+  /// wall time making the chosen one's movement in full (inverse kinematics at every step, the
+  /// torque check): what any curriculum pays for the movement it practises, s
+  double member_seconds = 0;
 };
 
 struct Resolved {
