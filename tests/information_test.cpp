@@ -56,6 +56,37 @@ TEST(InformationGain, SsgpsIsTheVarianceTheBatchActuallyRemoves) {
   EXPECT_LT(r[1], r[0]);  // samples far from the reference teach it little
 }
 
+// The weighted reduction: each reference point's own reduction (checked on a model taught the
+// batch) times its variance now over the reference's mean variance; a batch near the least-known
+// reference points gains more by it than by the plain sum.
+TEST(InformationGain, SsgpsWeightedReductionWeighsEachPointByItsVariance) {
+  Stream s;
+  alm::ssgp::Model m(small());
+  feed(m, s, 200);
+  Eigen::MatrixXd reference = points(s, 20);
+  reference.rightCols(5).array() += 2.0;  // five reference points the model knows less
+  const Eigen::MatrixXd near = points(s, 12);
+  Eigen::MatrixXd off = near;
+  off.array() += 2.0;
+  std::vector<double> weighted;
+  const std::vector<double> plain = m.variance_reduction({{near, 1.0}, {off, 1.0}}, reference, &weighted);
+  ASSERT_EQ(weighted.size(), 2u);
+  double mean = 0;
+  for (Eigen::Index r = 0; r < reference.cols(); ++r) mean += m.predict(reference.col(r)).std.squaredNorm();
+  mean /= static_cast<double>(reference.cols());
+  for (const auto& [batch, expect] : std::vector<std::pair<const Eigen::MatrixXd*, double>>{{&near, weighted[0]}, {&off, weighted[1]}}) {
+    alm::ssgp::Model taught = m;
+    for (Eigen::Index k = 0; k < batch->cols(); ++k) taught.update(batch->col(k), Eigen::VectorXd::Constant(2, 0.1));
+    double sum = 0;
+    for (Eigen::Index r = 0; r < reference.cols(); ++r) {
+      const double before = m.predict(reference.col(r)).std.squaredNorm(), after = taught.predict(reference.col(r)).std.squaredNorm();
+      sum += (before - after) * before / mean;
+    }
+    EXPECT_NEAR(expect, sum, 1e-9 * mean * static_cast<double>(reference.cols()));
+  }
+  EXPECT_GT(weighted[1] / plain[1], weighted[0] / plain[0]);
+}
+
 TEST(InformationGain, SsgpBeforeItsStartBoundsEverythingOnceTheBatchStartsIt) {
   Stream s;
   alm::learn::SsgpLearner learner(small());  // init_samples 25
@@ -121,6 +152,21 @@ TEST(InformationGain, LwprsApproximationTeachesWhereTheBatchIsAndBoundsTheUnknow
   EXPECT_EQ(g[2].newly_bounded, 0.0);
   EXPECT_TRUE(g[2] < g[0]);
   EXPECT_THROW(learner.information_gain({Samples{Eigen::MatrixXd::Zero(3, 1), 1.0}}, inside), std::invalid_argument);
+  // weighted: each reference point's reduction times its variance over the mean; with one point
+  // the weight is 1, and a batch at the square's least-known reference point gains most by it
+  const Eigen::MatrixXd one = inside.leftCols(1);
+  g = learner.information_gain({Samples{inside, 5.0}}, one);
+  EXPECT_NEAR(g[0].weighted_reduction, g[0].variance_reduction, 1e-12 * g[0].variance_reduction);
+  Eigen::MatrixXd spread(2, 8);
+  for (int k = 0; k < 8; ++k) spread.col(k) << -0.9 + 0.25 * k, 0.0;
+  Eigen::VectorXd variance(8);
+  for (int k = 0; k < 8; ++k) variance[k] = learner.predict(spread.col(k)).conf.squaredNorm();
+  Eigen::Index most = 0, least = 0;
+  variance.maxCoeff(&most);
+  variance.minCoeff(&least);
+  ASSERT_GT(variance[most], variance[least]);
+  g = learner.information_gain({Samples{spread.col(most), 5.0}, Samples{spread.col(least), 5.0}}, spread);
+  EXPECT_GT(g[0].weighted_reduction / g[0].variance_reduction, g[1].weighted_reduction / g[1].variance_reduction);
 }
 
 }  // namespace

@@ -15,6 +15,10 @@
 //             from its own stream, never the held-out set): learn::Learner::information_gain,
 //             exact for SSGP, an approximation for LWPR; states without a bound that it would give
 //             one count first
+//   info_gain_weighted
+//             info_gain with each reference state's reduction weighted by its variance now over
+//             the mean variance (InformationGain::weighted_reduction): the least-known states count
+//             most, so that the worst-known members are practised, not only the central ones
 //   learning_progress
 //             explauto's interest model (Oudeyer, Kaplan & Hafner 2007; Baranes & Oudeyer 2013):
 //             the family's parameters split into family.regions regions (the nearest of as many

@@ -85,6 +85,14 @@ std::vector<InformationGain> LwprLearner::information_gain(const std::vector<Sam
         if (a.trustworthy) sum_w += a.w, sum += a.w * a.n_data;
       seen(d, r) = sum_w > 0 ? sum / sum_w : 0.0;
     }
+  // each output's mean variance over its bounded reference points (the weights of weighted_reduction)
+  Eigen::VectorXd mean_var = Eigen::VectorXd::Zero(M);
+  for (int d = 0; d < M; ++d) {
+    long bounded = 0;
+    for (Eigen::Index r = 0; r < R; ++r)
+      if (std::isfinite(conf(d, r))) mean_var[d] += conf(d, r) * conf(d, r), ++bounded;
+    if (bounded > 0) mean_var[d] /= static_cast<double>(bounded);
+  }
   std::vector<InformationGain> out(candidates.size());
   std::vector<lwpr::Model::Activation> act;
   std::vector<double> m;  // per field: the weighted samples the batch would give it
@@ -102,7 +110,10 @@ std::vector<InformationGain> LwprLearner::information_gain(const std::vector<Sam
     for (int d = 0; d < M; ++d) {
       for (Eigen::Index r = 0; r < R; ++r) {  // a bounded point's variance shrinks as a mean's does: n / (n + m)
         const double s = conf(d, r);
-        if (std::isfinite(s) && near[r] > 0) out[c].variance_reduction += s * s * near[r] / (seen(d, r) + near[r]);
+        if (!std::isfinite(s) || !(near[r] > 0)) continue;
+        const double removed = s * s * near[r] / (seen(d, r) + near[r]);
+        out[c].variance_reduction += removed;
+        if (mean_var[d] > 0) out[c].weighted_reduction += removed * s * s / mean_var[d];
       }
       if (!unbounded[static_cast<std::size_t>(d)]) continue;
       m.assign(static_cast<std::size_t>(model_.num_fields(d)), 0.0);

@@ -23,8 +23,9 @@ std::vector<InformationGain> SsgpLearner::information_gain(const std::vector<Sam
   std::vector<std::pair<Eigen::MatrixXd, double>> batches;
   for (const auto& c : candidates) batches.emplace_back(c.x, c.weight);
   try {
-    const std::vector<double> r = model_.variance_reduction(batches, reference);
-    for (std::size_t c = 0; c < r.size(); ++c) out[c].variance_reduction = r[c];
+    std::vector<double> weighted;
+    const std::vector<double> r = model_.variance_reduction(batches, reference, &weighted);
+    for (std::size_t c = 0; c < r.size(); ++c) out[c].variance_reduction = r[c], out[c].weighted_reduction = weighted[c];
   } catch (const ssgp::Error& e) {
     throw std::invalid_argument(e.what());
   }

@@ -10,7 +10,8 @@
 
 namespace alm::ssgp {
 
-std::vector<double> Model::variance_reduction(const std::vector<std::pair<Eigen::MatrixXd, double>>& batches, const Eigen::MatrixXd& reference) const {
+std::vector<double> Model::variance_reduction(const std::vector<std::pair<Eigen::MatrixXd, double>>& batches, const Eigen::MatrixXd& reference,
+                                             std::vector<double>* weighted) const {
   const State& s = *s_;
   const int n_in = s.params.n_in, D = s.params.features;
   auto check = [&](const Eigen::MatrixXd& x, const std::string& what) {
@@ -24,6 +25,7 @@ std::vector<double> Model::variance_reduction(const std::vector<std::pair<Eigen:
     if (!(w > 0) || !std::isfinite(w)) throw Error("ssgp: variance_reduction: a batch's weight must be positive and finite");
   }
   std::vector<double> out(batches.size(), 0.0);
+  if (weighted) weighted->assign(batches.size(), 0.0);
   if (!s.started) return out;
   // R (upper, D x D) from its packed rows; Z = R^-T Phi for a set of points, one per column
   Eigen::MatrixXd R = Eigen::MatrixXd::Zero(D, D);
@@ -37,6 +39,9 @@ std::vector<double> Model::variance_reduction(const std::vector<std::pair<Eigen:
   };
   const Eigen::MatrixXd Zr = whitened(reference);
   const double scale = s.sn * s.sn * s.std_y.squaredNorm();  // sn^2, each output's scale^2, summed
+  // each reference point's variance now, sn^2 (1 + |z_r|^2) per output's scale^2, over their mean
+  Eigen::VectorXd weight = (1.0 + Zr.colwise().squaredNorm().array()).matrix().transpose();
+  if (weight.size() > 0) weight /= weight.mean();
   for (std::size_t b = 0; b < batches.size(); ++b) {
     const auto& [x, w] = batches[b];
     if (x.cols() == 0) continue;
@@ -47,6 +52,7 @@ std::vector<double> Model::variance_reduction(const std::vector<std::pair<Eigen:
     const Eigen::LLT<Eigen::MatrixXd> llt(S);
     const Eigen::MatrixXd X = llt.matrixL().solve(G);  // |L^-1 G|^2 = trace(G^T S^-1 G)
     out[b] = scale * X.squaredNorm();
+    if (weighted) (*weighted)[b] = scale * X.colwise().squaredNorm().dot(weight);
   }
   return out;
 }

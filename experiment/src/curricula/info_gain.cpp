@@ -1,5 +1,6 @@
 // info_gain: of fresh candidates, the one whose samples would most reduce the model's predictive
-// variance over a reference sample of the family's states (learn::Learner::information_gain).
+// variance over a reference sample of the family's states (learn::Learner::information_gain);
+// info_gain_weighted: the same with each state's reduction weighted by its variance now.
 #include "curricula.hpp"
 
 #include <algorithm>
@@ -14,8 +15,8 @@ constexpr std::size_t kStatesPerCandidate = 64;
 
 class InfoGain final : public Curriculum {
  public:
-  InfoGain(const Spec& s, std::size_t dims) : draws_(practice_seed(s), dims) {}
-  std::string name() const override { return "info_gain"; }
+  InfoGain(const Spec& s, std::size_t dims) : draws_(practice_seed(s), dims), weighted_(s.curriculum == "info_gain_weighted") {}
+  std::string name() const override { return weighted_ ? "info_gain_weighted" : "info_gain"; }
   bool adaptive() const override { return true; }
   bool wants_reference() const override { return true; }
   void set_reference(Eigen::MatrixXd reference) override { reference_ = std::move(reference); }
@@ -25,7 +26,9 @@ class InfoGain final : public Curriculum {
   Choice choose(const std::vector<Candidate>& candidates, const learn::Learner& model) override {
     std::vector<learn::Samples> batches;
     for (const auto& c : candidates) batches.push_back(movement_samples(c.movement, kStatesPerCandidate, c.samples));
-    const std::vector<learn::InformationGain> gain = model.information_gain(batches, reference_);
+    std::vector<learn::InformationGain> gain = model.information_gain(batches, reference_);
+    if (weighted_)
+      for (auto& g : gain) g.variance_reduction = g.weighted_reduction;  // what it orders and scores by
     double most = 0;
     for (const auto& g : gain) most = std::max(most, g.variance_reduction);
     Choice choice;
@@ -38,6 +41,7 @@ class InfoGain final : public Curriculum {
 
  private:
   Draws draws_;
+  bool weighted_;
   Eigen::MatrixXd reference_;
 };
 

@@ -146,8 +146,10 @@ class Model {
   ///   sigma^2(r) - sigma'^2(r) = sn^2 weight (Z^T z_r)^T (I + weight Z^T Z)^-1 (Z^T z_r)
   /// (the Woodbury identity), per output times its scale^2. O(D^2 (n + R) + n^2 D + n D R) for n
   /// columns. All zero before the start (no posterior yet). Throws Error on a wrong number of rows
-  /// or a non-finite value.
-  std::vector<double> variance_reduction(const std::vector<std::pair<Eigen::MatrixXd, double>>& batches, const Eigen::MatrixXd& reference) const;
+  /// or a non-finite value. With `weighted`, also each batch's sum with every reference point's
+  /// reduction weighted by its variance now over the reference's mean variance.
+  std::vector<double> variance_reduction(const std::vector<std::pair<Eigen::MatrixXd, double>>& batches, const Eigen::MatrixXd& reference,
+                                         std::vector<double>* weighted = nullptr) const;
 
   /// ALM's SSGP text format: a header line, the parameters, the standardisation, the frequencies,
   /// R and u, written exactly (shortest round-trip digits). Crash-safe (temporary file, rename).

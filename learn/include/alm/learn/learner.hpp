@@ -40,6 +40,9 @@ struct InformationGain {
   double newly_bounded = 0;
   /// the predictive variance they would remove at the other pairs, summed, in squared output units
   double variance_reduction = 0;
+  /// the same with each pair's reduction weighted by its variance now over the mean variance of
+  /// the bounded pairs (of its output): the least-known pairs count most
+  double weighted_reduction = 0;
   /// Ordered by newly_bounded, then variance_reduction.
   bool operator<(const InformationGain& o) const {
     return newly_bounded < o.newly_bounded || (newly_bounded == o.newly_bounded && variance_reduction < o.variance_reduction);
