@@ -113,6 +113,17 @@ TEST_F(Viewer, AFamilysHeldOutMovementsAreShownWithTheirNmse) {
   EXPECT_GT(magenta_pixels(file("choice.png")), 400);
   EXPECT_LT(magenta_pixels(file("family.png")), 20);  // cover chooses nothing
   EXPECT_TRUE(fs::exists(file("choice-view/family_choices.csv")));
+  // a replay shows them again from family_choices.csv; a damaged row is named with its line
+  r = xvfb(" view " + file("choice-view") + " --screenshot " + file("choice-replay.png") + " --after 5");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_GT(magenta_pixels(file("choice-replay.png")), 400);
+  std::string csv = alm::io::read_file(file("choice-view/family_choices.csv"));
+  csv.insert(csv.find('\n') + 1, "2,x,0,0.5\n");
+  alm::io::write_atomically(file("choice-view/family_choices.csv"), csv);
+  r = xvfb(" view " + file("choice-view") + " --screenshot " + file("never.png") + " --after 5");
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.err.find("family_choices.csv:2: not a row of family_choices.csv"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(file("never.png")));
 }
 
 // alm view RUN_DIR shows a finished run again from its records: the same

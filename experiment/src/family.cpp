@@ -55,6 +55,9 @@ Family::Family(const Config& base, const sim::Plant& plant) : base_(base) {
 }
 
 Config Family::member(const std::vector<double>& u, const std::string& name) const {
+  if (u.size() != dims_)
+    throw ConfigError(origin() + ": key '" + key() + "': " + name + " has a point of " + std::to_string(u.size()) + " numbers; the family has " +
+                      std::to_string(dims_));
   const Spec& s = base_.spec();
   const FamilySpec& f = s.family;
   std::vector<std::pair<std::string, Value>> values;

@@ -153,6 +153,19 @@ void plan_family(Config& c, const sim::Plant& plant, Resolved& r) {
     const bool arm = c.spec().task == "arm";
     c.derive("family.threshold", arm ? c.spec().arm.nmse_threshold : 0.01, arm ? "derived from arm.nmse_threshold" : "derived: the particle's default");
   }
+  {  // its own plant, made when first asked (a replay's candidates)
+    auto f = std::make_shared<const Family>(family);
+    auto own = std::make_shared<std::unique_ptr<sim::Plant>>();
+    const Config base = c;
+    r.preview = [f, own, base](const std::vector<double>& u) -> std::vector<control::TrajectoryPoint> {
+      if (!*own) *own = make_plant(base);
+      try {
+        return preview_member(*f, u, "candidate", **own, kPreviewStates).movement;
+      } catch (const ConfigError&) {
+        return {};
+      }
+    };
+  }
   const auto points = heldout_points(c.spec(), family.dims());
   for (std::size_t k = 0; k < points.size(); ++k)
     r.family_heldout.push_back(make_member(family, points[k], "held-out member " + std::to_string(k + 1), plant).movement);
@@ -216,7 +229,7 @@ void plan_family(Config& c, const sim::Plant& plant, Resolved& r) {
 }  // namespace
 
 Resolved resolve(const Config& config) {
-  Resolved r{config, make_plant(config), {}, {}, {}, {}, {}, {}, {}, {}, {}};
+  Resolved r{config, make_plant(config), {}, {}, {}, {}, {}, {}, {}, {}, {}, {}};
   Config& c = r.config;
   derive_control_step(c, *r.plant, r.checks);
   if (c.spec().task == "arm") {

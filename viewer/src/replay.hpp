@@ -4,6 +4,7 @@
 
 #include "run_thread.hpp"
 
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -13,8 +14,11 @@ namespace alm::viewer {
 bool replayable(const std::string& dir);
 
 /// Feeds the records of run_dir/steps.csv to the window, as a run's thread would; the panels that
-/// show the learned model show the run's final one (run_dir/model.alm or model.xml).
+/// show the learned model show the run's final one (run_dir/model.alm or model.xml). An adaptive
+/// curriculum's choices (run_dir/family_choices.csv) are shown as each trial begins, their
+/// candidates previewed by `preview` (resolve()'s).
+using Preview = std::function<std::vector<control::TrajectoryPoint>(const std::vector<double>&)>;
 std::unique_ptr<RunThread> launch_replay(const std::string& run_dir, const experiment::Config& config, double speed, bool density, double after,
-                                         bool want_shot, long scrub = -1);
+                                         bool want_shot, long scrub = -1, Preview preview = {});
 
 }  // namespace alm::viewer

@@ -186,7 +186,7 @@ int view(const ViewOptions& o) {
     Window window(o.width, o.height, /*vsync=*/!shot);
     MujocoRenderer renderer(scene, window);
     runner = o.replay.empty() ? launch_run(config, o.out_dir, shot ? 0.0 : o.speed, o.density, o.after, shot, o.replace)
-                              : launch_replay(o.replay, config, shot ? 0.0 : o.speed, o.density, o.after, shot, o.scrub);
+                              : launch_replay(o.replay, config, shot ? 0.0 : o.speed, o.density, o.after, shot, o.scrub, resolved.preview);
     start = runner->start;
     bool shot_written = false, resized = false;
     RateMeter meter;

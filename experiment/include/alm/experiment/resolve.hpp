@@ -67,6 +67,9 @@ struct Resolved {
   /// error on the previous trial's movement (empty function: the curriculum is not adaptive); what
   /// it chose among into `seen` (previews made for every candidate when `watched`: a viewer)
   std::function<FamilyMember(int trial, const learn::Learner&, const sim::Plant&, double last_error, FamilyChoice& seen, bool watched)> choose;
+  /// with a family: the preview of the member at a point of its [0, 1]^dims, as an adaptive
+  /// curriculum previews its candidates (empty where the plant cannot follow it); for a replay
+  std::function<std::vector<control::TrajectoryPoint>(const std::vector<double>& u)> preview;
   std::unique_ptr<learn::Learner> learner;           ///< the configuration's learner, new
   std::unique_ptr<explore::Explorer> explorer;       ///< the configuration's strategy, new
 };
