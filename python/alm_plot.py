@@ -219,6 +219,60 @@ def plot_run_family(run_dir, summary, dof, out_dir, written):
     axs[-1][0].set_xlabel("t (s)")
     axs[0][0].legend(fontsize=7, ncol=2)
     save(fig, out_dir, "family_tracking", written)
+    plot_run_choices(run_dir, summary, out_dir, written)
+
+
+def read_choices(path):
+    """family_choices.csv as (trial, candidate, chosen, score, points (n x d)); a damaged file is
+    a PlotError naming it."""
+    try:
+        t = np.genfromtxt(path, delimiter=",", names=True, ndmin=1, invalid_raise=True)
+    except ValueError as e:
+        raise PlotError(f"{path}: not a family_choices.csv ({e})")
+    names = t.dtype.names or ()
+    if names[:4] != ("trial", "candidate", "chosen", "score") or len(names) < 5:
+        raise PlotError(f"{path}: not a family_choices.csv (its header: {', '.join(names)})")
+    points = np.column_stack([t[n] for n in names[4:]])
+    return t["trial"].astype(int), t["candidate"].astype(int), t["chosen"].astype(int), t["score"], points
+
+
+def plot_run_choices(run_dir, summary, out_dir, written):
+    """An adaptive curriculum's choices: where in the family each trial's chosen member lies,
+    among its candidates (the family's first two parameters, [0, 1] each), and how far the chosen
+    one is from the family's edge against its candidates' spread (uniform draws: 0.25 on average)."""
+    path = os.path.join(run_dir, "family_choices.csv")
+    if not os.path.exists(path):
+        return
+    trial, _, chosen, _, points = read_choices(path)
+    if len(trial) == 0:
+        return
+    edge = np.min(np.minimum(points, 1 - points), axis=1) if points.shape[1] == 1 else np.mean(np.minimum(points, 1 - points), axis=1)
+    trials = np.unique(trial)
+    fig, (a, b) = plt.subplots(1, 2, figsize=(11, 4.2))
+    pick = chosen == 1
+    a.scatter(points[~pick, 0], points[~pick, 1] if points.shape[1] > 1 else np.zeros((~pick).sum()), s=6, color="0.8", label="candidates")
+    sc = a.scatter(points[pick, 0], points[pick, 1] if points.shape[1] > 1 else np.zeros(pick.sum()), s=28, c=trial[pick], cmap="viridis",
+                   edgecolors="black", linewidths=0.4, label="chosen (colour: trial)")
+    fig.colorbar(sc, ax=a, label="trial")
+    a.set_xlim(0, 1)
+    a.set_ylim(0, 1)
+    a.set_xlabel("family parameter 1 (0-1 over its range)")
+    a.set_ylabel("family parameter 2 (0-1 over its range)" if points.shape[1] > 1 else "")
+    a.set_title(f"{summary.get('curriculum', '')}: each trial's choice among its candidates", fontsize=9)
+    a.legend(fontsize=7, loc="upper right")
+    spread = [edge[trial == t] for t in trials]
+    b.boxplot(spread, positions=trials, widths=0.6, showfliers=False)
+    b.plot(trials, [edge[(trial == t) & pick][0] for t in trials], "o-", color="#d62728", ms=4, label="the one chosen")
+    b.axhline(0.25, color="grey", lw=0.8, ls=":")
+    b.annotate("uniform draws on average", (trials[0], 0.25), ha="left", va="top", fontsize=8, color="grey")
+    ticks = trials[:: max(1, len(trials) // 10)]
+    b.set_xticks(ticks, [str(t) for t in ticks])
+    b.set_xlabel("trial")
+    b.set_ylabel("mean distance to the family's edge")
+    b.set_title("how central the candidates (boxes) and the chosen member are", fontsize=9)
+    b.legend(fontsize=7)
+    fig.tight_layout()
+    save(fig, out_dir, "family_choices", written)
 
 
 def main(argv):

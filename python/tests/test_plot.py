@@ -45,6 +45,26 @@ class PlotTest(unittest.TestCase):
             self.assertEqual(code, 0, err)
             for n in ("family_nmse", "family_tracking"):
                 self.assertTrue(os.path.getsize(os.path.join(run, "figures", f"{n}.png")) > 1000, n)
+            self.assertFalse(os.path.exists(os.path.join(run, "figures", "family_choices.png")))  # random chooses nothing
+            # an adaptive curriculum's choices: a figure, and a damaged record named
+            chooser = os.path.join(d, "chooser")
+            alm.run(os.path.join(CONFIGS, "arm2.toml"), chooser, max_trials=2, family__waypoint_range=0.2, family__heldout=3,
+                    curriculum="max_uncertainty", family__candidates=5)
+            trial, candidate, chosen, score, points = alm_plot.read_choices(os.path.join(chooser, "family_choices.csv"))
+            self.assertEqual(list(trial), [1] * 5 + [2] * 5)
+            self.assertEqual(list(chosen).count(1), 2)
+            self.assertEqual(points.shape, (10, 6))
+            for t in (1, 2):
+                sel = trial == t
+                self.assertEqual(score[sel][chosen[sel] == 1][0], max(score[sel]))  # max_uncertainty takes the top score
+            code, err = plot(chooser)
+            self.assertEqual(code, 0, err)
+            self.assertTrue(os.path.getsize(os.path.join(chooser, "figures", "family_choices.png")) > 1000)
+            with open(os.path.join(chooser, "family_choices.csv"), "a") as f:
+                f.write("3,1,0\n")
+            code, err = plot(chooser)
+            self.assertNotEqual(code, 0)
+            self.assertIn("family_choices.csv", err)
             # the sweep's family curves: the median of the runs at every sample, the threshold drawn
             runs = [summary, dict(summary, family_curve=[[p[0], 2 * p[1], p[2]] for p in summary["family_curve"]])]
             x = [0, summary["family_curve"][0][0], summary["family_curve"][-1][0] + 10]
