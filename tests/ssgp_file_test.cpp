@@ -8,6 +8,7 @@
 #include <Eigen/Dense>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -41,6 +42,52 @@ TEST(Ssgp, AFileRoundTripsExactlyAndTheSameSeedGivesTheSameModel) {
     EXPECT_EQ(pa.std, pc.std);
   }
   EXPECT_EQ(c.to_text(), a.to_text());
+}
+
+// The bound's online scale (conf_rate): with a noise level set ten times too high the
+// posterior's sigma is too wide; kappa learned from the residuals before each update brings the
+// held-out coverage within 1 sigma to about 68 %. The model file keeps kappa (version 4); a model
+// without the scale is written as version 3, as before.
+TEST(Ssgp, TheOnlineScaleCalibratesTheBoundAndItsFileKeepsIt) {
+  auto params = [](double rate) {
+    alm::ssgp::Params p = small();
+    p.noise_std = 0.5;  // the stream's noise is 0.05 on outputs of scale ~1-2: sigma far too wide
+    p.conf_rate = rate;
+    return p;
+  };
+  auto coverage = [](const alm::ssgp::Model& m) {
+    Stream test;
+    test.rng.seed(99);
+    long within = 0, n = 0;
+    for (int k = 0; k < 2000; ++k) {
+      const auto x = test.x();
+      const auto y = test.y(x);
+      const auto p = m.predict(x);
+      for (int j = 0; j < 2; ++j) within += std::abs(y[j] - p.y[j]) <= p.std[j], ++n;
+    }
+    return static_cast<double>(within) / static_cast<double>(n);
+  };
+  alm::ssgp::Model plain(params(0.0)), scaled(params(0.01));
+  Stream s1, s2;
+  feed(plain, s1, 6000);
+  feed(scaled, s2, 6000);
+  const double before = coverage(plain), after = coverage(scaled);
+  std::printf("ssgp: within 1 sigma on held-out samples %.3f (posterior), %.3f (online scale, kappa %.3f %.3f)\n", before, after,
+              scaled.kappa()[0], scaled.kappa()[1]);
+  EXPECT_GT(before, 0.9);
+  EXPECT_GT(after, 0.6);
+  EXPECT_LT(after, 0.78);
+  EXPECT_EQ(plain.kappa(), Eigen::VectorXd::Ones(2));
+  EXPECT_EQ(plain.to_text().rfind("alm-ssgp 3\n", 0), 0u);
+  const std::string text = scaled.to_text();
+  EXPECT_EQ(text.rfind("alm-ssgp 4\n", 0), 0u);
+  const auto loaded = alm::ssgp::Model::from_text(text, "scaled.ssgp");
+  EXPECT_EQ(loaded.kappa(), scaled.kappa());
+  EXPECT_EQ(loaded.predict(Eigen::Vector3d(0.1, 0.2, 0.3)).std, scaled.predict(Eigen::Vector3d(0.1, 0.2, 0.3)).std);
+  EXPECT_EQ(loaded.to_text(), text);
+  std::string bad = text;
+  bad.replace(bad.find("\nkappa ") + 7, 1, "-");
+  EXPECT_THROW(alm::ssgp::Model::from_text(bad, "bad.ssgp"), alm::ssgp::Error);
 }
 
 TEST(Ssgp, ConcurrentPredictionsAreThoseOfOneThread) {

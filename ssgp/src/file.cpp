@@ -9,8 +9,11 @@
 //                "R" and D lines (line k: R(k, k..D-1)), "u" and D lines of M numbers
 //   buffer B, then B lines of N + M numbers (x, y): before the start the buffered samples, after it
 //                the samples kept for the next refit (none once no refit is due)
+//   version 4 only: conf_rate, kappa (M numbers)
 //   end
 //
+// A model whose bound has no online scale (conf_rate 0, kappa 1) is written as version 3, the
+// files of such models unchanged; version 3 and older are read as such models.
 // Version 2 had no fit_region line (read as a model without one); version 1 (before refits) had
 // no refit_until line either and no buffer after the start, and is read as a model that does
 // not refit.
@@ -29,7 +32,7 @@ namespace alm::ssgp {
 namespace {
 
 constexpr const char* kMagic = "alm-ssgp";
-constexpr int kVersion = 3;
+constexpr int kVersion = 4;
 
 void put(std::string& out, double v) {
   char buf[32];
@@ -135,7 +138,8 @@ std::string Model::to_text() const {
   std::string out;
   const auto d = static_cast<std::size_t>(p.features), n = static_cast<std::size_t>(p.n_in), m = static_cast<std::size_t>(p.n_out);
   out.reserve(24 * ((s.started ? d * d / 2 + d * (m + n) : 0) + s.buffer_x.size() * (n + m) + 64));
-  out += std::string(kMagic) + " " + std::to_string(kVersion) + "\n";
+  const bool scaled = p.conf_rate > 0 || (s.kappa.array() != 1.0).any();
+  out += std::string(kMagic) + " " + std::to_string(scaled ? kVersion : 3) + "\n";
   out += "n_in " + std::to_string(p.n_in) + "\nn_out " + std::to_string(p.n_out) + "\nfeatures " + std::to_string(p.features) + "\n";
   line(out, "signal_std", &p.signal_std, 1);
   line(out, "noise_std", &p.noise_std, 1);
@@ -179,6 +183,10 @@ std::string Model::to_text() const {
       row(out, xy.data(), n + m);
     }
   }
+  if (scaled) {
+    line(out, "conf_rate", &p.conf_rate, 1);
+    line(out, "kappa", s.kappa.data(), m);
+  }
   out += "end\n";
   return out;
 }
@@ -199,7 +207,8 @@ Model Model::from_text(const std::string& text, const std::string& where) {
   {
     const auto w = r.next("the header");
     if (w.size() != 2 || w[0] != kMagic) r.fail("not an ALM SSGP model (it does not start with 'alm-ssgp 1')");
-    if (w[1] != "1" && w[1] != "2" && w[1] != "3") r.fail("SSGP format version " + std::string(w[1].substr(0, 20)) + " (this ALM reads versions 1 to 3)");
+    if (w[1] != "1" && w[1] != "2" && w[1] != "3" && w[1] != "4")
+      r.fail("SSGP format version " + std::string(w[1].substr(0, 20)) + " (this ALM reads versions 1 to 4)");
     version = w[1][0] - '0';
   }
   Params p;
@@ -295,6 +304,15 @@ Model Model::from_text(const std::string& text, const std::string& where) {
       s.buffer_y.emplace_back(Eigen::Map<const Eigen::VectorXd>(xy.data() + n, static_cast<Eigen::Index>(m)));
     }
     if (s.n_data < b) r.fail("'n_data' is smaller than the buffer");
+  }
+  if (version >= 4) {
+    const double rate = r.value("conf_rate");
+    if (!(rate >= 0 && rate <= 1)) r.fail("'conf_rate' must be in [0, 1]");
+    s.params.conf_rate = rate;
+    const auto k = r.values("kappa", m);
+    for (double v : k)
+      if (!(v >= 1e-3 && v <= 1e3)) r.fail("'kappa' must be in [1/1000, 1000]");
+    s.kappa = Eigen::Map<const Eigen::VectorXd>(k.data(), static_cast<Eigen::Index>(m));
   }
   r.word("end");
   return model;

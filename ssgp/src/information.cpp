@@ -38,7 +38,7 @@ std::vector<double> Model::variance_reduction(const std::vector<std::pair<Eigen:
     return phi;
   };
   const Eigen::MatrixXd Zr = whitened(reference);
-  const double scale = s.sn * s.sn * s.std_y.squaredNorm();  // sn^2, each output's scale^2, summed
+  const double scale = s.sn * s.sn * s.std_y.cwiseProduct(s.kappa).squaredNorm();  // sn^2, each output's (kappa scale)^2, summed
   // each reference point's variance now, sn^2 (1 + |z_r|^2) per output's scale^2, over their mean
   Eigen::VectorXd weight = (1.0 + Zr.colwise().squaredNorm().array()).matrix().transpose();
   if (weight.size() > 0) weight /= weight.mean();

@@ -311,6 +311,7 @@ Model::Model(const Params& params) {
   params.validate();
   s_ = std::make_unique<State>();
   s_->params = params;
+  s_->kappa = Eigen::VectorXd::Ones(params.n_out);
 }
 Model::Model(const Model& o) : s_(std::make_unique<State>(*o.s_)) {}
 Model& Model::operator=(const Model& o) {
@@ -330,6 +331,7 @@ long Model::rejected_updates() const { return s_->rejected; }
 std::vector<double> Model::length_scales() const { return s_->started ? s_->scales : std::vector<double>{}; }
 double Model::signal_std() const { return s_->started ? s_->sf : s_->params.signal_std; }
 double Model::noise_std() const { return s_->started ? s_->sn : s_->params.noise_std; }
+Eigen::VectorXd Model::kappa() const { return s_->kappa; }
 Eigen::VectorXd Model::output_mean() const { return s_->started ? s_->mean_y : Eigen::VectorXd(); }
 Eigen::VectorXd Model::output_scale() const { return s_->started ? s_->std_y : Eigen::VectorXd(); }
 
@@ -370,10 +372,23 @@ Eigen::VectorXd Model::update(const Eigen::VectorXd& x, const Eigen::VectorXd& y
     return before;
   }
   // The prediction before comes out of the rotations (O(D) more); a refused sample changes
-  // nothing, so predicting it after is predicting it before.
-  Eigen::VectorXd before;
+  // nothing, so predicting it after is predicting it before. The online scale needs the bound
+  // before too (O(D^2) more, only with conf_rate > 0).
+  Eigen::VectorXd before, sd_before;
+  if (s.params.conf_rate > 0) sd_before = predict(x).std;
   ++s.n_data;
-  if (!detail::learn(s, x, y, true, &before)) before = predict(x).y;
+  const bool learned = detail::learn(s, x, y, true, &before);
+  if (!learned) before = predict(x).y;
+  if (learned && sd_before.size() > 0) {
+    // adaptive conformal inference on ln kappa: 68.27 % of the residuals within kappa sigma
+    constexpr double kMissRate = 0.3173, kLimit = 1000.0;
+    const double eta = s.params.conf_rate;
+    for (Eigen::Index k = 0; k < s.kappa.size(); ++k) {
+      if (!std::isfinite(sd_before[k])) continue;
+      const bool miss = std::abs(y[k] - before[k]) > sd_before[k];
+      s.kappa[k] = std::clamp(s.kappa[k] * std::exp(eta * ((miss ? 1.0 : 0.0) - kMissRate)), 1.0 / kLimit, kLimit);
+    }
+  }
   if (s.next_refit > 0) {
     s.buffer_x.push_back(x);
     s.buffer_y.push_back(y);
@@ -419,7 +434,7 @@ void Model::predict(std::span<const double> x, std::span<double> y, std::span<do
     double mean = 0.0;
     for (int j = 0; j < d; ++j) mean += z[j] * s.u(j, k);
     y[static_cast<std::size_t>(k)] = s.mean_y[k] + s.std_y[k] * mean;
-    if (!sd.empty()) sd[static_cast<std::size_t>(k)] = s.std_y[k] * s.sn * std::sqrt(1.0 + zz);
+    if (!sd.empty()) sd[static_cast<std::size_t>(k)] = s.kappa[k] * s.std_y[k] * s.sn * std::sqrt(1.0 + zz);
   }
 }
 
@@ -473,7 +488,7 @@ void Model::predict_jacobian(std::span<const double> x, std::span<double> y, std
   back(z);
   for (int i = 0; i < n; ++i) {
     const double g = along(z, i);
-    for (int k = 0; k < m; ++k) J_sd[static_cast<std::size_t>(k + i * m)] = s.std_y[k] * s.sn * g / std::sqrt(1.0 + zz);
+    for (int k = 0; k < m; ++k) J_sd[static_cast<std::size_t>(k + i * m)] = s.kappa[k] * s.std_y[k] * s.sn * g / std::sqrt(1.0 + zz);
   }
 }
 

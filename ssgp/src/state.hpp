@@ -40,6 +40,7 @@ struct Model::State {
     return kk * (d - 1) - kk * (kk - 1) / 2;  // (offset of row k) - k; 0 for k = 0
   }
   detail::RowMatrix u;         ///< (D x M) R^-T b
+  Eigen::VectorXd kappa;       ///< (M) the bound's online scale (Params::conf_rate)
   // update scratch
   Eigen::VectorXd phi, yn;
 };

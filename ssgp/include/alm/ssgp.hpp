@@ -83,6 +83,12 @@ struct Params {
   std::vector<double> fit_lo, fit_hi;
   double lambda = 1.0;             ///< forgetting factor in (0, 1]; 1: none
   std::uint64_t seed = 1;          ///< of the frequencies
+  /// eta of the bound's online scale, in [0, 1]: each output's sigma is kappa times the
+  /// posterior's, kappa learned by adaptive conformal inference on ln kappa (Gibbs & Candes 2021,
+  /// as LWPR's calibrated bound) from the residuals of the predictions made before each update:
+  /// a residual beyond kappa sigma raises it by e^(eta 0.6827), one within lowers it by
+  /// e^(-eta 0.3173), so that 68.27 % fall within; clipped to [1/1000, 1000]. 0: off (kappa 1)
+  double conf_rate = 0.0;
 
   /// Throws Error naming the first bad parameter.
   void validate() const;
@@ -133,6 +139,8 @@ class Model {
   /// sf and sn in use (the parameters', or the fitted ones once started with fit_hyper).
   double signal_std() const;
   double noise_std() const;
+  /// (M) the bound's online scale in use (all 1 with conf_rate 0).
+  Eigen::VectorXd kappa() const;
   /// The outputs' standardisation in use, y_std = (y - mean) / scale (empty before the start).
   Eigen::VectorXd output_mean() const;
   Eigen::VectorXd output_scale() const;
