@@ -235,7 +235,7 @@ TEST_F(Family, LearningProgressPractisesWhereTheErrorChanges) {
 // chosen) and shown to an observer; a curriculum that reads no movement has its candidates
 // previewed for a watcher only, and a watcher changes nothing the run computes.
 TEST_F(Family, EveryAdaptiveChoiceIsRecordedWithEachCandidatesScore) {
-  for (const char* curriculum : {"info_gain", "learning_progress"}) {
+  for (const char* curriculum : {"info_gain", "info_gain_weighted", "learning_progress"}) {
     const auto c = Config::load(kArm, {"family.waypoint_range=0.3", "family.heldout=2", std::string("curriculum=") + curriculum, "family.candidates=5",
                                        "family.reference=2", "max_trials=3", "arm.nmse_threshold=1e-9"});
     const std::string quiet = path(std::string(curriculum) + "_quiet"), watched = path(std::string(curriculum) + "_watched");
@@ -272,7 +272,7 @@ TEST_F(Family, EveryAdaptiveChoiceIsRecordedWithEachCandidatesScore) {
       ASSERT_EQ(f.points.size(), 5u);
       ASSERT_EQ(f.previews.size(), 5u);
       for (const auto& p : f.previews) EXPECT_GT(p.size(), 100u) << curriculum;  // drawn for the watcher
-      if (std::string(curriculum) == "info_gain") {
+      if (std::string(curriculum) != "learning_progress") {  // the information-driven ones take the top score
         for (double s : f.scores) EXPECT_LE(s, f.scores[f.chosen]);
       }
     }

@@ -153,8 +153,8 @@ void plan_family(Config& c, const sim::Plant& plant, Resolved& r) {
     const bool arm = c.spec().task == "arm";
     c.derive("family.threshold", arm ? c.spec().arm.nmse_threshold : 0.01, arm ? "derived from arm.nmse_threshold" : "derived: the particle's default");
   }
+  auto f = std::make_shared<const Family>(family);
   {  // its own plant, made when first asked (a replay's candidates)
-    auto f = std::make_shared<const Family>(family);
     auto own = std::make_shared<std::unique_ptr<sim::Plant>>();
     const Config base = c;
     r.preview = [f, own, base](const std::vector<double>& u) -> std::vector<control::TrajectoryPoint> {
@@ -173,7 +173,6 @@ void plan_family(Config& c, const sim::Plant& plant, Resolved& r) {
   std::shared_ptr<Curriculum> curriculum = make_curriculum(c.spec(), family.dims());
   if (curriculum->adaptive()) {  // chosen by the model before each trial, among fresh candidates
     if (curriculum->wants_reference()) curriculum->set_reference(reference_states(c, family, plant));
-    auto f = std::make_shared<const Family>(family);
     const long m = c.spec().family.candidates;
     r.choose = [f, curriculum, m](int trial, const learn::Learner& model, const sim::Plant& on, double last_error, FamilyChoice& seen, bool watched) {
       if (trial > 1) curriculum->practised(last_error);

@@ -26,9 +26,8 @@ class LearningProgress final : public Curriculum {
   Choice choose(const std::vector<Candidate>& candidates, const learn::Learner&) override {
     std::vector<double> scores;
     for (const auto& c : candidates) scores.push_back(interest(region(c.u)));
-    Choice choice = best_of(scores);
+    Choice choice = best_of(std::move(scores));
     if (coin_.uniform() < kExploreShare) choice.index = 0;  // a random member: the candidates are fresh draws
-    choice.scores = std::move(scores);
     last_ = region(candidates[choice.index].u);
     return choice;
   }
