@@ -169,4 +169,36 @@ TEST(InformationGain, LwprsApproximationTeachesWhereTheBatchIsAndBoundsTheUnknow
   EXPECT_GT(g[0].weighted_reduction / g[0].variance_reduction, g[1].weighted_reduction / g[1].variance_reduction);
 }
 
+
+// LWPR keeps what it read of the reference points between two calls (a screened choice asks
+// twice) and reads them again after an update: its answers are those of a learner that never
+// asked before, before and after the update.
+TEST(InformationGain, LwprReadsTheReferenceAgainAfterAnUpdate) {
+  alm::learn::LwprLearner learner(square_model());
+  Eigen::MatrixXd reference(2, 3), batch(2, 2);
+  reference << 0.5, 0.9, 1.4, 0.5, 0.9, 1.4;
+  batch << 0.95, 1.3, 0.95, 1.3;
+  auto same = [](const std::vector<alm::learn::InformationGain>& a, const std::vector<alm::learn::InformationGain>& b) {
+    ASSERT_EQ(a.size(), b.size());
+    for (std::size_t k = 0; k < a.size(); ++k) {
+      EXPECT_EQ(a[k].newly_bounded, b[k].newly_bounded);
+      EXPECT_EQ(a[k].variance_reduction, b[k].variance_reduction);
+      EXPECT_EQ(a[k].weighted_reduction, b[k].weighted_reduction);
+    }
+  };
+  const auto before = learner.information_gain({Samples{batch, 5.0}}, reference);
+  same(learner.information_gain({Samples{batch, 5.0}}, reference), before);
+  Eigen::MatrixXd other = reference;
+  other(0, 0) = -0.5;  // another reference: read afresh
+  same(learner.information_gain({Samples{batch, 5.0}}, other), alm::learn::LwprLearner(square_model()).information_gain({Samples{batch, 5.0}}, other));
+  for (int t = 0; t < 400; ++t) {  // teach it around (1.2, 1.2), where the square ends
+    const double a = 1.0 + 0.4 * (t % 20) / 20.0, b = 1.0 + 0.4 * (t / 20) / 20.0;
+    learner.update(Eigen::Vector2d(a, b), Eigen::VectorXd::Constant(1, std::sin(2 * a) * b));
+  }
+  const auto after = learner.information_gain({Samples{batch, 5.0}}, reference);
+  const auto fresh = learner.clone()->information_gain({Samples{batch, 5.0}}, reference);
+  same(after, fresh);
+  EXPECT_NE(after[0].variance_reduction + after[0].newly_bounded, before[0].variance_reduction + before[0].newly_bounded);
+}
+
 }  // namespace

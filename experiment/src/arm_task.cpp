@@ -51,7 +51,52 @@ MovementParts heldout_parts(const Spec& s) {
   return k;
 }
 
-std::vector<control::TrajectoryPoint> movement_of(const Config& c, const sim::Plant& plant, const MovementParts& k, double dt, const sim::IkParams& ik = {}) {
+// A Cartesian movement's tip path (figure8, reach) sampled at dt, with what inverse kinematics
+// needs to follow it: the plant's kinematics, the tip's site, the start posture plant.q0.
+struct TipPath {
+  const sim::MujocoPlant* mj = nullptr;
+  int site = -1;
+  Eigen::VectorXd q0;
+  std::vector<Eigen::Vector3d> path;
+  std::string key;  ///< the key a failure to follow it is said against
+};
+
+TipPath tip_path(const Config& c, const sim::Plant& plant, const MovementParts& k, double dt) {
+  const Spec& s = c.spec();
+  const std::string& kind = s.arm.movement;
+  TipPath out;
+  out.mj = dynamic_cast<const sim::MujocoPlant*>(&plant);
+  if (!out.mj) throw ConfigError(c.origin("arm.movement") + ": key 'arm.movement': " + kind + " needs plant.engine = mujoco");
+  try {
+    out.site = out.mj->site(s.arm.site);
+  } catch (const sim::Error& e) {
+    throw ConfigError(c.origin("arm.site") + ": key 'arm.site': " + e.what());
+  }
+  const auto& q0v = s.plant.q0;
+  out.q0 = Eigen::Map<const Eigen::VectorXd>(q0v.data(), static_cast<Eigen::Index>(q0v.size()));
+  const Eigen::Vector3d home = k.center->empty() ? out.mj->site_position(out.site, out.q0) : point(*k.center);
+  out.key = k.center_key;
+  try {
+    if (kind == "figure8") {
+      const std::string& plane = s.arm.plane;
+      const Eigen::Vector3d x = Eigen::Vector3d::UnitX(), y = Eigen::Vector3d::UnitY(), z = Eigen::Vector3d::UnitZ();
+      const Eigen::Vector3d u = plane == "yz" ? y : x, v = plane == "xy" ? y : z;
+      const auto& size = *k.size;
+      out.path = control::figure_eight(home, size[0], size[1], u, v, static_cast<int>(s.arm.loops), k.period, dt);
+    } else {
+      out.key = k.targets_key;
+      std::vector<Eigen::Vector3d> targets;
+      for (const auto& t : *k.targets) targets.push_back(point(t));
+      out.path = control::reaches(home, targets, s.arm.reach_duration, dt);
+    }
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError(c.origin(out.key) + ": key '" + out.key + "': " + e.what());
+  }
+  return out;
+}
+
+std::vector<control::TrajectoryPoint> movement_of(const Config& c, const sim::Plant& plant, const MovementParts& k, double dt,
+                                                  const sim::IkParams& ik = {}) {
   const Spec& s = c.spec();
   const std::string& kind = s.arm.movement;
   if (kind == "waypoints") {
@@ -60,37 +105,10 @@ std::vector<control::TrajectoryPoint> movement_of(const Config& c, const sim::Pl
     return control::min_jerk(w, s.arm.durations, dt);
   }
   // a Cartesian path of the tip, then the joints by inverse kinematics from plant.q0
-  const auto* mj = dynamic_cast<const sim::MujocoPlant*>(&plant);
-  if (!mj) throw ConfigError(c.origin("arm.movement") + ": key 'arm.movement': " + kind + " needs plant.engine = mujoco");
-  int site = -1;
+  const TipPath t = tip_path(c, plant, k, dt);
+  std::string key = t.key;
   try {
-    site = mj->site(s.arm.site);
-  } catch (const sim::Error& e) {
-    throw ConfigError(c.origin("arm.site") + ": key 'arm.site': " + e.what());
-  }
-  const auto& q0v = s.plant.q0;
-  const Eigen::VectorXd q0 = Eigen::Map<const Eigen::VectorXd>(q0v.data(), static_cast<Eigen::Index>(q0v.size()));
-  const Eigen::Vector3d home = k.center->empty() ? mj->site_position(site, q0) : point(*k.center);
-  std::vector<Eigen::Vector3d> path;
-  std::string key = k.center_key;
-  try {
-    if (kind == "figure8") {
-      const std::string& plane = s.arm.plane;
-      const Eigen::Vector3d x = Eigen::Vector3d::UnitX(), y = Eigen::Vector3d::UnitY(), z = Eigen::Vector3d::UnitZ();
-      const Eigen::Vector3d u = plane == "yz" ? y : x, v = plane == "xy" ? y : z;
-      const auto& size = *k.size;
-      path = control::figure_eight(home, size[0], size[1], u, v, static_cast<int>(s.arm.loops), k.period, dt);
-    } else {
-      key = k.targets_key;
-      std::vector<Eigen::Vector3d> targets;
-      for (const auto& t : *k.targets) targets.push_back(point(t));
-      path = control::reaches(home, targets, s.arm.reach_duration, dt);
-    }
-  } catch (const std::invalid_argument& e) {
-    throw ConfigError(c.origin(key) + ": key '" + key + "': " + e.what());
-  }
-  try {
-    return control::from_samples(sim::follow_path(*mj, site, path, q0, q0, ik), dt);
+    return control::from_samples(sim::follow_path(*t.mj, t.site, t.path, t.q0, t.q0, ik), dt);
   } catch (const sim::IkError& e) {
     if (kind == "figure8" && c.origin(k.center_key) == "default") key = k.size_key;  // the eight around the start: its size is at fault
     throw ConfigError(c.origin(key) + ": key '" + key + "': " + e.what() + " (inverse kinematics from plant.q0)");
@@ -110,6 +128,17 @@ std::vector<control::TrajectoryPoint> arm_movement(const Config& c, const sim::P
   return movement_of(c, plant, arm_parts(c.spec()), dt, loose);
 }
 
+ArmTip arm_tip(const Config& c, const sim::Plant& plant, double dt, const ArmTipParts& parts) {
+  if (c.spec().arm.movement == "waypoints") return {};
+  MovementParts k = arm_parts(c.spec());
+  if (!parts.center.empty()) k.center = &parts.center;
+  if (!parts.size.empty()) k.size = &parts.size;
+  if (parts.period > 0) k.period = parts.period;
+  if (!parts.targets.empty()) k.targets = &parts.targets;
+  TipPath t = tip_path(c, plant, k, dt);
+  return {t.mj, t.site, std::move(t.path)};
+}
+
 double arm_movement_duration(const Spec& s) {
   const ArmSpec& a = s.arm;
   if (a.movement == "figure8") return a.period * static_cast<double>(a.loops);
@@ -121,7 +150,8 @@ double arm_movement_duration(const Spec& s) {
 
 std::vector<control::TrajectoryPoint> arm_movement(const Config& c) { return arm_movement(c, *make_plant(c)); }
 
-Eigen::VectorXd check_torques(const Config& c, const sim::Plant& plant, const std::vector<control::TrajectoryPoint>& movement, const std::string& which) {
+Eigen::VectorXd check_torques(const Config& c, const sim::Plant& plant, const std::vector<control::TrajectoryPoint>& movement,
+                              const std::string& which) {
   const Eigen::VectorXd limit = plant.torque_limit();
   Eigen::VectorXd peak = Eigen::VectorXd::Zero(plant.dof());
   for (const auto& p : movement) {

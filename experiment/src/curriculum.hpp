@@ -80,9 +80,9 @@ class Curriculum {
 };
 
 /// How little the model knows a movement's desired states (max_uncertainty's score): the share
-/// of up to 200 evenly spaced states with no bound (sigma = inf), and between equal shares the
-/// larger mean finite sigma (added as s / (1 + s) / (states + 1), less than one state's share).
-double uncertainty(const std::vector<control::TrajectoryPoint>& movement, const learn::Learner& model);
+/// of up to `states` evenly spaced states with no bound (sigma = inf), and between equal shares
+/// the larger mean finite sigma (added as s / (1 + s) / (states + 1), less than one state's share).
+double uncertainty(const std::vector<control::TrajectoryPoint>& movement, const learn::Learner& model, std::size_t states = 200);
 
 /// Up to `points` evenly spaced states of a movement as a learner's inputs (q, qd, qdd per
 /// column), each standing for its share of the movement's `samples` (0: as many as it holds).

@@ -5,7 +5,14 @@
 #include <alm/explore/rng.hpp>
 #include <alm/sim/mujoco_plant.hpp>
 
+#include <alm/control/cartesian.hpp>
+#include <alm/sim/ik.hpp>
+
+#include <Eigen/LU>
+
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace alm::experiment {
 
@@ -16,6 +23,9 @@ bool nonzero(const NumberList& v) {
     if (x != 0) return true;
   return false;
 }
+
+// The configured movement's states a linearised preview is made about (Family::linearize).
+constexpr std::size_t kLinearStates = 512;
 
 // (2u - 1) r: u in [0, 1] across +- r
 double spread(double u, double r) { return (2.0 * u - 1.0) * r; }
@@ -54,7 +64,9 @@ Family::Family(const Config& base, const sim::Plant& plant) : base_(base) {
   }
 }
 
-Config Family::member(const std::vector<double>& u, const std::string& name) const {
+Config Family::member(const std::vector<double>& u, const std::string& name) const { return base_.with(values(u, name), name + " of " + key_); }
+
+std::vector<std::pair<std::string, Value>> Family::values(const std::vector<double>& u, const std::string& name) const {
   if (u.size() != dims_)
     throw ConfigError(origin() + ": key '" + key() + "': " + name + " has a point of " + std::to_string(u.size()) + " numbers; the family has " +
                       std::to_string(dims_));
@@ -91,7 +103,29 @@ Config Family::member(const std::vector<double>& u, const std::string& name) con
     }
     values.emplace_back("arm.targets", targets);
   }
-  return base_.with(values, name + " of " + key_);
+  return values;
+}
+
+void Family::linearize(const std::vector<control::TrajectoryPoint>& movement, const sim::Plant& plant) {
+  const Spec& s = base_.spec();
+  if ((kind_ != "figure8" && kind_ != "reach") || s.family.preview != "linear" || movement.empty()) return;
+  const ArmTip tip = arm_tip(base_, plant, s.dt);  // the path the movement's postures follow, step by step
+  auto lin = std::make_shared<Linearization>();
+  const std::size_t n = std::min(movement.size(), tip.path.size());
+  const std::size_t every = std::max<std::size_t>(1, n / kLinearStates);
+  lin->duration = arm_movement_duration(s);
+  lin->step = static_cast<double>(every) * s.dt;
+  lin->ranges = tip.plant->joint_ranges();
+  const double lambda2 = sim::IkParams{}.damping * sim::IkParams{}.damping;  // the inverse kinematics' own damping
+  for (std::size_t k = 0; k < n; k += every) {
+    Eigen::MatrixXd J;
+    tip.plant->site_position(tip.site, movement[k].q, &J);
+    const Eigen::Matrix3d JJt = J * J.transpose() + lambda2 * Eigen::Matrix3d::Identity();
+    lin->q.push_back(movement[k].q);
+    lin->x.push_back(tip.path[k]);
+    lin->pinv.push_back(J.transpose() * JJt.inverse());
+  }
+  linear_ = std::move(lin);
 }
 
 std::vector<std::vector<double>> heldout_points(const Spec& s, std::size_t dims) {
@@ -105,13 +139,56 @@ std::vector<std::vector<double>> heldout_points(const Spec& s, std::size_t dims)
 
 namespace {
 
+// A Cartesian member's preview of about `states` states without inverse kinematics
+// (Family::linearize), and without a configuration of its own (what a choice needs is its states).
+FamilyMember linear_preview(const Family& f, const Family::Linearization& L, const std::vector<double>& u, const std::string& name,
+                            const sim::Plant& plant, std::size_t states) {
+  const Spec& s = f.base().spec();
+  ArmTipParts parts;
+  for (const auto& [key, v] : f.values(u, name)) {
+    if (key == "arm.center") parts.center = std::get<NumberList>(v);
+    if (key == "arm.size") parts.size = std::get<NumberList>(v);
+    if (key == "arm.period") {
+      parts.period = std::get<double>(v);
+      if (!(parts.period > 0))
+        throw ConfigError(f.origin() + ": key '" + f.key() + "': its " + name + " has a period that is not positive; a smaller range");
+    }
+    if (key == "arm.targets") parts.targets = std::get<NumberTable>(v);
+  }
+  const double duration =
+      s.arm.movement == "figure8" && parts.period > 0 ? parts.period * static_cast<double>(s.arm.loops) : arm_movement_duration(s);
+  const double steps = duration / s.dt;
+  const double sample_dt = std::max(1.0, std::floor(steps / static_cast<double>(states))) * s.dt;
+  ArmTip tip;
+  try {
+    tip = arm_tip(f.base(), plant, sample_dt, parts);
+  } catch (const ConfigError& e) {
+    throw ConfigError(f.origin() + ": key '" + f.key() + "': its " + name + " cannot be followed (" + e.what() + "); a smaller range");
+  }
+  const long last = static_cast<long>(L.q.size()) - 1;
+  std::vector<Eigen::VectorXd> q;
+  q.reserve(tip.path.size());
+  for (std::size_t k = 0; k < tip.path.size(); ++k) {
+    const double at = static_cast<double>(k) * sample_dt / duration * L.duration;  // the same phase of the configured movement
+    const auto j = static_cast<std::size_t>(std::clamp(std::lround(at / L.step), 0L, last));
+    q.push_back(L.q[j] + L.pinv[j] * (tip.path[k] - L.x[j]));
+    for (Eigen::Index i = 0; i < q.back().size(); ++i)
+      if (q.back()[i] < L.ranges(i, 0) || q.back()[i] > L.ranges(i, 1))
+        throw ConfigError(f.origin() + ": key '" + f.key() + "': its " + name + " needs joint " + std::to_string(i + 1) +
+                          " outside its range; a smaller range");
+  }
+  return {u, control::from_samples(q, sample_dt), nullptr, static_cast<std::size_t>(std::floor(steps + 1e-9)) + 1};
+}
+
 FamilyMember member_at(const Family& f, const std::vector<double>& u, const std::string& name, const sim::Plant& plant, std::size_t preview) {
+  if (const Family::Linearization* lin = preview > 0 ? f.linearization() : nullptr) return linear_preview(f, *lin, u, name, plant, preview);
   try {
     auto c = std::make_shared<const Config>(f.member(u, name));
     const Spec& s = c->spec();
     if (s.task == "particle") {
       if (std::abs(s.goal.x - s.plant.x0) <= s.goal.tol_x)
-        throw ConfigError("its goal " + std::to_string(s.goal.x) + " m is within goal.tol_x of its start " + std::to_string(s.plant.x0) + " m: nothing to move");
+        throw ConfigError("its goal " + std::to_string(s.goal.x) + " m is within goal.tol_x of its start " + std::to_string(s.plant.x0) +
+                          " m: nothing to move");
       auto plan = particle_plan(*c);
       const std::size_t n = plan.size();
       return {u, std::move(plan), c, n};
@@ -140,6 +217,24 @@ FamilyMember make_member(const Family& f, const std::vector<double>& u, const st
 
 FamilyMember preview_member(const Family& f, const std::vector<double>& u, const std::string& name, const sim::Plant& plant, std::size_t states) {
   return member_at(f, u, name, plant, std::max<std::size_t>(1, states));
+}
+
+double linear_error(const Family& f, const std::vector<double>& u, const std::vector<control::TrajectoryPoint>& movement, const sim::Plant& plant,
+                    std::size_t states) {
+  std::vector<control::TrajectoryPoint> preview;
+  try {
+    preview = preview_member(f, u, "held-out member", plant, states).movement;
+  } catch (const ConfigError&) {  // linearised outside a joint's range
+    return std::numeric_limits<double>::infinity();
+  }
+  if (preview.size() < 2 || movement.size() < 2) return 0;
+  const double dt = movement[1].t - movement[0].t;
+  double worst = 0;
+  for (const auto& p : preview) {
+    const auto k = static_cast<std::size_t>(std::lround(p.t / dt));
+    if (k < movement.size()) worst = std::max(worst, (p.q - movement[k].q).cwiseAbs().maxCoeff());
+  }
+  return worst;
 }
 
 }  // namespace alm::experiment

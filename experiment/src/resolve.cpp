@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <cmath>
 
 namespace alm::experiment {
@@ -30,7 +31,8 @@ void derive_control_step(Config& c, const sim::Plant& plant, std::vector<std::st
     const double dt = c.spec().dt;
     if (sim::substeps(dt, h) == 0)
       throw ConfigError(c.origin("dt") + ": key 'dt': " + num(dt) + " s is not a whole multiple of the model's timestep " + num(h) + " s (" +
-                        c.spec().plant.model + "): set dt to one (" + num(h) + ", " + num(2 * h) + ", ...), or leave dt out to control at the model's timestep");
+                        c.spec().plant.model + "): set dt to one (" + num(h) + ", " + num(2 * h) +
+                        ", ...), or leave dt out to control at the model's timestep");
     checks.push_back("control step: dt = " + num(dt) + " s, " + std::to_string(sim::substeps(dt, h)) + " of the model's timestep " + num(h) +
                      " s with the torque held");
   } else if (engine == "ode" || engine == "analytic") {
@@ -54,8 +56,9 @@ void check_segments(const Config& c, std::vector<std::string>& warnings, std::ve
   checks.push_back("control steps: the shortest movement segment (" + what + ", " + num(segments[shortest]) + " s) is " + num(steps) +
                    " control steps of dt = " + num(dt) + " s (20 or more follow it)");
   if (steps < 2)
-    throw ConfigError(c.origin(key) + ": key '" + key + "': " + what + " lasts " + num(segments[shortest]) + " s, less than two control steps of dt = " +
-                      num(dt) + " s: the sampled movement skips it; lengthen it or set dt <= " + num(segments[shortest] / 20) + " s");
+    throw ConfigError(c.origin(key) + ": key '" + key + "': " + what + " lasts " + num(segments[shortest]) +
+                      " s, less than two control steps of dt = " + num(dt) +
+                      " s: the sampled movement skips it; lengthen it or set dt <= " + num(segments[shortest] / 20) + " s");
   // the whole movement is sampled at every control step, in memory: a bound on its length
   constexpr double kMaxMovementSteps = 1e7;
   double total = 0;
@@ -94,10 +97,13 @@ void check_headroom(const sim::Plant& plant, const Eigen::VectorXd& need, std::v
     if (!std::isfinite(limit[j])) add_item(unlimited, std::to_string(j + 1));
     if (std::isfinite(limit[j]) && need[j] > 0.9 * limit[j])
       warnings.push_back("joint " + std::to_string(j + 1) + ": the movement needs " + num(need[j]) + " N m of its " + num(limit[j]) + " N m (" +
-                         num(100 * need[j] / limit[j]) + " %): little is left for feedback (plant.max_force, the model's ctrlrange or a slower movement)");
+                         num(100 * need[j] / limit[j]) +
+                         " %): little is left for feedback (plant.max_force, the model's ctrlrange or a slower movement)");
   }
   checks.push_back("torques: the movement needs up to (" + needs + ") N m; limits (" + limits + ") N m" +
-                   (unlimited.empty() ? "" : "; joint " + unlimited + " unlimited (plant.max_force = inf and no ctrlrange): a diverging law is not stopped by saturation"));
+                   (unlimited.empty() ? ""
+                                      : "; joint " + unlimited +
+                                            " unlimited (plant.max_force = inf and no ctrlrange): a diverging law is not stopped by saturation"));
 }
 
 // Held-out movements that are the same movement would count it twice: K distinct ones or an
@@ -112,15 +118,16 @@ void check_distinct(const Config& c, const Family& family, const std::vector<std
   }
   if (seen.size() < movements.size())
     throw ConfigError(c.origin("family.heldout") + ": key 'family.heldout': " + std::to_string(movements.size()) +
-                      " held-out movements, but the family gives only " + std::to_string(seen.size()) + " distinct ones among them (" +
-                      family.key() + " = " + family.origin() + "): a wider range or fewer held-out movements");
+                      " held-out movements, but the family gives only " + std::to_string(seen.size()) + " distinct ones among them (" + family.key() +
+                      " = " + family.origin() + "): a wider range or fewer held-out movements");
 }
 
 // info_gain's reference: family.reference members from a stream of their own (never the held-out
 // ones), 16 states of each, one per column (q, qd, qdd).
 Eigen::MatrixXd reference_states(const Config& c, const Family& family, const sim::Plant& plant) {
   const Spec& s = c.spec();
-  explore::Rng rng((static_cast<std::uint64_t>(s.family.seed) * 0x100000001b3ULL) ^ (static_cast<std::uint64_t>(s.seed) + 0x7f4a7c15ULL) ^ 0xc2b2ae3d27d4eb4fULL);
+  explore::Rng rng((static_cast<std::uint64_t>(s.family.seed) * 0x100000001b3ULL) ^ (static_cast<std::uint64_t>(s.seed) + 0x7f4a7c15ULL) ^
+                   0xc2b2ae3d27d4eb4fULL);
   std::vector<learn::Samples> parts;
   Eigen::Index cols = 0;
   for (long k = 0; k < s.family.reference; ++k) {
@@ -143,15 +150,22 @@ Eigen::MatrixXd reference_states(const Config& c, const Family& family, const si
 
 // The states of a candidate's preview (family.hpp, preview_member).
 constexpr std::size_t kPreviewStates = 64;
+// family.preview = linear: how far (rad, any joint) a held-out member's linearised preview may be
+// from its inverse kinematics (a figure-eight family of +-3 cm: about 0.06 rad; rankings of
+// candidates by max_uncertainty from the previews and from the full movements agree to a
+// Spearman 0.98 there, and not at all for a reach family 0.35 rad off).
+constexpr double kLinearTolerance = 0.1;
 
 // A family's held-out movements, and what each trial practises: every member checked as the
 // movement is, before anything is written.
 void plan_family(Config& c, const sim::Plant& plant, Resolved& r) {
-  const Family family(c, plant);
+  Family family(c, plant);
   if (!family.varies()) return;
+  family.linearize(r.movement, plant);   // family.preview = linear: candidates previewed about the movement
   if (c.spec().family.threshold == 0) {  // left out (or 0): the task's
     const bool arm = c.spec().task == "arm";
-    c.derive("family.threshold", arm ? c.spec().arm.nmse_threshold : 0.01, arm ? "derived from arm.nmse_threshold" : "derived: the particle's default");
+    c.derive("family.threshold", arm ? c.spec().arm.nmse_threshold : 0.01,
+             arm ? "derived from arm.nmse_threshold" : "derived: the particle's default");
   }
   auto f = std::make_shared<const Family>(family);
   {  // its own plant, made when first asked (a replay's candidates)
@@ -170,6 +184,29 @@ void plan_family(Config& c, const sim::Plant& plant, Resolved& r) {
   for (std::size_t k = 0; k < points.size(); ++k)
     r.family_heldout.push_back(make_member(family, points[k], "held-out member " + std::to_string(k + 1), plant).movement);
   check_distinct(c, family, r.family_heldout);
+  if (const auto* lin = family.linearization()) {  // its previews must hold where the family is judged
+    auto rad = [](double v) {
+      char t[32];
+      std::snprintf(t, sizeof t, "%.3g rad", v);
+      return std::string(t);
+    };
+    double worst = 0;
+    std::size_t at = 0;
+    for (std::size_t k = 0; k < points.size(); ++k) {
+      const double e = linear_error(family, points[k], r.family_heldout[k], plant, kPreviewStates);
+      if (e > worst) worst = e, at = k;
+    }
+    char b[320];
+    std::snprintf(b, sizeof b, "the linearised previews' postures are within %.3g rad of the inverse kinematics' on the held-out movements", worst);
+    if (worst > kLinearTolerance) {
+      std::snprintf(b, sizeof b,
+                    ": key 'family.preview': linear: held-out member %zu's previewed posture is %s from its inverse kinematics' (at most %.3g rad): "
+                    "the family is too wide to linearise about the movement (family.preview = ik)",
+                    at + 1, std::isinf(worst) ? "outside a joint's range, far" : rad(worst).c_str(), kLinearTolerance);
+      throw ConfigError(c.origin("family.preview") + b);
+    }
+    r.checks.push_back(std::string("family: ") + b + " (" + std::to_string(lin->q.size()) + " states of the movement)");
+  }
   std::shared_ptr<Curriculum> curriculum = make_curriculum(c.spec(), family.dims());
   if (curriculum->adaptive()) {  // chosen by the model before each trial, among fresh candidates
     if (curriculum->wants_reference()) curriculum->set_reference(reference_states(c, family, plant));
@@ -193,7 +230,8 @@ void plan_family(Config& c, const sim::Plant& plant, Resolved& r) {
         try {
           const auto t0 = std::chrono::steady_clock::now();
           FamilyMember member = make_member(*f, candidates[choice.index].u, "candidate chosen for trial " + std::to_string(trial), on);
-          seen = FamilyChoice{trial, {}, choice.scores, {}, choice.index, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()};
+          seen =
+              FamilyChoice{trial, {}, choice.scores, {}, choice.index, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()};
           for (auto& c : candidates) {
             if (c.movement.empty() && watched) {  // a preview for the window only: the choice is made
               try {

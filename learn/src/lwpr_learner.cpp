@@ -3,6 +3,7 @@
 #include <Eigen/Cholesky>
 
 #include <algorithm>
+#include <functional>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -40,11 +41,61 @@ void LwprLearner::save(const std::string& path, const std::string& format) const
     throw std::invalid_argument("lwpr: no model format '" + format + "' (alm or xml)");
 }
 
+std::shared_ptr<const LwprLearner::ReferenceView> LwprLearner::reference_view(
+    const Eigen::MatrixXd& reference, const std::function<Eigen::MatrixXd(const Eigen::MatrixXd&)>& whitened) const {
+  const int N = model_.params().n_in, M = model_.params().n_out;
+  auto v = std::make_shared<ReferenceView>();
+  v->updates = updates_;
+  v->reference = reference;
+  const Eigen::Index R = reference.cols();
+  v->yr = whitened(reference);
+  // the reference points as the model sees them now: their bounds and the fields active there
+  auto& at_ref = v->at_ref;
+  at_ref.assign(static_cast<std::size_t>(M), std::vector<std::vector<lwpr::Model::Activation>>(static_cast<std::size_t>(R)));
+  Eigen::MatrixXd& conf = v->conf;
+  conf.resize(M, R);
+  Eigen::VectorXd y(M), sd(M);
+  for (Eigen::Index r = 0; r < R; ++r) {
+    const std::span<const double> x(reference.col(r).data(), static_cast<std::size_t>(N));
+    model_.predict(x, std::span<double>(y.data(), static_cast<std::size_t>(M)), std::span<double>(sd.data(), static_cast<std::size_t>(M)));
+    conf.col(r) = sd;
+    for (int d = 0; d < M; ++d) model_.activations(x, d, at_ref[static_cast<std::size_t>(d)][static_cast<std::size_t>(r)]);
+  }
+  // the samples the model has near each bounded reference point: its trustworthy fields' counts,
+  // weighted by their activations there
+  Eigen::MatrixXd& seen = v->seen;
+  seen = Eigen::MatrixXd::Zero(M, R);
+  std::vector<bool>& unbounded = v->unbounded;
+  unbounded.assign(static_cast<std::size_t>(M), false);
+  for (int d = 0; d < M; ++d)
+    for (Eigen::Index r = 0; r < R; ++r) {
+      if (!std::isfinite(conf(d, r))) {
+        unbounded[static_cast<std::size_t>(d)] = true;
+        continue;
+      }
+      double sum_w = 0, sum = 0;
+      for (const auto& a : at_ref[static_cast<std::size_t>(d)][static_cast<std::size_t>(r)])
+        if (a.trustworthy) sum_w += a.w, sum += a.w * a.n_data;
+      seen(d, r) = sum_w > 0 ? sum / sum_w : 0.0;
+    }
+  // each output's mean variance over its bounded reference points (the weights of weighted_reduction)
+  Eigen::VectorXd& mean_var = v->mean_var;
+  mean_var = Eigen::VectorXd::Zero(M);
+  for (int d = 0; d < M; ++d) {
+    long bounded = 0;
+    for (Eigen::Index r = 0; r < R; ++r)
+      if (std::isfinite(conf(d, r))) mean_var[d] += conf(d, r) * conf(d, r), ++bounded;
+    if (bounded > 0) mean_var[d] /= static_cast<double>(bounded);
+  }
+  return v;
+}
+
 std::vector<InformationGain> LwprLearner::information_gain(const std::vector<Samples>& candidates, const Eigen::MatrixXd& reference) const {
   const lwpr::Params& p = model_.params();
   const int N = p.n_in, M = p.n_out;
   auto check = [&](const Eigen::MatrixXd& x) {
-    if (x.rows() != N) throw std::invalid_argument("lwpr: information_gain: " + std::to_string(x.rows()) + " rows; the model has " + std::to_string(N) + " inputs");
+    if (x.rows() != N)
+      throw std::invalid_argument("lwpr: information_gain: " + std::to_string(x.rows()) + " rows; the model has " + std::to_string(N) + " inputs");
     if (!x.allFinite()) throw std::invalid_argument("lwpr: information_gain: a value that is not finite");
   };
   check(reference);
@@ -59,43 +110,25 @@ std::vector<InformationGain> LwprLearner::information_gain(const std::vector<Sam
     return a > 0 ? a * a : 0.0;
   };
   const Eigen::Index R = reference.cols();
-  const Eigen::MatrixXd yr = whitened(reference);
-  // the reference points as the model sees them now: their bounds and the fields active there
-  std::vector<std::vector<std::vector<lwpr::Model::Activation>>> at_ref(static_cast<std::size_t>(M), std::vector<std::vector<lwpr::Model::Activation>>(static_cast<std::size_t>(R)));
-  Eigen::MatrixXd conf(M, R);
-  Eigen::VectorXd y(M), sd(M);
-  for (Eigen::Index r = 0; r < R; ++r) {
-    const std::span<const double> x(reference.col(r).data(), static_cast<std::size_t>(N));
-    model_.predict(x, std::span<double>(y.data(), static_cast<std::size_t>(M)), std::span<double>(sd.data(), static_cast<std::size_t>(M)));
-    conf.col(r) = sd;
-    for (int d = 0; d < M; ++d) model_.activations(x, d, at_ref[static_cast<std::size_t>(d)][static_cast<std::size_t>(r)]);
+  // the reference points as the model sees them now (made once per model and reference: a
+  // screened choice asks twice)
+  std::shared_ptr<const ReferenceView> view;
+  {
+    const std::lock_guard lock(view_mutex_);
+    if (!view_ || view_->updates != updates_ || view_->reference.rows() != reference.rows() || view_->reference.cols() != R ||
+        view_->reference != reference)
+      view_ = reference_view(reference, whitened);
+    view = view_;
   }
-  // the samples the model has near each bounded reference point: its trustworthy fields' counts,
-  // weighted by their activations there
-  Eigen::MatrixXd seen = Eigen::MatrixXd::Zero(M, R);
-  std::vector<bool> unbounded(static_cast<std::size_t>(M), false);
-  for (int d = 0; d < M; ++d)
-    for (Eigen::Index r = 0; r < R; ++r) {
-      if (!std::isfinite(conf(d, r))) {
-        unbounded[static_cast<std::size_t>(d)] = true;
-        continue;
-      }
-      double sum_w = 0, sum = 0;
-      for (const auto& a : at_ref[static_cast<std::size_t>(d)][static_cast<std::size_t>(r)])
-        if (a.trustworthy) sum_w += a.w, sum += a.w * a.n_data;
-      seen(d, r) = sum_w > 0 ? sum / sum_w : 0.0;
-    }
-  // each output's mean variance over its bounded reference points (the weights of weighted_reduction)
-  Eigen::VectorXd mean_var = Eigen::VectorXd::Zero(M);
-  for (int d = 0; d < M; ++d) {
-    long bounded = 0;
-    for (Eigen::Index r = 0; r < R; ++r)
-      if (std::isfinite(conf(d, r))) mean_var[d] += conf(d, r) * conf(d, r), ++bounded;
-    if (bounded > 0) mean_var[d] /= static_cast<double>(bounded);
-  }
+  const Eigen::MatrixXd& yr = view->yr;
+  const auto& at_ref = view->at_ref;
+  const Eigen::MatrixXd& conf = view->conf;
+  const Eigen::MatrixXd& seen = view->seen;
+  const std::vector<bool>& unbounded = view->unbounded;
+  const Eigen::VectorXd& mean_var = view->mean_var;
   std::vector<InformationGain> out(candidates.size());
   std::vector<lwpr::Model::Activation> act;
-  std::vector<double> m;  // per field: the weighted samples the batch would give it
+  std::vector<double> m;            // per field: the weighted samples the batch would give it
   std::vector<Eigen::Index> fresh;  // the batch's columns that no field reaches above w_gen
   Eigen::VectorXd near(R);
   for (std::size_t c = 0; c < candidates.size(); ++c) {

@@ -1,5 +1,6 @@
 #include "curricula.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -28,6 +29,19 @@ std::vector<double> halton(std::uint64_t i, std::size_t dims) {
   return u;
 }
 
+std::vector<std::size_t> finalists(const std::vector<double>& screening, std::size_t keep) {
+  std::vector<std::size_t> order(screening.size());
+  for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+  // the largest first, NaN last, equals in candidate order: the same on every machine
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    if (std::isnan(screening[b])) return !std::isnan(screening[a]);
+    return screening[a] > screening[b];
+  });
+  order.resize(std::min(keep, order.size()));
+  std::sort(order.begin(), order.end());
+  return order;
+}
+
 }  // namespace curricula
 
 Choice best_of(std::vector<double> scores) {
@@ -37,9 +51,9 @@ Choice best_of(std::vector<double> scores) {
   return c;
 }
 
-double uncertainty(const std::vector<control::TrajectoryPoint>& movement, const learn::Learner& model) {
+double uncertainty(const std::vector<control::TrajectoryPoint>& movement, const learn::Learner& model, std::size_t states) {
   if (movement.empty()) return 0;
-  const std::size_t stride = std::max<std::size_t>(1, movement.size() / 200);
+  const std::size_t stride = std::max<std::size_t>(1, movement.size() / std::max<std::size_t>(1, states));
   const auto n = movement.front().q.size();
   Eigen::VectorXd x(3 * n);
   long points = 0, unknown = 0, finite = 0;

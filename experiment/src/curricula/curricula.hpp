@@ -29,6 +29,15 @@ class Draws {
   std::size_t dims_;
 };
 
+/// family.screen: every candidate is first scored on this many of its states.
+constexpr std::size_t kScreenStates = 8;
+
+/// Whether a choice among `candidates` is screened (family.screen between 1 and their number).
+inline bool screens(const Spec& s, std::size_t candidates) { return s.family.screen > 0 && static_cast<std::size_t>(s.family.screen) < candidates; }
+
+/// The `keep` candidates of the largest screening scores (equals: the first), in candidate order.
+std::vector<std::size_t> finalists(const std::vector<double>& screening, std::size_t keep);
+
 /// The i-th point (i >= 1) of the Halton sequence over [0, 1)^dims (bases: the first primes).
 std::vector<double> halton(std::uint64_t i, std::size_t dims);
 

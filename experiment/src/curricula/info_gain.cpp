@@ -15,7 +15,8 @@ constexpr std::size_t kStatesPerCandidate = 64;
 
 class InfoGain final : public Curriculum {
  public:
-  InfoGain(const Spec& s, std::size_t dims) : draws_(practice_seed(s), dims), weighted_(s.curriculum == "info_gain_weighted") {}
+  InfoGain(const Spec& s, std::size_t dims)
+      : draws_(practice_seed(s), dims), weighted_(s.curriculum == "info_gain_weighted"), screen_(static_cast<std::size_t>(s.family.screen)) {}
   std::string name() const override { return weighted_ ? "info_gain_weighted" : "info_gain"; }
   bool adaptive() const override { return true; }
   bool wants_reference() const override { return true; }
@@ -23,9 +24,27 @@ class InfoGain final : public Curriculum {
   std::vector<double> next(int) override { return draws_.next(); }
   // A candidate's score: the states it would newly bound, and between equals the share of the
   // reference's variance it would remove (less than one state: the order of InformationGain).
+  // With family.screen, every candidate is scored on kScreenStates of its states first and the
+  // best family.screen of them on kStatesPerCandidate; a candidate screened out keeps its
+  // screening score.
   Choice choose(const std::vector<Candidate>& candidates, const learn::Learner& model) override {
+    std::vector<std::size_t> all(candidates.size());
+    for (std::size_t k = 0; k < all.size(); ++k) all[k] = k;
+    if (screen_ == 0 || screen_ >= candidates.size()) return score(candidates, all, kStatesPerCandidate, model);
+    Choice screening = score(candidates, all, kScreenStates, model);
+    const auto kept = finalists(screening.scores, screen_);
+    const Choice last = score(candidates, kept, kStatesPerCandidate, model);
+    for (std::size_t i = 0; i < kept.size(); ++i) screening.scores[kept[i]] = last.scores[i];
+    screening.index = kept[last.index];
+    return screening;
+  }
+
+ private:
+  // The choice among candidates[which[...]] from `states` states each (index and scores: into which).
+  Choice score(const std::vector<Candidate>& candidates, const std::vector<std::size_t>& which, std::size_t states,
+               const learn::Learner& model) const {
     std::vector<learn::Samples> batches;
-    for (const auto& c : candidates) batches.push_back(movement_samples(c.movement, kStatesPerCandidate, c.samples));
+    for (std::size_t k : which) batches.push_back(movement_samples(candidates[k].movement, states, candidates[k].samples));
     std::vector<learn::InformationGain> gain = model.information_gain(batches, reference_);
     if (weighted_)
       for (auto& g : gain) g.variance_reduction = g.weighted_reduction;  // what it orders and scores by
@@ -39,9 +58,9 @@ class InfoGain final : public Curriculum {
     return choice;
   }
 
- private:
   Draws draws_;
   bool weighted_;
+  std::size_t screen_;
   Eigen::MatrixXd reference_;
 };
 

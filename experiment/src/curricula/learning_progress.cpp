@@ -9,8 +9,8 @@ namespace alm::experiment::curricula {
 
 namespace {
 
-constexpr std::size_t kWindow = 4;       // the errors a region's interest looks at
-constexpr double kExploreShare = 0.2;    // the share of trials that practise a random member
+constexpr std::size_t kWindow = 4;     // the errors a region's interest looks at
+constexpr double kExploreShare = 0.2;  // the share of trials that practise a random member
 
 class LearningProgress final : public Curriculum {
  public:

@@ -1,5 +1,7 @@
 // max_uncertainty: of fresh candidates, the one whose desired states the model knows least
-// (uncertainty(), curriculum.hpp).
+// (uncertainty(), curriculum.hpp). With family.screen, every candidate is scored on
+// kScreenStates of its states first and the best family.screen of them on all; a candidate
+// screened out keeps its screening score.
 #include "curricula.hpp"
 
 namespace alm::experiment::curricula {
@@ -8,17 +10,25 @@ namespace {
 
 class MaxUncertainty final : public Curriculum {
  public:
-  MaxUncertainty(const Spec& s, std::size_t dims) : draws_(practice_seed(s), dims) {}
+  MaxUncertainty(const Spec& s, std::size_t dims) : spec_(s), draws_(practice_seed(s), dims) {}
   std::string name() const override { return "max_uncertainty"; }
   bool adaptive() const override { return true; }
   std::vector<double> next(int) override { return draws_.next(); }
   Choice choose(const std::vector<Candidate>& candidates, const learn::Learner& model) override {
     std::vector<double> scores;
-    for (const auto& c : candidates) scores.push_back(uncertainty(c.movement, model));
-    return best_of(std::move(scores));
+    const bool screen = screens(spec_, candidates.size());
+    for (const auto& c : candidates) scores.push_back(screen ? uncertainty(c.movement, model, kScreenStates) : uncertainty(c.movement, model));
+    if (!screen) return best_of(std::move(scores));
+    const auto kept = finalists(scores, static_cast<std::size_t>(spec_.family.screen));
+    for (std::size_t k : kept) scores[k] = uncertainty(candidates[k].movement, model);
+    Choice choice{kept.front(), std::move(scores)};
+    for (std::size_t k : kept)
+      if (choice.scores[k] > choice.scores[choice.index]) choice.index = k;
+    return choice;
   }
 
  private:
+  Spec spec_;
   Draws draws_;  // the candidates: fresh members from the practice stream
 };
 

@@ -17,6 +17,10 @@
 #include <string>
 #include <vector>
 
+namespace alm::sim {
+class MujocoPlant;
+}
+
 namespace alm::experiment {
 
 /// The kind of task a configuration describes: the particle reaches a goal, the arm tracks.
@@ -40,6 +44,20 @@ std::unique_ptr<learn::Learner> make_learner(const Config& config, int dof);
 /// on this plant (Cartesian movements need its kinematics). `sample_dt` (> 0) samples it at that
 /// step instead of dt: a preview (a Cartesian path's inverse kinematics solved at fewer points).
 std::vector<control::TrajectoryPoint> arm_movement(const Config& config, const sim::Plant& plant, bool heldout = false, double sample_dt = 0);
+/// A Cartesian movement's tip (figure8, reach): the plant's kinematics, the tip's site and its
+/// path sampled at dt (as arm_movement() follows it); empty for waypoints.
+struct ArmTip {
+  const sim::MujocoPlant* plant = nullptr;
+  int site = -1;
+  std::vector<Eigen::Vector3d> path;
+};
+/// What a member of the configuration's family changes of its tip path (empty, 0: its own).
+struct ArmTipParts {
+  NumberList center, size;
+  double period = 0;
+  NumberTable targets;
+};
+ArmTip arm_tip(const Config& config, const sim::Plant& plant, double dt, const ArmTipParts& parts = {});
 /// How long the arm's movement lasts, s (every segment, loop or reach).
 double arm_movement_duration(const Spec& s);
 
@@ -48,5 +66,6 @@ double arm_movement_duration(const Spec& s);
 std::vector<control::TrajectoryPoint> particle_plan(const Config& c);
 /// The largest |tau| per joint the movement's true inverse dynamics need; throws ConfigError
 /// (naming the movement's timing key) if that exceeds a torque limit of the plant.
-Eigen::VectorXd check_torques(const Config& c, const sim::Plant& plant, const std::vector<control::TrajectoryPoint>& movement, const std::string& which);
+Eigen::VectorXd check_torques(const Config& c, const sim::Plant& plant, const std::vector<control::TrajectoryPoint>& movement,
+                              const std::string& which);
 }  // namespace alm::experiment

@@ -5,17 +5,28 @@
 
 #include <alm/lwpr.hpp>
 
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <vector>
+
 namespace alm::learn {
 
 class LwprLearner final : public Learner {
  public:
   explicit LwprLearner(const lwpr::Params& params) : model_(params) {}
   explicit LwprLearner(lwpr::Model model) : model_(std::move(model)) {}
+  LwprLearner(const LwprLearner&) = delete;
+  LwprLearner& operator=(const LwprLearner&) = delete;
 
   std::string kind() const override { return "lwpr"; }
   int n_in() const override { return model_.n_in(); }
   int n_out() const override { return model_.n_out(); }
-  Eigen::VectorXd update(const Eigen::VectorXd& x, const Eigen::VectorXd& y) override { return model_.update(x, y); }
+  Eigen::VectorXd update(const Eigen::VectorXd& x, const Eigen::VectorXd& y) override {
+    ++updates_;
+    return model_.update(x, y);
+  }
   Prediction predict(const Eigen::VectorXd& x) const override;
   void predict(std::span<const double> x, std::span<double> y, std::span<double> conf) const override { model_.predict(x, y, conf); }
   std::vector<int> size() const override { return model_.num_fields(); }
@@ -36,13 +47,29 @@ class LwprLearner final : public Learner {
   ///    (trustworthy) with the batch's (m_k = weight sum_x w_k(x)), or when the batch's samples
   ///    that no field reaches above w_gen (each would start a field) weigh more than 2N at r
   ///    under init_D's kernel.
+  /// What it reads of the reference points (their bounds, the fields active there) is kept until
+  /// the next update: a choice that asks twice (screened) reads them once.
   std::vector<InformationGain> information_gain(const std::vector<Samples>& candidates, const Eigen::MatrixXd& reference) const override;
 
   /// LWPR's own calls (fields, Jacobians, parameters).
   const lwpr::Model& model() const { return model_; }
 
  private:
+  // The reference points as the model saw them after `updates` updates.
+  struct ReferenceView {
+    std::uint64_t updates = 0;
+    Eigen::MatrixXd reference, yr, conf, seen;
+    std::vector<std::vector<std::vector<lwpr::Model::Activation>>> at_ref;  // [output][point]: the fields active there
+    std::vector<bool> unbounded;                                            // per output: a reference point without a bound
+    Eigen::VectorXd mean_var;
+  };
+  std::shared_ptr<const ReferenceView> reference_view(const Eigen::MatrixXd& reference,
+                                                      const std::function<Eigen::MatrixXd(const Eigen::MatrixXd&)>& whitened) const;
+
   lwpr::Model model_;
+  std::uint64_t updates_ = 0;
+  mutable std::mutex view_mutex_;
+  mutable std::shared_ptr<const ReferenceView> view_;
 };
 
 }  // namespace alm::learn
