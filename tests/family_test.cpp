@@ -464,6 +464,10 @@ TEST_F(Family, LinearisedPreviewsChooseAsTheFullMovementsDo) {
       sets, n, spearman, gap_ik, gap_linear, gap_screened, worst_q);
   EXPECT_GT(spearman, 0.8);
   EXPECT_LT(gap_screened, 0.25);
+  // a waypoint family needs no inverse kinematics: linear changes nothing, and says so
+  const Resolved waypoints = resolve(Config::load(kArm, {"family.waypoint_range=0.3", "family.preview=linear", "curriculum=max_uncertainty"}));
+  EXPECT_TRUE(std::any_of(waypoints.warnings.begin(), waypoints.warnings.end(),
+                          [](const std::string& w) { return w.find("key 'family.preview'") != std::string::npos; }));
   const auto wide = Config::load(kConfigs + "/arm7-reach.toml", {"family.target_box=[0.35, -0.2, 0.35, 0.5, 0.15, 0.6]", "family.preview=linear"});
   try {
     resolve(wide);

@@ -161,7 +161,11 @@ constexpr double kLinearTolerance = 0.1;
 void plan_family(Config& c, const sim::Plant& plant, Resolved& r) {
   Family family(c, plant);
   if (!family.varies()) return;
-  family.linearize(r.movement, plant);   // family.preview = linear: candidates previewed about the movement
+  family.linearize(r.movement, plant);  // family.preview = linear: candidates previewed about the movement
+  if (c.spec().family.preview == "linear" && !family.linearization())
+    r.warnings.push_back(c.origin("family.preview") +
+                         ": key 'family.preview': linear applies to a figure8 or reach family; this one's members need no inverse kinematics and are "
+                         "previewed in full");
   if (c.spec().family.threshold == 0) {  // left out (or 0): the task's
     const bool arm = c.spec().task == "arm";
     c.derive("family.threshold", arm ? c.spec().arm.nmse_threshold : 0.01,
