@@ -91,6 +91,11 @@ target_link_libraries(family_test PRIVATE alm::experiment alm_io alm_test_suppor
 target_compile_definitions(family_test PRIVATE ALM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_include_directories(family_test PRIVATE ${PROJECT_SOURCE_DIR}/experiment/src)
 gtest_discover_tests(family_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+add_executable(family_preview_test family_preview_test.cpp)
+target_link_libraries(family_preview_test PRIVATE alm::experiment alm_io alm_test_support GTest::gtest_main alm_warnings)
+target_compile_definitions(family_preview_test PRIVATE ALM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_include_directories(family_preview_test PRIVATE ${PROJECT_SOURCE_DIR}/experiment/src)
+gtest_discover_tests(family_preview_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
 add_executable(experiment_test experiment_test.cpp)
 target_link_libraries(experiment_test PRIVATE alm::experiment alm_io alm_test_support GTest::gtest_main alm_warnings)

@@ -27,6 +27,17 @@ bool nonzero(const NumberList& v) {
 // The configured movement's states a linearised preview is made about (Family::linearize).
 constexpr std::size_t kLinearStates = 512;
 
+// A preview of about `states` states of a movement lasting `duration` s: the step between two
+// of them (a whole number of control steps dt) and the full movement's samples at dt.
+struct PreviewStep {
+  double dt;
+  std::size_t samples;
+};
+PreviewStep preview_step(double duration, double dt, std::size_t states) {
+  const double steps = duration / dt;
+  return {std::max(1.0, std::floor(steps / static_cast<double>(states))) * dt, static_cast<std::size_t>(std::floor(steps + 1e-9)) + 1};
+}
+
 // (2u - 1) r: u in [0, 1] across +- r
 double spread(double u, double r) { return (2.0 * u - 1.0) * r; }
 
@@ -157,8 +168,8 @@ FamilyMember linear_preview(const Family& f, const Family::Linearization& L, con
   }
   const double duration =
       s.arm.movement == "figure8" && parts.period > 0 ? parts.period * static_cast<double>(s.arm.loops) : arm_movement_duration(s);
-  const double steps = duration / s.dt;
-  const double sample_dt = std::max(1.0, std::floor(steps / static_cast<double>(states))) * s.dt;
+  const PreviewStep step = preview_step(duration, s.dt, states);
+  const double sample_dt = step.dt;
   ArmTip tip;
   try {
     tip = arm_tip(f.base(), plant, sample_dt, parts);
@@ -177,7 +188,7 @@ FamilyMember linear_preview(const Family& f, const Family::Linearization& L, con
         throw ConfigError(f.origin() + ": key '" + f.key() + "': its " + name + " needs joint " + std::to_string(i + 1) +
                           " outside its range; a smaller range");
   }
-  return {u, control::from_samples(q, sample_dt), nullptr, static_cast<std::size_t>(std::floor(steps + 1e-9)) + 1};
+  return {u, control::from_samples(q, sample_dt), nullptr, step.samples};
 }
 
 FamilyMember member_at(const Family& f, const std::vector<double>& u, const std::string& name, const sim::Plant& plant, std::size_t preview) {
@@ -196,9 +207,9 @@ FamilyMember member_at(const Family& f, const std::vector<double>& u, const std:
     double sample_dt = 0;  // dt: the movement itself
     std::size_t samples = 0;
     if (preview > 0 && s.arm.movement != "waypoints") {
-      const double steps = arm_movement_duration(s) / s.dt;
-      sample_dt = std::max(1.0, std::floor(steps / static_cast<double>(preview))) * s.dt;
-      samples = static_cast<std::size_t>(std::floor(steps + 1e-9)) + 1;
+      const PreviewStep step = preview_step(arm_movement_duration(s), s.dt, preview);
+      sample_dt = step.dt;
+      samples = step.samples;
     }
     auto movement = arm_movement(*c, plant, false, sample_dt);
     if (preview == 0) check_torques(*c, plant, movement, "movement");  // a preview's: when it is chosen (make_member)

@@ -1,3 +1,6 @@
+// Every configuration key: its type, help, check and where it lives in Spec. One table on
+// purpose (a key is found, listed and documented from one place: `alm config-keys`), so it stays
+// one file however many keys there are.
 #include "keys.hpp"
 
 #include <alm/explore/explorer.hpp>
