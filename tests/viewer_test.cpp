@@ -15,6 +15,7 @@
 #include <sstream>
 #include <string>
 #include <sys/wait.h>
+#include <vector>
 
 namespace {
 
@@ -124,6 +125,71 @@ TEST_F(Viewer, AFamilysHeldOutMovementsAreShownWithTheirNmse) {
   EXPECT_NE(r.code, 0);
   EXPECT_NE(r.err.find("family_choices.csv:2: not a row of family_choices.csv"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(file("never.png")));
+}
+
+// The particle's family: its held-out plans in the explored space (x, xdot), red early in a run,
+// and an adaptive curriculum's candidates with the one chosen in magenta; a replay scrubbed back
+// to a trial shows the choice made for that trial, not the last one.
+TEST_F(Viewer, AParticleFamilysPlansAndEachTrialsChoiceAreShown) {
+  // (red, magenta) pixels in the top-right panel of a screenshot, and its magenta mask
+  struct Pixels {
+    long red = 0, magenta = 0;
+    std::vector<bool> mask;
+  };
+  auto pixels = [&](const std::string& png) {
+    Pixels out;
+    int w = 0, h = 0, n = 0;
+    unsigned char* img = stbi_load(file(png).c_str(), &w, &h, &n, 3);
+    for (int y = 30; img && y < h / 2; ++y)
+      for (int x = w / 2; x < w; ++x) {
+        const std::size_t i = 3 * (static_cast<std::size_t>(y) * w + x);
+        const int r = img[i], g = img[i + 1], b = img[i + 2];
+        out.red += r > 150 && g < 110 && b < 110 && std::abs(g - b) < 25;
+        const bool m = r > 200 && g < 40 && b > 160;
+        out.magenta += m;
+        out.mask.push_back(m);
+      }
+    stbi_image_free(img);
+    return out;
+  };
+  // of the magenta pixels of a, the share that are magenta in b
+  auto shared_magenta = [](const Pixels& a, const Pixels& b) {
+    long both = 0;
+    for (std::size_t i = 0; i < a.mask.size() && i < b.mask.size(); ++i) both += a.mask[i] && b.mask[i];
+    return a.magenta > 0 ? static_cast<double>(both) / static_cast<double>(a.magenta) : 0.0;
+  };
+  const std::string family =
+      " --set family.start_range=2 --set family.goal_range=2 --set curriculum=max_uncertainty --set family.candidates=16 --set max_trials=3";
+  auto r = xvfb(" view " + kConfigs + "particle.toml --screenshot " + file("live.png") + " --after 30 --out " + file("fam") + family);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const Pixels live = pixels("live.png");
+  EXPECT_GT(live.red, 500) << "the held-out plans are missing";
+  EXPECT_GT(live.magenta, 200) << "the candidate chosen is missing";
+  r = sh(kAlm + " run " + kConfigs + "particle.toml --out " + file("fam-headless") + family);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(alm::io::read_file(file("fam/steps.csv")), alm::io::read_file(file("fam-headless/steps.csv")));
+  // the samples the live window showed: up to the first at or after t = 30 s of its trial
+  long shown = 0;
+  int trial = 0;
+  {
+    std::istringstream rows(alm::io::read_file(file("fam/steps.csv")));
+    std::string row;
+    std::getline(rows, row);
+    while (std::getline(rows, row)) {
+      ++shown;
+      const auto a = row.find(',') + 1, b = row.find(',', a) + 1;
+      trial = std::stoi(row.substr(a, b - a - 1));
+      if (std::stod(row.substr(b)) >= 30.0) break;
+    }
+  }
+  ASSERT_GE(trial, 2) << "the screenshot is in the first trial: the test no longer scrubs back to an earlier choice";
+  r = xvfb(" view " + file("fam") + " --screenshot " + file("scrubbed.png") + " --scrub " + std::to_string(shown));
+  ASSERT_EQ(r.code, 0) << r.err;
+  r = xvfb(" view " + file("fam") + " --screenshot " + file("whole.png") + " --scrub 1000000");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const Pixels scrubbed = pixels("scrubbed.png"), whole = pixels("whole.png");
+  EXPECT_GT(shared_magenta(live, scrubbed), 0.9) << "scrubbed back to trial " << trial << ", the replay shows another trial's choice";
+  EXPECT_LT(shared_magenta(live, whole), 0.5) << "the last trial's choice looks like trial " << trial << "'s";
 }
 
 // alm view RUN_DIR shows a finished run again from its records: the same

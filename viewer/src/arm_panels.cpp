@@ -72,7 +72,7 @@ void draw_arm(Shared& s, Scene& sc, float w, float h) {
       }
     score_family(s, sc);
     const FamilyView& fam = sc.family;
-    const experiment::FamilyChoice& choice = s.choice;
+    const experiment::FamilyChoice& choice = s.shown_choice();
     for (const auto& m : fam.members)
       for (const auto& t : m) ax.push_back(t.q[0]), az.push_back(two ? t.q[1] : t.qd[0]);
     for (const auto& m : choice.previews)
@@ -81,37 +81,10 @@ void draw_arm(Shared& s, Scene& sc, float w, float h) {
     Plot p(fam.members.empty() ? "visited joint states by mode" : "visited joint states by mode; the held-out movements by their nMSE", "q1 (rad)",
            two ? "q2 (rad)" : "q1dot (rad/s)", rx, rz);
     for (std::size_t i = 0; i < n; i += stride) p.point(s.q[i * d], two ? s.q[i * d + 1] : s.qd[i * d], mode_colour(s.mode[i]), 1.8f);
-    auto path_of = [two](const std::vector<control::TrajectoryPoint>& m, std::vector<double>& mx, std::vector<double>& mz) {
-      for (const auto& t : m) mx.push_back(t.q[0]), mz.push_back(two ? t.q[1] : t.qd[0]);
-    };
-    for (std::size_t k = 0; k < choice.previews.size(); ++k) {  // the last choice's candidates by their score, the chosen one last
-      if (k == choice.chosen || k >= choice.scores.size()) continue;
-      std::vector<double> mx, mz;
-      path_of(choice.previews[k], mx, mz);
-      p.line(mx, mz, candidate_colour(choice.scores, choice.scores[k]), 1.0f);
-    }
-    for (std::size_t m = 0; m < fam.members.size(); ++m) {  // the family's held-out movements, never practised
-      std::vector<double> mx, mz;
-      for (const auto& t : fam.members[m]) mx.push_back(t.q[0]), mz.push_back(two ? t.q[1] : t.qd[0]);
-      p.line(mx, mz, family_colour(fam, fam.nmse[m]), 1.2f);
-    }
-    if (choice.chosen < choice.previews.size()) {
-      std::vector<double> mx, mz;
-      path_of(choice.previews[choice.chosen], mx, mz);
-      p.line(mx, mz, kChosen, 3.0f);
-    }
+    draw_family_paths(p, fam, choice, [two](const control::TrajectoryPoint& t) { return std::pair{t.q[0], two ? t.q[1] : t.qd[0]}; });
     p.line(dx, dz, IM_COL32(20, 20, 20, 255), 2);
     p.legend(fam.members.empty() ? "desired movement" : "the configured movement", IM_COL32(20, 20, 20, 255));
-    if (!fam.members.empty()) {
-      p.legend("held-out: learned (nMSE <= family.threshold)", family_colour(fam, 0));
-      p.legend("held-out: at most family.worst_threshold", family_colour(fam, 0.5 * (fam.threshold + fam.worst_threshold)));
-      p.legend("held-out: above family.worst_threshold", family_colour(fam, 1e300));
-    }
-    if (!choice.previews.empty()) {
-      p.legend(("trial " + std::to_string(choice.trial) + "'s candidates: pale, least preferred").c_str(), candidate_colour({0, 1}, 0));
-      p.legend("... dark, most preferred by the curriculum", candidate_colour({0, 1}, 1));
-      p.legend("the candidate chosen", kChosen);
-    }
+    family_legend(p, fam, choice);
     mode_legend(p);
   }
   ImGui::End();

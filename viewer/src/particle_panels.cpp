@@ -37,6 +37,9 @@ void draw_particle(Shared& s, Scene& sc, float w, float h) {
 
   begin_panel("Explored space", 1, w, h);
   {
+    score_family(s, sc);
+    const FamilyView& fam = sc.family;
+    const experiment::FamilyChoice& choice = s.shown_choice();
     // (x, xdot) above, (x, xddot) below; exploring samples drawn last, so that clouds around a
     // setpoint (which all start from it) stay visible on top of the path
     const std::size_t stride = std::max<std::size_t>(1, n / 6000);
@@ -46,16 +49,34 @@ void draw_particle(Shared& s, Scene& sc, float w, float h) {
       const char* title = s.density
                               ? (panel == 0 ? "density of visited (x, xdot) (thesis Figs. 5.1a, 5.5)" : "density of visited (x, observed xddot)")
                               : (panel == 0 ? "visited (x, xdot) by mode (thesis Fig. 5.1a)" : "visited (x, observed xddot) by mode");
-      Plot p(title, "x (m)", panel == 0 ? "xdot (m/s)" : "xddot (m/s^2)", Range{-8, 8}, Range::of(ys, 0.05, n), half);
+      // above, with a family: its held-out plans by their nMSE and the shown trial's candidates by
+      // their score (the arm's explored space draws the same)
+      const bool family = panel == 0 && (!fam.members.empty() || !choice.previews.empty());
+      Range yr = Range::of(ys, 0.05, n);
+      if (family) {
+        for (const auto& m : fam.members)
+          for (const auto& t : m) yr.include(t.qd[0]);
+        for (const auto& m : choice.previews)
+          for (const auto& t : m) yr.include(t.qd[0]);
+      }
+      Plot p(family && !s.density ? "visited (x, xdot) by mode; the held-out plans by their nMSE" : title, "x (m)",
+             panel == 0 ? "xdot (m/s)" : "xddot (m/s^2)", Range{-8, 8}, yr, half);
+      const auto x_xdot = [](const control::TrajectoryPoint& t) { return std::pair{t.q[0], t.qd[0]}; };
       if (s.density) {
         p.density(std::vector<double>(s.q.begin(), s.q.begin() + static_cast<long>(n)),
                   std::vector<double>(ys.begin(), ys.begin() + static_cast<long>(n)), 1);
+        if (family) draw_family_paths(p, fam, choice, x_xdot);
         p.legend("samples per cell (log shade)", IM_COL32(60, 60, 60, 255));
+        if (family) family_legend(p, fam, choice);
         continue;
       }
       for (char pass : {'i', 'c', 'e'})
         for (std::size_t i = 0; i < n; i += (pass == 'e' ? 1 : stride))
           if (s.mode[i] == pass) p.point(s.q[i], ys[i], mode_colour(pass), pass == 'e' ? 2.2f : 1.6f);
+      if (family) {
+        draw_family_paths(p, fam, choice, x_xdot);
+        family_legend(p, fam, choice);
+      }
       mode_legend(p);
     }
   }

@@ -72,7 +72,7 @@ void draw_status(Shared& s, Scene& sc, float w, float h, double fps, double sim_
   s.cv.notify_all();
   // receptive fields and mode over the samples
   const FamilyView& fam = sc.family;
-  const experiment::FamilyChoice& choice = s.choice;
+  const experiment::FamilyChoice& choice = s.shown_choice();
   const float half = ImGui::GetContentRegionAvail().y / (fam.members.empty() && choice.scores.empty() ? 2 : 3) - 4;
   // the held-out family and the last choice share the third row
   const float row_width = ImGui::GetContentRegionAvail().x, shared_width = fam.members.empty() || choice.scores.empty() ? 0 : row_width / 2 - 4;

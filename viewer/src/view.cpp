@@ -176,8 +176,8 @@ int view(const ViewOptions& o) {
     if (auto* mj = dynamic_cast<const sim::MujocoPlant*>(scene.truth.get()))
       if (auto p = mj->two_link_params()) scene.arm = *p;
     scene.movement = std::move(resolved.movement);
-    set_family(scene, resolved.family_heldout);
   }
+  set_family(scene, resolved.family_heldout);  // the arm's held-out movements, the particle's plans
   const bool shot = !o.screenshot.empty();
   std::unique_ptr<RunThread> runner;
   long frames = 0;

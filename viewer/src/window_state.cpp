@@ -57,7 +57,16 @@ void observe_choice(Shared& s, const experiment::FamilyChoice& choice) {
     thin.previews.push_back(std::move(few));
   }
   std::lock_guard lock(s.m);
-  s.choice = std::move(thin);
+  const int trial = thin.trial;
+  s.choices[trial] = std::move(thin);
+}
+
+const experiment::FamilyChoice& Shared::shown_choice() const {
+  static const experiment::FamilyChoice none;
+  const std::size_t n = visible();
+  if (choices.empty() || n == 0 || trial.size() < n) return none;
+  auto it = choices.upper_bound(trial[n - 1]);
+  return it == choices.begin() ? none : std::prev(it)->second;
 }
 
 ImU32 candidate_colour(const std::vector<double>& scores, double score) {
@@ -67,6 +76,34 @@ ImU32 candidate_colour(const std::vector<double>& scores, double score) {
   const double t = !std::isfinite(score) ? (score > 0 ? 1.0 : 0.0) : hi > lo ? (score - lo) / (hi - lo) : 0.5;
   auto mix = [t](int a, int b) { return static_cast<int>(std::lround(a + t * (b - a))); };
   return IM_COL32(mix(205, 70), mix(200, 20), mix(235, 140), 230);
+}
+
+void draw_family_paths(Plot& p, const FamilyView& fam, const experiment::FamilyChoice& choice, const StateProjection& at) {
+  auto line = [&](const std::vector<control::TrajectoryPoint>& m, ImU32 colour, float width) {
+    std::vector<double> mx, mz;
+    for (const auto& t : m) {
+      const auto [x, z] = at(t);
+      mx.push_back(x), mz.push_back(z);
+    }
+    p.line(mx, mz, colour, width);
+  };
+  for (std::size_t k = 0; k < choice.previews.size() && k < choice.scores.size(); ++k)  // the candidates by their score, the chosen one last
+    if (k != choice.chosen) line(choice.previews[k], candidate_colour(choice.scores, choice.scores[k]), 1.0f);
+  for (std::size_t m = 0; m < fam.members.size(); ++m) line(fam.members[m], family_colour(fam, fam.nmse[m]), 1.2f);  // never practised
+  if (choice.chosen < choice.previews.size()) line(choice.previews[choice.chosen], kChosen, 3.0f);
+}
+
+void family_legend(Plot& p, const FamilyView& fam, const experiment::FamilyChoice& choice) {
+  if (!fam.members.empty()) {
+    p.legend("held-out: learned (nMSE <= family.threshold)", family_colour(fam, 0));
+    p.legend("held-out: at most family.worst_threshold", family_colour(fam, 0.5 * (fam.threshold + fam.worst_threshold)));
+    p.legend("held-out: above family.worst_threshold", family_colour(fam, 1e300));
+  }
+  if (!choice.previews.empty()) {
+    p.legend(("trial " + std::to_string(choice.trial) + "'s candidates: pale, least preferred").c_str(), candidate_colour({0, 1}, 0));
+    p.legend("... dark, most preferred by the curriculum", candidate_colour({0, 1}, 1));
+    p.legend("the candidate chosen", kChosen);
+  }
 }
 
 ImU32 family_colour(const FamilyView& f, double nmse) {

@@ -17,7 +17,9 @@
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
+#include <functional>
 #include <memory>
+#include <map>
 #include <mutex>
 #include <string>
 #include <vector>
@@ -58,11 +60,15 @@ struct Shared {
   bool save_screenshot = false, save_model = false, restart = false;
   bool density = false;  ///< explored space as a density instead of points
   std::string message;
-  experiment::FamilyChoice choice;  ///< an adaptive curriculum's last choice (previews thinned to ~64 states); trial 0: none yet
+  /// an adaptive curriculum's choices by the trial they chose for (previews thinned to ~64 states)
+  std::map<int, experiment::FamilyChoice> choices;
   std::string replay_of;  ///< a replay (alm view RUN_DIR): the run directory; empty for a live run
   long shown = -1;        ///< a replay scrubbed back: the panels show the first `shown` steps (-1: all)
   /// How many of the recorded steps the panels show.
   std::size_t visible() const { return shown < 0 ? time.size() : std::min(time.size(), static_cast<std::size_t>(shown)); }
+  /// The choice of the trial the last shown step belongs to (a replay scrubbed back shows that
+  /// trial's), or of the latest trial before it that had one; trial 0: none.
+  const experiment::FamilyChoice& shown_choice() const;
 };
 
 /// Copies one step's record into the window's state; on the run's thread. Blocks while the
@@ -105,6 +111,12 @@ void set_family(Scene& sc, const std::vector<std::vector<control::TrajectoryPoin
 /// is learned (at most the family's threshold), orange up to the worst's, red beyond.
 void score_family(Shared& s, Scene& sc);
 ImU32 family_colour(const FamilyView& f, double nmse);
+/// A state of a movement as a panel plots it (the arm: q1 against q2; the particle: x against xdot).
+using StateProjection = std::function<std::pair<double, double>(const control::TrajectoryPoint&)>;
+/// Into a panel of visited states: the choice's candidates by their score, the family's held-out
+/// movements by their nMSE, then the candidate chosen on top; and their legend.
+void draw_family_paths(Plot& p, const FamilyView& fam, const experiment::FamilyChoice& choice, const StateProjection& at);
+void family_legend(Plot& p, const FamilyView& fam, const experiment::FamilyChoice& choice);
 
 /// One of the four fixed panels: quadrant 0 top-left, 1 top-right, 2 bottom-left, 3 bottom-right.
 void begin_panel(const char* title, int quadrant, float w, float h, ImGuiWindowFlags extra = 0);
