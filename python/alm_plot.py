@@ -222,30 +222,28 @@ def plot_run_family(run_dir, summary, dof, out_dir, written):
     plot_run_choices(run_dir, summary, out_dir, written)
 
 
-def read_choices(path):
-    """family_choices.csv as (trial, candidate, chosen, score, points (n x d)); a damaged file is
-    a PlotError naming it."""
+def read_choices(run_dir):
+    """family_choices.csv as (trial, candidate, chosen, score, points (n x d)), read by the runs' own
+    reader (alm.load_run); None where the run has none; a damaged file is a PlotError naming it."""
+    import alm  # the module built beside this script
+
     try:
-        t = np.genfromtxt(path, delimiter=",", names=True, ndmin=1, invalid_raise=True)
-    except ValueError as e:
-        raise PlotError(f"{path}: not a family_choices.csv ({e})")
-    names = t.dtype.names or ()
-    if names[:4] != ("trial", "candidate", "chosen", "score") or len(names) < 5:
-        raise PlotError(f"{path}: not a family_choices.csv (its header: {', '.join(names)})")
-    points = np.column_stack([t[n] for n in names[4:]])
-    return t["trial"].astype(int), t["candidate"].astype(int), t["chosen"].astype(int), t["score"], points
+        c = alm.load_run(run_dir)["choices"]
+    except (ValueError, FileNotFoundError) as e:
+        raise PlotError(str(e)) from None
+    if c is None:
+        return None
+    return c["trial"], c["candidate"], c["chosen"].astype(int), c["score"], c["points"]
 
 
 def plot_run_choices(run_dir, summary, out_dir, written):
     """An adaptive curriculum's choices: where in the family each trial's chosen member lies,
     among its candidates (the family's first two parameters, [0, 1] each), and how far the chosen
     one is from the family's edge against its candidates' spread (uniform draws: 0.25 on average)."""
-    path = os.path.join(run_dir, "family_choices.csv")
-    if not os.path.exists(path):
+    choices = read_choices(run_dir)
+    if choices is None:
         return
-    trial, _, chosen, _, points = read_choices(path)
-    if len(trial) == 0:
-        return
+    trial, _, chosen, _, points = choices
     edge = np.min(np.minimum(points, 1 - points), axis=1) if points.shape[1] == 1 else np.mean(np.minimum(points, 1 - points), axis=1)
     trials = np.unique(trial)
     fig, (a, b) = plt.subplots(1, 2, figsize=(11, 4.2))

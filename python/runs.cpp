@@ -3,6 +3,7 @@
 #include "bind_support.hpp"
 
 #include <alm/experiment/config.hpp>
+#include <alm/experiment/family_choices.hpp>
 #include <alm/experiment/run.hpp>
 #include <alm/experiment/steps_csv.hpp>
 #include <alm/io/atomic_file.hpp>
@@ -175,6 +176,36 @@ py::dict load_run(const std::string& dir) {
   out["config"] = alm::io::read_file((d / "config.toml").string());
   out["trials"] = table("trials.csv");
   out["steps"] = table("steps.csv");
+  // an adaptive curriculum's choices (read by the runs' own reader: a damaged row is a ValueError
+  // naming family_choices.csv:LINE), one entry per candidate of every trial
+  py::object choices = py::none();
+  try {
+    const auto read = alm::experiment::family_choices::read(dir);
+    if (!read.empty()) {
+      std::vector<long> trial, candidate;
+      std::vector<bool> chosen;
+      std::vector<double> score;
+      std::vector<const std::vector<double>*> points;
+      for (const auto& [t, c] : read)
+        for (std::size_t k = 0; k < c.points.size(); ++k)
+          trial.push_back(t), candidate.push_back(static_cast<long>(k) + 1), chosen.push_back(k == c.chosen), score.push_back(c.scores[k]),
+              points.push_back(&c.points[k]);
+      const auto n = static_cast<py::ssize_t>(trial.size()), dims = static_cast<py::ssize_t>(points.front()->size());
+      py::array_t<double> u({n, dims});
+      for (py::ssize_t i = 0; i < n; ++i)
+        for (py::ssize_t j = 0; j < dims; ++j) u.mutable_at(i, j) = (*points[static_cast<std::size_t>(i)])[static_cast<std::size_t>(j)];
+      py::dict c;
+      c["trial"] = py::array_t<long>(n, trial.data());
+      c["candidate"] = py::array_t<long>(n, candidate.data());
+      c["chosen"] = np.attr("array")(py::cast(chosen), py::arg("dtype") = "bool");
+      c["score"] = py::array_t<double>(n, score.data());
+      c["points"] = u;
+      choices = c;
+    }
+  } catch (const std::runtime_error& e) {
+    throw py::value_error(e.what());
+  }
+  out["choices"] = choices;
   return out;
 }
 
@@ -210,7 +241,10 @@ void bind_runs(py::module_& m) {
     summary: summary.json as a dict (None if the run did not finish); complete: whether it did;
     incomplete: why it stopped (INCOMPLETE's text) or None; config: the resolved configuration
     (TOML text); trials, steps: trials.csv and steps.csv as structured arrays, one field per
-    column (steps["q0"], steps["mode"], ...; steps as read_steps reads it).
+    column (steps["q0"], steps["mode"], ...; steps as read_steps reads it); choices: an adaptive
+    curriculum's family_choices.csv as a dict of arrays, one entry per candidate of every trial
+    (trial, candidate from 1, chosen (bool), score (larger: preferred), points (n x d, the
+    candidate's point in the family's [0, 1]^d)), or None where the run has none.
     Raises FileNotFoundError for a missing directory, ValueError for one that is not a run's.)");
   m.def(
       "model_file", [](const std::string& run_dir) -> py::object {

@@ -3,6 +3,7 @@
 // A family adds scoring only: with the fixed curriculum a run does what it did without one.
 #include "experiment_fixture.hpp"
 
+#include <alm/experiment/family_choices.hpp>
 #include <alm/experiment/resolve.hpp>
 #include <alm/learn/lwpr_learner.hpp>
 
@@ -270,6 +271,17 @@ TEST_F(Family, EveryAdaptiveChoiceIsRecordedWithEachCandidatesScore) {
     }
     EXPECT_EQ(rows, 15) << curriculum;
     for (int t = 1; t <= 3; ++t) EXPECT_EQ(chosen[static_cast<std::size_t>(t)], 1) << curriculum << " trial " << t;
+    // read back by the one reader (the replay's, alm.load_run's): every number exactly as chosen
+    const auto read = family_choices::read(quiet);
+    ASSERT_EQ(read.size(), 3u) << curriculum;
+    for (const auto& f : seen) {
+      const FamilyChoice& r = read.at(f.trial);
+      EXPECT_EQ(r.chosen, f.chosen) << curriculum;
+      EXPECT_EQ(r.points, f.points) << curriculum;
+      ASSERT_EQ(r.scores.size(), f.scores.size());
+      for (std::size_t k = 0; k < f.scores.size(); ++k)
+        EXPECT_TRUE(r.scores[k] == f.scores[k] || (std::isnan(r.scores[k]) && std::isnan(f.scores[k]))) << curriculum;
+    }
     for (const auto& f : seen) {
       ASSERT_EQ(f.points.size(), 5u);
       ASSERT_EQ(f.previews.size(), 5u);
@@ -278,6 +290,41 @@ TEST_F(Family, EveryAdaptiveChoiceIsRecordedWithEachCandidatesScore) {
         for (double s : f.scores) EXPECT_LE(s, f.scores[f.chosen]);
       }
     }
+  }
+}
+
+// family_choices.csv's reader refuses a damaged record with the file and line, and a run without
+// one has no choices.
+TEST_F(Family, ADamagedRecordOfChoicesIsNamedWithItsLine) {
+  EXPECT_TRUE(family_choices::read(path("nothing")).empty());
+  FamilyChoice a{1, {{0.25, 0.5}, {0.75, 1}}, {0.5, 2}, {}, 1};
+  std::string csv;
+  family_choices::append(csv, a);
+  a.trial = 2;
+  family_choices::append(csv, a);
+  EXPECT_EQ(csv, "trial,candidate,chosen,score,u1,u2\n1,1,0,0.5,0.25,0.5\n1,2,1,2,0.75,1\n2,1,0,0.5,0.25,0.5\n2,2,1,2,0.75,1\n");
+  std::filesystem::create_directories(path("r"));
+  auto error_of = [&](const std::string& text) -> std::string {
+    alm::io::write_atomically(path("r/family_choices.csv"), text);
+    try {
+      family_choices::read(path("r"));
+    } catch (const std::runtime_error& e) {
+      return e.what();
+    }
+    return "";
+  };
+  EXPECT_EQ(error_of(csv), "");
+  EXPECT_EQ(family_choices::read(path("r")).at(2).chosen, 1u);
+  const std::string header = csv.substr(0, csv.find('\n') + 1);
+  for (const auto& [text, says] : std::vector<std::pair<std::string, std::string>>{
+           {"trial,score\n", ":1: not the header"},
+           {header + "1,1,0,0.5,0.25\n", ":2: not a row of family_choices.csv (5 cells, the header has 6)"},
+           {header + "1,1,0,0.5,0.25,1.5\n", ":2: not a row of family_choices.csv (a point's coordinate outside [0, 1])"},
+           {header + "1,1,2,0.5,0.25,0.5\n", ":2: not a row of family_choices.csv (trial and candidate must be"},
+           {header + "1,1,0,x,0.25,0.5\n", ":2: not a row of family_choices.csv ('x' is not a number)"},
+           {header + "1,1,0,0.5,0.25,0.5\n1,3,0,0.5,0.25,0.5\n", ":3: not a row of family_choices.csv (candidate 3 of trial 1 follows candidate 1)"}}) {
+    const std::string e = error_of(text);
+    EXPECT_NE(e.find("family_choices.csv" + says), std::string::npos) << e;
   }
 }
 

@@ -1,5 +1,6 @@
 #include "session.hpp"
 
+#include "alm/experiment/family_choices.hpp"
 #include "alm/experiment/parts.hpp"
 #include "stability.hpp"
 
@@ -264,17 +265,7 @@ void Session::practise(int trial) {
     FamilyMember m = choose_(trial, *learner_, *plant_, error, seen, static_cast<bool>(on_choice_));
     member_seconds_ = seen.member_seconds;
     choose_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() - member_seconds_;
-    if (choices_csv_.empty() && !seen.points.empty()) {
-      choices_csv_ = "trial,candidate,chosen,score";
-      for (std::size_t i = 1; i <= seen.points.front().size(); ++i) choices_csv_.append(",u").append(std::to_string(i));
-      choices_csv_ += "\n";
-    }
-    for (std::size_t k = 0; k < seen.points.size(); ++k) {
-      choices_csv_.append(std::to_string(trial)).append(",").append(std::to_string(k + 1)).append(k == seen.chosen ? ",1," : ",0,");
-      put(choices_csv_, k < seen.scores.size() ? seen.scores[k] : NAN);
-      for (double u : seen.points[k]) choices_csv_ += ",", put(choices_csv_, u);
-      choices_csv_ += "\n";
-    }
+    family_choices::append(choices_csv_, seen);
     if (on_choice_) on_choice_(seen);
     practised_point_ = std::move(m.u);
     practised_config_ = std::move(m.config);

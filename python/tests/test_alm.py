@@ -203,6 +203,7 @@ class PythonFaceTest(unittest.TestCase):
             self.assertEqual(r["steps"]["mode"][0], "initial")
             self.assertEqual(r["trials"]["trial"].tolist(), [1])
             self.assertIn("[plant]", r["config"])
+            self.assertIsNone(r["choices"])  # no adaptive curriculum
             self.assertEqual(alm.model_file(out), os.path.join(out, "model.alm"))
             self.assertIsNone(alm.model_file(d))  # not a run: no final model
             with self.assertRaises(FileExistsError):

@@ -50,8 +50,10 @@ class PlotTest(unittest.TestCase):
             chooser = os.path.join(d, "chooser")
             alm.run(os.path.join(CONFIGS, "arm2.toml"), chooser, max_trials=2, family__waypoint_range=0.2, family__heldout=3,
                     curriculum="max_uncertainty", family__candidates=5)
-            trial, candidate, chosen, score, points = alm_plot.read_choices(os.path.join(chooser, "family_choices.csv"))
+            trial, candidate, chosen, score, points = alm_plot.read_choices(chooser)
             self.assertEqual(list(trial), [1] * 5 + [2] * 5)
+            self.assertEqual(list(candidate), [1, 2, 3, 4, 5] * 2)
+            self.assertIsNone(alm_plot.read_choices(run))  # random chooses nothing
             self.assertEqual(list(chosen).count(1), 2)
             self.assertEqual(points.shape, (10, 6))
             for t in (1, 2):
@@ -64,7 +66,7 @@ class PlotTest(unittest.TestCase):
                 f.write("3,1,0\n")
             code, err = plot(chooser)
             self.assertNotEqual(code, 0)
-            self.assertIn("family_choices.csv", err)
+            self.assertIn("family_choices.csv:12", err)
             # the sweep's family curves: the median of the runs at every sample, the threshold drawn
             runs = [summary, dict(summary, family_curve=[[p[0], 2 * p[1], p[2]] for p in summary["family_curve"]])]
             x = [0, summary["family_curve"][0][0], summary["family_curve"][-1][0] + 10]
