@@ -1,0 +1,103 @@
+#!/usr/bin/python3
+"""The bound on movements the learner never saw.
+
+    alm_new_movements.py ALM_BINARY OUT_DIR
+
+Each learner (`alm fit`, LWPR and SSGP) is trained on 20,000 samples of a joints-J stream, either
+of one excitation trajectory (seed 1) or of five (seeds 1, 3, 4, 5, 6; 4,000 samples each, one
+after the other, as a curriculum practises one movement after another), and scored on the
+noise-free test rows of three trajectories it never saw (seeds 2, 7, 8) and on those of the
+first one. Reported per (stream, learner, training, test): nMSE (thesis eq. 5.2), the share of
+(row, output) pairs with a finite bound, and of those the share of errors within 1 sigma and
+2 sigma, medians over the outputs. The targets are noise-free and the
+bound is one of the noisy target, so a bound that only covers the noise is wide on the training
+movement (the row "seed 1").
+
+Writes OUT_DIR/table.md (and the streams, the fits' JSON lines, under OUT_DIR/work).
+"""
+import json
+import os
+import subprocess
+import sys
+
+import numpy as np
+
+STREAMS = {
+    # stream: (inputs, outputs, LWPR's settings: those of the stream benchmarks in docs/learners.md)
+    "joints-2": (6, 2, ["init_D=0.5", "norm_in=1,1,3,3,10,10"]),
+    "joints-7": (21, 7, ["init_D=8"]),
+}
+ONE = [1]
+FIVE = [1, 3, 4, 5, 6]
+NEW = [2, 7, 8]
+
+
+def stream(alm, work, name, seed, rows, test=False):
+    path = os.path.join(work, f"{name}-s{seed}-{'test' if test else rows}.csv")
+    if not os.path.exists(path):
+        args = ["--test"] if test else []
+        subprocess.run([alm, "lwpr", "stream", name, "--rows", str(rows), "--seed", str(seed), *args, "--out", path], check=True)
+    return path
+
+
+def training(alm, work, name, seeds):
+    path = os.path.join(work, f"{name}-train-{'-'.join(map(str, seeds))}.csv")
+    if not os.path.exists(path):
+        rows = 20000 // len(seeds)
+        with open(path + ".part", "w") as out:
+            for s in seeds:
+                with open(stream(alm, work, name, s, rows)) as f:
+                    out.writelines(line for line in f if not line.startswith("#"))
+        os.replace(path + ".part", path)
+    return path
+
+
+def fit(alm, work, name, learner, seeds, test_seed):
+    n_in, n_out, sets = STREAMS[name]
+    cmd = [alm, "fit", "--learner", learner, "--train", training(alm, work, name, seeds), "--test",
+           stream(alm, work, name, test_seed, 20000, test=True), "--inputs", str(n_in), "--outputs", str(n_out)]
+    if learner == "lwpr":
+        for s in sets:
+            cmd += ["--set", s]
+    r = subprocess.run(cmd, check=True, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True)
+    j = json.loads(r.stdout)
+    with open(os.path.join(work, "fits.jsonl"), "a") as f:
+        f.write(json.dumps({"stream": name, "learner": learner, "train": seeds, "test": test_seed, **j}) + "\n")
+    return j
+
+
+def median(values, form=".2f"):
+    """The median over the outputs that have a value (an output without a finite bound has none): —
+    where none has."""
+    v = [x for x in values if x is not None]
+    return format(float(np.median(v)), form) if v else "—"
+
+
+def main(argv):
+    if len(argv) != 3:
+        print(__doc__.strip().splitlines()[2].strip(), file=sys.stderr)
+        return 2
+    alm, out = argv[1], argv[2]
+    work = os.path.join(out, "work")
+    os.makedirs(work, exist_ok=True)
+    if os.path.exists(os.path.join(work, "fits.jsonl")):
+        os.remove(os.path.join(work, "fits.jsonl"))
+    rows = ["| stream | learner | trained on | tested on | nMSE (median output) | bounded | within 1σ | within 2σ |", "|---|---|---|---|---|---|---|---|"]
+    for name in STREAMS:
+        for learner in ("lwpr", "ssgp"):
+            for label, seeds in (("one trajectory", ONE), ("five trajectories", FIVE)):
+                for t in [1] + NEW:
+                    j = fit(alm, work, name, learner, seeds, t)
+                    where = "seed 1 (trained on)" if t == 1 else f"seed {t} (new)"
+                    rows.append(f"| {name} | {learner.upper()} | {label} | {where} | {median(j['nmse'], '.3g')} | {j['conf_finite']:.2f} | "
+                                f"{median(j['coverage_1sigma'])} | {median(j['coverage_2sigma'])} |")
+                    print(rows[-1], flush=True)
+    with open(os.path.join(out, "table.md.part"), "w") as f:
+        f.write("\n".join(rows) + "\n")
+    os.replace(os.path.join(out, "table.md.part"), os.path.join(out, "table.md"))
+    print(f"wrote {os.path.join(out, 'table.md')}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv))
