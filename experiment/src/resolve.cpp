@@ -119,7 +119,7 @@ void check_distinct(const Config& c, const Family& family, const std::vector<std
   if (seen.size() < movements.size())
     throw ConfigError(c.origin("family.heldout") + ": key 'family.heldout': " + std::to_string(movements.size()) +
                       " held-out movements, but the family gives only " + std::to_string(seen.size()) + " distinct ones among them (" + family.key() +
-                      " = " + family.origin() + "): a wider range or fewer held-out movements");
+                      ", from " + family.origin() + "): a wider range or fewer held-out movements");
 }
 
 // info_gain's reference: family.reference members from a stream of their own (never the held-out
