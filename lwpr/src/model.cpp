@@ -388,6 +388,27 @@ Eigen::VectorXd Model::update(const Eigen::VectorXd& x, const Eigen::VectorXd& y
 // ---------------------------------------------------------------------------------------------
 // predict
 
+namespace {
+
+// The screened distance pass over an output's fields, a block of fields at a time so that its
+// scratch fits on the stack: f(idx, qs, n) for each block, with the n candidates' indices and
+// squared distances (the screen is generous: some may lie at or beyond q_cut).
+constexpr std::size_t kBlock = 256;
+template <class F>
+void candidate_blocks(const detail::Output& o, int n, const double* xn, double q_cut, F&& f) {
+  std::array<double, kBlock> qs, partial;
+  std::array<std::uint32_t, kBlock> idx;
+  const std::size_t K = o.fields.size();
+  for (std::size_t k0 = 0; k0 < K; k0 += kBlock) {
+    const std::size_t k1 = std::min(K, k0 + kBlock);
+    const std::size_t n_cand = detail::with_dimension(
+        n, [&](auto Nc) { return o.geo.candidates<Nc.value>(xn, k0, k1, q_cut, idx.data(), qs.data(), partial.data()); });
+    f(idx.data(), qs.data(), n_cand);
+  }
+}
+
+}  // namespace
+
 void Model::predict(std::span<const double> x, std::span<double> y, std::span<double> conf, std::span<double> max_w, double cutoff) const {
   const State& m = *s_;
   const Params& p = m.params;
@@ -416,14 +437,7 @@ void Model::predict(std::span<const double> x, std::span<double> y, std::span<do
     // Weighted mean and spread of the local predictions, accumulated stably (West 1979):
     // mean = sum w y_k / sum w, spread = sum w (y_k - mean)^2.
     double sum_w = 0.0, mean = 0.0, spread = 0.0, sum_wvar = 0.0;
-    // The distance pass runs over blocks of fields so that its scratch fits on the stack.
-    constexpr std::size_t kBlock = 256;
-    std::array<double, kBlock> qs, partial;
-    std::array<std::uint32_t, kBlock> idx;
-    for (std::size_t k0 = 0; k0 < K; k0 += kBlock) {
-      const std::size_t k1 = std::min(K, k0 + kBlock);
-      const std::size_t n_cand = detail::with_dimension(
-          n, [&](auto Nc) { return o.geo.candidates<Nc.value>(xn, k0, k1, q_cut, idx.data(), qs.data(), partial.data()); });
+    candidate_blocks(o, n, xn, q_cut, [&](const std::uint32_t* idx, const double* qs, std::size_t n_cand) {
       // The fields near x live in separate heap blocks, mostly out of the cache: asking for all
       // of them at once lets their misses overlap instead of coming one after the other.
       for (std::size_t j = 0; j < n_cand; ++j)
@@ -449,7 +463,7 @@ void Model::predict(std::span<const double> x, std::span<double> y, std::span<do
         mean += delta * (w / sum_w);
         spread += w * delta * (yk - mean);
       }
-    }
+    });
     y[d] = (sum_w > 0.0 ? mean : 0.0) * no;
     if (want_conf) {
       if (!(sum_w > 0.0)) conf[d] = std::numeric_limits<double>::infinity();
@@ -463,6 +477,7 @@ void Model::predict(std::span<const double> x, std::span<double> y, std::span<do
     if (!max_w.empty()) {
       // The screen leaves out only fields with q >= q_cut: below it, q_min is every field's.
       if (K > 0 && !(q_min < q_cut) && o.geo.screens()) {
+        std::array<double, kBlock> qs;
         for (std::size_t k0 = 0; k0 < K; k0 += kBlock) {
           const std::size_t k1 = std::min(K, k0 + kBlock);
           o.geo.distances<0>(xn, k0, k1, qs.data());
@@ -670,14 +685,7 @@ void Model::activations(std::span<const double> x, int out, std::vector<Activati
   for (int i = 0; i < n; ++i) xn[i] = x[i] / p.norm_in[i];
   const double q_cut = generous(detail::q_limit(p.kernel, cutoff));
   const Output& o = m.outputs[static_cast<std::size_t>(out)];
-  const std::size_t K = o.fields.size();
-  constexpr std::size_t kBlock = 256;
-  std::array<double, kBlock> qs, partial;
-  std::array<std::uint32_t, kBlock> idx;
-  for (std::size_t k0 = 0; k0 < K; k0 += kBlock) {
-    const std::size_t k1 = std::min(K, k0 + kBlock);
-    const std::size_t n_cand = detail::with_dimension(
-        n, [&](auto Nc) { return o.geo.candidates<Nc.value>(xn, k0, k1, q_cut, idx.data(), qs.data(), partial.data()); });
+  candidate_blocks(o, n, xn, q_cut, [&](const std::uint32_t* idx, const double* qs, std::size_t n_cand) {
     for (std::size_t j = 0; j < n_cand; ++j) {
       if (!(qs[j] < q_cut)) continue;
       const double w = detail::kernel(p.kernel, qs[j]).w;
@@ -685,7 +693,7 @@ void Model::activations(std::span<const double> x, int out, std::vector<Activati
       const Field& f = o.fields[idx[j]];
       active.push_back({static_cast<int>(idx[j]), w, f.n_data[0], f.trustworthy});
     }
-  }
+  });
 }
 
 }  // namespace alm::lwpr
