@@ -1,8 +1,9 @@
 // Every seed and every kept crash input of the fuzz targets (tests/fuzz), replayed through the
 // same readers in the regular build: a file is read or refused with alm::lwpr::Error /
-// ConfigError, never a crash (under the asan preset: never a memory error or undefined
-// behaviour either). scripts/fuzz adds what crashes to tests/fuzz/regressions.
+// ConfigError (family_choices.csv: std::runtime_error naming it), never a crash (under the asan
+// preset: never a memory error or undefined behaviour either). scripts/fuzz adds what crashes to tests/fuzz/regressions.
 #include <alm/experiment/config.hpp>
+#include <alm/experiment/family_choices.hpp>
 #include <alm/io/atomic_file.hpp>
 #include <alm/lwpr.hpp>
 #include <alm/ssgp.hpp>
@@ -75,6 +76,24 @@ TEST(FuzzReplay, Configurations) {
     }
   }
   EXPECT_GE(loaded, 5);  // the shipped configurations among the seeds load
+}
+
+TEST(FuzzReplay, FamilyChoices) {
+  const auto files = inputs("family_choices");
+  ASSERT_FALSE(files.empty());
+  int read = 0;
+  for (const auto& f : files) {
+    try {
+      const auto choices = alm::experiment::family_choices::parse(alm::io::read_file(f.string()), f.string());
+      std::string again;
+      for (const auto& [trial, c] : choices) alm::experiment::family_choices::append(again, c);
+      EXPECT_EQ(alm::experiment::family_choices::parse(again, "again").size(), choices.size()) << f;
+      ++read;
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find(f.filename().string()), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_GE(read, 2);  // the valid seeds are read
 }
 
 }  // namespace

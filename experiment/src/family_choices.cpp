@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <stdexcept>
 #include <string_view>
 #include <vector>
@@ -46,24 +47,34 @@ void append(std::string& csv, const FamilyChoice& choice) {
 
 std::map<int, FamilyChoice> read(const std::string& run_dir) {
   namespace fs = std::filesystem;
-  std::map<int, FamilyChoice> out;
   const fs::path path = fs::path(run_dir) / "family_choices.csv";
-  std::ifstream in(path);
-  if (!in) return out;
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return {};
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) throw std::runtime_error(path.string() + ": cannot be read");
+  return parse(text.str(), path.string());
+}
+
+std::map<int, FamilyChoice> parse(const std::string& text, const std::string& path) {
+  std::map<int, FamilyChoice> out;
+  std::istringstream in(text);
   std::string line;
   std::vector<std::string_view> cells;
   std::getline(in, line);  // the header: trial,candidate,chosen,score,u1,...
   io::split_row(line, cells);
   const std::size_t columns = cells.size();
   if (columns < 5 || line.rfind("trial,candidate,chosen,score,u1", 0) != 0)
-    throw std::runtime_error(path.string() + ":1: not the header of family_choices.csv (trial,candidate,chosen,score,u1,...)");
+    throw std::runtime_error(path + ":1: not the header of family_choices.csv (trial,candidate,chosen,score,u1,...)");
   for (long n = 2; std::getline(in, line); ++n) {
     io::split_row(line, cells);
     try {
       if (cells.size() != columns) throw std::invalid_argument(std::to_string(cells.size()) + " cells, the header has " + std::to_string(columns));
       const double trial = number(cells[0]), candidate = number(cells[1]), chosen = number(cells[2]);
-      if (trial < 1 || trial != std::floor(trial) || candidate < 1 || candidate != std::floor(candidate) || (chosen != 0 && chosen != 1))
-        throw std::invalid_argument("trial and candidate must be whole numbers from 1, chosen 0 or 1");
+      constexpr double kMost = 1e9;  // more trials or candidates than any run has
+      if (!(trial >= 1 && trial <= kMost) || trial != std::floor(trial) || !(candidate >= 1 && candidate <= kMost) || candidate != std::floor(candidate) ||
+          (chosen != 0 && chosen != 1))
+        throw std::invalid_argument("trial and candidate must be whole numbers from 1 (at most 1e9), chosen 0 or 1");
       auto& c = out[static_cast<int>(trial)];
       if (static_cast<std::size_t>(candidate) != c.points.size() + 1)
         throw std::invalid_argument("candidate " + std::to_string(static_cast<long>(candidate)) + " of trial " + std::to_string(static_cast<long>(trial)) +
@@ -78,7 +89,7 @@ std::map<int, FamilyChoice> read(const std::string& run_dir) {
       }
       c.points.push_back(std::move(u));
     } catch (const std::exception& e) {
-      throw std::runtime_error(path.string() + ":" + std::to_string(n) + ": not a row of family_choices.csv (" + e.what() + ")");
+      throw std::runtime_error(path + ":" + std::to_string(n) + ": not a row of family_choices.csv (" + e.what() + ")");
     }
   }
   return out;

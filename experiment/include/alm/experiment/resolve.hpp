@@ -14,6 +14,7 @@
 #pragma once
 
 #include "alm/experiment/config.hpp"
+#include "alm/experiment/family_choices.hpp"
 
 #include <alm/control/min_jerk.hpp>
 #include <alm/explore/explorer.hpp>
@@ -35,20 +36,6 @@ struct FamilyMember {
   std::vector<control::TrajectoryPoint> movement;
   std::shared_ptr<const Config> config;
   std::size_t samples = 0;  ///< the samples of its movement at dt (a preview's movement holds fewer states)
-};
-
-/// What an adaptive curriculum chose among before a trial: each candidate's point, its score
-/// (larger: preferred by the curriculum) and, where made, its preview (a few hundred states of its
-/// movement); the index of the one practised.
-struct FamilyChoice {
-  int trial = 0;
-  std::vector<std::vector<double>> points;
-  std::vector<double> scores;
-  std::vector<std::vector<control::TrajectoryPoint>> previews;  ///< empty where the curriculum reads none and no one watches
-  std::size_t chosen = 0;
-  /// wall time making the chosen one's movement in full (inverse kinematics at every step, the
-  /// torque check): what any curriculum pays for the movement it practises, s
-  double member_seconds = 0;
 };
 
 struct Resolved {
