@@ -322,7 +322,9 @@ TEST_F(Family, ADamagedRecordOfChoicesIsNamedWithItsLine) {
            {header + "1,1,0,0.5,0.25,1.5\n", ":2: not a row of family_choices.csv (a point's coordinate outside [0, 1])"},
            {header + "1,1,2,0.5,0.25,0.5\n", ":2: not a row of family_choices.csv (trial and candidate must be"},
            {header + "1,1,0,x,0.25,0.5\n", ":2: not a row of family_choices.csv ('x' is not a number)"},
-           {header + "1,1,0,0.5,0.25,0.5\n1,3,0,0.5,0.25,0.5\n", ":3: not a row of family_choices.csv (candidate 3 of trial 1 follows candidate 1)"}}) {
+           {header + "1,1,0,0.5,0.25,0.5\n1,3,0,0.5,0.25,0.5\n", ":3: not a row of family_choices.csv (candidate 3 of trial 1 follows candidate 1)"},
+           {header + "1,1,1,0.5,0.25,0.5\n1,2,1,0.5,0.25,0.5\n", ":3: not a row of family_choices.csv (a second candidate of trial 1 marked chosen)"},
+           {header + "1,1,0,0.5,0.25,0.5\n", ": trial 1 has no candidate marked chosen"}}) {
     const std::string e = error_of(text);
     EXPECT_NE(e.find("family_choices.csv" + says), std::string::npos) << e;
   }

@@ -1,6 +1,7 @@
 #include "alm/experiment/family_choices.hpp"
 
 #include <alm/io/csv_row.hpp>
+#include <alm/io/excerpt.hpp>
 
 #include <charconv>
 #include <cmath>
@@ -24,7 +25,7 @@ void put(std::string& out, double v) {
 double number(std::string_view cell) {
   double v = 0;
   const auto [end, ec] = std::from_chars(cell.data(), cell.data() + cell.size(), v);
-  if (ec != std::errc() || end != cell.data() + cell.size()) throw std::invalid_argument("'" + std::string(cell) + "' is not a number");
+  if (ec != std::errc() || end != cell.data() + cell.size()) throw std::invalid_argument("'" + io::excerpt(cell) + "' is not a number");
   return v;
 }
 
@@ -58,6 +59,7 @@ std::map<int, FamilyChoice> read(const std::string& run_dir) {
 
 std::map<int, FamilyChoice> parse(const std::string& text, const std::string& path) {
   std::map<int, FamilyChoice> out;
+  std::map<int, int> marked;  // per trial, the candidates marked chosen
   std::istringstream in(text);
   std::string line;
   std::vector<std::string_view> cells;
@@ -88,10 +90,13 @@ std::map<int, FamilyChoice> parse(const std::string& text, const std::string& pa
         if (!(u.back() >= 0 && u.back() <= 1)) throw std::invalid_argument("a point's coordinate outside [0, 1]");
       }
       c.points.push_back(std::move(u));
+      if (chosen == 1 && ++marked[c.trial] > 1) throw std::invalid_argument("a second candidate of trial " + std::to_string(c.trial) + " marked chosen");
     } catch (const std::exception& e) {
       throw std::runtime_error(path + ":" + std::to_string(n) + ": not a row of family_choices.csv (" + e.what() + ")");
     }
   }
+  for (const auto& [trial, c] : out)
+    if (!marked.count(trial)) throw std::runtime_error(path + ": trial " + std::to_string(trial) + " has no candidate marked chosen");
   return out;
 }
 

@@ -32,7 +32,7 @@ extern "C" int LLVMFuzzerTestOneInput(const unsigned char* data, std::size_t siz
     for (const auto& [trial, choice] : read)
       if (!same(back.at(trial), choice)) std::abort();
   } catch (const std::runtime_error& e) {
-    if (std::string(e.what()).rfind("/fuzz/family_choices.csv:", 0) != 0) std::abort();  // names the file and line
+    if (std::string(e.what()).rfind("/fuzz/family_choices.csv:", 0) != 0) std::abort();  // names the file (and the line)
   }
   return 0;
 }
