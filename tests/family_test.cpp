@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <cstdio>
 
 #include "curricula/curricula.hpp"  // experiment/src: the screening
@@ -234,11 +235,47 @@ TEST_F(Family, LearningProgressPractisesWhereTheErrorChanges) {
   EXPECT_GT(chose_falling, 40);  // of 56: the random share goes to the first candidate
 }
 
+// info_gain_rate weighs what a candidate would teach against what practising it costs: of two
+// candidates with the same states, the one that stands for twice the samples teaches more
+// (info_gain takes it) but less per sample (the variance it removes grows less than its samples:
+// info_gain_rate takes the other).
+TEST_F(Family, InfoGainRateWeighsWhatACandidateTeachesByItsSamples) {
+  const Resolved r = resolve(Config::load(kArm, {"learner=ssgp", "family.waypoint_range=0.3", "family.heldout=2"}));
+  auto model = make_learner(r.config, 2);
+  auto state = [](const alm::control::TrajectoryPoint& p) {
+    Eigen::VectorXd x(6);
+    x << p.q, p.qd, p.qdd;
+    return x;
+  };
+  for (std::size_t k = 0; k < r.movement.size(); k += 10) model->update(state(r.movement[k]), r.plant->inverse_dynamics(r.movement[k].q, r.movement[k].qd, r.movement[k].qdd));
+  const auto& member = r.family_heldout[0];
+  Eigen::MatrixXd reference(6, 40);
+  for (Eigen::Index c = 0; c < reference.cols(); ++c) reference.col(c) = state(member[static_cast<std::size_t>(c) * member.size() / 40]);
+  const std::size_t n = member.size();
+  const std::vector<Candidate> candidates{{{0.2, 0.2}, member, nullptr, n}, {{0.8, 0.8}, member, nullptr, 2 * n}};
+  std::map<std::string, std::size_t> chosen;
+  std::map<std::string, std::vector<double>> scores;
+  for (const char* name : {"info_gain", "info_gain_rate"}) {
+    Spec s = r.config.spec();
+    s.curriculum = name;
+    auto curriculum = make_curriculum(s, 2);
+    ASSERT_EQ(curriculum->name(), name);
+    curriculum->set_reference(reference);
+    const Choice choice = curriculum->choose(candidates, *model);
+    chosen[name] = choice.index;
+    scores[name] = choice.scores;
+  }
+  EXPECT_EQ(chosen["info_gain"], 1u) << scores["info_gain"][0] << " " << scores["info_gain"][1];
+  EXPECT_EQ(chosen["info_gain_rate"], 0u) << scores["info_gain_rate"][0] << " " << scores["info_gain_rate"][1];
+  EXPECT_GT(scores["info_gain"][1], scores["info_gain"][0]);  // a real difference either way, not a tie
+  EXPECT_GT(scores["info_gain_rate"][0], scores["info_gain_rate"][1]);
+}
+
 // Every adaptive choice is recorded (family_choices.csv: each candidate's score and point, the one
 // chosen) and shown to an observer; a curriculum that reads no movement has its candidates
 // previewed for a watcher only, and a watcher changes nothing the run computes.
 TEST_F(Family, EveryAdaptiveChoiceIsRecordedWithEachCandidatesScore) {
-  for (const char* curriculum : {"info_gain", "info_gain_weighted", "learning_progress"}) {
+  for (const char* curriculum : {"info_gain", "info_gain_weighted", "info_gain_rate", "learning_progress"}) {
     const auto c = Config::load(kArm, {"family.waypoint_range=0.3", "family.heldout=2", std::string("curriculum=") + curriculum,
                                        "family.candidates=5", "family.reference=2", "max_trials=3", "arm.nmse_threshold=1e-9"});
     const std::string quiet = path(std::string(curriculum) + "_quiet"), watched = path(std::string(curriculum) + "_watched");

@@ -336,8 +336,9 @@ const std::vector<Key>& keys() {
           "what each trial practises: fixed (the movement), random (a fresh member of [family]), cover (a low-discrepancy sequence over "
           "it); of family.candidates fresh members: max_uncertainty (the one the model knows least), info_gain (the one whose samples would "
           "most reduce the predictive variance over the family), info_gain_weighted (the same with each state's reduction weighted by its "
-          "variance: the least-known count most) or learning_progress (one where the robot's error changed fastest lately)",
-          one_of({"fixed", "random", "cover", "max_uncertainty", "info_gain", "info_gain_weighted", "learning_progress"})),
+          "variance: the least-known count most), info_gain_rate (info_gain per sample of the candidate's movement) or learning_progress (one "
+          "where the robot's error changed fastest lately)",
+          one_of({"fixed", "random", "cover", "max_uncertainty", "info_gain", "info_gain_weighted", "info_gain_rate", "learning_progress"})),
       key("family.seed", [](Spec& s) -> auto& { return s.family.seed; },
           "the family's seed: its held-out movements depend on it alone (the run's seed varies what is practised)", non_negative),
       key("family.heldout", [](Spec& s) -> auto& { return s.family.heldout; },

@@ -94,7 +94,7 @@ std::unique_ptr<Curriculum> make_curriculum(const Spec& s, std::size_t dims) {
   if (s.curriculum == "random") return make_random(s, dims);
   if (s.curriculum == "cover") return make_cover(s, dims);
   if (s.curriculum == "max_uncertainty") return make_max_uncertainty(s, dims);
-  if (s.curriculum == "info_gain" || s.curriculum == "info_gain_weighted") return make_info_gain(s, dims);
+  if (s.curriculum == "info_gain" || s.curriculum == "info_gain_weighted" || s.curriculum == "info_gain_rate") return make_info_gain(s, dims);
   if (s.curriculum == "learning_progress") return make_learning_progress(s, dims);
   throw std::invalid_argument("curriculum: no curriculum '" + s.curriculum + "'");  // the key's check comes first
 }

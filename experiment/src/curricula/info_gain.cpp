@@ -1,6 +1,8 @@
 // info_gain: of fresh candidates, the one whose samples would most reduce the model's predictive
 // variance over a reference sample of the family's states (learn::Learner::information_gain);
-// info_gain_weighted: the same with each state's reduction weighted by its variance now.
+// info_gain_weighted: the same with each state's reduction weighted by its variance now;
+// info_gain_rate: the same per sample of the candidate's movement (what it would teach for what
+// practising it costs: a short movement that teaches nearly as much is preferred).
 #include "curricula.hpp"
 
 #include <algorithm>
@@ -16,8 +18,11 @@ constexpr std::size_t kStatesPerCandidate = 64;
 class InfoGain final : public Curriculum {
  public:
   InfoGain(const Spec& s, std::size_t dims)
-      : draws_(practice_seed(s), dims), weighted_(s.curriculum == "info_gain_weighted"), screen_(static_cast<std::size_t>(s.family.screen)) {}
-  std::string name() const override { return weighted_ ? "info_gain_weighted" : "info_gain"; }
+      : draws_(practice_seed(s), dims),
+        weighted_(s.curriculum == "info_gain_weighted"),
+        rate_(s.curriculum == "info_gain_rate"),
+        screen_(static_cast<std::size_t>(s.family.screen)) {}
+  std::string name() const override { return weighted_ ? "info_gain_weighted" : rate_ ? "info_gain_rate" : "info_gain"; }
   bool adaptive() const override { return true; }
   bool wants_reference() const override { return true; }
   void set_reference(Eigen::MatrixXd reference) override { reference_ = std::move(reference); }
@@ -48,6 +53,11 @@ class InfoGain final : public Curriculum {
     std::vector<learn::InformationGain> gain = model.information_gain(batches, reference_);
     if (weighted_)
       for (auto& g : gain) g.variance_reduction = g.weighted_reduction;  // what it orders and scores by
+    if (rate_)  // per sample of practice (a candidate without samples teaches nothing)
+      for (std::size_t i = 0; i < gain.size(); ++i) {
+        const double samples = static_cast<double>(std::max<std::size_t>(1, candidates[which[i]].samples));
+        gain[i].newly_bounded /= samples, gain[i].variance_reduction /= samples;
+      }
     double most = 0;
     for (const auto& g : gain) most = std::max(most, g.variance_reduction);
     Choice choice;
@@ -59,7 +69,7 @@ class InfoGain final : public Curriculum {
   }
 
   Draws draws_;
-  bool weighted_;
+  bool weighted_, rate_;
   std::size_t screen_;
   Eigen::MatrixXd reference_;
 };
