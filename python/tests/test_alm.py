@@ -1,4 +1,4 @@
-"""Tests of the alm Python module: the learner on NumPy arrays, runs, and misuse."""
+"""Tests of the alm Python module: the LWPR learner on NumPy arrays, runs, and misuse (SSGP's: test_ssgp.py)."""
 import gc
 import json
 import math
@@ -286,93 +286,6 @@ class RunTest(unittest.TestCase):
             self.assertGreater(m.num_fields()[0], 1000)
 
 
-if __name__ == "__main__":
-    unittest.main()
-
-
-class SsgpTest(unittest.TestCase):
-    """alm.Ssgp: the same calls as alm.Lwpr on the sparse-spectrum GP."""
-
-    def test_learns_the_cross_batch_equals_single_and_round_trips(self):
-        X, Y = cross_data(3000, 2)
-        a = alm.Ssgp(2, 1, features=300)
-        b = alm.Ssgp(2, 1, features=300)
-        pa = a.update_batch(X, Y)
-        pb = np.array([b.update(x, y) for x, y in zip(X, Y)])
-        np.testing.assert_array_equal(pa, pb)
-        g = np.linspace(-1, 1, 21)
-        G = np.array([[u, v] for v in g for u in g])
-        truth = cross(G[:, 0], G[:, 1])
-        Yp, S = a.predict_batch(G)
-        self.assertEqual(Yp.shape, (21 * 21, 1))
-        self.assertLess(np.mean((Yp[:, 0] - truth) ** 2) / np.var(truth), 0.3)
-        self.assertTrue(np.all(np.isfinite(S)) and np.all(S > 0))
-        y, s = a.predict(G[5])
-        self.assertEqual(y[0], Yp[5, 0])
-        self.assertEqual(s[0], S[5, 0])
-        self.assertEqual(a.n_data, 3000)
-        d = a.diagnostics()
-        self.assertTrue(d["started"])
-        self.assertEqual(len(d["length_scales"]), 2)
-        self.assertEqual(a.params["features"], 300)
-        with tempfile.TemporaryDirectory() as tmp:
-            path = os.path.join(tmp, "m.ssgp")
-            a.save(path)
-            c = alm.Ssgp.load(path)
-        np.testing.assert_array_equal(c.predict_batch(G)[1], S)
-        import copy
-        import pickle
-        for other in (pickle.loads(pickle.dumps(a)), copy.deepcopy(a)):
-            np.testing.assert_array_equal(other.predict_batch(G)[0], Yp)
-            other.update(X[0], Y[0])
-            np.testing.assert_array_equal(a.predict_batch(G)[0], Yp)  # the original is independent
-
-    def test_jacobian_matches_finite_differences(self):
-        X, Y = cross_data(1000, 2)
-        m = alm.Ssgp(2, 1, features=200)
-        m.update_batch(X, Y)
-        x = np.array([0.2, -0.1])
-        y, J, s, Js = m.jacobian(x, with_conf=True)
-        self.assertEqual(J.shape, (1, 2))
-        self.assertEqual(Js.shape, (1, 2))
-        np.testing.assert_array_equal(y, m.predict(x)[0])
-        for i in range(2):
-            h = np.zeros(2)
-            h[i] = 1e-6
-            up, down = m.predict(x + h), m.predict(x - h)
-            self.assertAlmostEqual(J[0, i], (up[0] - down[0])[0] / 2e-6, places=4)
-            self.assertAlmostEqual(Js[0, i], (up[1] - down[1])[0] / 2e-6, places=4)
-        self.assertEqual(len(m.jacobian(x)), 2)
-        self.assertEqual(m.params["refit_until"], 25600)
-
-    def test_misuse_raises_and_changes_nothing(self):
-        with self.assertRaisesRegex(ValueError, "'features' must be even"):
-            alm.Ssgp(2, 1, features=7)
-        with self.assertRaisesRegex(ValueError, "no parameter 'width'"):
-            alm.Ssgp(2, 1, width=1)
-        m = alm.Ssgp(2, 1, features=50, init_samples=10)
-        X, Y = cross_data(100, 3)
-        m.update_batch(X, Y)
-        before = m.predict_batch(X)
-        with self.assertRaisesRegex(ValueError, "x must have shape"):
-            m.update([1.0, 2.0, 3.0], [1.0])
-        bad = X.copy()
-        bad[7, 1] = np.nan
-        with self.assertRaisesRegex(ValueError, "X row 7 is not finite"):
-            m.update_batch(bad, Y)
-        np.testing.assert_array_equal(m.predict_batch(X)[0], before[0])
-        self.assertEqual(m.n_data, 100)
-        with self.assertRaises(FileNotFoundError):
-            alm.Ssgp.load("/nonexistent/m.ssgp")
-        with tempfile.NamedTemporaryFile("w", suffix=".ssgp", delete=False) as f:
-            f.write("alm-ssgp 1\nn_in 2\n")
-        try:
-            with self.assertRaisesRegex(ValueError, ":3: the file ends"):
-                alm.Ssgp.load(f.name)
-        finally:
-            os.remove(f.name)
-
-
 class OneDefinitionTest(unittest.TestCase):
     """Python's scores and figures use the C++ definitions: nMSE (thesis eq. 5.2), the learning
     curve of Fig. 5.3b, and steps.csv's reader."""
@@ -430,3 +343,7 @@ class OneDefinitionTest(unittest.TestCase):
             self.assertIn("steps.csv:6:", str(e.exception))
             with self.assertRaises(FileNotFoundError):
                 alm.read_steps(os.path.join(d, "none.csv"))
+
+
+if __name__ == "__main__":
+    unittest.main()
