@@ -33,6 +33,6 @@ class Experiment : public alm::test::TempDirTest {
   }
 };
 
-std::string config_error(const std::function<void()>& f) { return alm::test::error_of<ConfigError>(f); }
+inline std::string config_error(const std::function<void()>& f) { return alm::test::error_of<ConfigError>(f); }  // (inline: not every test uses it)
 
 }  // namespace

@@ -1,6 +1,7 @@
 // Task families: a configuration may describe movements around its own; K held-out members are
 // scored after every trial and never practised; a curriculum chooses what each trial practises.
-// A family adds scoring only: with the fixed curriculum a run does what it did without one.
+// A family adds scoring only: with the fixed curriculum a run does what it did without one. The
+// curricula alone: curricula_test.cpp; family_choices.csv's reader: family_choices_test.cpp.
 #include "experiment_fixture.hpp"
 
 #include <alm/experiment/family_choices.hpp>
@@ -9,7 +10,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <map>
 #include <cstdio>
 
 #include "curricula/curricula.hpp"  // experiment/src: the screening
@@ -210,67 +210,6 @@ TEST_F(Family, HeldOutMembersThatAreTheSameMovementAreRefused) {
   EXPECT_FALSE(fs::exists(path("same")));
 }
 
-// learning_progress practises where the robot's error changes: a region whose error keeps falling
-// is chosen far more often than one whose error stands still, once each has been tried.
-TEST_F(Family, LearningProgressPractisesWhereTheErrorChanges) {
-  Spec s;
-  s.curriculum = "learning_progress";
-  s.family.regions = 2;  // anchors: the Halton points 1/2 and 1/4
-  auto lp = make_curriculum(s, 1);
-  ASSERT_TRUE(lp->adaptive());
-  const std::vector<Candidate> candidates{{{0.1}, {}, nullptr}, {{0.9}, {}, nullptr}};  // in the regions of 1/4 and 1/2
-  const auto model = make_learner(Config::load(kArm, {}), 2);
-  double falling = 1.0;
-  int chose_falling = 0;
-  for (int trial = 0; trial < 60; ++trial) {
-    const std::size_t k = lp->choose(candidates, *model).index;
-    if (k == 1) {
-      falling *= 0.7;
-      lp->practised(falling);
-      if (trial >= 4) ++chose_falling;
-    } else {
-      lp->practised(0.3);
-    }
-  }
-  EXPECT_GT(chose_falling, 40);  // of 56: the random share goes to the first candidate
-}
-
-// info_gain_rate weighs what a candidate would teach against what practising it costs: of two
-// candidates with the same states, the one that stands for twice the samples teaches more
-// (info_gain takes it) but less per sample (the variance it removes grows less than its samples:
-// info_gain_rate takes the other).
-TEST_F(Family, InfoGainRateWeighsWhatACandidateTeachesByItsSamples) {
-  const Resolved r = resolve(Config::load(kArm, {"learner=ssgp", "family.waypoint_range=0.3", "family.heldout=2"}));
-  auto model = make_learner(r.config, 2);
-  auto state = [](const alm::control::TrajectoryPoint& p) {
-    Eigen::VectorXd x(6);
-    x << p.q, p.qd, p.qdd;
-    return x;
-  };
-  for (std::size_t k = 0; k < r.movement.size(); k += 10) model->update(state(r.movement[k]), r.plant->inverse_dynamics(r.movement[k].q, r.movement[k].qd, r.movement[k].qdd));
-  const auto& member = r.family_heldout[0];
-  Eigen::MatrixXd reference(6, 40);
-  for (Eigen::Index c = 0; c < reference.cols(); ++c) reference.col(c) = state(member[static_cast<std::size_t>(c) * member.size() / 40]);
-  const std::size_t n = member.size();
-  const std::vector<Candidate> candidates{{{0.2, 0.2}, member, nullptr, n}, {{0.8, 0.8}, member, nullptr, 2 * n}};
-  std::map<std::string, std::size_t> chosen;
-  std::map<std::string, std::vector<double>> scores;
-  for (const char* name : {"info_gain", "info_gain_rate"}) {
-    Spec s = r.config.spec();
-    s.curriculum = name;
-    auto curriculum = make_curriculum(s, 2);
-    ASSERT_EQ(curriculum->name(), name);
-    curriculum->set_reference(reference);
-    const Choice choice = curriculum->choose(candidates, *model);
-    chosen[name] = choice.index;
-    scores[name] = choice.scores;
-  }
-  EXPECT_EQ(chosen["info_gain"], 1u) << scores["info_gain"][0] << " " << scores["info_gain"][1];
-  EXPECT_EQ(chosen["info_gain_rate"], 0u) << scores["info_gain_rate"][0] << " " << scores["info_gain_rate"][1];
-  EXPECT_GT(scores["info_gain"][1], scores["info_gain"][0]);  // a real difference either way, not a tie
-  EXPECT_GT(scores["info_gain_rate"][0], scores["info_gain_rate"][1]);
-}
-
 // Every adaptive choice is recorded (family_choices.csv: each candidate's score and point, the one
 // chosen) and shown to an observer; a curriculum that reads no movement has its candidates
 // previewed for a watcher only, and a watcher changes nothing the run computes.
@@ -327,43 +266,6 @@ TEST_F(Family, EveryAdaptiveChoiceIsRecordedWithEachCandidatesScore) {
         for (double s : f.scores) EXPECT_LE(s, f.scores[f.chosen]);
       }
     }
-  }
-}
-
-// family_choices.csv's reader refuses a damaged record with the file and line, and a run without
-// one has no choices.
-TEST_F(Family, ADamagedRecordOfChoicesIsNamedWithItsLine) {
-  EXPECT_TRUE(family_choices::read(path("nothing")).empty());
-  FamilyChoice a{1, {{0.25, 0.5}, {0.75, 1}}, {0.5, 2}, {}, 1};
-  std::string csv;
-  family_choices::append(csv, a);
-  a.trial = 2;
-  family_choices::append(csv, a);
-  EXPECT_EQ(csv, "trial,candidate,chosen,score,u1,u2\n1,1,0,0.5,0.25,0.5\n1,2,1,2,0.75,1\n2,1,0,0.5,0.25,0.5\n2,2,1,2,0.75,1\n");
-  std::filesystem::create_directories(path("r"));
-  auto error_of = [&](const std::string& text) -> std::string {
-    alm::io::write_atomically(path("r/family_choices.csv"), text);
-    try {
-      family_choices::read(path("r"));
-    } catch (const std::runtime_error& e) {
-      return e.what();
-    }
-    return "";
-  };
-  EXPECT_EQ(error_of(csv), "");
-  EXPECT_EQ(family_choices::read(path("r")).at(2).chosen, 1u);
-  const std::string header = csv.substr(0, csv.find('\n') + 1);
-  for (const auto& [text, says] : std::vector<std::pair<std::string, std::string>>{
-           {"trial,score\n", ":1: not the header"},
-           {header + "1,1,0,0.5,0.25\n", ":2: not a row of family_choices.csv (5 cells, the header has 6)"},
-           {header + "1,1,0,0.5,0.25,1.5\n", ":2: not a row of family_choices.csv (a point's coordinate outside [0, 1])"},
-           {header + "1,1,2,0.5,0.25,0.5\n", ":2: not a row of family_choices.csv (trial and candidate must be"},
-           {header + "1,1,0,x,0.25,0.5\n", ":2: not a row of family_choices.csv ('x' is not a number)"},
-           {header + "1,1,0,0.5,0.25,0.5\n1,3,0,0.5,0.25,0.5\n", ":3: not a row of family_choices.csv (candidate 3 of trial 1 follows candidate 1)"},
-           {header + "1,1,1,0.5,0.25,0.5\n1,2,1,0.5,0.25,0.5\n", ":3: not a row of family_choices.csv (a second candidate of trial 1 marked chosen)"},
-           {header + "1,1,0,0.5,0.25,0.5\n", ": trial 1 has no candidate marked chosen"}}) {
-    const std::string e = error_of(text);
-    EXPECT_NE(e.find("family_choices.csv" + says), std::string::npos) << e;
   }
 }
 
