@@ -1,7 +1,8 @@
 // Every seed and every kept crash input of the fuzz targets (tests/fuzz), replayed through the
 // same readers in the regular build: a file is read or refused with alm::lwpr::Error /
 // ConfigError (family_choices.csv: std::runtime_error naming it), never a crash (under the asan
-// preset: never a memory error or undefined behaviour either). scripts/fuzz adds what crashes to tests/fuzz/regressions.
+// preset: never a memory error or undefined behaviour either). scripts/fuzz adds what crashes to
+// tests/fuzz/regressions.
 #include <alm/experiment/config.hpp>
 #include <alm/experiment/family_choices.hpp>
 #include <alm/io/atomic_file.hpp>
