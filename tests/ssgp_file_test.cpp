@@ -7,6 +7,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Dense>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -90,6 +91,53 @@ TEST(Ssgp, TheOnlineScaleCalibratesTheBoundAndItsFileKeepsIt) {
   EXPECT_THROW(alm::ssgp::Model::from_text(bad, "bad.ssgp"), alm::ssgp::Error);
 }
 
+// The fit's floors (noise_std_min, length_scale_min) travel with the model, since the refits
+// after a load use them: a model with either is written as version 5 and read back exactly;
+// set() takes them by name (none: ""), and a damaged floor in a file is refused with its line.
+TEST(Ssgp, TheFitsFloorsAreKeptInTheFile) {
+  alm::ssgp::Params p = small();
+  p.fit_hyper = true;
+  p.refit_until = 400;  // refits are still due after the save
+  p.set("noise_std_min", "0.05");
+  p.set("length_scale_min", "0.2, 0.3 0.4");
+  EXPECT_EQ(p.length_scale_min, (std::vector<double>{0.2, 0.3, 0.4}));
+  alm::ssgp::Model m(p);
+  Stream s;
+  feed(m, s, 150);
+  const std::string text = m.to_text();
+  EXPECT_EQ(text.rfind("alm-ssgp 5\n", 0), 0u);
+  auto loaded = alm::ssgp::Model::from_text(text, "floored.ssgp");
+  EXPECT_EQ(loaded.params().length_scale_min, p.length_scale_min);
+  EXPECT_EQ(loaded.params().noise_std_min, 0.05);
+  EXPECT_EQ(loaded.to_text(), text);
+  Stream s2 = s;  // the same samples to both: the refit at 200 uses the floors alike
+  feed(m, s, 100);
+  feed(loaded, s2, 100);
+  EXPECT_EQ(loaded.to_text(), m.to_text());
+  for (double l : m.length_scales()) EXPECT_GE(l, 0.2);
+  EXPECT_GE(m.noise_std(), 0.05);
+
+  alm::ssgp::Params q = p;
+  q.set("length_scale_min", "");  // none, and noise_std_min only: version 5 with '-'
+  const std::string only_noise = alm::ssgp::Model(q).to_text();
+  EXPECT_NE(only_noise.find("\nlength_scale_min -\n"), std::string::npos);
+  EXPECT_TRUE(alm::ssgp::Model::from_text(only_noise, "n.ssgp").params().length_scale_min.empty());
+
+  for (const auto& [from, to] : std::vector<std::pair<std::string, std::string>>{
+           {"noise_std_min 0.05", "noise_std_min 3"}, {"length_scale_min 0.2 0.3 0.4", "length_scale_min 0.2 0.3"},
+           {"length_scale_min 0.2 0.3 0.4", "length_scale_min 0.2 nan 0.4"}}) {
+    std::string bad = text;
+    bad.replace(bad.find(from), from.size(), to);
+    const auto line = std::count(bad.begin(), bad.begin() + static_cast<std::ptrdiff_t>(bad.find(to)), '\n') + 1;
+    try {
+      (void)alm::ssgp::Model::from_text(bad, "bad.ssgp");
+      ADD_FAILURE() << "no error for '" << to << "'";
+    } catch (const alm::ssgp::Error& e) {
+      EXPECT_NE(std::string(e.what()).find("bad.ssgp:" + std::to_string(line)), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST(Ssgp, ConcurrentPredictionsAreThoseOfOneThread) {
   alm::ssgp::Model m(small());
   Stream s;
@@ -134,10 +182,16 @@ TEST(Ssgp, BadParametersAndSamplesAreRefusedAndTheModelIsUnchanged) {
   expect_error(with([](auto& p) { p.lambda = 0; }), "'lambda' must be in (0, 1]");
   expect_error(with([](auto& p) { p.init_samples = 0; }), "'init_samples'");
   expect_error(with([](auto& p) { p.refit_until = -1; }), "'refit_until' must be in [0, 2^40]");
+  expect_error(with([](auto& p) { p.noise_std_min = 0; }), "'noise_std_min' must be in (0, 2)");
+  expect_error(with([](auto& p) { p.noise_std_min = 2; }), "'noise_std_min' must be in (0, 2)");
+  expect_error(with([](auto& p) { p.length_scale_min = {0.1, 0.1}; }), "'length_scale_min' needs n_in = 3 numbers");
+  expect_error(with([](auto& p) { p.length_scale_min = {0.1, -1, 0.1}; }), "'length_scale_min' entry 1 must be zero or positive");
+  expect_error(with([](auto& p) { p.length_scales = {1, 1, 1}, p.length_scale_min = {0.1, 2, 0.1}; }), "'length_scale_min' entry 1 is above length_scales'");
   auto p = small();
   expect_error([&] { p.set("features", "-4"); }, "'features'");
   expect_error([&] { p.set("length_scales", "1, x, 2"); }, "takes a number, not 'x'");
   expect_error([&] { p.set("bandwidth", "1"); }, "no parameter 'bandwidth' (there are: features, ");
+  expect_error([&] { p.set("length_scale_min", "0.1 0.2"); }, "'length_scale_min' takes n_in = 3 numbers, or none, not 2");
   EXPECT_EQ(p.features, small().features);  // a refused set() changes nothing
 
   alm::ssgp::Model m(small());

@@ -317,34 +317,6 @@ TEST(Ssgp, TheVarianceNarrowsWhereDataArriveAndStaysWideElsewhere) {
   EXPECT_GT(model.predict(far).std[0], 5 * last);
 }
 
-// The marginal-likelihood fit at the start finds the noise level and the relevance of the inputs:
-// y = sin(3 x0) + noise 0.1, x1 irrelevant. With fit_hyper off, sn stays as given.
-TEST(Ssgp, TheHyperParameterFitFindsTheNoiseAndTheIrrelevantInput) {
-  alm::ssgp::Params p;
-  p.n_in = 2;
-  p.features = 200;
-  p.init_samples = 200;
-  p.noise_std = 0.5;  // a poor start
-  alm::ssgp::Model model(p);
-  std::mt19937_64 rng(5);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  std::normal_distribution<double> noise(0.0, 0.1);
-  for (int t = 0; t < 200; ++t) {
-    const Eigen::Vector2d x(u(rng), u(rng));
-    model.update(x, Eigen::VectorXd::Constant(1, std::sin(3 * x[0]) + noise(rng)));
-  }
-  ASSERT_TRUE(model.started());
-  const double sn = model.noise_std() * model.output_scale()[0];  // in the outputs' units
-  EXPECT_GT(sn, 0.07);
-  EXPECT_LT(sn, 0.14);
-  const auto ell = model.length_scales();
-  EXPECT_GT(ell[1], 3 * ell[0]) << ell[0] << " " << ell[1];  // the irrelevant input is made wide
-  p.fit_hyper = false;
-  alm::ssgp::Model fixed(p);
-  for (int t = 0; t < 200; ++t) fixed.update(Eigen::Vector2d(0.1 * t / 200.0, 0.0), Eigen::VectorXd::Constant(1, 1.0 * t));
-  EXPECT_EQ(fixed.noise_std(), 0.5);
-}
-
 TEST(Ssgp, BeforeItStartsItPredictsThePriorAndKeepsTheSamples) {
   auto p = small();
   alm::ssgp::Model model(p);

@@ -9,11 +9,14 @@
 //                "R" and D lines (line k: R(k, k..D-1)), "u" and D lines of M numbers
 //   buffer B, then B lines of N + M numbers (x, y): before the start the buffered samples, after it
 //                the samples kept for the next refit (none once no refit is due)
-//   version 4 only: conf_rate, kappa (M numbers)
+//   version 4 and 5: conf_rate, kappa (M numbers)
+//   version 5 only: noise_std_min, length_scale_min (N numbers or "-")
 //   end
 //
-// A model whose bound has no online scale (conf_rate 0, kappa 1) is written as version 3, the
-// files of such models unchanged; version 3 and older are read as such models.
+// A model whose bound has no online scale (conf_rate 0, kappa 1) and whose fit has the default
+// floors (noise_std_min 0.01, no length_scale_min) is written as version 3, the files of such
+// models unchanged; one with an online scale and the default floors as version 4; version 3 and
+// older are read as models with neither, version 4 as one with the default floors.
 // Version 2 had no fit_region line (read as a model without one); version 1 (before refits) had
 // no refit_until line either and no buffer after the start, and is read as a model that does
 // not refit.
@@ -32,7 +35,7 @@ namespace alm::ssgp {
 namespace {
 
 constexpr const char* kMagic = "alm-ssgp";
-constexpr int kVersion = 4;
+constexpr int kVersion = 5;
 
 void put(std::string& out, double v) {
   char buf[32];
@@ -139,7 +142,8 @@ std::string Model::to_text() const {
   const auto d = static_cast<std::size_t>(p.features), n = static_cast<std::size_t>(p.n_in), m = static_cast<std::size_t>(p.n_out);
   out.reserve(24 * ((s.started ? d * d / 2 + d * (m + n) : 0) + s.buffer_x.size() * (n + m) + 64));
   const bool scaled = p.conf_rate > 0 || (s.kappa.array() != 1.0).any();
-  out += std::string(kMagic) + " " + std::to_string(scaled ? kVersion : 3) + "\n";
+  const bool floored = !p.length_scale_min.empty() || p.noise_std_min != Params{}.noise_std_min;
+  out += std::string(kMagic) + " " + std::to_string(floored ? kVersion : scaled ? 4 : 3) + "\n";
   out += "n_in " + std::to_string(p.n_in) + "\nn_out " + std::to_string(p.n_out) + "\nfeatures " + std::to_string(p.features) + "\n";
   line(out, "signal_std", &p.signal_std, 1);
   line(out, "noise_std", &p.noise_std, 1);
@@ -183,9 +187,16 @@ std::string Model::to_text() const {
       row(out, xy.data(), n + m);
     }
   }
-  if (scaled) {
+  if (scaled || floored) {
     line(out, "conf_rate", &p.conf_rate, 1);
     line(out, "kappa", s.kappa.data(), m);
+  }
+  if (floored) {
+    line(out, "noise_std_min", &p.noise_std_min, 1);
+    if (p.length_scale_min.empty())
+      out += "length_scale_min -\n";
+    else
+      line(out, "length_scale_min", p.length_scale_min.data(), n);
   }
   out += "end\n";
   return out;
@@ -207,8 +218,8 @@ Model Model::from_text(const std::string& text, const std::string& where) {
   {
     const auto w = r.next("the header");
     if (w.size() != 2 || w[0] != kMagic) r.fail("not an ALM SSGP model (it does not start with 'alm-ssgp 1')");
-    if (w[1] != "1" && w[1] != "2" && w[1] != "3" && w[1] != "4")
-      r.fail("SSGP format version " + std::string(w[1].substr(0, 20)) + " (this ALM reads versions 1 to 4)");
+    if (w[1] != "1" && w[1] != "2" && w[1] != "3" && w[1] != "4" && w[1] != "5")
+      r.fail("SSGP format version " + std::string(w[1].substr(0, 20)) + " (this ALM reads versions 1 to 5)");
     version = w[1][0] - '0';
   }
   Params p;
@@ -313,6 +324,23 @@ Model Model::from_text(const std::string& text, const std::string& where) {
     for (double v : k)
       if (!(v >= 1e-3 && v <= 1e3)) r.fail("'kappa' must be in [1/1000, 1000]");
     s.kappa = Eigen::Map<const Eigen::VectorXd>(k.data(), static_cast<Eigen::Index>(m));
+  }
+  if (version >= 5) {
+    Params q = s.params;
+    q.noise_std_min = r.value("noise_std_min");
+    if (!(q.noise_std_min > 0 && q.noise_std_min < 2)) r.fail("'noise_std_min' must be in (0, 2)");
+    const auto w = r.next("length_scale_min");
+    if (w.empty() || w[0] != "length_scale_min") r.fail("expected 'length_scale_min'");
+    if (!(w.size() == 2 && w[1] == "-")) {
+      if (w.size() - 1 != n) r.fail("'length_scale_min' needs n_in numbers or '-'");
+      for (std::size_t i = 1; i < w.size(); ++i) q.length_scale_min.push_back(r.number(w[i]));
+    }
+    try {
+      q.validate();
+    } catch (const Error& e) {
+      r.fail(e.what());
+    }
+    s.params = q;
   }
   r.word("end");
   return model;

@@ -15,7 +15,6 @@ namespace alm::ssgp::detail {
 
 namespace {
 
-constexpr double kMinNoise = 0.01;
 
 struct Eval {
   double nlml = std::numeric_limits<double>::infinity();
@@ -92,22 +91,24 @@ Eval evaluate(Workspace& w, const Eigen::MatrixXd& Y, const Eigen::VectorXd& the
 
 }  // namespace
 
-Hyper fit_hyper(const std::vector<Eigen::VectorXd>& X, const Eigen::MatrixXd& Y, const Hyper& start, int iterations) {
+Hyper fit_hyper(const std::vector<Eigen::VectorXd>& X, const Eigen::MatrixXd& Y, const Hyper& start, int iterations,
+                const std::vector<double>& ell_min, double sn_min) {
   const Eigen::Index d = X.front().size();
   Eigen::VectorXd theta(d + 2), lo(d + 2), hi(d + 2);
   for (Eigen::Index i = 0; i < d; ++i) {
     theta[i] = std::log(start.ell[static_cast<std::size_t>(i)]);
     lo[i] = theta[i] - std::log(1e3);
+    if (!ell_min.empty() && ell_min[static_cast<std::size_t>(i)] > 0) lo[i] = std::max(lo[i], std::log(ell_min[static_cast<std::size_t>(i)]));
     hi[i] = theta[i] + std::log(1e3);
   }
   theta[d] = std::log(start.sf);
   theta[d + 1] = std::log(start.sn);
-  // sf within [0.1, 10] and sn within [0.01, 2] of the outputs' spread: simulated samples carry
+  // sf within [0.1, 10] and sn within [sn_min, 2] of the outputs' spread: simulated samples carry
   // no noise and would take sn to zero, where the feature-space posterior amplifies rounding
-  // and extrapolates wildly; 1 % keeps it well conditioned.
+  // and extrapolates wildly; 1 % (the default) keeps it well conditioned.
   lo[d] = std::log(0.1);
   hi[d] = std::log(10.0);
-  lo[d + 1] = std::log(kMinNoise);
+  lo[d + 1] = std::log(sn_min);
   hi[d + 1] = std::log(2.0);
   theta = theta.cwiseMax(lo).cwiseMin(hi);
   Workspace w(X, Y.cols());

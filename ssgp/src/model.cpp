@@ -114,6 +114,8 @@ void fit_and_rebuild(State& s) {
       const double sd = std::sqrt(var_x[i]);
       s.scales[static_cast<std::size_t>(i)] = sd > 0 && std::isfinite(sd) ? p.length_scale_factor * sd : 1.0;
     }
+    if (!p.length_scale_min.empty())
+      s.scales[static_cast<std::size_t>(i)] = std::max(s.scales[static_cast<std::size_t>(i)], p.length_scale_min[static_cast<std::size_t>(i)]);
   }
   s.sf = p.signal_std;
   s.sn = p.noise_std;
@@ -131,7 +133,7 @@ void fit_and_rebuild(State& s) {
     h0.ell = s.scales;
     h0.sf = s.sf;
     h0.sn = s.sn;
-    const Hyper h = fit_hyper(X, Y, h0, 100);
+    const Hyper h = fit_hyper(X, Y, h0, 100, p.length_scale_min, p.noise_std_min);
     s.scales = h.ell;
     s.sf = h.sf;
     s.sn = h.sn;

@@ -46,6 +46,17 @@ void Params::validate() const {
     for (std::size_t i = 0; i < length_scales.size(); ++i)
       if (!(length_scales[i] > 0) || !std::isfinite(length_scales[i])) bad("length_scales", "entry " + std::to_string(i) + " must be positive and finite");
   }
+  if (!length_scale_min.empty()) {
+    if (static_cast<int>(length_scale_min.size()) != n_in)
+      bad("length_scale_min", "needs n_in = " + std::to_string(n_in) + " numbers, not " + std::to_string(length_scale_min.size()));
+    for (std::size_t i = 0; i < length_scale_min.size(); ++i) {
+      if (!(length_scale_min[i] >= 0) || !std::isfinite(length_scale_min[i]))
+        bad("length_scale_min", "entry " + std::to_string(i) + " must be zero or positive and finite");
+      if (!length_scales.empty() && length_scales[i] < length_scale_min[i])
+        bad("length_scale_min", "entry " + std::to_string(i) + " is above length_scales' (" + std::to_string(length_scales[i]) + ")");
+    }
+  }
+  if (!(noise_std_min > 0 && noise_std_min < 2)) bad("noise_std_min", "must be in (0, 2) (standardised units; the fit keeps sn below 2)");
   if (!(length_scale_factor > 0) || !std::isfinite(length_scale_factor)) bad("length_scale_factor", "must be positive and finite");
   if (fit_lo.size() != fit_hi.size() || (!fit_lo.empty() && static_cast<int>(fit_lo.size()) != n_in))
     bad("fit_region", "needs n_in = " + std::to_string(n_in) + " lower and as many upper bounds (fit_lo, fit_hi), or none");
@@ -59,7 +70,7 @@ void Params::validate() const {
 }
 
 const std::vector<std::string>& Params::names() {
-  static const std::vector<std::string> n = {"features",    "signal_std", "noise_std", "length_scales", "length_scale_factor", "init_samples",
+  static const std::vector<std::string> n = {"features",    "signal_std", "noise_std", "noise_std_min", "length_scales", "length_scale_factor", "length_scale_min", "init_samples",
                                              "fit_hyper",   "refit_until", "fit_region", "lambda",            "seed",
                                              "conf_rate"};
   return n;
@@ -73,6 +84,8 @@ void Params::set(const std::string& name, const std::string& value) {
     p.signal_std = number(name, value);
   else if (name == "noise_std")
     p.noise_std = number(name, value);
+  else if (name == "noise_std_min")
+    p.noise_std_min = number(name, value);
   else if (name == "length_scale_factor")
     p.length_scale_factor = number(name, value);
   else if (name == "init_samples")
@@ -95,7 +108,7 @@ void Params::set(const std::string& name, const std::string& value) {
     const long long v = integer(name, value);
     if (v < 0) bad(name, "must be >= 0");
     p.seed = static_cast<std::uint64_t>(v);
-  } else if (name == "length_scales" || name == "fit_region") {
+  } else if (name == "length_scales" || name == "fit_region" || name == "length_scale_min") {
     std::vector<double> v;
     std::string t = value;
     for (char& c : t)
@@ -105,6 +118,10 @@ void Params::set(const std::string& name, const std::string& value) {
     if (name == "length_scales") {
       if (v.empty()) bad(name, "takes n_in numbers separated by commas or spaces");
       p.length_scales = v;
+    } else if (name == "length_scale_min") {
+      if (v.size() != static_cast<std::size_t>(p.n_in) && !v.empty())
+        bad(name, "takes n_in = " + std::to_string(p.n_in) + " numbers, or none, not " + std::to_string(v.size()));
+      p.length_scale_min = v;
     } else {
       if (v.size() != 2 * static_cast<std::size_t>(p.n_in) && !v.empty())
         bad(name, "takes 2 n_in = " + std::to_string(2 * p.n_in) + " numbers (the lower bounds, then the upper), or none, not " + std::to_string(v.size()));

@@ -73,8 +73,11 @@ struct Hyper {
   double nlml = 0.0;  ///< the negative log marginal likelihood there (without its constant)
 };
 /// Maximises the exact GP's marginal likelihood on (X, Y) (Y: standardised, one column per
-/// output, all sharing K) from `start`; returns the best point found.
-Hyper fit_hyper(const std::vector<Eigen::VectorXd>& X, const Eigen::MatrixXd& Y, const Hyper& start, int iterations);
+/// output, all sharing K) from `start`; returns the best point found. Each length scale stays
+/// within a factor of 1000 of its start and at or above ell_min (empty: no floor; start at or
+/// above it); sf within [0.1, 10], sn within [sn_min, 2] (sn_min < 2).
+Hyper fit_hyper(const std::vector<Eigen::VectorXd>& X, const Eigen::MatrixXd& Y, const Hyper& start, int iterations,
+                const std::vector<double>& ell_min = {}, double sn_min = 0.01);
 
 /// z = R^-T phi; returns |z|^2.
 double solve_transposed(const State& s, const double* phi, double* z);

@@ -25,7 +25,8 @@
 // default, from the inputs' spread (ℓᵢ = `length_scale_factor` × the standard deviation of input
 // i), sf and sn from `signal_std` and `noise_std`; with `fit_hyper` (the default) they are then
 // fitted by maximising the exact GP's marginal likelihood (Rasmussen & Williams 2006, eq. 5.8;
-// iRprop-, at most 100 steps; sf kept in [0.1, 10] and sn in [0.01, 2] standardised units; on at
+// iRprop-, at most 100 steps; sf kept in [0.1, 10] and sn in [noise_std_min, 2] standardised units
+// (0.01 by default), each length scale at or above length_scale_min where it is given; on at
 // most 300 of the samples, evenly spaced, since each step costs O(n^3)).
 //
 // Refits: a fit on the first samples sees only where the robot started — an input that has not
@@ -69,8 +70,20 @@ struct Params {
   int features = 500;              ///< D, the number of basis functions (cos and sin of D/2 frequencies); even, >= 2
   double signal_std = 1.0;         ///< sf, in standardised output units
   double noise_std = 0.1;          ///< sn, in standardised output units
+  /// the fit's floor on sn, in standardised output units, in (0, 2): below it the posterior of
+  /// noise-free simulated samples amplifies rounding. A model of D features cannot follow every
+  /// detail a 300-sample exact GP can, and what it cannot follow acts as noise on the samples
+  /// it learns: a floor near noise_std's 0.1 keeps the fit from claiming a precision the
+  /// features do not have.
+  double noise_std_min = 0.01;
   std::vector<double> length_scales;  ///< (N) ℓ; empty: from the inputs' spread
   double length_scale_factor = 1.0;   ///< ℓᵢ = factor × std of input i, when length_scales is empty
+  /// (N, or empty: none) the shortest length scale each input may have, at the start and in
+  /// every fit. An input that barely varies in the samples (a joint the movement hardly moves)
+  /// would otherwise start from its tiny spread, and the likelihood then rewards a scale shorter
+  /// still: the model tells samples apart by that input's noise-sized differences and predicts
+  /// nonsense a hair away from them. By name: N numbers, or "" for none.
+  std::vector<double> length_scale_min;
   int init_samples = 100;          ///< samples that set the output standardisation (and the length scales)
   bool fit_hyper = true;           ///< fit length scales, sf and sn to the samples (marginal likelihood) at the start and at each refit
   std::int64_t refit_until = 25600;  ///< with fit_hyper, refit when the samples reach init_samples x 2, x 4, ... up to this many; <= init_samples: only at the start
