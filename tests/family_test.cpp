@@ -208,6 +208,11 @@ TEST_F(Family, HeldOutMembersThatAreTheSameMovementAreRefused) {
   EXPECT_NE(m.find("--set family.heldout: key 'family.heldout': 5 held-out movements, but the family gives only 1 distinct ones"), std::string::npos)
       << m;
   EXPECT_FALSE(fs::exists(path("same")));
+  // left at its default, the key is named with the file it was not set in
+  const auto d = Config::load(kArm, {"family.waypoint_range=1e-13"});
+  const std::string md = config_error([&] { run_in(path("same-default"), d); });
+  EXPECT_EQ(md.rfind(kArm + ": key 'family.heldout' (default): 20 held-out movements", 0), 0u) << md;
+  EXPECT_FALSE(fs::exists(path("same-default")));
 }
 
 // Every adaptive choice is recorded (family_choices.csv: each candidate's score and point, the one

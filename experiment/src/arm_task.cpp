@@ -66,11 +66,11 @@ TipPath tip_path(const Config& c, const sim::Plant& plant, const MovementParts& 
   const std::string& kind = s.arm.movement;
   TipPath out;
   out.mj = dynamic_cast<const sim::MujocoPlant*>(&plant);
-  if (!out.mj) throw ConfigError(c.origin("arm.movement") + ": key 'arm.movement': " + kind + " needs plant.engine = mujoco");
+  if (!out.mj) throw ConfigError(c.key_at("arm.movement") + ": " + kind + " needs plant.engine = mujoco");
   try {
     out.site = out.mj->site(s.arm.site);
   } catch (const sim::Error& e) {
-    throw ConfigError(c.origin("arm.site") + ": key 'arm.site': " + e.what());
+    throw ConfigError(c.key_at("arm.site") + ": " + e.what());
   }
   const auto& q0v = s.plant.q0;
   out.q0 = Eigen::Map<const Eigen::VectorXd>(q0v.data(), static_cast<Eigen::Index>(q0v.size()));
@@ -90,7 +90,7 @@ TipPath tip_path(const Config& c, const sim::Plant& plant, const MovementParts& 
       out.path = control::reaches(home, targets, s.arm.reach_duration, dt);
     }
   } catch (const std::invalid_argument& e) {
-    throw ConfigError(c.origin(out.key) + ": key '" + out.key + "': " + e.what());
+    throw ConfigError(c.key_at(out.key) + ": " + e.what());
   }
   return out;
 }
@@ -111,7 +111,7 @@ std::vector<control::TrajectoryPoint> movement_of(const Config& c, const sim::Pl
     return control::from_samples(sim::follow_path(*t.mj, t.site, t.path, t.q0, t.q0, ik), dt);
   } catch (const sim::IkError& e) {
     if (kind == "figure8" && c.origin(k.center_key) == "default") key = k.size_key;  // the eight around the start: its size is at fault
-    throw ConfigError(c.origin(key) + ": key '" + key + "': " + e.what() + " (inverse kinematics from plant.q0)");
+    throw ConfigError(c.key_at(key) + ": " + e.what() + " (inverse kinematics from plant.q0)");
   }
 }
 
@@ -164,7 +164,7 @@ Eigen::VectorXd check_torques(const Config& c, const sim::Plant& plant, const st
                       p.t, limit[j]);
         const std::string& movement = c.spec().arm.movement;
         const std::string key = movement == "waypoints" ? "arm.durations" : movement == "figure8" ? "arm.period" : "arm.reach_duration";
-        throw ConfigError(c.origin(key) + ": key '" + key + "': " + b + " (slower, or plant.max_force / the model's ctrlrange)");
+        throw ConfigError(c.key_at(key) + ": " + b + " (slower, or plant.max_force / the model's ctrlrange)");
       }
     }
   }

@@ -67,6 +67,12 @@ std::string Config::origin(const std::string& key) const {
   return it == origin_.end() ? "default" : it->second;
 }
 
+std::string Config::key_at(const std::string& key) const {
+  const std::string o = origin(key);
+  if (is_set(o)) return o + ": key '" + key + "'";
+  return (path_.empty() ? std::string("config") : path_) + ": key '" + key + "' (" + o + ")";
+}
+
 void Config::assign(const std::string& key, const Value& v, const std::string& origin) {
   const Key* k = find_key(key);
   if (!k) throw ConfigError(origin + ": unknown key '" + key + "' (known here: " + known_near(key) + ")");

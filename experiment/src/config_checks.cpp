@@ -66,7 +66,7 @@ void Config::validate_all() const {
   const auto& du = sp.arm.durations;
   const std::string& movement = sp.arm.movement;
   const auto& q0 = sp.plant.q0;
-  auto key_error = [&](const std::string& key, const std::string& what) { return ConfigError(origin(key) + ": key '" + key + "' " + what); };
+  auto key_error = [&](const std::string& key, const std::string& what) { return ConfigError(key_at(key) + " " + what); };
   auto check_points = [&](const std::string& key, const NumberTable& t) {
     for (std::size_t k = 0; k < t.size(); ++k)
       if (t[k].size() != 3)
@@ -80,7 +80,7 @@ void Config::validate_all() const {
         if (!std::isfinite(a)) throw key_error(key, "has an angle that is not finite in waypoint " + std::to_string(k + 1));
     for (std::size_t k = 1; k < w.size(); ++k) {
       if (w[k].size() != w[0].size()) {
-        throw ConfigError(origin(key) + ": key '" + key + "': waypoint " + std::to_string(k + 1) + " has " + std::to_string(w[k].size()) +
+        throw ConfigError(key_at(key) + ": waypoint " + std::to_string(k + 1) + " has " + std::to_string(w[k].size()) +
                           " angles, the first " + std::to_string(w[0].size()) + " (one per joint)");
       }
     }
@@ -118,13 +118,13 @@ void Config::validate_all() const {
   if (task == "arm" && movement == "waypoints") {
     check_waypoints("arm.waypoints", wp);
     if (du.size() != wp.size() - 1) {
-      throw ConfigError(origin("arm.durations") + ": key 'arm.durations' needs one duration per segment (" + std::to_string(wp.size() - 1) +
+      throw ConfigError(key_at("arm.durations") + " needs one duration per segment (" + std::to_string(wp.size() - 1) +
                         " for " + std::to_string(wp.size()) + " waypoints, got " + std::to_string(du.size()) + ")");
     }
     for (double d : du)
-      if (!(d > 0) || !std::isfinite(d)) throw ConfigError(origin("arm.durations") + ": key 'arm.durations' must be positive and finite");
+      if (!(d > 0) || !std::isfinite(d)) throw ConfigError(key_at("arm.durations") + " must be positive and finite");
     if (!q0.empty() && q0.size() != wp[0].size()) {
-      throw ConfigError(origin("plant.q0") + ": key 'plant.q0' has " + std::to_string(q0.size()) + " angles; arm.waypoints (" +
+      throw ConfigError(key_at("plant.q0") + " has " + std::to_string(q0.size()) + " angles; arm.waypoints (" +
                         origin("arm.waypoints") + ") have " + std::to_string(wp[0].size()) + " (one per joint)");
     }
   }

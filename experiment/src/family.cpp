@@ -79,7 +79,7 @@ Config Family::member(const std::vector<double>& u, const std::string& name) con
 
 std::vector<std::pair<std::string, Value>> Family::values(const std::vector<double>& u, const std::string& name) const {
   if (u.size() != dims_)
-    throw ConfigError(origin() + ": key '" + key() + "': " + name + " has a point of " + std::to_string(u.size()) + " numbers; the family has " +
+    throw ConfigError(key_at() + ": " + name + " has a point of " + std::to_string(u.size()) + " numbers; the family has " +
                       std::to_string(dims_));
   const Spec& s = base_.spec();
   const FamilySpec& f = s.family;
@@ -162,7 +162,7 @@ FamilyMember linear_preview(const Family& f, const Family::Linearization& L, con
     if (key == "arm.period") {
       parts.period = std::get<double>(v);
       if (!(parts.period > 0))
-        throw ConfigError(f.origin() + ": key '" + f.key() + "': its " + name + " has a period that is not positive; a smaller range");
+        throw ConfigError(f.key_at() + ": its " + name + " has a period that is not positive; a smaller range");
     }
     if (key == "arm.targets") parts.targets = std::get<NumberTable>(v);
   }
@@ -174,7 +174,7 @@ FamilyMember linear_preview(const Family& f, const Family::Linearization& L, con
   try {
     tip = arm_tip(f.base(), plant, sample_dt, parts);
   } catch (const ConfigError& e) {
-    throw ConfigError(f.origin() + ": key '" + f.key() + "': its " + name + " cannot be followed (" + e.what() + "); a smaller range");
+    throw ConfigError(f.key_at() + ": its " + name + " cannot be followed (" + e.what() + "); a smaller range");
   }
   const long last = static_cast<long>(L.q.size()) - 1;
   std::vector<Eigen::VectorXd> q;
@@ -185,7 +185,7 @@ FamilyMember linear_preview(const Family& f, const Family::Linearization& L, con
     q.push_back(L.q[j] + L.pinv[j] * (tip.path[k] - L.x[j]));
     for (Eigen::Index i = 0; i < q.back().size(); ++i)
       if (q.back()[i] < L.ranges(i, 0) || q.back()[i] > L.ranges(i, 1))
-        throw ConfigError(f.origin() + ": key '" + f.key() + "': its " + name + " needs joint " + std::to_string(i + 1) +
+        throw ConfigError(f.key_at() + ": its " + name + " needs joint " + std::to_string(i + 1) +
                           " outside its range; a smaller range");
   }
   return {u, control::from_samples(q, sample_dt), nullptr, step.samples};
@@ -216,7 +216,7 @@ FamilyMember member_at(const Family& f, const std::vector<double>& u, const std:
     if (samples == 0) samples = movement.size();
     return {u, std::move(movement), c, samples};
   } catch (const ConfigError& e) {  // said against the family's key: its range reaches where the plant cannot
-    throw ConfigError(f.origin() + ": key '" + f.key() + "': its " + name + " cannot be followed (" + e.what() + "); a smaller range");
+    throw ConfigError(f.key_at() + ": its " + name + " cannot be followed (" + e.what() + "); a smaller range");
   }
 }
 

@@ -33,6 +33,7 @@ class Family {
   const std::string& key() const { return key_; }
   /// Where that key was set (FILE:LINE, --set).
   std::string origin() const { return base_.origin(key_); }
+  std::string key_at() const { return base_.key_at(key_); }
   /// The member at u (dims() numbers in [0, 1]): the base configuration with the varied keys
   /// replaced, checked; `name` says which member in errors ("held-out member 3").
   Config member(const std::vector<double>& u, const std::string& name) const;

@@ -24,7 +24,7 @@ std::string resolve(const Config& c, const std::string& file) {
 std::unique_ptr<sim::Plant> make_plant(const Config& c) {
   const std::string engine = c.spec().plant.engine;
   const std::string task = c.spec().task;
-  auto wrong = [&](const std::string& why) { throw ConfigError(c.origin("plant.engine") + ": key 'plant.engine': " + why); };
+  auto wrong = [&](const std::string& why) { throw ConfigError(c.key_at("plant.engine") + ": " + why); };
   if (engine == "particle") {
     if (task != "particle") wrong("the particle is the plant of task = \"particle\"");
     sim::ParticleParams p;
@@ -40,7 +40,7 @@ std::unique_ptr<sim::Plant> make_plant(const Config& c) {
     } catch (const sim::Error& e) {
       // the slope's own key when the slope is what failed
       const std::string key = std::string(e.what()).find("slope") != std::string::npos ? "plant.slope" : "plant.surface";
-      throw ConfigError(c.origin(key) + ": key '" + key + "': " + e.what());
+      throw ConfigError(c.key_at(key) + ": " + e.what());
     }
   }
   if (task != "arm") wrong("'" + engine + "' is a plant of task = \"arm\"");
@@ -56,13 +56,13 @@ std::unique_ptr<sim::Plant> make_plant(const Config& c) {
     mp.model = resolve(c, c.spec().plant.model);
     if (integ != "model") {
       if (integ != "euler" && integ != "rk4")
-        throw ConfigError(c.origin("plant.integrator") + ": key 'plant.integrator': MuJoCo offers model, euler or rk4");
+        throw ConfigError(c.key_at("plant.integrator") + ": MuJoCo offers model, euler or rk4");
       mp.integrator = integ;
     }
     if (c.origin("plant.gravity") != "default") mp.gravity = c.spec().plant.gravity;
     if (std::isfinite(c.spec().plant.max_force)) mp.torque_limit = c.spec().plant.max_force;
     auto motors_differ = [&](int motors) {
-      return ConfigError(c.origin("plant.model") + ": key 'plant.model': " + mp.model + " has " + std::to_string(motors) + " motors; " + joints_key +
+      return ConfigError(c.key_at("plant.model") + ": " + mp.model + " has " + std::to_string(motors) + " motors; " + joints_key +
                          " (" + c.origin(joints_key) + ") has " + std::to_string(joints) + " angles (one per joint)");
     };
     if (!q0.empty()) mp.q0 = Eigen::Map<const Eigen::VectorXd>(q0.data(), static_cast<Eigen::Index>(q0.size()));
@@ -79,7 +79,7 @@ std::unique_ptr<sim::Plant> make_plant(const Config& c) {
         }
         if (bare && bare->dof() != joints) throw motors_differ(bare->dof());
       }
-      throw ConfigError(c.origin("plant.model") + ": key 'plant.model': " + e.what());
+      throw ConfigError(c.key_at("plant.model") + ": " + e.what());
     }
     if (p->dof() != joints) throw motors_differ(p->dof());
     return p;

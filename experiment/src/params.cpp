@@ -16,14 +16,14 @@ std::unique_ptr<explore::Explorer> make_explorer(const Config& c) {
   try {
     e = explore::make_explorer(c.spec().strategy, c.spec().explore);
   } catch (const std::invalid_argument& err) {  // the schema checks every key first: a defect if reached
-    throw ConfigError(c.origin("strategy") + ": key 'strategy': " + err.what());
+    throw ConfigError(c.key_at("strategy") + ": " + err.what());
   }
   const auto kind = task_kind(c);
   if (!e->supports(kind)) {
     std::string usable;
     for (const auto& n : explore::strategy_names())
       if (explore::make_explorer(n, c.spec().explore)->supports(kind)) usable += (usable.empty() ? "" : ", ") + n;
-    throw ConfigError(c.origin("strategy") + ": key 'strategy': " + e->name() + " cannot explore the " + c.spec().task + " task (a " +
+    throw ConfigError(c.key_at("strategy") + ": " + e->name() + " cannot explore the " + c.spec().task + " task (a " +
                       explore::task_kind_name(kind) + " task); it takes " + usable);
   }
   return e;
@@ -46,7 +46,7 @@ std::unique_ptr<learn::Learner> make_learner(const Config& c, int dof) {
     for (const auto& [k, v] : c.ssgp()) p.set(k, v);
     return std::make_unique<learn::SsgpLearner>(p);
   }
-  throw ConfigError(c.origin("learner") + ": key 'learner': no learner '" + kind + "'");
+  throw ConfigError(c.key_at("learner") + ": no learner '" + kind + "'");
 }
 
 }  // namespace alm::experiment

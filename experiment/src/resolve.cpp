@@ -30,7 +30,7 @@ void derive_control_step(Config& c, const sim::Plant& plant, std::vector<std::st
     c.derive("dt", h, "derived from the model: the timestep of " + c.spec().plant.model);
     const double dt = c.spec().dt;
     if (sim::substeps(dt, h) == 0)
-      throw ConfigError(c.origin("dt") + ": key 'dt': " + num(dt) + " s is not a whole multiple of the model's timestep " + num(h) + " s (" +
+      throw ConfigError(c.key_at("dt") + ": " + num(dt) + " s is not a whole multiple of the model's timestep " + num(h) + " s (" +
                         c.spec().plant.model + "): set dt to one (" + num(h) + ", " + num(2 * h) +
                         ", ...), or leave dt out to control at the model's timestep");
     checks.push_back("control step: dt = " + num(dt) + " s, " + std::to_string(sim::substeps(dt, h)) + " of the model's timestep " + num(h) +
@@ -56,7 +56,7 @@ void check_segments(const Config& c, std::vector<std::string>& warnings, std::ve
   checks.push_back("control steps: the shortest movement segment (" + what + ", " + num(segments[shortest]) + " s) is " + num(steps) +
                    " control steps of dt = " + num(dt) + " s (20 or more follow it)");
   if (steps < 2)
-    throw ConfigError(c.origin(key) + ": key '" + key + "': " + what + " lasts " + num(segments[shortest]) +
+    throw ConfigError(c.key_at(key) + ": " + what + " lasts " + num(segments[shortest]) +
                       " s, less than two control steps of dt = " + num(dt) +
                       " s: the sampled movement skips it; lengthen it or set dt <= " + num(segments[shortest] / 20) + " s");
   // the whole movement is sampled at every control step, in memory: a bound on its length
@@ -69,7 +69,7 @@ void check_segments(const Config& c, std::vector<std::string>& warnings, std::ve
     const std::string parts = kind == "figure8" ? " (arm.loops = " + std::to_string(c.spec().arm.loops) + " loops)"
                               : kind == "reach" ? " (to and from " + std::to_string(c.spec().arm.targets.size()) + " arm.targets)"
                                                 : "";
-    throw ConfigError(c.origin(key) + ": key '" + key + "': the movement lasts " + num(total) + " s" + parts + ", " + num(total / dt) +
+    throw ConfigError(c.key_at(key) + ": the movement lasts " + num(total) + " s" + parts + ", " + num(total / dt) +
                       " control steps of dt = " + num(dt) + " s: more than the " + num(kMaxMovementSteps) + " a movement may have");
   }
   if (steps < 20)
@@ -84,7 +84,7 @@ void check_moves(const Config& c, const std::vector<control::TrajectoryPoint>& m
   if ((hi - lo).maxCoeff() > 0) return;
   const std::string& kind = c.spec().arm.movement;
   const std::string key = kind == "waypoints" ? "arm.waypoints" : kind == "figure8" ? "arm.size" : "arm.targets";
-  throw ConfigError(c.origin(key) + ": key '" + key + "': the movement does not move any joint: there is nothing to learn along it");
+  throw ConfigError(c.key_at(key) + ": the movement does not move any joint: there is nothing to learn along it");
 }
 
 // How much of each actuator the movement itself takes, `need` (check_torques has refused more than all).
@@ -117,7 +117,7 @@ void check_distinct(const Config& c, const Family& family, const std::vector<std
     if (std::find(seen.begin(), seen.end(), print) == seen.end()) seen.push_back(std::move(print));
   }
   if (seen.size() < movements.size())
-    throw ConfigError(c.origin("family.heldout") + ": key 'family.heldout': " + std::to_string(movements.size()) +
+    throw ConfigError(c.key_at("family.heldout") + ": " + std::to_string(movements.size()) +
                       " held-out movements, but the family gives only " + std::to_string(seen.size()) + " distinct ones among them (" + family.key() +
                       ", from " + family.origin() + "): a wider range or fewer held-out movements");
 }
@@ -140,7 +140,7 @@ Eigen::MatrixXd reference_states(const Config& c, const Family& family, const si
     }
   }
   if (parts.empty())
-    throw ConfigError(family.origin() + ": key '" + family.key() + "': none of the " + std::to_string(s.family.reference) +
+    throw ConfigError(family.key_at() + ": none of the " + std::to_string(s.family.reference) +
                       " reference members can be followed (a smaller range)");
   Eigen::MatrixXd out(parts.front().x.rows(), cols);
   Eigen::Index at = 0;
@@ -251,7 +251,7 @@ void plan_family(Config& c, const sim::Plant& plant, Resolved& r) {
           candidates.erase(candidates.begin() + static_cast<std::ptrdiff_t>(choice.index));
         }
       }
-      throw ConfigError(f->origin() + ": key '" + f->key() + "': none of the " + std::to_string(m) + " candidates for trial " +
+      throw ConfigError(f->key_at() + ": none of the " + std::to_string(m) + " candidates for trial " +
                         std::to_string(trial) + " can be followed (a smaller range)");
     };
     r.checks.push_back("family: " + std::to_string(points.size()) + " distinct held-out movements, each checked as the movement is; " +

@@ -214,7 +214,7 @@ std::string model_format(const Config& config, const learn::Learner& learner) {
     formats += (formats.empty() ? "" : ", ") + f.first;
   }
   if (config.origin("output.model_format") == "default") return learner.formats().front().first;
-  throw ConfigError(config.origin("output.model_format") + ": key 'output.model_format': " + learner.kind() + " writes " + formats);
+  throw ConfigError(config.key_at("output.model_format") + ": " + learner.kind() + " writes " + formats);
 }
 
 }  // namespace

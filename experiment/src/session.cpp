@@ -121,7 +121,7 @@ void Session::begin_trial(int t) {
       auto next = make_explorer(config_);
       // a strategy that gathers before the first trial (the arm's flailing) cannot start later
       if (next->gathers(kind_)) {
-        throw ConfigError(config_.origin("strategy") + ": key 'strategy': " + next->name() +
+        throw ConfigError(config_.key_at("strategy") + ": " + next->name() +
                           " gathers its data before the first trial; it cannot start at trial " + std::to_string(t));
       }
       explorer_ = std::move(next);

@@ -75,6 +75,9 @@ class Config {
   static bool is_derived(const std::string& origin) { return origin.rfind("derived", 0) == 0; }
   /// Whether the user set it (a file or --set): neither the default nor derived.
   static bool is_set(const std::string& origin) { return origin != "default" && !is_derived(origin); }
+  /// A key as an error names it: "FILE:LINE: key 'K'" (or "--set: key 'K'") where it was set,
+  /// "FILE: key 'K' (default)" or "FILE: key 'K' (derived ...)" where it was not.
+  std::string key_at(const std::string& key) const;
   /// Which values to_toml() annotates with their origin in a comment.
   enum class Origins { derived, every };
   /// Every key with its final value, as TOML; derived values (or all) say where they came from.
