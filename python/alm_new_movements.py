@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """The bound on movements the learner never saw.
 
-    alm_new_movements.py ALM_BINARY OUT_DIR
+    alm_new_movements.py ALM_BINARY OUT_DIR [--learner lwpr|ssgp] [--ssgp-set KEY=VALUE ...]
 
 Each learner (`alm fit`, LWPR and SSGP) is trained on 20,000 samples of a joints-J stream, either
 of one excitation trajectory (seed 1) or of five (seeds 1, 3, 4, 5, 6; 4,000 samples each, one
@@ -13,7 +13,8 @@ first one. Reported per (stream, learner, training, test): nMSE (thesis eq. 5.2)
 bound is one of the noisy target, so a bound that only covers the noise is wide on the training
 movement (the row "seed 1").
 
-Writes OUT_DIR/table.md (and the streams, the fits' JSON lines, under OUT_DIR/work).
+--learner keeps one learner; --ssgp-set passes a parameter to every SSGP fit (e.g. the fit's
+noise floor, `noise_std_min=0.2`). Writes OUT_DIR/table.md (and the streams, the fits' JSON lines, under OUT_DIR/work).
 """
 import json
 import os
@@ -52,12 +53,15 @@ def training(alm, work, name, seeds):
     return path
 
 
-def fit(alm, work, name, learner, seeds, test_seed):
+def fit(alm, work, name, learner, seeds, test_seed, ssgp_sets=()):
     n_in, n_out, sets = STREAMS[name]
     cmd = [alm, "fit", "--learner", learner, "--train", training(alm, work, name, seeds), "--test",
            stream(alm, work, name, test_seed, 20000, test=True), "--inputs", str(n_in), "--outputs", str(n_out)]
     if learner == "lwpr":
         for s in sets:
+            cmd += ["--set", s]
+    else:
+        for s in ssgp_sets:
             cmd += ["--set", s]
     r = subprocess.run(cmd, check=True, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True)
     j = json.loads(r.stdout)
@@ -74,20 +78,32 @@ def median(values, form=".2f"):
 
 
 def main(argv):
-    if len(argv) != 3:
-        print(__doc__.strip().splitlines()[2].strip(), file=sys.stderr)
+    usage = __doc__.strip().splitlines()[2].strip()
+    if len(argv) < 3:
+        print("usage: " + usage, file=sys.stderr)
         return 2
     alm, out = argv[1], argv[2]
+    learners, ssgp_sets = ["lwpr", "ssgp"], []
+    rest = argv[3:]
+    while rest:
+        if rest[0] == "--learner" and len(rest) > 1 and rest[1] in ("lwpr", "ssgp"):
+            learners = [rest[1]]
+        elif rest[0] == "--ssgp-set" and len(rest) > 1 and "=" in rest[1]:
+            ssgp_sets.append(rest[1])
+        else:
+            print(f"error: unexpected argument '{rest[0]}' (usage: {usage})", file=sys.stderr)
+            return 2
+        rest = rest[2:]
     work = os.path.join(out, "work")
     os.makedirs(work, exist_ok=True)
     if os.path.exists(os.path.join(work, "fits.jsonl")):
         os.remove(os.path.join(work, "fits.jsonl"))
     rows = ["| stream | learner | trained on | tested on | nMSE (median output) | bounded | within 1σ | within 2σ |", "|---|---|---|---|---|---|---|---|"]
     for name in STREAMS:
-        for learner in ("lwpr", "ssgp"):
+        for learner in learners:
             for label, seeds in (("one trajectory", ONE), ("five trajectories", FIVE)):
                 for t in [1] + NEW:
-                    j = fit(alm, work, name, learner, seeds, t)
+                    j = fit(alm, work, name, learner, seeds, t, ssgp_sets)
                     where = "seed 1 (trained on)" if t == 1 else f"seed {t} (new)"
                     rows.append(f"| {name} | {learner.upper()} | {label} | {where} | {median(j['nmse'], '.3g')} | {j['conf_finite']:.2f} | "
                                 f"{median(j['coverage_1sigma'])} | {median(j['coverage_2sigma'])} |")
