@@ -16,6 +16,7 @@ movement (the row "seed 1").
 --learner keeps one learner; --ssgp-set passes a parameter to every SSGP fit (e.g. the fit's
 noise floor, `noise_std_min=0.2`). Writes OUT_DIR/table.md (and the streams, the fits' JSON lines, under OUT_DIR/work).
 """
+import argparse
 import json
 import os
 import subprocess
@@ -78,22 +79,16 @@ def median(values, form=".2f"):
 
 
 def main(argv):
-    usage = __doc__.strip().splitlines()[2].strip()
-    if len(argv) < 3:
-        print("usage: " + usage, file=sys.stderr)
-        return 2
-    alm, out = argv[1], argv[2]
-    learners, ssgp_sets = ["lwpr", "ssgp"], []
-    rest = argv[3:]
-    while rest:
-        if rest[0] == "--learner" and len(rest) > 1 and rest[1] in ("lwpr", "ssgp"):
-            learners = [rest[1]]
-        elif rest[0] == "--ssgp-set" and len(rest) > 1 and "=" in rest[1]:
-            ssgp_sets.append(rest[1])
-        else:
-            print(f"error: unexpected argument '{rest[0]}' (usage: {usage})", file=sys.stderr)
-            return 2
-        rest = rest[2:]
+    p = argparse.ArgumentParser(description=__doc__.strip().splitlines()[0])
+    p.add_argument("alm", metavar="ALM_BINARY")
+    p.add_argument("out", metavar="OUT_DIR")
+    p.add_argument("--learner", choices=("lwpr", "ssgp"), help="keep one learner (default: both)")
+    p.add_argument("--ssgp-set", action="append", default=[], metavar="KEY=VALUE",
+                   type=lambda s: s if "=" in s else p.error(f"--ssgp-set {s!r}: expected KEY=VALUE"),
+                   help="a parameter for every SSGP fit, e.g. noise_std_min=0.2")
+    a = p.parse_args(argv[1:])
+    alm, out, ssgp_sets = a.alm, a.out, a.ssgp_set
+    learners = [a.learner] if a.learner else ["lwpr", "ssgp"]
     work = os.path.join(out, "work")
     os.makedirs(work, exist_ok=True)
     if os.path.exists(os.path.join(work, "fits.jsonl")):
