@@ -3,7 +3,8 @@
 // learning; the family's scoring is not part of it), on the 7-DOF arm's figure-eight family by
 // default. Runs each curriculum with each learner for a few trials, with the candidates previewed
 // by inverse kinematics and every one scored in full (the defaults), then linearised and screened
-// (family.preview = linear, family.screen = 8), and prints one JSON line per run: the median
+// (family.preview = linear, family.screen = 8), then the same on 32 states a candidate
+// (family.score_states = 32), and prints one JSON line per run: the median
 // choice (previews and scores), the slowest, the median making of the chosen movement in full
 // (what a fixed sequence pays before the run), the median trial, and the ratio of choice to trial.
 //
@@ -60,16 +61,17 @@ int main(int argc, char** argv) {
     const auto dir = std::filesystem::temp_directory_path() / ("alm-curriculum-bench-" + std::to_string(::getpid()));
     struct Setting {
       const char* preview;
-      long screen;
+      long screen, score_states;
     };
-    for (const Setting setting : {Setting{"ik", 0}, Setting{"linear", 8}})
+    for (const Setting setting : {Setting{"ik", 0, 64}, Setting{"linear", 8, 64}, Setting{"linear", 8, 32}})
       for (const char* learner : {"lwpr", "ssgp"})
         for (const char* curriculum : {"max_uncertainty", "info_gain", "learning_progress"}) {
-          std::vector<std::string> s = {std::string("family.preview=") + setting.preview, "family.screen=" + std::to_string(setting.screen)};
+          std::vector<std::string> s = {std::string("family.preview=") + setting.preview, "family.screen=" + std::to_string(setting.screen),
+                                        "family.score_states=" + std::to_string(setting.score_states)};
           s.insert(s.end(), sets.begin(), sets.end());  // --set after: it may change either
           s.insert(s.end(), {std::string("learner=") + learner, std::string("curriculum=") + curriculum, "max_trials=" + std::to_string(trials)});
           alm::experiment::RunOptions o;
-          o.out_dir = (dir / (std::string(setting.preview) + "-" + learner + "-" + curriculum)).string();
+          o.out_dir = (dir / (std::string(setting.preview) + std::to_string(setting.score_states) + "-" + learner + "-" + curriculum)).string();
           const auto r = alm::experiment::run(alm::experiment::Config::load(config, s), o);
           std::vector<double> choose, member, trial;
           for (std::size_t t = 1; t < r.summary["choose_seconds"].size(); ++t) {  // trial 1's choice: before anything is known
@@ -81,10 +83,10 @@ int main(int argc, char** argv) {
           const std::string candidates = std::to_string(alm::experiment::Config::load(config, s).spec().family.candidates);
           const auto spec = alm::experiment::Config::load(config, s).spec();
           std::printf(
-              "{\"learner\": \"%s\", \"curriculum\": \"%s\", \"preview\": \"%s\", \"screen\": %ld, \"candidates\": %s, \"trials\": %zu, "
+              "{\"learner\": \"%s\", \"curriculum\": \"%s\", \"preview\": \"%s\", \"screen\": %ld, \"score_states\": %ld, \"candidates\": %s, \"trials\": %zu, "
               "\"choose_s_median\": %.4f, \"choose_s_max\": %.4f, \"member_s_median\": %.4f, \"trial_s_median\": %.4f, "
               "\"choose_over_trial\": %.4f}\n",
-              learner, curriculum, spec.family.preview.c_str(), spec.family.screen, candidates.c_str(), choose.size(), c,
+              learner, curriculum, spec.family.preview.c_str(), spec.family.screen, spec.family.score_states, candidates.c_str(), choose.size(), c,
               *std::max_element(choose.begin(), choose.end()), median(member), t, c / t);
           std::fflush(stdout);
         }

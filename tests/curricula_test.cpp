@@ -77,4 +77,76 @@ TEST_F(Curricula, InfoGainRateWeighsWhatACandidateTeachesByItsSamples) {
   EXPECT_GT(scores["info_gain_rate"][0], scores["info_gain_rate"][1]);
 }
 
+// family.score_states is what a score reads of each candidate: info_gain scores every candidate
+// on that many of its states, and with family.screen first on an eighth of them against every
+// fourth reference state, then the finalists on all of them against the whole reference.
+class Recording final : public alm::learn::Learner {
+ public:
+  explicit Recording(std::unique_ptr<alm::learn::Learner> l) : l_(std::move(l)) {}
+  std::string kind() const override { return l_->kind(); }
+  int n_in() const override { return l_->n_in(); }
+  int n_out() const override { return l_->n_out(); }
+  Eigen::VectorXd update(const Eigen::VectorXd& x, const Eigen::VectorXd& y) override { return l_->update(x, y); }
+  alm::learn::Prediction predict(const Eigen::VectorXd& x) const override { return l_->predict(x); }
+  std::vector<int> size() const override { return l_->size(); }
+  int total_size() const override { return l_->total_size(); }
+  std::string size_unit() const override { return l_->size_unit(); }
+  alm::learn::Diagnostics diagnostics() const override { return l_->diagnostics(); }
+  void save(const std::string& path, const std::string& format) const override { l_->save(path, format); }
+  std::vector<std::pair<std::string, std::string>> formats() const override { return l_->formats(); }
+  std::unique_ptr<alm::learn::Learner> clone() const override { return std::make_unique<Recording>(l_->clone()); }
+  std::vector<alm::learn::InformationGain> information_gain(const std::vector<alm::learn::Samples>& c, const Eigen::MatrixXd& reference) const override {
+    std::vector<long> columns;
+    for (const auto& b : c) columns.push_back(static_cast<long>(b.x.cols()));
+    calls.push_back({columns, static_cast<long>(reference.cols())});
+    return l_->information_gain(c, reference);
+  }
+  struct Call {
+    std::vector<long> batch_columns;
+    long reference_columns;
+  };
+  mutable std::vector<Call> calls;
+
+ private:
+  std::unique_ptr<alm::learn::Learner> l_;
+};
+
+TEST_F(Curricula, ScoreStatesIsWhatInfoGainReadsOfEachCandidate) {
+  const Resolved r = resolve(Config::load(kArm, {"learner=ssgp", "family.waypoint_range=0.3", "family.heldout=12"}));
+  Recording model(make_learner(r.config, 2));
+  for (std::size_t k = 0; k < r.movement.size(); k += 10) {
+    const auto& p = r.movement[k];
+    Eigen::VectorXd x(6);
+    x << p.q, p.qd, p.qdd;
+    model.update(x, r.plant->inverse_dynamics(p.q, p.qd, p.qdd));
+  }
+  std::vector<Candidate> candidates;
+  for (std::size_t k = 0; k < r.family_heldout.size(); ++k) candidates.push_back({{0.1 * static_cast<double>(k)}, r.family_heldout[k], nullptr, 0});
+  const Eigen::MatrixXd reference = Eigen::MatrixXd::Random(6, 40) * 0.1;
+  for (const long states : {64L, 32L}) {
+    Spec s = r.config.spec();
+    s.curriculum = "info_gain";
+    s.family.score_states = states;
+    s.family.screen = 0;
+    auto full = make_curriculum(s, 1);
+    full->set_reference(reference);
+    model.calls.clear();
+    full->choose(candidates, model);
+    ASSERT_EQ(model.calls.size(), 1u);
+    EXPECT_EQ(model.calls[0].batch_columns, std::vector<long>(candidates.size(), states));
+    EXPECT_EQ(model.calls[0].reference_columns, 40);
+    s.family.screen = 4;
+    auto screened = make_curriculum(s, 1);
+    screened->set_reference(reference);
+    model.calls.clear();
+    const Choice choice = screened->choose(candidates, model);
+    ASSERT_EQ(model.calls.size(), 2u);
+    EXPECT_EQ(model.calls[0].batch_columns, std::vector<long>(candidates.size(), states / 8));
+    EXPECT_EQ(model.calls[0].reference_columns, 10);
+    EXPECT_EQ(model.calls[1].batch_columns, std::vector<long>(4, states));
+    EXPECT_EQ(model.calls[1].reference_columns, 40);
+    EXPECT_LT(choice.index, candidates.size());
+  }
+}
+
 }  // namespace

@@ -63,9 +63,10 @@ TEST_F(Family, CandidatesRankTheSameFromTheirPreviews) {
 // (family.screen) choose nearly as the full movements do: on the 7-DOF arm's figure-eight family,
 // with a model taught the configured movement and three members, over three sets of 20
 // candidates, max_uncertainty's scores from linearised 64-state previews rank the candidates as
-// the full movements' scores do, and its choice screened on kScreenStates states to the best 8
-// is near the top of the full movements' scores (its shortfall from the best as a share of the
-// scores' range; a choice at random falls about half of it short). A family too wide to
+// the full movements' scores do, and its choice screened on 8 states to the best 8 is near the
+// top of the full movements' scores (its shortfall from the best as a share of the scores' range;
+// a choice at random falls about half of it short); so is the choice from 32-state previews
+// screened on 4 (family.score_states = 32). A family too wide to
 // linearise (the reach family: targets in a 15 x 35 x 25 cm box) is refused.
 TEST_F(Family, LinearisedPreviewsChooseAsTheFullMovementsDo) {
   const Resolved r = resolve(Config::load(kConfigs + "/arm7.toml", {"family.center_range=[0.03, 0.03, 0.03]", "family.size_range=[0.03, 0.02]",
@@ -95,10 +96,16 @@ TEST_F(Family, LinearisedPreviewsChooseAsTheFullMovementsDo) {
       for (std::size_t j = 0; j < v.size(); ++j) out[i] += v[j] < v[i];
     return out;
   };
-  double spearman = 0, gap_ik = 0, gap_linear = 0, gap_screened = 0, worst_q = 0;
+  double spearman = 0, gap_ik = 0, gap_linear = 0, gap_screened = 0, gap_half = 0, worst_q = 0;
+  Config half_config = r.config;
+  half_config.set("family.score_states=32");
+  const std::size_t screen64 = alm::experiment::curricula::screen_states(r.config.spec()),
+                    screen32 = alm::experiment::curricula::screen_states(half_config.spec());
+  ASSERT_EQ(screen64, 8u);
+  ASSERT_EQ(screen32, 4u);
   const int sets = 3, n = 20;
   for (int set = 0; set < sets; ++set) {
-    std::vector<double> full, by_ik, linear, screening;
+    std::vector<double> full, by_ik, linear, screening, half, half_screening;
     for (int m = 0; m < n; ++m) {
       const auto u = point(0.137 + 0.25 * set, 0.618034, m);
       const auto exact = make_member(family, u, "candidate", *r.plant).movement;
@@ -107,7 +114,10 @@ TEST_F(Family, LinearisedPreviewsChooseAsTheFullMovementsDo) {
       full.push_back(uncertainty(exact, *model));
       by_ik.push_back(uncertainty(preview_member(ik, u, "candidate", *r.plant, 64).movement, *model));
       linear.push_back(uncertainty(preview, *model));
-      screening.push_back(uncertainty(preview, *model, alm::experiment::curricula::kScreenStates));
+      screening.push_back(uncertainty(preview, *model, screen64));
+      const auto preview32 = preview_member(family, u, "candidate", *r.plant, 32).movement;
+      half.push_back(uncertainty(preview32, *model));
+      half_screening.push_back(uncertainty(preview32, *model, screen32));
     }
     const double best = *std::max_element(full.begin(), full.end()), low = *std::min_element(full.begin(), full.end());
     auto gap = [&](std::size_t chosen) { return (best - full[chosen]) / (best - low) / sets; };
@@ -116,7 +126,11 @@ TEST_F(Family, LinearisedPreviewsChooseAsTheFullMovementsDo) {
     std::size_t chosen = kept.front();  // the screened choice: the best of the 8 best by the screening states
     for (std::size_t k : kept)
       if (linear[k] > linear[chosen]) chosen = k;
-    gap_ik += gap(argmax(by_ik)), gap_linear += gap(argmax(linear)), gap_screened += gap(chosen);
+    const auto kept32 = alm::experiment::curricula::finalists(half_screening, 8);
+    std::size_t chosen32 = kept32.front();
+    for (std::size_t k : kept32)
+      if (half[k] > half[chosen32]) chosen32 = k;
+    gap_ik += gap(argmax(by_ik)), gap_linear += gap(argmax(linear)), gap_screened += gap(chosen), gap_half += gap(chosen32);
     const auto a = ranks(full), b = ranks(linear);
     double d2 = 0;
     for (std::size_t i = 0; i < a.size(); ++i) d2 += (a[i] - b[i]) * (a[i] - b[i]);
@@ -125,10 +139,11 @@ TEST_F(Family, LinearisedPreviewsChooseAsTheFullMovementsDo) {
   std::printf(
       "max_uncertainty, %d sets of %d 7-DOF figure-eights: linearised previews against full movements Spearman %.3f (mean); the choice "
       "falls short of the full movements' best by %.3f of their range from previews by inverse kinematics, %.3f linearised, %.3f "
-      "linearised and screened; postures within %.2g rad of the inverse kinematics'\n",
-      sets, n, spearman, gap_ik, gap_linear, gap_screened, worst_q);
+      "linearised and screened, %.3f from 32-state previews screened on 4; postures within %.2g rad of the inverse kinematics'\n",
+      sets, n, spearman, gap_ik, gap_linear, gap_screened, gap_half, worst_q);
   EXPECT_GT(spearman, 0.8);
   EXPECT_LT(gap_screened, 0.25);
+  EXPECT_LT(gap_half, 0.25);
   // a waypoint family needs no inverse kinematics: linear changes nothing, and says so
   const Resolved waypoints = resolve(Config::load(kArm, {"family.waypoint_range=0.3", "family.preview=linear", "curriculum=max_uncertainty"}));
   EXPECT_TRUE(std::any_of(waypoints.warnings.begin(), waypoints.warnings.end(),

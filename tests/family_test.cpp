@@ -205,7 +205,7 @@ TEST_F(Family, HeldOutMembersThatAreTheSameMovementAreRefused) {
   // a range far below what tells two movements apart gives one movement K times
   const auto c = Config::load(kArm, {"family.waypoint_range=1e-13", "family.heldout=5"});
   const std::string m = config_error([&] { run_in(path("same"), c); });
-  EXPECT_NE(m.find("--set family.heldout: key 'family.heldout': 5 held-out movements, but the family gives only 1 distinct ones"), std::string::npos)
+  EXPECT_NE(m.find("--set family.heldout: key 'family.heldout': 5 held-out movements, but the family gives only 1 distinct one among them"), std::string::npos)
       << m;
   EXPECT_FALSE(fs::exists(path("same")));
   // left at its default, the key is named with the file it was not set in

@@ -361,14 +361,19 @@ const std::vector<Key>& keys() {
           "adaptive curricula (max_uncertainty, info_gain, learning_progress): members drawn before each trial, of which one is practised",
           in_range(1, 4096)),
       key("family.preview", [](Spec& s) -> auto& { return s.family.preview; },
-          "adaptive curricula on a figure8 or reach family: each candidate's postures at 64 states by inverse kinematics (ik), or "
+          "adaptive curricula on a figure8 or reach family: each candidate's postures at family.score_states states by inverse kinematics (ik), or "
           "linearised about the configured movement's, its tip's offset through the pseudo-inverse of its Jacobian (linear: no inverse "
           "kinematics per candidate; the one chosen is made in full either way)",
           one_of({"ik", "linear"})),
       key("family.screen", [](Spec& s) -> auto& { return s.family.screen; },
-          "max_uncertainty, info_gain: every candidate scored on 8 of its states first, then this many of the best on all of them, the "
+          "max_uncertainty, info_gain: every candidate scored on an eighth of its states (family.score_states) first, info_gain against every fourth "
+          "reference state, then this many of the best on all of them, the "
           "choice among those (0: every candidate on all its states)",
           in_range(0, 4096)),
+      key("family.score_states", [](Spec& s) -> auto& { return s.family.score_states; },
+          "adaptive curricula: the states of each candidate that its score reads (a figure8 or reach family's previews; info_gain's states "
+          "of any member); family.screen scores an eighth of them first",
+          in_range(8, 4096)),
       key("family.reference", [](Spec& s) -> auto& { return s.family.reference; },
           "info_gain: members drawn once (never the held-out ones), 16 states each, over which it sums the variance removed", in_range(1, 1000)),
       key("family.regions", [](Spec& s) -> auto& { return s.family.regions; },

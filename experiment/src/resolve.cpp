@@ -118,7 +118,8 @@ void check_distinct(const Config& c, const Family& family, const std::vector<std
   }
   if (seen.size() < movements.size())
     throw ConfigError(c.key_at("family.heldout") + ": " + std::to_string(movements.size()) +
-                      " held-out movements, but the family gives only " + std::to_string(seen.size()) + " distinct ones among them (" + family.key() +
+                      " held-out movements, but the family gives only " + std::to_string(seen.size()) +
+                      (seen.size() == 1 ? " distinct one among them (" : " distinct ones among them (") + family.key() +
                       ", from " + family.origin() + "): a wider range or fewer held-out movements");
 }
 
@@ -148,8 +149,6 @@ Eigen::MatrixXd reference_states(const Config& c, const Family& family, const si
   return out;
 }
 
-// The states of a candidate's preview (family.hpp, preview_member).
-constexpr std::size_t kPreviewStates = 64;
 // family.preview = linear: how far (rad, any joint) a held-out member's linearised preview may be
 // from its inverse kinematics (a figure-eight family of +-3 cm: about 0.06 rad; rankings of
 // candidates by max_uncertainty from the previews and from the full movements agree to a
@@ -172,13 +171,14 @@ void plan_family(Config& c, const sim::Plant& plant, Resolved& r) {
              arm ? "derived from arm.nmse_threshold" : "derived: the particle's default");
   }
   auto f = std::make_shared<const Family>(family);
+  const auto preview_states = static_cast<std::size_t>(c.spec().family.score_states);  // the states of a candidate's preview
   {  // its own plant, made when first asked (a replay's candidates)
     auto own = std::make_shared<std::unique_ptr<sim::Plant>>();
     const Config base = c;
-    r.preview = [f, own, base](const std::vector<double>& u) -> std::vector<control::TrajectoryPoint> {
+    r.preview = [f, own, base, preview_states](const std::vector<double>& u) -> std::vector<control::TrajectoryPoint> {
       if (!*own) *own = make_plant(base);
       try {
-        return preview_member(*f, u, "candidate", **own, kPreviewStates).movement;
+        return preview_member(*f, u, "candidate", **own, preview_states).movement;
       } catch (const ConfigError&) {
         return {};
       }
@@ -197,7 +197,7 @@ void plan_family(Config& c, const sim::Plant& plant, Resolved& r) {
     double worst = 0;
     std::size_t at = 0;
     for (std::size_t k = 0; k < points.size(); ++k) {
-      const double e = linear_error(family, points[k], r.family_heldout[k], plant, kPreviewStates);
+      const double e = linear_error(family, points[k], r.family_heldout[k], plant, preview_states);
       if (e > worst) worst = e, at = k;
     }
     char b[320];
@@ -215,7 +215,7 @@ void plan_family(Config& c, const sim::Plant& plant, Resolved& r) {
   if (curriculum->adaptive()) {  // chosen by the model before each trial, among fresh candidates
     if (curriculum->wants_reference()) curriculum->set_reference(reference_states(c, family, plant));
     const long m = c.spec().family.candidates;
-    r.choose = [f, curriculum, m](int trial, const learn::Learner& model, const sim::Plant& on, double last_error, FamilyChoice& seen, bool watched) {
+    r.choose = [f, curriculum, m, preview_states](int trial, const learn::Learner& model, const sim::Plant& on, double last_error, FamilyChoice& seen, bool watched) {
       if (trial > 1) curriculum->practised(last_error);
       // previews to choose among (a Cartesian path solved at a few hundred points), then the one chosen in full
       std::vector<Candidate> candidates;
@@ -225,7 +225,7 @@ void plan_family(Config& c, const sim::Plant& plant, Resolved& r) {
           continue;
         }
         try {
-          candidates.push_back(preview_member(*f, curriculum->next(trial), "candidate " + std::to_string(k + 1), on, kPreviewStates));
+          candidates.push_back(preview_member(*f, curriculum->next(trial), "candidate " + std::to_string(k + 1), on, preview_states));
         } catch (const ConfigError&) {  // a candidate the arm cannot follow is not a candidate
         }
       }
@@ -239,7 +239,7 @@ void plan_family(Config& c, const sim::Plant& plant, Resolved& r) {
           for (auto& c : candidates) {
             if (c.movement.empty() && watched) {  // a preview for the window only: the choice is made
               try {
-                c.movement = preview_member(*f, c.u, "candidate", on, kPreviewStates).movement;
+                c.movement = preview_member(*f, c.u, "candidate", on, preview_states).movement;
               } catch (const ConfigError&) {
               }
             }

@@ -5,6 +5,7 @@
 
 #include <alm/explore/rng.hpp>
 
+#include <algorithm>
 #include <cstdint>
 
 namespace alm::experiment::curricula {
@@ -29,8 +30,10 @@ class Draws {
   std::size_t dims_;
 };
 
-/// family.screen: every candidate is first scored on this many of its states.
-constexpr std::size_t kScreenStates = 8;
+/// The states of a candidate a score reads (family.score_states), and with family.screen the
+/// states every candidate is scored on first (an eighth of them).
+inline std::size_t score_states(const Spec& s) { return static_cast<std::size_t>(s.family.score_states); }
+inline std::size_t screen_states(const Spec& s) { return std::max<std::size_t>(1, score_states(s) / 8); }
 
 /// Whether a choice among `candidates` is screened (family.screen between 1 and their number).
 inline bool screens(const Spec& s, std::size_t candidates) { return s.family.screen > 0 && static_cast<std::size_t>(s.family.screen) < candidates; }

@@ -1,6 +1,6 @@
 // max_uncertainty: of fresh candidates, the one whose desired states the model knows least
 // (uncertainty(), curriculum.hpp). With family.screen, every candidate is scored on
-// kScreenStates of its states first and the best family.screen of them on all; a candidate
+// an eighth of its states (family.score_states) first and the best family.screen of them on all; a candidate
 // screened out keeps its screening score.
 #include "curricula.hpp"
 
@@ -17,10 +17,12 @@ class MaxUncertainty final : public Curriculum {
   Choice choose(const std::vector<Candidate>& candidates, const learn::Learner& model) override {
     std::vector<double> scores;
     const bool screen = screens(spec_, candidates.size());
-    for (const auto& c : candidates) scores.push_back(screen ? uncertainty(c.movement, model, kScreenStates) : uncertainty(c.movement, model));
+    // at least uncertainty()'s 200 states in full: a movement not previewed (waypoints) is read as before
+    const std::size_t states = std::max<std::size_t>(200, score_states(spec_));
+    for (const auto& c : candidates) scores.push_back(uncertainty(c.movement, model, screen ? screen_states(spec_) : states));
     if (!screen) return best_of(std::move(scores));
     const auto kept = finalists(scores, static_cast<std::size_t>(spec_.family.screen));
-    for (std::size_t k : kept) scores[k] = uncertainty(candidates[k].movement, model);
+    for (std::size_t k : kept) scores[k] = uncertainty(candidates[k].movement, model, states);
     Choice choice{kept.front(), std::move(scores)};
     for (std::size_t k : kept)
       if (choice.scores[k] > choice.scores[choice.index]) choice.index = k;

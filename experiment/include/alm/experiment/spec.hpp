@@ -92,6 +92,7 @@ struct FamilySpec {
   long candidates = 64;           ///< adaptive curricula: members drawn before each trial, of which one is practised
   std::string preview = "ik";     ///< adaptive curricula on a Cartesian family: candidates' postures by inverse kinematics (ik) or linearised about the movement's (linear)
   long screen = 0;                ///< max_uncertainty, info_gain: candidates scored in full after all are scored on a few states (0: all in full)
+  long score_states = 64;         ///< adaptive curricula: a candidate's states its score reads (previews, info_gain's); screening reads an eighth
   long reference = 16;            ///< info_gain: members (never the held-out ones) whose states it scores by, 16 states each
   long regions = 8;               ///< learning_progress: regions of the family's parameters
   long track_every = 1;           ///< trials between two trackings of the held-out movements (0: only after the last trial)
