@@ -83,7 +83,8 @@ int main(int argc, char** argv) {
           const std::string candidates = std::to_string(alm::experiment::Config::load(config, s).spec().family.candidates);
           const auto spec = alm::experiment::Config::load(config, s).spec();
           std::printf(
-              "{\"learner\": \"%s\", \"curriculum\": \"%s\", \"preview\": \"%s\", \"screen\": %ld, \"score_states\": %ld, \"candidates\": %s, \"trials\": %zu, "
+              "{\"learner\": \"%s\", \"curriculum\": \"%s\", \"preview\": \"%s\", \"screen\": %ld, \"score_states\": %ld, \"candidates\": %s, "
+              "\"trials\": %zu, "
               "\"choose_s_median\": %.4f, \"choose_s_max\": %.4f, \"member_s_median\": %.4f, \"trial_s_median\": %.4f, "
               "\"choose_over_trial\": %.4f}\n",
               learner, curriculum, spec.family.preview.c_str(), spec.family.screen, spec.family.score_states, candidates.c_str(), choose.size(), c,

@@ -95,7 +95,8 @@ class Recording final : public alm::learn::Learner {
   void save(const std::string& path, const std::string& format) const override { l_->save(path, format); }
   std::vector<std::pair<std::string, std::string>> formats() const override { return l_->formats(); }
   std::unique_ptr<alm::learn::Learner> clone() const override { return std::make_unique<Recording>(l_->clone()); }
-  std::vector<alm::learn::InformationGain> information_gain(const std::vector<alm::learn::Samples>& c, const Eigen::MatrixXd& reference) const override {
+  std::vector<alm::learn::InformationGain> information_gain(const std::vector<alm::learn::Samples>& c,
+                                                            const Eigen::MatrixXd& reference) const override {
     std::vector<long> columns;
     for (const auto& b : c) columns.push_back(static_cast<long>(b.x.cols()));
     calls.push_back({columns, static_cast<long>(reference.cols())});

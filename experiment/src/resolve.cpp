@@ -215,7 +215,8 @@ void plan_family(Config& c, const sim::Plant& plant, Resolved& r) {
   if (curriculum->adaptive()) {  // chosen by the model before each trial, among fresh candidates
     if (curriculum->wants_reference()) curriculum->set_reference(reference_states(c, family, plant));
     const long m = c.spec().family.candidates;
-    r.choose = [f, curriculum, m, preview_states](int trial, const learn::Learner& model, const sim::Plant& on, double last_error, FamilyChoice& seen, bool watched) {
+    r.choose = [f, curriculum, m, preview_states](int trial, const learn::Learner& model, const sim::Plant& on, double last_error, FamilyChoice& seen,
+                                                  bool watched) {
       if (trial > 1) curriculum->practised(last_error);
       // previews to choose among (a Cartesian path solved at a few hundred points), then the one chosen in full
       std::vector<Candidate> candidates;

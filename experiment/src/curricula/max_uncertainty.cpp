@@ -1,6 +1,6 @@
 // max_uncertainty: of fresh candidates, the one whose desired states the model knows least
-// (uncertainty(), curriculum.hpp). With family.screen, every candidate is scored on
-// an eighth of its states (family.score_states) first and the best family.screen of them on all; a candidate
+// (uncertainty(), curriculum.hpp). With family.screen, every candidate is scored on an eighth of
+// its states (family.score_states) first and the best family.screen of them on all; a candidate
 // screened out keeps its screening score.
 #include "curricula.hpp"
 
