@@ -79,10 +79,13 @@ class Curriculum {
   virtual void set_reference(Eigen::MatrixXd) {}
 };
 
+/// The states uncertainty() reads of a movement by default (a waypoint family's full movements).
+constexpr std::size_t kUncertaintyStates = 200;
+
 /// How little the model knows a movement's desired states (max_uncertainty's score): the share
 /// of up to `states` evenly spaced states with no bound (sigma = inf), and between equal shares
 /// the larger mean finite sigma (added as s / (1 + s) / (states + 1), less than one state's share).
-double uncertainty(const std::vector<control::TrajectoryPoint>& movement, const learn::Learner& model, std::size_t states = 200);
+double uncertainty(const std::vector<control::TrajectoryPoint>& movement, const learn::Learner& model, std::size_t states = kUncertaintyStates);
 
 /// Up to `points` evenly spaced states of a movement as a learner's inputs (q, qd, qdd per
 /// column), each standing for its share of the movement's `samples` (0: as many as it holds).

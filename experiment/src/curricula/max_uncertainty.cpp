@@ -17,8 +17,8 @@ class MaxUncertainty final : public Curriculum {
   Choice choose(const std::vector<Candidate>& candidates, const learn::Learner& model) override {
     std::vector<double> scores;
     const bool screen = screens(spec_, candidates.size());
-    // at least uncertainty()'s 200 states in full: a movement not previewed (waypoints) is read as before
-    const std::size_t states = std::max<std::size_t>(200, score_states(spec_));
+    // in full, at least uncertainty()'s default states: a movement not previewed (waypoints) is read as before
+    const std::size_t states = std::max(kUncertaintyStates, score_states(spec_));
     for (const auto& c : candidates) scores.push_back(uncertainty(c.movement, model, screen ? screen_states(spec_) : states));
     if (!screen) return best_of(std::move(scores));
     const auto kept = finalists(scores, static_cast<std::size_t>(spec_.family.screen));
