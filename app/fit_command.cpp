@@ -11,6 +11,7 @@
 
 #include <alm/io/atomic_file.hpp>
 #include <alm/learn/lwpr_learner.hpp>
+#include <alm/learn/novelty_scale.hpp>
 #include <alm/learn/ssgp_learner.hpp>
 
 #include <nlohmann/json.hpp>
@@ -51,18 +52,47 @@ std::unique_ptr<learn::Learner> make_ssgp(const FitOptions& o) {
 
 // One row per test row: y for every output, then conf (one standard deviation, inf where the
 // learner knows nothing), then, for LWPR, the largest activation per output.
+// The learner under a novelty scale, or the learner itself.
+const learn::Learner& base(const learn::Learner& m) {
+  const auto* scaled = dynamic_cast<const learn::NoveltyScaled*>(&m);
+  return scaled ? scaled->inner() : m;
+}
+
+// --set's novelty.* options (the bound's scale on new data) apart from the learner's own.
+std::pair<learn::NoveltyParams, std::vector<std::string>> split_novelty(const std::vector<std::string>& sets) {
+  learn::NoveltyParams p;
+  std::vector<std::string> rest;
+  for (const auto& kv : sets) {
+    if (kv.rfind("novelty.", 0) != 0) {
+      rest.push_back(kv);
+      continue;
+    }
+    const auto eq = kv.find('=');
+    if (eq == std::string::npos) throw std::runtime_error("--set '" + kv + "': expected key=value");
+    try {
+      p.set(kv.substr(8, eq - 8), kv.substr(eq + 1));
+    } catch (const std::invalid_argument& e) {
+      throw std::runtime_error("--set " + kv + ": " + e.what());
+    }
+  }
+  try {
+    p.validate();
+  } catch (const std::invalid_argument& e) {
+    throw std::runtime_error(std::string("--set: ") + e.what());
+  }
+  return {p, rest};
+}
+
 void write_predictions(const learn::Learner& m, const Table& t, const std::string& path) {
   const auto N = static_cast<std::size_t>(m.n_in()), M = static_cast<std::size_t>(m.n_out());
-  const auto* lwpr = dynamic_cast<const learn::LwprLearner*>(&m);
+  const auto* lwpr = dynamic_cast<const learn::LwprLearner*>(&base(m));
   std::vector<double> y(M), conf(M), w(M);
   std::vector<std::vector<double>> rows;
   rows.reserve(t.rows());
   for (std::size_t i = 0; i < t.rows(); ++i) {
     const std::span<const double> x(t.row(i), N);
-    if (lwpr)
-      lwpr->model().predict(x, y, conf, w);
-    else
-      m.predict(x, y, conf);
+    if (lwpr) lwpr->model().predict(x, y, {}, w);
+    m.predict(x, y, conf);
     std::vector<double> r(y);
     r.insert(r.end(), conf.begin(), conf.end());
     if (lwpr) r.insert(r.end(), w.begin(), w.end());
@@ -91,7 +121,11 @@ int learner_fit(const FitOptions& o, const std::string& kind) {
   const Table test = read_csv(o.test, cols);
   if (test.rows() == 0) throw std::runtime_error(o.test + ": no data rows");
 
-  const std::unique_ptr<learn::Learner> model = kind == "lwpr" ? make_lwpr(o) : make_ssgp(o);
+  auto [novelty, learner_sets] = split_novelty(o.sets);
+  FitOptions lo = o;
+  lo.sets = learner_sets;
+  std::unique_ptr<learn::Learner> model = kind == "lwpr" ? make_lwpr(lo) : make_ssgp(lo);
+  if (novelty.rate > 0) model = std::make_unique<learn::NoveltyScaled>(std::move(model), novelty);
   if (model->n_in() != o.inputs || model->n_out() != o.outputs) {
     throw std::runtime_error(o.load + ": model is " + std::to_string(model->n_in()) + " -> " + std::to_string(model->n_out()) + ", but --inputs " +
                              std::to_string(o.inputs) + " --outputs " + std::to_string(o.outputs) + " were given");
@@ -140,13 +174,27 @@ int learner_fit(const FitOptions& o, const std::string& kind) {
   // n_rfs: the model's size per output (LWPR: receptive fields; SSGP: basis functions);
   // conf_scale: LWPR's calibration scale per output, null for SSGP
   nlohmann::ordered_json conf_scale = nullptr;
-  if (const auto* l = dynamic_cast<const learn::LwprLearner*>(model.get())) {
+  if (const auto* l = dynamic_cast<const learn::LwprLearner*>(&base(*model))) {
     const auto d = l->model().diagnostics();
     conf_scale = to_json(std::vector<double>(d.conf_scale.data(), d.conf_scale.data() + d.conf_scale.size()));
   }
   auto j = fit_json(ev, model->size(), total > 0 ? 1e6 * update_s / static_cast<double>(total) : 0.0, model->diagnostics().rejected_updates,
                     std::move(conf_scale), train.rows(), test.rows(), o.epochs);
   if (kind == "ssgp") j["learner"] = "ssgp";
+  if (const auto* s = dynamic_cast<const learn::NoveltyScaled*>(model.get())) {
+    // nu per output and bin of novelty, and how many samples each bin scored
+    auto rows = nlohmann::ordered_json::array();
+    const Eigen::MatrixXd nu = s->scale();
+    for (Eigen::Index d = 0; d < nu.rows(); ++d) {
+      auto row = nlohmann::ordered_json::array();
+      for (Eigen::Index b = 0; b < nu.cols(); ++b) row.push_back(nu(d, b));
+      rows.push_back(std::move(row));
+    }
+    j["novelty_scale"] = rows;
+    auto scored = nlohmann::ordered_json::array();
+    for (auto n : s->scored()) scored.push_back(n);
+    j["novelty_scored"] = scored;
+  }
   std::cout << j.dump() << std::endl;
   return 0;
 }

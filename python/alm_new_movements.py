@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """The bound on movements the learner never saw.
 
-    alm_new_movements.py ALM_BINARY OUT_DIR [--learner lwpr|ssgp] [--ssgp-set KEY=VALUE ...]
+    alm_new_movements.py ALM_BINARY OUT_DIR [--learner lwpr|ssgp] [--set KEY=VALUE ...]
+                         [--lwpr-set KEY=VALUE ...] [--ssgp-set KEY=VALUE ...]
 
 Each learner (`alm fit`, LWPR and SSGP) is trained on 20,000 samples of a joints-J stream, either
 of one excitation trajectory (seed 1) or of five (seeds 1, 3, 4, 5, 6; 4,000 samples each, one
@@ -13,8 +14,9 @@ first one. Reported per (stream, learner, training, test): nMSE (thesis eq. 5.2)
 bound is one of the noisy target, so a bound that only covers the noise is wide on the training
 movement (the row "seed 1").
 
---learner keeps one learner; --ssgp-set passes a parameter to every SSGP fit (e.g. the fit's
-noise floor, `noise_std_min=0.2`). Writes OUT_DIR/table.md (and the streams, the fits' JSON lines, under OUT_DIR/work).
+--learner keeps one learner; --set passes a parameter to every fit (e.g. the bound's scale on new
+data, `novelty.rate=0.05`), --lwpr-set to every LWPR fit, --ssgp-set to every SSGP fit (e.g. the
+fit's noise floor, `noise_std_min=0.2`). Writes OUT_DIR/table.md (and the streams, the fits' JSON lines, under OUT_DIR/work).
 """
 import argparse
 import json
@@ -54,16 +56,12 @@ def training(alm, work, name, seeds):
     return path
 
 
-def fit(alm, work, name, learner, seeds, test_seed, ssgp_sets=()):
+def fit(alm, work, name, learner, seeds, test_seed, ssgp_sets=(), lwpr_sets=(), all_sets=()):
     n_in, n_out, sets = STREAMS[name]
     cmd = [alm, "fit", "--learner", learner, "--train", training(alm, work, name, seeds), "--test",
            stream(alm, work, name, test_seed, 20000, test=True), "--inputs", str(n_in), "--outputs", str(n_out)]
-    if learner == "lwpr":
-        for s in sets:
-            cmd += ["--set", s]
-    else:
-        for s in ssgp_sets:
-            cmd += ["--set", s]
+    for s in (list(sets) + list(lwpr_sets) if learner == "lwpr" else list(ssgp_sets)) + list(all_sets):
+        cmd += ["--set", s]
     r = subprocess.run(cmd, check=True, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True)
     j = json.loads(r.stdout)
     with open(os.path.join(work, "fits.jsonl"), "a") as f:
@@ -83,8 +81,13 @@ def main(argv):
     p.add_argument("alm", metavar="ALM_BINARY")
     p.add_argument("out", metavar="OUT_DIR")
     p.add_argument("--learner", choices=("lwpr", "ssgp"), help="keep one learner (default: both)")
-    p.add_argument("--ssgp-set", action="append", default=[], metavar="KEY=VALUE",
-                   type=lambda s: s if "=" in s else p.error(f"--ssgp-set {s!r}: expected KEY=VALUE"),
+    def key_value(option):
+        return lambda s: s if "=" in s else p.error(f"{option} {s!r}: expected KEY=VALUE")
+    p.add_argument("--set", dest="all_set", action="append", default=[], metavar="KEY=VALUE", type=key_value("--set"),
+                   help="a parameter for every fit, e.g. novelty.rate=0.05")
+    p.add_argument("--lwpr-set", action="append", default=[], metavar="KEY=VALUE", type=key_value("--lwpr-set"),
+                   help="a parameter for every LWPR fit, e.g. init_D=4")
+    p.add_argument("--ssgp-set", action="append", default=[], metavar="KEY=VALUE", type=key_value("--ssgp-set"),
                    help="a parameter for every SSGP fit, e.g. noise_std_min=0.2")
     a = p.parse_args(argv[1:])
     alm, out, ssgp_sets = a.alm, a.out, a.ssgp_set
@@ -98,7 +101,7 @@ def main(argv):
         for learner in learners:
             for label, seeds in (("one trajectory", ONE), ("five trajectories", FIVE)):
                 for t in [1] + NEW:
-                    j = fit(alm, work, name, learner, seeds, t, ssgp_sets)
+                    j = fit(alm, work, name, learner, seeds, t, ssgp_sets, a.lwpr_set, a.all_set)
                     where = "seed 1 (trained on)" if t == 1 else f"seed {t} (new)"
                     rows.append(f"| {name} | {learner.upper()} | {label} | {where} | {median(j['nmse'], '.3g')} | {j['conf_finite']:.2f} | "
                                 f"{median(j['coverage_1sigma'])} | {median(j['coverage_2sigma'])} |")

@@ -1,8 +1,13 @@
 #include "alm/learn/learner.hpp"
+#include "alm/learn/novelty_scale.hpp"
 #include "alm/learn/lwpr_learner.hpp"
 #include "alm/learn/ssgp_learner.hpp"
 
+#include <alm/io/atomic_file.hpp>
+
+#include <filesystem>
 #include <fstream>
+#include <stdexcept>
 
 namespace alm::learn {
 
@@ -22,7 +27,15 @@ void Learner::predict(std::span<const double> x, std::span<double> y, std::span<
   for (std::size_t i = 0; i < conf.size() && i < static_cast<std::size_t>(p.conf.size()); ++i) conf[i] = p.conf[static_cast<Eigen::Index>(i)];
 }
 
-std::unique_ptr<Learner> load(const std::string& path) {
+void Learner::novelty(std::span<const double> x, std::span<double> out) const {
+  if (static_cast<int>(x.size()) != n_in() || static_cast<int>(out.size()) != n_out())
+    throw std::invalid_argument("novelty: x must have n_in entries and out n_out");
+  std::fill(out.begin(), out.end(), 0.0);
+}
+
+namespace {
+
+std::unique_ptr<Learner> load_learner(const std::string& path) {
   // An SSGP model says so in its first bytes; anything else is LWPR's (its reader names the file
   // and what is wrong with it).
   std::ifstream in(path, std::ios::binary);
@@ -33,6 +46,16 @@ std::unique_ptr<Learner> load(const std::string& path) {
   }
   if (ssgp::Model::looks_like(head)) return std::make_unique<SsgpLearner>(ssgp::Model::load(path));
   return std::make_unique<LwprLearner>(lwpr::Model::load_any(path));
+}
+
+}  // namespace
+
+std::unique_ptr<Learner> load(const std::string& path) {
+  std::unique_ptr<Learner> inner = load_learner(path);
+  const std::string scale = novelty_path(path);
+  std::error_code ec;
+  if (!std::filesystem::exists(scale, ec)) return inner;
+  return NoveltyScaled::read(std::move(inner), scale, io::read_file(path));
 }
 
 }  // namespace alm::learn

@@ -10,6 +10,15 @@ void SsgpLearner::save(const std::string& path, const std::string& format) const
   model_.save(path);
 }
 
+void SsgpLearner::novelty(std::span<const double> x, std::span<double> out) const {
+  if (static_cast<int>(out.size()) != n_out()) throw std::invalid_argument("ssgp: novelty: out must have n_out entries");
+  try {
+    std::fill(out.begin(), out.end(), model_.novelty(x));
+  } catch (const ssgp::Error& e) {
+    throw std::invalid_argument(e.what());
+  }
+}
+
 std::vector<InformationGain> SsgpLearner::information_gain(const std::vector<Samples>& candidates, const Eigen::MatrixXd& reference) const {
   std::vector<InformationGain> out(candidates.size());
   if (!model_.started()) {  // no posterior yet: a batch that starts the model bounds every reference pair

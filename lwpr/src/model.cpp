@@ -696,4 +696,55 @@ void Model::activations(std::span<const double> x, int out, std::vector<Activati
   });
 }
 
+void Model::novelty(std::span<const double> x, std::span<double> out, double cutoff) const {
+  const State& m = *s_;
+  const Params& p = m.params;
+  const int n = p.n_in;
+  check_vector("novelty: x", x, n, true);
+  check_cutoff("novelty", cutoff);
+  if (out.size() != static_cast<std::size_t>(p.n_out)) throw Error("lwpr: novelty: out must have n_out entries");
+  Scratch scratch(2 * static_cast<std::size_t>(n));
+  double* xn = scratch.data();
+  double* xu = xn + n;
+  for (int i = 0; i < n; ++i) xn[i] = x[i] / p.norm_in[i];
+  const double q_cut = generous(detail::q_limit(p.kernel, cutoff));
+  for (int d = 0; d < p.n_out; ++d) {
+    const Output& o = m.outputs[static_cast<std::size_t>(d)];
+    double sum_w = 0.0, sum_q = 0.0, sum_v = 0.0;
+    candidate_blocks(o, n, xn, q_cut, [&](const std::uint32_t* idx, const double* qs, std::size_t n_cand) {
+      for (std::size_t j = 0; j < n_cand; ++j) {
+        if (!(qs[j] < q_cut)) continue;
+        const Field& f = o.fields[idx[j]];
+        if (!f.trustworthy) continue;
+        const double w = detail::kernel(p.kernel, qs[j]).w;
+        if (!(w > cutoff)) continue;
+        const int R = f.n_pred(n);
+        // x_R = x_0 - sum_r p_r s_r, with every predicting projection deflated (Table 3)
+        for (int i = 0; i < n; ++i) xu[i] = xn[i] - f.mean_x[i];
+        double v = f.var_x.sum();
+        for (int r = 0; r < R; ++r) {
+          const double* u = f.U.col(r).data();
+          const double* pr = f.P.col(r).data();
+          double sr = 0.0;
+          for (int i = 0; i < n; ++i) sr += u[i] * xu[i];
+          for (int i = 0; i < n; ++i) xu[i] -= pr[i] * sr;
+          v -= f.P.col(r).squaredNorm() * f.SSs2[r] / f.sum_w[r];
+        }
+        double q = 0.0;
+        for (int i = 0; i < n; ++i) q += xu[i] * xu[i];
+        sum_w += w;
+        sum_q += w * q;
+        sum_v += w * std::max(v, 0.0);
+      }
+    });
+    double& u = out[static_cast<std::size_t>(d)];
+    if (!(sum_w > 0.0))
+      u = 1.0;
+    else if (sum_v > 0.0 && std::isfinite(sum_q / sum_v))
+      u = sum_q / (sum_q + sum_v);  // rho / (1 + rho)
+    else
+      u = sum_q > 0.0 ? 1.0 : 0.0;
+  }
+}
+
 }  // namespace alm::lwpr

@@ -440,6 +440,17 @@ void Model::predict(std::span<const double> x, std::span<double> y, std::span<do
   }
 }
 
+double Model::novelty(std::span<const double> x) const {
+  const State& s = *s_;
+  check_sample(s, x, nullptr);
+  if (!s.started) return 1.0;
+  const auto d = static_cast<std::size_t>(s.params.features);
+  std::vector<double> phi(d), z(d);
+  detail::features(s, x.data(), phi.data());
+  const double zz = detail::solve_transposed(s, phi.data(), z.data());
+  return std::isfinite(zz) ? zz / (1.0 + zz) : 1.0;
+}
+
 void Model::predict_jacobian(std::span<const double> x, std::span<double> y, std::span<double> J, std::span<double> sd,
                              std::span<double> J_sd) const {
   const State& s = *s_;

@@ -198,6 +198,18 @@ class Model {
     bool trustworthy = false;  ///< whether it predicts yet
   };
   void activations(std::span<const double> x, int out, std::vector<Activation>& active, double cutoff = 0.001) const;
+  /// How far x lies from what the fields that predict there have seen, per output (M), in
+  /// [0, 1]: over the trustworthy fields active above `cutoff`, rho = sum_k w_k |x_R,k|^2 /
+  /// sum_k w_k V_k, with x_R,k the part of x (normalised, less the field's mean) that the field's
+  /// predicting PLS projections leave unexplained and V_k its mean over the field's own samples
+  /// (the inputs' weighted variance less what the projections carry, sum_r |p_r|^2 SSs2_r /
+  /// sum_w_r: PLS's squared prediction error, the Q statistic of process monitoring); the result
+  /// is rho / (1 + rho): about 1/2 where x is like the field's samples, near 1 off them (a
+  /// direction the field's data never moved along). 1 where no trustworthy field is active.
+  /// A field fitted to one movement extrapolates its local linear model along the directions
+  /// that movement spans, and its bound cannot see a query that leaves them; this can.
+  /// Throws Error on a wrong size or a non-finite x.
+  void novelty(std::span<const double> x, std::span<double> out, double cutoff = 0.001) const;
   std::int64_t n_data() const;            ///< samples learned so far
   Diagnostics diagnostics() const;
   int n_pruned(int out) const;  ///< RFs pruned so far for output `out`

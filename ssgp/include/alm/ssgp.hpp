@@ -147,6 +147,11 @@ class Model {
   void predict_jacobian(std::span<const double> x, std::span<double> y, std::span<double> J, std::span<double> std = {},
                         std::span<double> J_std = {}) const;
 
+  /// How new x is to the posterior, in [0, 1): the weights' share of the predictive variance,
+  /// u = |z|^2 / (1 + |z|^2) with z = R^-T phi(x): near 0 where the samples pin the weights
+  /// along phi(x), near 1 where they say nothing about it. 1 before the start. O(D^2). Throws
+  /// Error on a wrong size or a non-finite x.
+  double novelty(std::span<const double> x) const;
   /// The length scales in use (empty before the model starts).
   std::vector<double> length_scales() const;
   /// sf and sn in use (the parameters', or the fitted ones once started with fit_hyper).

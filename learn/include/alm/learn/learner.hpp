@@ -67,6 +67,13 @@ class Learner {
   /// that it does not allocate (LWPR's never does for N <= 2048).
   virtual void predict(std::span<const double> x, std::span<double> y, std::span<double> conf) const;
 
+  /// How new x (N) is to the model, per output (M), in [0, 1]: near 0 where its samples have
+  /// pinned the prediction down, near 1 where they say nothing about it (SSGP: the weights' share
+  /// of the predictive variance; LWPR: the share of x its fields' projections leave unexplained).
+  /// What a bound calibrated on data new to the model sorts its errors by (novelty_scale.hpp).
+  /// The default, for a learner without such a measure: 0 everywhere. Throws on wrong sizes.
+  virtual void novelty(std::span<const double> x, std::span<double> out) const;
+
   /// How big the model has grown, per output (LWPR: receptive fields), and the unit's name.
   virtual std::vector<int> size() const = 0;
   /// The sum of size() over the outputs, without allocating.
@@ -97,8 +104,9 @@ const std::vector<std::string>& learner_kinds();
 /// order a run directory is searched for its final model.
 const std::vector<std::string>& model_extensions();
 
-/// Reads a model file of any learner (detected from its content). Throws std::runtime_error
-/// naming the file.
+/// Reads a model file of any learner (detected from its content), with its novelty scale where
+/// a `<path>.novelty` lies beside it (novelty_scale.hpp). Throws std::runtime_error naming the
+/// file.
 std::unique_ptr<Learner> load(const std::string& path);
 
 }  // namespace alm::learn

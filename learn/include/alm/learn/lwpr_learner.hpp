@@ -29,6 +29,8 @@ class LwprLearner final : public Learner {
   }
   Prediction predict(const Eigen::VectorXd& x) const override;
   void predict(std::span<const double> x, std::span<double> y, std::span<double> conf) const override { model_.predict(x, y, conf); }
+  /// lwpr::Model::novelty: the share of x that the active fields' projections leave unexplained.
+  void novelty(std::span<const double> x, std::span<double> out) const override { model_.novelty(x, out); }
   std::vector<int> size() const override { return model_.num_fields(); }
   int total_size() const override;
   std::string size_unit() const override { return "receptive fields"; }
