@@ -121,6 +121,10 @@ add_executable(information_test information_test.cpp)
 target_link_libraries(information_test PRIVATE alm::learn GTest::gtest_main alm_warnings)
 gtest_discover_tests(information_test DISCOVERY_TIMEOUT 60)
 
+add_executable(novelty_test novelty_test.cpp)
+target_link_libraries(novelty_test PRIVATE alm::learn alm_io GTest::gtest_main alm_warnings)
+gtest_discover_tests(novelty_test DISCOVERY_TIMEOUT 60)
+
 add_executable(learn_test learn_test.cpp)
 target_link_libraries(learn_test PRIVATE alm::learn alm_test_support GTest::gtest_main alm_warnings)
 gtest_discover_tests(learn_test DISCOVERY_TIMEOUT 60)
