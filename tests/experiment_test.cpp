@@ -23,6 +23,8 @@
 
 #include "experiment_fixture.hpp"
 
+#include <alm/learn/novelty_scale.hpp>
+
 namespace {
 
 // Same config and seed, byte-identical steps.csv; different seeds differ.
@@ -380,6 +382,37 @@ TEST_F(Experiment, TheSparseSpectrumGpLearnsTheArmInAWholeRun) {
     for (const char* f : {"steps.csv", "trials.csv", "model.ssgp"})
       EXPECT_EQ(alm::io::read_file(a.out_dir + "/" + f), alm::io::read_file(b.out_dir + "/" + f)) << f;
   }
+}
+
+// With [novelty] the run's learner is the learner under its novelty scale: the model file and
+// its scale beside it, loaded back together, the same seed giving the same steps, model and
+// scale, byte for byte; and the bound it reports on the held-out family is never narrower than
+// the learner's own.
+TEST_F(Experiment, ANoveltyScaledLearnerRunsAndIsSavedWithItsScale) {
+  const auto config = Config::load(kConfigs + "/arm2.toml", {"learner=ssgp", "seed=2", "novelty.rate=0.05", "novelty.segment=200",
+                                                             "family.waypoint_range=0.3", "curriculum=random", "max_trials=3",
+                                                             "family.heldout=3", "family.track_every=0"});
+  RunOptions a, b;
+  a.out_dir = path("novelty_a");
+  b.out_dir = path("novelty_b");
+  run(config, a);
+  run(config, b);
+  ASSERT_EQ(model_file(a.out_dir), a.out_dir + "/model.ssgp");
+  ASSERT_TRUE(fs::exists(a.out_dir + "/model.ssgp.novelty"));
+  for (const char* f : {"steps.csv", "trials.csv", "model.ssgp", "model.ssgp.novelty"})
+    EXPECT_EQ(alm::io::read_file(a.out_dir + "/" + f), alm::io::read_file(b.out_dir + "/" + f)) << f;
+  const auto model = alm::learn::load(model_file(a.out_dir));
+  const auto* scaled = dynamic_cast<const alm::learn::NoveltyScaled*>(model.get());
+  ASSERT_NE(scaled, nullptr);
+  EXPECT_EQ(model->kind(), "ssgp");
+  std::int64_t scored = 0;
+  for (auto n : scaled->scored()) scored += n;
+  EXPECT_GT(scored, 1000);
+  EXPECT_GE(scaled->scale().minCoeff(), 1.0);
+  const Eigen::VectorXd x = (Eigen::VectorXd(6) << 0.3, -0.2, 0.5, 0.1, 1.0, -2.0).finished();
+  const auto p = scaled->predict(x), q = scaled->inner().predict(x);
+  EXPECT_EQ(p.y, q.y);
+  for (int d = 0; d < 2; ++d) EXPECT_GE(p.conf[d], q.conf[d]);
 }
 
 TEST_F(Experiment, PidAlwaysNeverTrustsTheModel) {

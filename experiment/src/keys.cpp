@@ -385,6 +385,24 @@ const std::vector<Key>& keys() {
           non_negative_finite),
       key("family.worst_threshold", [](Spec& s) -> auto& { return s.family.worst_threshold; },
           "and the worst <= this", positive_finite),
+      key("novelty.rate", [](Spec& s) -> auto& { return s.novelty.rate; },
+          "the bound on data new to the learner: eta of its scale nu per bin of novelty, learned from copies of the learner scored on "
+          "the samples after them (0: off, the learner's own bound)",
+          [](const Value& v) -> std::string {
+            const double x = std::get<double>(v);
+            return x >= 0 && x <= 1 ? "" : "must be in [0, 1]";
+          }),
+      key("novelty.segment", [](Spec& s) -> auto& { return s.novelty.segment; }, "samples between two copies of the learner",
+          in_range(1, 1000000000)),
+      key("novelty.every", [](Spec& s) -> auto& { return s.novelty.every; }, "every this-many-th sample after a copy is scored against it",
+          in_range(1, 1000000000)),
+      key("novelty.bins", [](Spec& s) -> auto& { return s.novelty.bins; }, "bins of the learner's novelty in [0, 1], each with its own scale",
+          in_range(1, 100)),
+      key("novelty.max", [](Spec& s) -> auto& { return s.novelty.max; }, "the scale's ceiling",
+          [](const Value& v) -> std::string {
+            const double x = std::get<double>(v);
+            return x >= 1 && x <= 1e6 ? "" : "must be in [1, 1e6]";
+          }),
       key("output.model_format", [](Spec& s) -> auto& { return s.model_format; },
           "final model file: alm or xml (LWPR), ssgp (SSGP); left at the default, the learner's own", one_of({"alm", "xml", "ssgp"})),
   };

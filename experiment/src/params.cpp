@@ -1,6 +1,7 @@
 #include "params.hpp"
 
 #include <alm/learn/lwpr_learner.hpp>
+#include <alm/learn/novelty_scale.hpp>
 #include <alm/learn/ssgp_learner.hpp>
 
 #include <stdexcept>
@@ -36,7 +37,9 @@ lwpr::Params learner_params(const Config& c, int dof) {
   return p;
 }
 
-std::unique_ptr<learn::Learner> make_learner(const Config& c, int dof) {
+namespace {
+
+std::unique_ptr<learn::Learner> make_plain_learner(const Config& c, int dof) {
   const std::string& kind = c.spec().learner;
   if (kind == "lwpr") return std::make_unique<learn::LwprLearner>(learner_params(c, dof));
   if (kind == "ssgp") {
@@ -47,6 +50,21 @@ std::unique_ptr<learn::Learner> make_learner(const Config& c, int dof) {
     return std::make_unique<learn::SsgpLearner>(p);
   }
   throw ConfigError(c.key_at("learner") + ": no learner '" + kind + "'");
+}
+
+}  // namespace
+
+std::unique_ptr<learn::Learner> make_learner(const Config& c, int dof) {
+  std::unique_ptr<learn::Learner> l = make_plain_learner(c, dof);
+  const NoveltySpec& n = c.spec().novelty;
+  if (!(n.rate > 0)) return l;
+  learn::NoveltyParams p;  // the keys' ranges are the parameters' (keys.cpp)
+  p.rate = n.rate;
+  p.segment = static_cast<int>(n.segment);
+  p.every = static_cast<int>(n.every);
+  p.bins = static_cast<int>(n.bins);
+  p.max = n.max;
+  return std::make_unique<learn::NoveltyScaled>(std::move(l), p);
 }
 
 }  // namespace alm::experiment

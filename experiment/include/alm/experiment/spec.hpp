@@ -109,6 +109,16 @@ struct FamilySpec {
   }
 };
 
+/// [novelty]: the bound scaled by what copies of the learner got wrong on the samples after them,
+/// per bin of the learner's novelty (alm/learn/novelty_scale.hpp); off at rate 0.
+struct NoveltySpec {
+  double rate = 0.0;    ///< eta of ln nu per scored sample; 0: off
+  long segment = 250;   ///< samples between two copies
+  long every = 4;       ///< every this-many-th sample after a copy is scored
+  long bins = 5;        ///< bins of novelty in [0, 1]
+  double max = 1000.0;  ///< nu's ceiling
+};
+
 struct Spec {
   long seed = 1;
   std::string task = "particle";  ///< particle (reach a goal) or arm (track a movement)
@@ -129,6 +139,7 @@ struct Spec {
   ArmSpec arm;
   HeldoutSpec heldout;
   FamilySpec family;
+  NoveltySpec novelty;
   std::string curriculum = "fixed";  ///< what the next trial practises: fixed, random, cover, max_uncertainty, info_gain, learning_progress
   std::string model_format = "alm";  ///< output.model_format
 
