@@ -16,6 +16,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <filesystem>
 #include <iostream>
 #include <optional>
 #include <stdexcept>
@@ -125,7 +126,14 @@ int learner_fit(const FitOptions& o, const std::string& kind) {
   FitOptions lo = o;
   lo.sets = learner_sets;
   std::unique_ptr<learn::Learner> model = kind == "lwpr" ? make_lwpr(lo) : make_ssgp(lo);
-  if (novelty.rate > 0) model = std::make_unique<learn::NoveltyScaled>(std::move(model), novelty);
+  const bool has_novelty_sets = lo.sets.size() != o.sets.size();
+  if (!o.load.empty() && std::filesystem::exists(learn::novelty_path(o.load))) {
+    // the model's own scale goes on learning with it
+    if (has_novelty_sets) throw std::runtime_error("--set novelty.* with --load: " + learn::novelty_path(o.load) + " holds the model's scale and its parameters");
+    model = learn::NoveltyScaled::read(std::move(model), learn::novelty_path(o.load), io::read_file(o.load));
+  } else if (novelty.rate > 0) {
+    model = std::make_unique<learn::NoveltyScaled>(std::move(model), novelty);
+  }
   if (model->n_in() != o.inputs || model->n_out() != o.outputs) {
     throw std::runtime_error(o.load + ": model is " + std::to_string(model->n_in()) + " -> " + std::to_string(model->n_out()) + ", but --inputs " +
                              std::to_string(o.inputs) + " --outputs " + std::to_string(o.outputs) + " were given");

@@ -5,6 +5,7 @@
 #include "fit_command.hpp"
 #include "doctor_command.hpp"
 
+#include <alm/learn/novelty_scale.hpp>
 #include <alm/ssgp.hpp>
 
 #include <alm/experiment/run.hpp>
@@ -44,6 +45,13 @@ struct Command {
   std::function<int()> run;
 };
 
+// The --set keys of the bound's scale on data new to the learner, for either learner.
+std::string novelty_help() {
+  std::string keys;
+  for (const auto& n : alm::learn::NoveltyParams::names()) keys += (keys.empty() ? "novelty." : ", novelty.") + n;
+  return "the bound's scale on new data (off at rate 0): " + keys;
+}
+
 // The options of `alm lwpr fit` and `alm fit`.
 void add_fit_options(CLI::App* fit_cmd, alm::app::FitOptions& fit, const std::string& set_help) {
   fit_cmd->add_option("--train", fit.train, "training CSV: x columns then y columns, rows in time order")->required();
@@ -70,7 +78,7 @@ void add_lwpr_commands(CLI::App& app, std::vector<Command>& out) {
 
   auto fit = std::make_shared<alm::app::FitOptions>();
   auto* fit_cmd = lwpr->add_subcommand("fit", "train on a CSV stream, evaluate on another, print JSON");
-  add_fit_options(fit_cmd, *fit, joined(alm::lwpr::Params::names()));
+  add_fit_options(fit_cmd, *fit, joined(alm::lwpr::Params::names()) + "; " + novelty_help());
   out.push_back({fit_cmd, [fit] { return alm::app::lwpr_fit(*fit); }});
 
   auto demo = std::make_shared<alm::app::DemoOptions>();
@@ -139,7 +147,7 @@ void add_experiment_commands(CLI::App& app, std::vector<Command>& out) {
   auto glearner = std::make_shared<std::string>("lwpr");
   auto* gfit_cmd = app.add_subcommand("fit", "train either learner on a CSV stream, evaluate on another, print JSON (alm lwpr fit's keys)");
   gfit_cmd->add_option("--learner", *glearner, "lwpr or ssgp")->capture_default_str();
-  add_fit_options(gfit_cmd, *gfit, "LWPR: " + joined(alm::lwpr::Params::names()) + "; SSGP: " + joined(alm::ssgp::Params::names()));
+  add_fit_options(gfit_cmd, *gfit, "LWPR: " + joined(alm::lwpr::Params::names()) + "; SSGP: " + joined(alm::ssgp::Params::names()) + "; " + novelty_help());
   out.push_back({gfit_cmd, [gfit, glearner] { return alm::app::learner_fit(*gfit, *glearner); }});
 
   auto* keys_cmd = app.add_subcommand("config-keys", "list every configuration key (Markdown)");

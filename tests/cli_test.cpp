@@ -152,7 +152,23 @@ TEST_F(Cli, FitTakesEitherLearnerWithTheSameKeys) {
   ASSERT_EQ(again.code, 0) << again.err;
   EXPECT_EQ(nlohmann::json::parse(again.out)["nmse_mean"], b["nmse_mean"]);
   EXPECT_NE(alm::io::read_file(file("p.csv")).find("# y0,conf0\n"), std::string::npos);
+  // with the bound's novelty scale: its scale in the JSON line, saved beside the model and loaded with it
+  auto nov = run("fit --learner ssgp --set features=40 --set novelty.rate=0.05 --set novelty.segment=100" + data + " --save " + file("n.ssgp"));
+  ASSERT_EQ(nov.code, 0) << nov.err;
+  const auto n = nlohmann::json::parse(nov.out);
+  ASSERT_EQ(n["novelty_scale"].size(), 1u);
+  EXPECT_EQ(n["novelty_scale"][0].size(), 5u);
+  EXPECT_GT(n["novelty_scored"][0].get<long>() + n["novelty_scored"][4].get<long>(), 0);
+  EXPECT_EQ(b["nmse_mean"], n["nmse_mean"]);  // the scale changes the bound, not the mean
+  EXPECT_TRUE(fs::exists(file("n.ssgp.novelty")));
+  auto loaded = run("fit --learner ssgp --epochs 0 --load " + file("n.ssgp") + data);
+  ASSERT_EQ(loaded.code, 0) << loaded.err;
+  EXPECT_EQ(nlohmann::json::parse(loaded.out)["novelty_scale"], n["novelty_scale"]);
+  EXPECT_EQ(nlohmann::json::parse(loaded.out)["conf_coverage"], n["conf_coverage"]);
   for (const auto& [args, says] : std::vector<std::pair<std::string, std::string>>{
+           {"fit --learner ssgp --set novelty.rate=2" + data + " --save " + file("bad.ssgp"), "novelty.rate must be in [0, 1]"},
+           {"fit --learner lwpr --set novelty.sharpness=2" + data, "no parameter 'sharpness'"},
+           {"fit --learner ssgp --set novelty.rate=0.1 --epochs 0 --load " + file("n.ssgp") + data, "--set novelty.* with --load"},
            {"fit --learner gp" + data, "--learner: no learner 'gp' (lwpr, ssgp)"},
            {"fit --learner ssgp --set features=7" + data, "'features' must be even"},
            {"fit --learner ssgp --save " + file("m.xml") + data, "SSGP writes its own format only"},
@@ -162,6 +178,7 @@ TEST_F(Cli, FitTakesEitherLearnerWithTheSameKeys) {
     EXPECT_EQ(r.code, 1) << args;
     EXPECT_NE(r.err.find(says), std::string::npos) << args << ": " << r.err;
   }
+  EXPECT_FALSE(fs::exists(file("bad.ssgp")));
 }
 
 // alm doctor: the configuration as a run would use it, every value with its origin, what was
