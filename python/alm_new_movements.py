@@ -27,8 +27,10 @@ import sys
 import numpy as np
 
 STREAMS = {
-    # stream: (inputs, outputs, LWPR's settings: those of the stream benchmarks in docs/learners.md)
+    # stream: (inputs, outputs, LWPR's settings: those of the stream benchmarks in docs/learners.md;
+    # joints-3's by joints-2's pattern)
     "joints-2": (6, 2, ["init_D=0.5", "norm_in=1,1,3,3,10,10"]),
+    "joints-3": (9, 3, ["init_D=0.5", "norm_in=1,1,1,3,3,3,10,10,10"]),
     "joints-7": (21, 7, ["init_D=8"]),
 }
 ONE = [1]

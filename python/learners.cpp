@@ -238,6 +238,7 @@ class PyLwpr : public PyLearner<LwprKind> {
     d["conf_prior"] = p.conf_prior;
     d["conf_lambda"] = p.conf_lambda;
     d["conf_rate"] = p.conf_rate;
+    d["conf_extrapolation"] = p.conf_extrapolation;
     return d;
   }
 

@@ -127,7 +127,7 @@ TEST(LwprInput, SetByNameParsesEveryParameterAndRefusesUnknownKeys) {
   p.set("confidence_model", "calibrated");
   EXPECT_EQ(p.confidence_model, alm::lwpr::ConfidenceModel::calibrated);
   for (const char* k : {"w_gen", "w_prune", "penalty", "meta_rate", "init_lambda", "final_lambda", "tau_lambda", "init_S2", "add_threshold",
-                        "conf_prior", "conf_lambda", "conf_rate"}) {
+                        "conf_prior", "conf_lambda", "conf_rate", "conf_extrapolation"}) {
     EXPECT_NO_THROW(p.set(k, "0.5")) << k;
   }
   EXPECT_TRUE(p.meta);
@@ -135,7 +135,7 @@ TEST(LwprInput, SetByNameParsesEveryParameterAndRefusesUnknownKeys) {
   EXPECT_FALSE(p.update_D);
   EXPECT_EQ(p.kernel, alm::lwpr::Kernel::bisquare);
   EXPECT_NO_THROW(p.validate());
-  EXPECT_EQ(Params::names().size(), 21u);
+  EXPECT_EQ(Params::names().size(), 22u);
 
   EXPECT_NE(error_of([&] { p.set("init_d", "1"); }).find("unknown parameter 'init_d'"), std::string::npos);
   EXPECT_NE(error_of([&] { p.set("w_gen", "abc"); }).find("w_gen"), std::string::npos);

@@ -17,6 +17,7 @@ struct Case {
   std::string stream;
   bool diag_only;
   alm::lwpr::Kernel kernel;
+  double extrapolation = 0;  ///< conf_extrapolation; > 0: checked on another trajectory, where the term is not 0
 };
 
 Model trained(const Case& c) {
@@ -26,6 +27,7 @@ Model trained(const Case& c) {
   p.set("norm_in", c.stream == "cross" ? "1" : "1,1,2,2,8,8");
   p.diag_only = c.diag_only;
   p.kernel = c.kernel;
+  p.conf_extrapolation = c.extrapolation;
   Model m(p);
   for (const auto& r : s.rows) {
     m.update(std::span<const double>(r.data(), static_cast<std::size_t>(s.n_in)),
@@ -41,9 +43,9 @@ TEST_P(LwprJacobian, MatchesFiniteDifferences) {
   const Model m = trained(c);
   const int N = m.n_in(), M = m.n_out();
   const double cutoff = 0.0;  // every trusted field counts, so the prediction is smooth
-  const auto& rows = streams::make(c.stream, 4000, 8).rows;
+  const auto& rows = streams::make(c.stream, 4000, c.extrapolation > 0 ? 9 : 8).rows;
   std::vector<double> y(M), conf(M), J(M * N), Jc(M * N), J_only(M * N), yp(M), ym(M), cp(M), cm(M);
-  int checked = 0;
+  int checked = 0, skipped = 0;
   for (int t = 0; t < 40; ++t) {
     std::vector<double> x(rows[static_cast<std::size_t>(t * 97)].begin(), rows[static_cast<std::size_t>(t * 97)].begin() + N);
     m.predict_jacobian(x, y, J, conf, Jc, cutoff);
@@ -55,7 +57,10 @@ TEST_P(LwprJacobian, MatchesFiniteDifferences) {
     m.predict(x, y_plain, c_plain, {}, cutoff);
     for (int d = 0; d < M; ++d) {
       EXPECT_NEAR(y[d], y_plain[d], 1e-10 * (1 + std::abs(y[d])));
-      EXPECT_NEAR(conf[d], c_plain[d], 1e-8 * c_plain[d]);
+      if (std::isinf(c_plain[d]))
+        EXPECT_TRUE(std::isinf(conf[d]));  // no field predicts here (a new trajectory)
+      else
+        EXPECT_NEAR(conf[d], c_plain[d], 1e-8 * c_plain[d]);
     }
     if (!std::isfinite(conf[0])) continue;
     for (int i = 0; i < N; ++i) {
@@ -68,6 +73,12 @@ TEST_P(LwprJacobian, MatchesFiniteDifferences) {
       for (int d = 0; d < M; ++d) {
         const double fd = (yp[d] - ym[d]) / (2 * h);
         const double fdc = (cp[d] - cm[d]) / (2 * h);
+        // the extrapolation term's max(0, .) has a kink where a field's excess crosses 0: there
+        // the one-sided differences disagree and no derivative exists to check
+        if (c.extrapolation > 0 && std::abs((cp[d] - conf[d]) / h - (conf[d] - cm[d]) / h) > 1e-4 * (1 + std::abs(fdc))) {
+          ++skipped;
+          continue;
+        }
         const double Jv = J[d + i * M], Jcv = Jc[d + i * M];
         EXPECT_NEAR(Jv, fd, 1e-5 * (1 + std::abs(fd))) << "dy" << d << "/dx" << i << " at row " << t;
         EXPECT_NEAR(Jcv, fdc, 1e-5 * (1 + std::abs(fdc))) << "dconf" << d << "/dx" << i << " at row " << t;
@@ -76,17 +87,21 @@ TEST_P(LwprJacobian, MatchesFiniteDifferences) {
     }
   }
   EXPECT_GT(checked, 40);
+  if (c.extrapolation > 0) EXPECT_GT(checked, 4 * skipped) << "most points lie away from the term's kinks";
 }
 
 INSTANTIATE_TEST_SUITE_P(Kernels, LwprJacobian,
                          ::testing::Values(Case{"cross", true, alm::lwpr::Kernel::gaussian}, Case{"cross", false, alm::lwpr::Kernel::gaussian},
                                            Case{"cross", true, alm::lwpr::Kernel::bisquare}, Case{"joints-2", true, alm::lwpr::Kernel::gaussian},
-                                           Case{"joints-2", false, alm::lwpr::Kernel::gaussian}),
+                                           Case{"joints-2", false, alm::lwpr::Kernel::gaussian},
+                                           Case{"joints-2", true, alm::lwpr::Kernel::gaussian, 4.0},
+                                           Case{"joints-2", false, alm::lwpr::Kernel::bisquare, 1.0}),
                          [](const auto& info) {
                            const Case& c = info.param;
                            std::string n = c.stream == "cross" ? "Cross" : "Joints2";
                            n += c.diag_only ? "Diag" : "Full";
                            n += c.kernel == alm::lwpr::Kernel::gaussian ? "Gaussian" : "BiSquare";
+                           if (c.extrapolation > 0) n += "ExtrapolatingOnANewTrajectory";
                            return n;
                          });
 

@@ -420,13 +420,15 @@ void Model::predict(std::span<const double> x, std::span<double> y, std::span<do
   check_optional("predict: conf", conf, static_cast<std::size_t>(p.n_out));
   check_optional("predict: max_w", max_w, static_cast<std::size_t>(p.n_out));
 
-  Scratch scratch(2 * static_cast<std::size_t>(n));
+  Scratch scratch(3 * static_cast<std::size_t>(n));
   double* xn = scratch.data();
   double* xu = xn + n;  // PLS residual
+  double* sv = xu + n;  // projections (with the extrapolation term)
   for (int i = 0; i < n; ++i) xn[i] = x[i] / p.norm_in[i];
   const double q_cut = generous(detail::q_limit(p.kernel, cutoff));
   const bool want_conf = !conf.empty();
   const bool calibrated = p.confidence_model == ConfidenceModel::calibrated;
+  const double a = calibrated ? p.conf_extrapolation : 0.0;
 
   for (int d = 0; d < p.n_out; ++d) {
     const Output& o = m.outputs[static_cast<std::size_t>(d)];
@@ -436,7 +438,7 @@ void Model::predict(std::span<const double> x, std::span<double> y, std::span<do
     double q_min = INFINITY;
     // Weighted mean and spread of the local predictions, accumulated stably (West 1979):
     // mean = sum w y_k / sum w, spread = sum w (y_k - mean)^2.
-    double sum_w = 0.0, mean = 0.0, spread = 0.0, sum_wvar = 0.0;
+    double sum_w = 0.0, mean = 0.0, spread = 0.0, sum_wvar = 0.0, sum_wext = 0.0;
     candidate_blocks(o, n, xn, q_cut, [&](const std::uint32_t* idx, const double* qs, std::size_t n_cand) {
       // The fields near x live in separate heap blocks, mostly out of the cache: asking for all
       // of them at once lets their misses overlap instead of coming one after the other.
@@ -452,12 +454,15 @@ void Model::predict(std::span<const double> x, std::span<double> y, std::span<do
         if (!f.trustworthy) continue;
         const double w = detail::kernel(p.kernel, q).w;
         if (!(w > cutoff)) continue;
-        const auto local = f.predict_local(xn, n, xu, nullptr);
+        const bool extrapolate = want_conf && a > 0.0;
+        const auto local = f.predict_local(xn, n, xu, extrapolate ? sv : nullptr);
         const double yk = local.y;
         if (want_conf) {
           const double gamma = calibrated ? f.calibrated_variance(s0_sq) : f.cv_variance(local.R);
           sum_wvar += w * gamma * (1.0 + w * local.sS2);
         }
+        if (extrapolate)  // tau_k^2 max(0, |x_R|^2 - V_k)
+          sum_wext += w * f.mean_slope_sq(local.R) * std::max(0.0, f.deflate_last(n, local.R, xu, sv) - f.unexplained_variance(local.R));
         sum_w += w;
         const double delta = yk - mean;
         mean += delta * (w / sum_w);
@@ -468,6 +473,8 @@ void Model::predict(std::span<const double> x, std::span<double> y, std::span<do
     if (want_conf) {
       if (!(sum_w > 0.0)) conf[d] = std::numeric_limits<double>::infinity();
       // calibrated: sigma^2 = kappa^2 (sum w (y - y_k)^2 + sum w t_k^2 s_k^2 (1 + w sS2)) / (S min(S, 1))
+      else if (calibrated && sum_wext > 0.0)  // ... + a sum w tau_k^2 max(0, |x_R|^2 - V_k) / (S min(S, 1))
+        conf[d] = no * std::sqrt((o.kappa * o.kappa * std::abs(spread + sum_wvar) + a * sum_wext) / (sum_w * std::min(sum_w, 1.0)));
       else if (calibrated)
         conf[d] = no * o.kappa * std::sqrt(std::abs(spread + sum_wvar) / (sum_w * std::min(sum_w, 1.0)));
       // eq. 4.4: sigma^2 = (sum w (y - y_k)^2 + sum w sigma_k^2) / (sum w)^2
@@ -538,13 +545,21 @@ void Model::predict_jacobian(std::span<const double> x, std::span<double> y, std
   double* sv = xu + N;     // (R <= N) projections of the current field
   for (int i = 0; i < n; ++i) xn[i] = x[i] / p.norm_in[i];
   const double q_cut = generous(detail::q_limit(p.kernel, cutoff));
+  // The extrapolation term (conf_extrapolation a > 0): E = sum w_k e_k, e_k = tau_k^2 max(0,
+  // |x_R|^2 - V_k), and its gradient A5; d|x_R|^2/dx_0 = 2 x_R + sum_r c_r ds_r/dx_0 with
+  // c_r = -2 p_r^T x_R (x_R = x_0 - sum_r p_r s_r).
+  const double a_ext = want_conf && calibrated ? p.conf_extrapolation : 0.0;
+  Scratch ext(a_ext > 0.0 ? 2 * N : 0);
+  double* A5 = ext.data();      // (N) dE/dx
+  double* dres = A5 + N;        // (N) d|x_R|^2/dx of the current field
 
   for (std::size_t d = 0; d < M; ++d) {
     const Output& o = m.outputs[d];
     const double no = p.norm_out[d];
     const double s0_sq = m.var_y[static_cast<Eigen::Index>(d)] / (no * no);
     std::fill(A1, A1 + 5 * N, 0.0);
-    double sum_w = 0.0, sum_wy = 0.0, sum_R = 0.0;
+    if (a_ext > 0.0) std::fill(A5, A5 + N, 0.0);
+    double sum_w = 0.0, sum_wy = 0.0, sum_R = 0.0, sum_E = 0.0;
     for (std::size_t k = 0; k < o.fields.size(); ++k) {
       double q;
       o.geo.distances<0>(xn, k, k + 1, &q);
@@ -582,6 +597,26 @@ void Model::predict_jacobian(std::span<const double> x, std::span<double> y, std
       sum_w += w;
       sum_wy += w * yk;
       sum_R += w * (var_k + yk * yk);
+      if (a_ext > 0.0) {
+        const double tau2 = f.mean_slope_sq(R);
+        const double excess = f.deflate_last(n, R, xu, sv) - f.unexplained_variance(R);  // xu is x_R now
+        const double e_k = excess > 0.0 ? tau2 * excess : 0.0;
+        if (excess > 0.0) {
+          gradient(
+              [&](int r) {
+                const double* pr = f.P.col(r).data();
+                double px = 0.0;
+                for (int i = 0; i < n; ++i) px += pr[i] * xu[i];
+                return -2.0 * px;
+              },
+              dres);
+          for (int i = 0; i < n; ++i) dres[i] = tau2 * (dres[i] + 2.0 * xu[i]);
+        } else {
+          std::fill(dres, dres + N, 0.0);
+        }
+        sum_E += w * e_k;
+        for (int i = 0; i < n; ++i) A5[i] += 2.0 * kv.dwdq * Dx[i] * e_k + w * dres[i];
+      }
       for (int i = 0; i < n; ++i) {
         const double dw = 2.0 * kv.dwdq * Dx[i];
         if (want_conf) {
@@ -603,6 +638,19 @@ void Model::predict_jacobian(std::span<const double> x, std::span<double> y, std
         // kappa sqrt(R / S) where S >= 1 and kappa times the reference's where S < 1
         const double kappa = o.kappa;
         const bool pooled = !calibrated || sum_w < 1.0;
+        if (sum_E > 0.0) {
+          // conf^2 = T / D with T = kappa^2 R + a E and D = S min(S, 1) (E = 0: the bound as without the term, bit for bit)
+          const double T = kappa * kappa * R + a_ext * sum_E, Dn = sum_w * std::min(sum_w, 1.0);
+          const double c = std::sqrt(T / Dn);
+          conf[d] = c * no;
+          if (!J_conf.empty())
+            for (int i = 0; i < n; ++i) {
+              const double dR = A1[i] - 2.0 * yh * A2[i] + yh * yh * A3[i] - 2.0 * yh * A4[i];
+              const double dT = kappa * kappa * dR + a_ext * A5[i], dD = (sum_w < 1.0 ? 2.0 * sum_w : 1.0) * A3[i];
+              J_conf[d + i * M] = (c > 0.0 ? (dT / Dn - T * dD / (Dn * Dn)) / (2.0 * c) : 0.0) * no / p.norm_in[i];
+            }
+          continue;
+        }
         const double c = (calibrated ? kappa : 1.0) * (pooled ? std::sqrt(R) / sum_w : std::sqrt(R / sum_w));
         conf[d] = c * no;
         if (!J_conf.empty()) {
@@ -703,9 +751,10 @@ void Model::novelty(std::span<const double> x, std::span<double> out, double cut
   check_vector("novelty: x", x, n, true);
   check_cutoff("novelty", cutoff);
   if (out.size() != static_cast<std::size_t>(p.n_out)) throw Error("lwpr: novelty: out must have n_out entries");
-  Scratch scratch(2 * static_cast<std::size_t>(n));
+  Scratch scratch(3 * static_cast<std::size_t>(n));
   double* xn = scratch.data();
   double* xu = xn + n;
+  double* sv = xu + n;
   for (int i = 0; i < n; ++i) xn[i] = x[i] / p.norm_in[i];
   const double q_cut = generous(detail::q_limit(p.kernel, cutoff));
   for (int d = 0; d < p.n_out; ++d) {
@@ -718,23 +767,10 @@ void Model::novelty(std::span<const double> x, std::span<double> out, double cut
         if (!f.trustworthy) continue;
         const double w = detail::kernel(p.kernel, qs[j]).w;
         if (!(w > cutoff)) continue;
-        const int R = f.n_pred(n);
-        // x_R = x_0 - sum_r p_r s_r, with every predicting projection deflated (Table 3)
-        for (int i = 0; i < n; ++i) xu[i] = xn[i] - f.mean_x[i];
-        double v = f.var_x.sum();
-        for (int r = 0; r < R; ++r) {
-          const double* u = f.U.col(r).data();
-          const double* pr = f.P.col(r).data();
-          double sr = 0.0;
-          for (int i = 0; i < n; ++i) sr += u[i] * xu[i];
-          for (int i = 0; i < n; ++i) xu[i] -= pr[i] * sr;
-          v -= f.P.col(r).squaredNorm() * f.SSs2[r] / f.sum_w[r];
-        }
-        double q = 0.0;
-        for (int i = 0; i < n; ++i) q += xu[i] * xu[i];
+        const int R = f.predict_local(xn, n, xu, sv).R;
         sum_w += w;
-        sum_q += w * q;
-        sum_v += w * std::max(v, 0.0);
+        sum_q += w * f.deflate_last(n, R, xu, sv);
+        sum_v += w * f.unexplained_variance(R);
       }
     });
     double& u = out[static_cast<std::size_t>(d)];

@@ -138,7 +138,9 @@ std::string read_file(const std::string& path) {
 namespace {
 
 constexpr const char* kMagic = "alm-lwpr";
-constexpr int kVersion = 2;
+// Version 3 is version 2 with the line conf_extrapolation after confidence_model; a model
+// without the extrapolation term (conf_extrapolation = 0) is written as version 2, as before.
+constexpr int kVersion = 3;
 
 std::uint64_t fnv1a(std::string_view s) {
   std::uint64_t h = 1469598103934665603ull;
@@ -360,13 +362,15 @@ std::string Model::to_text() const {
     }
   std::string out;
   out.reserve(bound.bytes + 1024 + 64 * m.outputs.size() + m.name.size() * 3);
-  out += std::string(kMagic) + " " + std::to_string(kVersion) + "\n";
+  const bool extrapolates = m.params.conf_extrapolation != 0.0;
+  out += std::string(kMagic) + " " + std::to_string(extrapolates ? kVersion : 2) + "\n";
   out += "name " + encode_name(m.name) + "\n";
   out += "n_in " + std::to_string(m.params.n_in) + "\n";
   out += "n_out " + std::to_string(m.params.n_out) + "\n";
   out += std::string("kernel ") + (m.params.kernel == Kernel::gaussian ? "gaussian" : "bisquare") + "\n";
   out += std::string("confidence_model ") + (m.params.confidence_model == ConfidenceModel::calibrated ? "calibrated" : "reference") + "\n";
   Writer w{out};
+  if (extrapolates) w.scalar("conf_extrapolation", m.params.conf_extrapolation);
   visit_model_fields(m, w);
   visit_alm_model_fields(m, w);
   for (std::size_t d = 0; d < m.outputs.size(); ++d) {
@@ -393,8 +397,8 @@ Model Model::load_alm_text(const std::string& text, const std::string& path) {
   Reader rd(text, path);
   rd.next(kMagic);
   const int version = rd.number<int>("version");
-  if (version != 1 && version != kVersion) {
-    rd.fail("unsupported format version " + std::to_string(version) + " (this ALM reads 1 and " + std::to_string(kVersion) + ")");
+  if (version < 1 || version > kVersion) {
+    rd.fail("unsupported format version " + std::to_string(version) + " (this ALM reads 1 to " + std::to_string(kVersion) + ")");
   }
   const bool alm_fields = version >= 2;
   rd.next("name");
@@ -422,6 +426,7 @@ Model Model::load_alm_text(const std::string& text, const std::string& path) {
     else
       rd.fail("unknown confidence_model '" + io::excerpt(rd.rest()) + "'");
   }
+  if (version >= 3) rd.scalar("conf_extrapolation", p.conf_extrapolation);
 
   auto st = std::make_unique<State>(p);
   st->name = name;

@@ -154,12 +154,16 @@ void Params::validate() const {
   check_range("conf_prior", conf_prior, 0, kMaxPenalty, true, false);
   check_range("conf_lambda", conf_lambda, kMinLambda, 1, false, false);
   check_range("conf_rate", conf_rate, 0, 1, false, false);
+  check_range("conf_extrapolation", conf_extrapolation, 0, kMaxPenalty, false, false);
+  if (conf_extrapolation > 0 && confidence_model != ConfidenceModel::calibrated)
+    bad("conf_extrapolation", "applies to the calibrated bound only (confidence_model = calibrated)");
 }
 
 const std::vector<std::string>& Params::names() {
   static const std::vector<std::string> n = {"norm_in",   "norm_out",      "init_D", "init_alpha",       "w_gen",       "w_prune",      "penalty",
                                              "diag_only", "update_D",      "meta",   "meta_rate",        "init_lambda", "final_lambda", "tau_lambda",
-                                             "init_S2",   "add_threshold", "kernel", "confidence_model", "conf_prior",  "conf_lambda",  "conf_rate"};
+                                             "init_S2",   "add_threshold", "kernel", "confidence_model", "conf_prior",  "conf_lambda",  "conf_rate",
+                                             "conf_extrapolation"};
   return n;
 }
 
@@ -217,6 +221,8 @@ void Params::set(std::string_view key_view, std::string_view value) {
     conf_lambda = parse_scalar(key, value);
   else if (key == "conf_rate")
     conf_rate = parse_scalar(key, value);
+  else if (key == "conf_extrapolation")
+    conf_extrapolation = parse_scalar(key, value);
   else {
     std::string known;
     for (const auto& n : names()) known += (known.empty() ? "" : ", ") + n;

@@ -10,6 +10,7 @@
 
 #include <Eigen/Core>
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <type_traits>
@@ -86,6 +87,33 @@ struct Field {
       sS2 += sr * sr / SSs2[r];
     }
     return {y, sS2, R};
+  }
+
+  /// After predict_local(xn, n, xu, s) over R projections, x_R = x_{R-1} - p_{R-1} s_{R-1} into xu:
+  /// the part of x that the predicting projections leave unexplained. Returns |x_R|^2.
+  double deflate_last(int n, int R, double* xu, const double* s) const {
+    const double* pr = P.col(R - 1).data();
+    double q = 0.0;
+    for (int i = 0; i < n; ++i) {
+      xu[i] -= pr[i] * s[R - 1];
+      q += xu[i] * xu[i];
+    }
+    return q;
+  }
+
+  /// V_k, the mean of |x_R|^2 over the field's samples: the inputs' weighted variance less what
+  /// the R predicting projections carry (PLS: Var x = sum_r p_r p_r^T Var s_r + Var x_R).
+  double unexplained_variance(int R) const {
+    double v = var_x.sum();
+    for (int r = 0; r < R; ++r) v -= P.col(r).squaredNorm() * SSs2[r] / sum_w[r];
+    return std::max(v, 0.0);
+  }
+
+  /// tau_k^2, the mean squared slope of the R predicting projections (normalised units).
+  double mean_slope_sq(int R) const {
+    double b = 0.0;
+    for (int r = 0; r < R; ++r) b += beta[r] * beta[r];
+    return b / R;
   }
 
   /// Gamma = sum_e_cv2 / (sum_w - SSp) of the last predicting projection, so that the field's

@@ -103,6 +103,13 @@ struct Params {
                                                                    ///< (s_0^2: the variance of the outputs seen so far), in (0, 1e6]
   double conf_lambda = 0.999;                                      ///< forgetting factor of the fields' residual statistics E_k, W_k, in [0.5, 1]
   double conf_rate = 0.01;                                         ///< eta, step of the online scale ln kappa per sample, >= 0 (0: kappa stays 1)
+  /// a, the calibrated bound's prior on what a field does along the directions its samples
+  /// never moved along, in [0, 1e6] (0: off, the bound as without it): each field's variance at
+  /// x gains a tau_k^2 max(0, |x_R|^2 - V_k), with tau_k^2 the mean squared slope of its
+  /// predicting projections, x_R the part of x they leave unexplained and V_k its mean over the
+  /// field's samples (docs/confidence.md, "Extrapolation"); 1: slopes there like those seen.
+  /// Calibrated bound only; not in the reference's XML format.
+  double conf_extrapolation = 0;
 
   /// Throws Error naming the first parameter that is out of range.
   void validate() const;

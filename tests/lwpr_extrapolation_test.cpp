@@ -1,0 +1,126 @@
+// The calibrated bound's extrapolation term (conf_extrapolation, docs/confidence.md,
+// "Extrapolation"): on a trajectory the model never saw, the bound widens where the fields'
+// projections leave much of the query unexplained, far more than on the movement it learned;
+// the term never narrows the bound; files keep it (format 3, and 2 without it, as before); bad
+// values are refused by name.
+#include <alm/lwpr.hpp>
+#include <alm/lwpr_streams.hpp>
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <vector>
+
+namespace {
+
+using alm::lwpr::Model;
+using alm::lwpr::Params;
+namespace streams = alm::lwpr::streams;
+
+// joints-J trained on one trajectory (seed 1), the settings of python/alm_new_movements.py
+Model trained(int J) {
+  const auto s = streams::make("joints-" + std::to_string(J), 8000, 1);
+  Params p(s.n_in, s.n_out);
+  p.set("init_D", "0.5");
+  std::string norm;
+  for (const char* scale : {"1", "3", "10"})
+    for (int j = 0; j < J; ++j) norm += (norm.empty() ? "" : ",") + std::string(scale);
+  p.set("norm_in", norm);
+  Model m(p);
+  for (const auto& r : s.rows)
+    m.update(std::span<const double>(r.data(), static_cast<std::size_t>(s.n_in)), std::span<const double>(r.data() + s.n_in, static_cast<std::size_t>(s.n_out)));
+  return m;
+}
+
+struct Coverage {
+  double within1 = 0, ratio = 0;  // share within 1 sigma; median of conf(a) / conf(0)
+};
+
+// The same model's bound with conf_extrapolation a against a = 0, on the test rows of `seed`.
+Coverage measure(Model& m, double a, std::uint64_t seed) {
+  const auto test = streams::make("joints-" + std::to_string(m.n_out()), 8000, seed, true);
+  const int N = m.n_in(), M = m.n_out();
+  std::vector<double> y(M), c0(M), c1(M), ratios;
+  long in = 0, n = 0;
+  Params p = m.params();
+  for (const auto& r : test.rows) {
+    const std::span<const double> x(r.data(), static_cast<std::size_t>(N));
+    p.conf_extrapolation = 0;
+    m.set_params(p);
+    m.predict(x, y, c0);
+    p.conf_extrapolation = a;
+    m.set_params(p);
+    m.predict(x, y, c1);
+    for (int d = 0; d < M; ++d) {
+      if (!std::isfinite(c0[d])) continue;
+      EXPECT_GE(c1[d], c0[d]) << "the term only widens the bound";
+      ratios.push_back(c1[d] / c0[d]);
+      ++n;
+      in += std::abs(y[d] - r[N + d]) <= c1[d];
+    }
+  }
+  std::nth_element(ratios.begin(), ratios.begin() + ratios.size() / 2, ratios.end());
+  return {static_cast<double>(in) / static_cast<double>(n), ratios[ratios.size() / 2]};
+}
+
+// Measured (a = 4, 8,000 samples): the median bound widens 4.8-6.4 times on a new trajectory,
+// 2.0-2.7 times on the learned one; within 1 sigma on the new ones 0.11-0.23 -> 0.47-0.61.
+TEST(LwprExtrapolation, WidensTheBoundOnANewTrajectoryFarMoreThanOnTheLearnedOne) {
+  for (int J : {2, 3}) {
+    SCOPED_TRACE(J);
+    Model m = trained(J);
+    const Coverage off = measure(m, 0.0, 2), seen = measure(m, 4.0, 1);
+    for (std::uint64_t s : {2, 7}) {
+      const Coverage with = measure(m, 4.0, s), without = measure(m, 0.0, s);
+      EXPECT_GT(with.ratio, 1.5 * seen.ratio) << "seed " << s;
+      EXPECT_GT(with.within1, without.within1 + 0.2) << "seed " << s;
+      std::printf("joints-%d, seed %d: within 1 sigma %.3f -> %.3f (median widening %.2f; %.2f on the learned trajectory)\n", J,
+                  static_cast<int>(s), without.within1, with.within1, with.ratio, seen.ratio);
+    }
+    EXPECT_EQ(off.ratio, 1.0);
+  }
+}
+
+TEST(LwprExtrapolation, FilesKeepItAndOldFilesReadAsBefore) {
+  Model m = trained(2);
+  const std::string plain = m.to_text();
+  EXPECT_EQ(plain.rfind("alm-lwpr 2\n", 0), 0u) << "a model without the term is written as before";
+  Params p = m.params();
+  p.conf_extrapolation = 4;
+  m.set_params(p);
+  const std::string text = m.to_text();
+  EXPECT_EQ(text.rfind("alm-lwpr 3\n", 0), 0u);
+  EXPECT_NE(text.find("\nconf_extrapolation 4\n"), std::string::npos);
+  const Model back = Model::from_text(text, "mem");
+  EXPECT_EQ(back.params().conf_extrapolation, 4.0);
+  EXPECT_EQ(back.to_text(), text);
+  const std::vector<double> x = {0.5, -0.3, 1.0, 0.2, -2.0, 3.0};
+  std::vector<double> y(2), c(2), yb(2), cb(2);
+  m.predict(x, y, c);
+  back.predict(x, yb, cb);
+  EXPECT_EQ(c, cb);
+  EXPECT_EQ(Model::from_text(plain, "mem").params().conf_extrapolation, 0.0);
+}
+
+TEST(LwprExtrapolation, BadValuesAreRefusedByName) {
+  auto refused = [](const std::string& value, const std::string& model) -> std::string {
+    Params p(2, 1);
+    try {
+      p.set("confidence_model", model);
+      p.set("conf_extrapolation", value);
+      p.validate();
+    } catch (const alm::lwpr::Error& e) {
+      return e.what();
+    }
+    return "";
+  };
+  EXPECT_EQ(refused("4", "calibrated"), "");
+  EXPECT_NE(refused("-1", "calibrated").find("'conf_extrapolation' must be in [0, 1e+06]"), std::string::npos) << refused("-1", "calibrated");
+  EXPECT_NE(refused("nan", "calibrated").find("conf_extrapolation"), std::string::npos);
+  EXPECT_NE(refused("1", "reference").find("calibrated bound only"), std::string::npos);
+  EXPECT_EQ(refused("0", "reference"), "");
+}
+
+}  // namespace
