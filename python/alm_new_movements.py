@@ -2,7 +2,7 @@
 """The bound on movements the learner never saw.
 
     alm_new_movements.py ALM_BINARY OUT_DIR [--learner lwpr|ssgp] [--set KEY=VALUE ...]
-                         [--lwpr-set KEY=VALUE ...] [--ssgp-set KEY=VALUE ...]
+                         [--lwpr-set KEY=VALUE ...] [--ssgp-set KEY=VALUE ...] [--streams NAME ...]
 
 Each learner (`alm fit`, LWPR and SSGP) is trained on 20,000 samples of a joints-J stream, either
 of one excitation trajectory (seed 1) or of five (seeds 1, 3, 4, 5, 6; 4,000 samples each, one
@@ -32,7 +32,9 @@ STREAMS = {
     "joints-2": (6, 2, ["init_D=0.5", "norm_in=1,1,3,3,10,10"]),
     "joints-3": (9, 3, ["init_D=0.5", "norm_in=1,1,1,3,3,3,10,10,10"]),
     "joints-7": (21, 7, ["init_D=8"]),
+    "joints-5": (15, 5, ["init_D=0.5", "norm_in=" + ",".join(["1"] * 5 + ["3"] * 5 + ["10"] * 5)]),
 }
+DEFAULT_STREAMS = ["joints-2", "joints-3", "joints-7"]
 ONE = [1]
 FIVE = [1, 3, 4, 5, 6]
 NEW = [2, 7, 8]
@@ -83,6 +85,8 @@ def main(argv):
     p.add_argument("alm", metavar="ALM_BINARY")
     p.add_argument("out", metavar="OUT_DIR")
     p.add_argument("--learner", choices=("lwpr", "ssgp"), help="keep one learner (default: both)")
+    p.add_argument("--streams", nargs="+", choices=sorted(STREAMS), default=DEFAULT_STREAMS,
+                   help="the streams (default: " + " ".join(DEFAULT_STREAMS) + ")")
     def key_value(option):
         return lambda s: s if "=" in s else p.error(f"{option} {s!r}: expected KEY=VALUE")
     p.add_argument("--set", dest="all_set", action="append", default=[], metavar="KEY=VALUE", type=key_value("--set"),
@@ -99,7 +103,7 @@ def main(argv):
     if os.path.exists(os.path.join(work, "fits.jsonl")):
         os.remove(os.path.join(work, "fits.jsonl"))
     rows = ["| stream | learner | trained on | tested on | nMSE (median output) | bounded | within 1σ | within 2σ |", "|---|---|---|---|---|---|---|---|"]
-    for name in STREAMS:
+    for name in a.streams:
         for learner in learners:
             for label, seeds in (("one trajectory", ONE), ("five trajectories", FIVE)):
                 for t in [1] + NEW:

@@ -103,8 +103,8 @@ TEST(Novelty, TellsANewMovementFromTheOneLearned) {
 
 // On movements the learner never saw (joints-2, trained on two trajectories one after the other,
 // tested on three others), SSGP's bound is too narrow; the scale widens it there (the shares within
-// 1 and 2 sigma up by more than 0.1 each; measured: 0.26-0.38 -> 0.42-0.54 and 0.44-0.52 ->
-// 0.67-0.74 with 200 features), and it never narrows the bound.
+// 1 and 2 sigma up by more than 0.1 each; measured: 0.26-0.38 -> 0.44-0.55 and 0.44-0.52 ->
+// 0.68-0.77 with 200 features), and it never narrows the bound.
 TEST(NoveltyScale, WidensTheBoundOnMovementsTheLearnerNeverSaw) {
   const auto train = trajectories({1, 3}, 3000);
   NoveltyParams np;

@@ -396,7 +396,7 @@ const std::vector<Key>& keys() {
           in_range(1, 1000000000)),
       key("novelty.every", [](Spec& s) -> auto& { return s.novelty.every; }, "every this-many-th sample after a copy is scored against it",
           in_range(1, 1000000000)),
-      key("novelty.bins", [](Spec& s) -> auto& { return s.novelty.bins; }, "bins of the learner's novelty in [0, 1], each with its own scale",
+      key("novelty.bins", [](Spec& s) -> auto& { return s.novelty.bins; }, "bins of the learner's novelty (equal in its log-odds, 1e-4 to 1e2), each with its own scale",
           in_range(1, 100)),
       key("novelty.max", [](Spec& s) -> auto& { return s.novelty.max; }, "the scale's ceiling",
           [](const Value& v) -> std::string {

@@ -19,7 +19,15 @@ namespace {
 constexpr double kMissRate = 0.3173;  // 1 - 0.6827: the share of errors beyond one sigma
 constexpr int kStackOutputs = 64;     // predict's scratch for the novelty lives on the stack up to this many outputs
 
-int bin_of(double u, int bins) { return std::clamp(static_cast<int>(std::floor(u * bins)), 0, bins - 1); }
+// Where novelty u lies on the bins' axis, in [0, 1]: log10 of the odds u / (1 - u) from -4 to 2,
+// so that the bins resolve the small novelties where most samples lie (SSGP's |z|^2, LWPR's rho).
+double position(double u) {
+  if (!(u > 0.0)) return 0.0;
+  if (!(u < 1.0)) return 1.0;
+  return std::clamp((std::log10(u / (1.0 - u)) + 4.0) / 6.0, 0.0, 1.0);
+}
+
+int bin_of(double u, int bins) { return std::clamp(static_cast<int>(std::floor(position(u) * bins)), 0, bins - 1); }
 
 // FNV-1a, 64 bits: enough to tell a scale file from one written beside another model.
 std::uint64_t checksum(const std::string& bytes) {
@@ -100,7 +108,7 @@ double NoveltyScaled::nu(int d, double u) const {
   const int B = params_.bins;
   if (B == 1 || std::isnan(u)) return std::exp(log_nu_(d, 0));
   // bin b's centre is (b + 1/2) / B: t is u in units of bins from the first centre
-  const double t = std::clamp(u * B - 0.5, 0.0, static_cast<double>(B - 1));
+  const double t = std::clamp(position(u) * B - 0.5, 0.0, static_cast<double>(B - 1));
   const int b = std::min(static_cast<int>(t), B - 2);
   const double f = t - b;
   return (1.0 - f) * std::exp(log_nu_(d, b)) + f * std::exp(log_nu_(d, b + 1));

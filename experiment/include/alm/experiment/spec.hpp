@@ -115,7 +115,7 @@ struct NoveltySpec {
   double rate = 0.0;    ///< eta of ln nu per scored sample; 0: off
   long segment = 250;   ///< samples between two copies
   long every = 4;       ///< every this-many-th sample after a copy is scored
-  long bins = 5;        ///< bins of novelty in [0, 1]
+  long bins = 8;        ///< bins of novelty (equal in its log-odds, 1e-4 to 1e2)
   double max = 1000.0;  ///< nu's ceiling
 };
 

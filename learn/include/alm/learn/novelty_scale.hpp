@@ -8,12 +8,14 @@
 //   * every `segment` samples it keeps a copy of the learner (Learner::clone());
 //   * every `every`-th sample after the copy is predicted by the copy, which has not seen it,
 //     before the learner learns it, and scored against the copy's bound in the bin b of the
-//     copy's novelty u(x) in [0, 1] (Learner::novelty; `bins` bins of equal width);
+//     copy's novelty u(x) in [0, 1] (Learner::novelty; `bins` bins of equal width in the
+//     log-odds log10 u/(1-u) from -4 to 2: most samples have a small novelty, and the bins
+//     resolve it);
 //   * per output and bin, nu_b is learned by adaptive conformal inference on ln nu (Gibbs &
 //     Candès 2021), one online quantile per bin of novelty (a Mondrian taxonomy, Vovk, Gammerman &
 //     Shafer 2005, ch. 4.5):
 //         ln nu_b <- clip( ln nu_b + eta (1{|y - y_copy| > nu_b sigma_copy} - 0.3173), [0, ln max] )
-//   * the bound at a query is the learner's times nu(u(x)), linear in u between the bins' centres.
+//   * the bound at a query is the learner's times nu(u(x)), linear between the bins' centres.
 //
 // nu only widens (nu >= 1): what follows a copy is nearer to it than a new movement is, so the
 // samples after a copy say how much wider the bound must be at least; where the learner's own
@@ -43,7 +45,7 @@ struct NoveltyParams {
   double rate = 0.0;    ///< eta, the step of ln nu per scored sample, in [0, 1]; 0: off (no wrapper)
   int segment = 250;    ///< samples between two copies, >= 1
   int every = 4;        ///< of the samples after a copy, every this-many-th is scored, >= 1
-  int bins = 5;         ///< bins of novelty in [0, 1], from 1 to 100
+  int bins = 8;         ///< bins of novelty, from 1 to 100, of equal width in log10 u/(1-u) from -4 to 2
   double max = 1000.0;  ///< nu's ceiling, in [1, 1e6]
 
   /// Throws std::invalid_argument naming the first bad parameter.
