@@ -420,15 +420,17 @@ void Model::predict(std::span<const double> x, std::span<double> y, std::span<do
   check_optional("predict: conf", conf, static_cast<std::size_t>(p.n_out));
   check_optional("predict: max_w", max_w, static_cast<std::size_t>(p.n_out));
 
-  Scratch scratch(3 * static_cast<std::size_t>(n));
+  const bool want_conf = !conf.empty();
+  const bool calibrated = p.confidence_model == ConfidenceModel::calibrated;
+  const double a = calibrated ? p.conf_extrapolation : 0.0;
+  // (N) each; the projections only with the extrapolation term, so that without it predict()
+  // stays on the stack up to N = 2048
+  Scratch scratch((want_conf && a > 0.0 ? 3 : 2) * static_cast<std::size_t>(n));
   double* xn = scratch.data();
   double* xu = xn + n;  // PLS residual
   double* sv = xu + n;  // projections (with the extrapolation term)
   for (int i = 0; i < n; ++i) xn[i] = x[i] / p.norm_in[i];
   const double q_cut = generous(detail::q_limit(p.kernel, cutoff));
-  const bool want_conf = !conf.empty();
-  const bool calibrated = p.confidence_model == ConfidenceModel::calibrated;
-  const double a = calibrated ? p.conf_extrapolation : 0.0;
 
   for (int d = 0; d < p.n_out; ++d) {
     const Output& o = m.outputs[static_cast<std::size_t>(d)];

@@ -35,7 +35,8 @@
 //
 // Threads: all const member functions (predict, jacobian, inspection, save) may be called from
 // several threads at once and never write to the model. predict() never allocates for
-// N <= 2048, predict_jacobian() for N <= 409 (beyond that they use one heap buffer per call);
+// N <= 2048 (with conf_extrapolation, and novelty(), N <= 1365), predict_jacobian() for N <= 409
+// (beyond that they use one heap buffer per call);
 // the convenience overloads that return Eigen vectors do allocate. update() needs exclusive
 // access.
 //
