@@ -157,8 +157,10 @@ TEST_F(Cli, FitTakesEitherLearnerWithTheSameKeys) {
   ASSERT_EQ(nov.code, 0) << nov.err;
   const auto n = nlohmann::json::parse(nov.out);
   ASSERT_EQ(n["novelty_scale"].size(), 1u);
-  EXPECT_EQ(n["novelty_scale"][0].size(), 5u);
-  EXPECT_GT(n["novelty_scored"][0].get<long>() + n["novelty_scored"][4].get<long>(), 0);
+  EXPECT_EQ(n["novelty_scale"][0].size(), 8u);  // novelty.bins' default
+  long scored = 0;
+  for (const auto& c : n["novelty_scored"]) scored += c.get<long>();
+  EXPECT_GT(scored, 0);
   EXPECT_EQ(b["nmse_mean"], n["nmse_mean"]);  // the scale changes the bound, not the mean
   EXPECT_TRUE(fs::exists(file("n.ssgp.novelty")));
   auto loaded = run("fit --learner ssgp --epochs 0 --load " + file("n.ssgp") + data);
