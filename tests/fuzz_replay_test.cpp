@@ -1,11 +1,13 @@
 // Every seed and every kept crash input of the fuzz targets (tests/fuzz), replayed through the
 // same readers in the regular build: a file is read or refused with alm::lwpr::Error /
-// ConfigError (family_choices.csv: std::runtime_error naming it), never a crash (under the asan
+// ConfigError (family_choices.csv and the novelty scale: std::runtime_error naming it), never a crash (under the asan
 // preset: never a memory error or undefined behaviour either). scripts/fuzz adds what crashes to
 // tests/fuzz/regressions.
 #include <alm/experiment/config.hpp>
 #include <alm/experiment/family_choices.hpp>
 #include <alm/io/atomic_file.hpp>
+#include <alm/learn/lwpr_learner.hpp>
+#include <alm/learn/novelty_scale.hpp>
 #include <alm/lwpr.hpp>
 #include <alm/ssgp.hpp>
 
@@ -57,6 +59,27 @@ TEST(FuzzReplay, SsgpModelFiles) {
       EXPECT_EQ(alm::ssgp::Model::from_text(m.to_text(), "again").to_text(), m.to_text()) << f;
       ++loaded;
     } catch (const alm::ssgp::Error& e) {
+      EXPECT_NE(std::string(e.what()).find(f.filename().string()), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_GE(loaded, 2);  // the valid seeds load
+}
+
+// The novelty scale beside an empty model file (the fuzz target's set-up): read, and written back
+// to the same text, or refused naming the file.
+TEST(FuzzReplay, NoveltyScaleFiles) {
+  const auto files = inputs("novelty_scale");
+  ASSERT_FALSE(files.empty());
+  int loaded = 0;
+  for (const auto& f : files) {
+    try {
+      const std::string text = alm::io::read_file(f.string());
+      const auto m = alm::learn::NoveltyScaled::from_text(std::make_unique<alm::learn::LwprLearner>(alm::lwpr::Params(2, 2)), text,
+                                                          f.filename().string(), "");
+      EXPECT_GE(m->scale().minCoeff(), 1.0) << f;
+      EXPECT_EQ(m->scale_text(""), text) << f;
+      ++loaded;
+    } catch (const std::runtime_error& e) {
       EXPECT_NE(std::string(e.what()).find(f.filename().string()), std::string::npos) << e.what();
     }
   }

@@ -31,7 +31,7 @@ int bin_of(double u, int bins) { return std::clamp(static_cast<int>(std::floor(p
 
 // FNV-1a, 64 bits: enough to tell a scale file from one written beside another model.
 std::uint64_t checksum(const std::string& bytes) {
-  std::uint64_t h = 1469598103934665603ull;
+  std::uint64_t h = 14695981039346656037ull;  // the FNV offset basis
   for (unsigned char c : bytes) {
     h ^= c;
     h *= 1099511628211ull;
@@ -190,7 +190,12 @@ void NoveltyScaled::save(const std::string& path, const std::string& format) con
 }
 
 std::unique_ptr<NoveltyScaled> NoveltyScaled::read(std::unique_ptr<Learner> inner, const std::string& scale_path, const std::string& model_bytes) {
-  const std::string text = io::read_file(scale_path);
+  return from_text(std::move(inner), io::read_file(scale_path), scale_path, model_bytes);
+}
+
+std::unique_ptr<NoveltyScaled> NoveltyScaled::from_text(std::unique_ptr<Learner> inner, const std::string& text, const std::string& scale_path,
+                                                        const std::string& model_bytes) {
+  if (!inner) throw std::invalid_argument("novelty: no learner to wrap");
   std::istringstream in(text);
   std::string line;
   int at = 0;
@@ -251,9 +256,11 @@ std::unique_ptr<NoveltyScaled> NoveltyScaled::read(std::unique_ptr<Learner> inne
   const auto s = next("scored");
   if (static_cast<int>(s.size()) != p.bins) throw fail("'scored' needs one count per bin (" + std::to_string(p.bins) + ")");
   for (int b = 0; b < p.bins; ++b) {
-    const double v = number(s[static_cast<std::size_t>(b)]);
-    if (v < 0 || v != std::floor(v)) throw fail("'scored' holds counts");
-    out->scored_[static_cast<std::size_t>(b)] = static_cast<std::int64_t>(v);
+    const std::string& w = s[static_cast<std::size_t>(b)];
+    std::int64_t v = -1;
+    const auto r = std::from_chars(w.data(), w.data() + w.size(), v);
+    if (r.ec != std::errc() || r.ptr != w.data() + w.size() || v < 0) throw fail("'scored' holds counts (whole numbers >= 0), not '" + w.substr(0, 24) + "'");
+    out->scored_[static_cast<std::size_t>(b)] = v;
   }
   for (int d = 0; d < out->n_out(); ++d) {
     const auto w = next("log_nu");

@@ -95,6 +95,9 @@ class NoveltyScaled final : public Learner {
   /// Wraps `inner` with the scale read from `scale_path`, checked against the model file's bytes.
   /// Throws std::runtime_error naming the file and the line.
   static std::unique_ptr<NoveltyScaled> read(std::unique_ptr<Learner> inner, const std::string& scale_path, const std::string& model_bytes);
+  /// The same from the scale file's text; `where` names it in errors.
+  static std::unique_ptr<NoveltyScaled> from_text(std::unique_ptr<Learner> inner, const std::string& text, const std::string& where,
+                                                  const std::string& model_bytes);
 
  private:
   NoveltyScaled(const NoveltyScaled& o);
