@@ -27,6 +27,7 @@ struct LwprKind {
   static void predict(const Model& m, std::span<const double> x, std::span<double> y, std::span<double> conf, double cutoff) {
     m.predict(x, y, conf, {}, cutoff);
   }
+  static void novelty(const Model& m, std::span<const double> x, std::span<double> u) { m.novelty(x, u); }
   static void jacobian(const Model& m, std::span<const double> x, std::vector<double>& y, std::vector<double>& J, std::vector<double>& c,
                        std::vector<double>& Jc, bool with_conf, double cutoff) {
     if (with_conf)
@@ -60,6 +61,7 @@ struct SsgpKind {
     for (std::size_t k = 0; k < before.size(); ++k) before[k] = b[static_cast<Eigen::Index>(k)];
   }
   static void predict(const Model& m, std::span<const double> x, std::span<double> y, std::span<double> conf, double) { m.predict(x, y, conf); }
+  static void novelty(const Model& m, std::span<const double> x, std::span<double> u) { std::fill(u.begin(), u.end(), m.novelty(x)); }
   static void jacobian(const Model& m, std::span<const double> x, std::vector<double>& y, std::vector<double>& J, std::vector<double>& c,
                        std::vector<double>& Jc, bool with_conf, double) {
     if (with_conf)
@@ -122,6 +124,16 @@ class PyLearner : protected Locked {
     double *yp = y.mutable_data(), *cp = conf.mutable_data();
     reading([&] { K::predict(model_, xs, {yp, M}, {cp, M}, cutoff); });
     return py::make_tuple(y, conf);
+  }
+
+  py::array_t<double> novelty(const py::object& x_in) const {
+    const Array x = real_array(x_in, "x");
+    const auto xs = vector_arg(x, n_in(), "x");
+    const auto M = static_cast<std::size_t>(n_out());
+    py::array_t<double> u(n_out());
+    double* up = u.mutable_data();
+    reading([&] { K::novelty(model_, xs, {up, M}); });
+    return u;
   }
 
   py::tuple predict_batch(const py::object& X_in, double cutoff) const {
@@ -309,6 +321,10 @@ void def_learner(py::class_<P>& c, const char* diagnostics_doc) {
       .def_property_readonly("params", &P::params, ("the parameters, by the names " + name + "(...) takes (a dict)").c_str())
       .def("__repr__", &P::repr)
       .def("diagnostics", &P::diagnostics, diagnostics_doc)
+      .def("novelty", &P::novelty, py::arg("x"),
+           "novelty(x) -> u (n_out,): how new x is to the model, in [0, 1] (Lwpr: the share of x its active fields' projections leave "
+           "unexplained, rho / (1 + rho); Ssgp: the weights' share of the predictive variance, the same for every output); 1 where "
+           "nothing is known")
       .def("update", &P::update, py::arg("x"), py::arg("y"),
            "update(x, y) -> y_before: learns one sample, x (n_in,), y (n_out,) or a number; returns the prediction it made for x just "
            "before (n_out,)")

@@ -95,3 +95,20 @@ class SsgpTest(unittest.TestCase):
 
 if __name__ == "__main__":
     unittest.main()
+
+
+class NoveltyTest(unittest.TestCase):
+    """novelty(x): both learners tell a query away from what they learned from one near it."""
+
+    def test_novelty_is_small_on_the_data_and_large_off_it(self):
+        rng = np.random.default_rng(4)
+        X = np.column_stack([rng.uniform(-1, 1, 2000), np.zeros(2000)])  # the inputs on a line
+        Y = np.sin(2 * X[:, 0])
+        for m in (alm.Ssgp(2, 1, features=200), alm.Lwpr(2, 1, init_D=4)):
+            self.assertEqual(m.novelty([0.0, 0.0])[0], 1.0)  # nothing learned yet
+            m.update_batch(X, Y)
+            on, off = m.novelty([0.3, 0.0]), m.novelty([0.3, 0.4])
+            self.assertEqual(on.shape, (1,))
+            self.assertTrue(0.0 <= on[0] < off[0] <= 1.0, (type(m).__name__, on, off))
+            with self.assertRaises(ValueError):
+                m.novelty([0.3])
