@@ -1,6 +1,6 @@
 // The LWPR model: the update loop over receptive fields (creation and pruning included), and
-X
-// for analysis). One algorithm (Vijayakumar, D'Souza & Schaal
+// prediction with confidence bounds and Jacobians (and activations() and novelty(), predict's first
+// pass alone, for analysis). One algorithm (Vijayakumar, D'Souza & Schaal
 // 2005, Table 3 and the prediction of eq. 4.4) kept in one file to be read as the paper reads; it
 // is over 400 lines on purpose. Its parts live beside it: regression.hpp (the local PLS update),
 // distance_metric.hpp (the metric's gradient), guard.hpp (the numerical guard).
