@@ -199,6 +199,17 @@ TEST(NoveltyScale, CopiesAndFilesCarryTheScale) {
     ASSERT_EQ(copy->predict(x).conf, scaled.predict(x).conf);
   }
   ASSERT_GT(scaled.scale().maxCoeff(), 1.0);
+  // a refused sample changes nothing: not the learner, not the scale, not when the next copy is due
+  const auto before_bad = scaled.clone();
+  Eigen::VectorXd bad_x = Eigen::VectorXd::Zero(6);
+  bad_x[2] = NAN;
+  EXPECT_THROW(scaled.update(bad_x, Eigen::VectorXd::Zero(2)), std::exception);
+  EXPECT_THROW(scaled.update(Eigen::VectorXd::Zero(5), Eigen::VectorXd::Zero(2)), std::exception);
+  EXPECT_EQ(scaled.scale(), dynamic_cast<const NoveltyScaled&>(*before_bad).scale());
+  EXPECT_EQ(scaled.scored(), dynamic_cast<const NoveltyScaled&>(*before_bad).scored());
+  learn(scaled, std::vector<std::vector<double>>(rest.begin(), rest.begin() + 300));
+  learn(*before_bad, std::vector<std::vector<double>>(rest.begin(), rest.begin() + 300));
+  EXPECT_EQ(scaled.scale(), dynamic_cast<const NoveltyScaled&>(*before_bad).scale());
 
   const fs::path dir = fs::temp_directory_path() / ("alm_novelty_test_" + std::to_string(::getpid()));
   fs::create_directories(dir);

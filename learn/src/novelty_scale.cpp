@@ -115,23 +115,32 @@ double NoveltyScaled::nu(int d, double u) const {
 }
 
 Eigen::VectorXd NoveltyScaled::update(const Eigen::VectorXd& x, const Eigen::VectorXd& y) {
+  // The copy's score of (x, y) per output: its bin and whether it missed (bin -1: nothing to score).
+  const auto M = static_cast<std::size_t>(n_out());
+  std::vector<std::pair<int, bool>> score;
   if (copy_ && since_copy_ % params_.every == 0 && x.size() == n_in() && y.size() == n_out() && x.allFinite() && y.allFinite()) {
-    const auto M = static_cast<std::size_t>(n_out());
     std::vector<double> yc(M), sc(M), uc(M);
     const std::span<const double> xs(x.data(), static_cast<std::size_t>(x.size()));
     copy_->predict(xs, yc, sc);
     copy_->novelty(xs, uc);
-    const double eta = params_.rate, top = std::log(params_.max);
     for (std::size_t d = 0; d < M; ++d) {
-      if (!std::isfinite(sc[d])) continue;  // the copy knew nothing there: no bound to score
+      if (!std::isfinite(sc[d])) {  // the copy knew nothing there: no bound to score
+        score.emplace_back(-1, false);
+        continue;
+      }
       const int b = bin_of(uc[d], params_.bins);
-      double& ln = log_nu_(static_cast<Eigen::Index>(d), b);
-      const bool miss = std::abs(y[static_cast<Eigen::Index>(d)] - yc[d]) > std::exp(ln) * sc[d];
-      ln = std::clamp(ln + eta * ((miss ? 1.0 : 0.0) - kMissRate), 0.0, top);
-      ++scored_[static_cast<std::size_t>(b)];
+      score.emplace_back(b, std::abs(y[static_cast<Eigen::Index>(d)] - yc[d]) > std::exp(log_nu_(static_cast<Eigen::Index>(d), b)) * sc[d]);
     }
   }
   Eigen::VectorXd before = inner_->update(x, y);  // throws on bad input, before anything here changes
+  const double eta = params_.rate, top = std::log(params_.max);
+  for (std::size_t d = 0; d < score.size(); ++d) {
+    const auto [b, miss] = score[d];
+    if (b < 0) continue;
+    double& ln = log_nu_(static_cast<Eigen::Index>(d), b);
+    ln = std::clamp(ln + eta * ((miss ? 1.0 : 0.0) - kMissRate), 0.0, top);
+    ++scored_[static_cast<std::size_t>(b)];
+  }
   if (++since_copy_ >= params_.segment) {
     copy_ = inner_->clone();
     since_copy_ = 0;
