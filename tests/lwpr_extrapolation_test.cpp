@@ -1,7 +1,8 @@
 // The calibrated bound's extrapolation term (conf_extrapolation, docs/confidence.md,
 // "Extrapolation"): on a trajectory the model never saw, the bound widens where the fields'
 // projections leave much of the query unexplained, far more than on the movement it learned;
-// the term never narrows the bound; files keep it (format 3, and 2 without it, as before); bad
+// the term never narrows the bound below the outputs' spread, and where no field predicts the
+// bound is that spread; files keep it (format 3, and 2 without it, as before); bad
 // values are refused by name.
 #include <alm/lwpr.hpp>
 #include <alm/lwpr_streams.hpp>
@@ -45,6 +46,7 @@ Coverage measure(Model& m, double a, std::uint64_t seed) {
   std::vector<double> y(M), c0(M), c1(M), ratios;
   long in = 0, n = 0;
   Params p = m.params();
+  const auto diag = m.diagnostics();
   for (const auto& r : test.rows) {
     const std::span<const double> x(r.data(), static_cast<std::size_t>(N));
     p.conf_extrapolation = 0;
@@ -55,7 +57,11 @@ Coverage measure(Model& m, double a, std::uint64_t seed) {
     m.predict(x, y, c1);
     for (int d = 0; d < M; ++d) {
       if (!std::isfinite(c0[d])) continue;
-      EXPECT_GE(c1[d], c0[d]) << "the term only widens the bound";
+      const double e = y[d] - diag.mean_y[d], prior = std::sqrt(e * e + diag.var_y[d]);
+      if (a > 0) {
+        EXPECT_GE(c1[d], std::min(c0[d], prior)) << "the term only widens the bound, up to the outputs' spread";
+        EXPECT_LE(c1[d], prior);
+      }
       ratios.push_back(c1[d] / c0[d]);
       ++n;
       in += std::abs(y[d] - r[N + d]) <= c1[d];
@@ -65,8 +71,9 @@ Coverage measure(Model& m, double a, std::uint64_t seed) {
   return {static_cast<double>(in) / static_cast<double>(n), ratios[ratios.size() / 2]};
 }
 
-// Measured (a = 4, 8,000 samples): the median bound widens 4.8-6.4 times on a new trajectory,
-// 2.0-2.7 times on the learned one; within 1 sigma on the new ones 0.11-0.23 -> 0.47-0.61.
+// Measured (a = 4, 8,000 samples): the median bound widens 3.3-4.5 times on a new trajectory,
+// 2.0-2.7 times on the learned one (the outputs' spread caps the widest); within 1 sigma on the
+// new ones 0.11-0.23 -> 0.44-0.60.
 TEST(LwprExtrapolation, WidensTheBoundOnANewTrajectoryFarMoreThanOnTheLearnedOne) {
   for (int J : {2, 3}) {
     SCOPED_TRACE(J);
@@ -74,13 +81,62 @@ TEST(LwprExtrapolation, WidensTheBoundOnANewTrajectoryFarMoreThanOnTheLearnedOne
     const Coverage off = measure(m, 0.0, 2), seen = measure(m, 4.0, 1);
     for (std::uint64_t s : {2, 7}) {
       const Coverage with = measure(m, 4.0, s), without = measure(m, 0.0, s);
-      EXPECT_GT(with.ratio, 1.5 * seen.ratio) << "seed " << s;
+      EXPECT_GT(with.ratio, 1.25 * seen.ratio) << "seed " << s;
       EXPECT_GT(with.within1, without.within1 + 0.2) << "seed " << s;
       std::printf("joints-%d, seed %d: within 1 sigma %.3f -> %.3f (median widening %.2f; %.2f on the learned trajectory)\n", J,
                   static_cast<int>(s), without.within1, with.within1, with.ratio, seen.ratio);
     }
     EXPECT_EQ(off.ratio, 1.0);
   }
+}
+
+// Where no field predicts, the bound with the term is the outputs' own spread about the prediction
+// 0, sqrt(mean_y^2 + var_y) (without it: infinite); before any sample it stays infinite.
+TEST(LwprExtrapolation, WhereNoFieldPredictsTheBoundIsTheOutputsSpread) {
+  Model m = trained(2);
+  const auto diag = m.diagnostics();
+  const std::vector<double> far = {1e4, -1e4, 3e4, 3e4, -1e5, 1e5};  // no field within reach
+  std::vector<double> y(2), c(2), J(12), Jc(12);
+  m.predict(far, y, c);
+  EXPECT_TRUE(std::isinf(c[0]) && std::isinf(c[1])) << "without the term, as before";
+  Params p = m.params();
+  p.conf_extrapolation = 4;
+  m.set_params(p);
+  m.predict(far, y, c);
+  for (int d = 0; d < 2; ++d) {
+    EXPECT_EQ(y[d], 0.0);
+    EXPECT_GT(diag.var_y[d], 0.0);
+    EXPECT_DOUBLE_EQ(c[d], std::sqrt(diag.mean_y[d] * diag.mean_y[d] + diag.var_y[d])) << d;
+  }
+  std::vector<double> cj(2);
+  m.predict_jacobian(far, y, J, cj, Jc);
+  EXPECT_EQ(cj, c);
+  for (double v : Jc) EXPECT_EQ(v, 0.0);
+
+  // Nearer, the fields extrapolate far beyond anything seen and the cap is sqrt((yhat - mean_y)^2
+  // + var_y), with its gradient (central differences)
+  const std::vector<double> near = {50, -50, 80, 80, -90, 90};
+  m.predict_jacobian(near, y, J, cj, Jc);
+  for (int d = 0; d < 2; ++d) {
+    const double e = y[d] - diag.mean_y[d];
+    EXPECT_DOUBLE_EQ(cj[d], std::sqrt(e * e + diag.var_y[d])) << d;
+    for (int i = 0; i < 6; ++i) {
+      const double h = 1e-4 * std::max(1.0, std::abs(near[i]));
+      std::vector<double> xp = near, xm = near, yy(2), cp(2), cm(2);
+      xp[i] += h;
+      xm[i] -= h;
+      m.predict(xp, yy, cp);
+      m.predict(xm, yy, cm);
+      const double fd = (cp[d] - cm[d]) / (2 * h);
+      EXPECT_NEAR(Jc[d + 2 * i], fd, 1e-5 * (1 + std::abs(fd))) << d << ", " << i;
+    }
+  }
+
+  Params q(6, 2);
+  q.conf_extrapolation = 4;
+  const Model empty(q);
+  empty.predict(far, y, c);
+  EXPECT_TRUE(std::isinf(c[0]) && std::isinf(c[1])) << "no sample, no spread to speak of";
 }
 
 TEST(LwprExtrapolation, FilesKeepItAndOldFilesReadAsBefore) {

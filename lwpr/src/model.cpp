@@ -407,6 +407,15 @@ void candidate_blocks(const detail::Output& o, int n, const double* xn, double q
   }
 }
 
+// With the extrapolation prior (conf_extrapolation a > 0) a bound never says more than the
+// outputs' own spread does: were y drawn from the outputs seen so far (mean m_y, variance s_y^2),
+// the prediction yhat would err by sigma_0^2 = (yhat - m_y)^2 + s_y^2, so sigma = min(sigma,
+// sigma_0), and where no field predicts (yhat = 0) the bound is sigma_0 rather than infinite.
+// +inf (no cap) before any sample or where the outputs never varied from 0.
+double prior_bound(std::int64_t n_data, double mean_y, double var_y, double yhat) {
+  const double e = yhat - mean_y, s0 = std::sqrt(e * e + var_y);
+  return n_data > 0 && s0 > 0.0 && std::isfinite(s0) ? s0 : std::numeric_limits<double>::infinity();
+}
 }  // namespace
 
 void Model::predict(std::span<const double> x, std::span<double> y, std::span<double> conf, std::span<double> max_w, double cutoff) const {
@@ -496,6 +505,8 @@ void Model::predict(std::span<const double> x, std::span<double> y, std::span<do
       max_w[d] = K > 0 ? detail::kernel(p.kernel, q_min).w : 0.0;
     }
   }
+  if (want_conf && a > 0.0)
+    for (std::size_t d = 0; d < conf.size(); ++d) conf[d] = std::min(conf[d], prior_bound(m.n_data, m.mean_y[static_cast<Eigen::Index>(d)], m.var_y[static_cast<Eigen::Index>(d)], y[d]));
 }
 
 Model::Prediction Model::predict(const Eigen::VectorXd& x, double cutoff) const {
@@ -677,6 +688,16 @@ void Model::predict_jacobian(std::span<const double> x, std::span<double> y, std
       }
     }
   }
+  if (a_ext > 0.0)
+    for (std::size_t d = 0; d < M; ++d) {
+      const auto k = static_cast<Eigen::Index>(d);
+      const double s0 = prior_bound(m.n_data, m.mean_y[k], m.var_y[k], y[d]);
+      if (!(s0 < conf[d])) continue;
+      // d sigma_0/dx = (yhat - m_y) / sigma_0 dyhat/dx
+      conf[d] = s0;
+      if (!J_conf.empty())
+        for (int i = 0; i < n; ++i) J_conf[d + i * M] = (y[d] - m.mean_y[k]) / s0 * J[d + i * M];
+    }
 }
 
 // ---------------------------------------------------------------------------------------------
