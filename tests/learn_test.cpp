@@ -192,6 +192,42 @@ TEST(Learn, ASnapshotIsIndependentAndFilesLoadInEitherFormat) {
   fs::remove_all(dir);
 }
 
+// copy_into refreshes a snapshot in place: afterwards it is what a fresh clone is, bit for bit
+// (the model's text, predictions and bounds, what information_gain says of it), however many
+// fields it held before; into another kind of learner, or none, it clones.
+TEST(Learn, ASnapshotRefreshedInPlaceIsAFreshClone) {
+  LwprLearner learner(params());
+  std::unique_ptr<alm::learn::Learner> snap;
+  learner.copy_into(snap);  // none yet: a clone
+  ASSERT_TRUE(snap);
+  const Eigen::MatrixXd reference = (Eigen::MatrixXd(2, 3) << -1, 0, 1, 0.3, 0.3, 0.3).finished();
+  for (int round = 0; round < 3; ++round) {
+    for (int k = 0; k < 200; ++k)
+      learner.update(Eigen::Vector2d(0.01 * k - 1.5 + round, 0.3 - 0.2 * round), Eigen::VectorXd::Constant(1, std::sin(0.01 * k + round)));
+    const auto* before = snap.get();
+    snap->information_gain({alm::learn::Samples{Eigen::MatrixXd::Constant(2, 4, 0.1 * round)}}, reference);  // a view to drop
+    learner.copy_into(snap);
+    EXPECT_EQ(snap.get(), before) << "the same object, refreshed";
+    const auto fresh = learner.clone();
+    const auto& a = dynamic_cast<const LwprLearner&>(*snap).model();
+    const auto& b = dynamic_cast<const LwprLearner&>(*fresh).model();
+    EXPECT_EQ(a.to_text(), b.to_text());
+    for (double u : {-1.4, -0.2, 0.5, 1.3}) {
+      const Eigen::Vector2d x(u, 0.1);
+      EXPECT_EQ(snap->predict(x).y, fresh->predict(x).y);
+      EXPECT_EQ(snap->predict(x).conf, fresh->predict(x).conf);
+    }
+    const std::vector<alm::learn::Samples> batch = {alm::learn::Samples{Eigen::MatrixXd::Constant(2, 5, -0.4 + 0.3 * round)}};
+    const auto ga = snap->information_gain(batch, reference), gb = fresh->information_gain(batch, reference);
+    ASSERT_EQ(ga.size(), gb.size());
+    EXPECT_EQ(ga[0].variance_reduction, gb[0].variance_reduction);
+    EXPECT_EQ(ga[0].newly_bounded, gb[0].newly_bounded);
+  }
+  std::unique_ptr<alm::learn::Learner> other = std::make_unique<alm::learn::SsgpLearner>(alm::ssgp::Params(2, 1));
+  learner.copy_into(other);
+  EXPECT_EQ(other->kind(), "lwpr");
+}
+
 // The asynchronous learner learns what it is given in order (with room for
 // every sample it ends as the synchronous model), accounts for every sample, and its reader never
 // sees a snapshot change while predicting.

@@ -52,7 +52,7 @@ AsyncLearner::Counts AsyncLearner::counts() const {
 }
 
 void AsyncLearner::publish() {
-  slots_[back_] = model_->clone();  // the copy, and freeing the old one, happen on this thread
+  model_->copy_into(slots_[back_]);  // the copy happens on this thread, into the slot's own memory
   back_ = middle_.exchange(back_ | kNew, std::memory_order_acq_rel) & ~kNew;
   published_.fetch_add(1, std::memory_order_relaxed);
 }

@@ -20,6 +20,19 @@ Prediction LwprLearner::predict(const Eigen::VectorXd& x) const {
   return p;
 }
 
+void LwprLearner::copy_into(std::unique_ptr<Learner>& into) const {
+  auto* l = dynamic_cast<LwprLearner*>(into.get());
+  if (l == this) return;
+  if (!l) {
+    into = clone();
+    return;
+  }
+  l->model_ = model_;
+  l->updates_ = 0;
+  const std::lock_guard<std::mutex> lock(l->view_mutex_);
+  l->view_.reset();
+}
+
 int LwprLearner::total_size() const {
   int k = 0;
   for (int d = 0; d < model_.n_out(); ++d) k += model_.num_fields(d);

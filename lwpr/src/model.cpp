@@ -68,7 +68,15 @@ Model::Model(const Params& params) {
 Model::~Model() = default;
 Model::Model(const Model& o) : s_(std::make_unique<State>(*o.s_)) {}
 Model& Model::operator=(const Model& o) {
-  if (this != &o) s_ = std::make_unique<State>(*o.s_);
+  // Member by member, into the storage this model already has: a model copied into the same
+  // object again and again (a snapshot refreshed) reuses its fields' memory instead of
+  // allocating and touching every page anew.
+  if (this != &o) {
+    if (s_)
+      *s_ = *o.s_;
+    else
+      s_ = std::make_unique<State>(*o.s_);
+  }
   return *this;
 }
 Model::Model(Model&&) noexcept = default;

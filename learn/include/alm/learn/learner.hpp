@@ -89,6 +89,10 @@ class Learner {
 
   /// An independent copy (a snapshot for another thread).
   virtual std::unique_ptr<Learner> clone() const = 0;
+  /// Makes `into` what clone() would return, reusing the storage of the learner it already
+  /// holds where that is of the same kind (a snapshot refreshed again and again: no allocation,
+  /// no first touch of every page). The default clones.
+  virtual void copy_into(std::unique_ptr<Learner>& into) const { into = clone(); }
 
   /// For each candidate batch, what learning it (alone, from the model as it is) would tell
   /// about `reference` (one point per column). Each learner says how exactly (SSGP: exact for

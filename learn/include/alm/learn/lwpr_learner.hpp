@@ -39,6 +39,9 @@ class LwprLearner final : public Learner {
   void save(const std::string& path, const std::string& format = "") const override;
   std::vector<std::pair<std::string, std::string>> formats() const override { return {{"alm", "alm"}, {"xml", "xml"}}; }
   std::unique_ptr<Learner> clone() const override { return std::make_unique<LwprLearner>(model_); }
+  /// Into an LwprLearner: its model assigned field by field (lwpr::Model's copy assignment
+  /// reuses the fields' memory), its reference view dropped, as a clone's.
+  void copy_into(std::unique_ptr<Learner>& into) const override;
   /// An approximation (LWPR has no posterior to update exactly), per output d:
   ///  - near a reference point r the model has seen n(r) = sum_k w_k(r) n_k / sum_k w_k(r)
   ///    samples (its trustworthy fields' counts n_k, weighted by their activations at r), and the
