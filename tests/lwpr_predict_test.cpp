@@ -128,4 +128,72 @@ TEST(LwprPredict, CutoffDropsWeakFieldsAndMaxWReportsTheStrongest) {
   EXPECT_NEAR(w0[0], best, 1e-12);
 }
 
+// A copy for prediction predicts as the model does, bit for bit (values, bound, max_w, Jacobians,
+// novelty, activations, the fields), with or without the extrapolation term, refreshed into the
+// same object as the model grows; it refuses to learn or be written, by name.
+TEST(LwprPredict, ACopyForPredictionPredictsAsTheModelAndRefusesToLearn) {
+  const auto s = streams::make("joints-2", 6000, 4);
+  Params p(s.n_in, s.n_out);
+  p.set("init_D", "1");
+  Model m(p), copy(p);
+  const auto test = streams::make("joints-2", 400, 9, true);
+  std::size_t row = 0;
+  for (int round = 0; round < 3; ++round) {
+    for (int k = 0; k < 2000; ++k, ++row) {
+      const auto& r = s.rows[row];
+      m.update(std::span<const double>(r.data(), 6), std::span<const double>(r.data() + 6, 2));
+    }
+    Params q = m.params();
+    q.conf_extrapolation = round == 2 ? 4.0 : 0.0;
+    m.set_params(q);
+    m.copy_for_prediction(copy);
+    EXPECT_TRUE(copy.predicts_only());
+    EXPECT_FALSE(m.predicts_only());
+    ASSERT_EQ(copy.num_fields(), m.num_fields());
+    EXPECT_EQ(copy.n_data(), m.n_data());
+    EXPECT_EQ(copy.diagnostics().conf_scale, m.diagnostics().conf_scale);
+    for (int k = 0; k < m.num_fields(0); ++k) {
+      EXPECT_EQ(copy.field(0, k).metric, m.field(0, k).metric);
+      EXPECT_EQ(copy.field(0, k).centre, m.field(0, k).centre);
+    }
+    for (std::size_t t = 0; t < test.rows.size(); t += 7) {
+      const std::span<const double> x(test.rows[t].data(), 6);
+      std::vector<double> y(2), c(2), w(2), y2(2), c2(2), w2(2), J(12), Jc(12), J2(12), Jc2(12), u(2), u2(2);
+      m.predict(x, y, c, w);
+      copy.predict(x, y2, c2, w2);
+      EXPECT_EQ(y, y2);
+      EXPECT_EQ(c, c2);
+      EXPECT_EQ(w, w2);
+      m.predict_jacobian(x, y, J, c, Jc);
+      copy.predict_jacobian(x, y2, J2, c2, Jc2);
+      EXPECT_EQ(J, J2);
+      EXPECT_EQ(Jc, Jc2);
+      m.novelty(x, u);
+      copy.novelty(x, u2);
+      EXPECT_EQ(u, u2);
+      std::vector<Model::Activation> a, a2;
+      m.activations(x, 1, a);
+      copy.activations(x, 1, a2);
+      ASSERT_EQ(a.size(), a2.size());
+      for (std::size_t i = 0; i < a.size(); ++i) EXPECT_EQ(a[i].w, a2[i].w);
+    }
+  }
+  const std::vector<double> x(6, 0.1), y(2, 0.0);
+  auto says = [](auto&& f) -> std::string {
+    try {
+      f();
+    } catch (const alm::lwpr::Error& e) {
+      return e.what();
+    }
+    return "";
+  };
+  EXPECT_NE(says([&] { copy.update(x, y); }).find("prediction only"), std::string::npos);
+  EXPECT_NE(says([&] { (void)copy.to_text(); }).find("prediction only"), std::string::npos);
+  EXPECT_NE(says([&] { copy.save_xml("/nonexistent/never-written.xml"); }).find("prediction only"), std::string::npos);
+  copy = m;  // a whole copy assigned over it learns again
+  EXPECT_FALSE(copy.predicts_only());
+  copy.update(x, y);
+  EXPECT_EQ(copy.n_data(), m.n_data() + 1);
+}
+
 }  // namespace

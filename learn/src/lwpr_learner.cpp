@@ -33,6 +33,19 @@ void LwprLearner::copy_into(std::unique_ptr<Learner>& into) const {
   l->view_.reset();
 }
 
+void LwprLearner::copy_for_prediction_into(std::unique_ptr<Learner>& into) const {
+  auto* l = dynamic_cast<LwprLearner*>(into.get());
+  if (l == this) return;
+  if (!l) {
+    into = std::make_unique<LwprLearner>(model_.params());
+    l = static_cast<LwprLearner*>(into.get());
+  }
+  model_.copy_for_prediction(l->model_);
+  l->updates_ = 0;
+  const std::lock_guard<std::mutex> lock(l->view_mutex_);
+  l->view_.reset();
+}
+
 int LwprLearner::total_size() const {
   int k = 0;
   for (int d = 0; d < model_.n_out(); ++d) k += model_.num_fields(d);

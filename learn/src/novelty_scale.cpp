@@ -142,7 +142,7 @@ Eigen::VectorXd NoveltyScaled::update(const Eigen::VectorXd& x, const Eigen::Vec
     ++scored_[static_cast<std::size_t>(b)];
   }
   if (++since_copy_ >= params_.segment) {
-    inner_->copy_into(copy_);
+    inner_->copy_for_prediction_into(copy_);
     since_copy_ = 0;
   }
   return before;

@@ -350,6 +350,7 @@ void Model::save(const std::string& path) const { write_atomically(path, to_text
 
 std::string Model::to_text() const {
   State& m = *s_;  // visitors take references; the writer only reads
+  if (m.predicts_only) throw Error("lwpr: cannot write a copy made for prediction only (copy_for_prediction)");
   SizeBound bound;
   visit_model_fields(m, bound);
   visit_alm_model_fields(m, bound);

@@ -200,6 +200,7 @@ struct Model::State {
   detail::Workspace ws;
   double kappa_up = 1, kappa_down = 1;  ///< exp(eta (1 - 0.3173)), exp(-eta 0.3173): kappa's steps
   double q_rank = 0;                    ///< beyond it a field is activated at most 0.1 w_gen and w_prune
+  bool predicts_only = false;           ///< made by copy_for_prediction: what only learning reads is absent
 
   explicit State(const Params& p);
   /// Recomputes what follows from the parameters (kappa's steps); after any change of them.

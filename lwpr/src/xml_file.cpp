@@ -202,6 +202,7 @@ using namespace detail;
 
 void Model::save_xml(const std::string& path) const {
   State& m = *s_;  // visitors take references; the writer only reads
+  if (m.predicts_only) throw Error("lwpr: cannot write a copy made for prediction only (copy_for_prediction)");
   const int n = m.params.n_in;
   std::string out = "<?xml version='1.0' encoding='US-ASCII' ?>\n<LWPR";
   if (!m.name.empty()) out += " name='" + xml_escape(m.name) + "'";

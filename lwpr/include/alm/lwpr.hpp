@@ -158,6 +158,15 @@ class Model {
   Model(Model&&) noexcept;
   Model& operator=(Model&&) noexcept;
 
+  /// Makes `into` a copy of this model that predicts as it does, bit for bit (predict,
+  /// predict_jacobian, novelty, activations, field, diagnostics), without what only learning
+  /// reads: each field's metric learning state (M, its learning rates and traces) and its PLS
+  /// sufficient statistics, about four fifths of a field at N = 21. Reuses `into`'s memory.
+  /// `into` then refuses update(), save(), to_text() and save_xml() (lwpr::Error). On itself: nothing.
+  void copy_for_prediction(Model& into) const;
+  /// A copy made by copy_for_prediction (it cannot learn or be saved).
+  bool predicts_only() const;
+
   const Params& params() const;
   /// Replaces the hyper-parameters of a model that may already hold fields (dimensions must
   /// match; validated). New values apply from the next update on.

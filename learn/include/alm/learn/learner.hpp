@@ -93,6 +93,10 @@ class Learner {
   /// holds where that is of the same kind (a snapshot refreshed again and again: no allocation,
   /// no first touch of every page). The default clones.
   virtual void copy_into(std::unique_ptr<Learner>& into) const { into = clone(); }
+  /// Makes `into` a learner that predicts as this one does, bit for bit (predict, the bound,
+  /// novelty), and may refuse to learn or be saved (a copy to score new samples against). The
+  /// default: copy_into.
+  virtual void copy_for_prediction_into(std::unique_ptr<Learner>& into) const { copy_into(into); }
 
   /// For each candidate batch, what learning it (alone, from the model as it is) would tell
   /// about `reference` (one point per column). Each learner says how exactly (SSGP: exact for

@@ -42,6 +42,9 @@ class LwprLearner final : public Learner {
   /// Into an LwprLearner: its model assigned field by field (lwpr::Model's copy assignment
   /// reuses the fields' memory), its reference view dropped, as a clone's.
   void copy_into(std::unique_ptr<Learner>& into) const override;
+  /// lwpr::Model::copy_for_prediction: without the fields' learning state (about a fifth of the
+  /// memory at N = 21); the copy refuses update() and save().
+  void copy_for_prediction_into(std::unique_ptr<Learner>& into) const override;
   /// An approximation (LWPR has no posterior to update exactly), per output d:
   ///  - near a reference point r the model has seen n(r) = sum_k w_k(r) n_k / sum_k w_k(r)
   ///    samples (its trustworthy fields' counts n_k, weighted by their activations at r), and the

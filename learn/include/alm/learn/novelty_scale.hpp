@@ -5,7 +5,8 @@
 // movements the learner never saw"). NoveltyScaled wraps any learner and learns, from the stream
 // itself, how far the bound falls short on data that is new to the model:
 //
-//   * every `segment` samples it keeps a copy of the learner (Learner::clone());
+//   * every `segment` samples it keeps a copy of the learner that predicts as it does
+//     (Learner::copy_for_prediction_into: LWPR leaves out what only learning reads);
 //   * every `every`-th sample after the copy is predicted by the copy, which has not seen it,
 //     before the learner learns it, and scored against the copy's bound in the bin b of the
 //     copy's novelty u(x) in [0, 1] (Learner::novelty; `bins` bins of equal width in the
@@ -23,7 +24,7 @@
 // A learner without a novelty measure (Learner::novelty's default, 0 everywhere) gets one bin: a
 // single scale for data new to it.
 //
-// Cost, with the scale on: a clone every `segment` samples, a prediction and a novelty of the copy
+// Cost, with the scale on: a copy every `segment` samples, a prediction and a novelty of the copy
 // every `every`-th sample, a novelty with every prediction (LWPR: a second pass over the active
 // fields; SSGP: a second triangular solve).
 //
