@@ -82,6 +82,10 @@ Model& Model::operator=(const Model& o) {
 Model::Model(Model&&) noexcept = default;
 Model& Model::operator=(Model&&) noexcept = default;
 
+// A member added to Field (or to State) must be copied by copy_for_prediction if anything it
+// keeps (predict, predict_jacobian, novelty, activations, field, diagnostics) reads it.
+static_assert(sizeof(void*) != 8 || sizeof(Field) == 496, "Field changed: does copy_for_prediction copy the new member?");
+
 void Model::copy_for_prediction(Model& into) const {
   if (&into == this) return;  // nothing to copy
   const State& m = *s_;
