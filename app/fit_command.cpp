@@ -132,6 +132,8 @@ int learner_fit(const FitOptions& o, const std::string& kind) {
     if (has_novelty_sets) throw std::runtime_error("--set novelty.* with --load: " + learn::novelty_path(o.load) + " holds the model's scale and its parameters");
     model = learn::NoveltyScaled::read(std::move(model), learn::novelty_path(o.load), io::read_file(o.load));
   } else if (novelty.rate > 0) {
+    if (novelty.segment == 0)
+      throw std::runtime_error("--set novelty.segment=0 takes a copy at the start of every movement, and a stream has no movements: give a segment >= 1");
     model = std::make_unique<learn::NoveltyScaled>(std::move(model), novelty);
   }
   if (model->n_in() != o.inputs || model->n_out() != o.outputs) {

@@ -164,6 +164,39 @@ TEST(NoveltyScale, AtRateZeroItIsTheLearner) {
   EXPECT_EQ(scaled.size(), plain.size());
 }
 
+// With segment 0 the copy is taken at the start of every movement and at no other time: nothing
+// is scored before the first movement, then every `every`-th sample counted from each start (a
+// copy every 250 samples would restart the count at each: 63 of every 250); a segment of 250
+// copies without being told.
+TEST(NoveltyScale, WithSegmentZeroTheCopyIsTakenWhereAMovementStarts) {
+  NoveltyParams np;
+  np.rate = 0.05;
+  np.segment = 0;
+  NoveltyScaled at_movements(std::make_unique<alm::learn::SsgpLearner>(ssgp_params(6, 2)), np);
+  const auto first = trajectories({1}, 2000), second = trajectories({3}, 2000), third = trajectories({4}, 600);
+  auto total = [](const NoveltyScaled& l) {
+    std::int64_t n = 0;
+    for (auto k : l.scored()) n += k;
+    return n;
+  };
+  learn(at_movements, first);
+  EXPECT_EQ(total(at_movements), 0) << "no movement started: no copy, nothing scored";
+  at_movements.new_movement();
+  learn(at_movements, second);
+  EXPECT_EQ(total(at_movements), 2 * 2000 / 4) << "every 4th sample of the movement, both outputs";
+  EXPECT_GT(at_movements.scale().maxCoeff(), 1.0) << "a new movement's errors widen the bound";
+  at_movements.new_movement();
+  learn(at_movements, third);
+  EXPECT_EQ(total(at_movements), 2 * (2000 + 600) / 4);
+
+  NoveltyParams every250 = np;
+  every250.segment = 250;
+  NoveltyScaled segments(std::make_unique<alm::learn::SsgpLearner>(ssgp_params(6, 2)), every250);
+  segments.new_movement();  // nothing: it copies every 250 samples
+  learn(segments, first);
+  EXPECT_EQ(total(segments), 2 * 7 * 63) << "copies at 250, 500, ..., 1750 (and 2000), 63 scored after each";
+}
+
 // nu between the bins' centres is linear in the novelty, flat beyond the outer centres.
 TEST(NoveltyScale, InterpolatesBetweenTheBinsCentres) {
   NoveltyParams np;
@@ -272,7 +305,8 @@ TEST(NoveltyScale, RefusesBadParametersByName) {
   };
   EXPECT_NE(refused("rate", "2").find("novelty.rate"), std::string::npos);
   EXPECT_NE(refused("rate", "nan").find("novelty.rate"), std::string::npos);
-  EXPECT_NE(refused("segment", "0").find("novelty.segment"), std::string::npos);
+  EXPECT_NE(refused("segment", "-1").find("novelty.segment"), std::string::npos);
+  EXPECT_EQ(refused("segment", "0"), "") << "0: a copy at the start of every movement";
   EXPECT_NE(refused("every", "1.5").find("novelty.every"), std::string::npos);
   EXPECT_NE(refused("bins", "101").find("novelty.bins"), std::string::npos);
   EXPECT_NE(refused("max", "0.5").find("novelty.max"), std::string::npos);

@@ -392,8 +392,10 @@ const std::vector<Key>& keys() {
             const double x = std::get<double>(v);
             return x >= 0 && x <= 1 ? "" : "must be in [0, 1]";
           }),
-      key("novelty.segment", [](Spec& s) -> auto& { return s.novelty.segment; }, "samples between two copies of the learner",
-          in_range(1, 1000000000)),
+      key("novelty.segment", [](Spec& s) -> auto& { return s.novelty.segment; },
+          "samples between two copies of the learner (0: a copy at the start of every trial, so that every sample scored is one of "
+          "a movement the copy never practised)",
+          in_range(0, 1000000000)),
       key("novelty.every", [](Spec& s) -> auto& { return s.novelty.every; }, "every this-many-th sample after a copy is scored against it",
           in_range(1, 1000000000)),
       key("novelty.bins", [](Spec& s) -> auto& { return s.novelty.bins; }, "bins of the learner's novelty (equal in its log-odds, 1e-4 to 1e2), each with its own scale",

@@ -114,6 +114,7 @@ void Session::act(const Eigen::VectorXd& tau, Mode mode, const Eigen::VectorXd& 
 
 void Session::begin_trial(int t) {
   trial_ = t;
+  learner_->new_movement();  // what the model knew before this trial's movement (novelty.segment = 0)
   const std::vector<std::string> overrides = t > 1 && between_trials_ ? between_trials_(t) : std::vector<std::string>{};
   if (!overrides.empty()) {
     config_.set(overrides);

@@ -49,7 +49,7 @@ std::string shortest(double v) {
 
 void NoveltyParams::validate() const {
   if (!(rate >= 0.0 && rate <= 1.0)) throw std::invalid_argument("novelty.rate must be in [0, 1]");
-  if (segment < 1) throw std::invalid_argument("novelty.segment must be >= 1");
+  if (segment < 0) throw std::invalid_argument("novelty.segment must be >= 0 (0: a copy at the start of every movement)");
   if (every < 1) throw std::invalid_argument("novelty.every must be >= 1");
   if (bins < 1 || bins > 100) throw std::invalid_argument("novelty.bins must be from 1 to 100");
   if (!(max >= 1.0 && max <= 1e6)) throw std::invalid_argument("novelty.max must be in [1, 1e6]");
@@ -141,11 +141,17 @@ Eigen::VectorXd NoveltyScaled::update(const Eigen::VectorXd& x, const Eigen::Vec
     ln = std::clamp(ln + eta * ((miss ? 1.0 : 0.0) - kMissRate), 0.0, top);
     ++scored_[static_cast<std::size_t>(b)];
   }
-  if (++since_copy_ >= params_.segment) {
+  if (++since_copy_ >= params_.segment && params_.segment > 0) {
     inner_->copy_for_prediction_into(copy_);
     since_copy_ = 0;
   }
   return before;
+}
+
+void NoveltyScaled::new_movement() {
+  if (params_.segment != 0) return;
+  inner_->copy_for_prediction_into(copy_);
+  since_copy_ = 0;
 }
 
 void NoveltyScaled::predict(std::span<const double> x, std::span<double> y, std::span<double> conf) const {
@@ -248,7 +254,7 @@ std::unique_ptr<NoveltyScaled> NoveltyScaled::from_text(std::unique_ptr<Learner>
   NoveltyParams p;
   p.bins = static_cast<int>(std::clamp<std::int64_t>(integer("bins"), -1, 1000));
   p.rate = one("rate");
-  p.segment = static_cast<int>(std::clamp<std::int64_t>(integer("segment"), -1, 1'000'000'000));
+  p.segment = static_cast<int>(std::clamp<std::int64_t>(integer("segment"), -1, 1'000'000'000));  // 0: at movements
   p.every = static_cast<int>(std::clamp<std::int64_t>(integer("every"), -1, 1'000'000'000));
   p.max = one("max");
   try {

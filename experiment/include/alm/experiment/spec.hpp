@@ -113,7 +113,7 @@ struct FamilySpec {
 /// per bin of the learner's novelty (alm/learn/novelty_scale.hpp); off at rate 0.
 struct NoveltySpec {
   double rate = 0.0;    ///< eta of ln nu per scored sample; 0: off
-  long segment = 250;   ///< samples between two copies
+  long segment = 250;   ///< samples between two copies; 0: a copy at the start of every trial
   long every = 4;       ///< every this-many-th sample after a copy is scored
   long bins = 8;        ///< bins of novelty (equal in its log-odds, 1e-4 to 1e2)
   double max = 1000.0;  ///< nu's ceiling

@@ -98,6 +98,10 @@ class Learner {
   /// default: copy_into.
   virtual void copy_for_prediction_into(std::unique_ptr<Learner>& into) const { copy_into(into); }
 
+  /// The caller starts another movement (a trial): a learner that scores itself on data new to
+  /// it may take its copy here (NoveltyScaled with segment 0). The default: nothing.
+  virtual void new_movement() {}
+
   /// For each candidate batch, what learning it (alone, from the model as it is) would tell
   /// about `reference` (one point per column). Each learner says how exactly (SSGP: exact for
   /// its Bayesian linear regression; LWPR: an approximation from the fields the batch reaches).

@@ -6,7 +6,9 @@
 // itself, how far the bound falls short on data that is new to the model:
 //
 //   * every `segment` samples it keeps a copy of the learner that predicts as it does
-//     (Learner::copy_for_prediction_into: LWPR leaves out what only learning reads);
+//     (Learner::copy_for_prediction_into: LWPR leaves out what only learning reads); with
+//     segment 0, at the start of every movement (Learner::new_movement) instead, so that every
+//     scored sample is one of a movement the copy never practised;
 //   * every `every`-th sample after the copy is predicted by the copy, which has not seen it,
 //     before the learner learns it, and scored against the copy's bound in the bin b of the
 //     copy's novelty u(x) in [0, 1] (Learner::novelty; `bins` bins of equal width in the
@@ -44,7 +46,7 @@ namespace alm::learn {
 
 struct NoveltyParams {
   double rate = 0.0;    ///< eta, the step of ln nu per scored sample, in [0, 1]; 0: off (no wrapper)
-  int segment = 250;    ///< samples between two copies, >= 1
+  int segment = 250;    ///< samples between two copies, >= 0; 0: a copy at each new_movement() only
   int every = 4;        ///< of the samples after a copy, every this-many-th is scored, >= 1
   int bins = 8;         ///< bins of novelty, from 1 to 100, of equal width in log10 u/(1-u) from -4 to 2
   double max = 1000.0;  ///< nu's ceiling, in [1, 1e6]
@@ -77,6 +79,8 @@ class NoveltyScaled final : public Learner {
   void save(const std::string& path, const std::string& format = "") const override;
   std::vector<std::pair<std::string, std::string>> formats() const override { return inner_->formats(); }
   std::unique_ptr<Learner> clone() const override;
+  /// With segment 0: the copy, taken now (the movement about to start is new to it).
+  void new_movement() override;
   /// The learner's: the scale changes the bound, not what a batch would teach.
   std::vector<InformationGain> information_gain(const std::vector<Samples>& candidates, const Eigen::MatrixXd& reference) const override {
     return inner_->information_gain(candidates, reference);
