@@ -170,6 +170,8 @@ TEST_F(Cli, FitTakesEitherLearnerWithTheSameKeys) {
   for (const auto& [args, says] : std::vector<std::pair<std::string, std::string>>{
            {"fit --learner ssgp --set novelty.rate=2" + data + " --save " + file("bad.ssgp"), "novelty.rate must be in [0, 1]"},
            {"fit --learner lwpr --set novelty.sharpness=2" + data, "no parameter 'sharpness'"},
+           {"fit --learner ssgp --set novelty.rate=0.05 --set novelty.segment=0" + data + " --save " + file("bad.ssgp"),
+            "a stream has no movements"},
            {"fit --learner ssgp --set novelty.rate=0.1 --epochs 0 --load " + file("n.ssgp") + data, "--set novelty.* with --load"},
            {"fit --learner gp" + data, "--learner: no learner 'gp' (lwpr, ssgp)"},
            {"fit --learner ssgp --set features=7" + data, "'features' must be even"},
