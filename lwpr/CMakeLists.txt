@@ -7,6 +7,7 @@ add_library(alm_lwpr
   src/field.cpp
   src/calibration.cpp
   src/model.cpp
+  src/model_copy.cpp
   src/screen.cpp
   src/model_file.cpp
   src/xml_file.cpp)
