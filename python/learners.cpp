@@ -1,7 +1,8 @@
 // The `alm` module's learners, alm.Lwpr and alm.Ssgp: one binding, written once over what every
 // learner does (learn a sample or a batch, predict with the bound, Jacobians, files, pickling,
 // copies), and each learner's own extras beside it (LWPR: receptive fields, the prediction cutoff,
-// the reference XML format; SSGP: its hyper-parameters in use).
+// the reference XML format; SSGP: its hyper-parameters in use). One file over 400 lines on
+// purpose: the shared binding and both learners' extras are read against each other.
 #include "bind_support.hpp"
 
 #include <alm/lwpr.hpp>

@@ -21,26 +21,23 @@ Prediction LwprLearner::predict(const Eigen::VectorXd& x) const {
 }
 
 void LwprLearner::copy_into(std::unique_ptr<Learner>& into) const {
-  auto* l = dynamic_cast<LwprLearner*>(into.get());
-  if (l == this) return;
-  if (!l) {
-    into = clone();
-    return;
-  }
-  l->model_ = model_;
-  l->updates_ = 0;
-  const std::lock_guard<std::mutex> lock(l->view_mutex_);
-  l->view_.reset();
+  refresh(into, [this](lwpr::Model& m) { m = model_; });
 }
 
 void LwprLearner::copy_for_prediction_into(std::unique_ptr<Learner>& into) const {
+  refresh(into, [this](lwpr::Model& m) { model_.copy_for_prediction(m); });
+}
+
+// `into` as a fresh LwprLearner of this model would be (no updates counted, no reference view),
+// its model made by `copy`; a learner of another kind (or none) is replaced by one of this kind.
+void LwprLearner::refresh(std::unique_ptr<Learner>& into, const std::function<void(lwpr::Model&)>& copy) const {
   auto* l = dynamic_cast<LwprLearner*>(into.get());
   if (l == this) return;
   if (!l) {
     into = std::make_unique<LwprLearner>(model_.params());
     l = static_cast<LwprLearner*>(into.get());
   }
-  model_.copy_for_prediction(l->model_);
+  copy(l->model_);
   l->updates_ = 0;
   const std::lock_guard<std::mutex> lock(l->view_mutex_);
   l->view_.reset();

@@ -74,6 +74,8 @@ class LwprLearner final : public Learner {
   std::shared_ptr<const ReferenceView> reference_view(const Eigen::MatrixXd& reference,
                                                       const std::function<Eigen::MatrixXd(const Eigen::MatrixXd&)>& whitened) const;
 
+  void refresh(std::unique_ptr<Learner>& into, const std::function<void(lwpr::Model&)>& copy) const;
+
   lwpr::Model model_;
   std::uint64_t updates_ = 0;
   mutable std::mutex view_mutex_;
