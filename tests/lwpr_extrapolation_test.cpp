@@ -21,7 +21,8 @@ using alm::lwpr::Params;
 namespace streams = alm::lwpr::streams;
 
 // joints-J trained on one trajectory (seed 1), the settings of python/alm_new_movements.py
-Model trained(int J) {
+// offset: added to every output (joints-J is horizontal: its torques have nearly no mean)
+Model trained(int J, double offset = 0.0) {
   const auto s = streams::make("joints-" + std::to_string(J), 8000, 1);
   Params p(s.n_in, s.n_out);
   p.set("init_D", "0.5");
@@ -30,8 +31,11 @@ Model trained(int J) {
     for (int j = 0; j < J; ++j) norm += (norm.empty() ? "" : ",") + std::string(scale);
   p.set("norm_in", norm);
   Model m(p);
-  for (const auto& r : s.rows)
-    m.update(std::span<const double>(r.data(), static_cast<std::size_t>(s.n_in)), std::span<const double>(r.data() + s.n_in, static_cast<std::size_t>(s.n_out)));
+  std::vector<double> y(static_cast<std::size_t>(s.n_out));
+  for (const auto& r : s.rows) {
+    for (int d = 0; d < s.n_out; ++d) y[static_cast<std::size_t>(d)] = r[static_cast<std::size_t>(s.n_in + d)] + offset * (d % 2 ? -1.0 : 1.0);
+    m.update(std::span<const double>(r.data(), static_cast<std::size_t>(s.n_in)), std::span<const double>(y));
+  }
   return m;
 }
 
@@ -92,26 +96,35 @@ TEST(LwprExtrapolation, WidensTheBoundOnANewTrajectoryFarMoreThanOnTheLearnedOne
 
 // Where no field predicts, the bound with the term is the outputs' own spread about the prediction
 // 0, sqrt(mean_y^2 + var_y) (without it: infinite); before any sample it stays infinite.
-TEST(LwprExtrapolation, WhereNoFieldPredictsTheBoundIsTheOutputsSpread) {
-  Model m = trained(2);
+TEST(LwprExtrapolation, WhereNoFieldPredictsThePredictionAndBoundAreTheOutputsMeanAndSpread) {
+  Model m = trained(2, 3.0);
   const auto diag = m.diagnostics();
   const std::vector<double> far = {1e4, -1e4, 3e4, 3e4, -1e5, 1e5};  // no field within reach
   std::vector<double> y(2), c(2), J(12), Jc(12);
   m.predict(far, y, c);
   EXPECT_TRUE(std::isinf(c[0]) && std::isinf(c[1])) << "without the term, as before";
+  EXPECT_EQ(y, std::vector<double>(2, 0.0)) << "without the term, as before";
   Params p = m.params();
   p.conf_extrapolation = 4;
   m.set_params(p);
   m.predict(far, y, c);
   for (int d = 0; d < 2; ++d) {
-    EXPECT_EQ(y[d], 0.0);
+    EXPECT_GT(std::abs(diag.mean_y[d]), 1.0) << "the test needs outputs with a mean";
+    EXPECT_EQ(y[d], diag.mean_y[d]) << d;
     EXPECT_GT(diag.var_y[d], 0.0);
-    EXPECT_DOUBLE_EQ(c[d], std::sqrt(diag.mean_y[d] * diag.mean_y[d] + diag.var_y[d])) << d;
+    EXPECT_DOUBLE_EQ(c[d], std::sqrt(diag.var_y[d])) << d;
   }
-  std::vector<double> cj(2);
-  m.predict_jacobian(far, y, J, cj, Jc);
+  std::vector<double> y_only(2);
+  m.predict(far, y_only);
+  EXPECT_EQ(y_only, y) << "the prediction does not depend on whether the bound is asked for";
+  std::vector<double> yj(2), cj(2);
+  m.predict_jacobian(far, yj, J, cj, Jc);
+  EXPECT_EQ(yj, y);
   EXPECT_EQ(cj, c);
+  for (double v : J) EXPECT_EQ(v, 0.0);
   for (double v : Jc) EXPECT_EQ(v, 0.0);
+  m.predict_jacobian(far, yj, J);
+  EXPECT_EQ(yj, y);
 
   // Nearer, the fields extrapolate far beyond anything seen and the cap is sqrt((yhat - mean_y)^2
   // + var_y), with its gradient (central differences)
@@ -137,6 +150,7 @@ TEST(LwprExtrapolation, WhereNoFieldPredictsTheBoundIsTheOutputsSpread) {
   const Model empty(q);
   empty.predict(far, y, c);
   EXPECT_TRUE(std::isinf(c[0]) && std::isinf(c[1])) << "no sample, no spread to speak of";
+  EXPECT_EQ(y, std::vector<double>(2, 0.0)) << "no sample, no mean";
 }
 
 TEST(LwprExtrapolation, FilesKeepItAndOldFilesReadAsBefore) {

@@ -406,12 +406,17 @@ void candidate_blocks(const detail::Output& o, int n, const double* xn, double q
 // With the extrapolation prior (conf_extrapolation a > 0) a bound never says more than the
 // outputs' own spread does: were y drawn from the outputs seen so far (mean m_y, variance s_y^2),
 // the prediction yhat would err by sigma_0^2 = (yhat - m_y)^2 + s_y^2, so sigma = min(sigma,
-// sigma_0), and where no field predicts (yhat = 0) the bound is sigma_0 rather than infinite.
+// sigma_0). Where no field predicts, the prediction is the prior's, m_y, and the bound its
+// spread s_y, rather than 0 and infinite (prior_mean).
 // +inf (no cap) before any sample or where the outputs never varied from 0.
 double prior_bound(std::int64_t n_data, double mean_y, double var_y, double yhat) {
   const double e = yhat - mean_y, s0 = std::sqrt(e * e + var_y);
   return n_data > 0 && s0 > 0.0 && std::isfinite(s0) ? s0 : std::numeric_limits<double>::infinity();
 }
+
+// The prediction where no field predicts: 0 (the reference's), or with the extrapolation prior
+// the outputs' mean so far (0 before any sample).
+double prior_mean(const Model::State& m, double a, int d) { return a > 0.0 ? m.mean_y[d] : 0.0; }
 }  // namespace
 
 void Model::predict(std::span<const double> x, std::span<double> y, std::span<double> conf, std::span<double> max_w, double cutoff) const {
@@ -476,7 +481,7 @@ void Model::predict(std::span<const double> x, std::span<double> y, std::span<do
         spread += w * delta * (yk - mean);
       }
     });
-    y[d] = (sum_w > 0.0 ? mean : 0.0) * no;
+    y[d] = sum_w > 0.0 ? mean * no : prior_mean(m, a, d);
     if (want_conf) {
       if (!(sum_w > 0.0)) conf[d] = std::numeric_limits<double>::infinity();
       // calibrated: sigma^2 = kappa^2 (sum w (y - y_k)^2 + sum w t_k^2 s_k^2 (1 + w sS2)) / (S min(S, 1))
@@ -558,6 +563,7 @@ void Model::predict_jacobian(std::span<const double> x, std::span<double> y, std
   // |x_R|^2 - V_k), and its gradient A5; d|x_R|^2/dx_0 = 2 x_R + sum_r c_r ds_r/dx_0 with
   // c_r = -2 p_r^T x_R (x_R = x_0 - sum_r p_r s_r).
   const double a_ext = want_conf && calibrated ? p.conf_extrapolation : 0.0;
+  const double a_prior = calibrated ? p.conf_extrapolation : 0.0;  // the prediction's, as predict()'s
   Scratch ext(a_ext > 0.0 ? 2 * N : 0);
   double* A5 = ext.data();      // (N) dE/dx
   double* dres = A5 + N;        // (N) d|x_R|^2/dx of the current field
@@ -675,7 +681,7 @@ void Model::predict_jacobian(std::span<const double> x, std::span<double> y, std
         }
       }
     } else {
-      y[d] = 0.0;
+      y[d] = prior_mean(m, a_prior, static_cast<int>(d));
       for (int i = 0; i < n; ++i) J[d + i * M] = 0.0;
       if (want_conf) {
         conf[d] = std::numeric_limits<double>::infinity();

@@ -109,7 +109,9 @@ struct Params {
   /// x gains a tau_k^2 max(0, |x_R|^2 - V_k), with tau_k^2 the mean squared slope of its
   /// predicting projections, x_R the part of x they leave unexplained and V_k its mean over the
   /// field's samples (docs/confidence.md, "Extrapolation"); 1: slopes there like those seen.
-  /// Calibrated bound only; not in the reference's XML format.
+  /// With a > 0 the bound also never exceeds the outputs' spread about the prediction, and
+  /// where no field predicts the prediction is the outputs' mean so far and the bound their
+  /// spread. Calibrated bound only; not in the reference's XML format.
   double conf_extrapolation = 0;
 
   /// Throws Error naming the first parameter that is out of range.
@@ -184,7 +186,8 @@ class Model {
   /// Predicts y(x) from the trustworthy fields whose activation exceeds cutoff (in [0, 1)).
   /// y: (M). conf: (M) or empty, one standard deviation of eq. 4.4, +infinity where no field
   /// is trustworthy and active. max_w: (M) or empty, the largest activation of any field of that
-  /// output (trustworthy or not). Outputs with no active field predict 0.
+  /// output (trustworthy or not). Outputs with no active field predict 0 (with
+  /// conf_extrapolation > 0: the outputs' mean so far, with their spread as the bound).
   void predict(std::span<const double> x, std::span<double> y, std::span<double> conf = {}, std::span<double> max_w = {},
                double cutoff = 0.001) const;
 
