@@ -8,6 +8,15 @@ target_link_libraries(ssgp_bench PRIVATE alm::ssgp alm::lwpr alm::learn benchmar
 add_executable(sim_bench sim_bench.cpp)
 target_link_libraries(sim_bench PRIVATE alm::sim benchmark::benchmark alm_warnings)
 
+# A short run of each learner's benchmark in the tests: it prints every case's arithmetic floor
+# beside its time (the ratios themselves are measured by hand: docs/learners.md, "Speed").
+if(ALM_BUILD_TESTS)
+  add_test(NAME lwpr_bench_prints_floors COMMAND lwpr_bench --benchmark_filter=predict/conf_cross_2to1 --benchmark_min_time=0.01)
+  add_test(NAME ssgp_bench_prints_floors COMMAND ssgp_bench --benchmark_filter=predict_var/cross_2to1 --benchmark_min_time=0.01)
+  set_tests_properties(lwpr_bench_prints_floors ssgp_bench_prints_floors PROPERTIES
+    PASS_REGULAR_EXPRESSION "floor_us=[0-9.]+[munk]? .*x_floor=[0-9.]+" FAIL_REGULAR_EXPRESSION "error|ERROR|nan|inf" LABELS "slow" TIMEOUT 120)
+endif()
+
 add_executable(lwpr_cost lwpr_cost.cpp)
 target_link_libraries(lwpr_cost PRIVATE alm::lwpr alm_warnings)
 

@@ -9,7 +9,11 @@
 //
 // Counters: us_per_sample; nmse (mean over outputs, on the test set, after one pass);
 // coverage_1sigma (the fraction of the noisy held-out samples, all outputs, within one
-// predicted standard deviation: calibrated at 0.683).
+// predicted standard deviation: calibrated at 0.683); floor_us, the call's arithmetic floor on
+// this machine (floor.hpp; what it counts: below), and x_floor — for the update, steady_us
+// against the floor of an update after the last refit.
+#include "floor.hpp"
+
 #include <alm/learn/nmse.hpp>
 #include <alm/lwpr_streams.hpp>
 #include <alm/ssgp.hpp>
@@ -93,6 +97,53 @@ double coverage(const Model& m, const streams::Stream& t) {
   return all ? static_cast<double>(within) / static_cast<double>(all) : NAN;
 }
 
+// --- the arithmetic floor (floor.hpp) -------------------------------------------------------
+//
+// For N inputs, M outputs and D features (D/2 frequencies), in doubles read or written (8 bytes
+// each) and operations (the sines and cosines not counted):
+// * the features: D/2 products w_j^T x, reading the frequencies (D N / 2 doubles and operations);
+// * a prediction: z = R^-T phi, a triangular solve over R's D(D+1)/2 entries (one multiply-add
+//   each), the means z^T u_m (D M) and |z|^2 (D);
+// * an update after the last refit: D Givens rotations of the row [phi^T, y^T] into R and u,
+//   each entry of R's upper triangle and of u read and written once with four operations
+//   (with forgetting, lambda < 1, one more operation each for the scale).
+// Footprint: the frequencies, R and u.
+alm::bench::Work features_work(const alm::ssgp::Params& p) {
+  const double N = p.n_in, D = p.features;
+  return {8 * D * N / 2, D * N / 2 + D};
+}
+
+double footprint(const alm::ssgp::Params& p) {
+  const double N = p.n_in, M = p.n_out, D = p.features;
+  return 8 * (D * N / 2 + D * (D + 1) / 2 + D * M);
+}
+
+alm::bench::Work predict_work(const alm::ssgp::Params& p) {
+  const double M = p.n_out, D = p.features;
+  alm::bench::Work w = features_work(p);
+  w += {8 * (D * (D + 1) / 2 + D * M), D * (D + 1) / 2 + D * M + D};
+  w.footprint = footprint(p);
+  return w;
+}
+
+alm::bench::Work update_work(const alm::ssgp::Params& p) {
+  const double M = p.n_out, D = p.features;
+  const double entries = D * (D + 1) / 2 + D * M;
+  alm::bench::Work w = features_work(p);
+  w += {16 * entries, (p.lambda < 1.0 ? 5 : 4) * entries};
+  w.footprint = footprint(p);
+  return w;
+}
+
+void report_floor(benchmark::State& state, double us, const alm::bench::Work& w) {
+  const double floor_us = 1e6 * alm::bench::floor_seconds(w);
+  state.counters["floor_us"] = floor_us;
+  state.counters["x_floor"] = us / floor_us;
+  state.counters["footprint_MB"] = w.footprint / 1e6;
+  state.counters["peak_Gops"] = alm::bench::peak_ops() / 1e9;
+  state.counters["read_GBps"] = alm::bench::bandwidth(w.footprint) / 1e9;
+}
+
 const Model& trained(const std::string& name, int features) {
   static std::map<std::pair<std::string, int>, Model> cache;
   auto it = cache.find({name, features});
@@ -128,6 +179,7 @@ void update(benchmark::State& state, const std::string& name) {
   std::vector<double> steady(times.begin() + static_cast<std::ptrdiff_t>(after), times.end());
   std::nth_element(steady.begin(), steady.begin() + static_cast<std::ptrdiff_t>(steady.size() / 2), steady.end());
   state.counters["steady_us"] = 1e6 * steady[steady.size() / 2];
+  report_floor(state, 1e6 * steady[steady.size() / 2], update_work(last->params()));
 }
 
 void predict_var(benchmark::State& state, const std::string& name) {
@@ -137,13 +189,16 @@ void predict_var(benchmark::State& state, const std::string& name) {
   const auto n = static_cast<std::size_t>(d.test.n_in), M = static_cast<std::size_t>(d.test.n_out);
   std::vector<double> y(M), sd(M);
   std::size_t i = 0;
+  const auto t0 = std::chrono::steady_clock::now();
   for (auto _ : state) {
     m.predict(std::span<const double>(d.test.rows[i].data(), n), y, sd);
     benchmark::DoNotOptimize(y.data());
     if (++i == d.test.rows.size()) i = 0;
   }
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   state.counters["us_per_sample"] =
       benchmark::Counter(static_cast<double>(state.iterations()) * 1e-6, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  report_floor(state, 1e6 * seconds / static_cast<double>(state.iterations()), predict_work(m.params()));
 }
 
 }  // namespace
