@@ -10,8 +10,12 @@
 // control_us_*: each tick's work (prediction with the bound, the control law, the plant's step,
 // the hand-over), from waking at the tick's deadline to the end of the work. A deadline is
 // missed when that work ends after the next tick's deadline, which also happens when the loop
-// wakes late (wake_late_us_max; --idle runs the loop without its work, the machine's own floor);
-// work_over_period counts the ticks whose work alone took longer than the period. --fifo sets the loop up as real-time
+// wakes late (wake_late_us_max); work_over_period counts the ticks whose work alone took longer
+// than the period. Before the working loop the same loop runs for as long without its work and
+// without the learner (idle_*: the machine's own floor of late wake-ups, measured in the same
+// invocation), and added_misses_pp is the working loop's share of missed deadlines less the idle
+// loop's, in percentage points: what learning and control cost the loop. --idle runs the idle
+// loop alone. --fifo sets the loop up as real-time
 // loops are: memory locked (mlockall), no heap trimming, SCHED_FIFO for the control thread (root
 // only; refused quietly otherwise, said in the JSON). --publish-interval: the least time between
 // two snapshots of the model (each is a full copy, made on the learner thread), default 0.05 s.
@@ -44,7 +48,7 @@ struct Options {
   std::string config = ALM_SOURCE_DIR "/configs/arm7.toml";
   double seconds = 10, rate = 1000, publish_interval = 0.05;
   bool fifo = false;
-  bool idle = false;  // the loop without its work: the machine's own floor of late wake-ups
+  bool idle = false;  // the idle loop alone (the loop without its work: the machine's own floor of late wake-ups)
 };
 
 Options parse(int argc, char** argv) {
@@ -91,6 +95,39 @@ double us_between(const timespec& a, const timespec& b) {
   return static_cast<double>(b.tv_sec - a.tv_sec) * 1e6 + static_cast<double>(b.tv_nsec - a.tv_nsec) * 1e-3;
 }
 
+// A loop of `ticks` ticks at `period_ns` against CLOCK_MONOTONIC, doing work() at each.
+struct LoopStats {
+  long ticks = 0, misses = 0, work_misses = 0;
+  double wake_max = 0;
+  std::vector<double> control_us;
+  double missed_pct() const { return ticks ? 100.0 * static_cast<double>(misses) / static_cast<double>(ticks) : 0.0; }
+};
+
+template <class Work>
+LoopStats run_loop(long ticks, long period_ns, Work&& work) {
+  LoopStats s;
+  s.ticks = ticks;
+  s.control_us.reserve(static_cast<std::size_t>(ticks));
+  timespec deadline{};
+  clock_gettime(CLOCK_MONOTONIC, &deadline);
+  deadline = add_ns(deadline, period_ns);
+  for (long tick = 0; tick < ticks; ++tick) {
+    clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &deadline, nullptr);
+    timespec start{};
+    clock_gettime(CLOCK_MONOTONIC, &start);
+    s.wake_max = std::max(s.wake_max, us_between(deadline, start));  // how late the loop woke
+    work();
+    timespec end{};
+    clock_gettime(CLOCK_MONOTONIC, &end);
+    s.control_us.push_back(us_between(start, end));
+    const timespec next = add_ns(deadline, period_ns);
+    if (us_between(next, end) > 0) ++s.misses;
+    if (us_between(start, end) * 1e3 > static_cast<double>(period_ns)) ++s.work_misses;
+    deadline = next;
+  }
+  return s;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) try {
@@ -130,34 +167,17 @@ int main(int argc, char** argv) try {
 
   const long period_ns = std::lround(1e9 / o.rate);
   const long ticks = std::lround(o.seconds * o.rate);
-  std::vector<double> control_us;
-  control_us.reserve(static_cast<std::size_t>(ticks));
+  // the machine's own floor first: the same loop, no work, no learning yet
+  const LoopStats idle = run_loop(ticks, period_ns, [] {});
   std::vector<double> x(3 * static_cast<std::size_t>(n)), y(static_cast<std::size_t>(n)), pred(static_cast<std::size_t>(n)),
       conf(static_cast<std::size_t>(n));
   Eigen::VectorXd tau(n), q(n), qd(n), e(n), ed(n);
-  long misses = 0, work_misses = 0, high_gain = 0, trials = 1;
-  double predict_max = 0, step_max = 0, wake_max = 0;
+  long high_gain = 0, trials = 1;
+  double predict_max = 0, step_max = 0;
   std::size_t k = 0;
   bool completing = false;
   plant->set_state(movement.front().q, movement.front().qd);
-  timespec deadline{};
-  clock_gettime(CLOCK_MONOTONIC, &deadline);
-  deadline = add_ns(deadline, period_ns);
-  for (long tick = 0; tick < ticks; ++tick) {
-    clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &deadline, nullptr);
-    timespec start{};
-    clock_gettime(CLOCK_MONOTONIC, &start);
-    wake_max = std::max(wake_max, us_between(deadline, start));  // how late the loop woke
-    // --- the tick's work
-    if (o.idle) {
-      timespec end{};
-      clock_gettime(CLOCK_MONOTONIC, &end);
-      control_us.push_back(us_between(start, end));
-      const timespec next = add_ns(deadline, period_ns);
-      if (us_between(next, end) > 0) ++misses;
-      deadline = next;
-      continue;
-    }
+  auto work = [&] {
     if (k + 1 >= movement.size()) {  // the movement again, from its start (a new trial)
       k = 0;
       completing = false;
@@ -194,25 +214,20 @@ int main(int argc, char** argv) try {
     for (int i = 0; i < n; ++i) x[static_cast<std::size_t>(2 * n + i)] = a[i], y[static_cast<std::size_t>(i)] = applied[i];
     learner.push(x, y);
     ++k;
-    // ---
-    timespec end{};
-    clock_gettime(CLOCK_MONOTONIC, &end);
-    control_us.push_back(us_between(start, end));
-    const timespec next = add_ns(deadline, period_ns);
-    if (us_between(next, end) > 0) ++misses;
-    if (us_between(start, end) * 1e3 > static_cast<double>(period_ns)) ++work_misses;
-    deadline = next;
-  }
+  };
+  const LoopStats run = o.idle ? idle : run_loop(ticks, period_ns, work);
   const auto c = learner.counts();
   std::printf(
-      "{\"config\": \"%s\", \"rate_hz\": %g, \"seconds\": %g, \"ticks\": %ld, \"deadline_misses\": %ld, \"work_over_period\": %ld, "
-      "\"control_us_p50\": %.1f, "
+      "{\"config\": \"%s\", \"rate_hz\": %g, \"seconds\": %g, \"ticks\": %ld, \"deadline_misses\": %ld, \"deadline_misses_pct\": %.4f, "
+      "\"work_over_period\": %ld, \"control_us_p50\": %.1f, "
       "\"control_us_p99\": %.1f, \"control_us_max\": %.1f, \"updates_applied\": %ld, \"updates_skipped\": %ld, \"samples_pushed\": %ld, "
       "\"predict_us_max\": %.1f, \"step_us_max\": %.1f, \"wake_late_us_max\": %.1f, \"snapshots_published\": %ld, \"fields\": %d, \"trials\": %ld, "
-      "\"samples_high_gain\": %ld, \"sched_fifo\": %s, \"mlockall\": %s}\n",
-      o.config.c_str(), o.rate, o.seconds, ticks, misses, work_misses, percentile(control_us, 0.5), percentile(control_us, 0.99),
-      *std::max_element(control_us.begin(), control_us.end()), c.applied, c.dropped_full + c.dropped_lag, c.pushed, predict_max, step_max, wake_max,
-      c.published, learner.model().total_size(), trials, high_gain, fifo ? "true" : "false", locked ? "true" : "false");
+      "\"samples_high_gain\": %ld, \"idle_ticks\": %ld, \"idle_deadline_misses\": %ld, \"idle_deadline_misses_pct\": %.4f, \"idle_control_us_p99\": %.1f, "
+      "\"idle_wake_late_us_max\": %.1f, \"added_misses_pp\": %.4f, \"sched_fifo\": %s, \"mlockall\": %s}\n",
+      o.config.c_str(), o.rate, o.seconds, run.ticks, run.misses, run.missed_pct(), run.work_misses, percentile(run.control_us, 0.5),
+      percentile(run.control_us, 0.99), *std::max_element(run.control_us.begin(), run.control_us.end()), c.applied, c.dropped_full + c.dropped_lag, c.pushed,
+      predict_max, step_max, run.wake_max, c.published, learner.model().total_size(), trials, high_gain, idle.ticks, idle.misses, idle.missed_pct(),
+      percentile(idle.control_us, 0.99), idle.wake_max, run.missed_pct() - idle.missed_pct(), fifo ? "true" : "false", locked ? "true" : "false");
   return 0;
 } catch (const std::exception& e) {
   std::fprintf(stderr, "error: %s\n", e.what());

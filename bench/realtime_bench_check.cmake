@@ -1,9 +1,11 @@
-# Runs realtime_bench for half a second, and a bad option; checks the JSON line and the error.
+# Runs realtime_bench for half a second (and its idle loop for as long before it), and bad
+# options; checks the JSON line and the errors.
 execute_process(COMMAND ${BENCH} --seconds 0.5 OUTPUT_VARIABLE out ERROR_VARIABLE err RESULT_VARIABLE rc)
 if(rc)
   message(FATAL_ERROR "realtime_bench failed (${rc}): ${err}")
 endif()
-foreach(key ticks deadline_misses control_us_p50 control_us_p99 control_us_max updates_applied updates_skipped wake_late_us_max)
+foreach(key ticks deadline_misses deadline_misses_pct control_us_p50 control_us_p99 control_us_max updates_applied updates_skipped wake_late_us_max
+            idle_ticks idle_deadline_misses idle_deadline_misses_pct idle_control_us_p99 idle_wake_late_us_max added_misses_pp)
   string(JSON value ERROR_VARIABLE missing GET "${out}" ${key})
   if(missing)
     message(FATAL_ERROR "realtime_bench printed no '${key}': ${out}")
@@ -12,8 +14,9 @@ endforeach()
 string(JSON ticks GET "${out}" ticks)
 string(JSON applied GET "${out}" updates_applied)
 string(JSON pushed GET "${out}" samples_pushed)
-if(NOT ticks EQUAL 500 OR NOT pushed EQUAL 500 OR applied LESS 1)
-  message(FATAL_ERROR "realtime_bench: 500 ticks, 500 samples and some learned expected: ${out}")
+string(JSON idle_ticks GET "${out}" idle_ticks)
+if(NOT ticks EQUAL 500 OR NOT pushed EQUAL 500 OR applied LESS 1 OR NOT idle_ticks EQUAL 500)
+  message(FATAL_ERROR "realtime_bench: 500 idle ticks, 500 working ticks, 500 samples and some learned expected: ${out}")
 endif()
 execute_process(COMMAND ${BENCH} --seconds -1 OUTPUT_VARIABLE out ERROR_VARIABLE err RESULT_VARIABLE rc)
 if(NOT rc OR NOT err MATCHES "error: --seconds and --rate must be positive")
