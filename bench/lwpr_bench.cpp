@@ -6,6 +6,8 @@
 //                calibrated bound (the default), and conf_reference_*: the same model, the
 //                reference's bound (confidence_model = reference), so the two differ only in it
 //   predict      prediction alone
+//   predict_after_snapshot  the first prediction after a snapshot made on another thread,
+//                against the next one (cold_us, warm_us)
 //
 // Counters: us_per_sample (wall-clock microseconds per sample), nmse (mean over outputs, on the
 // test set, after one pass), rfs (receptive fields, all outputs); floor_us, the call's arithmetic
@@ -24,6 +26,7 @@
 #include <chrono>
 #include <functional>
 #include <stdexcept>
+#include <thread>
 #include <cmath>
 #include <map>
 #include <optional>
@@ -362,6 +365,41 @@ void predict(benchmark::State& state, const std::string& name, bool with_conf, b
   report_floor(state, 1e6 * seconds / static_cast<double>(state.iterations()), fl);
 }
 
+// The first prediction after a snapshot (a copy of the trained model assigned into the one the
+// reader holds, made on another thread, as the asynchronous learner's publish does) against the
+// next one at the same query: cold_us and warm_us, medians over the iterations, and their ratio.
+void predict_after_snapshot(benchmark::State& state, const std::string& name) {
+  const Model& m = trained(name);
+  const Data& d = data(name);
+  const auto n = static_cast<std::size_t>(d.test.n_in), M = static_cast<std::size_t>(d.test.n_out);
+  Model snapshot = m;
+  std::vector<double> y(M), conf(M), cold, warm;
+  std::size_t i = 0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    std::thread([&] { snapshot = m; }).join();
+    const std::span<const double> x(d.test.rows[i].data(), n);
+    if (++i == d.test.rows.size()) i = 0;
+    state.ResumeTiming();
+    auto t0 = std::chrono::steady_clock::now();
+    snapshot.predict(x, y, conf);
+    auto t1 = std::chrono::steady_clock::now();
+    snapshot.predict(x, y, conf);
+    auto t2 = std::chrono::steady_clock::now();
+    benchmark::DoNotOptimize(y.data());
+    cold.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
+    warm.push_back(std::chrono::duration<double, std::micro>(t2 - t1).count());
+  }
+  auto median = [](std::vector<double> v) {
+    std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+    return v[v.size() / 2];
+  };
+  state.counters["cold_us"] = median(cold);
+  state.counters["warm_us"] = median(warm);
+  state.counters["cold_over_warm"] = median(cold) / median(warm);
+  state.counters["rfs"] = total_fields(m);
+}
+
 }  // namespace
 
 BENCHMARK_CAPTURE(update, cross_2to1, std::string("cross"))->Unit(benchmark::kMillisecond)->MinTime(1.0);
@@ -382,5 +420,7 @@ BENCHMARK_CAPTURE(predict, joints_6to2, std::string("joints-2"), false);
 BENCHMARK_CAPTURE(predict, joints_21to7, std::string("joints-7"), false);
 BENCHMARK_CAPTURE(predict, joints_21to7_dense, std::string("joints-7-dense"), false);
 BENCHMARK_CAPTURE(predict, joints_21to7_wide, std::string("joints-7-wide"), false);
+BENCHMARK_CAPTURE(predict_after_snapshot, joints_21to7, std::string("joints-7"))->Iterations(200);
+BENCHMARK_CAPTURE(predict_after_snapshot, joints_21to7_dense, std::string("joints-7-dense"))->Iterations(200);
 
 BENCHMARK_MAIN();
