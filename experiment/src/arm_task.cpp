@@ -151,11 +151,16 @@ double arm_movement_duration(const Spec& s) {
 std::vector<control::TrajectoryPoint> arm_movement(const Config& c) { return arm_movement(c, *make_plant(c)); }
 
 Eigen::VectorXd check_torques(const Config& c, const sim::Plant& plant, const std::vector<control::TrajectoryPoint>& movement,
-                              const std::string& which) {
+                              const std::string& which, std::vector<Eigen::VectorXd>* truth) {
   const Eigen::VectorXd limit = plant.torque_limit();
   Eigen::VectorXd peak = Eigen::VectorXd::Zero(plant.dof());
+  if (truth) {
+    truth->clear();
+    truth->reserve(movement.size());
+  }
   for (const auto& p : movement) {
     const Eigen::VectorXd tau = plant.inverse_dynamics(p.q, p.qd, p.qdd);
+    if (truth) truth->push_back(tau);
     peak = peak.cwiseMax(tau.cwiseAbs());
     for (int j = 0; j < tau.size(); ++j) {
       if (std::abs(tau[j]) > limit[j]) {

@@ -271,16 +271,16 @@ void plan_family(Config& c, const sim::Plant& plant, Resolved& r) {
 }  // namespace
 
 Resolved resolve(const Config& config) {
-  Resolved r{config, make_plant(config), {}, {}, {}, {}, {}, {}, {}, {}, {}, {}};
+  Resolved r{config, make_plant(config), {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}};
   Config& c = r.config;
   derive_control_step(c, *r.plant, r.checks);
   if (c.spec().task == "arm") {
     check_segments(c, r.warnings, r.checks);
     r.movement = arm_movement(c, *r.plant);
     check_moves(c, r.movement);
-    const Eigen::VectorXd need = check_torques(c, *r.plant, r.movement, "movement");
+    const Eigen::VectorXd need = check_torques(c, *r.plant, r.movement, "movement", &r.movement_truth);
     r.heldout = arm_movement(c, *r.plant, true);
-    check_torques(c, *r.plant, r.heldout, "held-out movement");
+    check_torques(c, *r.plant, r.heldout, "held-out movement", &r.heldout_truth);
     check_headroom(*r.plant, need, r.warnings, r.checks);
     derive_gains(c, *r.plant, r.movement, r.warnings);
     derive_learner_defaults(c, r.movement);

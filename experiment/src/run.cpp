@@ -262,8 +262,8 @@ RunResult run(const Config& given, const RunOptions& o) {
   }
   Session& s = *session;
   if (task == "arm") {
-    s.set_movement(std::move(movement), config.spec().arm.nmse_threshold);
-    if (!heldout.empty()) s.set_heldout(std::move(heldout));
+    s.set_movement(std::move(movement), config.spec().arm.nmse_threshold, std::move(resolved.movement_truth));
+    if (!heldout.empty()) s.set_heldout(std::move(heldout), std::move(resolved.heldout_truth));
   }
   if (!resolved.family_heldout.empty()) {  // the arm's held-out movements are tracked on a twin too
     const Spec& sp = config.spec();

@@ -152,11 +152,21 @@ void Session::trial_done(const TrialRecord& rec) {
   }
 }
 
-void Session::set_movement(std::vector<control::TrajectoryPoint> movement, double nmse_threshold) {
+namespace {
+// The true inverse dynamics at every point of a movement: `given` where it has one per point.
+std::vector<Eigen::VectorXd> truth_of(const sim::Plant& plant, const std::vector<control::TrajectoryPoint>& movement, std::vector<Eigen::VectorXd> given) {
+  if (given.size() == movement.size()) return given;
+  std::vector<Eigen::VectorXd> truth;
+  truth.reserve(movement.size());
+  for (const auto& p : movement) truth.push_back(plant.inverse_dynamics(p.q, p.qd, p.qdd));
+  return truth;
+}
+}  // namespace
+
+void Session::set_movement(std::vector<control::TrajectoryPoint> movement, double nmse_threshold, std::vector<Eigen::VectorXd> truth) {
   movement_ = std::move(movement);
   nmse_threshold_ = nmse_threshold;
-  movement_truth_.clear();
-  for (const auto& p : movement_) movement_truth_.push_back(plant_->inverse_dynamics(p.q, p.qd, p.qdd));
+  movement_truth_ = truth_of(*plant_, movement_, std::move(truth));
 }
 
 double Session::nmse_on(const std::vector<control::TrajectoryPoint>& points, const std::vector<Eigen::VectorXd>& truth) const {
@@ -170,10 +180,9 @@ double Session::nmse_on(const std::vector<control::TrajectoryPoint>& points, con
 
 double Session::nmse_on_movement() const { return nmse_on(movement_, movement_truth_); }
 
-void Session::set_heldout(std::vector<control::TrajectoryPoint> movement) {
+void Session::set_heldout(std::vector<control::TrajectoryPoint> movement, std::vector<Eigen::VectorXd> truth) {
   heldout_ = std::move(movement);
-  heldout_truth_.clear();
-  for (const auto& p : heldout_) heldout_truth_.push_back(plant_->inverse_dynamics(p.q, p.qd, p.qdd));
+  heldout_truth_ = truth_of(*plant_, heldout_, std::move(truth));
 }
 
 double Session::nmse_on_heldout() const { return nmse_on(heldout_, heldout_truth_); }

@@ -93,12 +93,14 @@ class Session final : public explore::Context {
   explore::Explorer& explorer() { return *explorer_; }
 
   /// A track task's movement and threshold, for task_learned() and task_range().
-  void set_movement(std::vector<control::TrajectoryPoint> movement, double nmse_threshold);
+  /// truth: the movement's true inverse dynamics at every point where the caller has them
+  /// (resolve's torque check computed them); computed here otherwise.
+  void set_movement(std::vector<control::TrajectoryPoint> movement, double nmse_threshold, std::vector<Eigen::VectorXd> truth = {});
   const std::vector<control::TrajectoryPoint>& movement() const { return movement_; }
   /// nMSE (eq. 5.2) of the model against the truth on the movement's desired states.
   double nmse_on_movement() const;
   /// A held-out movement of the same family, scored (never learned from) at every trial's end.
-  void set_heldout(std::vector<control::TrajectoryPoint> movement);
+  void set_heldout(std::vector<control::TrajectoryPoint> movement, std::vector<Eigen::VectorXd> truth = {});
   bool has_heldout() const { return !heldout_.empty(); }
   double nmse_on_heldout() const;
   /// A family's held-out movements (never practised) and its thresholds: with them,

@@ -65,7 +65,8 @@ double arm_movement_duration(const Spec& s);
 /// until it asks no more than goal.max_accel) sampled at dt, (x, xdot, xddot).
 std::vector<control::TrajectoryPoint> particle_plan(const Config& c);
 /// The largest |tau| per joint the movement's true inverse dynamics need; throws ConfigError
-/// (naming the movement's timing key) if that exceeds a torque limit of the plant.
+/// (naming the movement's timing key) if that exceeds a torque limit of the plant. truth (if
+/// given): the true torques at every point, as computed for the check.
 Eigen::VectorXd check_torques(const Config& c, const sim::Plant& plant, const std::vector<control::TrajectoryPoint>& movement,
-                              const std::string& which);
+                              const std::string& which, std::vector<Eigen::VectorXd>* truth = nullptr);
 }  // namespace alm::experiment

@@ -43,6 +43,8 @@ struct Resolved {
   std::unique_ptr<sim::Plant> plant;                 ///< the configuration's plant, at its start
   std::vector<control::TrajectoryPoint> movement;    ///< arm: the movement at dt
   std::vector<control::TrajectoryPoint> heldout;     ///< arm: the held-out movement (empty: none)
+  /// arm: the true inverse dynamics at every point of each, as the torque check computed them
+  std::vector<Eigen::VectorXd> movement_truth, heldout_truth;
   std::vector<std::string> warnings;                 ///< settings that may not work
   std::vector<std::string> checks;                   ///< what was checked, with its margin (alm doctor)
   /// arm with a [family]: its held-out movements (family.heldout of them, never practised) and the
