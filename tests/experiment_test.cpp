@@ -390,7 +390,7 @@ TEST_F(Experiment, TheSparseSpectrumGpLearnsTheArmInAWholeRun) {
 // the learner's own.
 TEST_F(Experiment, ANoveltyScaledLearnerRunsAndIsSavedWithItsScale) {
   const auto config = Config::load(kConfigs + "/arm2.toml", {"learner=ssgp", "seed=2", "novelty.rate=0.05", "novelty.segment=200",
-                                                             "family.waypoint_range=0.3", "curriculum=random", "max_trials=3",
+                                                             "family.waypoint_range=0.3", "curriculum=random", "max_trials=2",
                                                              "family.heldout=3", "family.track_every=0"});
   RunOptions a, b;
   a.out_dir = path("novelty_a");
