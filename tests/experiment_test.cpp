@@ -1,6 +1,7 @@
 // Experiments: configurations are checked by key, runs are reproducible byte for byte, the run
 // directory tells finished from unfinished, and the particle experiment reproduces the thesis's
-// qualitative result.
+// qualitative result. One file over 400 lines on purpose: every test is a whole run through
+// run() on the same fixture (its temporary run directories), and they are read against each other.
 #include <alm/experiment/config.hpp>
 #include <alm/experiment/run.hpp>
 #include <alm/experiment/sweep.hpp>
