@@ -2,6 +2,7 @@
 // replaced atomically (temp, fsync, rename) and keeps its permissions; a symbolic link keeps
 // being a link and its target is written; a device or a FIFO is written in place, never replaced;
 // a directory, a FIFO without a reader, a path with a NUL byte are refused; nothing is left behind.
+// A text made in pieces is written in order; a producer that fails leaves the old file as it was.
 // Devices are private copies made with mknod (as root), never the system's own /dev/null.
 #include <alm/io/atomic_file.hpp>
 
@@ -11,6 +12,7 @@
 #include <filesystem>
 #include <functional>
 #include <string>
+#include <string_view>
 
 #include <fcntl.h>
 #include <sys/stat.h>
@@ -124,6 +126,34 @@ TEST_F(AtomicFile, DirectoriesMissingFoldersAndNulBytesAreRefused) {
   EXPECT_NE(error_of([&] { read_file(nul); }).find("NUL byte"), std::string::npos);
   EXPECT_NE(error_of([&] { read_file(file("sub")); }).find("is a directory"), std::string::npos);
   expect_only({"sub"});
+}
+
+TEST_F(AtomicFile, ATextMadeInPiecesIsWrittenInOrderAndAFailedProducerChangesNothing) {
+  using Put = std::function<void(std::string_view)>;
+  write_atomically(file("m.txt"), alm::io::Producer([](const Put& put) {
+                     for (int i = 0; i < 1000; ++i) put(std::to_string(i) + "\n");
+                     put("");  // an empty piece is allowed
+                   }));
+  std::string want;
+  for (int i = 0; i < 1000; ++i) want += std::to_string(i) + "\n";
+  EXPECT_EQ(read_file(file("m.txt")), want);
+  // the producer throws half-way: the old file stays whole and no temporary file is left
+  struct Broken : std::runtime_error {
+    using std::runtime_error::runtime_error;
+  };
+  EXPECT_THROW(write_atomically(file("m.txt"), alm::io::Producer([](const Put& put) {
+                                  put("half of a new text\n");
+                                  throw Broken("the model changed under the writer");
+                                })),
+               Broken);
+  EXPECT_EQ(read_file(file("m.txt")), want);
+  // and on a new path, nothing at all
+  EXPECT_THROW(write_atomically(file("new.txt"), alm::io::Producer([](const Put& put) {
+                                  put("x");
+                                  throw Broken("no");
+                                })),
+               Broken);
+  expect_only({"m.txt"});
 }
 
 }  // namespace

@@ -89,6 +89,22 @@ TEST(LwprFile, AlmFormatRoundTripsExactly) {
   }
 }
 
+// save() writes the text in pieces of about a megabyte, its checksum computed as it goes: a model
+// of several megabytes is written exactly as to_text() makes it, and loads.
+TEST(LwprFile, ALargeModelIsSavedInPiecesExactlyAsItsText) {
+  TempDir dir;
+  const auto s = streams::make("joints-7", 400, 4);
+  Params p(21, 7);
+  p.set("init_D", "20");
+  Model m(p);
+  for (const auto& r : s.rows) m.update(std::span<const double>(r.data(), 21), std::span<const double>(r.data() + 21, 7));
+  const std::string text = m.to_text();
+  ASSERT_GT(text.size(), 3u << 20) << "the model must span several pieces: " << text.size() << " bytes";
+  m.save(dir.file("big.alm"));
+  EXPECT_EQ(alm::io::read_file(dir.file("big.alm")), text);
+  expect_same_predictions(m, Model::load(dir.file("big.alm")));
+}
+
 Model with_bound(Model m, alm::lwpr::ConfidenceModel c) {
   Params p = m.params();
   p.confidence_model = c;

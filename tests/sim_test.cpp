@@ -8,11 +8,13 @@
 #include <alm/sim/two_link_arm.hpp>
 
 #include <gtest/gtest.h>
+#include <mujoco/mujoco.h>
 
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <functional>
+#include <memory>
 #include <random>
 #include <thread>
 #include <vector>
@@ -337,6 +339,45 @@ TEST(Particle, FormulaSurfacesAndTheirNumericSlopeAgreeWithTheAnalyticOne) {
   p.slope = "";
   Particle other(p);
   EXPECT_NEAR(other.inverse_dynamics(Eigen::VectorXd::Constant(1, 2.0), Eigen::VectorXd::Zero(1), Eigen::VectorXd::Zero(1))[0], 2.0, 1e-6);
+}
+
+// A model whose geoms can never touch has MuJoCo's contact pass switched off (nothing to find, at
+// every step and every inverse-dynamics call); a model that can touch keeps it, and touches.
+TEST(Mujoco, ContactsAreSkippedOnlyWhereNothingCanTouch) {
+  const fs::path dir = fs::temp_directory_path() / ("alm_sim_contacts." + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  // a pendulum swinging its ball through a floor: the floor's contype decides whether it stops it
+  auto pendulum = [&](const std::string& name, const std::string& floor_bits) {
+    const std::string path = (dir / name).string();
+    alm::io::write_atomically(path, "<mujoco><option timestep='0.001'/><worldbody>"
+                                    "<geom type='plane' size='1 1 0.1' pos='0 0 -0.45' " + floor_bits + "/>"
+                                    "<body pos='0 0 0'><joint name='j' type='hinge' axis='0 1 0'/>"
+                                    "<geom type='sphere' size='0.1' pos='0.5 0 0' mass='1'/></body></worldbody>"
+                                    "<actuator><motor joint='j'/></actuator></mujoco>");
+    MujocoParams p;
+    p.model = path;
+    p.q0 = Eigen::VectorXd::Zero(1);
+    return std::make_unique<MujocoPlant>(p);
+  };
+  auto solid = pendulum("solid.xml", ""), ghost = pendulum("ghost.xml", "contype='0' conaffinity='0'");
+  EXPECT_EQ(solid->model()->opt.disableflags & mjDSBL_CONTACT, 0);
+  EXPECT_NE(ghost->model()->opt.disableflags & mjDSBL_CONTACT, 0);
+  // the ball falls from the horizontal (the angle about +y grows); the floor 0.45 m down meets it
+  // at asin(0.35 / 0.5) = 0.78 rad, the bottom of the swing is at pi/2
+  double solid_max = 0, ghost_max = 0;
+  for (int k = 0; k < 1000; ++k) {
+    solid->step(Eigen::VectorXd::Zero(1), 1e-3);
+    ghost->step(Eigen::VectorXd::Zero(1), 1e-3);
+    solid_max = std::max(solid_max, solid->q()[0]);
+    ghost_max = std::max(ghost_max, ghost->q()[0]);
+  }
+  EXPECT_LT(solid_max, 0.85);
+  EXPECT_GT(ghost_max, 2.0);  // through the floor and up the other side
+  // the shipped arm of visual-only capsules makes no contact
+  MujocoParams arm;
+  arm.model = std::string(ALM_MODELS_DIR) + "/arm7.xml";
+  EXPECT_NE(MujocoPlant(arm).model()->opt.disableflags & mjDSBL_CONTACT, 0);
+  fs::remove_all(dir);
 }
 
 TEST(BadInput, ClearErrorsNameTheProblem) {

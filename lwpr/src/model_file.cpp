@@ -31,6 +31,9 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <functional>
+#include <limits>
+#include <string_view>
 #include <system_error>
 
 namespace alm::lwpr::detail {
@@ -142,8 +145,10 @@ constexpr const char* kMagic = "alm-lwpr";
 // without the extrapolation term (conf_extrapolation = 0) is written as version 2, as before.
 constexpr int kVersion = 3;
 
-std::uint64_t fnv1a(std::string_view s) {
-  std::uint64_t h = 1469598103934665603ull;
+constexpr std::uint64_t kFnvBasis = 1469598103934665603ull;
+
+// FNV-1a over s, continuing from h (kFnvBasis to start): the checksum of a text made in pieces.
+std::uint64_t fnv1a(std::uint64_t h, std::string_view s) {
   for (unsigned char c : s) {
     h ^= c;
     h *= 1099511628211ull;
@@ -346,23 +351,21 @@ namespace alm::lwpr {
 
 using namespace detail;
 
-void Model::save(const std::string& path) const { write_atomically(path, to_text()); }
+namespace {
 
-std::string Model::to_text() const {
-  State& m = *s_;  // visitors take references; the writer only reads
+// The text of a model in the order the reader expects, handed to put in pieces of about `piece`
+// bytes (a whole field at a time), and its checksum computed as the pieces go: save() writes a
+// model of tens of megabytes through one small buffer, to_text() collects the same bytes.
+void produce_text(Model::State& m, std::size_t piece, const std::function<void(std::string_view)>& put) {
   if (m.predicts_only) throw Error("lwpr: cannot write a copy made for prediction only (copy_for_prediction)");
-  SizeBound bound;
-  visit_model_fields(m, bound);
-  visit_alm_model_fields(m, bound);
-  for (Output& o : m.outputs)
-    for (Field& f : o.fields) {
-      double act = 0.0;
-      visit_field_fields(f, m.params.n_in, act, bound);
-      visit_alm_field_fields(f, bound);
-      bound.line(1);
-    }
   std::string out;
-  out.reserve(bound.bytes + 1024 + 64 * m.outputs.size() + m.name.size() * 3);
+  out.reserve(piece + 1024 + 64 * m.outputs.size() + m.name.size() * 3);
+  std::uint64_t sum = kFnvBasis;
+  auto flush = [&] {
+    sum = fnv1a(sum, out);
+    put(out);
+    out.clear();
+  };
   const bool extrapolates = m.params.conf_extrapolation != 0.0;
   out += std::string(kMagic) + " " + std::to_string(extrapolates ? kVersion : 2) + "\n";
   out += "name " + encode_name(m.name) + "\n";
@@ -384,12 +387,45 @@ std::string Model::to_text() const {
       double act = last_activation(f, m.n_data);
       visit_field_fields(f, m.params.n_in, act, w);
       visit_alm_field_fields(f, w);
+      if (out.size() >= piece) flush();
     }
   }
-  char sum[32];
-  std::snprintf(sum, sizeof sum, "%016llx", static_cast<unsigned long long>(fnv1a(out)));
-  out += std::string("end ") + sum + "\n";
-  return out;
+  flush();
+  char end[48];
+  std::snprintf(end, sizeof end, "end %016llx\n", static_cast<unsigned long long>(sum));
+  put(end);
+}
+
+}  // namespace
+
+void Model::save(const std::string& path) const {
+  // through a buffer of 1 MB: the whole text would be one more copy of the model in memory, and
+  // its fresh pages cost more than writing it
+  try {
+    io::write_atomically(path, io::Producer([&](const std::function<void(std::string_view)>& put) { produce_text(*s_, 1 << 20, put); }));
+  } catch (const std::runtime_error& e) {
+    if (dynamic_cast<const Error*>(&e)) throw;
+    throw Error(e.what());
+  }
+}
+
+std::string Model::to_text() const {
+  State& m = *s_;  // visitors take references; the writer only reads
+  if (m.predicts_only) throw Error("lwpr: cannot write a copy made for prediction only (copy_for_prediction)");
+  SizeBound bound;
+  visit_model_fields(m, bound);
+  visit_alm_model_fields(m, bound);
+  for (Output& o : m.outputs)
+    for (Field& f : o.fields) {
+      double act = 0.0;
+      visit_field_fields(f, m.params.n_in, act, bound);
+      visit_alm_field_fields(f, bound);
+      bound.line(1);
+    }
+  std::string text;
+  text.reserve(bound.bytes + 1024 + 64 * m.outputs.size() + m.name.size() * 3);
+  produce_text(m, std::numeric_limits<std::size_t>::max(), [&](std::string_view piece) { text += piece; });
+  return text;
 }
 
 Model Model::load(const std::string& path) { return load_alm_text(read_file(path), path); }
@@ -458,7 +494,7 @@ Model Model::load_alm_text(const std::string& text, const std::string& path) {
   rd.next("end");
   const std::size_t body = rd.line_start();
   char sum[32];
-  std::snprintf(sum, sizeof sum, "%016llx", static_cast<unsigned long long>(fnv1a(std::string_view(text).substr(0, body))));
+  std::snprintf(sum, sizeof sum, "%016llx", static_cast<unsigned long long>(fnv1a(kFnvBasis, std::string_view(text).substr(0, body))));
   if (rd.rest() != sum) rd.fail("checksum mismatch: the file was altered or damaged");
 
   if (!alm_fields) estimate_calibration(*st);

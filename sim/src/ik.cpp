@@ -28,7 +28,10 @@ std::vector<Eigen::VectorXd> follow_path(const MujocoPlant& plant, int site, con
   std::vector<Eigen::VectorXd> out;
   out.reserve(path.size());
   Eigen::VectorXd q = q_start;
-  Eigen::MatrixXd J;
+  // every matrix and vector of an iteration, allocated once (the arithmetic is the same as with
+  // temporaries: the same products, evaluated the same way)
+  Eigen::MatrixXd J, damped(n, 3), exact(n, 3), projector(n, n);
+  Eigen::VectorXd to_rest(n), null_step(n), step(n);
   for (std::size_t k = 0; k < path.size(); ++k) {
     const Eigen::Vector3d& target = path[k];
     double error = INFINITY;
@@ -40,12 +43,11 @@ std::vector<Eigen::VectorXd> follow_path(const MujocoPlant& plant, int site, con
       // the posture term. An arm that cannot move its tip along some direction (a planar arm's
       // normal: an eigenvalue of 0) has that direction damped and the others exact.
       const Eigen::Matrix3d JJ = J * J.transpose();
-      const Eigen::MatrixXd damped = J.transpose() * (JJ + lambda2 * Eigen::Matrix3d::Identity()).ldlt().solve(Eigen::Matrix3d::Identity());
+      damped.noalias() = J.transpose() * (JJ + lambda2 * Eigen::Matrix3d::Identity()).ldlt().solve(Eigen::Matrix3d::Identity());
       const double conditioned = 1e3 * lambda2;
       const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(JJ, Eigen::EigenvaluesOnly);
-      Eigen::MatrixXd exact;
       if (eig.eigenvalues()[0] > conditioned) {
-        exact = J.transpose() * JJ.ldlt().solve(Eigen::Matrix3d::Identity());
+        exact.noalias() = J.transpose() * JJ.ldlt().solve(Eigen::Matrix3d::Identity());
       } else if (eig.eigenvalues()[2] > conditioned) {
         const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> full(JJ);
         Eigen::Vector3d w;
@@ -57,8 +59,11 @@ std::vector<Eigen::VectorXd> follow_path(const MujocoPlant& plant, int site, con
       } else {
         exact = damped;
       }
-      const Eigen::VectorXd null_step = (Eigen::MatrixXd::Identity(n, n) - exact * J) * (q_rest - q);
-      const Eigen::VectorXd step = damped * e + null_step;
+      projector.noalias() = exact * J;
+      projector = Eigen::MatrixXd::Identity(n, n) - projector;
+      to_rest = q_rest - q;
+      null_step.noalias() = projector * to_rest;
+      step = damped * e + null_step;
       q += step;
       if (!q.allFinite()) break;
       if (error < params.tolerance && null_step.norm() < params.tolerance) break;

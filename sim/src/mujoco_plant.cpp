@@ -31,6 +31,16 @@ const char* kWarningNames[mjNWARNING] = {"near-singular inertia matrix",
                                          "bad qacc",
                                          "bad ctrl"};
 
+// Whether the model can ever make a contact: an explicit <pair>, or two geoms whose contype and
+// conaffinity bits meet (MuJoCo's filter; an <exclude> only removes pairs).
+bool can_touch(const mjModel* m) {
+  if (m->npair > 0) return true;
+  for (int a = 0; a < m->ngeom; ++a)
+    for (int b = a + 1; b < m->ngeom; ++b)
+      if ((m->geom_contype[a] & m->geom_conaffinity[b]) || (m->geom_contype[b] & m->geom_conaffinity[a])) return true;
+  return false;
+}
+
 }  // namespace
 
 MujocoPlant::MujocoPlant(const MujocoParams& p) : path_(p.model) {
@@ -99,6 +109,10 @@ MujocoPlant::MujocoPlant(const MujocoParams& p) : path_(p.model) {
       if (!(*p.torque_limit > 0)) throw Error("mujoco: 'torque_limit' must be positive");
       limit_ = limit_.cwiseMin(*p.torque_limit);
     }
+    // A model that can never touch anything (an arm of visual-only geoms) makes no contact:
+    // MuJoCo's collision pass would still sort every geom's bounds at each step and each
+    // inverse-dynamics call, for nothing. Skipping it changes no number.
+    if (!can_touch(m_)) m_->opt.disableflags |= mjDSBL_CONTACT;
     q0_.resize(dof_);
     for (int a = 0; a < dof_; ++a) q0_[a] = m_->qpos0[qpos_adr_[static_cast<std::size_t>(a)]];
     qd0_ = Eigen::VectorXd::Zero(dof_);
@@ -213,7 +227,8 @@ Eigen::Vector3d MujocoPlant::site_position(int site, const Eigen::VectorXd& q, E
   const mjtNum* p = scratch_->site_xpos + 3 * site;
   if (jacobian) {
     mj_comPos(m_, scratch_);
-    std::vector<mjtNum> jacp(static_cast<std::size_t>(3 * m_->nv));
+    std::vector<mjtNum>& jacp = jacobian_buffer_;  // kept between calls: the IK asks for thousands
+    jacp.resize(static_cast<std::size_t>(3 * m_->nv));
     mj_jacSite(m_, scratch_, jacp.data(), nullptr, site);
     jacobian->resize(3, dof_);
     for (int r = 0; r < 3; ++r)

@@ -11,6 +11,11 @@
 //   * a directory, a socket, a path with a NUL byte: refused.
 // Every failure throws std::runtime_error naming the path and the reason, and leaves no temporary
 // file behind.
+//
+// write_atomically(path, produce) does the same for a text made in pieces: produce(put) calls
+// put(piece) for each piece in order, and no more than one piece is held in memory (a model of
+// tens of megabytes is written without ever being one string). An exception from produce
+// leaves the target as it was and no temporary file behind.
 #pragma once
 
 #include <atomic>
@@ -19,15 +24,20 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <functional>
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 
 #include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
 namespace alm::io {
+
+/// Makes a text in pieces: calls its argument with each piece, in order.
+using Producer = std::function<void(const std::function<void(std::string_view)>& put)>;
 
 namespace detail {
 
@@ -41,7 +51,7 @@ inline void check_path(const std::string& path) {
 }
 
 // Writes all of text to fd; returns 0 or the errno of the failure.
-inline int write_all(int fd, const std::string& text) {
+inline int write_all(int fd, std::string_view text) {
   const char* p = text.data();
   std::size_t left = text.size();
   while (left > 0) {
@@ -56,6 +66,16 @@ inline int write_all(int fd, const std::string& text) {
   return 0;
 }
 
+// Writes what produce makes to fd; returns 0 or the errno of the first failure (what is made after
+// it is not written). Exceptions from produce go to the caller.
+inline int write_produced(int fd, const Producer& produce) {
+  int err = 0;
+  produce([&](std::string_view piece) {
+    if (!err) err = write_all(fd, piece);
+  });
+  return err;
+}
+
 inline std::string directory_of(const std::string& path) {
   const auto slash = path.find_last_of('/');
   if (slash == std::string::npos) return ".";
@@ -64,12 +84,19 @@ inline std::string directory_of(const std::string& path) {
 
 // temp + fsync + rename + directory fsync. `shown` is the path the caller gave (for messages);
 // keep_mode >= 0: the permissions of the file being replaced (a new file gets 0666 less umask).
-inline void replace_regular(const std::string& target, const std::string& text, const std::string& shown, int keep_mode) {
+inline void replace_regular(const std::string& target, const Producer& produce, const std::string& shown, int keep_mode) {
   static std::atomic<unsigned> counter{0};
   const std::string tmp = target + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(counter++);
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
   if (fd < 0) fail(shown, "cannot open for writing", errno);
-  int err = write_all(fd, text);
+  int err = 0;
+  try {
+    err = write_produced(fd, produce);
+  } catch (...) {
+    ::close(fd);
+    ::unlink(tmp.c_str());
+    throw;
+  }
   if (!err && keep_mode >= 0 && ::fchmod(fd, static_cast<mode_t>(keep_mode)) != 0) err = errno;
   if (!err && ::fsync(fd) != 0) err = errno;
   if (::close(fd) != 0 && !err) err = errno;
@@ -91,20 +118,27 @@ inline void replace_regular(const std::string& target, const std::string& text, 
 }
 
 // A device or FIFO: written in place, never replaced.
-inline void write_in_place(const std::string& target, const std::string& text, const std::string& shown, bool fifo) {
+inline void write_in_place(const std::string& target, const Producer& produce, const std::string& shown, bool fifo) {
   // O_NONBLOCK so that a FIFO without a reader fails (ENXIO) instead of waiting for ever
   const int fd = ::open(target.c_str(), O_WRONLY | O_CLOEXEC | (fifo ? O_NONBLOCK : 0));
   if (fd < 0) fail(shown, errno == ENXIO ? "is a FIFO with no reader" : "cannot open for writing", errno == ENXIO ? 0 : errno);
   if (fifo) ::fcntl(fd, F_SETFL, ::fcntl(fd, F_GETFL) & ~O_NONBLOCK);  // then write as usual
-  const int err = write_all(fd, text);
+  int err = 0;
+  try {
+    err = write_produced(fd, produce);
+  } catch (...) {
+    ::close(fd);
+    throw;
+  }
   if (::close(fd) != 0 && !err) fail(shown, "write failed", errno);
   if (err) fail(shown, "write failed", err);
 }
 
 }  // namespace detail
 
-/// Writes text to path as the header describes; throws std::runtime_error naming the path.
-inline void write_atomically(const std::string& path, const std::string& text) {
+/// Writes what produce makes to path as the header describes; throws std::runtime_error naming
+/// the path.
+inline void write_atomically(const std::string& path, const Producer& produce) {
   detail::check_path(path);
   std::string target = path;
   struct stat st {};
@@ -124,14 +158,19 @@ inline void write_atomically(const std::string& path, const std::string& text) {
   }
   if (::stat(target.c_str(), &st) != 0) {
     if (errno != ENOENT) detail::fail(path, "cannot inspect", errno);
-    detail::replace_regular(target, text, path, -1);
+    detail::replace_regular(target, produce, path, -1);
     return;
   }
-  if (S_ISREG(st.st_mode)) return detail::replace_regular(target, text, path, static_cast<int>(st.st_mode & 07777));
-  if (S_ISCHR(st.st_mode) || S_ISBLK(st.st_mode)) return detail::write_in_place(target, text, path, false);
-  if (S_ISFIFO(st.st_mode)) return detail::write_in_place(target, text, path, true);
+  if (S_ISREG(st.st_mode)) return detail::replace_regular(target, produce, path, static_cast<int>(st.st_mode & 07777));
+  if (S_ISCHR(st.st_mode) || S_ISBLK(st.st_mode)) return detail::write_in_place(target, produce, path, false);
+  if (S_ISFIFO(st.st_mode)) return detail::write_in_place(target, produce, path, true);
   if (S_ISDIR(st.st_mode)) detail::fail(path, "is a directory");
   detail::fail(path, "is neither a file, a device nor a FIFO");
+}
+
+/// Writes text to path as the header describes; throws std::runtime_error naming the path.
+inline void write_atomically(const std::string& path, const std::string& text) {
+  write_atomically(path, Producer([&](const std::function<void(std::string_view)>& put) { put(text); }));
 }
 
 /// The whole content of a file; throws std::runtime_error naming it if it cannot be read.

@@ -9,6 +9,7 @@
 #include <mutex>
 #include <optional>
 #include <string>
+#include <vector>
 
 struct mjModel_;
 struct mjData_;
@@ -73,6 +74,7 @@ class MujocoPlant final : public Plant {
   mjData_* d_ = nullptr;
   mjData_* scratch_ = nullptr;
   mutable std::mutex scratch_mutex_;  ///< guards scratch_
+  mutable std::vector<double> jacobian_buffer_;  ///< site_position's, guarded by scratch_mutex_
   int dof_ = 0;
   std::vector<int> qpos_adr_, dof_adr_;  ///< per actuator: its joint's qpos and dof address
   Eigen::VectorXd gear_, limit_, q0_, qd0_;
