@@ -1,4 +1,5 @@
 // alm — the command line. It only wires modules together; docs/getting-started.md lists the commands.
+#include "huge_pages.hpp"
 #include "lwpr_commands.hpp"
 #include "run_command.hpp"
 #include "sweep_command.hpp"
@@ -255,6 +256,7 @@ DataPaths data_paths() {
 }  // namespace
 
 int main(int argc, char** argv) {
+  alm::app::prefer_huge_pages(argc, argv);  // may start this program again, once
   CLI::App app{"ALM: active learning in motor control"};
   {
     const auto d = data_paths();

@@ -79,6 +79,18 @@ long max_rss_kib(const std::string& command) {
 // steps.csv is written as the run goes, so memory stays bounded however long
 // a run is, a run killed outright keeps what it did up to about a second before, and INCOMPLETE
 // says why a run stopped whenever the process can still say it.
+// `alm run` restarts itself once with glibc asked for huge pages where the kernel gives them only
+// when asked; the results are the same byte for byte as without (the tunable set to 0).
+TEST_F(Cli, HugePagesChangeNoResult) {
+  const std::string arm2 = std::string(ALM_SOURCE_DIR) + "/configs/arm2.toml --set max_trials=1";
+  auto a = run_raw("env -u GLIBC_TUNABLES " + std::string(ALM_BINARY) + " run " + arm2 + " --out " + file("asked"));
+  ASSERT_EQ(a.code, 0) << a.err;
+  auto b = run_raw("env GLIBC_TUNABLES=glibc.malloc.hugetlb=0 " + std::string(ALM_BINARY) + " run " + arm2 + " --out " + file("plain"));
+  ASSERT_EQ(b.code, 0) << b.err;
+  for (const char* f : {"steps.csv", "trials.csv", "model.alm"})
+    EXPECT_EQ(alm::io::read_file(file("asked/") + f), alm::io::read_file(file("plain/") + f)) << f;
+}
+
 TEST_F(Cli, ARunStreamsItsStepsAndSaysWhyItStopped) {
   const std::string arm = std::string(ALM_SOURCE_DIR) + "/configs/arm2.toml --set arm.nmse_threshold=1e-12";
   // 3,000 steps a trial: 5 trials against 25; the steps used to stay in memory (about 2.5 MB a trial)
