@@ -6,6 +6,10 @@
 //                   200, ..., 12,800 samples included; worst_update_ms: the slowest single
 //                   update (the refit at 12,800), steady_us: the median update after the last refit
 //   predict_var/S/D prediction with its standard deviation on the test set of a trained model
+//   update_paced/S/D/L the same pass fed as a 1 kHz control loop feeds it (each sample at the
+//                   next millisecond), refit_lag L (0: each fit inside the update that makes it
+//                   due; -1: hyper-parameters never fitted, the loop's own floor): worst_update_us, p999_us and over_200us (updates slower than 200 us) of
+//                   the pass, median_us, nmse after it
 //
 // Counters: us_per_sample; nmse (mean over outputs, on the test set, after one pass);
 // coverage_1sigma (the fraction of the noisy held-out samples, all outputs, within one
@@ -25,6 +29,7 @@
 #include <cmath>
 #include <map>
 #include <optional>
+#include <thread>
 
 namespace {
 
@@ -57,11 +62,17 @@ alm::ssgp::Params params_for(const streams::Stream& s, int features) {
 }
 
 // One pass; with `times`, each update's seconds.
-void train(Model& m, const streams::Stream& s, std::vector<double>* times = nullptr) {
+// One pass; with `times`, each update's seconds; with `paced`, each sample at the next millisecond.
+void train(Model& m, const streams::Stream& s, std::vector<double>* times = nullptr, bool paced = false) {
   Eigen::VectorXd x(s.n_in), y(s.n_out);
+  auto tick = std::chrono::steady_clock::now();
   for (const auto& r : s.rows) {
     for (int i = 0; i < s.n_in; ++i) x[i] = r[static_cast<std::size_t>(i)];
     for (int i = 0; i < s.n_out; ++i) y[i] = r[static_cast<std::size_t>(s.n_in + i)];
+    if (paced) {
+      tick += std::chrono::milliseconds(1);
+      std::this_thread::sleep_until(tick);
+    }
     if (times) {
       const auto t0 = std::chrono::steady_clock::now();
       m.update(x, y);
@@ -182,6 +193,30 @@ void update(benchmark::State& state, const std::string& name) {
   report_floor(state, 1e6 * steady[steady.size() / 2], update_work(last->params()));
 }
 
+void update_paced(benchmark::State& state, const std::string& name) {
+  const Data& d = data(name);
+  alm::ssgp::Params p = params_for(d.train, static_cast<int>(state.range(0)));
+  if (state.range(1) < 0)
+    p.fit_hyper = false;  // never fitted: the same updates without any fit (the loop's own floor)
+  else
+    p.refit_lag = state.range(1);
+  std::optional<Model> last;
+  std::vector<double> times;
+  for (auto _ : state) {
+    Model m(p);
+    times.clear();
+    train(m, d.train, &times, true);
+    last = std::move(m);
+  }
+  std::vector<double> sorted = times;
+  std::sort(sorted.begin(), sorted.end());
+  state.counters["worst_update_us"] = 1e6 * sorted.back();
+  state.counters["p999_us"] = 1e6 * sorted[sorted.size() * 999 / 1000];
+  state.counters["median_us"] = 1e6 * sorted[sorted.size() / 2];
+  state.counters["over_200us"] = static_cast<double>(std::count_if(sorted.begin(), sorted.end(), [](double t) { return t > 200e-6; }));
+  state.counters["nmse"] = nmse(*last, d.test);
+}
+
 void predict_var(benchmark::State& state, const std::string& name) {
   const int features = static_cast<int>(state.range(0));
   const Model& m = trained(name, features);
@@ -206,6 +241,13 @@ void predict_var(benchmark::State& state, const std::string& name) {
 BENCHMARK_CAPTURE(update, cross_2to1, std::string("cross"))->Arg(500)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK_CAPTURE(update, joints_6to2, std::string("joints-2"))->Arg(500)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK_CAPTURE(update, joints_21to7, std::string("joints-7"))->Arg(200)->Arg(500)->Arg(1000)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK_CAPTURE(update_paced, joints_21to7, std::string("joints-7"))
+    ->Args({500, -1})
+    ->Args({500, 0})
+    ->Args({500, 2000})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1)
+    ->UseRealTime();
 BENCHMARK_CAPTURE(predict_var, cross_2to1, std::string("cross"))->Arg(500);
 BENCHMARK_CAPTURE(predict_var, joints_6to2, std::string("joints-2"))->Arg(500);
 BENCHMARK_CAPTURE(predict_var, joints_21to7, std::string("joints-7"))->Arg(200)->Arg(500)->Arg(1000);

@@ -292,6 +292,7 @@ class PySsgp : public PyLearner<SsgpKind> {
     d["init_samples"] = p.init_samples;
     d["fit_hyper"] = p.fit_hyper;
     d["refit_until"] = p.refit_until;
+    d["refit_lag"] = p.refit_lag;
     std::vector<double> region(p.fit_lo);
     region.insert(region.end(), p.fit_hi.begin(), p.fit_hi.end());
     d["fit_region"] = region;
@@ -403,6 +404,7 @@ Ssgp(n_in, n_out, **params)
     ([n_in numbers]; default: from the inputs' spread), length_scale_factor, init_samples=100
     (the samples that set the standardisation and fit the hyper-parameters), fit_hyper=True,
     refit_until=25600 (refit at 2, 4, 8, ... x init_samples up to this many samples),
+    refit_lag=0 (> 0: each fit on a thread of its own, swapped in this many samples later),
     fit_region ([lower bounds..., upper bounds...], 2 n_in numbers; default none: the fits learn
     from the kept samples inside this box only), lambda=1 (forgetting), seed.
 Methods as Lwpr's: update, update_batch, partial_fit, predict, predict_batch, jacobian (no

@@ -2,9 +2,10 @@
 # (find_package(alm) then link alm::ssgp).
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 
-add_library(alm_ssgp src/params.cpp src/model.cpp src/hyper.cpp src/file.cpp src/information.cpp)
+find_package(Threads REQUIRED)
+add_library(alm_ssgp src/params.cpp src/model.cpp src/hyper.cpp src/file.cpp src/information.cpp src/refit.cpp)
 add_library(alm::ssgp ALIAS alm_ssgp)
 set_target_properties(alm_ssgp PROPERTIES POSITION_INDEPENDENT_CODE ON)
 alm_export(alm_ssgp ssgp)
 target_compile_features(alm_ssgp PUBLIC cxx_std_20)
-target_link_libraries(alm_ssgp PUBLIC Eigen3::Eigen PRIVATE $<BUILD_INTERFACE:alm_io> $<BUILD_INTERFACE:alm_warnings>)
+target_link_libraries(alm_ssgp PUBLIC Eigen3::Eigen Threads::Threads PRIVATE $<BUILD_INTERFACE:alm_io> $<BUILD_INTERFACE:alm_warnings>)

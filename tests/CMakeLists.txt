@@ -37,6 +37,8 @@ target_include_directories(lwpr_screen_test PRIVATE ${PROJECT_SOURCE_DIR}/lwpr/s
 alm_test(io_test io_test.cpp)
 alm_test(ssgp_test ssgp_test.cpp)
 target_link_libraries(ssgp_test PRIVATE alm::ssgp)
+alm_test(ssgp_refit_test ssgp_refit_test.cpp)
+target_link_libraries(ssgp_refit_test PRIVATE alm::ssgp)
 alm_test(ssgp_file_test ssgp_file_test.cpp)
 target_link_libraries(ssgp_file_test PRIVATE alm::ssgp)
 alm_test(ssgp_fit_test ssgp_fit_test.cpp)

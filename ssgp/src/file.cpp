@@ -10,13 +10,17 @@
 //   buffer B, then B lines of N + M numbers (x, y): before the start the buffered samples, after it
 //                the samples kept for the next refit (none once no refit is due)
 //   version 4 and 5: conf_rate, kappa (M numbers)
-//   version 5 only: noise_std_min, length_scale_min (N numbers or "-")
+//   version 5 and 6: noise_std_min, length_scale_min (N numbers or "-")
+//   version 6: refit_lag (before the start, the buffer may then hold up to init_samples +
+//              refit_lag - 1 samples, and after it up to refit_until + refit_lag; a fit pending
+//              when the file was written is made again from them when the model next learns)
 //   end
 //
 // A model whose bound has no online scale (conf_rate 0, kappa 1) and whose fit has the default
 // floors (noise_std_min 0.01, no length_scale_min) is written as version 3, the files of such
 // models unchanged; one with an online scale and the default floors as version 4; version 3 and
-// older are read as models with neither, version 4 as one with the default floors.
+// older are read as models with neither, version 4 as one with the default floors; a model whose
+// fits run beside its updates (refit_lag > 0) as version 6, the others as before.
 // Version 2 had no fit_region line (read as a model without one); version 1 (before refits) had
 // no refit_until line either and no buffer after the start, and is read as a model that does
 // not refit.
@@ -35,7 +39,7 @@ namespace alm::ssgp {
 namespace {
 
 constexpr const char* kMagic = "alm-ssgp";
-constexpr int kVersion = 5;
+constexpr int kVersion = 6;
 
 void put(std::string& out, double v) {
   char buf[32];
@@ -142,8 +146,9 @@ std::string Model::to_text() const {
   const auto d = static_cast<std::size_t>(p.features), n = static_cast<std::size_t>(p.n_in), m = static_cast<std::size_t>(p.n_out);
   out.reserve(24 * ((s.started ? d * d / 2 + d * (m + n) : 0) + s.buffer_x.size() * (n + m) + 64));
   const bool scaled = p.conf_rate > 0 || (s.kappa.array() != 1.0).any();
-  const bool floored = !p.length_scale_min.empty() || p.noise_std_min != Params{}.noise_std_min;
-  out += std::string(kMagic) + " " + std::to_string(floored ? kVersion : scaled ? 4 : 3) + "\n";
+  const bool lagged = p.refit_lag != 0;
+  const bool floored = lagged || !p.length_scale_min.empty() || p.noise_std_min != Params{}.noise_std_min;
+  out += std::string(kMagic) + " " + std::to_string(lagged ? 6 : floored ? 5 : scaled ? 4 : 3) + "\n";
   out += "n_in " + std::to_string(p.n_in) + "\nn_out " + std::to_string(p.n_out) + "\nfeatures " + std::to_string(p.features) + "\n";
   line(out, "signal_std", &p.signal_std, 1);
   line(out, "noise_std", &p.noise_std, 1);
@@ -198,6 +203,7 @@ std::string Model::to_text() const {
     else
       line(out, "length_scale_min", p.length_scale_min.data(), n);
   }
+  if (lagged) out += "refit_lag " + std::to_string(p.refit_lag) + "\n";
   out += "end\n";
   return out;
 }
@@ -218,8 +224,8 @@ Model Model::from_text(const std::string& text, const std::string& where) {
   {
     const auto w = r.next("the header");
     if (w.size() != 2 || w[0] != kMagic) r.fail("not an ALM SSGP model (it does not start with 'alm-ssgp 1')");
-    if (w[1] != "1" && w[1] != "2" && w[1] != "3" && w[1] != "4" && w[1] != "5")
-      r.fail("SSGP format version " + std::string(w[1].substr(0, 20)) + " (this ALM reads versions 1 to 5)");
+    if (w[1] != "1" && w[1] != "2" && w[1] != "3" && w[1] != "4" && w[1] != "5" && w[1] != "6")
+      r.fail("SSGP format version " + std::string(w[1].substr(0, 20)) + " (this ALM reads versions 1 to 6)");
     version = w[1][0] - '0';
   }
   Params p;
@@ -297,12 +303,14 @@ Model Model::from_text(const std::string& text, const std::string& where) {
   if (!s.started || version >= 2) {
     // Before the start fewer than init_samples; after it every sample since the beginning while
     // a refit is due (at least init_samples), else none.
+    // (version 6: refit_lag more, checked once refit_lag is read)
+    const std::int64_t slack = version >= 6 ? std::int64_t{1} << 40 : 0;
     long long b = 0;
     if (!s.started) {
-      b = r.integer("buffer", 0, p.init_samples - 1);
+      b = r.integer("buffer", 0, p.init_samples - 1 + slack);
     } else {
-      b = r.integer("buffer", 0, std::max<std::int64_t>(p.refit_until, 0));
-      if (b > 0) {
+      b = r.integer("buffer", 0, std::max<std::int64_t>(p.refit_until, 0) + slack);
+      if (b > 0 && version < 6) {
         s.next_refit = detail::next_refit(p, b);
         if (b < p.init_samples || s.next_refit == 0) r.fail("a buffer of " + std::to_string(b) + " samples after the start, but no refit is due with it");
       }
@@ -341,6 +349,22 @@ Model Model::from_text(const std::string& text, const std::string& where) {
       r.fail(e.what());
     }
     s.params = q;
+  }
+  if (version >= 6) {
+    Params q = s.params;
+    q.refit_lag = r.integer("refit_lag", 0, std::int64_t{1} << 40);
+    s.params = q;
+    // where the fits stand with this buffer: one pending, or the next one due
+    const auto b = static_cast<std::int64_t>(s.buffer_x.size());
+    const detail::Schedule at = detail::schedule_at(q, b, s.started);
+    if (!s.started) {
+      if (q.refit_lag == 0 ? b >= q.init_samples : b > q.init_samples + q.refit_lag) r.fail("a buffer of " + std::to_string(b) + " samples before the start: the start's fit would have been swapped in");
+      s.fit_at = at.pending;
+    } else if (b > 0) {
+      if (at.pending == 0 && at.next == 0) r.fail("a buffer of " + std::to_string(b) + " samples after the start, but no refit is due or pending with it");
+      s.fit_at = at.pending;
+      s.next_refit = at.next;
+    }
   }
   r.word("end");
   return model;

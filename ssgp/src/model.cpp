@@ -59,36 +59,36 @@ void draw_frequencies(State& s) {
 // those samples at once.
 // The kept samples the fits learn from: those inside the fit region, or all of them where it
 // holds fewer than kMinRegionSamples (or there is none).
-std::vector<std::size_t> fit_samples(const State& s) {
+std::vector<std::size_t> fit_samples(const State& s, Samples kept) {
   const Params& p = s.params;
   std::vector<std::size_t> use;
-  use.reserve(s.buffer_x.size());
-  for (std::size_t t = 0; t < s.buffer_x.size(); ++t) {
+  use.reserve(kept.n);
+  for (std::size_t t = 0; t < kept.n; ++t) {
     bool inside = true;
     for (std::size_t i = 0; i < p.fit_lo.size() && inside; ++i) {
-      const double x = s.buffer_x[t][static_cast<Eigen::Index>(i)];
+      const double x = kept.x[t][static_cast<Eigen::Index>(i)];
       inside = x >= p.fit_lo[i] && x <= p.fit_hi[i];
     }
     if (inside) use.push_back(t);
   }
-  if (use.size() < kMinRegionSamples && use.size() < s.buffer_x.size()) {
-    use.resize(s.buffer_x.size());
+  if (use.size() < kMinRegionSamples && use.size() < kept.n) {
+    use.resize(kept.n);
     for (std::size_t t = 0; t < use.size(); ++t) use[t] = t;
   }
   return use;
 }
 
-void fit_and_rebuild(State& s) {
+void fit_and_rebuild(State& s, Samples kept) {
   const Params& p = s.params;
   const int n = p.n_in, m = p.n_out;
-  const std::vector<std::size_t> use = fit_samples(s);
+  const std::vector<std::size_t> use = fit_samples(s, kept);
   const auto count = static_cast<double>(use.size());
   s.mean_y = Eigen::VectorXd::Zero(m);
   s.std_y = Eigen::VectorXd::Ones(m);
   Eigen::VectorXd mean_x = Eigen::VectorXd::Zero(n), var_x = Eigen::VectorXd::Zero(n);
   for (std::size_t t : use) {
-    mean_x += s.buffer_x[t];
-    s.mean_y += s.buffer_y[t];
+    mean_x += kept.x[t];
+    s.mean_y += kept.y[t];
   }
   if (count > 0) {
     mean_x /= count;
@@ -96,8 +96,8 @@ void fit_and_rebuild(State& s) {
   }
   Eigen::VectorXd var_y = Eigen::VectorXd::Zero(m);
   for (std::size_t t : use) {
-    var_x += (s.buffer_x[t] - mean_x).cwiseAbs2();
-    var_y += (s.buffer_y[t] - s.mean_y).cwiseAbs2();
+    var_x += (kept.x[t] - mean_x).cwiseAbs2();
+    var_y += (kept.y[t] - s.mean_y).cwiseAbs2();
   }
   if (count > 1) {
     var_x /= count - 1;
@@ -126,8 +126,8 @@ void fit_and_rebuild(State& s) {
     Eigen::MatrixXd Y(static_cast<Eigen::Index>(take), m);
     for (std::size_t k = 0; k < take; ++k) {
       const std::size_t t = use[k * use.size() / take];
-      X.push_back(s.buffer_x[t]);
-      Y.row(static_cast<Eigen::Index>(k)) = (s.buffer_y[t] - s.mean_y).cwiseQuotient(s.std_y).transpose();
+      X.push_back(kept.x[t]);
+      Y.row(static_cast<Eigen::Index>(k)) = (kept.y[t] - s.mean_y).cwiseQuotient(s.std_y).transpose();
     }
     Hyper h0;
     h0.ell = s.scales;
@@ -139,12 +139,12 @@ void fit_and_rebuild(State& s) {
     s.sn = h.sn;
   }
   draw_frequencies(s);
-  rebuild(s);
+  rebuild(s, kept);
 }
 
 void start(State& s) {
   s.started = true;
-  fit_and_rebuild(s);
+  fit_and_rebuild(s, kept_samples(s));
   s.next_refit = next_refit(s.params, static_cast<std::int64_t>(s.buffer_x.size()));
   if (s.next_refit == 0) release_kept(s);
 }
@@ -166,7 +166,7 @@ std::int64_t next_refit(const Params& p, std::int64_t kept) {
 // and a block's rows by their own lambda^age: the weights of the per-sample update, samples with
 // non-finite features skipped and not aged), then R = chol(A) and u = R^-T B. The same posterior as rotating
 // the samples in one by one, to rounding.
-void rebuild(State& s) {
+void rebuild(State& s, Samples kept) {
   const Params& p = s.params;
   const int d = p.features, m = p.n_out;
   constexpr Eigen::Index kBlock = 256;
@@ -193,9 +193,9 @@ void rebuild(State& s) {
     B.noalias() += P.transpose() * Q;
     rows = 0;
   };
-  for (std::size_t t = 0; t < s.buffer_x.size(); ++t) {
-    features(s, s.buffer_x[t].data(), phi.data());
-    yn = (s.buffer_y[t] - s.mean_y).cwiseQuotient(s.std_y);
+  for (std::size_t t = 0; t < kept.n; ++t) {
+    features(s, kept.x[t].data(), phi.data());
+    yn = (kept.y[t] - s.mean_y).cwiseQuotient(s.std_y);
     // Not finite with these features: skipped (and not aged). Refused samples were counted when
     // they came; one refused then may be learned now that the features differ, and the reverse.
     if (!phi.allFinite() || !yn.allFinite()) continue;
@@ -211,7 +211,7 @@ void rebuild(State& s) {
     // Not for a positive prior in exact arithmetic; should rounding say otherwise, the samples
     // go in one by one as they came.
     for (int k = 0; k < d; ++k) s.R_row(k)[k] = s.sn;
-    for (std::size_t t = 0; t < s.buffer_x.size(); ++t) learn(s, s.buffer_x[t], s.buffer_y[t], false, nullptr);
+    for (std::size_t t = 0; t < kept.n; ++t) learn(s, kept.x[t], kept.y[t], false, nullptr);
     return;
   }
   const Eigen::MatrixXd L = llt.matrixL();
@@ -314,6 +314,7 @@ Model::Model(const Params& params) {
   s_ = std::make_unique<State>();
   s_->params = params;
   s_->kappa = Eigen::VectorXd::Ones(params.n_out);
+  if (params.refit_lag > 0) s_->refit.post([] {});  // its worker, started now rather than in an update
 }
 Model::Model(const Model& o) : s_(std::make_unique<State>(*o.s_)) {}
 Model& Model::operator=(const Model& o) {
@@ -365,12 +366,28 @@ Eigen::VectorXd Model::features(const Eigen::VectorXd& x) const {
 Eigen::VectorXd Model::update(const Eigen::VectorXd& x, const Eigen::VectorXd& y) {
   check_sample(*s_, {x.data(), static_cast<std::size_t>(x.size())}, &y);
   State& s = *s_;
+  const bool lagged = s.params.refit_lag > 0;
+  if (!s.freeing_x.empty()) detail::free_some_kept(s);
+  if (s.fit_at > 0) {  // a fit is pending (refit_lag): swapped in before this sample, or going on
+    if (static_cast<std::int64_t>(s.buffer_x.size()) >= s.fit_at + s.params.refit_lag)
+      detail::finish_refit(s);
+    else if (!s.refit.job)
+      detail::launch_refit(s);  // a copy learning again: its own thread
+  }
   if (!s.started) {
     Eigen::VectorXd before = predict(x).y;
     ++s.n_data;
     s.buffer_x.push_back(x);
     s.buffer_y.push_back(y);
-    if (static_cast<int>(s.buffer_x.size()) >= s.params.init_samples) detail::start(s);
+    detail::publish_kept(s);
+    if (s.fit_at == 0 && static_cast<int>(s.buffer_x.size()) >= s.params.init_samples) {
+      if (lagged) {
+        s.fit_at = static_cast<std::int64_t>(s.buffer_x.size());
+        detail::launch_refit(s);
+      } else {
+        detail::start(s);
+      }
+    }
     return before;
   }
   // The prediction before comes out of the rotations (O(D) more); a refused sample changes
@@ -391,11 +408,16 @@ Eigen::VectorXd Model::update(const Eigen::VectorXd& x, const Eigen::VectorXd& y
       s.kappa[k] = std::clamp(s.kappa[k] * std::exp(eta * ((miss ? 1.0 : 0.0) - kMissRate)), 1.0 / kLimit, kLimit);
     }
   }
-  if (s.next_refit > 0) {
+  if (s.next_refit > 0 || s.fit_at > 0) {
     s.buffer_x.push_back(x);
     s.buffer_y.push_back(y);
-    if (static_cast<std::int64_t>(s.buffer_x.size()) >= s.next_refit) {
-      detail::fit_and_rebuild(s);
+    detail::publish_kept(s);
+    if (s.next_refit > 0 && lagged && static_cast<std::int64_t>(s.buffer_x.size()) >= s.next_refit) {
+      s.fit_at = static_cast<std::int64_t>(s.buffer_x.size());
+      s.next_refit = 0;
+      detail::launch_refit(s);
+    } else if (s.next_refit > 0 && static_cast<std::int64_t>(s.buffer_x.size()) >= s.next_refit) {
+      detail::fit_and_rebuild(s, detail::kept_samples(s));
       s.next_refit = detail::next_refit(s.params, static_cast<std::int64_t>(s.buffer_x.size()));
       if (s.next_refit == 0) detail::release_kept(s);
     }

@@ -65,13 +65,14 @@ void Params::validate() const {
       bad("fit_region", "input " + std::to_string(i) + ": the lower bound must be at most the upper (-inf and inf leave it open)");
   if (init_samples < 1 || init_samples > 1000000) bad("init_samples", "must be in [1, 1000000]");
   if (refit_until < 0 || refit_until > (std::int64_t{1} << 40)) bad("refit_until", "must be in [0, 2^40] (0: fit only at the start)");
+  if (refit_lag < 0 || refit_lag > (std::int64_t{1} << 40)) bad("refit_lag", "must be in [0, 2^40] (0: each fit inside the update that makes it due)");
   if (!(lambda > 0 && lambda <= 1)) bad("lambda", "must be in (0, 1]");
   if (!(conf_rate >= 0 && conf_rate <= 1)) bad("conf_rate", "must be in [0, 1] (0: the posterior's own sigma)");
 }
 
 const std::vector<std::string>& Params::names() {
   static const std::vector<std::string> n = {"features",    "signal_std", "noise_std", "noise_std_min", "length_scales", "length_scale_factor", "length_scale_min", "init_samples",
-                                             "fit_hyper",   "refit_until", "fit_region", "lambda",            "seed",
+                                             "fit_hyper",   "refit_until", "refit_lag", "fit_region", "lambda",            "seed",
                                              "conf_rate"};
   return n;
 }
@@ -96,6 +97,8 @@ void Params::set(const std::string& name, const std::string& value) {
     p.conf_rate = number(name, value);
   else if (name == "refit_until")
     p.refit_until = std::clamp<long long>(integer(name, value), -1, 1LL << 50);
+  else if (name == "refit_lag")
+    p.refit_lag = std::clamp<long long>(integer(name, value), -1, 1LL << 50);
   else if (name == "fit_hyper") {
     if (value == "1" || value == "true")
       p.fit_hyper = true;

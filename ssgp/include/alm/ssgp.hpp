@@ -39,7 +39,8 @@
 // weights with forgetting), O(n D² + D³), and the fit, 100 steps of O(300³): over a
 // 20,000-sample stream of 21 inputs the refits cost five times the per-sample updates, in steps
 // of up to 0.8 s (bench/ssgp_bench). Until the last refit the model keeps every sample (n (N + M)
-// numbers, saved with it); then it frees them and costs O(D²) a sample from then on.
+// numbers, saved with it); then it frees them and costs O(D²) a sample from then on. With
+// `refit_lag` L > 0 the fits run beside the updates instead of inside one of them (Params).
 //
 // Until the first init_samples samples have arrived the model buffers them and predicts the prior
 // (the outputs' mean so far; variance +inf: nothing is known); then it fits, draws the
@@ -87,6 +88,15 @@ struct Params {
   int init_samples = 100;          ///< samples that set the output standardisation (and the length scales)
   bool fit_hyper = true;           ///< fit length scales, sf and sn to the samples (marginal likelihood) at the start and at each refit
   std::int64_t refit_until = 25600;  ///< with fit_hyper, refit when the samples reach init_samples x 2, x 4, ... up to this many; <= init_samples: only at the start
+  /// 0: each fit (the start's and every refit) is made inside the update that makes it due, a
+  /// stall of up to ~0.8 s (D = 500, 21 inputs, 25,600 samples). L > 0: the fit runs on a thread
+  /// of its own on the samples kept when it fell due, while the model goes on learning and
+  /// predicting with what it has; the L samples that arrive meanwhile are learned into the new
+  /// posterior too, and it is swapped in just before sample due + L is learned. The boundary is
+  /// fixed in samples, so the same samples give the same model whatever the threads' timing;
+  /// the update that reaches it waits only if the fit is not done by then. The next refit falls
+  /// due at the first doubling after the swap.
+  std::int64_t refit_lag = 0;
   /// (N each, or both empty) the box of inputs the fits learn from: the output standardisation,
   /// the length scales' starting point and the hyper-parameter fit use only the kept samples
   /// inside [fit_lo, fit_hi] (all of them when fewer than 20 lie inside); the posterior learns
