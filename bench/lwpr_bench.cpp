@@ -7,7 +7,8 @@
 //                reference's bound (confidence_model = reference), so the two differ only in it
 //   predict      prediction alone
 //   predict_after_snapshot  the first prediction after a snapshot made on another thread,
-//                against the next one (cold_us, warm_us)
+//                against the next one (cold_us, warm_us), and after the snapshot was read once
+//                on this thread (Model::warm: warmed_us, the read itself warm_pass_us)
 //
 // Counters: us_per_sample (wall-clock microseconds per sample), nmse (mean over outputs, on the
 // test set, after one pass), rfs (receptive fields, all outputs); floor_us, the call's arithmetic
@@ -228,7 +229,7 @@ void predict_after_snapshot(benchmark::State& state, const std::string& name) {
   const Data& d = data(name);
   const auto n = static_cast<std::size_t>(d.test.n_in), M = static_cast<std::size_t>(d.test.n_out);
   Model snapshot = m;
-  std::vector<double> y(M), conf(M), cold, warm;
+  std::vector<double> y(M), conf(M), cold, warm, warmed, pass;
   std::size_t i = 0;
   for (auto _ : state) {
     state.PauseTiming();
@@ -244,6 +245,19 @@ void predict_after_snapshot(benchmark::State& state, const std::string& name) {
     benchmark::DoNotOptimize(y.data());
     cold.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
     warm.push_back(std::chrono::duration<double, std::micro>(t2 - t1).count());
+    // the same with the snapshot read once first (Model::warm, AsyncLearner::warm_next: done in
+    // the control thread's slack, not before a deadline)
+    state.PauseTiming();
+    std::thread([&] { snapshot = m; }).join();
+    state.ResumeTiming();
+    auto t3 = std::chrono::steady_clock::now();
+    snapshot.warm();
+    auto t4 = std::chrono::steady_clock::now();
+    snapshot.predict(x, y, conf);
+    auto t5 = std::chrono::steady_clock::now();
+    benchmark::DoNotOptimize(y.data());
+    pass.push_back(std::chrono::duration<double, std::micro>(t4 - t3).count());
+    warmed.push_back(std::chrono::duration<double, std::micro>(t5 - t4).count());
   }
   auto median = [](std::vector<double> v) {
     std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
@@ -252,6 +266,9 @@ void predict_after_snapshot(benchmark::State& state, const std::string& name) {
   state.counters["cold_us"] = median(cold);
   state.counters["warm_us"] = median(warm);
   state.counters["cold_over_warm"] = median(cold) / median(warm);
+  state.counters["warmed_us"] = median(warmed);
+  state.counters["warmed_over_warm"] = median(warmed) / median(warm);
+  state.counters["warm_pass_us"] = median(pass);
   state.counters["rfs"] = total_fields(m);
 }
 

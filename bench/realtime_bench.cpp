@@ -5,7 +5,7 @@
 // high-gain PID (pid_completion), steps the simulated plant and hands the sample over; the
 // learner thread learns. Prints one JSON line.
 //
-//   realtime_bench [--config CONFIG] [--seconds S] [--rate HZ] [--publish-interval S] [--fifo]
+//   realtime_bench [--config CONFIG] [--seconds S] [--rate HZ] [--publish-interval S] [--fifo] [--warm]
 //
 // control_us_*: each tick's work (prediction with the bound, the control law, the plant's step,
 // the hand-over), from waking at the tick's deadline to the end of the work. A deadline is
@@ -19,6 +19,10 @@
 // loops are: memory locked (mlockall), no heap trimming, SCHED_FIFO for the control thread (root
 // only; refused quietly otherwise, said in the JSON). --publish-interval: the least time between
 // two snapshots of the model (each is a full copy, made on the learner thread), default 0.05 s.
+// --warm: after each tick's work, in its slack, the loop takes a newer snapshot if there is one
+// and reads it once (AsyncLearner::warm_next), so that the next tick predicts from it warm;
+// warm_us_max is the longest such read (not part of control_us, but late wake-ups it causes are
+// the next tick's).
 #include <alm/control/composite.hpp>
 #include <alm/control/pid.hpp>
 #include <alm/experiment/config.hpp>
@@ -49,6 +53,7 @@ struct Options {
   double seconds = 10, rate = 1000, publish_interval = 0.05;
   bool fifo = false;
   bool idle = false;  // the idle loop alone (the loop without its work: the machine's own floor of late wake-ups)
+  bool warm = false;  // warm new snapshots in the slack (AsyncLearner::warm_next)
 };
 
 Options parse(int argc, char** argv) {
@@ -71,8 +76,10 @@ Options parse(int argc, char** argv) {
       o.idle = true;
     else if (a == "--fifo")
       o.fifo = true;
+    else if (a == "--warm")
+      o.warm = true;
     else
-      throw std::runtime_error("unknown option '" + a + "' (--config CONFIG --seconds S --rate HZ --publish-interval S --fifo --idle)");
+      throw std::runtime_error("unknown option '" + a + "' (--config CONFIG --seconds S --rate HZ --publish-interval S --fifo --idle --warm)");
   }
   if (!(o.seconds > 0) || !(o.rate > 0)) throw std::runtime_error("--seconds and --rate must be positive");
   return o;
@@ -103,8 +110,8 @@ struct LoopStats {
   double missed_pct() const { return ticks ? 100.0 * static_cast<double>(misses) / static_cast<double>(ticks) : 0.0; }
 };
 
-template <class Work>
-LoopStats run_loop(long ticks, long period_ns, Work&& work) {
+template <class Work, class Slack>
+LoopStats run_loop(long ticks, long period_ns, Work&& work, Slack&& slack) {
   LoopStats s;
   s.ticks = ticks;
   s.control_us.reserve(static_cast<std::size_t>(ticks));
@@ -123,6 +130,7 @@ LoopStats run_loop(long ticks, long period_ns, Work&& work) {
     const timespec next = add_ns(deadline, period_ns);
     if (us_between(next, end) > 0) ++s.misses;
     if (us_between(start, end) * 1e3 > static_cast<double>(period_ns)) ++s.work_misses;
+    slack();
     deadline = next;
   }
   return s;
@@ -168,7 +176,7 @@ int main(int argc, char** argv) try {
   const long period_ns = std::lround(1e9 / o.rate);
   const long ticks = std::lround(o.seconds * o.rate);
   // the machine's own floor first: the same loop, no work, no learning yet
-  const LoopStats idle = run_loop(ticks, period_ns, [] {});
+  const LoopStats idle = run_loop(ticks, period_ns, [] {}, [] {});
   std::vector<double> x(3 * static_cast<std::size_t>(n)), y(static_cast<std::size_t>(n)), pred(static_cast<std::size_t>(n)),
       conf(static_cast<std::size_t>(n));
   Eigen::VectorXd tau(n), q(n), qd(n), e(n), ed(n);
@@ -215,7 +223,16 @@ int main(int argc, char** argv) try {
     learner.push(x, y);
     ++k;
   };
-  const LoopStats run = o.idle ? idle : run_loop(ticks, period_ns, work);
+  double warm_max = 0;
+  auto slack = [&] {
+    if (!o.warm) return;
+    timespec a{}, b{};
+    clock_gettime(CLOCK_MONOTONIC, &a);
+    const bool took = learner.warm_next();
+    clock_gettime(CLOCK_MONOTONIC, &b);
+    if (took) warm_max = std::max(warm_max, us_between(a, b));
+  };
+  const LoopStats run = o.idle ? idle : run_loop(ticks, period_ns, work, slack);
   const auto c = learner.counts();
   std::printf(
       "{\"config\": \"%s\", \"rate_hz\": %g, \"seconds\": %g, \"ticks\": %ld, \"deadline_misses\": %ld, \"deadline_misses_pct\": %.4f, "
@@ -223,11 +240,12 @@ int main(int argc, char** argv) try {
       "\"control_us_p99\": %.1f, \"control_us_max\": %.1f, \"updates_applied\": %ld, \"updates_skipped\": %ld, \"samples_pushed\": %ld, "
       "\"predict_us_max\": %.1f, \"step_us_max\": %.1f, \"wake_late_us_max\": %.1f, \"snapshots_published\": %ld, \"fields\": %d, \"trials\": %ld, "
       "\"samples_high_gain\": %ld, \"idle_ticks\": %ld, \"idle_deadline_misses\": %ld, \"idle_deadline_misses_pct\": %.4f, \"idle_control_us_p99\": %.1f, "
-      "\"idle_wake_late_us_max\": %.1f, \"added_misses_pp\": %.4f, \"sched_fifo\": %s, \"mlockall\": %s}\n",
+      "\"idle_wake_late_us_max\": %.1f, \"added_misses_pp\": %.4f, \"warm\": %s, \"warm_us_max\": %.1f, \"sched_fifo\": %s, \"mlockall\": %s}\n",
       o.config.c_str(), o.rate, o.seconds, run.ticks, run.misses, run.missed_pct(), run.work_misses, percentile(run.control_us, 0.5),
       percentile(run.control_us, 0.99), *std::max_element(run.control_us.begin(), run.control_us.end()), c.applied, c.dropped_full + c.dropped_lag, c.pushed,
       predict_max, step_max, run.wake_max, c.published, learner.model().total_size(), trials, high_gain, idle.ticks, idle.misses, idle.missed_pct(),
-      percentile(idle.control_us, 0.99), idle.wake_max, run.missed_pct() - idle.missed_pct(), fifo ? "true" : "false", locked ? "true" : "false");
+      percentile(idle.control_us, 0.99), idle.wake_max, run.missed_pct() - idle.missed_pct(), o.warm ? "true" : "false", warm_max, fifo ? "true" : "false",
+      locked ? "true" : "false");
   return 0;
 } catch (const std::exception& e) {
   std::fprintf(stderr, "error: %s\n", e.what());

@@ -262,6 +262,31 @@ TEST(AsyncLearner, LearnsInOrderAndEndsAsTheSynchronousModel) {
   EXPECT_FALSE(async.push(std::vector<double>(3), std::vector<double>(1)));  // wrong size: refused
 }
 
+// Once the control thread warms snapshots in its slack (warm_next), model() serves only what
+// warm_next took: a snapshot published in between waits for the next warm_next, which reports
+// taking it; after drain() and one warm_next the reader predicts as the learner's own model.
+TEST(AsyncLearner, WarmNextTakesTheNewSnapshotsAndModelServesWhatItTook) {
+  alm::learn::AsyncLearner async(std::make_unique<LwprLearner>(params()), {.capacity = 4096, .max_lag = 4096, .publish_every = 1, .min_interval = 0});
+  EXPECT_FALSE(async.warm_next());  // the first snapshot was taken at the start: nothing newer
+  const alm::learn::Learner* held = &async.model();
+  const Eigen::Vector2d x(0.3, -0.4);
+  const double before = held->predict(x).y[0];
+  std::mt19937_64 g(8);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (int i = 0; i < 500; ++i) {
+    const double xy[3] = {u(g), u(g), 0};
+    const double y[1] = {target(xy[0], xy[1])};
+    ASSERT_TRUE(async.push(std::span<const double>(xy, 2), y));
+  }
+  async.drain();  // published, but not taken
+  EXPECT_EQ(&async.model(), held);
+  EXPECT_EQ(async.model().predict(x).y[0], before);
+  EXPECT_TRUE(async.warm_next());
+  EXPECT_EQ(async.model().predict(x).y[0], async.learned().predict(x).y[0]);
+  EXPECT_NE(async.model().predict(x).y[0], before);
+  EXPECT_FALSE(async.warm_next());  // nothing newer since
+}
+
 TEST(AsyncLearner, FallingBehindDropsAndCountsAndTheReaderNeverWaits) {
   alm::learn::AsyncLearner async(std::make_unique<LwprLearner>(params()), {.capacity = 64, .max_lag = 16, .publish_every = 5, .min_interval = 0});
   std::mt19937_64 g(6);

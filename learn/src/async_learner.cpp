@@ -21,8 +21,16 @@ AsyncLearner::~AsyncLearner() {
 }
 
 const Learner& AsyncLearner::model() {
-  if (middle_.load(std::memory_order_acquire) & kNew) front_ = middle_.exchange(front_, std::memory_order_acq_rel) & ~kNew;
+  if (!warming_ && (middle_.load(std::memory_order_acquire) & kNew)) front_ = middle_.exchange(front_, std::memory_order_acq_rel) & ~kNew;
   return *slots_[front_];
+}
+
+bool AsyncLearner::warm_next() {
+  warming_ = true;
+  if (!(middle_.load(std::memory_order_acquire) & kNew)) return false;
+  front_ = middle_.exchange(front_, std::memory_order_acq_rel) & ~kNew;
+  slots_[front_]->warm();
+  return true;
 }
 
 bool AsyncLearner::push(std::span<const double> x, std::span<const double> y) {

@@ -153,6 +153,14 @@ class Geometry {
     return m;
   }
 
+  /// The sum of every number of the distance pass's arrays (to read them into the caches).
+  double touch() const {
+    double s = 0.0;
+    for (const auto* v : {&centres_, &metrics_, &pairs_})
+      for (double x : *v) s += x;
+    return s;
+  }
+
   /// Whether candidates() screens (it then may leave fields out).
   bool screens() const { return !screen_.empty(); }
 

@@ -27,6 +27,23 @@ Model& Model::operator=(const Model& o) {
 // keeps (predict, predict_jacobian, novelty, activations, field, diagnostics) reads it.
 static_assert(sizeof(void*) != 8 || sizeof(Field) == 496, "Field changed: does copy_for_prediction copy the new member?");
 
+void Model::warm() const {
+  const State& m = *s_;
+  const auto n = static_cast<Eigen::Index>(m.params.n_in);
+  double s = 0.0;
+  for (const auto& o : m.outputs) {
+    s += o.geo.touch();
+    for (const auto& f : o.fields) {
+      const Eigen::Index R = f.n_reg;
+      s += f.beta0 + f.err_s2 + f.err_w + f.prior_w + f.SSp + f.sum_e2 + f.mean_x.head(n).sum();
+      s += f.U.leftCols(R).sum() + f.P.leftCols(R).sum() + f.beta.head(R).sum() + f.SSs2.head(R).sum() + f.n_data.head(R).sum() +
+           f.sum_w.head(R).sum() + f.sum_e_cv2.head(R).sum();
+    }
+  }
+  volatile double sink = s;  // read, not optimised away
+  (void)sink;
+}
+
 void Model::copy_for_prediction(Model& into) const {
   if (&into == this) return;  // nothing to copy
   const State& m = *s_;

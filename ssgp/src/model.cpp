@@ -355,6 +355,15 @@ void check_sample(const State& s, std::span<const double> x, const Eigen::Vector
 
 }  // namespace
 
+void Model::warm() const {
+  const State& s = *s_;
+  double sum = 0.0;
+  for (double v : s.R) sum += v;
+  sum += s.u.sum() + s.omega.sum() + s.mean_y.sum() + s.std_y.sum() + s.kappa.sum();
+  volatile double sink = sum;  // read, not optimised away
+  (void)sink;
+}
+
 Eigen::VectorXd Model::features(const Eigen::VectorXd& x) const {
   check_sample(*s_, {x.data(), static_cast<std::size_t>(x.size())}, nullptr);
   if (!s_->started) throw Error("ssgp: no features before the model has started (" + std::to_string(s_->params.init_samples) + " samples)");

@@ -168,6 +168,10 @@ class Model {
   void copy_for_prediction(Model& into) const;
   /// A copy made by copy_for_prediction (it cannot learn or be saved).
   bool predicts_only() const;
+  /// Reads, once and in order, every number a prediction may read (the distance pass's arrays,
+  /// each field's local model and bound statistics), so that a model copied on another thread is
+  /// in this thread's caches before its first prediction. Changes nothing; O(the model's size).
+  void warm() const;
 
   const Params& params() const;
   /// Replaces the hyper-parameters of a model that may already hold fields (dimensions must

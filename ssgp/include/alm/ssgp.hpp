@@ -172,6 +172,10 @@ class Model {
   /// The outputs' standardisation in use, y_std = (y - mean) / scale (empty before the start).
   Eigen::VectorXd output_mean() const;
   Eigen::VectorXd output_scale() const;
+  /// Reads, once, every number a prediction reads (R, u, the frequencies, the standardisation),
+  /// so that a model copied on another thread is in this thread's caches before its first
+  /// prediction. Changes nothing; O(D^2).
+  void warm() const;
   /// The basis functions at x (D), as the model uses them (for tests and analysis).
   Eigen::VectorXd features(const Eigen::VectorXd& x) const;
 

@@ -59,8 +59,16 @@ class AsyncLearner {
   AsyncLearner& operator=(const AsyncLearner&) = delete;
 
   // The control thread (one at a time).
-  /// The latest published snapshot; valid until the next call of model() on this thread.
+  /// The latest published snapshot; valid until the next call of model() or warm_next() on this
+  /// thread. Once warm_next() has been called, model() takes no new snapshot itself: it serves
+  /// the one warm_next() last took.
   const Learner& model();
+  /// For the control thread's slack (after a tick's work, before the next): takes the latest
+  /// published snapshot, if there is a newer one, and reads it once (Learner::warm), so that
+  /// model() then serves it with its numbers in this thread's caches instead of the learner
+  /// thread's: the first prediction from it costs about what the next ones do. Returns whether it
+  /// took one. Wait-free like model(); the read costs O(the snapshot's size).
+  bool warm_next();
   /// Hands one sample (x: n_in, y: n_out) to the learner; false if it was dropped.
   bool push(std::span<const double> x, std::span<const double> y);
 
@@ -86,6 +94,7 @@ class AsyncLearner {
   std::unique_ptr<Learner> slots_[3];
   int front_ = 0, back_ = 1;
   std::atomic<int> middle_{2};
+  bool warming_ = false;  // warm_next() was called: model() leaves the exchange to it
   static constexpr int kNew = 4;
   // counts written by one thread each
   std::atomic<long> pushed_{0}, dropped_full_{0}, dropped_lag_{0}, applied_{0}, rejected_{0}, published_{0};

@@ -97,6 +97,9 @@ class Learner {
   /// novelty), and may refuse to learn or be saved (a copy to score new samples against). The
   /// default: copy_into.
   virtual void copy_for_prediction_into(std::unique_ptr<Learner>& into) const { copy_into(into); }
+  /// Reads, once, what a prediction may read, so that a model made on another thread is in this
+  /// thread's caches before its first prediction (AsyncLearner::warm_next). Changes nothing.
+  virtual void warm() const {}
 
   /// The caller starts another movement (a trial): a learner that scores itself on data new to
   /// it may take its copy here (NoveltyScaled with segment 0). The default: nothing.

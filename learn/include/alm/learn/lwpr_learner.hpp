@@ -31,6 +31,7 @@ class LwprLearner final : public Learner {
   void predict(std::span<const double> x, std::span<double> y, std::span<double> conf) const override { model_.predict(x, y, conf); }
   /// lwpr::Model::novelty: the share of x that the active fields' projections leave unexplained.
   void novelty(std::span<const double> x, std::span<double> out) const override { model_.novelty(x, out); }
+  void warm() const override { model_.warm(); }
   std::vector<int> size() const override { return model_.num_fields(); }
   int total_size() const override;
   std::string size_unit() const override { return "receptive fields"; }

@@ -71,6 +71,7 @@ class NoveltyScaled final : public Learner {
   Prediction predict(const Eigen::VectorXd& x) const override;
   void predict(std::span<const double> x, std::span<double> y, std::span<double> conf) const override;
   void novelty(std::span<const double> x, std::span<double> out) const override { inner_->novelty(x, out); }
+  void warm() const override { inner_->warm(); }
   std::vector<int> size() const override { return inner_->size(); }
   int total_size() const override { return inner_->total_size(); }
   std::string size_unit() const override { return inner_->size_unit(); }

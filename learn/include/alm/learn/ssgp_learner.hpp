@@ -25,6 +25,7 @@ class SsgpLearner final : public Learner {
   void predict(std::span<const double> x, std::span<double> y, std::span<double> conf) const override { model_.predict(x, y, conf); }
   /// The weights' share of the predictive variance, the same for every output.
   void novelty(std::span<const double> x, std::span<double> out) const override;
+  void warm() const override { model_.warm(); }
   std::vector<int> size() const override { return std::vector<int>(static_cast<std::size_t>(model_.n_out()), model_.params().features); }
   int total_size() const override { return model_.n_out() * model_.params().features; }
   std::string size_unit() const override { return "basis functions"; }
