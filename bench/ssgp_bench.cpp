@@ -6,6 +6,9 @@
 //                   200, ..., 12,800 samples included; worst_update_ms: the slowest single
 //                   update (the refit at 12,800), steady_us: the median update after the last refit
 //   predict_var/S/D prediction with its standard deviation on the test set of a trained model
+//   predict_after_snapshot/S/D the first prediction after the model was copied on another thread
+//                   (cold_us) against the next one at the same query (warm_us), and after the
+//                   copy was read once on this thread (Model::warm: warmed_us; the read warm_pass_us)
 //   update_paced/S/D/L the same pass fed as a 1 kHz control loop feeds it (each sample at the
 //                   next millisecond), refit_lag L (0: each fit inside the update that makes it
 //                   due; -1: hyper-parameters never fitted, the loop's own floor): worst_update_us, p999_us and over_200us (updates slower than 200 us) of
@@ -236,6 +239,54 @@ void predict_var(benchmark::State& state, const std::string& name) {
   report_floor(state, 1e6 * seconds / static_cast<double>(state.iterations()), predict_work(m.params()));
 }
 
+void predict_after_snapshot(benchmark::State& state, const std::string& name) {
+  const int features = static_cast<int>(state.range(0));
+  const Model& m = trained(name, features);
+  const Data& d = data(name);
+  const auto n = static_cast<std::size_t>(d.test.n_in), M = static_cast<std::size_t>(d.test.n_out);
+  Model snapshot = m;
+  std::vector<double> y(M), sd(M), cold, warm, warmed, pass;
+  std::size_t i = 0;
+  using Clock = std::chrono::steady_clock;
+  auto us = [](Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double, std::micro>(b - a).count(); };
+  for (auto _ : state) {
+    state.PauseTiming();
+    std::thread([&] { snapshot = m; }).join();
+    const std::span<const double> x(d.test.rows[i].data(), n);
+    if (++i == d.test.rows.size()) i = 0;
+    state.ResumeTiming();
+    const auto t0 = Clock::now();
+    snapshot.predict(x, y, sd);
+    const auto t1 = Clock::now();
+    snapshot.predict(x, y, sd);
+    const auto t2 = Clock::now();
+    benchmark::DoNotOptimize(y.data());
+    state.PauseTiming();
+    std::thread([&] { snapshot = m; }).join();
+    state.ResumeTiming();
+    const auto t3 = Clock::now();
+    snapshot.warm();
+    const auto t4 = Clock::now();
+    snapshot.predict(x, y, sd);
+    const auto t5 = Clock::now();
+    benchmark::DoNotOptimize(y.data());
+    cold.push_back(us(t0, t1));
+    warm.push_back(us(t1, t2));
+    pass.push_back(us(t3, t4));
+    warmed.push_back(us(t4, t5));
+  }
+  auto median = [](std::vector<double> v) {
+    std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+    return v[v.size() / 2];
+  };
+  state.counters["cold_us"] = median(cold);
+  state.counters["warm_us"] = median(warm);
+  state.counters["cold_over_warm"] = median(cold) / median(warm);
+  state.counters["warmed_us"] = median(warmed);
+  state.counters["warmed_over_warm"] = median(warmed) / median(warm);
+  state.counters["warm_pass_us"] = median(pass);
+}
+
 }  // namespace
 
 BENCHMARK_CAPTURE(update, cross_2to1, std::string("cross"))->Arg(500)->Unit(benchmark::kMillisecond)->Iterations(1);
@@ -251,5 +302,6 @@ BENCHMARK_CAPTURE(update_paced, joints_21to7, std::string("joints-7"))
 BENCHMARK_CAPTURE(predict_var, cross_2to1, std::string("cross"))->Arg(500);
 BENCHMARK_CAPTURE(predict_var, joints_6to2, std::string("joints-2"))->Arg(500);
 BENCHMARK_CAPTURE(predict_var, joints_21to7, std::string("joints-7"))->Arg(200)->Arg(500)->Arg(1000);
+BENCHMARK_CAPTURE(predict_after_snapshot, joints_21to7, std::string("joints-7"))->Arg(500)->Arg(1000)->Iterations(200);
 
 BENCHMARK_MAIN();
