@@ -392,7 +392,9 @@ TEST_F(Experiment, TheSparseSpectrumGpLearnsTheArmInAWholeRun) {
 TEST_F(Experiment, ANoveltyScaledLearnerRunsAndIsSavedWithItsScale) {
   const auto config = Config::load(kConfigs + "/arm2.toml", {"learner=ssgp", "seed=2", "novelty.rate=0.05", "novelty.segment=200",
                                                              "family.waypoint_range=0.3", "curriculum=random", "max_trials=2",
-                                                             "family.heldout=3", "family.track_every=0"});
+                                                             "family.heldout=3", "family.track_every=0",
+                                                             // fewer features than the defaults and one fit at the start: the scale is what is tested
+                                                             "ssgp.features=200", "ssgp.refit_until=0"});
   RunOptions a, b;
   a.out_dir = path("novelty_a");
   b.out_dir = path("novelty_b");

@@ -148,8 +148,10 @@ TEST(NoveltyScale, AtRateZeroItIsTheLearner) {
   const auto train = trajectories({1}, 1500);
   NoveltyParams np;
   np.rate = 0.0;
-  alm::learn::SsgpLearner plain(ssgp_params(6, 2));
-  NoveltyScaled scaled(std::make_unique<alm::learn::SsgpLearner>(ssgp_params(6, 2)), np);
+  auto sp = ssgp_params(6, 2);
+  sp.refit_until = 400;  // refits at 200 and 400 samples: the wrapper is the learner through them too
+  alm::learn::SsgpLearner plain(sp);
+  NoveltyScaled scaled(std::make_unique<alm::learn::SsgpLearner>(sp), np);
   for (const auto& r : train) {
     const Eigen::Map<const Eigen::VectorXd> x(r.data(), 6), y(r.data() + 6, 2);
     ASSERT_EQ(plain.update(x, y), scaled.update(x, y));
