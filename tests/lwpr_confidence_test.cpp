@@ -235,3 +235,32 @@ TEST(LwprConfidence, ShrinksWhereDataAccumulateAndIsInfiniteFarAway) {
 }
 
 }  // namespace
+
+// So many fields near every query (six outputs, each with over a hundred fields within the
+// cutoff, more than the 512 a prediction lists for several outputs at once) that predict must
+// also take an output on its own: still eq. 4.4 exactly.
+TEST(LwprConfidence, MatchesEq44WhenManyFieldsOfSeveralOutputsAreNear) {
+  Params p(1, 6);
+  p.confidence_model = alm::lwpr::ConfidenceModel::reference;
+  p.set("init_D", "50");
+  p.set("w_gen", "0.999");
+  Model m(p);
+  std::mt19937_64 g(3);
+  std::uniform_real_distribution<double> u(-1.3, 1.3);
+  std::normal_distribution<double> noise(0.0, 0.01);
+  for (int t = 0; t < 12000; ++t) {
+    const double x = u(g);
+    double y[6];
+    for (int d = 0; d < 6; ++d) y[d] = std::sin((d + 1) * x) + noise(g);
+    m.update(std::span<const double>(&x, 1), std::span<const double>(y, 6));
+  }
+  std::vector<Model::Activation> active;
+  std::size_t near = 0;
+  for (int d = 0; d < 6; ++d) {
+    const double x = 0.1;
+    m.activations(std::span<const double>(&x, 1), d, active);
+    near += active.size();
+  }
+  ASSERT_GT(near, 600u);
+  check_against_reference(m, 1, 4);
+}

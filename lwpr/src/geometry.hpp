@@ -140,8 +140,26 @@ class Geometry {
     // least the computed partial one times (1 - 2 n eps); a relative margin of 1e-9 covers that
     // for any n below 10^6.
     const std::size_t m = screen_pass(rows, count, q_cut * (1.0 + 1e-9), static_cast<std::uint32_t>(k0), partial, idx);
-    // The survivors' full distances, in the full pass's order, from the field-major copy.
-    for (std::size_t j = 0; j < m; ++j) {
+    // The survivors' full distances, in the full pass's order, from the field-major copy: four
+    // fields at a time, so that their sums (each a chain of n dependent additions) overlap.
+    std::size_t j = 0;
+    for (; j + 4 <= m; j += 4) {
+      const double* c0 = pairs_.data() + pair(idx[j], 0);
+      const double* c1 = pairs_.data() + pair(idx[j + 1], 0);
+      const double* c2 = pairs_.data() + pair(idx[j + 2], 0);
+      const double* c3 = pairs_.data() + pair(idx[j + 3], 0);
+      double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
+      for (int i = 0; i < n; ++i) {
+        const double x = xn[i];
+        const double d0 = x - c0[2 * i], d1 = x - c1[2 * i], d2 = x - c2[2 * i], d3 = x - c3[2 * i];
+        s0 += d0 * (c0[2 * i + 1] * d0);
+        s1 += d1 * (c1[2 * i + 1] * d1);
+        s2 += d2 * (c2[2 * i + 1] * d2);
+        s3 += d3 * (c3[2 * i + 1] * d3);
+      }
+      q[j] = s0, q[j + 1] = s1, q[j + 2] = s2, q[j + 3] = s3;
+    }
+    for (; j < m; ++j) {
       const double* cd = pairs_.data() + pair(idx[j], 0);
       double s = 0.0;
       for (int i = 0; i < n; ++i) {

@@ -442,46 +442,41 @@ void Model::predict(std::span<const double> x, std::span<double> y, std::span<do
   for (int i = 0; i < n; ++i) xn[i] = x[i] / p.norm_in[i];
   const double q_cut = generous(detail::q_limit(p.kernel, cutoff));
 
-  for (int d = 0; d < p.n_out; ++d) {
+  const bool extrapolate = want_conf && a > 0.0;
+
+  // One output's local predictions: a field near x (q < q_cut) adds its own to the weighted mean
+  // and spread, accumulated stably (West 1979): mean = sum w y_k / sum w, spread = sum w (y_k -
+  // mean)^2, in the order the screen lists the fields.
+  struct Sums {
+    double sum_w = 0.0, mean = 0.0, spread = 0.0, sum_wvar = 0.0, sum_wext = 0.0;
+  };
+  auto add = [&](int d, Sums& sums, std::uint32_t k, double q) {
+    const Field& f = m.outputs[static_cast<std::size_t>(d)].fields[k];
+    if (!f.trustworthy) return;
+    const double w = detail::kernel(p.kernel, q).w;
+    if (!(w > cutoff)) return;
+    const auto local = f.predict_local(xn, n, xu, extrapolate ? sv : nullptr);
+    const double yk = local.y;
+    if (want_conf) {
+      const double no = p.norm_out[d];
+      const double s0_sq = m.var_y[d] / (no * no);
+      const double gamma = calibrated ? f.calibrated_variance(s0_sq) : f.cv_variance(local.R);
+      sums.sum_wvar += w * gamma * (1.0 + w * local.sS2);
+    }
+    if (extrapolate)  // tau_k^2 max(0, |x_R|^2 - V_k)
+      sums.sum_wext += w * f.mean_slope_sq(local.R) * std::max(0.0, f.deflate_last(n, local.R, xu, sv) - f.unexplained_variance(local.R));
+    sums.sum_w += w;
+    const double delta = yk - sums.mean;
+    sums.mean += delta * (w / sums.sum_w);
+    sums.spread += w * delta * (yk - sums.mean);
+  };
+  // Output d's prediction, bound and max_w from its sums; q_min: the least q the screen listed.
+  auto finish = [&](int d, const Sums& sums, double q_min) {
     const Output& o = m.outputs[static_cast<std::size_t>(d)];
     const std::size_t K = o.fields.size();
     const double no = p.norm_out[d];
-    const double s0_sq = m.var_y[d] / (no * no);
-    double q_min = INFINITY;
-    // Weighted mean and spread of the local predictions, accumulated stably (West 1979):
-    // mean = sum w y_k / sum w, spread = sum w (y_k - mean)^2.
-    double sum_w = 0.0, mean = 0.0, spread = 0.0, sum_wvar = 0.0, sum_wext = 0.0;
-    candidate_blocks(o, n, xn, q_cut, [&](const std::uint32_t* idx, const double* qs, std::size_t n_cand) {
-      // The fields near x live in separate heap blocks, mostly out of the cache: asking for all
-      // of them at once lets their misses overlap instead of coming one after the other.
-      for (std::size_t j = 0; j < n_cand; ++j)
-        if (qs[j] < q_cut) detail::prefetch_struct(o.fields[idx[j]]);
-      for (std::size_t j = 0; j < n_cand; ++j)
-        if (qs[j] < q_cut) detail::prefetch_prediction(o.fields[idx[j]], n);
-      for (std::size_t j = 0; j < n_cand; ++j) {
-        const double q = qs[j];
-        q_min = std::min(q_min, q);
-        if (!(q < q_cut)) continue;
-        const Field& f = o.fields[idx[j]];
-        if (!f.trustworthy) continue;
-        const double w = detail::kernel(p.kernel, q).w;
-        if (!(w > cutoff)) continue;
-        const bool extrapolate = want_conf && a > 0.0;
-        const auto local = f.predict_local(xn, n, xu, extrapolate ? sv : nullptr);
-        const double yk = local.y;
-        if (want_conf) {
-          const double gamma = calibrated ? f.calibrated_variance(s0_sq) : f.cv_variance(local.R);
-          sum_wvar += w * gamma * (1.0 + w * local.sS2);
-        }
-        if (extrapolate)  // tau_k^2 max(0, |x_R|^2 - V_k)
-          sum_wext += w * f.mean_slope_sq(local.R) * std::max(0.0, f.deflate_last(n, local.R, xu, sv) - f.unexplained_variance(local.R));
-        sum_w += w;
-        const double delta = yk - mean;
-        mean += delta * (w / sum_w);
-        spread += w * delta * (yk - mean);
-      }
-    });
-    y[d] = sum_w > 0.0 ? mean * no : prior_mean(m, a, d);
+    const double sum_w = sums.sum_w, spread = sums.spread, sum_wvar = sums.sum_wvar, sum_wext = sums.sum_wext;
+    y[d] = sum_w > 0.0 ? sums.mean * no : prior_mean(m, a, d);
     if (want_conf) {
       if (!(sum_w > 0.0)) conf[d] = std::numeric_limits<double>::infinity();
       // calibrated: sigma^2 = kappa^2 (sum w (y - y_k)^2 + sum w t_k^2 s_k^2 (1 + w sS2)) / (S min(S, 1))
@@ -504,6 +499,77 @@ void Model::predict(std::span<const double> x, std::span<double> y, std::span<do
         }
       }
       max_w[d] = K > 0 ? detail::kernel(p.kernel, q_min).w : 0.0;
+    }
+  };
+
+  // The fields near x live in separate heap blocks, mostly out of the cache. The outputs are
+  // taken in groups: every output of a group is screened first, each near field's struct asked
+  // for as it is listed, then the arrays of them all, and only then are the local predictions
+  // made, output by output. The misses of a whole group's fields overlap instead of those of one
+  // output's, and the results are those of one output after the other (the same fields, added
+  // in the same order). An output whose near fields overflow the list is done on its own.
+  struct Near {
+    std::uint32_t k;
+    double q;
+  };
+  constexpr std::size_t kNear = 512;
+  constexpr int kGroup = 16;
+  std::array<Near, kNear> near;
+  std::array<std::size_t, kGroup + 1> begin;
+  std::array<double, kGroup> group_q_min;
+  int d0 = 0;
+  while (d0 < p.n_out) {
+    std::size_t used = 0;
+    int g = 0, alone = -1;
+    begin[0] = 0;
+    for (int d = d0; d < p.n_out && g < kGroup; ++d) {
+      const Output& o = m.outputs[static_cast<std::size_t>(d)];
+      double q_min = INFINITY;
+      bool full = false;
+      candidate_blocks(o, n, xn, q_cut, [&](const std::uint32_t* idx, const double* qs, std::size_t n_cand) {
+        for (std::size_t j = 0; j < n_cand; ++j) {
+          q_min = std::min(q_min, qs[j]);
+          if (!(qs[j] < q_cut)) continue;
+          if (used == kNear) {
+            full = true;
+            continue;
+          }
+          near[used++] = {idx[j], qs[j]};
+          detail::prefetch_struct(o.fields[idx[j]]);
+        }
+      });
+      if (full) {
+        alone = d;
+        break;
+      }
+      group_q_min[static_cast<std::size_t>(g)] = q_min;
+      begin[static_cast<std::size_t>(++g)] = used;
+    }
+    for (int i = 0; i < g; ++i)
+      for (std::size_t j = begin[static_cast<std::size_t>(i)]; j < begin[static_cast<std::size_t>(i) + 1]; ++j)
+        detail::prefetch_prediction(m.outputs[static_cast<std::size_t>(d0 + i)].fields[near[j].k], n);
+    for (int i = 0; i < g; ++i) {
+      Sums sums;
+      for (std::size_t j = begin[static_cast<std::size_t>(i)]; j < begin[static_cast<std::size_t>(i) + 1]; ++j) add(d0 + i, sums, near[j].k, near[j].q);
+      finish(d0 + i, sums, group_q_min[static_cast<std::size_t>(i)]);
+    }
+    d0 += g;
+    if (alone == d0) {
+      const Output& o = m.outputs[static_cast<std::size_t>(d0)];
+      Sums sums;
+      double q_min = INFINITY;
+      candidate_blocks(o, n, xn, q_cut, [&](const std::uint32_t* idx, const double* qs, std::size_t n_cand) {
+        for (std::size_t j = 0; j < n_cand; ++j)
+          if (qs[j] < q_cut) detail::prefetch_struct(o.fields[idx[j]]);
+        for (std::size_t j = 0; j < n_cand; ++j)
+          if (qs[j] < q_cut) detail::prefetch_prediction(o.fields[idx[j]], n);
+        for (std::size_t j = 0; j < n_cand; ++j) {
+          q_min = std::min(q_min, qs[j]);
+          if (qs[j] < q_cut) add(d0, sums, idx[j], qs[j]);
+        }
+      });
+      finish(d0, sums, q_min);
+      ++d0;
     }
   }
   if (want_conf && a > 0.0)
