@@ -65,6 +65,20 @@ struct FiniteSum {
   bool finite() const { return acc[0] + acc[1] + acc[2] + acc[3] == 0.0; }
 };
 
+// out[0, count) = in[0, count): blocks of four as fixed-size copies (inlined as vector moves), the
+// rest one by one. Most blocks are a few numbers long, where a call to the C library's memcpy
+// costs more than the copy.
+inline void copy_short(double* out, const double* in, int count) {
+  int i = 0;
+  for (; i + 4 <= count; i += 4) std::memcpy(out + i, in + i, 4 * sizeof(double));
+  switch (count - i) {
+    case 3: out[i + 2] = in[i + 2]; [[fallthrough]];
+    case 2: out[i + 1] = in[i + 1]; [[fallthrough]];
+    case 1: out[i] = in[i]; [[fallthrough]];
+    default: break;
+  }
+}
+
 }  // namespace guard
 
 /// Copies what an update of f may change into the workspace's snapshot.
@@ -76,7 +90,7 @@ void save_snapshot(const Field& f, int n_rt, bool diag_only, FieldSnapshot& snap
   double* out = snap.buf.data();
   guard::for_each_block<Nc>(f, n, diag_only, [&](const double* p, int count, int stride) {
     if (stride == 1)
-      std::memcpy(out, p, sizeof(double) * static_cast<std::size_t>(count));
+      guard::copy_short(out, p, count);
     else
       for (int i = 0; i < count; ++i) out[i] = p[i * stride];
     out += count;
