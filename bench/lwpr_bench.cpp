@@ -16,6 +16,7 @@
 // and x_floor = us_per_sample / floor_us; active (fields a prediction reads beyond the screen, or
 // an update teaches, per sample, all outputs).
 #include "floor.hpp"
+#include "snapshot_timing.hpp"
 #include "lwpr_floor.hpp"
 
 #include <alm/lwpr.hpp>
@@ -227,48 +228,11 @@ void predict(benchmark::State& state, const std::string& name, bool with_conf, b
 void predict_after_snapshot(benchmark::State& state, const std::string& name) {
   const Model& m = trained(name);
   const Data& d = data(name);
-  const auto n = static_cast<std::size_t>(d.test.n_in), M = static_cast<std::size_t>(d.test.n_out);
-  Model snapshot = m;
-  std::vector<double> y(M), conf(M), cold, warm, warmed, pass;
-  std::size_t i = 0;
-  for (auto _ : state) {
-    state.PauseTiming();
-    std::thread([&] { snapshot = m; }).join();
-    const std::span<const double> x(d.test.rows[i].data(), n);
-    if (++i == d.test.rows.size()) i = 0;
-    state.ResumeTiming();
-    auto t0 = std::chrono::steady_clock::now();
-    snapshot.predict(x, y, conf);
-    auto t1 = std::chrono::steady_clock::now();
-    snapshot.predict(x, y, conf);
-    auto t2 = std::chrono::steady_clock::now();
+  std::vector<double> y(static_cast<std::size_t>(d.test.n_out)), conf(y.size());
+  alm::bench::time_predictions_after_snapshot(state, m, d.test, [&](const Model& s, std::span<const double> x) {
+    s.predict(x, y, conf);
     benchmark::DoNotOptimize(y.data());
-    cold.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
-    warm.push_back(std::chrono::duration<double, std::micro>(t2 - t1).count());
-    // the same with the snapshot read once first (Model::warm, AsyncLearner::warm_next: done in
-    // the control thread's slack, not before a deadline)
-    state.PauseTiming();
-    std::thread([&] { snapshot = m; }).join();
-    state.ResumeTiming();
-    auto t3 = std::chrono::steady_clock::now();
-    snapshot.warm();
-    auto t4 = std::chrono::steady_clock::now();
-    snapshot.predict(x, y, conf);
-    auto t5 = std::chrono::steady_clock::now();
-    benchmark::DoNotOptimize(y.data());
-    pass.push_back(std::chrono::duration<double, std::micro>(t4 - t3).count());
-    warmed.push_back(std::chrono::duration<double, std::micro>(t5 - t4).count());
-  }
-  auto median = [](std::vector<double> v) {
-    std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
-    return v[v.size() / 2];
-  };
-  state.counters["cold_us"] = median(cold);
-  state.counters["warm_us"] = median(warm);
-  state.counters["cold_over_warm"] = median(cold) / median(warm);
-  state.counters["warmed_us"] = median(warmed);
-  state.counters["warmed_over_warm"] = median(warmed) / median(warm);
-  state.counters["warm_pass_us"] = median(pass);
+  });
   state.counters["rfs"] = total_fields(m);
 }
 

@@ -20,6 +20,7 @@
 // this machine (floor.hpp; what it counts: below), and x_floor — for the update, steady_us
 // against the floor of an update after the last refit.
 #include "floor.hpp"
+#include "snapshot_timing.hpp"
 
 #include <alm/learn/nmse.hpp>
 #include <alm/lwpr_streams.hpp>
@@ -240,51 +241,13 @@ void predict_var(benchmark::State& state, const std::string& name) {
 }
 
 void predict_after_snapshot(benchmark::State& state, const std::string& name) {
-  const int features = static_cast<int>(state.range(0));
-  const Model& m = trained(name, features);
+  const Model& m = trained(name, static_cast<int>(state.range(0)));
   const Data& d = data(name);
-  const auto n = static_cast<std::size_t>(d.test.n_in), M = static_cast<std::size_t>(d.test.n_out);
-  Model snapshot = m;
-  std::vector<double> y(M), sd(M), cold, warm, warmed, pass;
-  std::size_t i = 0;
-  using Clock = std::chrono::steady_clock;
-  auto us = [](Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double, std::micro>(b - a).count(); };
-  for (auto _ : state) {
-    state.PauseTiming();
-    std::thread([&] { snapshot = m; }).join();
-    const std::span<const double> x(d.test.rows[i].data(), n);
-    if (++i == d.test.rows.size()) i = 0;
-    state.ResumeTiming();
-    const auto t0 = Clock::now();
-    snapshot.predict(x, y, sd);
-    const auto t1 = Clock::now();
-    snapshot.predict(x, y, sd);
-    const auto t2 = Clock::now();
+  std::vector<double> y(static_cast<std::size_t>(d.test.n_out)), sd(y.size());
+  alm::bench::time_predictions_after_snapshot(state, m, d.test, [&](const Model& s, std::span<const double> x) {
+    s.predict(x, y, sd);
     benchmark::DoNotOptimize(y.data());
-    state.PauseTiming();
-    std::thread([&] { snapshot = m; }).join();
-    state.ResumeTiming();
-    const auto t3 = Clock::now();
-    snapshot.warm();
-    const auto t4 = Clock::now();
-    snapshot.predict(x, y, sd);
-    const auto t5 = Clock::now();
-    benchmark::DoNotOptimize(y.data());
-    cold.push_back(us(t0, t1));
-    warm.push_back(us(t1, t2));
-    pass.push_back(us(t3, t4));
-    warmed.push_back(us(t4, t5));
-  }
-  auto median = [](std::vector<double> v) {
-    std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
-    return v[v.size() / 2];
-  };
-  state.counters["cold_us"] = median(cold);
-  state.counters["warm_us"] = median(warm);
-  state.counters["cold_over_warm"] = median(cold) / median(warm);
-  state.counters["warmed_us"] = median(warmed);
-  state.counters["warmed_over_warm"] = median(warmed) / median(warm);
-  state.counters["warm_pass_us"] = median(pass);
+  });
 }
 
 }  // namespace
