@@ -314,7 +314,7 @@ Model::Model(const Params& params) {
   s_ = std::make_unique<State>();
   s_->params = params;
   s_->kappa = Eigen::VectorXd::Ones(params.n_out);
-  if (params.refit_lag > 0) s_->refit.post([] {});  // its worker, started now rather than in an update
+  if (params.refit_lag > 0) s_->refit.start();  // its worker, started now rather than in an update
 }
 Model::Model(const Model& o) : s_(std::make_unique<State>(*o.s_)) {}
 Model& Model::operator=(const Model& o) {

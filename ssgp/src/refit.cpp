@@ -72,6 +72,10 @@ void RefitSlot::post(std::function<void()> task) {
     tasks_.push_back(std::move(task));
   }
   cv_.notify_one();
+  start();
+}
+
+void RefitSlot::start() {
   if (!worker_.joinable()) {
     worker_ = std::thread([this] {
       for (;;) {

@@ -35,6 +35,7 @@ class RefitSlot {
   ~RefitSlot();
   /// Runs task on the worker (starting it if there is none), after what was handed to it before.
   void post(std::function<void()> task);
+  void start();  ///< starts the worker if there is none
   void reset();  ///< stops the pending fit (if any) and drops it and the spare; the worker stays
   std::shared_ptr<RefitJob> job;  // never shared: a copy holds none (shared_ptr for the incomplete type)
   std::shared_ptr<Model::State> spare;  ///< the posterior the last swap replaced: the next fit's memory
