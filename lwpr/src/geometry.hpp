@@ -179,6 +179,20 @@ class Geometry {
     return s;
   }
 
+  /// The sum of the numbers the screening pass reads first (the screen's rows of the centres and
+  /// metrics; with no screen, every row): read last, they are what the caches hold.
+  double touch_screen() const {
+    double s = 0.0;
+    auto rows = [&](int i) {
+      for (std::size_t k = 0; k < cap_; ++k) s += centres_[row(i) + k] + (diag_ ? metrics_[row(i) + k] : 0.0);
+    };
+    if (screen_.empty())
+      for (int i = 0; i < n_; ++i) rows(i);
+    else
+      for (int i : screen_) rows(i);
+    return s;
+  }
+
   /// Whether candidates() screens (it then may leave fields out).
   bool screens() const { return !screen_.empty(); }
 

@@ -40,6 +40,9 @@ void Model::warm() const {
            f.sum_w.head(R).sum() + f.sum_e_cv2.head(R).sum();
     }
   }
+  // What a prediction reads first, read again last, so that it is what the caches keep when the
+  // whole model does not fit in them.
+  for (const auto& o : m.outputs) s += o.geo.touch_screen();
   volatile double sink = s;  // read, not optimised away
   (void)sink;
 }
