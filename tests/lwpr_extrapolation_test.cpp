@@ -94,6 +94,35 @@ TEST(LwprExtrapolation, WidensTheBoundOnANewTrajectoryFarMoreThanOnTheLearnedOne
   }
 }
 
+// The term changes the bound only: where a field predicts, the prediction is the same bit for bit
+// with it and without it (without it predict makes two fields' local predictions at once, with it
+// one after the other, keeping what the term reads).
+TEST(LwprExtrapolation, ThePredictionIsTheSameBitForBitWithAndWithoutTheTerm) {
+  for (int J : {2, 5}) {
+    Model m = trained(J);
+    const auto test = streams::make("joints-" + std::to_string(J), 3000, 2, true);
+    const int N = m.n_in(), M = m.n_out();
+    std::vector<double> y0(M), c0(M), y1(M), c1(M);
+    Params p = m.params();
+    long compared = 0;
+    for (const auto& r : test.rows) {
+      const std::span<const double> x(r.data(), static_cast<std::size_t>(N));
+      p.conf_extrapolation = 0;
+      m.set_params(p);
+      m.predict(x, y0, c0);
+      p.conf_extrapolation = 4;
+      m.set_params(p);
+      m.predict(x, y1, c1);
+      for (int d = 0; d < M; ++d)
+        if (std::isfinite(c0[d])) {
+          ASSERT_EQ(y0[d], y1[d]) << "joints-" << J << " output " << d;
+          ++compared;
+        }
+    }
+    EXPECT_GT(compared, 1000) << "joints-" << J;
+  }
+}
+
 // Where no field predicts, the bound with the term is the outputs' own spread about the prediction
 // 0, sqrt(mean_y^2 + var_y) (without it: infinite); before any sample it stays infinite.
 TEST(LwprExtrapolation, WhereNoFieldPredictsThePredictionAndBoundAreTheOutputsMeanAndSpread) {

@@ -134,9 +134,10 @@ class Scratch {
     }
   }
   double* data() { return p_; }
+  static constexpr std::size_t kOnStack = 4096;
 
  private:
-  std::array<double, 4096> buf_;
+  std::array<double, kOnStack> buf_;
   std::unique_ptr<double[]> heap_;
   double* p_;
 };
@@ -433,29 +434,32 @@ void Model::predict(std::span<const double> x, std::span<double> y, std::span<do
   const bool want_conf = !conf.empty();
   const bool calibrated = p.confidence_model == ConfidenceModel::calibrated;
   const double a = calibrated ? p.conf_extrapolation : 0.0;
-  // (N) each; the projections only with the extrapolation term, so that without it predict()
-  // stays on the stack up to N = 2048
-  Scratch scratch((want_conf && a > 0.0 ? 3 : 2) * static_cast<std::size_t>(n));
+  // (N) each: xn, xu and sv (the projections with the extrapolation term; without it, a second
+  // PLS residual for two local predictions at once where that stays on the stack, so that
+  // without the term predict() stays on the stack up to N = 2048)
+  const bool pairs = 3 * static_cast<std::size_t>(n) <= Scratch::kOnStack;
+  Scratch scratch((want_conf && a > 0.0) || pairs ? 3 * static_cast<std::size_t>(n) : 2 * static_cast<std::size_t>(n));
   double* xn = scratch.data();
   double* xu = xn + n;  // PLS residual
-  double* sv = xu + n;  // projections (with the extrapolation term)
+  double* sv = xu + n;
   for (int i = 0; i < n; ++i) xn[i] = x[i] / p.norm_in[i];
   const double q_cut = generous(detail::q_limit(p.kernel, cutoff));
 
   const bool extrapolate = want_conf && a > 0.0;
 
+  // a field near x: its index and squared distance
+  struct Near {
+    std::uint32_t k;
+    double q;
+  };
   // One output's local predictions: a field near x (q < q_cut) adds its own to the weighted mean
   // and spread, accumulated stably (West 1979): mean = sum w y_k / sum w, spread = sum w (y_k -
   // mean)^2, in the order the screen lists the fields.
   struct Sums {
     double sum_w = 0.0, mean = 0.0, spread = 0.0, sum_wvar = 0.0, sum_wext = 0.0;
   };
-  auto add = [&](int d, Sums& sums, std::uint32_t k, double q) {
-    const Field& f = m.outputs[static_cast<std::size_t>(d)].fields[k];
-    if (!f.trustworthy) return;
-    const double w = detail::kernel(p.kernel, q).w;
-    if (!(w > cutoff)) return;
-    const auto local = f.predict_local(xn, n, xu, extrapolate ? sv : nullptr);
+  // field f (activated w) with its local prediction
+  auto add_local = [&](int d, Sums& sums, const Field& f, double w, const Field::Local& local) {
     const double yk = local.y;
     if (want_conf) {
       const double no = p.norm_out[d];
@@ -469,6 +473,43 @@ void Model::predict(std::span<const double> x, std::span<double> y, std::span<do
     const double delta = yk - sums.mean;
     sums.mean += delta * (w / sums.sum_w);
     sums.spread += w * delta * (yk - sums.mean);
+  };
+  // field k of output d at squared distance q < q_cut
+  auto add = [&](int d, Sums& sums, std::uint32_t k, double q) {
+    const Field& f = m.outputs[static_cast<std::size_t>(d)].fields[k];
+    if (!f.trustworthy) return;
+    const double w = detail::kernel(p.kernel, q).w;
+    if (!(w > cutoff)) return;
+    add_local(d, sums, f, w, f.predict_local(xn, n, xu, extrapolate ? sv : nullptr));
+  };
+  // The same for the listed near fields of output d, in order; without the extrapolation term
+  // (which reads what predict_local leaves in xu) the local predictions two fields at a time.
+  auto add_all = [&](int d, const Near* list, std::size_t count) {
+    Sums sums;
+    if (extrapolate || !pairs) {
+      for (std::size_t j = 0; j < count; ++j) add(d, sums, list[j].k, list[j].q);
+      return sums;
+    }
+    const auto& fields = m.outputs[static_cast<std::size_t>(d)].fields;
+    const Field* pending = nullptr;  // a predicting field waiting for a second one
+    double pending_w = 0.0;
+    for (std::size_t j = 0; j < count; ++j) {
+      const Field& f = fields[list[j].k];
+      if (!f.trustworthy) continue;
+      const double w = detail::kernel(p.kernel, list[j].q).w;
+      if (!(w > cutoff)) continue;
+      if (!pending) {
+        pending = &f, pending_w = w;
+        continue;
+      }
+      Field::Local la, lb;
+      Field::predict_local_pair(*pending, f, xn, n, xu, sv, la, lb);
+      add_local(d, sums, *pending, pending_w, la);
+      add_local(d, sums, f, w, lb);
+      pending = nullptr;
+    }
+    if (pending) add_local(d, sums, *pending, pending_w, pending->predict_local(xn, n, xu, nullptr));
+    return sums;
   };
   // Output d's prediction, bound and max_w from its sums; q_min: the least q the screen listed.
   auto finish = [&](int d, const Sums& sums, double q_min) {
@@ -508,10 +549,6 @@ void Model::predict(std::span<const double> x, std::span<double> y, std::span<do
   // made, output by output. The misses of a whole group's fields overlap instead of those of one
   // output's, and the results are those of one output after the other (the same fields, added
   // in the same order). An output whose near fields overflow the list is done on its own.
-  struct Near {
-    std::uint32_t k;
-    double q;
-  };
   constexpr std::size_t kNear = 512;
   constexpr int kGroup = 16;
   std::array<Near, kNear> near;
@@ -549,9 +586,8 @@ void Model::predict(std::span<const double> x, std::span<double> y, std::span<do
       for (std::size_t j = begin[static_cast<std::size_t>(i)]; j < begin[static_cast<std::size_t>(i) + 1]; ++j)
         detail::prefetch_prediction(m.outputs[static_cast<std::size_t>(d0 + i)].fields[near[j].k], n);
     for (int i = 0; i < g; ++i) {
-      Sums sums;
-      for (std::size_t j = begin[static_cast<std::size_t>(i)]; j < begin[static_cast<std::size_t>(i) + 1]; ++j) add(d0 + i, sums, near[j].k, near[j].q);
-      finish(d0 + i, sums, group_q_min[static_cast<std::size_t>(i)]);
+      const std::size_t b = begin[static_cast<std::size_t>(i)], e = begin[static_cast<std::size_t>(i) + 1];
+      finish(d0 + i, add_all(d0 + i, near.data() + b, e - b), group_q_min[static_cast<std::size_t>(i)]);
     }
     d0 += g;
     if (alone == d0) {

@@ -89,6 +89,46 @@ struct Field {
     return {y, sS2, R};
   }
 
+  /// predict_local of two fields at once, a's into la and b's into lb (no projections kept): each
+  /// field's arithmetic in the same order as predict_local's, so bit for bit the same results, with
+  /// the two fields' chains of dependent additions interleaved so that they overlap. xa, xb:
+  /// scratch (N) each.
+  static void predict_local_pair(const Field& a, const Field& b, const double* xn, int n, double* xa, double* xb, Local& la, Local& lb) {
+    const int Ra = a.n_pred(n), Rb = b.n_pred(n);
+    for (int i = 0; i < n; ++i) xa[i] = xn[i] - a.mean_x[i], xb[i] = xn[i] - b.mean_x[i];
+    double ya = a.beta0, yb = b.beta0, qa = 0.0, qb = 0.0;
+    const int both = std::min(Ra, Rb);
+    for (int r = 0; r < both; ++r) {
+      const double *ua = a.U.col(r).data(), *ub = b.U.col(r).data();
+      double sa = 0.0, sb = 0.0;
+      for (int i = 0; i < n; ++i) sa += ua[i] * xa[i], sb += ub[i] * xb[i];
+      const double *pa = a.P.col(r).data(), *pb = b.P.col(r).data();
+      if (r + 1 < Ra)
+        for (int i = 0; i < n; ++i) xa[i] -= pa[i] * sa;
+      if (r + 1 < Rb)
+        for (int i = 0; i < n; ++i) xb[i] -= pb[i] * sb;
+      ya += a.beta[r] * sa, yb += b.beta[r] * sb;
+      qa += sa * sa / a.SSs2[r], qb += sb * sb / b.SSs2[r];
+    }
+    // the longer one's remaining projections, as predict_local does them
+    auto rest = [&](const Field& f, int R, double* x, double& y, double& q) {
+      for (int r = both; r < R; ++r) {
+        const double* u = f.U.col(r).data();
+        const double* pr = f.P.col(r).data();
+        double sr = 0.0;
+        for (int i = 0; i < n; ++i) sr += u[i] * x[i];
+        if (r + 1 < R)
+          for (int i = 0; i < n; ++i) x[i] -= pr[i] * sr;
+        y += f.beta[r] * sr;
+        q += sr * sr / f.SSs2[r];
+      }
+    };
+    rest(a, Ra, xa, ya, qa);
+    rest(b, Rb, xb, yb, qb);
+    la = {ya, qa, Ra};
+    lb = {yb, qb, Rb};
+  }
+
   /// After predict_local(xn, n, xu, s) over R projections, x_R = x_{R-1} - p_{R-1} s_{R-1} into xu:
   /// the part of x that the predicting projections leave unexplained. Returns |x_R|^2.
   double deflate_last(int n, int R, double* xu, const double* s) const {
