@@ -300,6 +300,8 @@ decltype(auto) with_dimension(int n, F&& f) {
       return f(std::integral_constant<int, 3>{});
     case 4:
       return f(std::integral_constant<int, 4>{});
+    case 6:  // a two-joint arm's (q, qd, qdd)
+      return f(std::integral_constant<int, 6>{});
     default:
       return f(std::integral_constant<int, 0>{});
   }
