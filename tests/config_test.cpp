@@ -84,6 +84,37 @@ TEST_F(Experiment, BadConfigsNameTheKeyAndLine) {
   EXPECT_NE(m.find("--set plant.slope: key 'plant.slope'"), std::string::npos) << m;
 }
 
+// A slip of the keyboard is named with what was meant: a table that does not exist with the
+// nearest that does (the learners' too), a key with the nearest key of its table, a learner's
+// parameter with the nearest parameter; and a file with no keys at all is refused, not run on
+// every default.
+TEST_F(Experiment, MisspeltTablesAndKeysAreNamedWithTheNearestThatExists) {
+  std::string m = config_error([&] { Config::load(write("lwrp.toml", "task = \"arm\"\n[lwrp]\ninit_D = 2\n")); });
+  EXPECT_NE(m.find("lwrp.toml:3: unknown key 'lwrp.init_D': there is no table [lwrp] (did you mean [lwpr]? its keys: lwpr.norm_in"), std::string::npos) << m;
+  m = config_error([&] { Config::load(write("plnat.toml", "[plnat]\nmass = 2\n")); });
+  EXPECT_NE(m.find("there is no table [plnat] (did you mean [plant]? its keys: plant."), std::string::npos) << m;
+  m = config_error([&] { Config::load(write("far.toml", "[zzzzzz]\nmass = 2\n")); });
+  EXPECT_NE(m.find("there is no table [zzzzzz] (the tables: ["), std::string::npos) << m;
+  EXPECT_NE(m.find("[lwpr]"), std::string::npos) << m;
+  Config c;
+  m = config_error([&] { c.set("explore.cloud_siz=3"); });
+  EXPECT_NE(m.find("unknown key 'explore.cloud_siz' (did you mean 'explore.cloud_size'?) (known here: "), std::string::npos) << m;
+  m = config_error([&] { c.set("explore.zzzzzzzz=3"); });
+  EXPECT_EQ(m.find("did you mean"), std::string::npos) << m;  // nothing near: the table's keys only
+  EXPECT_NE(m.find("(known here: explore."), std::string::npos) << m;
+  m = config_error([&] { c.set("lwpr.w_gne=0.2"); });
+  EXPECT_NE(m.find("--set lwpr.w_gne: unknown LWPR parameter 'w_gne' (did you mean 'w_gen'?) (there are: "), std::string::npos) << m;
+  m = config_error([&] { Config::load(write("ssgp.toml", "[ssgp]\nfeatrues = 200\n")); });
+  EXPECT_NE(m.find("ssgp.toml:2: key 'ssgp.featrues': unknown SSGP parameter 'featrues' (did you mean 'features'?)"), std::string::npos) << m;
+
+  for (const char* text : {"", "\n\n", "# only a comment\n"}) {
+    m = config_error([&] { Config::load(write("empty.toml", text)); });
+    EXPECT_NE(m.find("empty.toml: the configuration has no keys"), std::string::npos) << m;
+  }
+  // with overrides the empty file is a base they complete
+  EXPECT_EQ(Config::load(write("empty.toml", ""), {"seed=4"}).spec().seed, 4);
+}
+
 // The bytes that trip toml++ (an assertion on "[#" without NDEBUG; code
 // it marks unreachable on U+034F outside a string, which UBSan stops at) are refused with the file
 // and line before toml++ sees them; so is text that is not UTF-8. Non-ASCII in strings and

@@ -45,6 +45,21 @@ std::string listed(const std::vector<std::string>& names) {
   return all;
 }
 
+// A key config files cannot have, named with the tables there are (the learners' too).
+std::string unknown_config_key(const std::string& key) {
+  std::string lw, ss;
+  for (const auto& n : lwpr::Params::names()) lw += (lw.empty() ? "" : ", ") + ("lwpr." + n);
+  for (const auto& n : ssgp::Params::names()) ss += (ss.empty() ? "" : ", ") + ("ssgp." + n);
+  return alm::experiment::unknown_key(key, {{"lwpr", lw}, {"ssgp", ss}});
+}
+
+// A learner's parameter that does not exist, with the nearest that does.
+std::string unknown_parameter(const std::string& section, const std::string& name, const std::vector<std::string>& names) {
+  const std::string near = nearest(name, names);
+  return std::string("unknown ") + (section == "lwpr" ? "LWPR" : "SSGP") + " parameter '" + name + "'" +
+         (near.empty() ? "" : " (did you mean '" + near + "'?)") + " (there are: " + listed(names) + ")";
+}
+
 }  // namespace
 
 Config::Config() = default;
@@ -75,7 +90,7 @@ std::string Config::key_at(const std::string& key) const {
 
 void Config::assign(const std::string& key, const Value& v, const std::string& origin) {
   const Key* k = find_key(key);
-  if (!k) throw ConfigError(origin + ": unknown key '" + key + "' (known here: " + known_near(key) + ")");
+  if (!k) throw ConfigError(origin + ": " + unknown_config_key(key));
   if (k->check) {
     const std::string problem = k->check(v);
     if (!problem.empty()) throw ConfigError(origin + ": key '" + key + "' " + problem);
@@ -109,6 +124,10 @@ Config Config::from_text(const std::string& text, const std::string& path, const
   Config c;
   c.path_ = path;
   const toml::table root = parse_toml_text(text, path);
+  // An empty file is more likely a mistake (the wrong path, a file not yet written) than a wish
+  // for every default.
+  if (root.empty() && overrides.empty())
+    throw ConfigError(path + ": the configuration has no keys (a run on every default would be the particle's; to mean that, write task = \"particle\")");
   std::function<void(const toml::table&, const std::string&)> walk = [&](const toml::table& t, const std::string& prefix) {
     for (const auto& [k, node] : t) {
       const std::string key = prefix + std::string(k.str());
@@ -117,7 +136,7 @@ Config Config::from_text(const std::string& text, const std::string& path, const
       if (const auto* names = learner_parameter_names(section)) {
         auto text = lwpr_text(node);
         if (std::find(names->begin(), names->end(), std::string(k.str())) == names->end()) {
-          throw ConfigError(origin + ": unknown key '" + key + "' (" + (section == "lwpr" ? "LWPR" : "SSGP") + " parameters: " + listed(*names) + ")");
+          throw ConfigError(origin + ": key '" + key + "': " + unknown_parameter(section, std::string(k.str()), *names));
         }
         if (!text) throw ConfigError(origin + ": key '" + key + "' must be a number, boolean, string or array of numbers");
         c.learner_[section][std::string(k.str())] = *text;
@@ -130,7 +149,7 @@ Config Config::from_text(const std::string& text, const std::string& path, const
         continue;
       }
       const Key* s = find_key(key);
-      if (!s) throw ConfigError(origin + ": unknown key '" + key + "' (known here: " + known_near(key) + ")");
+      if (!s) throw ConfigError(origin + ": " + unknown_config_key(key));
       auto v = convert(node, s->type);
       if (!v) throw ConfigError(origin + ": key '" + key + "' must be " + a_type_name(s->type));
       c.assign(key, *v, origin);
@@ -194,7 +213,7 @@ void Config::assign_override(const std::string& assignment) {
   if (const auto* names = dot == std::string::npos ? nullptr : learner_parameter_names(key.substr(0, dot))) {
     const std::string section = key.substr(0, dot), name = key.substr(dot + 1);
     if (std::find(names->begin(), names->end(), name) == names->end())
-      throw ConfigError(origin + ": unknown " + (section == "lwpr" ? "LWPR" : "SSGP") + " parameter '" + name + "' (there are: " + listed(*names) + ")");
+      throw ConfigError(origin + ": " + unknown_parameter(section, name, *names));
     std::string value = text;
     if (value.size() >= 2 && value.front() == '[' && value.back() == ']') value = value.substr(1, value.size() - 2);
     if (value.size() >= 2 && value.front() == '"' && value.back() == '"') value = value.substr(1, value.size() - 2);
@@ -203,7 +222,7 @@ void Config::assign_override(const std::string& assignment) {
     return;
   }
   const Key* s = find_key(key);
-  if (!s) throw ConfigError(origin + ": unknown key '" + key + "' (known here: " + known_near(key) + ")");
+  if (!s) throw ConfigError(origin + ": " + unknown_config_key(key));
   // Parse the value as TOML; a bare word is taken as a string.
   toml::table t;
   bool parsed = false;

@@ -34,6 +34,13 @@ const std::vector<Key>& keys();
 const Key* find_key(const std::string& name);
 /// The keys of `name`'s section, to help a typo.
 std::string known_near(const std::string& name);
+/// "unknown key 'NAME' ...": the keys of its table (and the nearest spelling of the key, if one is
+/// near), or, for a table that does not exist, the nearest table that does; other_tables: tables
+/// whose keys are not keys() (the learners'), with their keys listed.
+std::string unknown_key(const std::string& name, const std::vector<std::pair<std::string, std::string>>& other_tables = {});
+/// Of `names`, the one nearest to `name` if it is near enough to be a slip of the keyboard (a
+/// third of its letters, at most 3 edits, a swap of neighbours one), else "".
+std::string nearest(const std::string& name, const std::vector<std::string>& names);
 /// A value as a file spells it: one gain for every joint as a number.
 Value as_written(const Key& k, const Value& v);
 
