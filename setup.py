@@ -1,4 +1,4 @@
-"""Builds the alm Python module with the project's CMake (target alm_python) and installs it.
+"""Builds the alm Python package with the project's CMake (target alm_python) and installs it.
 
     pip install --no-build-isolation .        # Debian's pip and setuptools, dependencies from scripts/bootstrap
 """
@@ -22,12 +22,15 @@ class CMakeBuild(build_ext):
         subprocess.run(configure, check=True)
         jobs = str(os.cpu_count() or 1)
         subprocess.run(["cmake", "--build", build, "--target", "alm_python", "--parallel", jobs], check=True)
-        built = [f for f in os.listdir(os.path.join(build, "python")) if f.startswith("alm.") and f.endswith(".so")]
+        package = os.path.join(build, "python", "alm")
+        built = [f for f in os.listdir(package) if f.startswith("_alm.") and f.endswith(".so")]
         if not built:
-            raise RuntimeError("the CMake build made no alm module")
+            raise RuntimeError("the CMake build made no alm._alm module")
         target = self.get_ext_fullpath(ext.name)
         os.makedirs(os.path.dirname(target), exist_ok=True)
-        shutil.copyfile(os.path.join(build, "python", built[0]), target)
+        shutil.copyfile(os.path.join(package, built[0]), target)
 
 
-setup(ext_modules=[Extension("alm", sources=[])], cmdclass={"build_ext": CMakeBuild}, packages=[], py_modules=[])
+# The package alm: its Python (python/package/alm) and the compiled part alm._alm, built by CMake.
+setup(ext_modules=[Extension("alm._alm", sources=[])], cmdclass={"build_ext": CMakeBuild}, packages=["alm"],
+      package_dir={"alm": "python/package/alm"}, py_modules=[])

@@ -287,8 +287,10 @@ class PySsgp : public PyLearner<SsgpKind> {
     d["features"] = p.features;
     d["signal_std"] = p.signal_std;
     d["noise_std"] = p.noise_std;
+    d["noise_std_min"] = p.noise_std_min;
     d["length_scales"] = p.length_scales;
     d["length_scale_factor"] = p.length_scale_factor;
+    d["length_scale_min"] = p.length_scale_min;
     d["init_samples"] = p.init_samples;
     d["fit_hyper"] = p.fit_hyper;
     d["refit_until"] = p.refit_until;
@@ -297,6 +299,7 @@ class PySsgp : public PyLearner<SsgpKind> {
     region.insert(region.end(), p.fit_hi.begin(), p.fit_hi.end());
     d["fit_region"] = region;
     d["lambda"] = p.lambda;
+    d["conf_rate"] = p.conf_rate;
     d["seed"] = p.seed;
     return d;
   }
@@ -406,7 +409,8 @@ Ssgp(n_in, n_out, **params)
     refit_until=25600 (refit at 2, 4, 8, ... x init_samples up to this many samples),
     refit_lag=0 (> 0: each fit on a thread of its own, swapped in this many samples later),
     fit_region ([lower bounds..., upper bounds...], 2 n_in numbers; default none: the fits learn
-    from the kept samples inside this box only), lambda=1 (forgetting), seed.
+    from the kept samples inside this box only), lambda=1 (forgetting), noise_std_min=0.01,
+    length_scale_min ([n_in numbers]; default none), conf_rate=0 (the bound's online scale), seed.
 Methods as Lwpr's: update, update_batch, partial_fit, predict, predict_batch, jacobian (no
 cutoff), save, load, diagnostics, params; pickle and copy.)");
   def_learner(ssgp, "diagnostics() -> dict: rejected_updates, started, length_scales, signal_std, noise_std (the last three in use)");

@@ -17,7 +17,8 @@
 // RuntimeError with the library's message; nothing is left half-changed.
 #include "bind_support.hpp"
 
-PYBIND11_MODULE(alm, m) {
+// Compiled as alm._alm; python/alm/__init__.py makes it the package `alm`.
+PYBIND11_MODULE(_alm, m) {
   m.doc() = "ALM: active learning in motor control — LWPR with confidence bounds, and experiment runs";
   alm::python::bind_learners(m);
   alm::python::bind_runs(m);

@@ -1,0 +1,35 @@
+"""ALM: active learning in motor control — LWPR and the sparse-spectrum GP with confidence
+bounds, and experiment runs, on NumPy arrays.
+
+    import alm
+    m = alm.Lwpr(2, 1, init_D=50, init_alpha=250, w_gen=0.2)
+    m.update(x, y)                 # one sample; returns the prediction made just before
+    y, conf = m.predict(x)         # conf = inf where no trusted field is active
+    Y, C = m.predict_batch(X)      # X (N, n_in) -> (N, n_out), (N, n_out)
+    g = alm.Ssgp(21, 7, features=500)   # the same calls
+    summary, steps = alm.run("configs/particle.toml", out_dir="runs/x", seed=3)
+
+    from alm.sklearn import LwprRegressor, SsgpRegressor   # scikit-learn estimators
+
+The learners and runs are compiled (alm._alm); alm.sklearn is Python over them.
+"""
+
+from ._alm import (  # noqa: F401
+    ConfigError,
+    Lwpr,
+    LwprError,
+    Ssgp,
+    SsgpError,
+    load_run,
+    model_file,
+    nmse,
+    read_steps,
+    run,
+    running_nmse,
+    true_inverse_dynamics,
+)
+
+# The classes say they are alm's (their repr, and what pickles name), not the compiled part's.
+for _c in (ConfigError, Lwpr, LwprError, Ssgp, SsgpError):
+    _c.__module__ = "alm"
+del _c
