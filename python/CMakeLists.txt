@@ -20,7 +20,7 @@ add_dependencies(alm_python alm_python_package)
 
 if(ALM_BUILD_TESTS)
   add_test(NAME python_tests COMMAND ${Python_EXECUTABLE} -m unittest discover -v -s ${CMAKE_CURRENT_SOURCE_DIR}/tests)
-  set_tests_properties(python_tests PROPERTIES ENVIRONMENT "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR}" TIMEOUT 300)
+  set_tests_properties(python_tests PROPERTIES ENVIRONMENT "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};ALM_BINARY=${PROJECT_BINARY_DIR}/app/alm" TIMEOUT 300)
 endif()
 
 # cmake --install puts the package where Debian's Python finds it (ALM_PYTHON_INSTALL_DIR/alm)

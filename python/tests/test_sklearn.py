@@ -168,3 +168,35 @@ class Parameters(unittest.TestCase):
 
 if __name__ == "__main__":
     unittest.main()
+
+
+class Comparison(unittest.TestCase):
+    """python/alm_compare.py end to end, one stream and one seed (the Gaussian process on 200 samples)."""
+
+    def test_the_comparison_scores_every_model_on_the_same_rows(self):
+        import os
+        import subprocess
+        import sys
+        import tempfile
+
+        binary = os.environ.get("ALM_BINARY", "")
+        if not os.access(binary, os.X_OK):
+            self.skipTest("no alm binary (ALM_BINARY)")
+        script = os.path.join(os.path.dirname(__file__), "..", "alm_compare.py")
+        with tempfile.TemporaryDirectory() as out:
+            r = subprocess.run([sys.executable, script, binary, out, "--seeds", "1", "--streams", "joints-2", "--gp-samples", "200"],
+                               capture_output=True, text=True)
+            self.assertEqual(r.returncode, 0, r.stderr[-2000:])
+            import csv
+
+            with open(os.path.join(out, "results.csv")) as f:
+                rows = list(csv.DictReader(f))
+            self.assertEqual([x["model"] for x in rows], ["ALM LWPR", "ALM SSGP", "GP (sklearn)", "k-NN (sklearn)", "MLP (sklearn)"])
+            for x in rows:
+                self.assertTrue(np.isfinite(float(x["nmse"])), x)
+            self.assertEqual(int(rows[2]["samples"]), 200)
+            self.assertEqual(int(rows[1]["samples"]), 20000)
+            self.assertLess(float(rows[1]["nmse"]), 0.01)  # SSGP learns the two-joint arm (1e-4 over 10 seeds)
+            self.assertTrue(os.path.getsize(os.path.join(out, "compare.png")) > 10000)
+            with open(os.path.join(out, "table.md")) as f:
+                self.assertEqual(len(f.read().strip().splitlines()), 2 + 5)
