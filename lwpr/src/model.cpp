@@ -437,15 +437,14 @@ void Model::predict(std::span<const double> x, std::span<double> y, std::span<do
   // (N) each: xn, xu and sv (the projections with the extrapolation term; without it, a second
   // PLS residual for two local predictions at once where that stays on the stack, so that
   // without the term predict() stays on the stack up to N = 2048)
+  const bool extrapolate = want_conf && a > 0.0;
   const bool pairs = 3 * static_cast<std::size_t>(n) <= Scratch::kOnStack;
-  Scratch scratch((want_conf && a > 0.0) || pairs ? 3 * static_cast<std::size_t>(n) : 2 * static_cast<std::size_t>(n));
+  Scratch scratch(extrapolate || pairs ? 3 * static_cast<std::size_t>(n) : 2 * static_cast<std::size_t>(n));
   double* xn = scratch.data();
   double* xu = xn + n;  // PLS residual
   double* sv = xu + n;
   for (int i = 0; i < n; ++i) xn[i] = x[i] / p.norm_in[i];
   const double q_cut = generous(detail::q_limit(p.kernel, cutoff));
-
-  const bool extrapolate = want_conf && a > 0.0;
 
   // a field near x: its index and squared distance
   struct Near {
@@ -608,7 +607,7 @@ void Model::predict(std::span<const double> x, std::span<double> y, std::span<do
       ++d0;
     }
   }
-  if (want_conf && a > 0.0)
+  if (extrapolate)
     for (std::size_t d = 0; d < conf.size(); ++d) conf[d] = std::min(conf[d], prior_bound(m.n_data, m.mean_y[static_cast<Eigen::Index>(d)], m.var_y[static_cast<Eigen::Index>(d)], y[d]));
 }
 

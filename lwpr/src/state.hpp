@@ -74,8 +74,17 @@ struct Field {
   Local predict_local(const double* xn, int n, double* xu, double* s) const {
     const int R = n_pred(n);
     for (int i = 0; i < n; ++i) xu[i] = xn[i] - mean_x[i];
-    double y = beta0, sS2 = 0.0;
-    for (int r = 0; r < R; ++r) {
+    Local l{beta0, 0.0, R};
+    project(0, n, xu, s, l);
+    return l;
+  }
+
+  /// Projections r0, ..., l.R - 1 of predict_local, from the residual x_r0 in xu, into l.y and
+  /// l.sS2 (and the s_r into s, if not null).
+  void project(int r0, int n, double* xu, double* s, Local& l) const {
+    const int R = l.R;
+    double y = l.y, sS2 = l.sS2;  // in registers: xu's stores cannot touch them
+    for (int r = r0; r < R; ++r) {
       const double* u = U.col(r).data();
       const double* pr = P.col(r).data();
       double sr = 0.0;
@@ -86,7 +95,7 @@ struct Field {
       y += beta[r] * sr;
       sS2 += sr * sr / SSs2[r];
     }
-    return {y, sS2, R};
+    l.y = y, l.sS2 = sS2;
   }
 
   /// predict_local of two fields at once, a's into la and b's into lb (no projections kept): each
@@ -94,9 +103,10 @@ struct Field {
   /// the two fields' chains of dependent additions interleaved so that they overlap. xa, xb:
   /// scratch (N) each.
   static void predict_local_pair(const Field& a, const Field& b, const double* xn, int n, double* xa, double* xb, Local& la, Local& lb) {
-    const int Ra = a.n_pred(n), Rb = b.n_pred(n);
+    la = {a.beta0, 0.0, a.n_pred(n)};
+    lb = {b.beta0, 0.0, b.n_pred(n)};
+    const int Ra = la.R, Rb = lb.R;
     for (int i = 0; i < n; ++i) xa[i] = xn[i] - a.mean_x[i], xb[i] = xn[i] - b.mean_x[i];
-    double ya = a.beta0, yb = b.beta0, qa = 0.0, qb = 0.0;
     const int both = std::min(Ra, Rb);
     for (int r = 0; r < both; ++r) {
       const double *ua = a.U.col(r).data(), *ub = b.U.col(r).data();
@@ -107,26 +117,12 @@ struct Field {
         for (int i = 0; i < n; ++i) xa[i] -= pa[i] * sa;
       if (r + 1 < Rb)
         for (int i = 0; i < n; ++i) xb[i] -= pb[i] * sb;
-      ya += a.beta[r] * sa, yb += b.beta[r] * sb;
-      qa += sa * sa / a.SSs2[r], qb += sb * sb / b.SSs2[r];
+      la.y += a.beta[r] * sa, lb.y += b.beta[r] * sb;
+      la.sS2 += sa * sa / a.SSs2[r], lb.sS2 += sb * sb / b.SSs2[r];
     }
-    // the longer one's remaining projections, as predict_local does them
-    auto rest = [&](const Field& f, int R, double* x, double& y, double& q) {
-      for (int r = both; r < R; ++r) {
-        const double* u = f.U.col(r).data();
-        const double* pr = f.P.col(r).data();
-        double sr = 0.0;
-        for (int i = 0; i < n; ++i) sr += u[i] * x[i];
-        if (r + 1 < R)
-          for (int i = 0; i < n; ++i) x[i] -= pr[i] * sr;
-        y += f.beta[r] * sr;
-        q += sr * sr / f.SSs2[r];
-      }
-    };
-    rest(a, Ra, xa, ya, qa);
-    rest(b, Rb, xb, yb, qb);
-    la = {ya, qa, Ra};
-    lb = {yb, qb, Rb};
+    // the longer one's remaining projections, one field at a time
+    a.project(both, n, xa, nullptr, la);
+    b.project(both, n, xb, nullptr, lb);
   }
 
   /// After predict_local(xn, n, xu, s) over R projections, x_R = x_{R-1} - p_{R-1} s_{R-1} into xu:
