@@ -29,7 +29,7 @@ target_link_libraries(fuzz_family_choices PRIVATE alm::control alm_io)
 # the configuration reader alone (the rest of alm::experiment needs the simulators; of them it
 # uses only the particle's surface, to check plant.slope against plant.surface)
 find_package(muparser REQUIRED)
-set(ALM_CONFIG_SOURCES config.cpp config_checks.cpp config_text.cpp keys.cpp toml_text.cpp)  # the configuration's files of experiment/src
+set(ALM_CONFIG_SOURCES config.cpp config_checks.cpp config_text.cpp keys.cpp key_names.cpp toml_text.cpp)  # the configuration's files of experiment/src
 list(TRANSFORM ALM_CONFIG_SOURCES PREPEND ${PROJECT_SOURCE_DIR}/experiment/src/)
 alm_fuzz(fuzz_config fuzz_config.cpp ${ALM_CONFIG_SOURCES} ${PROJECT_SOURCE_DIR}/sim/src/surface.cpp)
 target_include_directories(fuzz_config PRIVATE ${PROJECT_SOURCE_DIR}/experiment/include ${PROJECT_SOURCE_DIR}/experiment/src
