@@ -33,4 +33,4 @@ class CMakeBuild(build_ext):
 
 # The package alm: its Python (python/package/alm) and the compiled part alm._alm, built by CMake.
 setup(ext_modules=[Extension("alm._alm", sources=[])], cmdclass={"build_ext": CMakeBuild}, packages=["alm"],
-      package_dir={"alm": "python/package/alm"}, py_modules=[])
+      package_dir={"alm": "python/package/alm"}, package_data={"alm": ["_alm.pyi", "py.typed"]}, py_modules=[])

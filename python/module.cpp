@@ -15,11 +15,12 @@
 //
 // Misuse (wrong shapes, NaN, unknown parameters, unreadable files) raises ValueError or
 // RuntimeError with the library's message; nothing is left half-changed.
-#include "bind_support.hpp"
+#include "strategy_support.hpp"
 
 // Compiled as alm._alm; python/alm/__init__.py makes it the package `alm`.
 PYBIND11_MODULE(_alm, m) {
   m.doc() = "ALM: active learning in motor control — LWPR with confidence bounds, and experiment runs";
   alm::python::bind_learners(m);
   alm::python::bind_runs(m);
+  alm::python::bind_strategies(m);
 }

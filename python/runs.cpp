@@ -1,6 +1,6 @@
 // The `alm` module's runs: alm.run, alm.load_run, alm.read_steps, the scores and the true
 // dynamics of a configuration's plant.
-#include "bind_support.hpp"
+#include "strategy_support.hpp"
 
 #include <alm/experiment/config.hpp>
 #include <alm/experiment/family_choices.hpp>
@@ -65,11 +65,18 @@ py::object read_steps(const std::string& path) {
   return out;
 }
 
-py::tuple run_experiment(const py::object& config, const std::string& out_dir, const py::kwargs& overrides) {
+bool run_experiment(const py::object& config, const std::string& out_dir, const py::kwargs& overrides) {
   namespace fs = std::filesystem;
   std::vector<std::string> sets;
   std::vector<std::pair<std::string, std::string>> wording;  // "--set key" -> how Python said it
+  alm::experiment::RunOptions o;
+  auto failure = std::make_shared<PythonFailure>();
   for (const auto& [k, v] : overrides) {
+    if (k.cast<std::string>() == "strategy" && !py::isinstance<py::str>(v)) {  // a strategy written in Python
+      sets.push_back("strategy=\"" + python_strategy_name(py::reinterpret_borrow<py::object>(v)) + "\"");
+      o.explorer = python_explorer(py::reinterpret_borrow<py::object>(v), failure);
+      continue;
+    }
     std::string text;
     if (py::isinstance<py::str>(v))
       text = "\"" + v.cast<std::string>() + "\"";
@@ -129,20 +136,16 @@ py::tuple run_experiment(const py::object& config, const std::string& out_dir, c
       throw py::error_already_set();
     }
   }
-  alm::experiment::RunOptions o;
   o.out_dir = out_dir;
   alm::experiment::RunResult r;
-  {
+  try {
     py::gil_scoped_release release;
     r = alm::experiment::run(c, o);
+  } catch (const std::exception&) {
+    failure->raise_if_any();  // a Python strategy's own exception, as it raised it
+    throw;
   }
-  py::object json = py::module_::import("json");
-  py::object summary = json.attr("loads")(r.summary.dump());
-  // the step log as NumPy arrays (one per column), read back from steps.csv
-  py::object table = read_steps((fs::path(out_dir) / "steps.csv").string());
-  py::dict steps;
-  for (const auto& name : table.attr("dtype").attr("names")) steps[name] = table[name];
-  return py::make_tuple(summary, steps);
+  return r.complete;
 }
 
 // A run directory as NumPy: its summary, trials and steps (structured arrays, one field per
@@ -236,7 +239,7 @@ void bind_runs(py::module_& m) {
     Integers for step, trial, trusted, setpoint and rfs, text for mode, floats for the rest (nan
     where a step has no value). Read by the runs' own reader: a damaged file is a ValueError
     naming steps.csv:LINE; a missing one FileNotFoundError.)");
-  m.def("load_run", &load_run, py::arg("run_dir"),
+  m.def("_load_run", &load_run, py::arg("run_dir"),
         R"(load_run(run_dir) -> dict: a run directory as NumPy.
     summary: summary.json as a dict (None if the run did not finish); complete: whether it did;
     incomplete: why it stopped (INCOMPLETE's text) or None; config: the resolved configuration
@@ -290,13 +293,8 @@ void bind_runs(py::module_& m) {
     NaN for i < window and where the window has no prediction.)");
   m.def("true_inverse_dynamics", &true_inverse_dynamics, py::arg("config"), py::arg("Q"), py::arg("QD"), py::arg("QDD"),
         "the plant's true tau at each row (for scoring and plots only)");
-  m.def("run", &run_experiment, py::arg("config"), py::arg("out_dir"),
-        R"(run(config, out_dir, **overrides) -> (summary, steps): one experiment, as `alm run`.
-    config: a TOML file's path, or a dict of keys ({"task": "arm", "plant.engine": "ode"}).
-    out_dir: the run directory (it must not exist or be empty: FileExistsError otherwise).
-    overrides: keys with __ for dots (plant__mass=2.0, seed=3), applied together after the file.
-    Returns summary.json as a dict and the steps as a dict of NumPy arrays, one per column.
-    Errors: FileNotFoundError (no such file), alm.ConfigError (a ValueError) naming the key.)");
+  m.def("_run", &run_experiment, py::arg("config"), py::arg("out_dir"),
+        "_run(config, out_dir, **overrides) -> bool: the run alm.run makes (whether it finished); alm.run reads its records back");
 }
 
 }  // namespace alm::python

@@ -302,3 +302,28 @@ TEST_F(Resolve, TheRunDirectorysConfigurationRepeatsADerivedRun) {
 }
 
 }  // namespace
+
+namespace {
+
+// A strategy written in Python is named python:NAME; only its caller can supply it. Without it a
+// run is refused before anything is written; a replay stands in a strategy that cannot act.
+TEST_F(Resolve, APythonStrategyIsSuppliedByItsCallerOrOnlyRecorded) {
+  const std::string arm = std::string(ALM_SOURCE_DIR) + "/configs/arm2.toml";
+  expect_refused_before_writing(Config::load(arm, {"strategy=\"python:mine\""}), "python:mine is a strategy written in Python");
+  for (const char* bad : {"python:", "python:1st", "python:has space", "python:a-b"}) {
+    const std::string m = config_error([&] { Config::load(arm, {std::string("strategy=\"") + bad + "\""}); });
+    EXPECT_NE(m.find("must name a Python strategy as python:NAME"), std::string::npos) << bad << ": " << m;
+  }
+  EXPECT_NE(config_error([&] { Config::load(arm, {"strategy=\"pid_complete\""}); }).find("must be one of"), std::string::npos);
+  // the recorded stand-in: the configuration resolves as the run's did
+  Resolved r = resolve(Config::load(arm, {"strategy=\"python:mine\""}), recorded_strategy());
+  ASSERT_TRUE(r.explorer);
+  EXPECT_EQ(r.explorer->name(), "python:mine");
+  EXPECT_EQ(r.config.spec().strategy, "python:mine");
+  // a supplied strategy must bear the name the configuration gives it
+  const ExplorerFactory misnamed = [](const Config&) { return recorded_strategy()(Config::load(std::string(ALM_SOURCE_DIR) + "/configs/arm2.toml", {"strategy=\"python:other\""})); };
+  const std::string m = config_error([&] { resolve(Config::load(arm, {"strategy=\"python:mine\""}), misnamed); });
+  EXPECT_NE(m.find("the strategy supplied for python:mine is called python:other"), std::string::npos) << m;
+}
+
+}  // namespace

@@ -52,6 +52,14 @@ auto one_of(std::vector<std::string> options) {
   };
 }
 
+// A built-in strategy, or one written in Python ("python:NAME": the run's caller supplies it).
+auto strategy_name = [](const Value& v) -> std::string {
+  const auto& s = std::get<std::string>(v);
+  if (explore::is_python_strategy(s)) return "";
+  if (s.rfind(explore::kPythonStrategyPrefix, 0) == 0) return "must name a Python strategy as python:NAME, NAME a Python identifier (got '" + s + "')";
+  return one_of(explore::strategy_names())(v);
+};
+
 auto in_range(std::int64_t lo, std::int64_t hi) {
   return [lo, hi](const Value& v) -> std::string {
     const auto x = std::get<std::int64_t>(v);
@@ -170,7 +178,7 @@ const std::vector<Key>& keys() {
           "particle (reach a goal) or arm (track a movement)", one_of({"particle", "arm"})),
       key("strategy", [](Spec& s) -> auto& { return s.strategy; },
           "exploration (alm::explore): setpoint_cloud or shifting_setpoint (particle), pid_completion or pid_always (arm), random (baseline) or none "
-       "(pure exploitation)", one_of(explore::strategy_names())),
+       "(pure exploitation); python:NAME, a strategy written in Python (alm.run(..., strategy=...))", strategy_name),
       key("learner", [](Spec& s) -> auto& { return s.learner; },
           "the learner (alm::learn); its parameters are in the section of its name", one_of(learn::learner_kinds())),
       key("theta", [](Spec& s) -> auto& { return s.trust.theta; },

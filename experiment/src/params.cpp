@@ -12,12 +12,22 @@ explore::TrustRule trust_rule(const Config& c) { return c.spec().trust; }
 
 explore::TaskKind task_kind(const Config& c) { return c.spec().task_kind(); }
 
-std::unique_ptr<explore::Explorer> make_explorer(const Config& c) {
+std::unique_ptr<explore::Explorer> make_explorer(const Config& c, const ExplorerFactory& given) {
   std::unique_ptr<explore::Explorer> e;
-  try {
-    e = explore::make_explorer(c.spec().strategy, c.spec().explore);
-  } catch (const std::invalid_argument& err) {  // the schema checks every key first: a defect if reached
-    throw ConfigError(c.key_at("strategy") + ": " + err.what());
+  const std::string& name = c.spec().strategy;
+  if (explore::is_python_strategy(name)) {
+    if (!given) {
+      throw ConfigError(c.key_at("strategy") + ": " + name + " is a strategy written in Python: run it from Python, alm.run(config, out_dir, strategy=" +
+                        name.substr(std::string(explore::kPythonStrategyPrefix).size()) + "()), which supplies it");
+    }
+    e = given(c);
+    if (!e || e->name() != name) throw ConfigError(c.key_at("strategy") + ": the strategy supplied for " + name + " is called " + (e ? e->name() : "nothing"));
+  } else {
+    try {
+      e = explore::make_explorer(name, c.spec().explore);
+    } catch (const std::invalid_argument& err) {  // the schema checks every key first: a defect if reached
+      throw ConfigError(c.key_at("strategy") + ": " + err.what());
+    }
   }
   const auto kind = task_kind(c);
   if (!e->supports(kind)) {

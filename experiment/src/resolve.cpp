@@ -270,7 +270,26 @@ void plan_family(Config& c, const sim::Plant& plant, Resolved& r) {
 
 }  // namespace
 
-Resolved resolve(const Config& config) {
+namespace {
+
+class RecordedStrategy final : public explore::Explorer {
+ public:
+  explicit RecordedStrategy(std::string name) : name_(std::move(name)) {}
+  std::string name() const override { return name_; }
+  bool supports(explore::TaskKind) const override { return true; }
+  bool step(explore::Context&, const explore::Step&) override { throw std::logic_error(name_ + " is only recorded here: it cannot act"); }
+
+ private:
+  std::string name_;
+};
+
+}  // namespace
+
+ExplorerFactory recorded_strategy() {
+  return [](const Config& c) -> std::unique_ptr<explore::Explorer> { return std::make_unique<RecordedStrategy>(c.spec().strategy); };
+}
+
+Resolved resolve(const Config& config, const ExplorerFactory& explorer) {
   Resolved r{config, make_plant(config), {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}};
   Config& c = r.config;
   derive_control_step(c, *r.plant, r.checks);
@@ -292,7 +311,7 @@ Resolved resolve(const Config& config) {
   check_feedback(c, *r.plant, r.movement, r.warnings, r.checks);
   // the model file in the learner's own format (so that config.toml repeats the run as it was)
   // the run's strategy (it must suit the task; its completion gains may be derived) and learner
-  r.explorer = make_explorer(c);
+  r.explorer = make_explorer(c, explorer);
   r.learner = make_learner(c, r.plant->dof());
   c.derive("output.model_format", r.learner->formats().front().first, "derived from the learner: its own format");
   return r;

@@ -2,6 +2,7 @@
 
 #include "strategies.hpp"
 
+#include <cctype>
 #include <cmath>
 #include <stdexcept>
 
@@ -81,6 +82,15 @@ const std::vector<std::string>& switchable_strategies(TaskKind kind) {
   };
   static const std::vector<std::string> reach = of(TaskKind::reach), track = of(TaskKind::track);
   return kind == TaskKind::reach ? reach : track;
+}
+
+bool is_python_strategy(const std::string& name) {
+  const std::string prefix = kPythonStrategyPrefix;
+  if (name.size() <= prefix.size() || name.compare(0, prefix.size(), prefix) != 0) return false;
+  const auto word = [](char ch, bool first) { return ch == '_' || std::isalpha(static_cast<unsigned char>(ch)) || (!first && std::isdigit(static_cast<unsigned char>(ch))); };
+  for (std::size_t i = prefix.size(); i < name.size(); ++i)
+    if (!word(name[i], i == prefix.size())) return false;
+  return true;
 }
 
 std::unique_ptr<Explorer> make_explorer(const std::string& name, const Params& p) {

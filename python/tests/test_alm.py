@@ -226,13 +226,23 @@ class PythonFaceTest(unittest.TestCase):
 
 
 class RunTest(unittest.TestCase):
-    def test_run_returns_the_summary_and_the_step_log(self):
+    def test_run_and_load_run_give_one_type(self):
         with tempfile.TemporaryDirectory() as d:
-            summary, steps = alm.run(os.path.join(CONFIGS, "particle.toml"), os.path.join(d, "r"), seed=2, explore__cloud_size=50)
+            run = alm.run(os.path.join(CONFIGS, "particle.toml"), os.path.join(d, "r"), seed=2, explore__cloud_size=50)
+            self.assertIsInstance(run, alm.Run)
+            summary, steps = run  # as older code unpacks it
             self.assertTrue(summary["complete"])
             self.assertEqual(summary["seed"], 2)
             self.assertEqual(len(steps["q0"]), summary["samples_total"])
-            self.assertIn("mode", steps)
+            self.assertIn("mode", steps.dtype.names)
+            again = alm.load_run(os.path.join(d, "r"))
+            self.assertIsInstance(again, alm.Run)
+            self.assertEqual(again.steps.dtype, run.steps.dtype)
+            self.assertEqual(again.steps.tobytes(), run.steps.tobytes())  # bit for bit (nan where a step has no value)
+            self.assertEqual(run.settings["explore"]["cloud_size"], 50)
+            self.assertEqual(again.keys(), ["summary", "complete", "incomplete", "config", "trials", "steps", "choices"])
+            with self.assertRaises(KeyError):
+                again["nothing"]
             with open(os.path.join(d, "r", "summary.json")) as f:
                 self.assertEqual(json.load(f)["samples_total"], summary["samples_total"])
             with self.assertRaises(ValueError):

@@ -169,7 +169,8 @@ bool is_replayable(const std::string& path) { return replayable(path); }
 
 int view(const ViewOptions& o) {
   // the configuration as the run uses it: the same control step, movement and learner
-  experiment::Resolved resolved = experiment::resolve(o.config);
+  // (a replay reads a run of a strategy written in Python, too: it never asks it to act)
+  experiment::Resolved resolved = experiment::resolve(o.config, o.replay.empty() ? experiment::ExplorerFactory() : experiment::recorded_strategy());
   const experiment::Config& config = resolved.config;
   Scene scene{config, std::move(resolved.plant), config.spec().task == "particle", {}, {}, nullptr, {}};
   if (!scene.particle) {

@@ -7,7 +7,9 @@ bounds, and experiment runs, on NumPy arrays.
     y, conf = m.predict(x)         # conf = inf where no trusted field is active
     Y, C = m.predict_batch(X)      # X (N, n_in) -> (N, n_out), (N, n_out)
     g = alm.Ssgp(21, 7, features=500)   # the same calls
-    summary, steps = alm.run("configs/particle.toml", out_dir="runs/x", seed=3)
+    r = alm.run("configs/particle.toml", out_dir="runs/x", seed=3)   # an alm.Run: r.summary, r.steps, ...
+    r = alm.load_run("runs/x")                                        # the same, read back
+    alm.run("configs/arm2.toml", "runs/y", strategy=MyStrategy())     # a strategy written in Python (alm.Strategy)
 
     from alm.sklearn import LwprRegressor, SsgpRegressor   # scikit-learn estimators
 
@@ -16,20 +18,26 @@ The learners and runs are compiled (alm._alm); alm.sklearn is Python over them.
 
 from ._alm import (  # noqa: F401
     ConfigError,
+    Context,
+    Gains,
+    Mode,
+    Prediction,
+    Step,
     Lwpr,
     LwprError,
     Ssgp,
     SsgpError,
-    load_run,
     model_file,
     nmse,
     read_steps,
-    run,
     running_nmse,
     true_inverse_dynamics,
 )
 
+from .runs import Run, load_run, run  # noqa: F401
+from .strategy import Strategy  # noqa: F401
+
 # The classes say they are alm's (their repr, and what pickles name), not the compiled part's.
-for _c in (ConfigError, Lwpr, LwprError, Ssgp, SsgpError):
+for _c in (ConfigError, Context, Gains, Lwpr, LwprError, Mode, Prediction, Ssgp, SsgpError, Step):
     _c.__module__ = "alm"
 del _c

@@ -17,9 +17,11 @@ regressors do. The fitted learner is `model_` (an alm.Lwpr or alm.Ssgp), so ever
 Importing this module imports scikit-learn (Debian's python3-sklearn); `import alm` alone does not.
 """
 
+from typing import ClassVar, Optional, Tuple, Union
+
 import numpy as np
-from sklearn.base import BaseEstimator, RegressorMixin
-from sklearn.utils.validation import check_is_fitted
+from sklearn.base import BaseEstimator, RegressorMixin  # type: ignore[import]
+from sklearn.utils.validation import check_is_fitted  # type: ignore[import]
 
 from . import _alm
 
@@ -29,9 +31,9 @@ __all__ = ["LwprRegressor", "SsgpRegressor"]
 class _AlmRegressor(RegressorMixin, BaseEstimator):
     """What both estimators share: the learner class and how parameters reach it."""
 
-    _learner = None  # the alm class
-    _renamed = {}  # estimator parameter -> the learner's name, where Python needs another
-    _not_learner = ("cutoff",)  # the estimator's own parameters
+    _learner: ClassVar[Optional[Union[type[_alm.Lwpr], type[_alm.Ssgp]]]] = None  # the alm class
+    _renamed: ClassVar[dict[str, str]] = {}  # estimator parameter -> the learner's name, where Python needs another
+    _not_learner: ClassVar[Tuple[str, ...]] = ("cutoff",)  # the estimator's own parameters
 
     def _learner_params(self):
         out = {}

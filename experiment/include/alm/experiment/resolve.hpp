@@ -63,7 +63,16 @@ struct Resolved {
   std::unique_ptr<explore::Explorer> explorer;       ///< the configuration's strategy, new
 };
 
-/// The configuration as a run uses it (above). Throws ConfigError naming the key.
-Resolved resolve(const Config& config);
+/// A strategy the caller of a run supplies (one written in Python: strategy = "python:NAME"),
+/// made once the configuration is resolved, from what it resolved to.
+using ExplorerFactory = std::function<std::unique_ptr<explore::Explorer>(const Config& resolved)>;
+
+/// For what only reads a finished run (the replay): a stand-in for a strategy written in Python,
+/// which cannot be made without Python; it refuses to act (std::logic_error).
+ExplorerFactory recorded_strategy();
+
+/// The configuration as a run uses it (above), its strategy made by `explorer` where given.
+/// Throws ConfigError naming the key.
+Resolved resolve(const Config& config, const ExplorerFactory& explorer = {});
 
 }  // namespace alm::experiment

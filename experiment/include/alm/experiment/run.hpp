@@ -52,6 +52,9 @@ struct RunOptions {
   /// An out_dir that exists and is not empty is replaced (after the configuration has been
   /// checked) if it is a run directory; otherwise the run refuses to start.
   bool replace = false;
+  /// The strategy when the configuration names one written in Python (strategy = "python:NAME"):
+  /// made from the resolved configuration, before anything is written.
+  ExplorerFactory explorer;
   /// Where the scheduler placed the run (slurm_placement_from_environment()): written to
   /// slurm.json when not null. Never part of the results.
   nlohmann::json placement;

@@ -184,4 +184,10 @@ const std::vector<std::string>& switchable_strategies(TaskKind kind);
 /// The strategy called `name` (one of strategy_names()); throws std::invalid_argument.
 std::unique_ptr<Explorer> make_explorer(const std::string& name, const Params& params);
 
+/// A strategy written outside the library (in Python: alm.Strategy) is named "python:NAME",
+/// NAME a Python identifier; the caller of a run supplies it (RunOptions::explorer).
+constexpr const char* kPythonStrategyPrefix = "python:";
+/// Whether `name` is such a name.
+bool is_python_strategy(const std::string& name);
+
 }  // namespace alm::explore
