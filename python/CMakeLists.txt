@@ -4,10 +4,10 @@ find_package(pybind11 CONFIG REQUIRED)
 # The package `alm`: the compiled part alm/_alm and the Python beside it (package/alm/*.py),
 # laid out in the build tree as they are installed, so that PYTHONPATH=build/release/python
 # imports it.
-pybind11_add_module(alm_python module.cpp learners.cpp runs.cpp strategies.cpp)
+pybind11_add_module(alm_python module.cpp learners.cpp runs.cpp strategies.cpp curricula.cpp)
 set_target_properties(alm_python PROPERTIES OUTPUT_NAME _alm LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/alm)
 target_link_libraries(alm_python PRIVATE alm::lwpr alm::ssgp alm::experiment alm_io)
-set(ALM_PYTHON_SOURCES alm/__init__.py alm/sklearn.py alm/strategy.py alm/runs.py alm/_alm.pyi alm/py.typed)  # in package/, not beside the scripts: there it would shadow the built one
+set(ALM_PYTHON_SOURCES alm/__init__.py alm/sklearn.py alm/strategy.py alm/curriculum.py alm/runs.py alm/_alm.pyi alm/py.typed)  # in package/, not beside the scripts: there it would shadow the built one
 set(copied)
 foreach(f ${ALM_PYTHON_SOURCES})
   add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/${f}
@@ -26,7 +26,8 @@ if(ALM_BUILD_TESTS)
   find_program(ALM_MYPY mypy)
   if(ALM_MYPY)
     add_test(NAME python_types COMMAND ${ALM_MYPY} --python-executable ${Python_EXECUTABLE} --no-incremental --cache-dir=/dev/null
-                                       ${CMAKE_CURRENT_BINARY_DIR}/alm ${PROJECT_SOURCE_DIR}/examples/pid_completion.py ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_strategy.py)
+                                       ${CMAKE_CURRENT_BINARY_DIR}/alm ${PROJECT_SOURCE_DIR}/examples/pid_completion.py ${PROJECT_SOURCE_DIR}/examples/max_uncertainty.py
+                                       ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_strategy.py)
     set_tests_properties(python_types PROPERTIES ENVIRONMENT "MYPYPATH=${CMAKE_CURRENT_BINARY_DIR}" TIMEOUT 300)
   else()
     message(STATUS "mypy not found: the test python_types is left out (scripts/bootstrap installs it)")

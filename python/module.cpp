@@ -23,4 +23,5 @@ PYBIND11_MODULE(_alm, m) {
   alm::python::bind_learners(m);
   alm::python::bind_runs(m);
   alm::python::bind_strategies(m);
+  alm::python::bind_curricula(m);
 }

@@ -77,6 +77,11 @@ bool run_experiment(const py::object& config, const std::string& out_dir, const 
       o.explorer = python_explorer(py::reinterpret_borrow<py::object>(v), failure);
       continue;
     }
+    if (k.cast<std::string>() == "curriculum" && !py::isinstance<py::str>(v)) {  // a curriculum written in Python
+      sets.push_back("curriculum=\"" + python_curriculum_name(py::reinterpret_borrow<py::object>(v)) + "\"");
+      o.curriculum = python_curriculum(py::reinterpret_borrow<py::object>(v), failure);
+      continue;
+    }
     std::string text;
     if (py::isinstance<py::str>(v))
       text = "\"" + v.cast<std::string>() + "\"";
@@ -142,7 +147,7 @@ bool run_experiment(const py::object& config, const std::string& out_dir, const 
     py::gil_scoped_release release;
     r = alm::experiment::run(c, o);
   } catch (const std::exception&) {
-    failure->raise_if_any();  // a Python strategy's own exception, as it raised it
+    failure->raise_if_any();  // a Python strategy's or curriculum's own exception, as it raised it
     throw;
   }
   return r.complete;

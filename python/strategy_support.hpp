@@ -1,4 +1,5 @@
-// Strategies written in Python (strategies.cpp), as runs.cpp hands them to a run. Private to python/.
+// Strategies and curricula written in Python (strategies.cpp, curricula.cpp), as runs.cpp hands
+// them to a run. Private to python/.
 #pragma once
 
 #include "bind_support.hpp"
@@ -25,6 +26,12 @@ std::string python_strategy_name(const py::object& strategy);
 /// configuration as a dict); its exceptions kept in `failure`.
 experiment::ExplorerFactory python_explorer(py::object strategy, std::shared_ptr<PythonFailure> failure);
 
+/// The same for an alm.Curriculum (its configure() called with the resolved configuration, the
+/// family's dimensions and the practice stream's seed).
+std::string python_curriculum_name(const py::object& curriculum);
+experiment::CurriculumFactory python_curriculum(py::object curriculum, std::shared_ptr<PythonFailure> failure);
+
 void bind_strategies(py::module_& m);
+void bind_curricula(py::module_& m);
 
 }  // namespace alm::python

@@ -324,6 +324,14 @@ TEST_F(Resolve, APythonStrategyIsSuppliedByItsCallerOrOnlyRecorded) {
   const ExplorerFactory misnamed = [](const Config&) { return recorded_strategy()(Config::load(std::string(ALM_SOURCE_DIR) + "/configs/arm2.toml", {"strategy=\"python:other\""})); };
   const std::string m = config_error([&] { resolve(Config::load(arm, {"strategy=\"python:mine\""}), misnamed); });
   EXPECT_NE(m.find("the strategy supplied for python:mine is called python:other"), std::string::npos) << m;
+  // a curriculum written in Python: the same, where the family varies (else nothing is chosen)
+  const std::vector<std::string> family{"curriculum=\"python:picks\"", "family.waypoint_range=0.3", "family.heldout=2"};
+  expect_refused_before_writing(Config::load(arm, family), "python:picks is a curriculum written in Python");
+  EXPECT_NE(config_error([&] { Config::load(arm, {"curriculum=\"python:\""}); }).find("must name a Python curriculum as python:NAME"), std::string::npos);
+  const Resolved replay = resolve(Config::load(arm, family), recorded_strategy(), recorded_curriculum());
+  EXPECT_EQ(replay.config.spec().curriculum, "python:picks");
+  EXPECT_TRUE(replay.choose);      // adaptive: chosen before each trial, so nothing is planned ahead
+  EXPECT_TRUE(replay.practice.empty());
 }
 
 }  // namespace

@@ -52,13 +52,16 @@ auto one_of(std::vector<std::string> options) {
   };
 }
 
-// A built-in strategy, or one written in Python ("python:NAME": the run's caller supplies it).
-auto strategy_name = [](const Value& v) -> std::string {
-  const auto& s = std::get<std::string>(v);
-  if (explore::is_python_strategy(s)) return "";
-  if (s.rfind(explore::kPythonStrategyPrefix, 0) == 0) return "must name a Python strategy as python:NAME, NAME a Python identifier (got '" + s + "')";
-  return one_of(explore::strategy_names())(v);
-};
+// A built-in strategy or curriculum, or one written in Python ("python:NAME": the run's caller
+// supplies it).
+auto or_python(std::vector<std::string> builtin, std::string what) {
+  return [builtin = one_of(std::move(builtin)), what](const Value& v) -> std::string {
+    const auto& s = std::get<std::string>(v);
+    if (explore::is_python_strategy(s)) return "";
+    if (s.rfind(explore::kPythonStrategyPrefix, 0) == 0) return "must name a Python " + what + " as python:NAME, NAME a Python identifier (got '" + s + "')";
+    return builtin(v);
+  };
+}
 
 auto in_range(std::int64_t lo, std::int64_t hi) {
   return [lo, hi](const Value& v) -> std::string {
@@ -178,7 +181,7 @@ const std::vector<Key>& keys() {
           "particle (reach a goal) or arm (track a movement)", one_of({"particle", "arm"})),
       key("strategy", [](Spec& s) -> auto& { return s.strategy; },
           "exploration (alm::explore): setpoint_cloud or shifting_setpoint (particle), pid_completion or pid_always (arm), random (baseline) or none "
-       "(pure exploitation); python:NAME, a strategy written in Python (alm.run(..., strategy=...))", strategy_name),
+       "(pure exploitation); python:NAME, a strategy written in Python (alm.run(..., strategy=...))", or_python(explore::strategy_names(), "strategy")),
       key("learner", [](Spec& s) -> auto& { return s.learner; },
           "the learner (alm::learn); its parameters are in the section of its name", one_of(learn::learner_kinds())),
       key("theta", [](Spec& s) -> auto& { return s.trust.theta; },
@@ -345,8 +348,8 @@ const std::vector<Key>& keys() {
           "it); of family.candidates fresh members: max_uncertainty (the one the model knows least), info_gain (the one whose samples would "
           "most reduce the predictive variance over the family), info_gain_weighted (the same with each state's reduction weighted by its "
           "variance: the least-known count most), info_gain_rate (info_gain per sample of the candidate's movement) or learning_progress (one "
-          "where the robot's error changed fastest lately)",
-          one_of({"fixed", "random", "cover", "max_uncertainty", "info_gain", "info_gain_weighted", "info_gain_rate", "learning_progress"})),
+          "where the robot's error changed fastest lately); python:NAME, one written in Python (alm.run(..., curriculum=...))",
+          or_python({"fixed", "random", "cover", "max_uncertainty", "info_gain", "info_gain_weighted", "info_gain_rate", "learning_progress"}, "curriculum")),
       key("family.seed", [](Spec& s) -> auto& { return s.family.seed; },
           "the family's seed: its held-out movements depend on it alone (the run's seed varies what is practised)", non_negative),
       key("family.heldout", [](Spec& s) -> auto& { return s.family.heldout; },

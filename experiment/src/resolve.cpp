@@ -157,7 +157,20 @@ constexpr double kLinearTolerance = 0.1;
 
 // A family's held-out movements, and what each trial practises: every member checked as the
 // movement is, before anything is written.
-void plan_family(Config& c, const sim::Plant& plant, Resolved& r) {
+// The curriculum the configuration names (one written in Python: the one `given` makes).
+std::shared_ptr<Curriculum> curriculum_for(const Config& c, std::size_t dims, const CurriculumFactory& given) {
+  const std::string& name = c.spec().curriculum;
+  if (!explore::is_python_strategy(name)) return make_curriculum(c.spec(), dims);
+  if (!given) {
+    throw ConfigError(c.key_at("curriculum") + ": " + name + " is a curriculum written in Python: run it from Python, alm.run(config, out_dir, curriculum=" +
+                      name.substr(std::string(explore::kPythonStrategyPrefix).size()) + "()), which supplies it");
+  }
+  std::shared_ptr<Curriculum> made = given(c, dims);
+  if (!made || made->name() != name) throw ConfigError(c.key_at("curriculum") + ": the curriculum supplied for " + name + " is called " + (made ? made->name() : "nothing"));
+  return made;
+}
+
+void plan_family(Config& c, const sim::Plant& plant, Resolved& r, const CurriculumFactory& given) {
   Family family(c, plant);
   if (!family.varies()) return;
   family.linearize(r.movement, plant);  // family.preview = linear: candidates previewed about the movement
@@ -211,7 +224,7 @@ void plan_family(Config& c, const sim::Plant& plant, Resolved& r) {
     }
     r.checks.push_back(std::string("family: ") + b + " (" + std::to_string(lin->q.size()) + " states of the movement)");
   }
-  std::shared_ptr<Curriculum> curriculum = make_curriculum(c.spec(), family.dims());
+  std::shared_ptr<Curriculum> curriculum = curriculum_for(c, family.dims(), given);
   if (curriculum->adaptive()) {  // chosen by the model before each trial, among fresh candidates
     if (curriculum->wants_reference()) curriculum->set_reference(reference_states(c, family, plant));
     const long m = c.spec().family.candidates;
@@ -285,11 +298,30 @@ class RecordedStrategy final : public explore::Explorer {
 
 }  // namespace
 
+namespace {
+
+class RecordedCurriculum final : public Curriculum {
+ public:
+  explicit RecordedCurriculum(std::string name) : name_(std::move(name)) {}
+  std::string name() const override { return name_; }
+  bool adaptive() const override { return true; }  // nothing is planned ahead
+  std::vector<double> next(int) override { throw std::logic_error(name_ + " is only recorded here: it cannot choose"); }
+
+ private:
+  std::string name_;
+};
+
+}  // namespace
+
+CurriculumFactory recorded_curriculum() {
+  return [](const Config& c, std::size_t) -> std::unique_ptr<Curriculum> { return std::make_unique<RecordedCurriculum>(c.spec().curriculum); };
+}
+
 ExplorerFactory recorded_strategy() {
   return [](const Config& c) -> std::unique_ptr<explore::Explorer> { return std::make_unique<RecordedStrategy>(c.spec().strategy); };
 }
 
-Resolved resolve(const Config& config, const ExplorerFactory& explorer) {
+Resolved resolve(const Config& config, const ExplorerFactory& explorer, const CurriculumFactory& curriculum) {
   Resolved r{config, make_plant(config), {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}};
   Config& c = r.config;
   derive_control_step(c, *r.plant, r.checks);
@@ -303,10 +335,10 @@ Resolved resolve(const Config& config, const ExplorerFactory& explorer) {
     check_headroom(*r.plant, need, r.warnings, r.checks);
     derive_gains(c, *r.plant, r.movement, r.warnings);
     derive_learner_defaults(c, r.movement);
-    plan_family(c, *r.plant, r);
+    plan_family(c, *r.plant, r, curriculum);
   } else {
     derive_learner_defaults(c, particle_plan(c));
-    plan_family(c, *r.plant, r);
+    plan_family(c, *r.plant, r, curriculum);
   }
   check_feedback(c, *r.plant, r.movement, r.warnings, r.checks);
   // the model file in the learner's own format (so that config.toml repeats the run as it was)

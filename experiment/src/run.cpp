@@ -224,7 +224,7 @@ RunResult run(const Config& given, const RunOptions& o) {
   // Everything that can be checked is checked before the run directory is touched: resolve()
   // derives what the configuration leaves to the model and the task, and checks the movement
   // and the feedback laws.
-  Resolved resolved = resolve(given, o.explorer);
+  Resolved resolved = resolve(given, o.explorer, o.curriculum);
   const Config& config = resolved.config;
   (void)model_format(config, *resolved.learner);  // the learner writes the format asked for
   const std::string task = config.spec().task;

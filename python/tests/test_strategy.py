@@ -1,6 +1,7 @@
-"""Strategies written in Python (alm.Strategy) run by alm.run as the built-in ones are: ports of
-pid_completion and random give steps.csv byte-identical to the C++ strategies', their records
-name them, and their mistakes are reported, not crashed on."""
+"""Strategies and curricula written in Python (alm.Strategy, alm.Curriculum) run by alm.run as the
+built-in ones are: ports of pid_completion, random, max_uncertainty and the random curriculum give
+steps.csv byte-identical to the C++ ones', their records name them, and their mistakes are
+reported, not crashed on."""
 import filecmp
 import os
 import subprocess
@@ -13,6 +14,7 @@ import numpy as np
 HERE = os.path.dirname(__file__)
 sys.path.insert(0, os.path.join(HERE, "..", "..", "examples"))
 import alm  # noqa: E402
+from max_uncertainty import MaxUncertainty  # noqa: E402
 from pid_completion import PidCompletion  # noqa: E402
 
 ROOT = os.path.join(HERE, "..", "..")
@@ -188,6 +190,79 @@ class PythonStrategyTest(unittest.TestCase):
             with self.assertRaisesRegex(alm.ConfigError, "cannot explore the arm task"):
                 alm.run(ARM2, os.path.join(d, "g"), strategy=ReachOnly())
             self.assertFalse(os.path.exists(os.path.join(d, "g")))  # refused before anything is written
+
+
+class RandomMembers(alm.Curriculum):
+    """The built-in random curriculum in Python: a fresh member every trial from the practice stream."""
+
+    name = "random_members"
+
+    def configure(self, config, dims, seed):
+        self.rng, self.dims = alm.Random(seed), dims
+
+    def next(self, trial):
+        return [self.rng.uniform() for _ in range(self.dims)]
+
+
+class BadChoice(alm.Curriculum):
+    name = "bad_choice"
+    adaptive = True
+
+    def __init__(self, kind):
+        self.kind, self.kept = kind, None
+
+    def configure(self, config, dims, seed):
+        self.dims = dims
+
+    def next(self, trial):
+        return [0.5] * self.dims
+
+    def choose(self, candidates, model):
+        self.kept = model
+        if self.kind == "index":
+            return len(candidates)
+        if self.kind == "scores":
+            return 0, [1.0]
+        if self.kind == "raise":
+            raise KeyError("the curriculum's own mistake")
+        return 0
+
+
+FAMILY = {"family__waypoint_range": 0.3, "family__heldout": 3, "max_trials": 3}
+
+
+class PythonCurriculumTest(unittest.TestCase):
+    def test_ports_choose_as_the_builtin_ones_byte_for_byte(self):
+        for builtin, port in (("max_uncertainty", MaxUncertainty()), ("random", RandomMembers())):
+            with self.subTest(builtin), tempfile.TemporaryDirectory() as d:
+                c = alm.run(ARM2, os.path.join(d, "c"), curriculum=builtin, **FAMILY)
+                p = alm.run(ARM2, os.path.join(d, "p"), curriculum=port, **FAMILY)
+                self.assertTrue(filecmp.cmp(os.path.join(d, "c", "steps.csv"), os.path.join(d, "p", "steps.csv"), shallow=False))
+                self.assertEqual(p.settings["curriculum"], "python:" + port.name)
+                self.assertEqual(p.summary["nmse_family"], c.summary["nmse_family"])
+                if builtin == "max_uncertainty":  # every candidate scored as the C++ scores it, and recorded
+                    self.assertTrue(filecmp.cmp(os.path.join(d, "c", "family_choices.csv"), os.path.join(d, "p", "family_choices.csv"), shallow=False))
+                    chosen = p.choices["candidate"][p.choices["chosen"]]
+                    self.assertGreater(len(set(chosen.tolist())), 1)  # it did choose among them
+
+    def test_misuse_is_an_error_that_says_what(self):
+        with tempfile.TemporaryDirectory() as d:
+            with self.assertRaisesRegex(ValueError, "chose candidate 64 of 64"):
+                alm.run(ARM2, os.path.join(d, "a"), curriculum=BadChoice("index"), **FAMILY)
+            with self.assertRaisesRegex(ValueError, "gave 1 scores for 64 candidates"):
+                alm.run(ARM2, os.path.join(d, "b"), curriculum=BadChoice("scores"), **FAMILY)
+            with self.assertRaisesRegex(KeyError, "the curriculum's own mistake"):
+                alm.run(ARM2, os.path.join(d, "c"), curriculum=BadChoice("raise"), **FAMILY)
+            with open(os.path.join(d, "c", "INCOMPLETE")) as f:
+                self.assertIn("KeyError", f.read())
+            kept = BadChoice("fine")
+            alm.run(ARM2, os.path.join(d, "e"), curriculum=kept, **FAMILY)
+            with self.assertRaisesRegex(RuntimeError, "belongs to a curriculum call that has returned"):
+                kept.kept.predict_batch(np.zeros((1, 6)))
+            with self.assertRaisesRegex(alm.ConfigError, "curriculum written in Python"):
+                alm.run(ARM2, os.path.join(d, "f"), curriculum="python:elsewhere", **FAMILY)
+            with self.assertRaisesRegex(TypeError, "alm.Curriculum"):
+                alm.run(ARM2, os.path.join(d, "g"), curriculum=object(), **FAMILY)
 
 
 if __name__ == "__main__":

@@ -169,8 +169,9 @@ bool is_replayable(const std::string& path) { return replayable(path); }
 
 int view(const ViewOptions& o) {
   // the configuration as the run uses it: the same control step, movement and learner
-  // (a replay reads a run of a strategy written in Python, too: it never asks it to act)
-  experiment::Resolved resolved = experiment::resolve(o.config, o.replay.empty() ? experiment::ExplorerFactory() : experiment::recorded_strategy());
+  // (a replay reads a run of a strategy or curriculum written in Python, too: it never asks them to act)
+  experiment::Resolved resolved = o.replay.empty() ? experiment::resolve(o.config)
+                                                   : experiment::resolve(o.config, experiment::recorded_strategy(), experiment::recorded_curriculum());
   const experiment::Config& config = resolved.config;
   Scene scene{config, std::move(resolved.plant), config.spec().task == "particle", {}, {}, nullptr, {}};
   if (!scene.particle) {

@@ -44,6 +44,8 @@ std::vector<std::size_t> finalists(const std::vector<double>& screening, std::si
 
 }  // namespace curricula
 
+std::uint64_t practice_stream_seed(const Spec& s) { return curricula::practice_seed(s); }
+
 Choice best_of(std::vector<double> scores) {
   Choice c{0, std::move(scores)};
   for (std::size_t k = 0; k < c.scores.size(); ++k)

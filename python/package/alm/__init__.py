@@ -10,6 +10,7 @@ bounds, and experiment runs, on NumPy arrays.
     r = alm.run("configs/particle.toml", out_dir="runs/x", seed=3)   # an alm.Run: r.summary, r.steps, ...
     r = alm.load_run("runs/x")                                        # the same, read back
     alm.run("configs/arm2.toml", "runs/y", strategy=MyStrategy())     # a strategy written in Python (alm.Strategy)
+    alm.run("configs/arm2.toml", "runs/z", curriculum=MyCurriculum()) # a curriculum written in Python (alm.Curriculum)
 
     from alm.sklearn import LwprRegressor, SsgpRegressor   # scikit-learn estimators
 
@@ -17,6 +18,7 @@ The learners and runs are compiled (alm._alm); alm.sklearn is Python over them.
 """
 
 from ._alm import (  # noqa: F401
+    Candidate,
     ConfigError,
     Context,
     Gains,
@@ -25,6 +27,8 @@ from ._alm import (  # noqa: F401
     Step,
     Lwpr,
     LwprError,
+    ModelView,
+    Random,
     Ssgp,
     SsgpError,
     model_file,
@@ -35,9 +39,10 @@ from ._alm import (  # noqa: F401
 )
 
 from .runs import Run, load_run, run  # noqa: F401
+from .curriculum import Curriculum  # noqa: F401
 from .strategy import Strategy  # noqa: F401
 
 # The classes say they are alm's (their repr, and what pickles name), not the compiled part's.
-for _c in (ConfigError, Context, Gains, Lwpr, LwprError, Mode, Prediction, Ssgp, SsgpError, Step):
+for _c in (Candidate, ConfigError, Context, Gains, Lwpr, LwprError, Mode, ModelView, Prediction, Random, Ssgp, SsgpError, Step):
     _c.__module__ = "alm"
 del _c

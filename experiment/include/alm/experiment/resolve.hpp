@@ -63,16 +63,24 @@ struct Resolved {
   std::unique_ptr<explore::Explorer> explorer;       ///< the configuration's strategy, new
 };
 
+class Curriculum;  // alm/experiment/curriculum.hpp
+
 /// A strategy the caller of a run supplies (one written in Python: strategy = "python:NAME"),
 /// made once the configuration is resolved, from what it resolved to.
 using ExplorerFactory = std::function<std::unique_ptr<explore::Explorer>(const Config& resolved)>;
 
-/// For what only reads a finished run (the replay): a stand-in for a strategy written in Python,
-/// which cannot be made without Python; it refuses to act (std::logic_error).
-ExplorerFactory recorded_strategy();
+/// A curriculum the caller supplies (one written in Python: curriculum = "python:NAME"), over a
+/// family of `dims` numbers.
+using CurriculumFactory = std::function<std::unique_ptr<Curriculum>(const Config& resolved, std::size_t dims)>;
 
-/// The configuration as a run uses it (above), its strategy made by `explorer` where given.
-/// Throws ConfigError naming the key.
-Resolved resolve(const Config& config, const ExplorerFactory& explorer = {});
+/// For what only reads a finished run (the replay): stand-ins for a strategy and a curriculum
+/// written in Python, which cannot be made without Python; they refuse to act or to choose
+/// (std::logic_error).
+ExplorerFactory recorded_strategy();
+CurriculumFactory recorded_curriculum();
+
+/// The configuration as a run uses it (above), its strategy and curriculum made by `explorer`
+/// and `curriculum` where given. Throws ConfigError naming the key.
+Resolved resolve(const Config& config, const ExplorerFactory& explorer = {}, const CurriculumFactory& curriculum = {});
 
 }  // namespace alm::experiment

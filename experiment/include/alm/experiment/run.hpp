@@ -55,6 +55,8 @@ struct RunOptions {
   /// The strategy when the configuration names one written in Python (strategy = "python:NAME"):
   /// made from the resolved configuration, before anything is written.
   ExplorerFactory explorer;
+  /// The same for a curriculum written in Python (curriculum = "python:NAME").
+  CurriculumFactory curriculum;
   /// Where the scheduler placed the run (slurm_placement_from_environment()): written to
   /// slurm.json when not null. Never part of the results.
   nlohmann::json placement;
