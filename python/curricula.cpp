@@ -111,27 +111,9 @@ class PythonCurriculum final : public experiment::Curriculum {
  private:
   template <class F>
   std::invoke_result_t<F> call(F&& f) const {
-    py::gil_scoped_acquire gil;
-    try {
-      return f();
-    } catch (py::error_already_set& e) {
-      const std::string what = name_ + ": " + e.what();
-      failure_->keep(e);
-      throw std::runtime_error(what);
-    } catch (const py::cast_error& e) {
-      const std::string what = name_ + ": a curriculum method returned the wrong type (" + e.what() + ")";
-      PyErr_SetString(PyExc_TypeError, what.c_str());
-      py::error_already_set kept;
-      failure_->keep(kept);
-      throw std::runtime_error(what);
-    } catch (const py::builtin_exception& e) {
-      const std::string what = name_ + ": " + e.what();
-      e.set_error();
-      py::error_already_set kept;
-      failure_->keep(kept);
-      throw std::runtime_error(what);
-    }
+    return call_python(name_, "curriculum", *failure_, std::forward<F>(f));
   }
+
 
   py::object c_, model_;
   ModelHandle* raw_ = nullptr;

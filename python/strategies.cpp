@@ -113,27 +113,9 @@ class PythonExplorer final : public explore::Explorer {
   // run as a runtime_error with its text (INCOMPLETE records it).
   template <class F>
   std::invoke_result_t<F> call(F&& f) const {
-    py::gil_scoped_acquire gil;
-    try {
-      return f();
-    } catch (py::error_already_set& e) {
-      const std::string what = name_ + ": " + e.what();
-      failure_->keep(e);
-      throw std::runtime_error(what);
-    } catch (const py::cast_error& e) {  // a method returned what cannot be read
-      const std::string what = name_ + ": a strategy method returned the wrong type (" + e.what() + ")";
-      PyErr_SetString(PyExc_TypeError, what.c_str());
-      py::error_already_set kept;
-      failure_->keep(kept);
-      throw std::runtime_error(what);
-    } catch (const py::builtin_exception& e) {  // our own checks (type_error above)
-      const std::string what = name_ + ": " + e.what();
-      e.set_error();
-      py::error_already_set kept;
-      failure_->keep(kept);
-      throw std::runtime_error(what);
-    }
+    return call_python(name_, "strategy", *failure_, std::forward<F>(f));
   }
+
 
   py::object strategy_, step_, handle_;
   ContextHandle* raw_ = nullptr;
