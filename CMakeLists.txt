@@ -20,6 +20,11 @@ set(CMAKE_POSITION_INDEPENDENT_CODE ON)  # the static libraries also go into the
 # depend on whether the compiler fuses multiply-adds (promise: same config and seed, same bytes).
 add_library(alm_warnings INTERFACE)
 target_compile_options(alm_warnings INTERFACE -Wall -Wextra -Wpedantic -ffp-contract=off)
+# GCC 12 warns of overlapping or oversized copies inside std::string's operator+(const char*,
+# std::string&&) where there are none (GCC bugs 105329 and 105651, fixed in GCC 13)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  target_compile_options(alm_warnings INTERFACE -Wno-restrict -Wno-stringop-overflow)
+endif()
 
 include(GNUInstallDirs)
 include(cmake/AlmExport.cmake)

@@ -142,6 +142,8 @@ void add_experiment_commands(CLI::App& app, std::vector<Command>& out) {
   sweep_cmd->add_flag("--no-pooled", sweep->no_pooled,
                       "skip nmse_pooled, the scoring of every model on the states all runs of its seed visited (it reads every steps.csv)");
   sweep_cmd->add_option("--slurm-poll", sweep->slurm_poll, "seconds between squeue calls while waiting (default 2)");
+  sweep_cmd->add_option("--log", sweep->log,
+                        "also write every line the sweep says into this file, appended (on a terminal the progress is one line that updates in place)");
   out.push_back({sweep_cmd, [sweep] { return alm::app::run_sweep(*sweep); }});
 
   auto gfit = std::make_shared<alm::app::FitOptions>();

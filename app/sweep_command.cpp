@@ -2,6 +2,7 @@
 // scored on common states and tabulated.
 #include "sweep_command.hpp"
 
+#include "progress.hpp"
 #include "run_command.hpp"
 
 #include <alm/experiment/executor.hpp>
@@ -78,33 +79,39 @@ void check_options(const SweepCommand& o) {
 
 std::string run_label(const experiment::SweepRun& r) { return r.group + " seed" + std::to_string(r.seed); }
 
+template <class... A>
+std::string format(const char* f, A... a) {
+  char b[1024];
+  std::snprintf(b, sizeof b, f, a...);
+  return b;
+}
+
 // Scores the finished runs on common states and writes the tables. `missing` lists the runs
 // without a result; the exit code says whether there are any.
 int write_tables(const experiment::SweepPlan& plan, std::vector<nlohmann::json>& summaries, const std::vector<std::string>& missing,
-                 const std::string& out, int threads, bool pooled) {
+                 const std::string& out, int threads, bool pooled, Reporter& say) {
   if (missing.size() == plan.runs.size()) {
-    std::fprintf(stderr, "sweep: no run finished; no table written (the run logs say why)\n");
+    say.note("sweep: no run finished; no table written (the run logs say why)");
     return 1;
   }
   if (pooled) {
-    std::fprintf(stderr, "sweep: scoring every model on the states all runs of its seed visited (nmse_pooled)\n");
+    say.progress("sweep: scoring every model on the states all runs of its seed visited (nmse_pooled)");
     const auto pooled_start = std::chrono::steady_clock::now();
     experiment::add_pooled_nmse(plan, summaries, [&](const std::string& what) {
       const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - pooled_start).count();
-      std::fprintf(stderr, "sweep: nmse_pooled: %s (%.1f s elapsed)\n", what.c_str(), s);
+      say.progress(format("sweep: nmse_pooled: %s (%.1f s elapsed)", what.c_str(), s));
     }, threads);
   } else {
-    std::fprintf(stderr, "sweep: no common-states scoring (--no-pooled): the tables read only each run's summary.json\n");
+    say.note("sweep: no common-states scoring (--no-pooled): the tables read only each run's summary.json");
   }
   auto table = experiment::tabulate(plan, summaries);
   table.missing = missing;
   io::write_atomically(out + "/table.csv", table.csv());
   io::write_atomically(out + "/table.md", table.markdown());
   std::cout << table.markdown();
-  std::fprintf(stderr, "table: %s/table.md (%zu of %zu runs complete)\n", out.c_str(), plan.runs.size() - missing.size(), plan.runs.size());
+  say.note(format("table: %s/table.md (%zu of %zu runs complete)", out.c_str(), plan.runs.size() - missing.size(), plan.runs.size()));
   if (!missing.empty()) {
-    std::fprintf(stderr, "error: sweep: %zu of %zu runs have no result (listed at the top of %s/table.md)\n", missing.size(), plan.runs.size(),
-                 out.c_str());
+    say.note(format("error: sweep: %zu of %zu runs have no result (listed at the top of %s/table.md)", missing.size(), plan.runs.size(), out.c_str()));
   }
   return missing.empty() ? 0 : 1;
 }
@@ -119,7 +126,8 @@ int run_sweep(const SweepCommand& o) {
   check_options(o);
   std::string out = o.out.empty() ? "results/" + std::filesystem::path(o.sweep).stem().string() : o.out;
   const auto plan = experiment::plan_sweep(o.sweep, out, o.sets);
-  for (const auto& w : plan.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+  Reporter say(o.log);
+  for (const auto& w : plan.warnings) say.note("warning: " + w);
   std::vector<nlohmann::json> summaries(plan.runs.size());
   std::vector<std::string> missing;
 
@@ -134,7 +142,7 @@ int run_sweep(const SweepCommand& o) {
       if (const auto q = slurm.queue(&err))
         queued = *q;
       else
-        std::fprintf(stderr, "sweep: cannot ask Slurm which runs are still queued (%s)\n", err.c_str());
+        say.note(format("sweep: cannot ask Slurm which runs are still queued (%s)", err.c_str()));
     }
     for (std::size_t i = 0; i < plan.runs.size(); ++i) {
       const auto& r = plan.runs[i];
@@ -149,10 +157,9 @@ int run_sweep(const SweepCommand& o) {
         why += " (" + slurm.end_state(i) + ")";
       missing.push_back(run_label(r) + ": " + why + ", log " + r.out_dir + ".log");
     }
-    std::fprintf(stderr, "sweep: tabulating %s: %zu of %zu runs finished", out.c_str(), plan.runs.size() - missing.size(), plan.runs.size());
-    if (!queued.empty()) std::fprintf(stderr, ", %zu still queued or running on Slurm", queued.size());
-    std::fprintf(stderr, "\n");
-    return write_tables(plan, summaries, missing, out, cores(), !o.no_pooled);
+    say.note(format("sweep: tabulating %s: %zu of %zu runs finished", out.c_str(), plan.runs.size() - missing.size(), plan.runs.size()) +
+             (queued.empty() ? std::string() : format(", %zu still queued or running on Slurm", queued.size())));
+    return write_tables(plan, summaries, missing, out, cores(), !o.no_pooled, say);
   }
 
   std::vector<std::size_t> todo;
@@ -161,8 +168,8 @@ int run_sweep(const SweepCommand& o) {
     // An unfinished run is redone from scratch; only run directories are ever cleared.
     for (std::size_t i : todo)
       if (!experiment::is_run_directory(plan.runs[i].out_dir)) experiment::clear_run_directory(plan.runs[i].out_dir);  // throws, naming it
-    std::fprintf(stderr, "sweep: resuming %s: %zu of %zu runs finished (left as they are), %zu to run\n", out.c_str(), plan.runs.size() - todo.size(),
-                 plan.runs.size(), todo.size());
+    say.note(format("sweep: resuming %s: %zu of %zu runs finished (left as they are), %zu to run", out.c_str(), plan.runs.size() - todo.size(),
+                 plan.runs.size(), todo.size()));
   } else {
     // Every run directory is checked before anything starts: an earlier sweep's results are
     // never mixed with new ones, and are replaced only when asked (--force).
@@ -198,12 +205,12 @@ int run_sweep(const SweepCommand& o) {
     so.extra = o.slurm_args;
     so.poll_seconds = o.slurm_poll;
     auto s = std::make_unique<experiment::SlurmArray>(std::filesystem::canonical("/proc/self/exe").string(), out, so,
-                                                      [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); });
+                                                      [&say](const std::string& line) { say.note(line); });
     s->check_reachable();  // before any run directory is touched
     slurm = s.get();
     executor = std::move(s);
   } else {
-    std::fprintf(stderr, "sweep: %zu runs in %zu groups, %d at a time, into %s\n", todo.size(), plan.groups.size(), jobs, out.c_str());
+    say.note(format("sweep: %zu runs in %zu groups, %d at a time, into %s", todo.size(), plan.groups.size(), jobs, out.c_str()));
     // Each run is a fork of this process doing what `alm run` does (no exec: see LocalPool).
     executor = std::make_unique<experiment::LocalPool>(
         [](const experiment::SweepRun& r) {
@@ -223,9 +230,10 @@ int run_sweep(const SweepCommand& o) {
   if (slurm && o.no_wait) {
     const auto jobs = slurm->submit(plan, todo);
     for (const auto& j : jobs) std::cout << j << "\n";
-    std::fprintf(stderr, "sweep: %zu runs submitted as array job%s", todo.size(), jobs.size() > 1 ? "s" : "");
-    for (const auto& j : jobs) std::fprintf(stderr, " %s", j.c_str());
-    std::fprintf(stderr, "; once they end: alm sweep %s --out %s --tabulate\n", o.sweep.c_str(), out.c_str());
+    std::string ids;
+    for (const auto& j : jobs) ids += " " + j;
+    say.note(format("sweep: %zu runs submitted as array job%s%s; once they end: alm sweep %s --out %s --tabulate", todo.size(), jobs.size() > 1 ? "s" : "",
+                    ids.c_str(), o.sweep.c_str(), out.c_str()));
     return 0;
   }
 
@@ -242,22 +250,33 @@ int run_sweep(const SweepCommand& o) {
         const auto& run = plan.runs[r.index];
         if (r.finished) {
           summaries[r.index] = read_summary(run);
+          try {
+            experiment::compact_run(plan, r.index);  // its steps.csv kept only where a figure or table reads it
+          } catch (const std::exception& e) {
+            say.note("warning: " + run.out_dir + ": its steps.csv is kept whole (" + e.what() + ")");
+          }
         } else {
           failed[r.index] = true;
           why[r.index] = r.state + ", log " + r.log;
         }
         const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         const std::string what = r.finished ? "done, " + outcome(summaries[r.index]) : "FAILED (" + r.state + "), see " + r.log;
-        std::fprintf(stderr, "[%zu/%zu] %s %s: %s (%.1f s elapsed)\n", done, todo.size(), run.group.c_str(), run.sets.back().c_str(), what.c_str(),
-                     elapsed);
+        // the time left, from the pace so far (runs of one sweep take alike long, roughly)
+        const double left = elapsed / static_cast<double>(done) * static_cast<double>(todo.size() - done);
+        const std::string line = format("[%zu/%zu] %s %s: %s (%.1f s elapsed, about %.0f s left)", done, todo.size(), run.group.c_str(),
+                                        run.sets.back().c_str(), what.c_str(), elapsed, left);
+        if (r.finished)
+          say.progress(line);
+        else
+          say.note(line);  // a failure stays on the screen
       },
       &g_stop);
   if (!complete) {
     if (slurm)
-      std::fprintf(stderr, "interrupted: stopped waiting; the Slurm jobs go on (scancel to stop them); once they end: alm sweep %s --out %s --tabulate\n",
-                   o.sweep.c_str(), out.c_str());
+      say.note(format("interrupted: stopped waiting; the Slurm jobs go on (scancel to stop them); once they end: alm sweep %s --out %s --tabulate",
+                      o.sweep.c_str(), out.c_str()));
     else
-      std::fprintf(stderr, "interrupted: the sweep's table was not written; the runs that were going are marked INCOMPLETE (--resume redoes them)\n");
+      say.note("interrupted: the sweep's table was not written; the runs that were going are marked INCOMPLETE (--resume redoes them)");
     return 130;
   }
   for (std::size_t i = 0; i < plan.runs.size(); ++i) {
@@ -269,7 +288,7 @@ int run_sweep(const SweepCommand& o) {
     }
     missing.push_back(run_label(r) + ": " + (failed[i] ? why[i] : experiment::run_state(r)));
   }
-  return write_tables(plan, summaries, missing, out, o.slurm ? cores() : jobs, !o.no_pooled);
+  return write_tables(plan, summaries, missing, out, o.slurm ? cores() : jobs, !o.no_pooled, say);
 }
 
 }  // namespace alm::app

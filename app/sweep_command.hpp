@@ -21,6 +21,7 @@ struct SweepCommand {
   std::vector<std::string> slurm_args;  ///< passed to sbatch as they are
   double slurm_poll = 2.0;              ///< seconds between squeue calls while waiting
   bool no_pooled = false;               ///< skip nmse_pooled (it reads every run's steps.csv)
+  std::string log;                      ///< also write every line the sweep says into this file (appended)
 };
 
 /// Runs every run of a sweep (in parallel processes here, or as Slurm array tasks), then writes

@@ -4,9 +4,12 @@ find_package(pybind11 CONFIG REQUIRED)
 # The package `alm`: the compiled part alm/_alm and the Python beside it (package/alm/*.py),
 # laid out in the build tree as they are installed, so that PYTHONPATH=build/release/python
 # imports it.
+# No link-time optimisation (pybind11's default in a release build): the libraries it links are
+# not compiled for it, so it gains nothing, and GCC 12 warns at the link where it compiles none.
+set(CMAKE_INTERPROCEDURAL_OPTIMIZATION OFF)
 pybind11_add_module(alm_python module.cpp learners.cpp runs.cpp strategies.cpp curricula.cpp)
 set_target_properties(alm_python PROPERTIES OUTPUT_NAME _alm LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/alm)
-target_link_libraries(alm_python PRIVATE alm::lwpr alm::ssgp alm::experiment alm_io)
+target_link_libraries(alm_python PRIVATE alm::lwpr alm::ssgp alm::experiment alm_io alm_warnings)
 set(ALM_PYTHON_SOURCES alm/__init__.py alm/sklearn.py alm/strategy.py alm/curriculum.py alm/runs.py alm/_alm.pyi alm/py.typed)  # in package/, not beside the scripts: there it would shadow the built one
 set(copied)
 foreach(f ${ALM_PYTHON_SOURCES})

@@ -2,6 +2,7 @@
 (ALM's C++ definition), the bound's calibration curves, the colours, and saving a figure as PNG
 and SVG. Used by alm_plot.py, alm_plot_sweep.py and alm_calibration.py."""
 import os
+import sys
 import statistics
 
 import matplotlib
@@ -18,10 +19,24 @@ class PlotError(Exception):
     pass
 
 
+def import_alm():
+    """The alm package: where Python finds it (installed, or PYTHONPATH as `alm plot` sets it), else
+    the one built in this source tree (build/release/python)."""
+    try:
+        import alm
+    except ModuleNotFoundError:
+        built = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "build", "release", "python")
+        if not os.path.isdir(os.path.join(built, "alm")):
+            raise
+        sys.path.insert(0, built)
+        import alm
+    return alm
+
+
 def read_steps(path):
     """A run's steps.csv as a dict of NumPy arrays (one per column), read by the runs' own reader
     (alm.read_steps); a damaged or older file is a PlotError naming it."""
-    import alm  # the module built beside this script
+    alm = import_alm()
 
     try:
         table = alm.read_steps(path)

@@ -223,7 +223,12 @@ TEST(Learn, ASnapshotRefreshedInPlaceIsAFreshClone) {
     EXPECT_EQ(ga[0].variance_reduction, gb[0].variance_reduction);
     EXPECT_EQ(ga[0].newly_bounded, gb[0].newly_bounded);
   }
-  std::unique_ptr<alm::learn::Learner> other = std::make_unique<alm::learn::SsgpLearner>(alm::ssgp::Params(2, 1));
+  std::unique_ptr<alm::learn::Learner> other = std::make_unique<alm::learn::SsgpLearner>([] {
+    alm::ssgp::Params p;
+    p.n_in = 2;
+    p.n_out = 1;
+    return p;
+  }());
   learner.copy_into(other);
   EXPECT_EQ(other->kind(), "lwpr");
 }

@@ -87,7 +87,9 @@ TEST_P(LwprJacobian, MatchesFiniteDifferences) {
     }
   }
   EXPECT_GT(checked, 40);
-  if (c.extrapolation > 0) EXPECT_GT(checked, 4 * skipped) << "most points lie away from the term's kinks";
+  if (c.extrapolation > 0) {
+    EXPECT_GT(checked, 4 * skipped) << "most points lie away from the term's kinks";
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Kernels, LwprJacobian,

@@ -80,7 +80,9 @@ TEST(SsgpRefitLag, OutsideItsWindowsTheModelIsTheOneThatFitsInsideTheUpdate) {
     } else if (probe(inside) != probe(beside)) {
       ++differ;  // the new fit is not used yet
     }
-    if (!in_window(t, lag) && !in_window(kept, lag)) EXPECT_EQ(a, b) << "the prediction before sample " << t;
+    if (!in_window(t, lag) && !in_window(kept, lag)) {
+      EXPECT_EQ(a, b) << "the prediction before sample " << t;
+    }
   }
   EXPECT_EQ(same, 600 - 4 * static_cast<int>(lag + 1));
   EXPECT_GT(differ, 3 * static_cast<int>(lag));  // inside the windows it predicts from the old fit

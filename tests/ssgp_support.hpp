@@ -34,7 +34,7 @@ struct Stream {
 };
 
 // n samples of the stream into the model.
-void feed(alm::ssgp::Model& model, Stream& s, int n) {
+[[maybe_unused]] void feed(alm::ssgp::Model& model, Stream& s, int n) {
   for (int t = 0; t < n; ++t) {
     const auto x = s.x();
     model.update(x, s.y(x));

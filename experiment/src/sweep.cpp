@@ -59,9 +59,15 @@ SweepPlan plan_sweep(const std::string& path, const std::string& out_dir, const 
   const toml::table root = parse_toml_file(path);
   for (const auto& [k, v] : root) {
     const std::string key(k.str());
-    if (key != "seeds" && key != "group" && key != "grid") {
-      throw ConfigError(at(v, path) + ": unknown key '" + key + "' (a sweep has seeds, [[group]] and [grid])");
+    if (key != "seeds" && key != "group" && key != "grid" && key != "keep_steps") {
+      throw ConfigError(at(v, path) + ": unknown key '" + key + "' (a sweep has seeds, keep_steps, [[group]] and [grid])");
     }
+  }
+  std::string keep_steps = "needed";
+  if (const auto* k = root.get("keep_steps")) {
+    const auto s = k->value<std::string>();
+    if (!s || (*s != "needed" && *s != "all")) throw ConfigError(at(*k, path) + ": key 'keep_steps' is \"needed\" or \"all\"");
+    keep_steps = *s;
   }
   std::vector<std::int64_t> seeds;
   if (const auto* s = root.get("seeds")) {
@@ -159,6 +165,7 @@ SweepPlan plan_sweep(const std::string& path, const std::string& out_dir, const 
       }
     }
   }
+  plan.keep_steps = keep_steps;
   return plan;
 }
 

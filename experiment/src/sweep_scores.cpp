@@ -6,12 +6,15 @@
 #include "alm/experiment/run.hpp"
 #include "alm/experiment/steps_csv.hpp"
 
+#include <alm/io/atomic_file.hpp>
 #include <alm/learn/learner.hpp>
 #include <alm/learn/nmse.hpp>
 
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <exception>
 #include <filesystem>
 #include <limits>
@@ -104,12 +107,17 @@ std::string rounded(double v) {
 
 namespace {
 
+constexpr std::size_t kPerRun = 2000;  // the states nmse_pooled reads of each run
+
 // (q, qd, observed qdd) of at most `most` rows of a run's steps.csv, evenly spaced: two passes,
-// so that a long run's file is never held in memory (count the rows, then take every stride-th).
-std::vector<Eigen::VectorXd> visited_states(const std::string& steps, std::size_t most) {
+// so that a long run's file is never held in memory (count the rows, then take every stride-th);
+// whether any step was trusted into `trusted`.
+std::vector<Eigen::VectorXd> steps_states(const std::string& steps, std::size_t most, bool* trusted = nullptr) {
   StepRecord r;
   std::size_t rows = 0;
-  for (StepsReader in(steps); in.next(r);) ++rows;
+  bool any = false;
+  for (StepsReader in(steps); in.next(r);) ++rows, any = any || r.trusted;
+  if (trusted) *trusted = any;
   const std::size_t stride = std::max<std::size_t>(1, (rows + most - 1) / most);
   std::vector<Eigen::VectorXd> out;
   StepsReader in(steps);
@@ -123,11 +131,75 @@ std::vector<Eigen::VectorXd> visited_states(const std::string& steps, std::size_
   return out;
 }
 
+// visited.csv: a header of the columns (q0.., qd0.., qdd_observed0..), then one state a row,
+// each number with 17 significant digits (read back to the same double).
+std::string visited_csv(const std::vector<Eigen::VectorXd>& states, Eigen::Index n) {
+  std::string out;
+  for (const char* c : {"q", "qd", "qdd_observed"})
+    for (Eigen::Index i = 0; i < n; ++i) out += (out.empty() ? "" : ",") + std::string(c) + std::to_string(i);
+  out += "\n";
+  char b[32];
+  for (const auto& x : states) {
+    for (Eigen::Index i = 0; i < x.size(); ++i) {
+      std::snprintf(b, sizeof b, "%.17g", x[i]);
+      out += (i ? "," : "") + std::string(b);
+    }
+    out += "\n";
+  }
+  return out;
+}
+
+std::vector<Eigen::VectorXd> read_visited(const std::string& path) {
+  std::istringstream in(io::read_file(path));
+  std::string line;
+  if (!std::getline(in, line) || line.rfind("q0", 0) != 0) throw std::runtime_error(path + ":1: not a visited.csv (no header q0,...)");
+  const auto cols = static_cast<Eigen::Index>(std::count(line.begin(), line.end(), ',') + 1);
+  if (cols % 3 != 0) throw std::runtime_error(path + ":1: " + std::to_string(cols) + " columns, not three per joint");
+  std::vector<Eigen::VectorXd> out;
+  for (long at = 2; std::getline(in, line); ++at) {
+    Eigen::VectorXd x(cols);
+    const char* p = line.c_str();
+    for (Eigen::Index i = 0; i < cols; ++i) {
+      char* end = nullptr;
+      x[i] = std::strtod(p, &end);
+      if (end == p || (i + 1 < cols ? *end != ',' : *end != '\0') || !std::isfinite(x[i]))
+        throw std::runtime_error(path + ":" + std::to_string(at) + ": column " + std::to_string(i + 1) + " is not a finite number");
+      p = end + 1;
+    }
+    out.push_back(std::move(x));
+  }
+  return out;
+}
+
 }  // namespace
+
+std::vector<Eigen::VectorXd> visited_states(const std::string& run_dir) {
+  const fs::path steps = fs::path(run_dir) / "steps.csv";
+  if (fs::exists(steps) || !fs::exists(fs::path(run_dir) / "visited.csv")) return steps_states(steps.string(), kPerRun);
+  return read_visited((fs::path(run_dir) / "visited.csv").string());
+}
+
+bool compact_run(const SweepPlan& plan, std::size_t index) {
+  if (plan.keep_steps == "all") return false;
+  const SweepRun& r = plan.runs[index];
+  const bool first_seed = std::none_of(plan.runs.begin(), plan.runs.end(), [&](const SweepRun& o) { return o.group == r.group && o.seed < r.seed; });
+  if (first_seed) return false;  // alm plot draws a group's first run
+  const fs::path steps = fs::path(r.out_dir) / "steps.csv";
+  if (!fs::exists(steps)) return false;
+  const auto summary = nlohmann::json::parse(io::read_file((fs::path(r.out_dir) / "summary.json").string()));
+  if (summary.value("task", std::string()) != "arm") return false;  // the sweep's learning curves read every particle run
+  bool trusted = false;
+  const auto states = steps_states(steps.string(), kPerRun, &trusted);
+  if (states.empty()) return false;
+  if (trusted && summary.value("strategy", std::string()) != "random") return false;  // the calibration reads its trusted steps
+  const Eigen::Index n = states.empty() ? 0 : states.front().size() / 3;
+  io::write_atomically((fs::path(r.out_dir) / "visited.csv").string(), visited_csv(states, n));
+  fs::remove(steps);
+  return true;
+}
 
 void add_pooled_nmse(const SweepPlan& plan, std::vector<nlohmann::json>& summaries, const std::function<void(const std::string&)>& progress,
                      int threads) {
-  constexpr std::size_t kPerRun = 2000;
   std::map<std::int64_t, std::vector<std::size_t>> by_seed;
   for (std::size_t i = 0; i < plan.runs.size(); ++i)
     if (i < summaries.size() && !summaries[i].is_null()) by_seed[plan.runs[i].seed].push_back(i);
@@ -146,7 +218,7 @@ void add_pooled_nmse(const SweepPlan& plan, std::vector<nlohmann::json>& summari
     }
     std::vector<Eigen::VectorXd> pool;
     for (std::size_t i : runs) {
-      auto states = visited_states((fs::path(plan.runs[i].out_dir) / "steps.csv").string(), kPerRun);
+      auto states = visited_states(plan.runs[i].out_dir);
       pool.insert(pool.end(), std::make_move_iterator(states.begin()), std::make_move_iterator(states.end()));
     }
     if (pool.empty()) return;

@@ -3,6 +3,7 @@
 //
 // A sweep file:
 //   seeds = [1, 2, 3]            # or a count: seeds = 10 means 1..10
+//   keep_steps = "needed"        # or "all": every run's steps.csv kept (compact_run)
 //   [[group]]
 //   name = "active"
 //   config = "../configs/particle.toml"   # relative to the sweep file
@@ -12,6 +13,8 @@
 //
 // Output directory: one run directory per run (<group>[-<point>]/seed<k>), table.csv, table.md.
 #pragma once
+
+#include <Eigen/Core>
 
 #include <nlohmann/json.hpp>
 
@@ -33,12 +36,27 @@ struct SweepRun {
 struct SweepPlan {
   std::vector<SweepRun> runs;
   std::vector<std::string> groups;    ///< in file order
+  /// The sweep file's keep_steps: "needed" (default: a finished run's steps.csv is kept only where
+  /// a figure or a table reads it, see compact_run) or "all".
+  std::string keep_steps = "needed";
   std::vector<std::string> warnings;  ///< "<group>: ..." for each setting that may not work (resolve.hpp), once per group
 };
 
 /// Reads a sweep file into the list of runs under out_dir; `sets` are applied to every run after
 /// its group's own overrides and grid point. Throws ConfigError naming the key.
 SweepPlan plan_sweep(const std::string& path, const std::string& out_dir, const std::vector<std::string>& sets = {});
+
+/// After a run of the sweep finished, with keep_steps = "needed": where no figure or table reads
+/// its steps.csv, the file is replaced by visited.csv, the states nmse_pooled scores on (the
+/// same rows, every digit), so that the tables are the same and the run is a fraction of its
+/// size. Kept are the steps of: each group's first seed (alm plot of a run), every particle run
+/// (the sweep's learning curves), and every run of a strategy that consults the bound with a
+/// trusted step in it (the calibration figures and tables). Returns whether it replaced them.
+bool compact_run(const SweepPlan& plan, std::size_t index);
+
+/// The states nmse_pooled scores a run's model on: (q, qd, observed qdd) of at most 2,000 rows
+/// of its steps.csv, evenly spaced, or its visited.csv where compact_run replaced the steps.
+std::vector<Eigen::VectorXd> visited_states(const std::string& run_dir);
 
 /// Whether a run finished: its summary.json exists and no INCOMPLETE beside it.
 bool run_finished(const SweepRun& r);
