@@ -243,7 +243,8 @@ TEST_F(Cli, ASweepRunsItsGridScoresEveryModelOnCommonStatesAndStopsOnASignal) {
 // touched, and a resume that would mix configurations is refused. --tabulate lists what is missing.
 TEST_F(Cli, AnInterruptedSweepResumesToTheSameResults) {
   const std::string configs = std::string(ALM_SOURCE_DIR) + "/configs/";
-  write("s.toml", "seeds = 2\n[[group]]\nname = \"quick\"\nconfig = \"" + configs +
+  // (every steps.csv kept, to compare them all)
+  write("s.toml", "seeds = 2\nkeep_steps = \"all\"\n[[group]]\nname = \"quick\"\nconfig = \"" + configs +
                       "particle.toml\"\n[[group]]\nname = \"slow\"\nconfig = \"" + configs +
                       "arm2-random.toml\"\nset = [\"arm.flail_budget=20000\", \"arm.nmse_threshold=1e-9\"]\n");
   auto r = run("sweep " + file("s.toml") + " --jobs 2 --out " + file("ref"));

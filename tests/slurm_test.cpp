@@ -138,8 +138,8 @@ TEST_F(Slurm, ARunThatDiesOnTheClusterIsReportedAndResumed) {
   EXPECT_EQ(r.code, 1);  // a group has no key 'seeds'
   EXPECT_NE(r.err.find("s.toml:8: unknown group key 'seeds'"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(file("bad")));
-  write("s.toml", "seeds = 2\n[[group]]\nname = \"quick\"\nconfig = \"" + configs_ + "particle.toml\"\n[[group]]\nname = \"slow\"\nconfig = \"" +
-                      configs_ + "arm2-random.toml\"\nset = [\"arm.flail_budget=20000\", \"arm.nmse_threshold=1e-9\"]\n");
+  write("s.toml", "seeds = 2\nkeep_steps = \"all\"\n[[group]]\nname = \"quick\"\nconfig = \"" + configs_ + "particle.toml\"\n[[group]]\nname = \"slow\"\nconfig = \"" +
+                      configs_ + "arm2-random.toml\"\nset = [\"arm.flail_budget=20000\", \"arm.nmse_threshold=1e-9\"]\n");  // every steps.csv kept, to compare
   const std::vector<std::string> runs = {"quick/seed1", "quick/seed2", "slow/seed1", "slow/seed2"};
   r = run("sweep " + file("s.toml") + " --jobs 2 --out " + file("local"));
   ASSERT_EQ(r.code, 0) << r.err;
