@@ -204,7 +204,9 @@ def plot_sweep(sweep_dir):
     for k, g in enumerate(summaries):
         if any(s.get("strategy") == "random" for _, s in summaries[g]):
             continue
-        pairs = [trusted_pairs(read_steps(os.path.join(sweep_dir, g, r, "steps.csv"))) for r, _ in summaries[g]]
+        # a run without steps.csv kept only visited.csv (the sweep's keep_steps): it had no trusted step
+        pairs = [trusted_pairs(read_steps(os.path.join(sweep_dir, g, r, "steps.csv"))) for r, _ in summaries[g]
+                 if os.path.exists(os.path.join(sweep_dir, g, r, "steps.csv")) or not os.path.exists(os.path.join(sweep_dir, g, r, "visited.csv"))]
         if sum(len(e) for e, _ in pairs):
             calibration.append((g, GROUP_COLOURS[k % len(GROUP_COLOURS)], np.concatenate([e for e, _ in pairs]),
                                 np.concatenate([c for _, c in pairs])))

@@ -3,6 +3,7 @@ import contextlib
 import io
 import os
 import shutil
+import subprocess
 import sys
 import tempfile
 import unittest
@@ -88,6 +89,26 @@ class PlotTest(unittest.TestCase):
             self.assertIn(summary["family_threshold"], [line.get_ydata()[0] for line in ax.get_lines()])
             self.assertEqual(ax.get_yscale(), "log")
             plt.close("all")
+
+    def test_a_sweep_whose_runs_kept_only_their_visited_states_is_drawn(self):
+        binary = os.environ.get("ALM_BINARY")
+        if not binary:
+            self.skipTest("ALM_BINARY (the alm command) is not set")
+        with tempfile.TemporaryDirectory() as d:
+            sweep = os.path.join(d, "s.toml")
+            with open(sweep, "w") as f:
+                f.write(f'seeds = 2\n[[group]]\nname = "active"\nconfig = "{os.path.abspath(os.path.join(CONFIGS, "arm2.toml"))}"\n'
+                        f'set = ["max_trials=2"]\n[[group]]\nname = "always"\nconfig = "{os.path.abspath(os.path.join(CONFIGS, "arm2.toml"))}"\n'
+                        'set = ["strategy=pid_always", "max_trials=2"]\n')
+            out = os.path.join(d, "out")
+            subprocess.run([binary, "sweep", sweep, "--out", out], check=True, capture_output=True)
+            self.assertFalse(os.path.exists(os.path.join(out, "always", "seed2", "steps.csv")))  # only visited.csv kept
+            self.assertTrue(os.path.exists(os.path.join(out, "always", "seed2", "visited.csv")))
+            err = io.StringIO()
+            with contextlib.redirect_stderr(err), contextlib.redirect_stdout(io.StringIO()):
+                code = alm_plot.main(["alm_plot.py", out])
+            self.assertEqual(code, 0, err.getvalue())
+            self.assertTrue(os.path.exists(os.path.join(out, "figures", "calibration.png")))
 
     def test_bad_directories_get_a_clear_message(self):
         with tempfile.TemporaryDirectory() as d:
