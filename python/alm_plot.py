@@ -18,6 +18,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.colors  # noqa: E402
+import matplotlib.ticker  # noqa: E402
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
@@ -119,8 +120,9 @@ def plot_run(run_dir):
             axs[1].set_title("true inverse dynamics (Fig. 5.2b)")
             for a in axs:
                 a.set_xlabel("x (m)")
+                a.set_ylabel("u (N)")
                 a.legend()
-            axs[0].set_ylabel("u (N)")
+            fig.tight_layout()
             save(fig, out_dir, "learned_vs_true", written)
             # confidence band (Fig. 5.3a)
             fig, ax = plt.subplots(figsize=(7, 4))
@@ -157,11 +159,13 @@ def plot_run(run_dir):
             ax2 = ax.twinx()
             ax2.semilogy(np.arange(1, len(nm) + 1), nm, "s--", color="black", label="nMSE on the movement")
             ax.set_xlabel("trial")
+            ax.xaxis.set_major_locator(matplotlib.ticker.MaxNLocator(integer=True))  # trials are whole
             ax.set_ylabel("tracking RMSE (rad)")
             ax2.set_ylabel("nMSE on the movement")
             ax.set_title("tracking error and model error per trial")
             lines = ax.get_legend_handles_labels()[0] + ax2.get_legend_handles_labels()[0]
             ax.legend(lines, [l.get_label() for l in lines])
+            fig.tight_layout()  # the right axis's label inside the figure
             save(fig, out_dir, "tracking_per_trial", written)
         # torque prediction vs truth with +-sigma, last trial's controlled part
         last = trials == trials.max()

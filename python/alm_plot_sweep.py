@@ -8,9 +8,62 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+import matplotlib.ticker  # noqa: E402
 import numpy as np  # noqa: E402
 
 from alm_figures import PlotError, read_steps, trusted_pairs, calibration_axes, save, column_quantiles, running_nmse, GROUP_COLOURS  # noqa: E402
+
+
+# What each metric is, as its panel says it: a title and the y axis with its unit ({torque}: N for
+# the particle, N m for an arm).
+METRICS = {
+    "trials": ("trials per run", "trials"),
+    "samples_total": ("samples, all modes", "samples"),
+    "samples_exploration": ("samples exploring", "samples"),
+    "samples_high_gain": ("samples under high-gain PID", "samples"),
+    "peak_torque": ("peak |torque| over the joints", "{torque}"),
+    "n_rfs": ("receptive fields (all outputs)", "fields"),
+    "nmse_task": ("nMSE on the task's states (eq. 5.2)", "nMSE"),
+    "nmse_pooled": ("nMSE on every group's states of the seed", "nMSE"),
+    "nmse_all": ("nMSE before each update, all steps", "nMSE"),
+    "nmse_controlled": ("nMSE before each update, controlled steps", "nMSE"),
+    "samples_to_threshold": ("samples until the task's nMSE threshold", "samples"),
+    "first_trial_success": ("goal reached in the first trial", "fraction of runs"),
+    "wall_seconds": ("wall-clock time of a run", "s"),
+}
+
+
+def metric_label(m, torque_unit):
+    title, unit = METRICS.get(m, (m.replace("_", " "), ""))
+    return title, unit.format(torque=torque_unit)
+
+
+def layout(n, most=4):
+    """Columns and rows for n panels: three or four columns (fewer panels: one row), the fewest
+    empty cells, then the squarest."""
+    if n <= 3:
+        return max(n, 1), 1
+    best = None
+    for cols in range(3, most + 1):
+        rows = math.ceil(n / cols)
+        key = (rows * cols - n, abs(rows - cols), -cols)
+        if best is None or key < best[0]:
+            best = (key, cols, rows)
+    return best[1], best[2]
+
+
+def arm_threshold(sweep_dir, summaries):
+    """The arm's nMSE threshold on its movement (arm.nmse_threshold of the runs' configurations),
+    when every group's runs are the arm's and share it; None otherwise."""
+    found = set()
+    for g, runs in summaries.items():
+        if any(s.get("task") != "arm" for _, s in runs):
+            return None
+        p = os.path.join(sweep_dir, g, runs[0][0], "config.toml")
+        if not os.path.exists(p):
+            return None
+        found.add(flat_config(p).get("arm.nmse_threshold"))
+    return found.pop() if len(found) == 1 and None not in found else None
 
 
 def flat_config(path):
@@ -40,6 +93,17 @@ def grid_keys(configs):
     return keys
 
 
+def line_name(groups):
+    """What the groups of one line of a grid figure share: their name before the grid point
+    ("active-theta-0.5", "active-theta-1" -> "active"); "" where they share none."""
+    if len(groups) < 2:
+        return ""
+    prefix = os.path.commonprefix(groups)
+    if all(len(g) > len(prefix) for g in groups) and "-" in prefix:
+        prefix = prefix[: prefix.rindex("-")]
+    return prefix.rstrip("-")
+
+
 def plot_grid(sweep_dir, summaries, value, out_dir, written):
     """A grid sweep (a numeric key with three or more values): each metric against that key, one
     line per combination of the other keys, median and interquartile range over the seeds."""
@@ -66,8 +130,17 @@ def plot_grid(sweep_dir, summaries, value, out_dir, written):
         lines.setdefault(tuple(repr(c.get(k)) for k in varying), []).append((c[key], g))
     metrics = [m for m in ("first_trial_success", "samples_total", "samples_to_threshold", "samples_exploration", "samples_high_gain", "nmse_task")
                if any(np.isfinite(value(s, m)) for runs in summaries.values() for _, s in runs)]
-    cols = min(3, len(metrics))
-    rows = math.ceil(len(metrics) / cols)
+    constant = {}
+    for m in list(metrics):  # the same in every run: said in the caption, not drawn
+        vals = {value(s, m) for runs in summaries.values() for _, s in runs if np.isfinite(value(s, m))}
+        if len(vals) == 1:
+            constant[m] = vals.pop()
+            metrics.remove(m)
+    if not metrics:
+        return
+    tasks = {s.get("task") for runs in summaries.values() for _, s in runs}
+    torque_unit = "N" if tasks == {"particle"} else "N m" if tasks == {"arm"} else "N or N m"
+    cols, rows = layout(len(metrics))
     fig, axs = plt.subplots(rows, cols, figsize=(4.4 * cols, 3.4 * rows), squeeze=False)
     for j in range(len(metrics), rows * cols):
         axs[j // cols][j % cols].axis("off")
@@ -85,16 +158,25 @@ def plot_grid(sweep_dir, summaries, value, out_dir, written):
                 lo.append(np.percentile(v, 25))
                 hi.append(np.percentile(v, 75))
             if xs:
-                name = ", ".join(f"{kk}={vv}" for kk, vv in zip(varying, label)) or "all"
+                name = line_name([g for _, g in pts]) or ", ".join(f"{kk}={vv}" for kk, vv in zip(varying, label)) or "all"
                 colour = GROUP_COLOURS[k % len(GROUP_COLOURS)]
                 ax.errorbar(xs, med, yerr=[np.subtract(med, lo), np.subtract(hi, med)], fmt="o-", color=colour, capsize=3, label=name)
         ax.set_xlabel(key)
-        ax.set_title(m if m != "first_trial_success" else "first_trial_success (fraction)")
+        title, unit = metric_label(m, torque_unit)
+        ax.set_title(title, fontsize=10)
+        ax.set_ylabel(unit)
         if m.startswith("nmse"):
             ax.set_yscale("log")
-    axs[0][0].legend(fontsize="small")
-    fig.suptitle(f"the grid over {key}: median and interquartile range over the seeds")
-    fig.tight_layout()
+    # one legend for every panel, below them (on a panel it would hide its lines)
+    handles, names = axs[0][0].get_legend_handles_labels()
+    caption = f"the grid over {key}: median and interquartile range over the seeds"
+    if constant:
+        caption += "\nthe same in every run, not drawn: " + ", ".join(f"{metric_label(m, torque_unit)[0]} {v:g}" for m, v in constant.items())
+    fig.suptitle(caption, fontsize=11)
+    legend_rows = math.ceil(len(names) / 3) if handles else 0
+    if handles:
+        fig.legend(handles, names, loc="lower center", ncol=min(len(names), 3), fontsize="small", frameon=False)
+    fig.tight_layout(rect=(0, 0.3 * legend_rows / fig.get_figheight(), 1, 1))
     save(fig, out_dir, "metrics_vs_" + key.replace(".", "_"), written)
 
 
@@ -175,25 +257,44 @@ def plot_sweep(sweep_dir):
         return np.nan if v is None or isinstance(v, bool) else float(v)
 
     present = [m for m in metrics if any(np.isfinite(value(s, m)) for runs in summaries.values() for _, s in runs)]
-    cols = 3
-    rows = math.ceil(len(present) / cols)
-    fig, axs = plt.subplots(rows, cols, figsize=(4.2 * cols, 3.2 * rows), squeeze=False)
+    # a metric with one value in every run of every group gets no panel: the caption says it
+    constant = {}
+    for m in list(present):
+        vals = {value(s, m) for runs in summaries.values() for _, s in runs if np.isfinite(value(s, m))}
+        if len(vals) == 1:
+            constant[m] = vals.pop()
+            present.remove(m)
+    tasks = {s.get("task") for runs in summaries.values() for _, s in runs}
+    torque_unit = "N" if tasks == {"particle"} else "N m" if tasks == {"arm"} else "N or N m"
+    threshold = arm_threshold(sweep_dir, summaries)
+    cols, rows = layout(len(present))
+    fig, axs = plt.subplots(rows, cols, figsize=(4.2 * cols, 3.3 * rows), squeeze=False)
     for i, m in enumerate(present):
         ax = axs[i // cols][i % cols]
         data = [[value(s, m) for _, s in summaries[g] if np.isfinite(value(s, m))] for g in summaries]
         ax.boxplot([d if d else [np.nan] for d in data], labels=list(summaries), showmeans=False)
         for k, d in enumerate(data):
             ax.plot(np.full(len(d), k + 1) + np.linspace(-0.08, 0.08, len(d)), d, "o", ms=3, color="black", alpha=0.6)
-        ax.set_title(m)
+        title, unit = metric_label(m, torque_unit)
+        ax.set_title(title, fontsize=10)
+        ax.set_ylabel(unit)
         if m.startswith("nmse"):
             ax.set_yscale("log")
+        if m == "trials":
+            ax.yaxis.set_major_locator(matplotlib.ticker.MaxNLocator(integer=True))  # trials are whole
+        if m == "nmse_task" and threshold is not None:  # the threshold that decides when the arm has learned
+            ax.axhline(threshold, color="#c0392b", lw=1, ls="--", label=f"threshold {threshold:g}")
+            ax.legend(fontsize="small", loc="best")
         # group names side by side overlap once there are more than a few: slanted, and smaller
         ax.tick_params(axis="x", labelrotation=30 if len(summaries) > 3 else 0, labelsize=8 if len(summaries) > 5 else 10)
         for t in ax.get_xticklabels():
             t.set_horizontalalignment("right" if len(summaries) > 3 else "center")
     for j in range(len(present), rows * cols):
         axs[j // cols][j % cols].axis("off")
-    fig.suptitle("per group: median and interquartile range (boxes), every run (points)")
+    caption = "per group: median and interquartile range (boxes), every run (points)"
+    if constant:
+        caption += "\nthe same in every run, not drawn: " + ", ".join(f"{metric_label(m, torque_unit)[0]} {v:g}" for m, v in constant.items())
+    fig.suptitle(caption, fontsize=11)
     fig.tight_layout()
     save(fig, out_dir, "metrics", written)
     plot_grid(sweep_dir, summaries, value, out_dir, written)
@@ -226,12 +327,15 @@ def plot_sweep(sweep_dir):
             for i, (_, s) in enumerate(summaries[g]):
                 pts = np.array([p for p in s["task_curve"] if p[1] is not None], dtype=float).reshape(-1, 2)
                 ax.plot(pts[:, 0], pts[:, 1], "o-" if len(pts) < 40 else "-", ms=3, color=colour, alpha=0.6, label=g if i == 0 else None)
+        if threshold is not None:  # a run stops learning once it is below it
+            ax.axhline(threshold, color="#c0392b", lw=1, ls="--", label=f"threshold {threshold:g}")
         ax.set_yscale("log")
         ax.set_xscale("log")
         ax.set_xlabel("samples")
         ax.set_ylabel("nMSE on the movement (eq. 5.2)")
-        ax.set_title("learning curves on the task, every seed: active vs random")
-        ax.legend()
+        ax.set_title("learning curves on the task, every seed")
+        ax.legend(fontsize="small", loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0)  # beside the curves
+        fig.tight_layout()
         save(fig, out_dir, "learning_curves", written)
         return written
     for k, g in enumerate(summaries):
