@@ -321,3 +321,39 @@ class FigureQualityTest(unittest.TestCase):
                 empty = [ax for ax in fig.axes if not ax.axison]
                 self.assertLessEqual(len(empty), 1, name)
             alm_plot.plt.close("all")
+
+
+class ReadmeTableTest(unittest.TestCase):
+    """The README's result table is generated from the arm sweep's table.csv, the copy the
+    repository keeps of the main job's (docs/results/arm2.csv); scripts/run checks it against
+    its own results."""
+
+    def test_the_readme_shows_the_table_its_results_give(self):
+        import alm_readme
+        root = os.path.join(os.path.dirname(__file__), "..", "..")
+        code = alm_readme.main(["alm_readme.py", "--check", os.path.join(root, "README.md"), os.path.join(root, "docs", "results", "arm2.csv")])
+        self.assertEqual(code, 0, "README.md's table is not docs/results/arm2.csv's: python/alm_readme.py README.md docs/results/arm2.csv")
+
+    def test_other_results_give_another_table_and_bad_ones_an_error(self):
+        import alm_readme
+        root = os.path.join(os.path.dirname(__file__), "..", "..")
+        with open(os.path.join(root, "docs", "results", "arm2.csv")) as f:
+            rows = f.read().splitlines()
+        with tempfile.TemporaryDirectory() as d:
+            changed = os.path.join(d, "table.csv")
+            with open(changed, "w") as f:  # three random runs reach the threshold now
+                f.write("\n".join(r.replace("random,10,10,reached_goal,10,0,0,0,0", "random,10,10,reached_goal,10,0,0,1,0.3") for r in rows) + "\n")
+            self.assertIn("| 3 of 10 |", alm_readme.render(changed))
+            readme = os.path.join(d, "README.md")
+            shutil.copy(os.path.join(root, "README.md"), readme)
+            err = io.StringIO()
+            with contextlib.redirect_stderr(err):
+                self.assertEqual(alm_readme.main(["alm_readme.py", "--check", readme, changed]), 1)
+            self.assertIn("+| runs reaching the threshold | 10 of 10 | 10 of 10 | 3 of 10 |", err.getvalue())
+            with contextlib.redirect_stdout(io.StringIO()):
+                self.assertEqual(alm_readme.main(["alm_readme.py", readme, changed]), 0)
+            self.assertEqual(alm_readme.main(["alm_readme.py", "--check", readme, changed]), 0)  # rewritten
+            with open(changed, "a") as f:
+                f.write("random,10,10,trials\n")
+            with self.assertRaisesRegex(alm_readme.ReadmeError, r"table.csv:%d: not a row" % (len(rows) + 1)):
+                alm_readme.render(changed)
