@@ -24,6 +24,11 @@ target_compile_options(alm_warnings INTERFACE -Wall -Wextra -Wpedantic -ffp-cont
 # std::string&&) where there are none (GCC bugs 105329 and 105651, fixed in GCC 13)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
   target_compile_options(alm_warnings INTERFACE -Wno-restrict -Wno-stringop-overflow)
+  # and, under the sanitizers (the asan preset), of uninitialised reads inside std::regex's states
+  # (the std::function each holds) that cannot happen
+  if(CMAKE_CXX_FLAGS MATCHES "-fsanitize=")
+    target_compile_options(alm_warnings INTERFACE -Wno-maybe-uninitialized)
+  endif()
 endif()
 
 include(GNUInstallDirs)
