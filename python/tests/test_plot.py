@@ -86,6 +86,8 @@ class PlotTest(unittest.TestCase):
                 alm_plot_sweep.save = original
             ax = captured["family_curves"].axes[0]
             self.assertEqual([t.get_text() for t in ax.get_legend().get_texts()], ["a (1 seeds)", "b (1 seeds)"])
+            self.assertTrue(ax.get_ylabel() and ax.get_xlabel())
+            self.assertEqual(outside(captured["family_curves"]), [])  # the legend beside the curves, inside the figure
             self.assertIn(summary["family_threshold"], [line.get_ydata()[0] for line in ax.get_lines()])
             self.assertEqual(ax.get_yscale(), "log")
             alm_plot.plt.close("all")
@@ -279,6 +281,19 @@ class FigureQualityTest(unittest.TestCase):
             self.assertTrue(ax.get_ylabel().strip(), f"{name}: a panel without a y label ({ax.get_title()!r})")
             self.assertNotIn(ax.get_title(), alm_plot_sweep.METRICS, f"{name}: a panel titled by its key")
         self.assertEqual(outside(fig), [], f"{name}: drawn outside the figure")
+
+    def test_a_familys_run_figures(self):
+        with tempfile.TemporaryDirectory() as d:
+            chooser = os.path.join(d, "chooser")
+            alm.run(os.path.join(CONFIGS, "arm2.toml"), chooser, max_trials=2, family__waypoint_range=0.2, family__heldout=3,
+                    curriculum="max_uncertainty", family__candidates=5)
+            figs = captured_figures(alm_plot, lambda: alm_plot.plot_run(chooser))
+            for n in ("family_nmse", "family_tracking", "family_choices"):
+                self.assertIn(n, figs)
+            for name, fig in figs.items():
+                with self.subTest(figure=name):
+                    self.check_axes(name, fig)
+            alm_plot.plt.close("all")
 
     def test_every_sweep_and_run_figure(self):
         arm2 = os.path.abspath(os.path.join(CONFIGS, "arm2.toml"))
