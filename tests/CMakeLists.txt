@@ -47,6 +47,8 @@ alm_test(cli_test cli_test.cpp)
 add_dependencies(cli_test alm)
 alm_test(cli_runs_test cli_runs_test.cpp)
 add_dependencies(cli_runs_test alm)
+alm_test(cli_sweep_output_test cli_sweep_output_test.cpp)
+add_dependencies(cli_sweep_output_test alm)
 
 # Sweeps on a real one-node Slurm cluster: the fixture starts scripts/slurm-local (and stops it if
 # it started it); where it cannot (not root, no packages) it is skipped, and so are the tests.

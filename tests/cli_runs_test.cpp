@@ -123,66 +123,6 @@ TEST_F(Cli, ARunStreamsItsStepsAndSaysWhyItStopped) {
   EXPECT_NE(r.err.find("write failed"), std::string::npos) << r.err;
 }
 
-// keep_steps = "needed" (the default): a finished arm run's steps.csv is replaced by visited.csv
-// (the states nmse_pooled reads) where no figure or table reads it, and the tables are the same as
-// with every steps.csv kept, byte for byte, now and when tabulated again.
-TEST_F(Cli, ASweepKeepsTheStepsOnlyWhereAFigureOrTableReadsThemAndTabulatesTheSame) {
-  const std::string configs = std::string(ALM_SOURCE_DIR) + "/configs/";
-  auto sweep_file = [&](const std::string& name, const std::string& keep) {
-    write(name, "seeds = 2\n" + keep + "[[group]]\nname = \"active\"\nconfig = \"" + configs + "arm2.toml\"\n[[group]]\nname = \"random\"\nconfig = \"" +
-                    configs + "arm2-random.toml\"\nset = [\"arm.flail_budget=3000\"]\n[[group]]\nname = \"always\"\nconfig = \"" + configs +
-                    "arm2.toml\"\nset = [\"strategy=pid_always\", \"max_trials=2\"]\n");
-    return file(name);
-  };
-  auto r = run("sweep " + sweep_file("needed.toml", "") + " --jobs 2 --out " + file("needed"));
-  ASSERT_EQ(r.code, 0) << r.err;
-  r = run("sweep " + sweep_file("all.toml", "keep_steps = \"all\"\n") + " --jobs 2 --out " + file("all"));
-  ASSERT_EQ(r.code, 0) << r.err;
-  auto untimed_table = [](const std::string& path) {  // the wall-clock rows differ from run to run
-    std::istringstream in(alm::io::read_file(path));
-    std::string kept;
-    for (std::string line; std::getline(in, line);)
-      if (line.find("wall_seconds") == std::string::npos && line.find("x_realtime") == std::string::npos) kept += line + "\n";
-    return kept;
-  };
-  EXPECT_EQ(untimed_table(file("needed/table.csv")), untimed_table(file("all/table.csv")));
-  EXPECT_EQ(untimed_table(file("needed/table.md")), untimed_table(file("all/table.md")));
-  EXPECT_NE(untimed_table(file("needed/table.csv")).find("nmse_pooled"), std::string::npos);
-  // first seeds, and active runs with trusted steps, keep theirs; the random and pid_always seed 2 not
-  for (const char* kept : {"active/seed1", "active/seed2", "random/seed1", "always/seed1"}) {
-    EXPECT_TRUE(fs::exists(file(std::string("needed/") + kept + "/steps.csv"))) << kept;
-    EXPECT_TRUE(fs::exists(file(std::string("all/") + kept + "/steps.csv"))) << kept;
-  }
-  for (const char* compacted : {"random/seed2", "always/seed2"}) {
-    EXPECT_FALSE(fs::exists(file(std::string("needed/") + compacted + "/steps.csv"))) << compacted;
-    EXPECT_TRUE(fs::exists(file(std::string("needed/") + compacted + "/visited.csv"))) << compacted;
-    EXPECT_TRUE(fs::exists(file(std::string("all/") + compacted + "/steps.csv"))) << compacted;
-    EXPECT_LT(fs::file_size(file(std::string("needed/") + compacted + "/visited.csv")) * 4, fs::file_size(file(std::string("all/") + compacted + "/steps.csv")));
-  }
-  const std::string before = alm::io::read_file(file("needed/table.csv"));
-  auto untimed_table_text = [](const std::string& text) {
-    std::istringstream in(text);
-    std::string kept;
-    for (std::string line; std::getline(in, line);)
-      if (line.find("wall_seconds") == std::string::npos && line.find("x_realtime") == std::string::npos) kept += line + "\n";
-    return kept;
-  };
-  r = run("sweep " + file("needed.toml") + " --out " + file("needed") + " --tabulate");
-  ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_EQ(untimed_table(file("needed/table.csv")), untimed_table_text(before));  // scored again from visited.csv
-  // a damaged visited.csv is named, with its line
-  alm::io::write_atomically(file("needed/random/seed2/visited.csv"), "q0,q1,qd0,qd1,qdd_observed0,qdd_observed1\n1,2,3,x,5,6\n");
-  r = run("sweep " + file("needed.toml") + " --out " + file("needed") + " --tabulate");
-  EXPECT_NE(r.code, 0);
-  EXPECT_NE(r.err.find("random/seed2/visited.csv:2: column 4 is not a finite number"), std::string::npos) << r.err;
-  r = run("sweep " + file("needed.toml") + " --out " + file("needed") + " --force");  // a compacted run is still a run directory
-  ASSERT_EQ(r.code, 0) << r.err;
-  write("bad.toml", "keep_steps = \"some\"\nseeds = 1\n[[group]]\nname = \"a\"\nconfig = \"" + configs + "arm2.toml\"\n");
-  r = run("sweep " + file("bad.toml") + " --out " + file("bad"));
-  EXPECT_NE(r.code, 0);
-  EXPECT_NE(r.err.find("key 'keep_steps' is \"needed\" or \"all\""), std::string::npos) << r.err;
-}
-
 // A sweep runs every run as its own process (experiment::LocalPool), scores every model on the
 // states all runs of its seed visited (nmse_pooled) and tabulates them; a signal to the sweep
 // alone stops its runs too, and no table is written.
