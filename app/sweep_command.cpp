@@ -251,7 +251,7 @@ int run_sweep(const SweepCommand& o) {
         if (r.finished) {
           summaries[r.index] = read_summary(run);
           try {
-            experiment::compact_run(plan, r.index);  // its steps.csv kept only where a figure or table reads it
+            experiment::compact_run(plan, r.index, summaries[r.index]);  // its steps.csv kept only where a figure or table reads it
           } catch (const std::exception& e) {
             say.note("warning: " + run.out_dir + ": its steps.csv is kept whole (" + e.what() + ")");
           }

@@ -179,14 +179,13 @@ std::vector<Eigen::VectorXd> visited_states(const std::string& run_dir) {
   return read_visited((fs::path(run_dir) / "visited.csv").string());
 }
 
-bool compact_run(const SweepPlan& plan, std::size_t index) {
+bool compact_run(const SweepPlan& plan, std::size_t index, const nlohmann::json& summary) {
   if (plan.keep_steps == "all") return false;
   const SweepRun& r = plan.runs[index];
   const bool first_seed = std::none_of(plan.runs.begin(), plan.runs.end(), [&](const SweepRun& o) { return o.group == r.group && o.seed < r.seed; });
   if (first_seed) return false;  // alm plot draws a group's first run
   const fs::path steps = fs::path(r.out_dir) / "steps.csv";
   if (!fs::exists(steps)) return false;
-  const auto summary = nlohmann::json::parse(io::read_file((fs::path(r.out_dir) / "summary.json").string()));
   if (summary.value("task", std::string()) != "arm") return false;  // the sweep's learning curves read every particle run
   bool trusted = false;
   const auto states = steps_states(steps.string(), kPerRun, &trusted);

@@ -51,8 +51,9 @@ SweepPlan plan_sweep(const std::string& path, const std::string& out_dir, const 
 /// same rows, every digit), so that the tables are the same and the run is a fraction of its
 /// size. Kept are the steps of: each group's first seed (alm plot of a run), every particle run
 /// (the sweep's learning curves), and every run of a strategy that consults the bound with a
-/// trusted step in it (the calibration figures and tables). Returns whether it replaced them.
-bool compact_run(const SweepPlan& plan, std::size_t index);
+/// trusted step in it (the calibration figures and tables). `summary` is the run's summary.json.
+/// Returns whether it replaced them.
+bool compact_run(const SweepPlan& plan, std::size_t index, const nlohmann::json& summary);
 
 /// The states nmse_pooled scores a run's model on: (q, qd, observed qdd) of at most 2,000 rows
 /// of its steps.csv, evenly spaced, or its visited.csv where compact_run replaced the steps.
