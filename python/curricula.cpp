@@ -140,15 +140,6 @@ py::tuple predict_rows(const learn::Learner& m, const py::object& X_in) {
 
 }  // namespace
 
-std::string python_curriculum_name(const py::object& c) {
-  if (!py::hasattr(c, "next") || !py::hasattr(c, "configure"))
-    throw py::type_error("curriculum must be a curriculum's name (a str) or an alm.Curriculum (it has no next or configure method)");
-  const py::object n = py::getattr(c, "name", py::none());
-  const std::string name = explore::kPythonStrategyPrefix + (n.is_none() ? std::string() : py::str(n).cast<std::string>());
-  if (!explore::is_python_strategy(name)) throw py::value_error("curriculum.name must be a Python identifier (got " + py::repr(n).cast<std::string>() + ")");
-  return name;
-}
-
 experiment::CurriculumFactory python_curriculum(py::object curriculum, std::shared_ptr<PythonFailure> failure) {
   return [curriculum = std::move(curriculum), failure = std::move(failure)](const experiment::Config& resolved,
                                                                              std::size_t dims) -> std::unique_ptr<experiment::Curriculum> {
@@ -157,7 +148,7 @@ experiment::CurriculumFactory python_curriculum(py::object curriculum, std::shar
     try {
       py::object settings = py::module_::import("tomllib").attr("loads")(resolved.to_toml());
       curriculum.attr("configure")(settings, dims, experiment::practice_stream_seed(resolved.spec()));
-      name = python_curriculum_name(curriculum);
+      name = python_name(curriculum, "curriculum");
     } catch (py::error_already_set& e) {
       const std::string what = std::string("curriculum: ") + e.what();
       failure->keep(e);

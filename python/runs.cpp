@@ -73,12 +73,12 @@ bool run_experiment(const py::object& config, const std::string& out_dir, const 
   auto failure = std::make_shared<PythonFailure>();
   for (const auto& [k, v] : overrides) {
     if (k.cast<std::string>() == "strategy" && !py::isinstance<py::str>(v)) {  // a strategy written in Python
-      sets.push_back("strategy=\"" + python_strategy_name(py::reinterpret_borrow<py::object>(v)) + "\"");
+      sets.push_back("strategy=\"" + python_name(py::reinterpret_borrow<py::object>(v), "strategy") + "\"");
       o.explorer = python_explorer(py::reinterpret_borrow<py::object>(v), failure);
       continue;
     }
     if (k.cast<std::string>() == "curriculum" && !py::isinstance<py::str>(v)) {  // a curriculum written in Python
-      sets.push_back("curriculum=\"" + python_curriculum_name(py::reinterpret_borrow<py::object>(v)) + "\"");
+      sets.push_back("curriculum=\"" + python_name(py::reinterpret_borrow<py::object>(v), "curriculum") + "\"");
       o.curriculum = python_curriculum(py::reinterpret_borrow<py::object>(v), failure);
       continue;
     }

@@ -153,7 +153,7 @@ experiment::ExplorerFactory python_explorer(py::object strategy, std::shared_ptr
       // the run's resolved configuration, as config.toml says it, read by Python's own TOML reader
       py::object settings = py::module_::import("tomllib").attr("loads")(resolved.to_toml());
       strategy.attr("configure")(settings);
-      name = python_strategy_name(strategy);
+      name = python_name(strategy, "strategy");
     } catch (py::error_already_set& e) {
       const std::string what = std::string("strategy: ") + e.what();
       failure->keep(e);
@@ -163,13 +163,15 @@ experiment::ExplorerFactory python_explorer(py::object strategy, std::shared_ptr
   };
 }
 
-std::string python_strategy_name(const py::object& strategy) {
-  if (!py::hasattr(strategy, "step") || !py::hasattr(strategy, "configure"))
-    throw py::type_error("strategy must be a strategy's name (a str) or an alm.Strategy (it has no step or configure method)");
-  const py::object n = py::getattr(strategy, "name", py::none());
+std::string python_name(const py::object& o, const char* kind) {
+  const bool strategy = std::string(kind) == "strategy";
+  const char* method = strategy ? "step" : "next";
+  const char* type = strategy ? "alm.Strategy" : "alm.Curriculum";
+  if (!py::hasattr(o, method) || !py::hasattr(o, "configure"))
+    throw py::type_error(std::string(kind) + " must be a " + kind + "'s name (a str) or an " + type + " (it has no " + method + " or configure method)");
+  const py::object n = py::getattr(o, "name", py::none());
   const std::string name = explore::kPythonStrategyPrefix + (n.is_none() ? std::string() : py::str(n).cast<std::string>());
-  if (!explore::is_python_strategy(name))
-    throw py::value_error("strategy.name must be a Python identifier (got " + py::repr(n).cast<std::string>() + ")");
+  if (!explore::is_python_strategy(name)) throw py::value_error(std::string(kind) + ".name must be a Python identifier (got " + py::repr(n).cast<std::string>() + ")");
   return name;
 }
 

@@ -53,15 +53,15 @@ std::invoke_result_t<F> call_python(const std::string& who, const char* kind, Py
   throw std::logic_error("unreachable");
 }
 
-/// "python:NAME" for an alm.Strategy whose name is NAME; TypeError or ValueError otherwise.
-std::string python_strategy_name(const py::object& strategy);
+/// "python:NAME" for an alm.Strategy (kind "strategy", which has `step`) or an alm.Curriculum
+/// (kind "curriculum", which has `next`) whose name is NAME; TypeError or ValueError otherwise.
+std::string python_name(const py::object& o, const char* kind);
 /// The run's strategy made from `strategy` (its configure() called with the resolved
 /// configuration as a dict); its exceptions kept in `failure`.
 experiment::ExplorerFactory python_explorer(py::object strategy, std::shared_ptr<PythonFailure> failure);
 
 /// The same for an alm.Curriculum (its configure() called with the resolved configuration, the
 /// family's dimensions and the practice stream's seed).
-std::string python_curriculum_name(const py::object& curriculum);
 experiment::CurriculumFactory python_curriculum(py::object curriculum, std::shared_ptr<PythonFailure> failure);
 
 void bind_strategies(py::module_& m);
