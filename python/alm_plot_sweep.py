@@ -33,9 +33,32 @@ METRICS = {
 }
 
 
-def metric_label(m, torque_unit):
-    title, unit = METRICS.get(m, (m.replace("_", " "), ""))
-    return title, unit.format(torque=torque_unit)
+def metric_label(m, unit):
+    title, label = METRICS.get(m, (m.replace("_", " "), ""))
+    return title, label.format(torque=unit)
+
+
+def torque_unit(summaries):
+    """N for the particle's runs, N m for an arm's."""
+    tasks = {s.get("task") for runs in summaries.values() for _, s in runs}
+    return "N" if tasks == {"particle"} else "N m" if tasks == {"arm"} else "N or N m"
+
+
+def split_constant(metrics, summaries, value):
+    """The metrics that vary, and {metric: value} of those with one value in every run (said in a
+    caption rather than drawn)."""
+    constant = {}
+    for m in metrics:
+        vals = {value(s, m) for runs in summaries.values() for _, s in runs if np.isfinite(value(s, m))}
+        if len(vals) == 1:
+            constant[m] = vals.pop()
+    return [m for m in metrics if m not in constant], constant
+
+
+def caption(text, constant, unit):
+    if constant:
+        text += "\nthe same in every run, not drawn: " + ", ".join(f"{metric_label(m, unit)[0]} {v:g}" for m, v in constant.items())
+    return text
 
 
 def layout(n, most=4):
@@ -130,16 +153,10 @@ def plot_grid(sweep_dir, summaries, value, out_dir, written):
         lines.setdefault(tuple(repr(c.get(k)) for k in varying), []).append((c[key], g))
     metrics = [m for m in ("first_trial_success", "samples_total", "samples_to_threshold", "samples_exploration", "samples_high_gain", "nmse_task")
                if any(np.isfinite(value(s, m)) for runs in summaries.values() for _, s in runs)]
-    constant = {}
-    for m in list(metrics):  # the same in every run: said in the caption, not drawn
-        vals = {value(s, m) for runs in summaries.values() for _, s in runs if np.isfinite(value(s, m))}
-        if len(vals) == 1:
-            constant[m] = vals.pop()
-            metrics.remove(m)
+    metrics, constant = split_constant(metrics, summaries, value)
     if not metrics:
         return
-    tasks = {s.get("task") for runs in summaries.values() for _, s in runs}
-    torque_unit = "N" if tasks == {"particle"} else "N m" if tasks == {"arm"} else "N or N m"
+    unit = torque_unit(summaries)
     cols, rows = layout(len(metrics))
     fig, axs = plt.subplots(rows, cols, figsize=(4.4 * cols, 3.4 * rows), squeeze=False)
     for j in range(len(metrics), rows * cols):
@@ -162,17 +179,14 @@ def plot_grid(sweep_dir, summaries, value, out_dir, written):
                 colour = GROUP_COLOURS[k % len(GROUP_COLOURS)]
                 ax.errorbar(xs, med, yerr=[np.subtract(med, lo), np.subtract(hi, med)], fmt="o-", color=colour, capsize=3, label=name)
         ax.set_xlabel(key)
-        title, unit = metric_label(m, torque_unit)
+        title, axis = metric_label(m, unit)
         ax.set_title(title, fontsize=10)
-        ax.set_ylabel(unit)
+        ax.set_ylabel(axis)
         if m.startswith("nmse"):
             ax.set_yscale("log")
     # one legend for every panel, below them (on a panel it would hide its lines)
     handles, names = axs[0][0].get_legend_handles_labels()
-    caption = f"the grid over {key}: median and interquartile range over the seeds"
-    if constant:
-        caption += "\nthe same in every run, not drawn: " + ", ".join(f"{metric_label(m, torque_unit)[0]} {v:g}" for m, v in constant.items())
-    fig.suptitle(caption, fontsize=11)
+    fig.suptitle(caption(f"the grid over {key}: median and interquartile range over the seeds", constant, unit), fontsize=11)
     legend_rows = math.ceil(len(names) / 3) if handles else 0
     if handles:
         fig.legend(handles, names, loc="lower center", ncol=min(len(names), 3), fontsize="small", frameon=False)
@@ -258,14 +272,8 @@ def plot_sweep(sweep_dir):
 
     present = [m for m in metrics if any(np.isfinite(value(s, m)) for runs in summaries.values() for _, s in runs)]
     # a metric with one value in every run of every group gets no panel: the caption says it
-    constant = {}
-    for m in list(present):
-        vals = {value(s, m) for runs in summaries.values() for _, s in runs if np.isfinite(value(s, m))}
-        if len(vals) == 1:
-            constant[m] = vals.pop()
-            present.remove(m)
-    tasks = {s.get("task") for runs in summaries.values() for _, s in runs}
-    torque_unit = "N" if tasks == {"particle"} else "N m" if tasks == {"arm"} else "N or N m"
+    present, constant = split_constant(present, summaries, value)
+    unit = torque_unit(summaries)
     threshold = arm_threshold(sweep_dir, summaries)
     cols, rows = layout(len(present))
     fig, axs = plt.subplots(rows, cols, figsize=(4.2 * cols, 3.3 * rows), squeeze=False)
@@ -275,9 +283,9 @@ def plot_sweep(sweep_dir):
         ax.boxplot([d if d else [np.nan] for d in data], labels=list(summaries), showmeans=False)
         for k, d in enumerate(data):
             ax.plot(np.full(len(d), k + 1) + np.linspace(-0.08, 0.08, len(d)), d, "o", ms=3, color="black", alpha=0.6)
-        title, unit = metric_label(m, torque_unit)
+        title, axis = metric_label(m, unit)
         ax.set_title(title, fontsize=10)
-        ax.set_ylabel(unit)
+        ax.set_ylabel(axis)
         if m.startswith("nmse"):
             ax.set_yscale("log")
         if m == "trials":
@@ -291,10 +299,7 @@ def plot_sweep(sweep_dir):
             t.set_horizontalalignment("right" if len(summaries) > 3 else "center")
     for j in range(len(present), rows * cols):
         axs[j // cols][j % cols].axis("off")
-    caption = "per group: median and interquartile range (boxes), every run (points)"
-    if constant:
-        caption += "\nthe same in every run, not drawn: " + ", ".join(f"{metric_label(m, torque_unit)[0]} {v:g}" for m, v in constant.items())
-    fig.suptitle(caption, fontsize=11)
+    fig.suptitle(caption("per group: median and interquartile range (boxes), every run (points)", constant, unit), fontsize=11)
     fig.tight_layout()
     save(fig, out_dir, "metrics", written)
     plot_grid(sweep_dir, summaries, value, out_dir, written)
