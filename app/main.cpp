@@ -129,8 +129,8 @@ void add_experiment_commands(CLI::App& app, std::vector<Command>& out) {
   sweep_cmd->add_option("--jobs", sweep->jobs, "parallel runs (default: one per core)");
   sweep_cmd->add_option("--set", sweep->sets, "override a key in every run: section.key=value (repeatable; after the groups' own)");
   sweep_cmd->add_flag("--force", sweep->force, "replace the sweep's run directories if they exist (only run directories are replaced)");
-  sweep_cmd->add_flag("--resume", sweep->resume, "run only the runs without a summary.json (an INCOMPLETE one from scratch); finished runs are untouched");
-  sweep_cmd->add_flag("--tabulate", sweep->tabulate, "run nothing: score and tabulate what --out holds (runs without a result are listed)");
+  sweep_cmd->add_flag("--resume", sweep->resume, "run only the runs without a summary.json (an INCOMPLETE one from scratch) and those whose files do not match their manifest (moved aside to OUT/damaged first); finished runs are untouched");
+  sweep_cmd->add_flag("--tabulate", sweep->tabulate, "run nothing: score and tabulate what --out holds (runs without a result, or whose files do not match their manifest, are listed)");
   sweep_cmd->add_flag("--slurm", sweep->slurm, "submit the runs to Slurm as one array job (a task per run), wait, then tabulate");
   sweep_cmd->add_flag("--no-wait", sweep->no_wait, "with --slurm: submit, print the job id and return (then --tabulate)");
   sweep_cmd->add_option("--slurm-partition", sweep->slurm_partition, "sbatch --partition");

@@ -91,6 +91,8 @@ std::string format(const char* f, A... a) {
 int write_tables(const experiment::SweepPlan& plan, std::vector<nlohmann::json>& summaries, const std::vector<std::string>& missing,
                  const std::string& out, int threads, bool pooled, Reporter& say) {
   if (missing.size() == plan.runs.size()) {
+    for (std::size_t k = 0; k < missing.size() && k < 10; ++k) say.note("sweep: " + missing[k]);
+    if (missing.size() > 10) say.note(format("sweep: ... and %zu more", missing.size() - 10));
     say.note("sweep: no run finished; no table written (the run logs say why)");
     return 1;
   }
@@ -118,7 +120,22 @@ int write_tables(const experiment::SweepPlan& plan, std::vector<nlohmann::json>&
 
 int cores() { return static_cast<int>(std::max(1u, std::thread::hardware_concurrency())); }
 
-nlohmann::json read_summary(const experiment::SweepRun& r) { return nlohmann::json::parse(io::read_file(r.out_dir + "/summary.json")); }
+nlohmann::json read_summary(const experiment::SweepRun& r) {
+  const std::string path = r.out_dir + "/summary.json";
+  try {
+    return nlohmann::json::parse(io::read_file(path));
+  } catch (const nlohmann::json::exception& e) {
+    throw std::runtime_error(path + ": not readable JSON (" + e.what() + ")");
+  }
+}
+
+// How the finished runs' files held up, in one line (after the damaged ones were named).
+std::string verified_line(const experiment::Verification& v) {
+  std::string s = format("sweep: %zu finished runs verified against their manifests", v.verified);
+  if (v.unverified) s += format(", %zu without one (made before manifests: not verifiable)", v.unverified);
+  if (!v.damaged.empty()) s += format(", %zu damaged", v.damaged.size());
+  return s;
+}
 
 }  // namespace
 
@@ -144,8 +161,19 @@ int run_sweep(const SweepCommand& o) {
       else
         say.note(format("sweep: cannot ask Slurm which runs are still queued (%s)", err.c_str()));
     }
+    const auto checked = experiment::verify_runs(plan, cores());
+    std::map<std::size_t, std::string> damaged;
+    for (const auto& d : checked.damaged) {
+      damaged[d.index] = d.what;
+      say.note("sweep: damaged: " + d.what + "; not tabulated (--resume moves it aside and redoes it)");
+    }
+    say.note(verified_line(checked));
     for (std::size_t i = 0; i < plan.runs.size(); ++i) {
       const auto& r = plan.runs[i];
+      if (const auto d = damaged.find(i); d != damaged.end()) {  // never tabulated: --resume moves it aside and redoes it
+        missing.push_back(run_label(r) + ": damaged: " + d->second + " (--resume moves it aside and redoes it)");
+        continue;
+      }
       if (experiment::run_finished(r)) {
         summaries[i] = read_summary(r);
         continue;
@@ -164,6 +192,12 @@ int run_sweep(const SweepCommand& o) {
 
   std::vector<std::size_t> todo;
   if (o.resume) {
+    // A damaged run (a file that does not match its manifest) is moved aside, never deleted, and
+    // redone like one that never ran.
+    const auto checked = experiment::verify_runs(plan, cores());
+    for (const auto& d : checked.damaged)
+      say.note("sweep: damaged: " + d.what + "; moved to " + experiment::move_damaged_aside(plan, d.index, out) + ", to be redone");
+    say.note(verified_line(checked));
     todo = experiment::unfinished_runs(plan);  // throws where a finished run no longer matches the sweep
     // An unfinished run is redone from scratch; only run directories are ever cleared.
     for (std::size_t i : todo)

@@ -25,6 +25,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from alm_files import save_figure, write_text  # noqa: E402
 from alm_figures import PlotError, calibration_axes, read_steps, trusted_pairs  # noqa: E402
 
 BOUNDS = [("reference", "#e65a1e"), ("calibrated", "#286edc")]
@@ -109,9 +110,8 @@ def main(argv):
     fig.suptitle("calibration of the confidence bound: fraction of errors within z sigma")
     fig.tight_layout()
     for ext in ("png", "svg"):
-        fig.savefig(os.path.join(out, f"calibration.{ext}"), dpi=110, bbox_inches="tight")
-    with open(os.path.join(out, "table.md"), "w") as f:
-        f.write("\n".join(rows) + "\n")
+        save_figure(fig, os.path.join(out, f"calibration.{ext}"), dpi=110, bbox_inches="tight")
+    write_text(os.path.join(out, "table.md"), "\n".join(rows) + "\n")
     print("\n".join(rows))
     print(os.path.join(out, "calibration.png"))
     return 0

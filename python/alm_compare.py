@@ -29,6 +29,8 @@ import warnings
 
 import numpy as np
 
+from alm_files import save_figure, write_text
+
 STREAMS = {
     # stream: inputs, outputs, LWPR's settings (those of the stream benchmarks)
     "joints-2": (6, 2, dict(init_D=0.5, norm_in=[1, 1, 3, 3, 10, 10])),
@@ -167,7 +169,7 @@ def figure(rows, streams, path):
         ax.set_xlabel("stream (inverse dynamics of a J-joint arm)")
     handles, labels = axes[0].get_legend_handles_labels()
     fig.legend(handles, labels, loc="lower center", ncol=len(MODELS), frameon=False, fontsize=9)
-    fig.savefig(path, dpi=120)
+    save_figure(fig, path, dpi=120)
     plt.close(fig)
 
 
@@ -191,8 +193,7 @@ def main(argv):
         w.writerows(rows)
     os.replace(os.path.join(a.out, "results.csv.part"), os.path.join(a.out, "results.csv"))
     md = table(rows, a.streams)
-    with open(os.path.join(a.out, "table.md"), "w") as f:
-        f.write(md)
+    write_text(os.path.join(a.out, "table.md"), md)
     figure(rows, a.streams, os.path.join(a.out, "compare.png"))
     print(md)
     return 0

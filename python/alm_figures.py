@@ -11,6 +11,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from alm_files import save_figure  # noqa: E402
+
 MODE_COLOURS = {"initial": "#787878", "controlled": "#286edc", "exploring": "#e65a1e"}
 GROUP_COLOURS = ["#286edc", "#e65a1e", "#2ca02c", "#9467bd"]  # one per sweep group
 
@@ -31,6 +33,16 @@ def import_alm():
         sys.path.insert(0, built)
         import alm
     return alm
+
+
+def verify(run_dir):
+    """Checks a run's files against its manifest (alm.verify_run): a file that does not match is a
+    PlotError naming it, and nothing is drawn from the run."""
+    alm = import_alm()
+    try:
+        alm.verify_run(run_dir)
+    except alm.DamagedRun as e:
+        raise PlotError(str(e).split(" (alm.load_run")[0] + ": not plotted") from None
 
 
 def read_steps(path):
@@ -86,7 +98,7 @@ def calibration_axes(ax, curves, title):
 def save(fig, out_dir, name, written):
     for ext in ("png", "svg"):
         path = os.path.join(out_dir, f"{name}.{ext}")
-        fig.savefig(path, dpi=110, bbox_inches="tight")
+        save_figure(fig, path, dpi=110, bbox_inches="tight")
         written.append(path)
     plt.close(fig)
 

@@ -23,7 +23,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from alm_plot_sweep import plot_sweep  # noqa: E402
-from alm_figures import MODE_COLOURS, PlotError, read_steps, trusted_pairs, calibration_axes, save, running_nmse  # noqa: E402,F401
+from alm_figures import MODE_COLOURS, PlotError, verify, read_steps, trusted_pairs, calibration_axes, save, running_nmse  # noqa: E402,F401
 
 
 def plot_run(run_dir):
@@ -32,6 +32,7 @@ def plot_run(run_dir):
     for f in ("steps.csv", "config.toml"):
         if not os.path.exists(os.path.join(run_dir, f)):
             raise PlotError(f"{run_dir}: no {f}: not a run directory")
+    verify(run_dir)  # a file that does not match the run's manifest is named, and nothing drawn
     if os.path.exists(os.path.join(run_dir, "INCOMPLETE")):
         print(f"note: {run_dir} is marked INCOMPLETE; plotting what was recorded", file=sys.stderr)
     s = read_steps(os.path.join(run_dir, "steps.csv"))

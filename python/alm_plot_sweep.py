@@ -11,7 +11,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import matplotlib.ticker  # noqa: E402
 import numpy as np  # noqa: E402
 
-from alm_figures import PlotError, read_steps, trusted_pairs, calibration_axes, save, column_quantiles, running_nmse, GROUP_COLOURS  # noqa: E402
+from alm_figures import PlotError, verify, read_steps, trusted_pairs, calibration_axes, save, column_quantiles, running_nmse, GROUP_COLOURS  # noqa: E402
 
 
 # What each metric is, as its panel says it: a title and the y axis with its unit ({torque}: N for
@@ -248,6 +248,7 @@ def plot_sweep(sweep_dir):
         for r in sorted(os.listdir(os.path.join(sweep_dir, g))):
             p = os.path.join(sweep_dir, g, r, "summary.json")
             if os.path.exists(p):
+                verify(os.path.join(sweep_dir, g, r))
                 with open(p) as f:
                     runs.append((r, json.load(f)))
         if runs:

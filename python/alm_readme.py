@@ -12,8 +12,9 @@ README against it). The table sits between the lines `<!-- BEGIN table: arm2 -->
 import csv
 import difflib
 import math
-import os
 import sys
+
+from alm_files import write_text
 
 BEGIN, END = "<!-- BEGIN table: arm2 -->", "<!-- END table: arm2 -->"
 # the sweep's groups, as the README's columns name them
@@ -115,10 +116,7 @@ def main(argv):
             return 1
         return 0
     if new != text:
-        tmp = readme + ".tmp." + str(os.getpid())
-        with open(tmp, "w") as f:
-            f.write(new)
-        os.replace(tmp, readme)
+        write_text(readme, new)
     print(readme)
     return 0
 

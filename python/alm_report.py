@@ -9,8 +9,9 @@ plotted under <group>/seed1/figures/.
 """
 import html
 import os
-import shutil
 import sys
+
+from alm_files import copy_file, write_text
 
 INTRO = {
     "particle": "The Newtonian particle from x = -6 to the goal (6, 0) over the surface of eq. 4.7 "
@@ -203,7 +204,7 @@ def main(argv):
                 if name.endswith(".png"):
                     rel = os.path.relpath(root, sd).replace(os.sep, "_").replace("_figures", "").replace("figures", "sweep").replace(".", "all")
                     dest = f"{sweep}-{rel}-{name}"
-                    shutil.copyfile(os.path.join(root, name), os.path.join(out, dest))
+                    copy_file(os.path.join(root, name), os.path.join(out, dest))
                     if rel.endswith("_seed1"):
                         run_figs.setdefault(name[:-4], []).append((dest, rel[:-len("_seed1")]))
                     else:
@@ -241,14 +242,12 @@ def main(argv):
         if summary_table:
             md += ["### Every metric", "", table, ""]
             body += [f"<details><summary>every metric</summary>{md_table_to_html(table)}</details>"]
-    with open(os.path.join(out, "README.md"), "w") as f:
-        f.write("\n".join(md) + "\n")
+    write_text(os.path.join(out, "README.md"), "\n".join(md) + "\n")
     page = ("<!doctype html><html><head><meta charset='utf-8'><title>ALM report</title><style>"
             "body{font-family:sans-serif;max-width:1200px;margin:auto}table{border-collapse:collapse}"
             "td,th{border:1px solid #aaa;padding:3px 8px}figure{display:inline-block;margin:6px}</style></head><body>"
             + "\n".join(body) + "</body></html>\n")
-    with open(os.path.join(out, "index.html"), "w") as f:
-        f.write(page)
+    write_text(os.path.join(out, "index.html"), page)
     print(os.path.join(out, "index.html"))
     return 0
 

@@ -4,6 +4,7 @@
 
 #include <alm/experiment/config.hpp>
 #include <alm/experiment/family_choices.hpp>
+#include <alm/experiment/manifest.hpp>
 #include <alm/experiment/run.hpp>
 #include <alm/experiment/steps_csv.hpp>
 #include <alm/io/atomic_file.hpp>
@@ -155,12 +156,35 @@ bool run_experiment(const py::object& config, const std::string& out_dir, const 
 
 // A run directory as NumPy: its summary, trials and steps (structured arrays, one field per
 // column), its resolved configuration, and whether it finished.
-py::dict load_run(const std::string& dir) {
+PyObject* g_damaged_run = nullptr;  // alm.DamagedRun
+
+// "verified" or "no manifest" (a run made before manifests, or one that did not finish); a
+// damaged run raises alm.DamagedRun naming each file that does not match.
+std::string verify_run(const std::string& dir) {
   namespace fs = std::filesystem;
   if (!fs::is_directory(dir)) {
     PyErr_Format(PyExc_FileNotFoundError, "%s: no such run directory", dir.c_str());
     throw py::error_already_set();
   }
+  alm::experiment::RunCheck c;
+  {
+    py::gil_scoped_release release;
+    c = alm::experiment::check_run(dir);
+  }
+  if (c.state == alm::experiment::RunCheck::damaged) {
+    PyErr_SetString(g_damaged_run, (c.what(dir) + " (alm.load_run(..., verify=False) reads it as it is)").c_str());
+    throw py::error_already_set();
+  }
+  return c.state == alm::experiment::RunCheck::verified ? "verified" : "no manifest";
+}
+
+py::dict load_run(const std::string& dir, bool verify) {
+  namespace fs = std::filesystem;
+  if (!fs::is_directory(dir)) {
+    PyErr_Format(PyExc_FileNotFoundError, "%s: no such run directory", dir.c_str());
+    throw py::error_already_set();
+  }
+  if (verify) (void)verify_run(dir);
   const fs::path d(dir);
   if (!fs::exists(d / "steps.csv") || !fs::exists(d / "config.toml"))
     throw py::value_error(dir + ": not a run directory (it has no steps.csv and config.toml)");
@@ -244,8 +268,18 @@ void bind_runs(py::module_& m) {
     Integers for step, trial, trusted, setpoint and rfs, text for mode, floats for the rest (nan
     where a step has no value). Read by the runs' own reader: a damaged file is a ValueError
     naming steps.csv:LINE; a missing one FileNotFoundError.)");
-  m.def("_load_run", &load_run, py::arg("run_dir"),
-        R"(load_run(run_dir) -> dict: a run directory as NumPy.
+  g_damaged_run = PyErr_NewExceptionWithDoc("alm._alm.DamagedRun",
+                                            "A finished run whose files do not match its manifest (manifest.json): a file truncated, "
+                                            "edited or missing. A ValueError.",
+                                            PyExc_ValueError, nullptr);
+  m.attr("DamagedRun") = py::handle(g_damaged_run);
+  m.def("verify_run", &verify_run, py::arg("run_dir"),
+        R"(verify_run(run_dir) -> str: checks a run's files against its manifest (manifest.json:
+    the size and SHA-256 of every file the run wrote, written when it finished). "verified", or
+    "no manifest" for a run that has none (it did not finish, or was made by ALM 0.9 or earlier).
+    A file that does not match raises alm.DamagedRun (a ValueError) naming it.)");
+  m.def("_load_run", &load_run, py::arg("run_dir"), py::arg("verify") = true,
+        R"(load_run(run_dir, verify=True) -> dict: a run directory as NumPy.
     summary: summary.json as a dict (None if the run did not finish); complete: whether it did;
     incomplete: why it stopped (INCOMPLETE's text) or None; config: the resolved configuration
     (TOML text); trials, steps: trials.csv and steps.csv as structured arrays, one field per
@@ -253,7 +287,8 @@ void bind_runs(py::module_& m) {
     curriculum's family_choices.csv as a dict of arrays, one entry per candidate of every trial
     (trial, candidate from 1, chosen (bool), score (larger: preferred), points (n x d, the
     candidate's point in the family's [0, 1]^d)), or None where the run has none.
-    Raises FileNotFoundError for a missing directory, ValueError for one that is not a run's.)");
+    Raises FileNotFoundError for a missing directory, ValueError for one that is not a run's,
+    alm.DamagedRun where verify and a file does not match the run's manifest.)");
   m.def(
       "model_file", [](const std::string& run_dir) -> py::object {
         const std::string f = alm::experiment::model_file(run_dir);

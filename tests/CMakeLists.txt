@@ -49,6 +49,9 @@ alm_test(cli_runs_test cli_runs_test.cpp)
 add_dependencies(cli_runs_test alm)
 alm_test(cli_sweep_output_test cli_sweep_output_test.cpp)
 add_dependencies(cli_sweep_output_test alm)
+alm_test(cli_manifest_test cli_manifest_test.cpp)
+target_link_libraries(cli_manifest_test PRIVATE alm::experiment)
+add_dependencies(cli_manifest_test alm)
 
 # Sweeps on a real one-node Slurm cluster: the fixture starts scripts/slurm-local (and stops it if
 # it started it); where it cannot (not root, no packages) it is skipped, and so are the tests.

@@ -23,6 +23,16 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// A sweep table's text (table.md or table.csv, read from `path`) without its wall-clock rows, which
+// differ from run to run.
+inline std::string untimed_table(const std::string& path) {
+  std::istringstream in(alm::io::read_file(path));
+  std::string kept;
+  for (std::string line; std::getline(in, line);)
+    if (line.find("wall_seconds") == std::string::npos && line.find("x_realtime") == std::string::npos) kept += line + "\n";
+  return kept;
+}
+
 struct Result {
   int code;
   std::string out, err;

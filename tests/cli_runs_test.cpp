@@ -257,13 +257,6 @@ TEST_F(Cli, AnInterruptedSweepResumesToTheSameResults) {
     EXPECT_EQ(untimed(a + "/summary.json"), untimed(b + "/summary.json")) << run_dir;
     EXPECT_FALSE(fs::exists(b + "/INCOMPLETE")) << run_dir;
   }
-  auto untimed_table = [](const std::string& path) {
-    std::istringstream in(alm::io::read_file(path));
-    std::string kept;
-    for (std::string line; std::getline(in, line);)
-      if (line.find("wall_seconds") == std::string::npos && line.find("x_realtime") == std::string::npos) kept += line + "\n";
-    return kept;
-  };
   EXPECT_EQ(untimed_table(file("ref/table.md")), untimed_table(out + "/table.md"));
   EXPECT_EQ(untimed_table(file("ref/table.csv")), untimed_table(out + "/table.csv"));
 

@@ -13,15 +13,6 @@ namespace {
 
 std::string read(const std::string& path) { return alm::io::read_file(path); }
 
-// A table's text without its wall-clock rows (they differ from run to run).
-std::string untimed(const std::string& table) {
-  std::istringstream in(table);
-  std::string kept;
-  for (std::string line; std::getline(in, line);)
-    if (line.find("wall_seconds") == std::string::npos && line.find("x_realtime") == std::string::npos) kept += line + "\n";
-  return kept;
-}
-
 // keep_steps = "needed" (the default): a finished arm run's steps.csv is replaced by visited.csv
 // (the states nmse_pooled reads) where no figure or table reads it, and the tables are the same as
 // with every steps.csv kept, byte for byte, now and when tabulated again.
@@ -37,9 +28,9 @@ TEST_F(Cli, ASweepKeepsTheStepsOnlyWhereAFigureOrTableReadsThemAndTabulatesTheSa
   ASSERT_EQ(r.code, 0) << r.err;
   r = run("sweep " + sweep_file("all.toml", "keep_steps = \"all\"\n") + " --jobs 2 --out " + file("all"));
   ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_EQ(untimed(read(file("needed/table.csv"))), untimed(read(file("all/table.csv"))));
-  EXPECT_EQ(untimed(read(file("needed/table.md"))), untimed(read(file("all/table.md"))));
-  EXPECT_NE(untimed(read(file("needed/table.csv"))).find("nmse_pooled"), std::string::npos);
+  EXPECT_EQ(untimed_table(file("needed/table.csv")), untimed_table(file("all/table.csv")));
+  EXPECT_EQ(untimed_table(file("needed/table.md")), untimed_table(file("all/table.md")));
+  EXPECT_NE(untimed_table(file("needed/table.csv")).find("nmse_pooled"), std::string::npos);
   // first seeds, and active runs with trusted steps, keep theirs; the random and pid_always seed 2 not
   for (const char* kept : {"active/seed1", "active/seed2", "random/seed1", "always/seed1"}) {
     EXPECT_TRUE(fs::exists(file(std::string("needed/") + kept + "/steps.csv"))) << kept;
@@ -51,13 +42,22 @@ TEST_F(Cli, ASweepKeepsTheStepsOnlyWhereAFigureOrTableReadsThemAndTabulatesTheSa
     EXPECT_TRUE(fs::exists(file(std::string("all/") + compacted + "/steps.csv"))) << compacted;
     EXPECT_LT(fs::file_size(file(std::string("needed/") + compacted + "/visited.csv")) * 4, fs::file_size(file(std::string("all/") + compacted + "/steps.csv")));
   }
-  const std::string before = alm::io::read_file(file("needed/table.csv"));
+  const std::string untimed_before = untimed_table(file("needed/table.csv"));
+  // a compacted run's manifest lists visited.csv, not the steps it no longer has
+  const auto manifest = nlohmann::json::parse(read(file("needed/random/seed2/manifest.json")));
+  EXPECT_TRUE(manifest["files"].contains("visited.csv"));
+  EXPECT_FALSE(manifest["files"].contains("steps.csv"));
 
   r = run("sweep " + file("needed.toml") + " --out " + file("needed") + " --tabulate");
   ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_EQ(untimed(read(file("needed/table.csv"))), untimed(before));  // scored again from visited.csv
+  EXPECT_NE(r.err.find("sweep: 6 finished runs verified against their manifests"), std::string::npos) << r.err;
+  EXPECT_EQ(untimed_table(file("needed/table.csv")), untimed_before);  // scored again from visited.csv
   // a damaged visited.csv is named, with its line
   alm::io::write_atomically(file("needed/random/seed2/visited.csv"), "q0,q1,qd0,qd1,qdd_observed0,qdd_observed1\n1,2,3,x,5,6\n");
+  r = run("sweep " + file("needed.toml") + " --out " + file("needed") + " --tabulate");
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.err.find("random/seed2: visited.csv: "), std::string::npos) << r.err;  // its manifest no longer matches
+  fs::remove(file("needed/random/seed2/manifest.json"));  // without one (a run made before manifests), the reader names the line
   r = run("sweep " + file("needed.toml") + " --out " + file("needed") + " --tabulate");
   EXPECT_NE(r.code, 0);
   EXPECT_NE(r.err.find("random/seed2/visited.csv:2: column 4 is not a finite number"), std::string::npos) << r.err;

@@ -1,6 +1,7 @@
 #include "alm/experiment/run.hpp"
 
 #include "params.hpp"
+#include "alm/experiment/manifest.hpp"
 #include "alm/experiment/resolve.hpp"
 #include "session.hpp"
 
@@ -140,7 +141,7 @@ namespace {
 
 // What a run (and a sweep, beside its runs) writes: a directory holding only these may be replaced.
 bool written_by_runs(const std::string& name) {
-  static const char* exact[] = {"config.toml", "steps.csv", "trials.csv", "summary.json", "INCOMPLETE", "slurm.json", "family_tracking.csv", "family_choices.csv", "visited.csv"};
+  static const char* exact[] = {"config.toml", "steps.csv", "trials.csv", "summary.json", "INCOMPLETE", "slurm.json", "family_tracking.csv", "family_choices.csv", "visited.csv", "manifest.json"};
   for (const char* e : exact)
     if (name == e) return true;
   auto ends = [&](const std::string& s) { return name.size() >= s.size() && name.compare(name.size() - s.size(), s.size(), s) == 0; };
@@ -313,6 +314,7 @@ RunResult run(const Config& given, const RunOptions& o) {
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     r.summary = summary_of(s, wall);
     io::write_atomically(file("summary.json"), r.summary.dump(2) + "\n");
+    write_manifest(dir.string());  // last: the run's files as they are, verifiable from now on
   } catch (const std::exception& e) {
     incomplete(std::string("failed: ") + e.what());
     throw;

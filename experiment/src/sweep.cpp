@@ -5,6 +5,7 @@
 #include "alm/experiment/resolve.hpp"
 
 #include "alm/experiment/config.hpp"
+#include "alm/experiment/manifest.hpp"
 #include "alm/experiment/run.hpp"
 
 #include <alm/io/atomic_file.hpp>
@@ -12,6 +13,8 @@
 
 
 #include <algorithm>
+#include <atomic>
+#include <thread>
 #include <exception>
 #include <cmath>
 #include <filesystem>
@@ -224,6 +227,51 @@ std::vector<std::size_t> unfinished_runs(const SweepPlan& plan) {
     }
   }
   return todo;
+}
+
+Verification verify_runs(const SweepPlan& plan, int threads) {
+  std::vector<std::size_t> finished;
+  for (std::size_t i = 0; i < plan.runs.size(); ++i)
+    if (run_finished(plan.runs[i])) finished.push_back(i);
+  std::vector<RunCheck> checks(plan.runs.size());
+  std::atomic<std::size_t> next{0};
+  auto work = [&] {
+    for (std::size_t k; (k = next++) < finished.size();) {
+      const std::size_t i = finished[k];
+      const std::string& dir = plan.runs[i].out_dir;
+      checks[i] = check_run(dir);
+      if (checks[i].state != RunCheck::no_manifest) continue;
+      try {  // made before manifests: at least its summary must be readable
+        const auto summary = nlohmann::json::parse(io::read_file((fs::path(dir) / "summary.json").string()));
+        (void)summary;
+      } catch (const std::exception& e) {
+        checks[i].state = RunCheck::damaged;
+        checks[i].problems.push_back(std::string("summary.json: not readable JSON (") + e.what() + ")");
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < std::max(1, threads); ++t) pool.emplace_back(work);
+  work();
+  for (auto& t : pool) t.join();
+  Verification v;
+  for (std::size_t i : finished) {
+    if (checks[i].state == RunCheck::verified)
+      ++v.verified;
+    else if (checks[i].state == RunCheck::no_manifest)
+      ++v.unverified;
+    else
+      v.damaged.push_back({i, checks[i].what(plan.runs[i].out_dir)});
+  }
+  return v;
+}
+
+std::string move_damaged_aside(const SweepPlan& plan, std::size_t index, const std::string& out) {
+  const SweepRun& r = plan.runs[index];
+  const std::string to = move_aside(r.out_dir, (fs::path(out) / "damaged").string(), r.group + "/seed" + std::to_string(r.seed));
+  std::error_code ec;
+  if (fs::exists(r.out_dir + ".log", ec)) fs::rename(r.out_dir + ".log", to + ".log");
+  return to;
 }
 
 }  // namespace alm::experiment

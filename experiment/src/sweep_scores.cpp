@@ -3,6 +3,7 @@
 #include "alm/experiment/sweep.hpp"
 
 #include "alm/experiment/config.hpp"
+#include "alm/experiment/manifest.hpp"
 #include "alm/experiment/run.hpp"
 #include "alm/experiment/steps_csv.hpp"
 
@@ -193,6 +194,7 @@ bool compact_run(const SweepPlan& plan, std::size_t index, const nlohmann::json&
   if (trusted && summary.value("strategy", std::string()) != "random") return false;  // the calibration reads its trusted steps
   const Eigen::Index n = states.empty() ? 0 : states.front().size() / 3;
   io::write_atomically((fs::path(r.out_dir) / "visited.csv").string(), visited_csv(states, n));
+  write_manifest(r.out_dir, {"steps.csv"});  // before the steps go: a run is never without a manifest that matches it
   fs::remove(steps);
   return true;
 }

@@ -5,6 +5,7 @@ import math
 import os
 import resource
 import sys
+import subprocess
 import tempfile
 import threading
 import unittest
@@ -252,6 +253,38 @@ class RunTest(unittest.TestCase):
             summary2, _ = alm.run({"task": "particle", "seed": 4}, os.path.join(d, "dict"))
             self.assertEqual(summary2["seed"], 4)
 
+    def test_a_damaged_run_is_named_by_verify_run_load_run_and_plot(self):
+        with tempfile.TemporaryDirectory() as d:
+            out = os.path.join(d, "r")
+            alm.run(os.path.join(CONFIGS, "particle.toml"), out, seed=2, explore__cloud_size=50)
+            self.assertEqual(alm.verify_run(out), "verified")
+            path = os.path.join(out, "summary.json")
+            with open(path) as f:
+                text = f.read()
+            at = text.index('"seed": 2')
+            with open(path, "w") as f:  # a number changed by hand, the size kept
+                f.write(text[:at] + '"seed": 3' + text[at + 9:])
+            for check in (alm.verify_run, alm.load_run):
+                with self.assertRaises(alm.DamagedRun) as e:
+                    check(out)
+                self.assertIn(out + ": summary.json: changed (its SHA-256 is not the manifest's)", str(e.exception))
+            self.assertTrue(issubclass(alm.DamagedRun, ValueError))
+            self.assertEqual(alm.load_run(out, verify=False).summary["seed"], 3)  # read as it is, when asked
+            os.remove(os.path.join(out, "trials.csv"))
+            with self.assertRaises(alm.DamagedRun) as e:
+                alm.verify_run(out)
+            self.assertIn("trials.csv: missing", str(e.exception))
+            binary = os.environ.get("ALM_BINARY")
+            if binary:
+                r = subprocess.run([binary, "plot", out], capture_output=True, text=True)
+                self.assertEqual(r.returncode, 1, r.stderr)
+                self.assertIn("error: " + out + ": trials.csv: missing; summary.json: changed", r.stderr)
+                self.assertFalse(os.path.exists(os.path.join(out, "figures")))  # nothing drawn
+            os.remove(os.path.join(out, "manifest.json"))  # a run made before manifests
+            self.assertEqual(alm.verify_run(out), "no manifest")
+            with self.assertRaises(FileNotFoundError):
+                alm.verify_run(os.path.join(d, "missing"))
+
     def test_threads_may_update_and_predict_at_once(self):
         """One thread learns while three predict, query and save: before the
         binding took a reader-writer lock this crashed the interpreter in 5 of 8 tries."""
@@ -348,8 +381,11 @@ class OneDefinitionTest(unittest.TestCase):
             with self.assertRaises(ValueError) as e:
                 alm.read_steps(os.path.join(out, "steps.csv"))
             self.assertIn("steps.csv:6: column trial", str(e.exception))
-            with self.assertRaises(ValueError) as e:
+            with self.assertRaises(alm.DamagedRun) as e:  # the manifest names the file first
                 alm.load_run(out)
+            self.assertIn("steps.csv: ", str(e.exception))
+            with self.assertRaises(ValueError) as e:  # read as it is, the reader names the line
+                alm.load_run(out, verify=False)
             self.assertIn("steps.csv:6:", str(e.exception))
             with self.assertRaises(FileNotFoundError):
                 alm.read_steps(os.path.join(d, "none.csv"))

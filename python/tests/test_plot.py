@@ -67,6 +67,11 @@ class PlotTest(unittest.TestCase):
                 f.write("3,1,0\n")
             code, err = plot(chooser)
             self.assertNotEqual(code, 0)
+            self.assertIn("family_choices.csv: ", err)  # its manifest no longer matches: named, nothing drawn
+            self.assertIn("not plotted", err)
+            os.remove(os.path.join(chooser, "manifest.json"))  # as a run made before manifests: the reader names the line
+            code, err = plot(chooser)
+            self.assertNotEqual(code, 0)
             self.assertIn("family_choices.csv:12", err)
             # the sweep's family curves: the median of the runs at every sample, the threshold drawn
             runs = [summary, dict(summary, family_curve=[[p[0], 2 * p[1], p[2]] for p in summary["family_curve"]])]
@@ -122,6 +127,7 @@ class PlotTest(unittest.TestCase):
             self.assertIn("not a run directory", err)
             run = os.path.join(d, "run")
             alm.run(os.path.join(CONFIGS, "particle.toml"), run)
+            os.remove(os.path.join(run, "manifest.json"))  # as older runs have none: the reader's own messages
             # an older run, without the tau_before columns
             with open(os.path.join(run, "steps.csv")) as f:
                 lines = f.read().splitlines()

@@ -21,6 +21,7 @@ from ._alm import (  # noqa: F401
     Candidate,
     ConfigError,
     Context,
+    DamagedRun,
     Gains,
     Mode,
     Prediction,
@@ -36,6 +37,7 @@ from ._alm import (  # noqa: F401
     read_steps,
     running_nmse,
     true_inverse_dynamics,
+    verify_run,
 )
 
 from .runs import Run, load_run, run  # noqa: F401
@@ -43,6 +45,6 @@ from .curriculum import Curriculum  # noqa: F401
 from .strategy import Strategy  # noqa: F401
 
 # The classes say they are alm's (their repr, and what pickles name), not the compiled part's.
-for _c in (Candidate, ConfigError, Context, Gains, Lwpr, LwprError, Mode, ModelView, Prediction, Random, Ssgp, SsgpError, Step):
+for _c in (Candidate, ConfigError, Context, DamagedRun, Gains, Lwpr, LwprError, Mode, ModelView, Prediction, Random, Ssgp, SsgpError, Step):
     _c.__module__ = "alm"
 del _c

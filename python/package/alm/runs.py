@@ -67,12 +67,15 @@ class Run:
         return f"alm.Run({self.dir!r}, {state}, {len(self.steps)} steps)"
 
 
-def load_run(run_dir: Union[str, os.PathLike]) -> Run:
-    """load_run(run_dir) -> alm.Run: a run directory's records.
+def load_run(run_dir: Union[str, os.PathLike], verify: bool = True) -> Run:
+    """load_run(run_dir, verify=True) -> alm.Run: a run directory's records.
 
+    verify: first check the run's files against its manifest (alm.verify_run); False reads a
+        damaged run as it is.
     Raises FileNotFoundError for a missing directory, ValueError for one that is not a run's or
-    whose files are damaged (naming the file and line)."""
-    return Run(run_dir, **_alm._load_run(os.fspath(run_dir)))
+    whose files are damaged (naming the file and line), alm.DamagedRun (a ValueError) for a
+    finished run whose files do not match its manifest (naming each one)."""
+    return Run(run_dir, **_alm._load_run(os.fspath(run_dir), verify))
 
 
 def run(config: Union[str, os.PathLike, dict[str, Any]], out_dir: Union[str, os.PathLike], **overrides: Any) -> Run:

@@ -72,6 +72,25 @@ std::string run_state(const SweepRun& r);
 /// configuration it names, or --set changed since) is refused with a ConfigError naming it.
 std::vector<std::size_t> unfinished_runs(const SweepPlan& plan);
 
+/// A finished run (summary.json, no INCOMPLETE) whose files do not match its manifest
+/// (manifest.hpp), or, made before manifests, whose summary.json is not readable JSON.
+struct RunDamage {
+  std::size_t index = 0;  ///< in plan.runs
+  std::string what;       ///< "DIR: summary.json: 20 bytes where the manifest says 5130; ..."
+};
+struct Verification {
+  std::vector<RunDamage> damaged;  ///< in plan order
+  std::size_t verified = 0;        ///< finished runs whose every file matches its manifest
+  std::size_t unverified = 0;      ///< finished runs without a manifest (made before manifests existed)
+};
+/// Verifies every finished run of the plan, `threads` at a time (each reads its files whole).
+Verification verify_runs(const SweepPlan& plan, int threads = 1);
+
+/// For --resume: moves a damaged run's directory, and its log beside it, to
+/// OUT/damaged/<group>/seed<k> (or seed<k>-2, ... where that is taken); nothing is deleted.
+/// Returns where it went.
+std::string move_damaged_aside(const SweepPlan& plan, std::size_t index, const std::string& out);
+
 /// The table of a finished sweep: one row per group, per metric median, q25, q75 and n (runs
 /// that have the metric). `summaries[i]` belongs to plan.runs[i] (null if the run failed).
 struct SweepTable {
