@@ -45,6 +45,30 @@ def verify(run_dir):
         raise PlotError(str(e).split(" (alm.load_run")[0] + ": not plotted") from None
 
 
+def read_json(path):
+    """A JSON file (a run's summary.json) as Python; one that does not parse is a PlotError naming
+    the file, its line and column."""
+    import json
+    try:
+        with open(path, encoding="utf-8") as f:
+            return json.load(f)
+    except json.JSONDecodeError as e:
+        raise PlotError(f"{path}:{e.lineno}: not readable JSON ({e.msg}, column {e.colno})") from None
+    except UnicodeDecodeError as e:
+        raise PlotError(f"{path}: not UTF-8 text (byte {e.start})") from None
+
+
+def read_toml(path):
+    """A TOML file (a run's config.toml) as a dict; one that does not parse is a PlotError naming
+    the file and what tomllib says (its line and column)."""
+    import tomllib
+    try:
+        with open(path, "rb") as f:
+            return tomllib.load(f)
+    except tomllib.TOMLDecodeError as e:
+        raise PlotError(f"{path}: not readable TOML ({e})") from None
+
+
 def read_steps(path):
     """A run's steps.csv as a dict of NumPy arrays (one per column), read by the runs' own reader
     (alm.read_steps); a damaged or older file is a PlotError naming it."""

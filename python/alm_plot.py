@@ -10,7 +10,6 @@
 
 Uses Debian's matplotlib (Agg) and the alm module (for the model and the true dynamics).
 """
-import json
 import os
 import sys
 
@@ -23,7 +22,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from alm_plot_sweep import plot_sweep  # noqa: E402
-from alm_figures import MODE_COLOURS, PlotError, verify, read_steps, trusted_pairs, calibration_axes, save, running_nmse  # noqa: E402,F401
+from alm_figures import MODE_COLOURS, PlotError, verify, read_json, read_steps, trusted_pairs, calibration_axes, save, running_nmse  # noqa: E402,F401
 
 
 def plot_run(run_dir):
@@ -40,8 +39,7 @@ def plot_run(run_dir):
     config = os.path.join(run_dir, "config.toml")
     summary = {}
     if os.path.exists(os.path.join(run_dir, "summary.json")):
-        with open(os.path.join(run_dir, "summary.json")) as f:
-            summary = json.load(f)
+        summary = read_json(os.path.join(run_dir, "summary.json"))
     dof = sum(1 for k in s if k.startswith("q") and k[1:].isdigit())
     out_dir = os.path.join(run_dir, "figures")
     os.makedirs(out_dir, exist_ok=True)
@@ -209,7 +207,10 @@ def plot_run_family(run_dir, summary, dof, out_dir, written):
     path = os.path.join(run_dir, "family_tracking.csv")
     if not os.path.exists(path):
         return
-    t = np.genfromtxt(path, delimiter=",", names=True)
+    try:
+        t = np.genfromtxt(path, delimiter=",", names=True)
+    except ValueError as e:  # numpy names the line, not the file
+        raise PlotError(f"{path}: {' '.join(str(e).split())}") from None
     fig, axs = plt.subplots(dof, 1, figsize=(9, 2.4 * dof), sharex=True, squeeze=False)
     laws = (("q_desired", "desired", "black", "-"), ("q_learned", "learned model + low-gain PD", MODE_COLOURS["controlled"], "-"),
             ("q_true", "true model + low-gain PD", "#2ca02c", "--"), ("q_pid", "high-gain PD alone", MODE_COLOURS["exploring"], ":"))

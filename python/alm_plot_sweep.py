@@ -1,6 +1,5 @@
 """A sweep directory's figures (alm plot SWEEP_DIR): every metric per group (box plots), the
 learning curves, the bound's calibration per group. The helpers are alm_figures'."""
-import json
 import math
 import os
 
@@ -11,7 +10,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import matplotlib.ticker  # noqa: E402
 import numpy as np  # noqa: E402
 
-from alm_figures import PlotError, verify, read_steps, trusted_pairs, calibration_axes, save, column_quantiles, running_nmse, GROUP_COLOURS  # noqa: E402
+from alm_figures import PlotError, verify, read_json, read_toml, read_steps, trusted_pairs, calibration_axes, save, column_quantiles, running_nmse, GROUP_COLOURS  # noqa: E402
 
 
 # What each metric is, as its panel says it: a title and the y axis with its unit ({torque}: N for
@@ -91,9 +90,7 @@ def arm_threshold(sweep_dir, summaries):
 
 def flat_config(path):
     """A run's resolved config.toml as {dotted key: value}."""
-    import tomllib
-    with open(path, "rb") as f:
-        doc = tomllib.load(f)
+    doc = read_toml(path)
     out = {}
     for k, v in doc.items():
         if isinstance(v, dict):
@@ -249,8 +246,7 @@ def plot_sweep(sweep_dir):
             p = os.path.join(sweep_dir, g, r, "summary.json")
             if os.path.exists(p):
                 verify(os.path.join(sweep_dir, g, r))
-                with open(p) as f:
-                    runs.append((r, json.load(f)))
+                runs.append((r, read_json(p)))
         if runs:
             summaries[g] = runs
     if not summaries:

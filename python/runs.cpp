@@ -12,6 +12,7 @@
 
 #include <pybind11/stl.h>
 
+#include <cctype>
 #include <filesystem>
 
 namespace alm::python {
@@ -196,13 +197,36 @@ py::dict load_run(const std::string& dir, bool verify) {
     py::object ctx = warnings.attr("catch_warnings")();
     ctx.attr("__enter__")();
     warnings.attr("simplefilter")("ignore");  // a header without rows is an empty table, not a warning
-    py::object t = np.attr("genfromtxt")(p.string(), py::arg("delimiter") = ",", py::arg("names") = true, py::arg("dtype") = py::none(),
-                                         py::arg("encoding") = "utf-8");
+    py::object t;
+    try {
+      t = np.attr("genfromtxt")(p.string(), py::arg("delimiter") = ",", py::arg("names") = true, py::arg("dtype") = py::none(),
+                                py::arg("encoding") = "utf-8");
+    } catch (py::error_already_set& e) {
+      ctx.attr("__exit__")(py::none(), py::none(), py::none());
+      if (!e.matches(PyExc_ValueError) && !e.matches(PyExc_UnicodeDecodeError)) throw;
+      // numpy names the line ("Line #5 (got 3 columns instead of 9)"), not the file; its spacing collapsed
+      std::string what;
+      for (char c : py::str(e.value()).cast<std::string>())
+        if (!std::isspace(static_cast<unsigned char>(c)) || (!what.empty() && what.back() != ' ')) what += std::isspace(static_cast<unsigned char>(c)) ? ' ' : c;
+      throw py::value_error(p.string() + ": " + what);
+    }
     ctx.attr("__exit__")(py::none(), py::none(), py::none());
     return np.attr("atleast_1d")(t);
   };
   py::dict out;
-  out["summary"] = fs::exists(d / "summary.json") ? json.attr("loads")(alm::io::read_file((d / "summary.json").string())) : py::none();
+  py::object summary = py::none();
+  if (fs::exists(d / "summary.json")) {
+    const std::string path = (d / "summary.json").string();
+    try {
+      summary = json.attr("loads")(alm::io::read_file(path));
+    } catch (py::error_already_set& e) {
+      if (!e.matches(PyExc_ValueError)) throw;
+      const py::object v = e.value();  // json.JSONDecodeError: its line, column and message
+      throw py::value_error(path + ":" + py::str(v.attr("lineno")).cast<std::string>() + ": not readable JSON (" + v.attr("msg").cast<std::string>() +
+                            ", column " + py::str(v.attr("colno")).cast<std::string>() + ")");
+    }
+  }
+  out["summary"] = summary;
   out["complete"] = fs::exists(d / "summary.json");
   out["incomplete"] = fs::exists(d / "INCOMPLETE") ? py::cast(alm::io::read_file((d / "INCOMPLETE").string())) : py::none();
   out["config"] = alm::io::read_file((d / "config.toml").string());

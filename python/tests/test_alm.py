@@ -5,6 +5,7 @@ import math
 import os
 import resource
 import sys
+import re
 import subprocess
 import tempfile
 import threading
@@ -282,6 +283,21 @@ class RunTest(unittest.TestCase):
                 self.assertFalse(os.path.exists(os.path.join(out, "figures")))  # nothing drawn
             os.remove(os.path.join(out, "manifest.json"))  # a run made before manifests
             self.assertEqual(alm.verify_run(out), "no manifest")
+            # unverified, a file that does not parse is named with its line
+            with open(os.path.join(out, "trials.csv"), "w") as f:
+                f.write("trial,samples,end\n1,2,3\n4,5\n")
+            with self.assertRaises(ValueError) as e:
+                alm.load_run(out)
+            self.assertIn(os.path.join(out, "trials.csv") + ": Some errors were detected ! Line #3 (got 2 columns instead of 3)", str(e.exception))
+            with open(path, "a") as f:
+                f.write("}")
+            with self.assertRaises(ValueError) as e:
+                alm.load_run(out)
+            self.assertRegex(str(e.exception), re.escape(path) + r":\d+: not readable JSON \(Extra data, column 1\)")
+            if binary:
+                r = subprocess.run([binary, "plot", out], capture_output=True, text=True)
+                self.assertEqual(r.returncode, 1, r.stderr)
+                self.assertRegex(r.stderr, "error: " + re.escape(path) + r":\d+: not readable JSON")
             with self.assertRaises(FileNotFoundError):
                 alm.verify_run(os.path.join(d, "missing"))
 
