@@ -80,6 +80,13 @@ target_link_libraries(viewer_band_test PRIVATE alm::explore GTest::gtest_main al
 target_include_directories(viewer_band_test PRIVATE ${PROJECT_SOURCE_DIR}/viewer/src)
 gtest_discover_tests(viewer_band_test DISCOVERY_TIMEOUT 60)
 
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)  # the window's state names ImGui's colours
+add_executable(viewer_history_test viewer_history_test.cpp)
+target_link_libraries(viewer_history_test PRIVATE alm::viewer GTest::gtest_main alm_warnings PkgConfig::IMGUI)
+target_include_directories(viewer_history_test PRIVATE ${PROJECT_SOURCE_DIR}/viewer/src)
+gtest_discover_tests(viewer_history_test DISCOVERY_TIMEOUT 60)
+
 add_executable(viewer_test viewer_test.cpp)
 target_link_libraries(viewer_test PRIVATE alm_io alm_test_support GTest::gtest_main stb)
 target_include_directories(viewer_test PRIVATE /usr/include/stb)

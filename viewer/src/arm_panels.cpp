@@ -124,7 +124,7 @@ void draw_arm(Shared& s, Scene& sc, float w, float h) {
       while (first > 0 && s.trial[first - 1] == current && s.mode[first - 1] != 'i') --first;
       std::vector<double> at, applied;
       for (std::size_t i = first; i < n; i += 3) {
-        at.push_back(static_cast<double>(i - first) * sc.config.spec().dt);
+        at.push_back(s.time[i] - s.time[first]);
         applied.push_back(s.tau[i * d + j]);
       }
       p.line(at, applied, IM_COL32(40, 160, 70, 255), 1.0f);

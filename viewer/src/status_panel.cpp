@@ -6,6 +6,7 @@
 #include <alm/learn/nmse.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 
@@ -16,10 +17,10 @@ void draw_status(Shared& s, Scene& sc, float w, float h, double fps, double sim_
   begin_panel("Run", 3, w, h);
   ImGui::Text("%s, strategy %s, theta %.3g, seed %lld", sc.config.spec().task.c_str(), sc.config.spec().strategy.c_str(), sc.config.spec().trust.theta,
               static_cast<long long>(sc.config.spec().seed));
-  long counts[3] = {0, 0, 0};
-  for (std::size_t i = 0; i < n; ++i) ++counts[s.mode[i] == 'i' ? 0 : s.mode[i] == 'c' ? 1 : 2];
-  ImGui::Text("t = %.2f s   trial %d   samples %zu (initial %ld, controlled %ld, exploring %ld)   fields %d", n ? s.time[n - 1] : 0.0,
-              n ? s.trial[n - 1] : 0, n, counts[0], counts[1], counts[2], n ? s.rfs[n - 1] : 0);
+  const std::array<long, 3> counts = n ? s.count[n - 1] : std::array<long, 3>{0, 0, 0};
+  const long shown = s.samples_shown(n);  // the rows are a bounded history of them (Shared)
+  ImGui::Text("t = %.2f s   trial %d   samples %ld (initial %ld, controlled %ld, exploring %ld)   fields %d", n ? s.time[n - 1] : 0.0,
+              n ? s.trial[n - 1] : 0, shown, counts[0], counts[1], counts[2], n ? s.rfs[n - 1] : 0);
   if (sim_rate > 0) ImGui::Text("%.0f frames/s, %.0f steps/s simulated", fps, sim_rate);
   if (!s.replay_of.empty())
     ImGui::Text("replay of %s%s; the model panels show the run's final model", s.replay_of.c_str(), s.finished ? " (to its end)" : "");
@@ -38,9 +39,9 @@ void draw_status(Shared& s, Scene& sc, float w, float h, double fps, double sim_
     ImGui::Checkbox("density", &s.density);
     if (ImGui::Button("Save screenshot")) s.save_screenshot = true;
     ImGui::SameLine();
-    int at = static_cast<int>(n);
+    int at = static_cast<int>(shown);
     ImGui::SetNextItemWidth(300);
-    if (ImGui::SliderInt("shown up to sample (scrub)", &at, 0, static_cast<int>(s.time.size()))) s.shown = at;
+    if (ImGui::SliderInt("shown up to sample (scrub)", &at, 0, static_cast<int>(s.samples))) s.shown = at;
     ImGui::SameLine();
     if (ImGui::Button("Follow")) s.shown = -1;
   } else {
@@ -78,19 +79,24 @@ void draw_status(Shared& s, Scene& sc, float w, float h, double fps, double sim_
   const float row_width = ImGui::GetContentRegionAvail().x, shared_width = fam.members.empty() || choice.scores.empty() ? 0 : row_width / 2 - 4;
   std::vector<double> idx, fields;
   const std::size_t stride = std::max<std::size_t>(1, n / 2000);
-  for (std::size_t i = 0; i < n; i += stride) idx.push_back(static_cast<double>(i)), fields.push_back(s.rfs[i]);
+  auto at = [&](std::size_t row) { return static_cast<double>(s.sample[row]); };  // a row's sample number
+  std::vector<double> boundaries;  // where trials begin; drawn while they are few enough to tell apart
+  for (std::size_t i = 1; i < n; ++i)
+    if (s.trial[i] != s.trial[i - 1]) boundaries.push_back(at(i));
+  if (boundaries.size() > 150) boundaries.clear();
+  for (std::size_t i = 0; i < n; i += stride) idx.push_back(at(i)), fields.push_back(s.rfs[i]);
   {
     const double top = std::max(2.0, 1.15 * (n ? double(s.rfs[n - 1]) : 1.0));
-    Plot p("receptive fields; the mode strip below; trial boundaries: lines", "sample", "fields", Range{0, std::max(1.0, double(n))}, Range{0, top},
+    Plot p(boundaries.empty() && n && s.trial[n - 1] > 150 ? "receptive fields; the mode strip below" : "receptive fields; the mode strip below; trial boundaries: lines", "sample", "fields", Range{0, std::max(1.0, double(shown))}, Range{0, top},
            half);
-    for (std::size_t i = 0; i < n; i += stride) p.point(double(i), 0.04 * top, mode_colour(s.mode[i]), 2.5f);
-    for (std::size_t i = 1; i < n; ++i)
-      if (s.trial[i] != s.trial[i - 1]) p.vline(double(i), IM_COL32(120, 120, 120, 255));
+    for (std::size_t i = 0; i < n; i += stride) p.point(at(i), 0.04 * top, mode_colour(s.mode[i]), 2.5f);
+    for (double x : boundaries) p.vline(x, IM_COL32(120, 120, 120, 255));
     p.line(idx, fields, IM_COL32(20, 20, 20, 255));
   }
   // nMSE of the predictions before each update over the last 200 samples (eq. 5.2, as alm plot
   // draws it: learn::running_nmse), all and controlled (the window over the controlled samples
-  // only), first joint; tracking errors per trial are in trials.csv and alm plot
+  // only), first joint; tracking errors per trial are in trials.csv and alm plot. Where a long
+  // run's history is thinned, over the last 200 rows kept.
   {
     const int d = s.dof;
     const std::size_t window = 200;
@@ -104,15 +110,14 @@ void draw_status(Shared& s, Scene& sc, float w, float h, double fps, double sim_
     const std::vector<double> curve = learn::running_nmse(truth, pred, window), curve_c = learn::running_nmse(truth_c, pred_c, window);
     auto log_of = [](double v) { return std::isfinite(v) ? std::log10(v + 1e-12) : NAN; };
     std::vector<double> xs, all, xs_c, ctrl;
-    for (std::size_t i = window; i < n; i += stride) xs.push_back(double(i)), all.push_back(log_of(curve[i]));
+    for (std::size_t i = window; i < n; i += stride) xs.push_back(at(i)), all.push_back(log_of(curve[i]));
     const std::size_t stride_c = std::max<std::size_t>(1, at_c.size() / 2000);
-    for (std::size_t k = window; k < at_c.size(); k += stride_c) xs_c.push_back(double(at_c[k])), ctrl.push_back(log_of(curve_c[k]));
-    Plot p("log10 nMSE of the predictions before each update (last 200 samples)", "sample", "log10 nMSE", Range{0, std::max(1.0, double(n))},
+    for (std::size_t k = window; k < at_c.size(); k += stride_c) xs_c.push_back(at(at_c[k])), ctrl.push_back(log_of(curve_c[k]));
+    Plot p("log10 nMSE of the predictions before each update (last 200 samples)", "sample", "log10 nMSE", Range{0, std::max(1.0, double(shown))},
            Range{-6, 1}, half);
     p.line(xs, all, IM_COL32(60, 60, 60, 255));
     p.line(xs_c, ctrl, kControlled);
-    for (std::size_t i = 1; i < n; ++i)
-      if (s.trial[i] != s.trial[i - 1]) p.vline(double(i), IM_COL32(120, 120, 120, 255));
+    for (double x : boundaries) p.vline(x, IM_COL32(120, 120, 120, 255));
     p.legend("all actions", IM_COL32(60, 60, 60, 255));
     p.legend("controlled actions", kControlled);
   }

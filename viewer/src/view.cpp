@@ -142,7 +142,7 @@ void draw_mujoco(Shared& s, Scene& scene, int w, int h) {
 // returns whether a restart with a new seed was asked for.
 bool serve_requests(Shared& s, const std::string& out_dir, int w, int h) {
   std::lock_guard lock(s.m);
-  const std::size_t step = s.time.size();
+  const long step = s.samples;
   try {
     if (s.save_screenshot) {
       const std::string path = out_dir + "/screenshot-" + std::to_string(step) + ".png";
@@ -204,7 +204,7 @@ int view(const ViewOptions& o) {
       bool take = false;  // the --screenshot frame: drawn once, when the run has reached --after
       {
         std::lock_guard lock(s.m);
-        meter.update(s.time.size());
+        meter.update(static_cast<std::size_t>(s.samples));
         take = shot && !shot_written && (s.shot_pending || s.finished);
         if (!shot || take) draw_panels(s, scene, w, h, meter.rate);
       }
@@ -247,7 +247,7 @@ int view(const ViewOptions& o) {
     std::lock_guard lock(s.m);
     const double simulated = s.time.empty() ? 0.0 : s.time.back();
     std::fprintf(stderr, "viewer: %ld frames in %.1f s (%.1f frames/s); %zu steps, %.1f s simulated (%.2fx real time)\n", frames, wall, frames / wall,
-                 s.time.size(), simulated, simulated / wall);
+                 static_cast<std::size_t>(s.samples), simulated, simulated / wall);
   }
   finish_run(*runner, !shot);  // window closed mid-run: stop; the run directory is written
   if (!s.error.empty()) throw std::runtime_error(s.error);

@@ -113,8 +113,35 @@ ImU32 family_colour(const FamilyView& f, double nmse) {
   return IM_COL32(210, 40, 40, 220);
 }
 
-void observe(Shared& s, const experiment::StepRecord& r, double after, bool want_shot, Clock::time_point start) {
-  std::unique_lock lock(s.m);
+void keep_bounded(Shared& s) {
+  const std::size_t rows = s.time.size();
+  if (rows < Shared::kRows) return;
+  // the recent window: the current trial's last rows, every one
+  std::size_t recent = rows;
+  while (recent > 0 && s.trial[recent - 1] == s.trial.back() && rows - recent < Shared::kRecent) --recent;
+  // the rows before it: those at the stride (the rows that have left the recent window since the
+  // last time are thinned to it), the stride doubled until they fit
+  std::vector<char> keep(rows, 1);
+  for (std::size_t kept = rows;; s.stride *= 2) {
+    kept = rows - recent;
+    for (std::size_t i = 0; i < recent; ++i) kept += keep[i] = s.sample[i] % s.stride == 0;
+    if (kept <= Shared::kRows * 3 / 4) break;
+  }
+  const auto d = static_cast<std::size_t>(s.dof);
+  auto compact = [&](auto& v, std::size_t width) {
+    std::size_t to = 0;
+    for (std::size_t i = 0; i < rows; ++i) {
+      if (!keep[i]) continue;
+      if (to != i) std::copy_n(v.begin() + static_cast<long>(i * width), width, v.begin() + static_cast<long>(to * width));
+      ++to;
+    }
+    v.resize(to * width);
+  };
+  for (auto* v : {&s.q, &s.qd, &s.qdd, &s.tau, &s.tau_pred, &s.conf, &s.tau_before}) compact(*v, d);
+  compact(s.time, 1), compact(s.mode, 1), compact(s.trial, 1), compact(s.rfs, 1), compact(s.sample, 1), compact(s.count, 1);
+}
+
+void record(Shared& s, const experiment::StepRecord& r) {
   s.dof = static_cast<int>(r.q.size());
   s.time.push_back(r.time);
   for (int i = 0; i < s.dof; ++i) {
@@ -129,6 +156,16 @@ void observe(Shared& s, const experiment::StepRecord& r, double after, bool want
   s.mode.push_back(r.mode[0]);
   s.trial.push_back(r.trial);
   s.rfs.push_back(r.rfs);
+  std::array<long, 3> c = s.count.empty() ? std::array<long, 3>{0, 0, 0} : s.count.back();
+  ++c[r.mode[0] == 'i' ? 0 : r.mode[0] == 'c' ? 1 : 2];
+  s.count.push_back(c);
+  s.sample.push_back(s.samples++);
+  keep_bounded(s);
+}
+
+void observe(Shared& s, const experiment::StepRecord& r, double after, bool want_shot, Clock::time_point start) {
+  std::unique_lock lock(s.m);
+  record(s, r);
   const auto now = Clock::now();
   if (!s.model || now - s.last_snapshot > std::chrono::milliseconds(100)) {
     s.model = r.model->clone();

@@ -14,6 +14,8 @@
 
 #include <imgui.h>
 
+#include <algorithm>
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
@@ -40,9 +42,19 @@ struct Shared {
   std::mutex m;
   std::condition_variable cv;
   int dof = 1;
-  std::vector<double> time, q, qd, qdd, tau, tau_pred, conf, tau_before;  // per step; q etc. flattened (dof)
+  // The recorded steps as rows (q etc. flattened, dof per row). A long run keeps a bounded
+  // history: at most kRows rows, the last steps of the current trial (up to kRecent) every one,
+  // the steps before them thinned evenly to those whose sample number is a multiple of `stride`
+  // (doubled whenever the rows reach kRows), so that the panels show the whole run at constant
+  // memory and cost per frame; the full record is steps.csv.
+  std::vector<double> time, q, qd, qdd, tau, tau_pred, conf, tau_before;
   std::vector<char> mode;
   std::vector<int> trial, rfs;
+  std::vector<long> sample;                ///< each row's sample number (0 for the run's first step)
+  std::vector<std::array<long, 3>> count;  ///< samples by mode (initial, controlled, exploring) up to each row's, inclusive
+  long samples = 0;                        ///< steps observed, every one
+  long stride = 1;
+  static constexpr std::size_t kRows = std::size_t{1} << 17, kRecent = std::size_t{1} << 15;
   std::unique_ptr<learn::Learner> model;  ///< a snapshot of the run's learner
   Clock::time_point last_snapshot{};
   bool paused = false;
@@ -64,12 +76,21 @@ struct Shared {
   std::map<int, experiment::FamilyChoice> choices;
   std::string replay_of;  ///< a replay (alm view RUN_DIR): the run directory; empty for a live run
   long shown = -1;        ///< a replay scrubbed back: the panels show the first `shown` steps (-1: all)
-  /// How many of the recorded steps the panels show.
-  std::size_t visible() const { return shown < 0 ? time.size() : std::min(time.size(), static_cast<std::size_t>(shown)); }
+  /// How many of the rows the panels show (a replay scrubbed back: those of the first `shown` samples).
+  std::size_t visible() const {
+    return shown < 0 ? time.size() : static_cast<std::size_t>(std::lower_bound(sample.begin(), sample.end(), shown) - sample.begin());
+  }
+  /// The samples up to the last row shown.
+  long samples_shown(std::size_t rows) const { return rows ? sample[rows - 1] + 1 : 0; }
   /// The choice of the trial the last shown step belongs to (a replay scrubbed back shows that
   /// trial's), or of the latest trial before it that had one; trial 0: none.
   const experiment::FamilyChoice& shown_choice() const;
 };
+
+/// Appends one step's record to the rows, then keeps them within Shared::kRows (keep_bounded);
+/// the caller holds s.m.
+void record(Shared& s, const experiment::StepRecord& r);
+void keep_bounded(Shared& s);
 
 /// Copies one step's record into the window's state; on the run's thread. Blocks while the
 /// window is paused, paces the run to real time times the speed, and waits at the screenshot's
