@@ -12,6 +12,8 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cerrno>
+#include <cstring>
 #include <chrono>
 #include <cmath>
 #include <csignal>
@@ -22,6 +24,10 @@
 #include <memory>
 #include <stdexcept>
 #include <thread>
+
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
 
 namespace alm::app {
 
@@ -88,7 +94,7 @@ std::string format(const char* f, A... a) {
 
 // Scores the finished runs on common states and writes the tables. `missing` lists the runs
 // without a result; the exit code says whether there are any.
-int write_tables(const experiment::SweepPlan& plan, std::vector<nlohmann::json>& summaries, const std::vector<std::string>& missing,
+int write_tables(const experiment::SweepPlan& plan, std::vector<std::vector<double>>& summaries, const std::vector<std::string>& missing,
                  const std::string& out, int threads, bool pooled, Reporter& say) {
   if (missing.size() == plan.runs.size()) {
     for (std::size_t k = 0; k < missing.size() && k < 10; ++k) say.note("sweep: " + missing[k]);
@@ -120,6 +126,40 @@ int write_tables(const experiment::SweepPlan& plan, std::vector<nlohmann::json>&
 
 int cores() { return static_cast<int>(std::max(1u, std::thread::hardware_concurrency())); }
 
+// One sweep at a time writes a sweep directory: an advisory lock (flock) on OUT/sweep.lock, held
+// by the sweep and the runs it forks, released by the kernel however they end (a SIGKILL too).
+// A second sweep, resume or tabulation of the same directory meanwhile is refused, so that it
+// never clears or tabulates runs that are being written.
+class SweepLock {
+ public:
+  explicit SweepLock(const std::string& out) : path_(out + "/sweep.lock") {
+    std::filesystem::create_directories(out);
+    fd_ = ::open(path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (fd_ < 0) throw std::runtime_error(path_ + ": cannot open (" + std::strerror(errno) + ")");
+    if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+      std::string holder;
+      try {
+        holder = io::read_file(path_);
+      } catch (const std::exception&) {
+      }
+      holder = holder.substr(0, holder.find('\n'));
+      ::close(fd_);
+      throw std::runtime_error(out + ": another alm sweep" + (holder.empty() ? std::string() : " (process " + holder + ")") +
+                               " is working in this directory: nothing was done; wait for it to end, or stop it first");
+    }
+    const std::string pid = std::to_string(::getpid()) + "\n";
+    if (::ftruncate(fd_, 0) == 0 && ::pwrite(fd_, pid.data(), pid.size(), 0) < 0) {
+    }  // the holder's pid, for the message above: a courtesy, not the lock
+  }
+  ~SweepLock() { ::close(fd_); }
+  SweepLock(const SweepLock&) = delete;
+  SweepLock& operator=(const SweepLock&) = delete;
+
+ private:
+  std::string path_;
+  int fd_ = -1;
+};
+
 nlohmann::json read_summary(const experiment::SweepRun& r) {
   const std::string path = r.out_dir + "/summary.json";
   try {
@@ -143,9 +183,13 @@ int run_sweep(const SweepCommand& o) {
   check_options(o);
   std::string out = o.out.empty() ? "results/" + std::filesystem::path(o.sweep).stem().string() : o.out;
   const auto plan = experiment::plan_sweep(o.sweep, out, o.sets);
+  if (o.tabulate && !std::filesystem::is_directory(out)) throw std::runtime_error(out + ": no such sweep directory to tabulate");
+  const SweepLock lock(out);
   Reporter say(o.log);
   for (const auto& w : plan.warnings) say.note("warning: " + w);
-  std::vector<nlohmann::json> summaries(plan.runs.size());
+  // each finished run's numbers as the tables read them (run_metrics), not its whole summary: a
+  // sweep of many runs holds a few dozen numbers a run
+  std::vector<std::vector<double>> summaries(plan.runs.size());
   std::vector<std::string> missing;
 
   if (o.tabulate) {
@@ -175,7 +219,7 @@ int run_sweep(const SweepCommand& o) {
         continue;
       }
       if (experiment::run_finished(r)) {
-        summaries[i] = read_summary(r);
+        summaries[i] = experiment::run_metrics(read_summary(r));
         continue;
       }
       std::string why = experiment::run_state(r);
@@ -282,10 +326,13 @@ int run_sweep(const SweepCommand& o) {
       [&](const experiment::RunOutcome& r) {
         ++done;
         const auto& run = plan.runs[r.index];
+        std::string found;
         if (r.finished) {
-          summaries[r.index] = read_summary(run);
+          const nlohmann::json summary = read_summary(run);
+          summaries[r.index] = experiment::run_metrics(summary);
+          found = outcome(summary);
           try {
-            experiment::compact_run(plan, r.index, summaries[r.index]);  // its steps.csv kept only where a figure or table reads it
+            experiment::compact_run(plan, r.index, summary);  // its steps.csv kept only where a figure or table reads it
           } catch (const std::exception& e) {
             say.note("warning: " + run.out_dir + ": its steps.csv is kept whole (" + e.what() + ")");
           }
@@ -294,7 +341,7 @@ int run_sweep(const SweepCommand& o) {
           why[r.index] = r.state + ", log " + r.log;
         }
         const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        const std::string what = r.finished ? "done, " + outcome(summaries[r.index]) : "FAILED (" + r.state + "), see " + r.log;
+        const std::string what = r.finished ? "done, " + found : "FAILED (" + r.state + "), see " + r.log;
         // the time left, from the pace so far (runs of one sweep take alike long, roughly)
         const double left = elapsed / static_cast<double>(done) * static_cast<double>(todo.size() - done);
         const std::string line = format("[%zu/%zu] %s %s: %s (%.1f s elapsed, about %.0f s left)", done, todo.size(), run.group.c_str(),
@@ -315,9 +362,9 @@ int run_sweep(const SweepCommand& o) {
   }
   for (std::size_t i = 0; i < plan.runs.size(); ++i) {
     const auto& r = plan.runs[i];
-    if (!summaries[i].is_null()) continue;
+    if (!summaries[i].empty()) continue;
     if (!failed[i] && experiment::run_finished(r)) {
-      summaries[i] = read_summary(r);  // finished by an earlier sweep (--resume)
+      summaries[i] = experiment::run_metrics(read_summary(r));  // finished by an earlier sweep (--resume)
       continue;
     }
     missing.push_back(run_label(r) + ": " + (failed[i] ? why[i] : experiment::run_state(r)));

@@ -107,10 +107,13 @@ TEST_F(Manifest, ADamagedRunIsNamedWithItsFileThenMovedAsideAndRedoneToTheSameTa
   EXPECT_TRUE(has(r.err, "3 finished runs verified against their manifests")) << r.err;
   EXPECT_TRUE(has(r.err, "3 of 3 runs finished (left as they are), 0 to run")) << r.err;
   std::ofstream(file("hurt/a/seed1/steps.csv"), std::ios::app) << "1,2,3\n";
+  fs::remove(file("hurt/a/seed2/summary.json"));  // a finished run that lost its summary is damaged, not unstarted
   r = sweep("hurt", " --resume");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_TRUE(has(r.err, "seed1: steps.csv: ")) << r.err;
+  EXPECT_TRUE(has(r.err, "seed2: summary.json: missing; moved to")) << r.err;
   EXPECT_TRUE(fs::exists(file("hurt/damaged/a/seed1-2/steps.csv")));
+  EXPECT_TRUE(fs::exists(file("hurt/damaged/a/seed2-2/steps.csv")));
   EXPECT_EQ(untimed_table(file("hurt/table.csv")), untimed_table(file("clean/table.csv")));
 }
 

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include <fcntl.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -36,9 +37,15 @@ pid_t start(const std::string& program, const std::function<int(const SweepRun&)
   std::fflush(nullptr);
   std::cout.flush();
   std::cerr.flush();
+  const pid_t parent = ::getpid();
   const pid_t pid = ::fork();
   if (pid < 0) throw std::runtime_error("sweep: cannot start a process");
   if (pid == 0) {
+    // A run never outlives its sweep: were the sweep killed (SIGKILL, a crash), a run left going
+    // would write into a directory a resumed sweep clears and redoes. It dies with the sweep and
+    // leaves its INCOMPLETE, which --resume redoes.
+    ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+    if (::getppid() != parent) ::_exit(1);  // the sweep died before the line above
     sigset_t none;
     sigemptyset(&none);
     ::sigprocmask(SIG_SETMASK, &none, nullptr);  // the pool blocks SIGCHLD; the run must not inherit that

@@ -230,9 +230,14 @@ std::vector<std::size_t> unfinished_runs(const SweepPlan& plan) {
 }
 
 Verification verify_runs(const SweepPlan& plan, int threads) {
+  // finished: a summary.json, or a manifest (a run that lost its summary is damaged, not
+  // unstarted), and no INCOMPLETE
   std::vector<std::size_t> finished;
-  for (std::size_t i = 0; i < plan.runs.size(); ++i)
-    if (run_finished(plan.runs[i])) finished.push_back(i);
+  for (std::size_t i = 0; i < plan.runs.size(); ++i) {
+    std::error_code ec;
+    const fs::path dir(plan.runs[i].out_dir);
+    if (run_finished(plan.runs[i]) || (fs::exists(dir / kManifest, ec) && !fs::exists(dir / "INCOMPLETE", ec))) finished.push_back(i);
+  }
   std::vector<RunCheck> checks(plan.runs.size());
   std::atomic<std::size_t> next{0};
   auto work = [&] {

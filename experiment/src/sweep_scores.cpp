@@ -199,11 +199,12 @@ bool compact_run(const SweepPlan& plan, std::size_t index, const nlohmann::json&
   return true;
 }
 
-void add_pooled_nmse(const SweepPlan& plan, std::vector<nlohmann::json>& summaries, const std::function<void(const std::string&)>& progress,
+void add_pooled_nmse(const SweepPlan& plan, std::vector<std::vector<double>>& metrics, const std::function<void(const std::string&)>& progress,
                      int threads) {
+  const auto pooled_at = static_cast<std::size_t>(std::find(table_metrics().begin(), table_metrics().end(), "nmse_pooled") - table_metrics().begin());
   std::map<std::int64_t, std::vector<std::size_t>> by_seed;
   for (std::size_t i = 0; i < plan.runs.size(); ++i)
-    if (i < summaries.size() && !summaries[i].is_null()) by_seed[plan.runs[i].seed].push_back(i);
+    if (i < metrics.size() && !metrics[i].empty()) by_seed[plan.runs[i].seed].push_back(i);
   const std::vector<std::pair<std::int64_t, std::vector<std::size_t>>> seeds(by_seed.begin(), by_seed.end());
   // Seeds are scored in parallel, each by one thread into its own runs' summaries (the same
   // numbers with any number of threads). Plants are made one at a time (MuJoCo's parser is not
@@ -239,7 +240,7 @@ void add_pooled_nmse(const SweepPlan& plan, std::vector<nlohmann::json>& summari
       learn::Nmse e;
       for (const auto& x : pool) e.add(plant->inverse_dynamics(x.head(n), x.segment(n, n), x.tail(n)), model->predict(x).y);
       const double v = e.value();
-      summaries[i]["nmse_pooled"] = std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+      metrics[i][pooled_at] = std::isfinite(v) ? v : std::numeric_limits<double>::quiet_NaN();
     }
   };
   auto work = [&] {
@@ -259,9 +260,8 @@ void add_pooled_nmse(const SweepPlan& plan, std::vector<nlohmann::json>& summari
     if (e) std::rethrow_exception(e);  // the first seed's error, whatever the threads' order
 }
 
-SweepTable tabulate(const SweepPlan& plan, const std::vector<nlohmann::json>& summaries) {
-  SweepTable t;
-  t.metrics = {"reached_goal",
+const std::vector<std::string>& table_metrics() {
+  static const std::vector<std::string> metrics = {"reached_goal",
                "first_trial_success",
                "trials",
                "samples_total",
@@ -294,6 +294,25 @@ SweepTable tabulate(const SweepPlan& plan, const std::vector<nlohmann::json>& su
                "rejected_updates",
                "wall_seconds",
                "x_realtime"};
+  return metrics;
+}
+
+std::vector<double> run_metrics(const nlohmann::json& summary) {
+  std::vector<double> v;
+  for (const auto& m : table_metrics()) v.push_back(metric_of(summary, m));
+  return v;
+}
+
+SweepTable tabulate(const SweepPlan& plan, const std::vector<nlohmann::json>& summaries) {
+  std::vector<std::vector<double>> metrics(summaries.size());
+  for (std::size_t i = 0; i < summaries.size(); ++i)
+    if (!summaries[i].is_null()) metrics[i] = run_metrics(summaries[i]);
+  return tabulate(plan, metrics);
+}
+
+SweepTable tabulate(const SweepPlan& plan, const std::vector<std::vector<double>>& metrics) {
+  SweepTable t;
+  t.metrics = table_metrics();
   for (const auto& g : plan.groups) {
     SweepTable::Row row;
     row.group = g;
@@ -301,9 +320,9 @@ SweepTable tabulate(const SweepPlan& plan, const std::vector<nlohmann::json>& su
     for (std::size_t i = 0; i < plan.runs.size(); ++i) {
       if (plan.runs[i].group != g) continue;
       ++row.runs;
-      if (summaries[i].is_null()) continue;
+      if (i >= metrics.size() || metrics[i].empty()) continue;
       ++row.complete;
-      for (std::size_t m = 0; m < t.metrics.size(); ++m) values[m].push_back(metric_of(summaries[i], t.metrics[m]));
+      for (std::size_t m = 0; m < t.metrics.size(); ++m) values[m].push_back(metrics[i][m]);
     }
     for (const auto& v : values) {
       row.median.push_back(quantile(v, 0.5));

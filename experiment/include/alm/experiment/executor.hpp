@@ -38,7 +38,8 @@ class Executor {
 
 /// Child processes on this machine, `jobs` at a time (>= 1). On a stop, runs not started are not
 /// started and the running ones are sent SIGINT (each marks its directory INCOMPLETE) and waited
-/// for.
+/// for. A run dies with the process that started it (PR_SET_PDEATHSIG): a sweep killed outright
+/// leaves no run going, only INCOMPLETE directories.
 class LocalPool final : public Executor {
  public:
   /// Each run is `program run ...` (program: the alm binary), started with exec.

@@ -72,8 +72,8 @@ std::string run_state(const SweepRun& r);
 /// configuration it names, or --set changed since) is refused with a ConfigError naming it.
 std::vector<std::size_t> unfinished_runs(const SweepPlan& plan);
 
-/// A finished run (summary.json, no INCOMPLETE) whose files do not match its manifest
-/// (manifest.hpp), or, made before manifests, whose summary.json is not readable JSON.
+/// A finished run (summary.json or manifest.json, no INCOMPLETE) whose files do not match its
+/// manifest (manifest.hpp), or, made before manifests, whose summary.json is not readable JSON.
 struct RunDamage {
   std::size_t index = 0;  ///< in plan.runs
   std::string what;       ///< "DIR: summary.json: 20 bytes where the manifest says 5130; ..."
@@ -108,16 +108,24 @@ struct SweepTable {
   std::string markdown() const;
 };
 SweepTable tabulate(const SweepPlan& plan, const std::vector<nlohmann::json>& summaries);
+/// The same from each run's numbers (run_metrics(); empty: no result), so that a sweep of many
+/// runs holds a few dozen numbers a run rather than every summary.
+SweepTable tabulate(const SweepPlan& plan, const std::vector<std::vector<double>>& metrics);
+/// The table's metrics, in its order.
+const std::vector<std::string>& table_metrics();
+/// A finished run's summary.json as the table reads it: one number per table_metrics() (NaN where
+/// the run has none; the per-trial ones take the last trial, n_rfs sums, peak_torque its largest).
+std::vector<double> run_metrics(const nlohmann::json& summary);
 
 /// Scores every finished run's final model on one common set of states, so that a strategy is
 /// not judged only on the states it chose: for each seed, the union of the states (q, qd,
 /// observed qdd) every run of that seed visited (at most 2,000 from each run's steps.csv, evenly
 /// spaced), and there the nMSE (eq. 5.2) of the run's model against its plant's true inverse
-/// dynamics, into summaries[i]["nmse_pooled"]. Runs of a seed whose plants differ in their
+/// dynamics, into metrics[i] at nmse_pooled (runs with empty metrics have no result). Runs of a seed whose plants differ in their
 /// number of joints are not pooled. Throws std::runtime_error naming an unreadable file.
 /// `progress`, if given, hears of each seed as it starts (large models make this slow), from
 /// any of the `threads` that score the seeds in parallel (the numbers do not depend on them).
-void add_pooled_nmse(const SweepPlan& plan, std::vector<nlohmann::json>& summaries, const std::function<void(const std::string&)>& progress = {},
+void add_pooled_nmse(const SweepPlan& plan, std::vector<std::vector<double>>& metrics, const std::function<void(const std::string&)>& progress = {},
                      int threads = 1);
 
 /// Quantile q in [0, 1] of the values, linearly interpolated (NaN for none).
