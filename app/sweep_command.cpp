@@ -22,6 +22,7 @@
 #include <iostream>
 #include <map>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <thread>
 
@@ -184,7 +185,10 @@ int run_sweep(const SweepCommand& o) {
   std::string out = o.out.empty() ? "results/" + std::filesystem::path(o.sweep).stem().string() : o.out;
   const auto plan = experiment::plan_sweep(o.sweep, out, o.sets);
   if (o.tabulate && !std::filesystem::is_directory(out)) throw std::runtime_error(out + ": no such sweep directory to tabulate");
-  const SweepLock lock(out);
+  // the lock of a directory that exists is taken at once; a new one is made, locked, only once
+  // everything that can be checked is (below), so that a sweep refused leaves nothing behind
+  std::optional<SweepLock> lock;
+  if (std::filesystem::is_directory(out)) lock.emplace(out);
   Reporter say(o.log);
   for (const auto& w : plan.warnings) say.note("warning: " + w);
   // each finished run's numbers as the tables read them (run_metrics), not its whole summary: a
@@ -300,6 +304,7 @@ int run_sweep(const SweepCommand& o) {
         },
         jobs);
   }
+  if (!lock) lock.emplace(out);
   if (o.force)
     for (const auto& r : plan.runs) experiment::clear_run_directory(r.out_dir);
   else if (o.resume)

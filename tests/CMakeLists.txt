@@ -52,6 +52,12 @@ add_dependencies(cli_sweep_output_test alm)
 alm_test(cli_manifest_test cli_manifest_test.cpp)
 target_link_libraries(cli_manifest_test PRIVATE alm::experiment)
 add_dependencies(cli_manifest_test alm)
+# A sweep under a seeded schedule of faults (runs and the sweep killed, finished runs damaged, the
+# disk filled where a tmpfs can be mounted), resumed to the undisturbed sweep's tables; the long
+# version's numbers are in docs/clusters.md.
+add_test(NAME chaos_sweep COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/chaos-sweep --alm $<TARGET_FILE:alm> --faults 16 --seeds 2 --disk-full
+                                  --work ${CMAKE_CURRENT_BINARY_DIR}/chaos)
+set_tests_properties(chaos_sweep PROPERTIES TIMEOUT 600 RESOURCE_LOCK chaos)
 
 # Sweeps on a real one-node Slurm cluster: the fixture starts scripts/slurm-local (and stops it if
 # it started it); where it cannot (not root, no packages) it is skipped, and so are the tests.

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <iostream>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <stdexcept>
 #include <vector>
@@ -75,6 +76,17 @@ pid_t start(const std::string& program, const std::function<int(const SweepRun&)
   return pid;
 }
 
+// The last "error: ..." line of a run's log (what made it fail, in its own words), at most 300
+// characters; "" if there is none.
+std::string last_error(const std::string& log) {
+  std::ifstream in(log);
+  std::string line, last;
+  while (std::getline(in, line))
+    if (line.rfind("error: ", 0) == 0) last = line.substr(7);
+  if (last.size() > 300) last = last.substr(0, 297) + "...";
+  return last;
+}
+
 }  // namespace
 
 LocalPool::LocalPool(std::string program, int jobs) : program_(std::move(program)), jobs_(jobs) {
@@ -138,6 +150,7 @@ bool LocalPool::execute(const SweepPlan& plan, const std::vector<std::size_t>& t
         o.state = "exit status " + std::to_string(WEXITSTATUS(status));
       else
         o.state = "ended";
+      if (const std::string why = last_error(o.log); !why.empty()) o.state += ": " + why;
     }
     on_end(o);
   }

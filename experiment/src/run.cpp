@@ -175,7 +175,9 @@ bool is_run_directory(const std::string& dir) {
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) return false;
   if (fs::is_empty(dir, ec)) return true;
-  return fs::exists(fs::path(dir) / "config.toml") && first_foreign(dir).empty();
+  // a run writes INCOMPLETE first and config.toml next: a run stopped between them (a full disk)
+  // has only the first
+  return (fs::exists(fs::path(dir) / "config.toml") || fs::exists(fs::path(dir) / "INCOMPLETE")) && first_foreign(dir).empty();
 }
 
 void clear_run_directory(const std::string& dir) {
@@ -184,7 +186,7 @@ void clear_run_directory(const std::string& dir) {
     const std::string foreign = fs::is_directory(dir) ? first_foreign(dir) : "";
     throw std::runtime_error(dir + ": not replaced: it is not a run directory (" +
                              (fs::is_directory(dir)
-                                  ? (fs::exists(fs::path(dir) / "config.toml") ? "it holds '" + foreign + "', which no run writes" : "no config.toml")
+                                  ? (foreign.empty() ? "no config.toml and no INCOMPLETE" : "it holds '" + foreign + "', which no run writes")
                                   : "not a directory") +
                              ")");
   }

@@ -62,8 +62,8 @@ struct RunOptions {
   nlohmann::json placement;
 };
 
-/// Whether `dir` holds only what runs write (config.toml and the files and logs beside it): a
-/// directory --force may replace. An empty directory is one.
+/// Whether `dir` holds only what runs write (config.toml or INCOMPLETE, and the files beside
+/// them): a directory --force and --resume may replace. An empty directory is one.
 bool is_run_directory(const std::string& dir);
 /// Removes a run directory's contents; throws std::runtime_error naming it (and what it holds
 /// that no run writes) if it is not one.
