@@ -134,4 +134,25 @@ TEST_F(Manifest, ARunWithoutOneIsTabulatedButSaidToBeUnverifiedAndABrokenSummary
   EXPECT_TRUE(has(alm::experiment::check_run(file("old/a/seed2")).what(file("old/a/seed2")), "manifest.json: version 9, and this ALM reads version 1"));
 }
 
+// While a sweep works in a directory, a second one there is refused before it does anything; a
+// sweep killed outright leaves no run going (each dies with it) and is resumed.
+TEST_F(Cli, OneSweepAtATimeInADirectoryAndNoRunOutlivesItsSweep) {
+  write("long.toml", "seeds = 2\n[[group]]\nname = \"arm\"\nconfig = \"" + std::string(ALM_SOURCE_DIR) +
+                         "/configs/arm2.toml\"\nset = [\"max_trials=200\", \"arm.nmse_threshold=1e-12\"]\n");
+  const std::string sweep = std::string(ALM_BINARY) + " sweep " + file("long.toml") + " --jobs 2 --out " + file("out");
+  // the first sweep, killed with SIGKILL once its runs have written steps; meanwhile a second one
+  const auto r = run_raw("sh -c '" + sweep + " 2>/dev/null & pid=$!; n=0; until [ -s " + file("out/arm/seed1/steps.csv") +
+                         " ]; do sleep 0.05; n=$((n+1)); [ $n -gt 2400 ] && break; done; " + sweep + " --resume; echo second=$?; kill -KILL $pid; sleep 0.5; "
+                         "pgrep -f \"^" + std::string(ALM_BINARY) + " sweep " + file("long.toml") + "\" | wc -l'");
+  EXPECT_TRUE(has(r.err, "another alm sweep (process ")) << r.err;
+  EXPECT_TRUE(has(r.err, "is working in this directory: nothing was done")) << r.err;
+  EXPECT_TRUE(has(r.out, "second=1")) << r.out;
+  EXPECT_TRUE(has(r.out, "\n0\n")) << r.out;  // no run (nor sweep) left going
+  for (const char* s : {"seed1", "seed2"}) EXPECT_TRUE(fs::exists(file(std::string("out/arm/") + s + "/INCOMPLETE"))) << s;
+  // and the lock went with them: a resume may start (stopped at once: its runs are long)
+  const auto again = run("sweep " + file("long.toml") + " --out " + file("out") + " --tabulate");
+  EXPECT_FALSE(has(again.err, "another alm sweep")) << again.err;
+  EXPECT_TRUE(has(again.err, "0 of 2 runs finished")) << again.err;
+}
+
 }  // namespace
