@@ -239,6 +239,26 @@ int run_sweep(const SweepCommand& o) {
   }
 
   std::vector<std::size_t> todo;
+  if (o.resume && std::filesystem::exists(std::filesystem::path(out) / "slurm" / "jobs.txt")) {
+    // Runs an earlier submission left in Slurm's queue (its sweep stopped waiting, or was killed)
+    // are still to write their directories: a resume that cleared and resubmitted them would
+    // have two tasks writing one run. Refused, naming them, until they have left the queue.
+    experiment::SlurmArray earlier("", out, {});
+    earlier.recall();
+    std::string err;
+    const auto queued = earlier.queue(&err);
+    if (!queued)
+      throw std::runtime_error(out + ": cannot ask Slurm which of this sweep's runs are still queued (" + err +
+                               "): nothing was done; --resume once squeue answers");
+    if (!queued->empty()) {
+      std::string names;
+      std::size_t shown = 0;
+      for (const auto& [i, state] : *queued)
+        if (shown++ < 5) names += (names.empty() ? "" : ", ") + (i < plan.runs.size() ? run_label(plan.runs[i]) : "run " + std::to_string(i)) + " (" + state + ")";
+      throw std::runtime_error(out + ": " + std::to_string(queued->size()) + " of this sweep's runs are still in Slurm's queue (" + names +
+                               (queued->size() > 5 ? ", ..." : "") + "): nothing was done; wait for them to end, or scancel them, then --resume");
+    }
+  }
   if (o.resume) {
     // A damaged run (a file that does not match its manifest) is moved aside, never deleted, and
     // redone like one that never ran.

@@ -35,6 +35,8 @@ alm_test(lwpr_extrapolation_test lwpr_extrapolation_test.cpp)
 alm_test(lwpr_screen_test lwpr_screen_test.cpp)
 target_include_directories(lwpr_screen_test PRIVATE ${PROJECT_SOURCE_DIR}/lwpr/src)  # the test hooks of geometry.hpp
 alm_test(io_test io_test.cpp)
+alm_test(formats_test formats_test.cpp)
+target_link_libraries(formats_test PRIVATE alm::learn)
 alm_test(ssgp_test ssgp_test.cpp)
 target_link_libraries(ssgp_test PRIVATE alm::ssgp)
 alm_test(ssgp_refit_test ssgp_refit_test.cpp)
@@ -57,7 +59,10 @@ add_dependencies(cli_manifest_test alm)
 # version's numbers are in docs/clusters.md.
 add_test(NAME chaos_sweep COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/chaos-sweep --alm $<TARGET_FILE:alm> --faults 16 --seeds 2 --disk-full
                                   --work ${CMAKE_CURRENT_BINARY_DIR}/chaos)
-set_tests_properties(chaos_sweep PROPERTIES TIMEOUT 600 RESOURCE_LOCK chaos)
+set_tests_properties(chaos_sweep PROPERTIES TIMEOUT 600 RESOURCE_LOCK chaos LABELS slow)  # the release build only: seconds of sweeps
+add_test(NAME chaos_sweep_slurm COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/chaos-sweep --slurm --alm $<TARGET_FILE:alm> --faults 12 --seeds 2
+                                        --work ${CMAKE_CURRENT_BINARY_DIR}/chaos-slurm)
+set_tests_properties(chaos_sweep_slurm PROPERTIES TIMEOUT 600 LABELS slurm FIXTURES_REQUIRED slurm_cluster RESOURCE_LOCK slurm SKIP_RETURN_CODE 77)
 
 # Sweeps on a real one-node Slurm cluster: the fixture starts scripts/slurm-local (and stops it if
 # it started it); where it cannot (not root, no packages) it is skipped, and so are the tests.

@@ -1,8 +1,11 @@
 #include "alm/experiment/steps_csv.hpp"
 
 #include <alm/io/csv_row.hpp>
+#include <alm/io/excerpt.hpp>
 
+#include <algorithm>
 #include <array>
+#include <cctype>
 #include <charconv>
 #include <stdexcept>
 #include <string_view>
@@ -66,6 +69,35 @@ void append_row(const StepRecord& r, std::string& out) {
 
 }  // namespace steps_csv
 
+namespace {
+
+// Why a header is not this ALM's, precisely: the columns it lacks and those it has that this ALM
+// does not write, for the number of joints its q columns give.
+std::string header_difference(const std::vector<std::string>& have) {
+  int dof = 0;
+  for (const auto& c : have)
+    if (c.size() > 1 && c[0] == 'q' && std::all_of(c.begin() + 1, c.end(), [](char ch) { return std::isdigit(static_cast<unsigned char>(ch)); })) ++dof;
+  if (dof == 0) return "not the header of a steps.csv (no q0 column; it starts '" + io::excerpt(have.empty() ? std::string() : have.front()) + "')";
+  std::vector<std::string_view> cells;
+  const std::string want_text = steps_csv::header(dof);
+  io::split_row(std::string_view(want_text).substr(0, want_text.size() - 1), cells);
+  const std::vector<std::string> want(cells.begin(), cells.end());
+  auto list = [](const std::vector<std::string>& of, const std::vector<std::string>& without) {
+    std::string out;
+    for (const auto& c : of)
+      if (std::find(without.begin(), without.end(), c) == without.end()) out += (out.empty() ? "" : ", ") + c;
+    return out;
+  };
+  const std::string missing = list(want, have), extra = list(have, want);
+  std::string why = "not the columns of a steps.csv this ALM writes for " + std::to_string(dof) + " joint(s)";
+  if (!missing.empty()) why += ": it lacks " + missing;
+  if (!extra.empty()) why += std::string(missing.empty() ? ": it has " : "; it has ") + extra + ", which this ALM does not write";
+  if (missing.empty() && extra.empty()) why += ": the same columns in another order";
+  return why + " (a run made by an older ALM: alm run RUN_DIR/config.toml makes it again with this one)";
+}
+
+}  // namespace
+
 StepsReader::StepsReader(std::string path) : path_(std::move(path)), in_(path_) {
   if (!in_) throw std::runtime_error(path_ + ": cannot open");
   if (!std::getline(in_, text_)) throw std::runtime_error(path_ + ": empty (no header)");
@@ -74,8 +106,7 @@ StepsReader::StepsReader(std::string path) : path_(std::move(path)), in_(path_) 
   columns_.assign(cells.begin(), cells.end());
   const std::size_t cols = columns_.size();
   if (cols < kLeading + kGroups + kTrailing || (cols - kLeading - kTrailing) % kGroups != 0 || steps_csv::header(static_cast<int>((cols - kLeading - kTrailing) / kGroups)) != text_ + "\n")
-    throw std::runtime_error(path_ + ":1: not the header of a steps.csv this ALM writes (it starts '" + text_.substr(0, 40) +
-                             "'; a run made by an older ALM? run it again)");
+    throw std::runtime_error(path_ + ":1: " + header_difference(columns_));
   dof_ = static_cast<int>((cols - kLeading - kTrailing) / kGroups);
 }
 

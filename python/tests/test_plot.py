@@ -140,6 +140,7 @@ class PlotTest(unittest.TestCase):
             code, err = plot(run)
             self.assertEqual(code, 1)
             self.assertIn("older ALM", err)
+            self.assertIn("not the columns of a steps.csv this ALM writes for 1 joint(s): it lacks tau_before0", err)
             # a truncated one
             with open(os.path.join(run, "steps.csv"), "w") as f:
                 f.write("\n".join(lines[:50]) + "\n1,2,3\n")
