@@ -272,6 +272,21 @@ int run_sweep(const SweepCommand& o) {
       if (!experiment::is_run_directory(plan.runs[i].out_dir)) experiment::clear_run_directory(plan.runs[i].out_dir);  // throws, naming it
     say.note(format("sweep: resuming %s: %zu of %zu runs finished (left as they are), %zu to run", out.c_str(), plan.runs.size() - todo.size(),
                  plan.runs.size(), todo.size()));
+    // what each left, so that nothing that stopped a run goes unsaid (a sweep killed before it
+    // could report its runs' ends): the run's own state, and Slurm's word where it ran there
+    std::optional<experiment::SlurmArray> earlier;
+    if (std::filesystem::exists(std::filesystem::path(out) / "slurm" / "jobs.txt")) {
+      earlier.emplace("", out, experiment::SlurmOptions{});
+      earlier->recall();
+    }
+    for (std::size_t k = 0; k < todo.size() && k < 20; ++k) {
+      const auto& r = plan.runs[todo[k]];
+      std::string state = experiment::run_state(r);
+      if (earlier && std::filesystem::exists(std::filesystem::path(out) / "slurm" / "exit" / std::to_string(todo[k])))
+        state += " (" + earlier->end_state(todo[k]) + ")";
+      say.note("sweep: to run again: " + run_label(r) + ": " + state);
+    }
+    if (todo.size() > 20) say.note(format("sweep: ... and %zu more to run", todo.size() - 20));
   } else {
     // Every run directory is checked before anything starts: an earlier sweep's results are
     // never mixed with new ones, and are replaced only when asked (--force).

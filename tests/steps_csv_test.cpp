@@ -115,7 +115,9 @@ TEST_F(StepsCsv, ADamagedFileIsAnErrorNamingItsLine) {
   m = damaged(13, row);
   EXPECT_NE(m.find("bad.csv:13: column mode: 'flying' is not a mode"), std::string::npos) << m;
   m = damaged(1, "step,trial,time,q0");
-  EXPECT_NE(m.find("bad.csv:1: not the header of a steps.csv"), std::string::npos) << m;
+  EXPECT_NE(m.find("bad.csv:1: not the columns of a steps.csv this ALM writes for 1 joint(s): it lacks qd0, qdd_desired0"), std::string::npos) << m;
+  m = damaged(1, "a,b,c");
+  EXPECT_NE(m.find("bad.csv:1: not the header of a steps.csv (no q0 column"), std::string::npos) << m;
   // a number that parses only in part is not a number
   row = lines[20];
   const auto q0 = row.find(',', row.find(',', row.find(',') + 1) + 1);  // after step, trial, time
