@@ -255,6 +255,14 @@ TEST_F(Viewer, ARunDirectoryIsReplayedFromItsRecords) {
   r = xvfb(" view " + file("bad") + " --screenshot " + file("bad.png") + " --after 5");
   EXPECT_NE(r.code, 0);
   EXPECT_NE(r.err.find("steps.csv:3"), std::string::npos) << r.err;
+  // a run of an older ALM, whose steps.csv lacks a column: the replay says which
+  const std::string header = steps.substr(0, steps.find('\n'));
+  const auto col = header.find(",tau_true0");
+  ASSERT_NE(col, std::string::npos);
+  alm::io::write_atomically(file("bad/steps.csv"), header.substr(0, col) + header.substr(col + 10) + "\n");
+  r = xvfb(" view " + file("bad") + " --screenshot " + file("older.png") + " --after 5");
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.err.find("steps.csv:1: not the columns of a steps.csv this ALM writes for 1 joint(s): it lacks tau_true0"), std::string::npos) << r.err;
 }
 
 TEST_F(Viewer, ResizingThenClosingTheWindowMidRunLeavesAnIncompleteRunDirectory) {
