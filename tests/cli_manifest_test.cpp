@@ -2,6 +2,7 @@
 // checked by --tabulate and --resume, which names a damaged run with the file that does not
 // match and redoes it after moving it aside.
 #include <alm/experiment/manifest.hpp>
+#include <alm/experiment/run.hpp>
 #include <alm/io/atomic_file.hpp>
 
 #include <gtest/gtest.h>
@@ -10,6 +11,12 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <thread>
+#include <chrono>
+
+#include <csignal>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include "cli_fixture.hpp"
 
@@ -132,6 +139,53 @@ TEST_F(Manifest, ARunWithoutOneIsTabulatedButSaidToBeUnverifiedAndABrokenSummary
   EXPECT_TRUE(has(alm::experiment::check_run(file("old/a/seed2")).what(file("old/a/seed2")), "manifest.json: not readable JSON"));
   alm::io::write_atomically(file("old/a/seed2/manifest.json"), "{\"format\": \"alm-run-manifest\", \"version\": 9, \"files\": {}}");
   EXPECT_TRUE(has(alm::experiment::check_run(file("old/a/seed2")).what(file("old/a/seed2")), "manifest.json: version 9, and this ALM reads version 1"));
+}
+
+// A run directory's clearing cut short at any moment (the sweep killed while its --resume clears a
+// run to redo it) still leaves a run directory, which the next clearing empties: never a remnant
+// without config.toml and INCOMPLETE that no sweep would touch again.
+TEST_F(Cli, AClearingCutShortAtAnyMomentLeavesARunDirectoryTheNextOneEmpties) {
+  const std::string dir = file("out/arm/seed1");
+  auto fill = [&] {  // what a run writes first, then a run's worth of files (the viewer's saved models)
+    fs::create_directories(dir);
+    write("out/arm/seed1/INCOMPLETE", "");
+    write("out/arm/seed1/config.toml", "max_trials = 1\n");
+    for (const char* f : {"steps.csv", "trials.csv", "summary.json", "manifest.json"}) write(std::string("out/arm/seed1/") + f, "x");
+    for (int k = 0; k < 3000; ++k) std::ofstream(dir + "/model-" + std::to_string(k) + ".alm") << "x";
+  };
+  fill();
+  const auto t0 = std::chrono::steady_clock::now();
+  alm::experiment::clear_run_directory(dir);
+  const double whole = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  ASSERT_TRUE(fs::is_empty(dir));
+  int cut = 0;
+  for (int k = 1; k <= 24; ++k) {
+    fill();
+    int ready[2];
+    ASSERT_EQ(::pipe(ready), 0);
+    const pid_t child = ::fork();
+    ASSERT_GE(child, 0);
+    if (child == 0) {
+      char c = 1;
+      if (::write(ready[1], &c, 1) != 1) ::_exit(2);
+      alm::experiment::clear_run_directory(dir);
+      ::_exit(0);
+    }
+    char c;
+    ASSERT_EQ(::read(ready[0], &c, 1), 1);
+    std::this_thread::sleep_for(std::chrono::duration<double>(whole * k / 25.0));  // spread over a clearing
+    ::kill(child, SIGKILL);
+    int status = 0;
+    ::waitpid(child, &status, 0);
+    ::close(ready[0]);
+    ::close(ready[1]);
+    const bool killed = WIFSIGNALED(status);
+    if (killed && !fs::is_empty(dir)) ++cut;
+    EXPECT_TRUE(alm::experiment::is_run_directory(dir)) << "cut " << k << "/25 of the way: " << std::distance(fs::directory_iterator(dir), fs::directory_iterator()) << " files left";
+    EXPECT_NO_THROW(alm::experiment::clear_run_directory(dir)) << k;
+    EXPECT_TRUE(fs::is_empty(dir)) << k;
+  }
+  EXPECT_GE(cut, 3) << "too few clearings were cut in the middle to say anything (" << whole << " s a clearing)";
 }
 
 // While a sweep works in a directory, a second one there is refused before it does anything; a

@@ -11,6 +11,7 @@
 #include <cmath>
 #include <filesystem>
 #include <optional>
+#include <vector>
 
 namespace alm::experiment {
 
@@ -190,7 +191,16 @@ void clear_run_directory(const std::string& dir) {
                                   : "not a directory") +
                              ")");
   }
-  for (const auto& e : fs::directory_iterator(dir)) fs::remove(e.path());
+  // What makes it a run directory goes last, INCOMPLETE the very last, so that a clearing cut short
+  // (a SIGKILL of the sweep, a full disk) leaves one at every moment, which the next --resume
+  // clears again; removed in the directory's order, a cut could leave steps.csv alone, which no
+  // sweep would then touch.
+  std::vector<fs::path> rest;
+  for (const auto& e : fs::directory_iterator(dir))
+    if (const std::string name = e.path().filename().string(); name != "config.toml" && name != "INCOMPLETE") rest.push_back(e.path());
+  for (const auto& p : rest) fs::remove(p);
+  fs::remove(fs::path(dir) / "config.toml");
+  fs::remove(fs::path(dir) / "INCOMPLETE");
 }
 
 std::string free_run_directory(const std::string& base) {

@@ -65,8 +65,9 @@ struct RunOptions {
 /// Whether `dir` holds only what runs write (config.toml or INCOMPLETE, and the files beside
 /// them): a directory --force and --resume may replace. An empty directory is one.
 bool is_run_directory(const std::string& dir);
-/// Removes a run directory's contents; throws std::runtime_error naming it (and what it holds
-/// that no run writes) if it is not one.
+/// Removes a run directory's contents, config.toml and INCOMPLETE last, so that a clearing cut
+/// short at any moment still leaves a run directory; throws std::runtime_error naming it (and what
+/// it holds that no run writes) if it is not one.
 void clear_run_directory(const std::string& dir);
 /// `base` if it is free (missing or empty), else base-2, base-3, ...: a default run directory
 /// never collides with an earlier run's.
