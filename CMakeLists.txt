@@ -39,6 +39,8 @@ set(ALM_PYTHON_INSTALL_DIR "lib/python3/dist-packages" CACHE STRING "where cmake
 set(ALM_DATA_INSTALL_DIR "${CMAKE_INSTALL_DATADIR}/alm")
 install(DIRECTORY models configs sweeps DESTINATION ${ALM_DATA_INSTALL_DIR})
 install(FILES python/alm_files.py python/alm_figures.py python/alm_plot.py python/alm_plot_sweep.py python/alm_report.py python/alm_calibration.py DESTINATION ${ALM_DATA_INSTALL_DIR}/python)
+# zlib: model files stored gzip-compressed and read either way (io/include/alm/io/gzip.hpp)
+find_package(ZLIB REQUIRED)
 add_subdirectory(io)
 add_subdirectory(lwpr)
 add_subdirectory(ssgp)
@@ -49,7 +51,7 @@ add_subdirectory(explore)
 add_subdirectory(experiment)
 add_subdirectory(viewer)
 
-# find_package(alm): every library above as alm::<name> (alm::lwpr needs only Eigen and pugixml;
+# find_package(alm): every library above as alm::<name> (alm::lwpr needs only Eigen, pugixml and zlib;
 # the components above it find their own dependencies, see cmake/almConfig.cmake.in)
 include(CMakePackageConfigHelpers)
 install(EXPORT almTargets NAMESPACE alm:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/alm)

@@ -10,6 +10,7 @@
 #include "progress.hpp"
 
 #include <alm/io/atomic_file.hpp>
+#include <alm/io/gzip.hpp>
 #include <alm/learn/lwpr_learner.hpp>
 #include <alm/learn/novelty_scale.hpp>
 #include <alm/learn/ssgp_learner.hpp>
@@ -130,7 +131,7 @@ int learner_fit(const FitOptions& o, const std::string& kind) {
   if (!o.load.empty() && std::filesystem::exists(learn::novelty_path(o.load))) {
     // the model's own scale goes on learning with it
     if (has_novelty_sets) throw std::runtime_error("--set novelty.* with --load: " + learn::novelty_path(o.load) + " holds the model's scale and its parameters");
-    model = learn::NoveltyScaled::read(std::move(model), learn::novelty_path(o.load), io::read_file(o.load));
+    model = learn::NoveltyScaled::read(std::move(model), learn::novelty_path(o.load), io::read_text(o.load));
   } else if (novelty.rate > 0) {
     if (novelty.segment == 0)
       throw std::runtime_error("--set novelty.segment=0 takes a copy at the start of every movement, and a stream has no movements: give a segment >= 1");

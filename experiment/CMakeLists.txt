@@ -7,4 +7,4 @@ add_library(alm::experiment ALIAS alm_experiment)
 alm_export(alm_experiment experiment)
 target_link_libraries(alm_experiment
   PUBLIC alm::learn alm::explore alm::sim alm::control nlohmann_json::nlohmann_json
-  PRIVATE tomlplusplus::tomlplusplus OpenSSL::Crypto $<BUILD_INTERFACE:alm_io> $<BUILD_INTERFACE:alm_warnings>)
+  PRIVATE tomlplusplus::tomlplusplus OpenSSL::Crypto ZLIB::ZLIB $<BUILD_INTERFACE:alm_io> $<BUILD_INTERFACE:alm_warnings>)

@@ -15,5 +15,5 @@ add_library(alm::lwpr ALIAS alm_lwpr)
 set_target_properties(alm_lwpr PROPERTIES POSITION_INDEPENDENT_CODE ON)
 alm_export(alm_lwpr lwpr)
 target_compile_features(alm_lwpr PUBLIC cxx_std_20)
-target_link_libraries(alm_lwpr PUBLIC Eigen3::Eigen PRIVATE pugixml::pugixml $<BUILD_INTERFACE:alm_io> $<BUILD_INTERFACE:alm_warnings>)
+target_link_libraries(alm_lwpr PUBLIC Eigen3::Eigen PRIVATE pugixml::pugixml ZLIB::ZLIB $<BUILD_INTERFACE:alm_io> $<BUILD_INTERFACE:alm_warnings>)
 

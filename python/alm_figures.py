@@ -102,6 +102,61 @@ def trusted_pairs(s):
     return err, sig
 
 
+def read_digest(path, groups):
+    """A digest a sweep keeps of a run whose steps.csv it removed (trusted.csv, learning.csv):
+    {column: array}, the columns of each group in `groups` (tau_true, ...) for every joint. A file
+    that is not one is a PlotError naming it and its line."""
+    try:
+        with open(path, encoding="utf-8") as f:
+            header = f.readline().rstrip("\n").split(",")
+            rows = [line.rstrip("\n").split(",") for line in f]
+    except (OSError, UnicodeDecodeError) as e:
+        raise PlotError(f"{path}: not readable ({e})") from None
+    missing = [g for g in groups if f"{g}0" not in header]
+    if missing:
+        raise PlotError(f"{path}:1: no {', '.join(g + '0' for g in missing)} column: not a digest of a run's steps")
+    for k, row in enumerate(rows):
+        if len(row) != len(header):
+            raise PlotError(f"{path}:{k + 2}: {len(row)} columns where the header has {len(header)}")
+    try:
+        table = np.array(rows, dtype=float).reshape(len(rows), len(header))
+    except ValueError as e:
+        raise PlotError(f"{path}: a value that is not a number ({e})") from None
+    return {name: table[:, i] for i, name in enumerate(header)}
+
+
+def run_trusted_pairs(run_dir):
+    """(|true error|, sigma) of a run's trusted steps, every joint: from its steps.csv, or, where a
+    sweep kept only what its figures read, its trusted.csv (the same numbers); empty where it has
+    neither (no trusted step, or a strategy that never consults the bound)."""
+    steps = os.path.join(run_dir, "steps.csv")
+    digest = os.path.join(run_dir, "trusted.csv")
+    if os.path.exists(steps) or not (os.path.exists(digest) or os.path.exists(os.path.join(run_dir, "visited.csv"))):
+        return trusted_pairs(read_steps(steps))  # a run with none of them: read_steps names what is missing
+    if not os.path.exists(digest):
+        return np.array([]), np.array([])
+    d = read_digest(digest, ("tau_true", "tau_predicted", "conf"))
+    dof = sum(1 for k in d if k.startswith("tau_true"))
+    err = np.concatenate([np.abs(d[f"tau_true{j}"] - d[f"tau_predicted{j}"]) for j in range(dof)])
+    sig = np.concatenate([d[f"conf{j}"] for j in range(dof)])
+    return err, sig
+
+
+def run_learning(run_dir):
+    """(tau_before0, tau0) of every step of a run: from its steps.csv, or its learning.csv where a
+    sweep kept only what its figures read; None for an arm run a sweep compacted (its learning
+    curves are in its summary, task_curve)."""
+    steps = os.path.join(run_dir, "steps.csv")
+    digest = os.path.join(run_dir, "learning.csv")
+    if not os.path.exists(steps) and not os.path.exists(digest) and os.path.exists(os.path.join(run_dir, "visited.csv")):
+        return None
+    if os.path.exists(steps) or not os.path.exists(digest):
+        s = read_steps(steps)
+        return s["tau_before0"], s["tau0"]
+    d = read_digest(digest, ("tau_before", "tau"))
+    return d["tau_before0"], d["tau0"]
+
+
 def calibration_axes(ax, curves, title):
     """curves: [(label, colour, err, sigma)]."""
     ax.plot([0, 1], [0, 1], color="#999999", lw=1, ls="--", label="calibrated (diagonal)")

@@ -10,7 +10,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import matplotlib.ticker  # noqa: E402
 import numpy as np  # noqa: E402
 
-from alm_figures import PlotError, verify, read_json, read_toml, read_steps, trusted_pairs, calibration_axes, save, column_quantiles, running_nmse, GROUP_COLOURS  # noqa: E402
+from alm_figures import PlotError, verify, read_json, read_toml, run_trusted_pairs, run_learning, calibration_axes, save, column_quantiles, running_nmse, GROUP_COLOURS  # noqa: E402
 
 
 # What each metric is, as its panel says it: a title and the y axis with its unit ({torque}: N for
@@ -307,9 +307,8 @@ def plot_sweep(sweep_dir):
     for k, g in enumerate(summaries):
         if any(s.get("strategy") == "random" for _, s in summaries[g]):
             continue
-        # a run without steps.csv kept only visited.csv (the sweep's keep_steps): it had no trusted step
-        pairs = [trusted_pairs(read_steps(os.path.join(sweep_dir, g, r, "steps.csv"))) for r, _ in summaries[g]
-                 if os.path.exists(os.path.join(sweep_dir, g, r, "steps.csv")) or not os.path.exists(os.path.join(sweep_dir, g, r, "visited.csv"))]
+        # a run whose steps.csv the sweep removed (keep_steps) kept its trusted steps in trusted.csv
+        pairs = [run_trusted_pairs(os.path.join(sweep_dir, g, r)) for r, _ in summaries[g]]
         if sum(len(e) for e, _ in pairs):
             calibration.append((g, GROUP_COLOURS[k % len(GROUP_COLOURS)], np.concatenate([e for e, _ in pairs]),
                                 np.concatenate([c for _, c in pairs])))
@@ -343,8 +342,11 @@ def plot_sweep(sweep_dir):
     for k, g in enumerate(summaries):
         curves = []
         for r, _ in summaries[g]:
-            s = read_steps(os.path.join(sweep_dir, g, r, "steps.csv"))
-            curves.append(running_nmse(s["tau_before0"], s["tau0"], 200))
+            steps = run_learning(os.path.join(sweep_dir, g, r))  # steps.csv, or the sweep's learning.csv
+            if steps is not None:
+                curves.append(running_nmse(*steps, 200))
+        if not curves:  # an arm group of a sweep mixed with the particle: only its first seed kept its steps
+            continue
         n = max(len(c) for c in curves)
         grid = np.full((len(curves), n), np.nan)
         for i, c in enumerate(curves):

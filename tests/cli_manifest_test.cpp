@@ -45,7 +45,8 @@ TEST_F(Cli, Sha256OfAFileIsTheStandardsOwn) {
 class Manifest : public Cli {
  protected:
   std::string sweep_file() const {
-    write("s.toml", "seeds = 3\n[[group]]\nname = \"a\"\nconfig = \"" + std::string(ALM_SOURCE_DIR) + "/configs/particle.toml\"\n");
+    // every run's steps kept (keep_steps), so that each can be damaged and compared whole
+    write("s.toml", "seeds = 3\nkeep_steps = \"all\"\n[[group]]\nname = \"a\"\nconfig = \"" + std::string(ALM_SOURCE_DIR) + "/configs/particle.toml\"\n");
     return file("s.toml");
   }
   Result sweep(const std::string& out, const std::string& how = "") const {

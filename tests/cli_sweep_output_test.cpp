@@ -3,9 +3,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "cli_fixture.hpp"
 
@@ -13,8 +15,9 @@ namespace {
 
 std::string read(const std::string& path) { return alm::io::read_file(path); }
 
-// keep_steps = "needed" (the default): a finished arm run's steps.csv is replaced by visited.csv
-// (the states nmse_pooled reads) where no figure or table reads it, and the tables are the same as
+// keep_steps = "needed" (the default): a finished run's steps.csv, but for each group's first seed,
+// is replaced by visited.csv (the states nmse_pooled reads) and trusted.csv (the calibration's
+// trusted steps, where the strategy consults the bound), and the tables are the same as
 // with every steps.csv kept, byte for byte, now and when tabulated again.
 TEST_F(Cli, ASweepKeepsTheStepsOnlyWhereAFigureOrTableReadsThemAndTabulatesTheSame) {
   const std::string configs = std::string(ALM_SOURCE_DIR) + "/configs/";
@@ -31,16 +34,51 @@ TEST_F(Cli, ASweepKeepsTheStepsOnlyWhereAFigureOrTableReadsThemAndTabulatesTheSa
   EXPECT_EQ(untimed_table(file("needed/table.csv")), untimed_table(file("all/table.csv")));
   EXPECT_EQ(untimed_table(file("needed/table.md")), untimed_table(file("all/table.md")));
   EXPECT_NE(untimed_table(file("needed/table.csv")).find("nmse_pooled"), std::string::npos);
-  // first seeds, and active runs with trusted steps, keep theirs; the random and pid_always seed 2 not
-  for (const char* kept : {"active/seed1", "active/seed2", "random/seed1", "always/seed1"}) {
+  // first seeds keep their steps; the others what the tables and figures read of them
+  for (const char* kept : {"active/seed1", "random/seed1", "always/seed1"}) {
     EXPECT_TRUE(fs::exists(file(std::string("needed/") + kept + "/steps.csv"))) << kept;
     EXPECT_TRUE(fs::exists(file(std::string("all/") + kept + "/steps.csv"))) << kept;
   }
-  for (const char* compacted : {"random/seed2", "always/seed2"}) {
-    EXPECT_FALSE(fs::exists(file(std::string("needed/") + compacted + "/steps.csv"))) << compacted;
-    EXPECT_TRUE(fs::exists(file(std::string("needed/") + compacted + "/visited.csv"))) << compacted;
+  for (const char* compacted : {"active/seed2", "random/seed2", "always/seed2"}) {
+    const std::string c = std::string("needed/") + compacted;
+    EXPECT_FALSE(fs::exists(file(c + "/steps.csv"))) << compacted;
+    EXPECT_TRUE(fs::exists(file(c + "/visited.csv"))) << compacted;
+    EXPECT_FALSE(fs::exists(file(c + "/learning.csv"))) << compacted;  // the particle's learning curves only
     EXPECT_TRUE(fs::exists(file(std::string("all/") + compacted + "/steps.csv"))) << compacted;
-    EXPECT_LT(fs::file_size(file(std::string("needed/") + compacted + "/visited.csv")) * 4, fs::file_size(file(std::string("all/") + compacted + "/steps.csv")));
+    const auto kept = fs::file_size(file(c + "/visited.csv")) + (fs::exists(file(c + "/trusted.csv")) ? fs::file_size(file(c + "/trusted.csv")) : 0);
+    EXPECT_LT(kept * 3, fs::file_size(file(std::string("all/") + compacted + "/steps.csv"))) << compacted;
+  }
+  // the trusted steps of the one that consults the bound, every one with its numbers (the
+  // calibration figures' and tables'); none for the random baseline, which never asks
+  EXPECT_FALSE(fs::exists(file("needed/random/seed2/trusted.csv")));
+  {
+    std::istringstream steps(read(file("all/active/seed2/steps.csv"))), digest(read(file("needed/active/seed2/trusted.csv")));
+    std::string line;
+    std::getline(steps, line);
+    std::vector<std::string> cols;
+    for (std::istringstream h(line); std::getline(h, line, ',');) cols.push_back(line);
+    auto at = [&](const std::string& name) { return static_cast<std::size_t>(std::find(cols.begin(), cols.end(), name) - cols.begin()); };
+    const std::size_t trusted = at("trusted");
+    ASSERT_LT(trusted, cols.size());
+    std::getline(digest, line);
+    EXPECT_EQ(line, "tau_true0,tau_true1,tau_predicted0,tau_predicted1,conf0,conf1");
+    long rows = 0;
+    for (std::string row; std::getline(steps, row);) {
+      std::vector<std::string> v;
+      for (std::istringstream r(row); std::getline(r, line, ',');) v.push_back(line);
+      if (v.size() <= trusted || v[trusted] != "1") continue;
+      ++rows;
+      std::string d;
+      ASSERT_TRUE(static_cast<bool>(std::getline(digest, d))) << "trusted.csv ends before trusted step " << rows;
+      std::vector<double> got;
+      for (std::istringstream r(d); std::getline(r, line, ',');) got.push_back(std::stod(line));
+      ASSERT_EQ(got.size(), 6u) << d;
+      const char* names[] = {"tau_true0", "tau_true1", "tau_predicted0", "tau_predicted1", "conf0", "conf1"};
+      for (std::size_t k = 0; k < 6; ++k) ASSERT_EQ(got[k], std::stod(v[at(names[k])])) << names[k] << " of trusted step " << rows;
+    }
+    EXPECT_GT(rows, 100);
+    std::string extra;
+    EXPECT_FALSE(static_cast<bool>(std::getline(digest, extra))) << "more rows than trusted steps: " << extra;
   }
   const std::string untimed_before = untimed_table(file("needed/table.csv"));
   // a compacted run's manifest lists visited.csv, not the steps it no longer has

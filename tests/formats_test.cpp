@@ -2,6 +2,7 @@
 // by the release that wrote that version) loads in this one and predicts what its writer
 // measured: the nMSE on the same queries, to the last digits.
 #include <alm/io/atomic_file.hpp>
+#include <alm/io/gzip.hpp>
 #include <alm/learn/learner.hpp>
 #include <alm/learn/nmse.hpp>
 
@@ -42,7 +43,7 @@ nlohmann::json expected() {
 
 // "alm-lwpr 2" -> ("alm-lwpr", 2); the reference's XML -> ("xml", 0)
 std::pair<std::string, int> format_of(const std::string& file) {
-  std::istringstream in(alm::io::read_file(kDir + file));
+  std::istringstream in(alm::io::read_text(kDir + file));  // a compressed sample: the format inside
   std::string magic;
   int version = 0;
   in >> magic;

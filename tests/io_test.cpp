@@ -5,10 +5,14 @@
 // A text made in pieces is written in order; a producer that fails leaves the old file as it was.
 // Devices are private copies made with mknod (as root), never the system's own /dev/null.
 #include <alm/io/atomic_file.hpp>
+#include <alm/io/gzip.hpp>
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <charconv>
+#include <cstdlib>
+#include <random>
 #include <filesystem>
 #include <functional>
 #include <string>
@@ -154,6 +158,53 @@ TEST_F(AtomicFile, ATextMadeInPiecesIsWrittenInOrderAndAFailedProducerChangesNot
                                 })),
                Broken);
   expect_only({"m.txt"});
+}
+
+// A model's text stored gzip-compressed: the same bytes every time, about a third of the text,
+// read back exactly by ALM and by the system's gzip; a plain file passes through read_text; a
+// stream cut short, damaged or followed by more is refused naming the file.
+TEST_F(AtomicFile, AModelStoredCompressedIsReadBackExactlyAndDamageIsNamed) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(-3.0, 3.0);
+  std::string text = "alm-lwpr 3\n";
+  char buf[32];
+  while (text.size() < (3u << 20)) {  // lines of shortest round-trip decimals, as a model's
+    text += "c";
+    for (int i = 0; i < 6; ++i) text += " " + std::string(buf, std::to_chars(buf, buf + sizeof buf, u(rng)).ptr);
+    text += "\n";
+  }
+  const std::string z = alm::io::gzip(text);
+  EXPECT_TRUE(alm::io::is_gzip(z));
+  EXPECT_FALSE(alm::io::is_gzip(text));
+  EXPECT_EQ(alm::io::gzip(text), z);  // no time or name in it
+  EXPECT_LT(z.size(), text.size() / 2) << z.size() << " of " << text.size();
+  EXPECT_EQ(alm::io::gunzip(z, "m"), text);
+  EXPECT_EQ(alm::io::gunzip(alm::io::gzip(""), "m"), "");
+  // on disk: compress_file replaces the text by its gzip (once), read_text gives the text back,
+  // and so does the system's gzip
+  write_atomically(file("plain.alm"), text);
+  EXPECT_EQ(alm::io::read_text(file("plain.alm")), text);
+  write_atomically(file("m.alm"), text);
+  alm::io::compress_file(file("m.alm"));
+  EXPECT_EQ(read_file(file("m.alm")), z);
+  alm::io::compress_file(file("m.alm"));
+  EXPECT_EQ(read_file(file("m.alm")), z);
+  EXPECT_EQ(alm::io::read_text(file("m.alm")), text);
+  ASSERT_EQ(std::system(("gzip -dc < " + file("m.alm") + " > " + file("by-gzip")).c_str()), 0);
+  EXPECT_EQ(read_file(file("by-gzip")), text);
+  // damage, named with the file
+  write_atomically(file("cut.alm"), z.substr(0, z.size() / 2));
+  EXPECT_NE(error_of([&] { (void)alm::io::read_text(file("cut.alm")); }).find(file("cut.alm") + ": a gzip stream that is cut short"), std::string::npos)
+      << error_of([&] { (void)alm::io::read_text(file("cut.alm")); });
+  std::string flipped = z;
+  flipped[z.size() - 6] = static_cast<char>(flipped[z.size() - 6] ^ 0x20);  // in its CRC-32
+  write_atomically(file("flipped.alm"), flipped);
+  EXPECT_NE(error_of([&] { (void)alm::io::read_text(file("flipped.alm")); }).find(file("flipped.alm") + ": a gzip stream that is damaged"),
+            std::string::npos)
+      << error_of([&] { (void)alm::io::read_text(file("flipped.alm")); });
+  write_atomically(file("more.alm"), z + "end\n");
+  EXPECT_NE(error_of([&] { (void)alm::io::read_text(file("more.alm")); }).find("4 bytes after the end of its gzip stream"), std::string::npos)
+      << error_of([&] { (void)alm::io::read_text(file("more.alm")); });
 }
 
 }  // namespace

@@ -101,8 +101,8 @@ class Slurm : public ::testing::Test {
 // The same sweep with --jobs 1, --jobs 2 and on Slurm, the same
 // results; the array job's id in the output and in every run directory.
 TEST_F(Slurm, ASweepOnSlurmGivesTheResultsOfALocalSweep) {
-  write("s.toml", "seeds = 2\n[[group]]\nname = \"active\"\nconfig = \"" + configs_ + "particle.toml\"\n[[group]]\nname = \"random\"\nconfig = \"" +
-                      configs_ + "particle-random.toml\"\n[[group]]\nname = \"arm\"\nconfig = \"" + configs_ + "arm2.toml\"\nset = [\"max_trials=2\"]\n");
+  write("s.toml", "seeds = 2\nkeep_steps = \"all\"\n[[group]]\nname = \"active\"\nconfig = \"" + configs_ + "particle.toml\"\n[[group]]\nname = \"random\"\nconfig = \"" +
+                      configs_ + "particle-random.toml\"\n[[group]]\nname = \"arm\"\nconfig = \"" + configs_ + "arm2.toml\"\nset = [\"max_trials=2\"]\n");  // every steps.csv kept, to compare
   const std::vector<std::string> runs = {"active/seed1", "active/seed2", "random/seed1", "random/seed2", "arm/seed1", "arm/seed2"};
   auto r = run("sweep " + file("s.toml") + " --jobs 1 --out " + file("jobs1"));
   ASSERT_EQ(r.code, 0) << r.err;

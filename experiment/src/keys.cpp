@@ -418,6 +418,8 @@ const std::vector<Key>& keys() {
           }),
       key("output.model_format", [](Spec& s) -> auto& { return s.model_format; },
           "final model file: alm or xml (LWPR), ssgp (SSGP); left at the default, the learner's own", one_of({"alm", "xml", "ssgp"})),
+      key("output.compress_model", [](Spec& s) -> auto& { return s.compress_model; },
+          "store the final model file gzip-compressed, about a third of its size (every ALM reader takes either; zcat shows its text)"),
   };
   return k;
 }

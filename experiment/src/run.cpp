@@ -6,6 +6,7 @@
 #include "session.hpp"
 
 #include <alm/io/atomic_file.hpp>
+#include <alm/io/gzip.hpp>
 
 #include <chrono>
 #include <cmath>
@@ -142,7 +143,7 @@ namespace {
 
 // What a run (and a sweep, beside its runs) writes: a directory holding only these may be replaced.
 bool written_by_runs(const std::string& name) {
-  static const char* exact[] = {"config.toml", "steps.csv", "trials.csv", "summary.json", "INCOMPLETE", "slurm.json", "family_tracking.csv", "family_choices.csv", "visited.csv", "manifest.json"};
+  static const char* exact[] = {"config.toml", "steps.csv", "trials.csv", "summary.json", "INCOMPLETE", "slurm.json", "family_tracking.csv", "family_choices.csv", "visited.csv", "trusted.csv", "learning.csv", "manifest.json"};
   for (const char* e : exact)
     if (name == e) return true;
   auto ends = [&](const std::string& s) { return name.size() >= s.size() && name.compare(name.size() - s.size(), s.size(), s) == 0; };
@@ -293,7 +294,11 @@ RunResult run(const Config& given, const RunOptions& o) {
     s.write_trials();
     const std::string format = model_format(config, s.learner());
     for (const auto& [name, extension] : s.learner().formats())
-      if (name == format) s.learner().save(file(("model." + extension).c_str()), format);
+      if (name == format) {
+        const std::string path = file(("model." + extension).c_str());
+        s.learner().save(path, format);
+        if (config.spec().compress_model) io::compress_file(path);  // its name kept: ALM reads either
+      }
     if (s.tracks_family()) io::write_atomically(file("family_tracking.csv"), s.family_tracking_csv());  // for alm plot
     if (!s.family_choices_csv().empty()) io::write_atomically(file("family_choices.csv"), s.family_choices_csv());
   };

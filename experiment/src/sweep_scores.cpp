@@ -150,6 +150,40 @@ std::string visited_csv(const std::vector<Eigen::VectorXd>& states, Eigen::Index
   return out;
 }
 
+// What the sweep's figures read of a run whose steps go (compact_run), each number with 17
+// significant digits (read back to the same double): trusted.csv, the trusted steps' true
+// torque, prediction and bound (the calibration figures and tables), where the strategy consults
+// the bound; learning.csv, every step's prediction before learning it and its torque (the
+// particle's learning curves).
+void write_digests(const std::string& steps, const std::string& dir, bool trusted_steps, bool learning) {
+  StepsReader in(steps);
+  const Eigen::Index n = in.dof();
+  auto header = [n](std::initializer_list<const char*> groups) {
+    std::string h;
+    for (const char* c : groups)
+      for (Eigen::Index i = 0; i < n; ++i) h += (h.empty() ? "" : ",") + std::string(c) + std::to_string(i);
+    return h + "\n";
+  };
+  std::string trusted = header({"tau_true", "tau_predicted", "conf"}), curve = header({"tau_before", "tau"});
+  char b[32];
+  auto put = [&b](std::string& out, std::initializer_list<const Eigen::VectorXd*> vs) {
+    bool first = true;
+    for (const auto* v : vs)
+      for (Eigen::Index i = 0; i < v->size(); ++i) {
+        std::snprintf(b, sizeof b, "%.17g", (*v)[i]);
+        out += (first ? "" : ",") + std::string(b);
+        first = false;
+      }
+    out += "\n";
+  };
+  for (StepRecord r; in.next(r);) {
+    if (trusted_steps && r.trusted) put(trusted, {&r.tau_true, &r.tau_predicted, &r.conf});
+    if (learning) put(curve, {&r.tau_before, &r.tau});
+  }
+  if (trusted_steps) io::write_atomically((fs::path(dir) / "trusted.csv").string(), trusted);
+  if (learning) io::write_atomically((fs::path(dir) / "learning.csv").string(), curve);
+}
+
 std::vector<Eigen::VectorXd> read_visited(const std::string& path) {
   std::istringstream in(io::read_file(path));
   std::string line;
@@ -187,11 +221,13 @@ bool compact_run(const SweepPlan& plan, std::size_t index, const nlohmann::json&
   if (first_seed) return false;  // alm plot draws a group's first run
   const fs::path steps = fs::path(r.out_dir) / "steps.csv";
   if (!fs::exists(steps)) return false;
-  if (summary.value("task", std::string()) != "arm") return false;  // the sweep's learning curves read every particle run
   bool trusted = false;
   const auto states = steps_states(steps.string(), kPerRun, &trusted);
   if (states.empty()) return false;
-  if (trusted && summary.value("strategy", std::string()) != "random") return false;  // the calibration reads its trusted steps
+  // what the figures read of it instead: the calibration its trusted steps (where it consults
+  // the bound), the particle's learning curves every step's prediction
+  write_digests(steps.string(), r.out_dir, trusted && summary.value("strategy", std::string()) != "random",
+                summary.value("task", std::string()) != "arm");
   const Eigen::Index n = states.empty() ? 0 : states.front().size() / 3;
   io::write_atomically((fs::path(r.out_dir) / "visited.csv").string(), visited_csv(states, n));
   write_manifest(r.out_dir, {"steps.csv"});  // before the steps go: a run is never without a manifest that matches it

@@ -4,6 +4,7 @@
 #include "alm/learn/ssgp_learner.hpp"
 
 #include <alm/io/atomic_file.hpp>
+#include <alm/io/gzip.hpp>
 
 #include <filesystem>
 #include <fstream>
@@ -44,6 +45,7 @@ std::unique_ptr<Learner> load_learner(const std::string& path) {
     in.read(head.data(), static_cast<std::streamsize>(head.size()));
     head.resize(static_cast<std::size_t>(in.gcount()));
   }
+  if (io::is_gzip(head)) head = io::read_text(path).substr(0, 16);  // stored compressed (output.compress_model)
   if (ssgp::Model::looks_like(head)) return std::make_unique<SsgpLearner>(ssgp::Model::load(path));
   return std::make_unique<LwprLearner>(lwpr::Model::load_any(path));
 }
@@ -55,7 +57,7 @@ std::unique_ptr<Learner> load(const std::string& path) {
   const std::string scale = novelty_path(path);
   std::error_code ec;
   if (!std::filesystem::exists(scale, ec)) return inner;
-  return NoveltyScaled::read(std::move(inner), scale, io::read_file(path));
+  return NoveltyScaled::read(std::move(inner), scale, io::read_text(path));  // the scale's checksum is of the model's text
 }
 
 }  // namespace alm::learn

@@ -3,6 +3,7 @@
 #include "alm/learn/novelty_scale.hpp"
 
 #include <alm/io/atomic_file.hpp>
+#include <alm/io/gzip.hpp>
 
 #include <algorithm>
 #include <array>
@@ -201,7 +202,7 @@ std::string NoveltyScaled::scale_text(const std::string& model_bytes) const {
 
 void NoveltyScaled::save(const std::string& path, const std::string& format) const {
   inner_->save(path, format);
-  io::write_atomically(novelty_path(path), scale_text(io::read_file(path)));
+  io::write_atomically(novelty_path(path), scale_text(io::read_text(path)));  // of the model's text, however it is stored
 }
 
 std::unique_ptr<NoveltyScaled> NoveltyScaled::read(std::unique_ptr<Learner> inner, const std::string& scale_path, const std::string& model_bytes) {

@@ -25,6 +25,7 @@
 
 #include <alm/io/atomic_file.hpp>
 #include <alm/io/excerpt.hpp>
+#include <alm/io/gzip.hpp>
 
 #include <Eigen/Cholesky>
 
@@ -132,7 +133,7 @@ void write_atomically(const std::string& path, const std::string& text) {
 
 std::string read_file(const std::string& path) {
   try {
-    return io::read_file(path);
+    return io::read_text(path);  // a gzip-compressed file inflated
   } catch (const std::runtime_error& e) {
     throw Error(e.what());
   }

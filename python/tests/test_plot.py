@@ -97,20 +97,32 @@ class PlotTest(unittest.TestCase):
             self.assertEqual(ax.get_yscale(), "log")
             alm_plot.plt.close("all")
 
-    def test_a_sweep_whose_runs_kept_only_their_visited_states_is_drawn(self):
+    def test_a_sweep_whose_runs_kept_only_what_its_figures_read_is_drawn_from_the_same_numbers(self):
         binary = os.environ.get("ALM_BINARY")
         if not binary:
             self.skipTest("ALM_BINARY (the alm command) is not set")
+        import numpy as np
+        from alm_figures import read_steps, run_learning, run_trusted_pairs, trusted_pairs
         with tempfile.TemporaryDirectory() as d:
-            sweep = os.path.join(d, "s.toml")
-            with open(sweep, "w") as f:
-                f.write(f'seeds = 2\n[[group]]\nname = "active"\nconfig = "{os.path.abspath(os.path.join(CONFIGS, "arm2.toml"))}"\n'
-                        f'set = ["max_trials=2"]\n[[group]]\nname = "always"\nconfig = "{os.path.abspath(os.path.join(CONFIGS, "arm2.toml"))}"\n'
-                        'set = ["strategy=pid_always", "max_trials=2"]\n')
+            arm2 = os.path.abspath(os.path.join(CONFIGS, "arm2.toml"))
+            particle = os.path.abspath(os.path.join(CONFIGS, "particle.toml"))
+            groups = (f'[[group]]\nname = "active"\nconfig = "{arm2}"\nset = ["max_trials=2"]\n[[group]]\nname = "always"\nconfig = "{arm2}"\n'
+                      f'set = ["strategy=pid_always", "max_trials=2"]\n[[group]]\nname = "particle"\nconfig = "{particle}"\nset = ["max_trials=2"]\n')
+            for name, keep in (("out", ""), ("all", 'keep_steps = "all"\n')):
+                with open(os.path.join(d, f"{name}.toml"), "w") as f:
+                    f.write(f"seeds = 2\n{keep}{groups}")
+                subprocess.run([binary, "sweep", os.path.join(d, f"{name}.toml"), "--out", os.path.join(d, name)], check=True, capture_output=True)
             out = os.path.join(d, "out")
-            subprocess.run([binary, "sweep", sweep, "--out", out], check=True, capture_output=True)
-            self.assertFalse(os.path.exists(os.path.join(out, "always", "seed2", "steps.csv")))  # only visited.csv kept
-            self.assertTrue(os.path.exists(os.path.join(out, "always", "seed2", "visited.csv")))
+            for g in ("active", "always", "particle"):
+                self.assertFalse(os.path.exists(os.path.join(out, g, "seed2", "steps.csv")), g)  # only what the figures read kept
+                self.assertTrue(os.path.exists(os.path.join(out, g, "seed2", "visited.csv")), g)
+                # the calibration's trusted steps and the particle's learning curve: the same numbers as from the steps
+                full = read_steps(os.path.join(d, "all", g, "seed2", "steps.csv"))
+                for got, want in zip(run_trusted_pairs(os.path.join(out, g, "seed2")), trusted_pairs(full)):
+                    self.assertTrue(np.array_equal(got, want), g)
+            self.assertGreater(len(run_trusted_pairs(os.path.join(out, "active", "seed2"))[0]), 100)
+            for got, want in zip(run_learning(os.path.join(out, "particle", "seed2")), (full["tau_before0"], full["tau0"])):
+                self.assertTrue(np.array_equal(got, want, equal_nan=True))
             err = io.StringIO()
             with contextlib.redirect_stderr(err), contextlib.redirect_stdout(io.StringIO()):
                 code = alm_plot.main(["alm_plot.py", out])

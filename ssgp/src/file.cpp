@@ -29,6 +29,7 @@
 #include "state.hpp"
 
 #include <alm/io/atomic_file.hpp>
+#include <alm/io/gzip.hpp>
 
 #include <charconv>
 #include <cmath>
@@ -373,7 +374,7 @@ Model Model::from_text(const std::string& text, const std::string& where) {
 Model Model::load(const std::string& path) {
   std::string text;
   try {
-    text = io::read_file(path);
+    text = io::read_text(path);  // a gzip-compressed file inflated
   } catch (const std::exception& e) {
     throw Error(std::string("ssgp: ") + e.what());
   }

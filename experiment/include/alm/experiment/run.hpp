@@ -7,7 +7,8 @@
 //   trials.csv    one row per trial
 //   summary.json  written last: its presence means the run finished
 //   model.alm     the final model in the learner's own format (LWPR: model.alm, or model.xml with
-//                 output.model_format = "xml"; SSGP: model.ssgp)
+//                 output.model_format = "xml"; SSGP: model.ssgp), gzip-compressed unless
+//                 output.compress_model = false
 //   INCOMPLETE    present while the run is going and after an interruption or failure
 //   slurm.json    where the run ran as a Slurm task: its job, array job and task id, node
 #pragma once

@@ -142,6 +142,7 @@ struct Spec {
   NoveltySpec novelty;
   std::string curriculum = "fixed";  ///< what the next trial practises: fixed, random, cover, max_uncertainty, info_gain, learning_progress
   std::string model_format = "alm";  ///< output.model_format
+  bool compress_model = true;  ///< output.compress_model: the model file stored gzip-compressed (about a third of its size)
 
   explore::TaskKind task_kind() const { return task == "arm" ? explore::TaskKind::track : explore::TaskKind::reach; }
 };

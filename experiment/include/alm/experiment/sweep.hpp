@@ -46,13 +46,14 @@ struct SweepPlan {
 /// its group's own overrides and grid point. Throws ConfigError naming the key.
 SweepPlan plan_sweep(const std::string& path, const std::string& out_dir, const std::vector<std::string>& sets = {});
 
-/// After a run of the sweep finished, with keep_steps = "needed": where no figure or table reads
-/// its steps.csv, the file is replaced by visited.csv, the states nmse_pooled scores on (the
-/// same rows, every digit), so that the tables are the same and the run is a fraction of its
-/// size. Kept are the steps of: each group's first seed (alm plot of a run), every particle run
-/// (the sweep's learning curves), and every run of a strategy that consults the bound with a
-/// trusted step in it (the calibration figures and tables). `summary` is the run's summary.json.
-/// Returns whether it replaced them.
+/// After a run of the sweep finished, with keep_steps = "needed": but for each group's first
+/// seed (alm plot of a run, the viewer's replay), its steps.csv is replaced by what the sweep's
+/// tables and figures read of it, every digit kept, so that they are the same and the run is a
+/// fraction of its size: visited.csv, the states nmse_pooled scores on; trusted.csv, the trusted
+/// steps' true torque, prediction and bound, where the strategy consults the bound (the
+/// calibration figures and tables); learning.csv, every step's prediction before learning it
+/// and its torque, for the particle (the sweep's learning curves). `summary` is the run's
+/// summary.json. Returns whether it replaced them.
 bool compact_run(const SweepPlan& plan, std::size_t index, const nlohmann::json& summary);
 
 /// The states nmse_pooled scores a run's model on: (q, qd, observed qdd) of at most 2,000 rows
