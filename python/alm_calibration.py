@@ -26,7 +26,7 @@ import numpy as np  # noqa: E402
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from alm_files import save_figure, write_text  # noqa: E402
-from alm_figures import PlotError, calibration_axes, read_steps, run_trusted_pairs, trusted_pairs  # noqa: E402
+from alm_figures import PlotError, calibration_axes, digest_file, read_steps, run_trusted_pairs, trusted_pairs  # noqa: E402
 
 BOUNDS = [("reference", "#e65a1e"), ("calibrated", "#286edc")]
 STREAMS = {
@@ -73,7 +73,7 @@ def trusted_errors(sweep_dir, group):
             if "trusted" not in s:
                 raise CalibrationError(f"{path}: no 'trusted' column: made by an older ALM; run the sweep again")
             pairs.append(trusted_pairs(s))
-        elif os.path.exists(os.path.join(gdir, run, "trusted.csv")):  # the sweep kept only its trusted steps
+        elif digest_file(os.path.join(gdir, run), "trusted"):  # the sweep kept only its trusted steps
             pairs.append(run_trusted_pairs(os.path.join(gdir, run)))
     if not sum(len(e) for e, _ in pairs):
         raise CalibrationError(f"{gdir}: no trusted steps")

@@ -102,16 +102,30 @@ def trusted_pairs(s):
     return err, sig
 
 
+def digest_file(run_dir, name):
+    """The path of a digest a sweep kept of a run whose steps.csv it removed (NAME.csv.gz, or
+    NAME.csv from before they were compressed), or None."""
+    for f in (f"{name}.csv.gz", f"{name}.csv"):
+        if os.path.exists(os.path.join(run_dir, f)):
+            return os.path.join(run_dir, f)
+    return None
+
+
 def read_digest(path, groups):
-    """A digest a sweep keeps of a run whose steps.csv it removed (trusted.csv, learning.csv):
-    {column: array}, the columns of each group in `groups` (tau_true, ...) for every joint. A file
-    that is not one is a PlotError naming it and its line."""
+    """A digest a sweep keeps of a run whose steps.csv it removed (trusted.csv.gz,
+    learning.csv.gz): {column: array}, the columns of each group in `groups` (tau_true, ...) for
+    every joint. A file that is not one is a PlotError naming it and its line."""
+    import gzip
+    import zlib
     try:
-        with open(path, encoding="utf-8") as f:
-            header = f.readline().rstrip("\n").split(",")
-            rows = [line.rstrip("\n").split(",") for line in f]
-    except (OSError, UnicodeDecodeError) as e:
+        with open(path, "rb") as f:
+            data = f.read()
+        text = (gzip.decompress(data) if data[:2] == b"\x1f\x8b" else data).decode("utf-8")
+    except (OSError, EOFError, UnicodeDecodeError, zlib.error, gzip.BadGzipFile) as e:
         raise PlotError(f"{path}: not readable ({e})") from None
+    lines = text.splitlines()
+    header = lines[0].split(",") if lines else []
+    rows = [line.split(",") for line in lines[1:]]
     missing = [g for g in groups if f"{g}0" not in header]
     if missing:
         raise PlotError(f"{path}:1: no {', '.join(g + '0' for g in missing)} column: not a digest of a run's steps")
@@ -127,13 +141,13 @@ def read_digest(path, groups):
 
 def run_trusted_pairs(run_dir):
     """(|true error|, sigma) of a run's trusted steps, every joint: from its steps.csv, or, where a
-    sweep kept only what its figures read, its trusted.csv (the same numbers); empty where it has
+    sweep kept only what its figures read, its trusted.csv.gz (the same numbers); empty where it has
     neither (no trusted step, or a strategy that never consults the bound)."""
     steps = os.path.join(run_dir, "steps.csv")
-    digest = os.path.join(run_dir, "trusted.csv")
-    if os.path.exists(steps) or not (os.path.exists(digest) or os.path.exists(os.path.join(run_dir, "visited.csv"))):
+    digest = digest_file(run_dir, "trusted")
+    if os.path.exists(steps) or not (digest or digest_file(run_dir, "visited")):
         return trusted_pairs(read_steps(steps))  # a run with none of them: read_steps names what is missing
-    if not os.path.exists(digest):
+    if not digest:
         return np.array([]), np.array([])
     d = read_digest(digest, ("tau_true", "tau_predicted", "conf"))
     dof = sum(1 for k in d if k.startswith("tau_true"))
@@ -143,14 +157,14 @@ def run_trusted_pairs(run_dir):
 
 
 def run_learning(run_dir):
-    """(tau_before0, tau0) of every step of a run: from its steps.csv, or its learning.csv where a
+    """(tau_before0, tau0) of every step of a run: from its steps.csv, or its learning.csv.gz where a
     sweep kept only what its figures read; None for an arm run a sweep compacted (its learning
     curves are in its summary, task_curve)."""
     steps = os.path.join(run_dir, "steps.csv")
-    digest = os.path.join(run_dir, "learning.csv")
-    if not os.path.exists(steps) and not os.path.exists(digest) and os.path.exists(os.path.join(run_dir, "visited.csv")):
+    digest = digest_file(run_dir, "learning")
+    if not os.path.exists(steps) and not digest and digest_file(run_dir, "visited"):
         return None
-    if os.path.exists(steps) or not os.path.exists(digest):
+    if os.path.exists(steps) or not digest:
         s = read_steps(steps)
         return s["tau_before0"], s["tau0"]
     d = read_digest(digest, ("tau_before", "tau"))

@@ -307,7 +307,7 @@ def plot_sweep(sweep_dir):
     for k, g in enumerate(summaries):
         if any(s.get("strategy") == "random" for _, s in summaries[g]):
             continue
-        # a run whose steps.csv the sweep removed (keep_steps) kept its trusted steps in trusted.csv
+        # a run whose steps.csv the sweep removed (keep_steps) kept its trusted steps in trusted.csv.gz
         pairs = [run_trusted_pairs(os.path.join(sweep_dir, g, r)) for r, _ in summaries[g]]
         if sum(len(e) for e, _ in pairs):
             calibration.append((g, GROUP_COLOURS[k % len(GROUP_COLOURS)], np.concatenate([e for e, _ in pairs]),
@@ -342,7 +342,7 @@ def plot_sweep(sweep_dir):
     for k, g in enumerate(summaries):
         curves = []
         for r, _ in summaries[g]:
-            steps = run_learning(os.path.join(sweep_dir, g, r))  # steps.csv, or the sweep's learning.csv
+            steps = run_learning(os.path.join(sweep_dir, g, r))  # steps.csv, or the sweep's learning.csv.gz
             if steps is not None:
                 curves.append(running_nmse(*steps, 200))
         if not curves:  # an arm group of a sweep mixed with the particle: only its first seed kept its steps

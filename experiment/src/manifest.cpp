@@ -48,7 +48,7 @@ namespace {
 
 // The run's own records: what the manifest lists.
 bool recorded(const std::string& name) {
-  static const char* exact[] = {"config.toml", "steps.csv", "trials.csv", "summary.json", "slurm.json", "family_tracking.csv", "family_choices.csv", "visited.csv", "trusted.csv", "learning.csv"};
+  static const char* exact[] = {"config.toml", "steps.csv", "trials.csv", "summary.json", "slurm.json", "family_tracking.csv", "family_choices.csv", "visited.csv", "visited.csv.gz", "trusted.csv.gz", "learning.csv.gz"};
   for (const char* e : exact)
     if (name == e) return true;
   for (const auto& ext : learn::model_extensions())

@@ -143,7 +143,7 @@ namespace {
 
 // What a run (and a sweep, beside its runs) writes: a directory holding only these may be replaced.
 bool written_by_runs(const std::string& name) {
-  static const char* exact[] = {"config.toml", "steps.csv", "trials.csv", "summary.json", "INCOMPLETE", "slurm.json", "family_tracking.csv", "family_choices.csv", "visited.csv", "trusted.csv", "learning.csv", "manifest.json"};
+  static const char* exact[] = {"config.toml", "steps.csv", "trials.csv", "summary.json", "INCOMPLETE", "slurm.json", "family_tracking.csv", "family_choices.csv", "visited.csv", "visited.csv.gz", "trusted.csv.gz", "learning.csv.gz", "manifest.json"};
   for (const char* e : exact)
     if (name == e) return true;
   auto ends = [&](const std::string& s) { return name.size() >= s.size() && name.compare(name.size() - s.size(), s.size(), s) == 0; };

@@ -8,6 +8,7 @@
 #include "alm/experiment/steps_csv.hpp"
 
 #include <alm/io/atomic_file.hpp>
+#include <alm/io/gzip.hpp>
 #include <alm/learn/learner.hpp>
 #include <alm/learn/nmse.hpp>
 
@@ -132,7 +133,7 @@ std::vector<Eigen::VectorXd> steps_states(const std::string& steps, std::size_t 
   return out;
 }
 
-// visited.csv: a header of the columns (q0.., qd0.., qdd_observed0..), then one state a row,
+// visited.csv (stored as visited.csv.gz): a header of the columns (q0.., qd0.., qdd_observed0..), then one state a row,
 // each number with 17 significant digits (read back to the same double).
 std::string visited_csv(const std::vector<Eigen::VectorXd>& states, Eigen::Index n) {
   std::string out;
@@ -151,9 +152,9 @@ std::string visited_csv(const std::vector<Eigen::VectorXd>& states, Eigen::Index
 }
 
 // What the sweep's figures read of a run whose steps go (compact_run), each number with 17
-// significant digits (read back to the same double): trusted.csv, the trusted steps' true
+// significant digits (read back to the same double), gzip-compressed: trusted.csv.gz, the trusted steps' true
 // torque, prediction and bound (the calibration figures and tables), where the strategy consults
-// the bound; learning.csv, every step's prediction before learning it and its torque (the
+// the bound; learning.csv.gz, every step's prediction before learning it and its torque (the
 // particle's learning curves).
 void write_digests(const std::string& steps, const std::string& dir, bool trusted_steps, bool learning) {
   StepsReader in(steps);
@@ -180,12 +181,12 @@ void write_digests(const std::string& steps, const std::string& dir, bool truste
     if (trusted_steps && r.trusted) put(trusted, {&r.tau_true, &r.tau_predicted, &r.conf});
     if (learning) put(curve, {&r.tau_before, &r.tau});
   }
-  if (trusted_steps) io::write_atomically((fs::path(dir) / "trusted.csv").string(), trusted);
-  if (learning) io::write_atomically((fs::path(dir) / "learning.csv").string(), curve);
+  if (trusted_steps) io::write_atomically((fs::path(dir) / "trusted.csv.gz").string(), io::gzip(trusted));
+  if (learning) io::write_atomically((fs::path(dir) / "learning.csv.gz").string(), io::gzip(curve));
 }
 
 std::vector<Eigen::VectorXd> read_visited(const std::string& path) {
-  std::istringstream in(io::read_file(path));
+  std::istringstream in(io::read_text(path));  // visited.csv.gz inflated
   std::string line;
   if (!std::getline(in, line) || line.rfind("q0", 0) != 0) throw std::runtime_error(path + ":1: not a visited.csv (no header q0,...)");
   const auto cols = static_cast<Eigen::Index>(std::count(line.begin(), line.end(), ',') + 1);
@@ -210,8 +211,10 @@ std::vector<Eigen::VectorXd> read_visited(const std::string& path) {
 
 std::vector<Eigen::VectorXd> visited_states(const std::string& run_dir) {
   const fs::path steps = fs::path(run_dir) / "steps.csv";
-  if (fs::exists(steps) || !fs::exists(fs::path(run_dir) / "visited.csv")) return steps_states(steps.string(), kPerRun);
-  return read_visited((fs::path(run_dir) / "visited.csv").string());
+  if (fs::exists(steps)) return steps_states(steps.string(), kPerRun);
+  for (const char* name : {"visited.csv.gz", "visited.csv"})  // a sweep's compaction writes the first (the second: before ALM compressed it)
+    if (const fs::path v = fs::path(run_dir) / name; fs::exists(v)) return read_visited(v.string());
+  return steps_states(steps.string(), kPerRun);  // says it is missing
 }
 
 bool compact_run(const SweepPlan& plan, std::size_t index, const nlohmann::json& summary) {
@@ -229,7 +232,7 @@ bool compact_run(const SweepPlan& plan, std::size_t index, const nlohmann::json&
   write_digests(steps.string(), r.out_dir, trusted && summary.value("strategy", std::string()) != "random",
                 summary.value("task", std::string()) != "arm");
   const Eigen::Index n = states.empty() ? 0 : states.front().size() / 3;
-  io::write_atomically((fs::path(r.out_dir) / "visited.csv").string(), visited_csv(states, n));
+  io::write_atomically((fs::path(r.out_dir) / "visited.csv.gz").string(), io::gzip(visited_csv(states, n)));
   write_manifest(r.out_dir, {"steps.csv"});  // before the steps go: a run is never without a manifest that matches it
   fs::remove(steps);
   return true;

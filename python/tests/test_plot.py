@@ -115,7 +115,7 @@ class PlotTest(unittest.TestCase):
             out = os.path.join(d, "out")
             for g in ("active", "always", "particle"):
                 self.assertFalse(os.path.exists(os.path.join(out, g, "seed2", "steps.csv")), g)  # only what the figures read kept
-                self.assertTrue(os.path.exists(os.path.join(out, g, "seed2", "visited.csv")), g)
+                self.assertTrue(os.path.exists(os.path.join(out, g, "seed2", "visited.csv.gz")), g)
                 # the calibration's trusted steps and the particle's learning curve: the same numbers as from the steps
                 full = read_steps(os.path.join(d, "all", g, "seed2", "steps.csv"))
                 for got, want in zip(run_trusted_pairs(os.path.join(out, g, "seed2")), trusted_pairs(full)):

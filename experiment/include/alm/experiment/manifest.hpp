@@ -6,7 +6,7 @@
 //
 // A run writes it after summary.json and before it removes INCOMPLETE, so a run that shows no
 // INCOMPLETE and a summary.json has one unless it was made before manifests existed (ALM 0.9 and
-// earlier). Listed are the run's own records (config.toml, steps.csv or visited.csv, trials.csv,
+// earlier). Listed are the run's own records (config.toml, steps.csv or the digests a sweep keeps instead, trials.csv,
 // summary.json, model.EXT, slurm.json, family_*.csv); not the viewer's saved models and
 // screenshots, which come and go after the run, nor a figures/ directory.
 #pragma once

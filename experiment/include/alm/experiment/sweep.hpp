@@ -49,15 +49,16 @@ SweepPlan plan_sweep(const std::string& path, const std::string& out_dir, const 
 /// After a run of the sweep finished, with keep_steps = "needed": but for each group's first
 /// seed (alm plot of a run, the viewer's replay), its steps.csv is replaced by what the sweep's
 /// tables and figures read of it, every digit kept, so that they are the same and the run is a
-/// fraction of its size: visited.csv, the states nmse_pooled scores on; trusted.csv, the trusted
-/// steps' true torque, prediction and bound, where the strategy consults the bound (the
-/// calibration figures and tables); learning.csv, every step's prediction before learning it
-/// and its torque, for the particle (the sweep's learning curves). `summary` is the run's
+/// fraction of its size, each gzip-compressed: visited.csv.gz, the states nmse_pooled scores on;
+/// trusted.csv.gz, the trusted steps' true torque, prediction and bound, where the strategy
+/// consults the bound (the calibration figures and tables); learning.csv.gz, every step's
+/// prediction before learning it and its torque, for the particle (the sweep's learning curves). `summary` is the run's
 /// summary.json. Returns whether it replaced them.
 bool compact_run(const SweepPlan& plan, std::size_t index, const nlohmann::json& summary);
 
 /// The states nmse_pooled scores a run's model on: (q, qd, observed qdd) of at most 2,000 rows
-/// of its steps.csv, evenly spaced, or its visited.csv where compact_run replaced the steps.
+/// of its steps.csv, evenly spaced, or its visited.csv.gz (visited.csv, from before they were
+/// compressed) where compact_run replaced the steps.
 std::vector<Eigen::VectorXd> visited_states(const std::string& run_dir);
 
 /// Whether a run finished: its summary.json exists and no INCOMPLETE beside it.
