@@ -14,7 +14,9 @@ import numpy as np  # noqa: E402
 from alm_files import save_figure  # noqa: E402
 
 MODE_COLOURS = {"initial": "#787878", "controlled": "#286edc", "exploring": "#e65a1e"}
-GROUP_COLOURS = ["#286edc", "#e65a1e", "#2ca02c", "#9467bd"]  # one per sweep group
+# one per sweep group: the first four ALM's own, then the rest of matplotlib's tab10, so that a
+# sweep of up to twelve groups (every arm strategy) never draws two in one colour
+GROUP_COLOURS = ["#286edc", "#e65a1e", "#2ca02c", "#9467bd", "#8c564b", "#e377c2", "#7f7f7f", "#bcbd22", "#17becf", "#d62728", "#1b1b1b", "#aec7e8"]
 
 
 class PlotError(Exception):
