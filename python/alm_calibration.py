@@ -80,6 +80,23 @@ def trusted_errors(sweep_dir, group):
     return np.concatenate([e for e, _ in pairs]), np.concatenate([c for _, c in pairs])
 
 
+def figure(panels):
+    """The figure (a panel per place: observed against nominal coverage, either bound) and the
+    table's rows, of panels [(title, {bound: (|error|, sigma)})]."""
+    fig, axs = plt.subplots(1, len(panels), figsize=(4.4 * len(panels), 4.6), squeeze=False)
+    rows = ["| where | bound | pairs | within 1 sigma | within 2 sigma | median abs(error) / sigma |", "|---|---|---|---|---|---|"]
+    for ax, (title, data) in zip(axs[0], panels):
+        calibration_axes(ax, [(b, colour, *data[b]) for b, colour in BOUNDS], title)
+        for bound, _ in BOUNDS:
+            err, sig = data[bound]
+            with np.errstate(divide="ignore", invalid="ignore"):
+                ratio = np.where(sig > 0, err / sig, np.inf)
+            rows.append(f"| {title} | {bound} | {len(err)} | {np.mean(err <= sig):.3f} | {np.mean(err <= 2 * sig):.3f} | {np.median(ratio):.2f} |")
+    fig.suptitle("calibration of the confidence bound: fraction of errors within z sigma")
+    fig.tight_layout()
+    return fig, rows
+
+
 def main(argv):
     if len(argv) not in (3, 4):
         print(__doc__, file=sys.stderr)
@@ -100,17 +117,7 @@ def main(argv):
         print(f"error: {e}", file=sys.stderr)
         return 1
 
-    fig, axs = plt.subplots(1, len(panels), figsize=(4.4 * len(panels), 4.6), squeeze=False)
-    rows = ["| where | bound | pairs | within 1 sigma | within 2 sigma | median abs(error) / sigma |", "|---|---|---|---|---|---|"]
-    for ax, (title, data) in zip(axs[0], panels):
-        calibration_axes(ax, [(b, colour, *data[b]) for b, colour in BOUNDS], title)
-        for bound, _ in BOUNDS:
-            err, sig = data[bound]
-            with np.errstate(divide="ignore", invalid="ignore"):
-                ratio = np.where(sig > 0, err / sig, np.inf)
-            rows.append(f"| {title} | {bound} | {len(err)} | {np.mean(err <= sig):.3f} | {np.mean(err <= 2 * sig):.3f} | {np.median(ratio):.2f} |")
-    fig.suptitle("calibration of the confidence bound: fraction of errors within z sigma")
-    fig.tight_layout()
+    fig, rows = figure(panels)
     for ext in ("png", "svg"):
         save_figure(fig, os.path.join(out, f"calibration.{ext}"), dpi=110, bbox_inches="tight")
     write_text(os.path.join(out, "table.md"), "\n".join(rows) + "\n")

@@ -301,6 +301,35 @@ class FigureQualityTest(unittest.TestCase):
             self.assertNotIn(ax.get_title(), alm_plot_sweep.METRICS, f"{name}: a panel titled by its key")
         self.assertEqual(outside(fig), [], f"{name}: drawn outside the figure")
 
+    def test_the_calibration_studys_figure(self):
+        """python/alm_calibration.py's figure, the main job's, on errors of known calibration: a
+        Gaussian error with sigma the truth (on the diagonal) against one with half its sigma."""
+        import numpy as np
+        sys.path.insert(0, os.path.join(os.path.dirname(__file__), ".."))
+        import alm_calibration
+        rng = np.random.default_rng(1)
+        sig = rng.uniform(0.5, 2.0, 4000)
+        err = np.abs(rng.normal(0.0, sig))
+        titles = ["cross stream, noisy held-out targets", "joints-2 stream, noisy held-out targets",
+                  "particle, trusted steps (all seeds of the sweep)", "arm, trusted steps (all seeds of the sweep)"]
+        panels = [(t, {"reference": (err, sig / 2), "calibrated": (err, sig)}) for t in titles]
+        fig, rows = alm_calibration.figure(panels)
+        self.check_axes("calibration", fig)
+        self.assertEqual(len(fig.axes), 4)
+        for ax, t in zip(fig.axes, titles):
+            self.assertEqual(ax.get_title(), t)
+            self.assertTrue(ax.get_xlabel().strip())
+            legend = [x.get_text() for x in ax.get_legend().get_texts()]
+            self.assertEqual(legend[0], "calibrated (diagonal)")
+            self.assertTrue(legend[1].startswith("reference: ") and legend[2].startswith("calibrated: "), legend)
+        # the table: the calibrated bound's Gaussian coverage, the halved one's far below
+        calibrated = [r for r in rows if "| calibrated |" in r][0].split("|")
+        self.assertAlmostEqual(float(calibrated[4]), 0.683, delta=0.03)
+        self.assertAlmostEqual(float(calibrated[5]), 0.954, delta=0.02)
+        reference = [r for r in rows if "| reference |" in r][0].split("|")
+        self.assertLess(float(reference[4]), 0.45)
+        alm_plot.plt.close("all")
+
     def test_a_familys_run_figures(self):
         with tempfile.TemporaryDirectory() as d:
             chooser = os.path.join(d, "chooser")
