@@ -320,6 +320,7 @@ int run_sweep(const SweepCommand& o) {
   std::signal(SIGINT, on_sweep_signal);
   std::signal(SIGTERM, on_sweep_signal);
   std::size_t done = 0;
+  std::string disk_full;  // the first run that failed for a full disk: every run after it would too
   std::vector<bool> failed(plan.runs.size(), false);
   std::vector<std::string> why(plan.runs.size());
   const auto t0 = std::chrono::steady_clock::now();
@@ -341,6 +342,13 @@ int run_sweep(const SweepCommand& o) {
         } else {
           failed[r.index] = true;
           why[r.index] = r.state + ", log " + r.log;
+          // A full disk fails every run after it the same way: a local sweep starts no more and
+          // stops the ones going (marked INCOMPLETE), so that --resume, once there is room, redoes
+          // them. (On Slurm the tasks are the cluster's: each says so in its line.)
+          if (!slurm && disk_full.empty() && r.state.find("No space left on device") != std::string::npos) {
+            disk_full = run_label(run) + ": " + r.state;
+            g_stop.store(true);
+          }
         }
         const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         const std::string what = r.finished ? "done, " + found : "FAILED (" + r.state + "), see " + r.log;
@@ -354,6 +362,14 @@ int run_sweep(const SweepCommand& o) {
           say.note(line);  // a failure stays on the screen
       },
       &g_stop);
+  if (!complete && !disk_full.empty()) {
+    std::size_t finished = 0;
+    for (const auto& r : plan.runs) finished += experiment::run_finished(r) ? 1 : 0;
+    say.note(format("error: %s: the disk is full (%s): no more runs were started and those going were stopped (marked INCOMPLETE); "
+                    "%zu of %zu runs finished; make room on its file system, then --resume",
+                    out.c_str(), disk_full.c_str(), finished, plan.runs.size()));
+    return 1;
+  }
   if (!complete) {
     if (slurm)
       say.note(format("interrupted: stopped waiting; the Slurm jobs go on (scancel to stop them); once they end: alm sweep %s --out %s --tabulate",

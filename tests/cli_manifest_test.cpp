@@ -189,6 +189,34 @@ TEST_F(Cli, AClearingCutShortAtAnyMomentLeavesARunDirectoryTheNextOneEmpties) {
   EXPECT_GE(cut, 3) << "too few clearings were cut in the middle to say anything (" << whole << " s a clearing)";
 }
 
+// A full disk fails every run after the first that meets it: the sweep starts no more, says so
+// with the run and the system's words, and --resume finishes it once there is room. (A small
+// tmpfs as the disk: root only.)
+TEST_F(Cli, AFullDiskStopsTheSweepWhichResumesOnceThereIsRoom) {
+  const std::string out = file("small");
+  fs::create_directories(out);
+  if (::geteuid() != 0 || std::system(("mount -t tmpfs -o size=256k tmpfs " + out + " 2>/dev/null").c_str()) != 0)
+    GTEST_SKIP() << "cannot mount a small tmpfs here (not root)";
+  struct Unmount {
+    std::string dir;
+    ~Unmount() {
+      if (std::system(("umount -l " + dir).c_str()) != 0) std::fprintf(stderr, "could not unmount %s\n", dir.c_str());
+    }
+  } unmount{out};
+  write("s.toml", "seeds = 4\n[[group]]\nname = \"a\"\nconfig = \"" + std::string(ALM_SOURCE_DIR) + "/configs/particle.toml\"\n");
+  auto r = run("sweep " + file("s.toml") + " --jobs 1 --out " + out);
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_TRUE(has(r.err, "error: " + out + ": the disk is full (a seed1: ")) << r.err;
+  EXPECT_TRUE(has(r.err, "No space left on device")) << r.err;
+  EXPECT_TRUE(has(r.err, "0 of 4 runs finished; make room on its file system, then --resume")) << r.err;
+  for (const char* later : {"seed2", "seed3", "seed4"}) EXPECT_FALSE(fs::exists(out + "/a/" + later + ".log")) << later << " was started";
+  ASSERT_EQ(std::system(("mount -o remount,size=64m " + out).c_str()), 0);  // room made
+  r = run("sweep " + file("s.toml") + " --jobs 1 --out " + out + " --resume");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(has(r.err, "0 of 4 runs finished (left as they are), 4 to run")) << r.err;
+  EXPECT_TRUE(has(r.err, "table: " + out + "/table.md (4 of 4 runs complete)")) << r.err;
+}
+
 // While a sweep works in a directory, a second one there is refused before it does anything; a
 // sweep killed outright leaves no run going (each dies with it) and is resumed.
 TEST_F(Cli, OneSweepAtATimeInADirectoryAndNoRunOutlivesItsSweep) {
