@@ -180,6 +180,7 @@ TEST_F(AtomicFile, AModelStoredCompressedIsReadBackExactlyAndDamageIsNamed) {
   EXPECT_LT(z.size(), text.size() / 2) << z.size() << " of " << text.size();
   EXPECT_EQ(alm::io::gunzip(z, "m"), text);
   EXPECT_EQ(alm::io::gunzip(alm::io::gzip(""), "m"), "");
+  EXPECT_GE(std::count(z.begin(), z.end(), static_cast<char>(0x1f)), 3);  // members of 1 MiB each, read as one stream
   // on disk: compress_file replaces the text by its gzip (once), read_text gives the text back,
   // and so does the system's gzip
   write_atomically(file("plain.alm"), text);

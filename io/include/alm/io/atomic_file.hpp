@@ -176,14 +176,30 @@ inline void write_atomically(const std::string& path, const std::string& text) {
 /// The whole content of a file; throws std::runtime_error naming it if it cannot be read.
 inline std::string read_file(const std::string& path) {
   detail::check_path(path);
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) throw std::runtime_error(path + ": cannot open (missing or unreadable)");
+  struct Close {
+    int fd;
+    ~Close() { ::close(fd); }
+  } closer{fd};
   struct stat st {};
-  if (::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode)) detail::fail(path, "is a directory, not a file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error(path + ": cannot open (missing or unreadable)");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  if (in.bad()) throw std::runtime_error(path + ": read failed");
-  return ss.str();
+  if (::fstat(fd, &st) == 0 && S_ISDIR(st.st_mode)) detail::fail(path, "is a directory, not a file");
+  // read(2) into a string of the file's size (one more byte to see it grew): a model of tens of
+  // megabytes in one copy, at the page cache's speed
+  std::string out(S_ISREG(st.st_mode) && st.st_size > 0 ? static_cast<std::size_t>(st.st_size) + 1 : 65536, '\0');
+  std::size_t n = 0;
+  while (true) {
+    if (n == out.size()) out.resize(2 * out.size());
+    const ssize_t r = ::read(fd, out.data() + n, out.size() - n);
+    if (r < 0) {
+      if (errno == EINTR) continue;
+      detail::fail(path, "read failed", errno);
+    }
+    if (r == 0) break;
+    n += static_cast<std::size_t>(r);
+  }
+  out.resize(n);
+  return out;
 }
 
 }  // namespace alm::io

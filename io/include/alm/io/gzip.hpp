@@ -13,11 +13,17 @@
 #include <alm/io/atomic_file.hpp>
 
 #include <algorithm>
+#include <atomic>
 #include <cstdint>
+#include <exception>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <thread>
+#include <vector>
 
+#include <sys/mman.h>
 #include <zlib.h>
 
 namespace alm::io {
@@ -28,42 +34,45 @@ inline bool is_gzip(std::string_view bytes) {
          static_cast<unsigned char>(bytes[2]) == 0x08;
 }
 
-/// `text` as one gzip stream at `level` (1 fastest .. 9 smallest).
-inline std::string gzip(std::string_view text, int level = 1) {
+namespace detail {
+
+// `text` as one gzip member at `level`.
+inline std::string gzip_member(std::string_view text, int level) {
   z_stream z{};
   if (deflateInit2(&z, level, Z_DEFLATED, 15 + 16, 8, Z_DEFAULT_STRATEGY) != Z_OK) throw std::runtime_error("gzip: cannot start zlib's deflate");
-  std::string out(deflateBound(&z, static_cast<uLong>(text.size())) + 64, '\0');
+  // room for the worst case, never written over but where deflate writes (pages untouched are
+  // never faulted in: on a virtual machine each fault costs microseconds)
+  const std::size_t room = deflateBound(&z, static_cast<uLong>(text.size())) + 64;
+  std::unique_ptr<char[]> out(new char[room]);
   z.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(text.data()));
-  z.next_out = reinterpret_cast<Bytef*>(out.data());
   std::size_t in_left = text.size();
   int rc = Z_OK;
-  while (rc == Z_OK && z.total_out < out.size()) {  // in steps that fit zlib's 32-bit counts
+  while (rc == Z_OK && z.total_out < room) {  // in steps that fit zlib's 32-bit counts
     if (z.avail_in == 0 && in_left > 0) {
       const uInt take = static_cast<uInt>(std::min<std::size_t>(in_left, 1u << 30));
       z.avail_in = take;
       in_left -= take;
     }
-    z.next_out = reinterpret_cast<Bytef*>(out.data() + z.total_out);
-    z.avail_out = static_cast<uInt>(std::min<std::size_t>(out.size() - z.total_out, 1u << 30));
+    z.next_out = reinterpret_cast<Bytef*>(out.get() + z.total_out);
+    z.avail_out = static_cast<uInt>(std::min<std::size_t>(room - z.total_out, 1u << 30));
     rc = deflate(&z, in_left == 0 ? Z_FINISH : Z_NO_FLUSH);
     if (rc == Z_BUF_ERROR) rc = Z_OK;  // no progress possible this round: more input or room next
   }
   const std::size_t n = z.total_out;
   deflateEnd(&z);
   if (rc != Z_STREAM_END) throw std::runtime_error("gzip: zlib's deflate failed");
-  out.resize(n);
-  return out;
+  return std::string(out.get(), n);
 }
 
-/// The text of the gzip stream `bytes` (read from `path`, named in errors): a stream cut short,
-/// damaged (its CRC-32 or length not the text's) or followed by anything is an error.
-inline std::string gunzip(std::string_view bytes, const std::string& path) {
+// Inflates the gzip member that starts at bytes[at] onto the end of `out`; returns where it ends.
+inline std::size_t gunzip_member(std::string_view bytes, std::size_t at, std::string& out, const std::string& path) {
   z_stream z{};
   if (inflateInit2(&z, 15 + 16) != Z_OK) throw std::runtime_error(path + ": cannot start zlib's inflate");
-  std::string out;
-  out.resize(std::max<std::size_t>(bytes.size() * 4, 4096));
-  z.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(bytes.data()));
-  std::size_t in_left = bytes.size();
+  const std::size_t base = out.size();
+  if (out.capacity() < base + 4 * (bytes.size() - at)) out.reserve(base + 4 * (bytes.size() - at));
+  out.resize(std::max(out.capacity(), base + 4096));
+  z.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(bytes.data() + at));
+  std::size_t in_left = bytes.size() - at;
   int rc = Z_OK;
   while (rc == Z_OK) {
     if (z.avail_in == 0 && in_left > 0) {
@@ -71,25 +80,72 @@ inline std::string gunzip(std::string_view bytes, const std::string& path) {
       z.avail_in = take;
       in_left -= take;
     }
-    if (z.total_out == out.size()) {
+    if (base + z.total_out == out.size()) {
       if (out.size() >= (std::size_t{1} << 36)) {
         inflateEnd(&z);
         throw std::runtime_error(path + ": a gzip stream of more than 64 GiB of text: not a model ALM wrote");
       }
       out.resize(out.size() * 2);
     }
-    z.next_out = reinterpret_cast<Bytef*>(out.data() + z.total_out);
-    z.avail_out = static_cast<uInt>(std::min<std::size_t>(out.size() - z.total_out, 1u << 30));
+    z.next_out = reinterpret_cast<Bytef*>(out.data() + base + z.total_out);
+    z.avail_out = static_cast<uInt>(std::min<std::size_t>(out.size() - base - z.total_out, 1u << 30));
     rc = inflate(&z, Z_NO_FLUSH);
     if (rc == Z_BUF_ERROR && (z.avail_in > 0 || in_left > 0)) rc = Z_OK;  // out of room: grown above
   }
-  const std::size_t n = z.total_out, used = bytes.size() - in_left - z.avail_in;
+  const std::size_t end = bytes.size() - in_left - z.avail_in;
+  out.resize(base + z.total_out);
   const std::string why = rc == Z_STREAM_END ? "" : rc == Z_BUF_ERROR ? "cut short" : (z.msg ? z.msg : "not a gzip stream");
   inflateEnd(&z);
   if (rc != Z_STREAM_END) throw std::runtime_error(path + ": a gzip stream that is " + (rc == Z_BUF_ERROR ? why : "damaged (" + why + ")"));
-  if (used != bytes.size())
-    throw std::runtime_error(path + ": " + std::to_string(bytes.size() - used) + " bytes after the end of its gzip stream");
-  out.resize(n);
+  return end;
+}
+
+}  // namespace detail
+
+/// `text` as a gzip stream at `level` (1 fastest .. 9 smallest): members of 1 MiB of text each
+/// (RFC 1952 allows any number; gzip, zcat, Python's gzip read them as one), compressed on up to
+/// four threads. The bytes depend on the text and the level alone, never on the threads.
+inline std::string gzip(std::string_view text, int level = 1) {
+  constexpr std::size_t kChunk = std::size_t{1} << 20;
+  const std::size_t chunks = std::max<std::size_t>(1, (text.size() + kChunk - 1) / kChunk);
+  if (chunks == 1) return detail::gzip_member(text, level);
+  std::vector<std::string> parts(chunks);
+  std::vector<std::exception_ptr> errors(chunks);
+  std::atomic<std::size_t> next{0};
+  auto work = [&] {
+    for (std::size_t k; (k = next++) < chunks;) {
+      try {
+        parts[k] = detail::gzip_member(text.substr(k * kChunk, kChunk), level);
+      } catch (...) {
+        errors[k] = std::current_exception();
+      }
+    }
+  };
+  const std::size_t threads = std::min<std::size_t>({chunks, 4, std::max(1u, std::thread::hardware_concurrency())});
+  std::vector<std::thread> pool;
+  for (std::size_t t = 1; t < threads; ++t) pool.emplace_back(work);
+  work();
+  for (auto& t : pool) t.join();
+  for (const auto& e : errors)
+    if (e) std::rethrow_exception(e);
+  std::size_t n = 0;
+  for (const auto& p : parts) n += p.size();
+  std::string out;
+  out.reserve(n);
+  for (const auto& p : parts) out += p;
+  return out;
+}
+
+/// The text of the gzip stream `bytes` (read from `path`, named in errors), every member of it:
+/// a stream cut short, damaged (a member's CRC-32 or length not its text's) or followed by
+/// anything that is not another member is an error.
+inline std::string gunzip(std::string_view bytes, const std::string& path) {
+  std::string out;
+  std::size_t at = 0;
+  do {
+    at = detail::gunzip_member(bytes, at, out, path);
+  } while (at < bytes.size() && is_gzip(bytes.substr(at)));
+  if (at != bytes.size()) throw std::runtime_error(path + ": " + std::to_string(bytes.size() - at) + " bytes after the end of its gzip stream");
   return out;
 }
 
@@ -101,9 +157,29 @@ inline std::string read_text(const std::string& path) {
   return gunzip(bytes, path);
 }
 
-/// Replaces the file at `path` by its gzip (atomically), unless it is one already.
+/// Replaces the file at `path` by its gzip (atomically), unless it is one already. The file is
+/// read through a mapping of the page cache (no copy of a model of tens of megabytes).
 inline void compress_file(const std::string& path, int level = 1) {
-  const std::string bytes = read_file(path);
+  detail::check_path(path);
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) detail::fail(path, "cannot open", errno);
+  struct stat st {};
+  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+    ::close(fd);
+    detail::fail(path, "not a regular file: not compressed");
+  }
+  const auto size = static_cast<std::size_t>(st.st_size);
+  void* map = size > 0 ? ::mmap(nullptr, size, PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd, 0) : nullptr;
+  ::close(fd);
+  if (map == MAP_FAILED) detail::fail(path, "cannot map", errno);
+  struct Unmap {
+    void* p;
+    std::size_t n;
+    ~Unmap() {
+      if (p) ::munmap(p, n);
+    }
+  } unmap{map, size};
+  const std::string_view bytes(static_cast<const char*>(map), size);
   if (is_gzip(bytes)) return;
   write_atomically(path, gzip(bytes, level));
 }
