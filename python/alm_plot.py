@@ -257,7 +257,9 @@ def plot_run_choices(run_dir, summary, out_dir, written):
     a.scatter(points[~pick, 0], points[~pick, 1] if points.shape[1] > 1 else np.zeros((~pick).sum()), s=6, color="0.8", label="candidates")
     sc = a.scatter(points[pick, 0], points[pick, 1] if points.shape[1] > 1 else np.zeros(pick.sum()), s=28, c=trial[pick], cmap="viridis",
                    edgecolors="black", linewidths=0.4, label="chosen (colour: trial)")
-    fig.colorbar(sc, ax=a, label="trial")
+    bar = fig.colorbar(sc, ax=a, label="trial")
+    bar.locator = matplotlib.ticker.MaxNLocator(integer=True)  # trials are whole numbers
+    bar.update_ticks()
     a.set_xlim(0, 1)
     a.set_ylim(0, 1)
     a.set_xlabel("family parameter 1 (0-1 over its range)")
@@ -267,8 +269,7 @@ def plot_run_choices(run_dir, summary, out_dir, written):
     spread = [edge[trial == t] for t in trials]
     b.boxplot(spread, positions=trials, widths=0.6, showfliers=False)
     b.plot(trials, [edge[(trial == t) & pick][0] for t in trials], "o-", color="#d62728", ms=4, label="the one chosen")
-    b.axhline(0.25, color="grey", lw=0.8, ls=":")
-    b.annotate("uniform draws on average", (trials[0], 0.25), ha="left", va="top", fontsize=8, color="grey")
+    b.axhline(0.25, color="grey", lw=0.8, ls=":", label="uniform draws, on average")  # in the legend: a text on the line covered the boxes
     ticks = trials[:: max(1, len(trials) // 10)]
     b.set_xticks(ticks, [str(t) for t in ticks])
     b.set_xlabel("trial")

@@ -341,6 +341,13 @@ class FigureQualityTest(unittest.TestCase):
             for name, fig in figs.items():
                 with self.subTest(figure=name):
                     self.check_axes(name, fig)
+            # the choices: the trials' colour bar in whole trials, the uniform draws' line in the legend
+            choices = figs["family_choices"]
+            bar = [ax for ax in choices.axes if ax.get_ylabel() == "trial"][0]
+            ticks = [t for t in bar.get_yticks() if bar.get_ylim()[0] <= t <= bar.get_ylim()[1]]
+            self.assertTrue(ticks and all(float(t).is_integer() for t in ticks), ticks)
+            spread = [ax for ax in choices.axes if ax.get_xlabel() == "trial"][0]
+            self.assertIn("uniform draws, on average", [t.get_text() for t in spread.get_legend().get_texts()])
             alm_plot.plt.close("all")
 
     def test_every_sweep_and_run_figure(self):
