@@ -7,7 +7,6 @@
 #include <alm/io/gzip.hpp>
 
 #include <filesystem>
-#include <fstream>
 #include <stdexcept>
 
 namespace alm::learn {
@@ -36,28 +35,28 @@ void Learner::novelty(std::span<const double> x, std::span<double> out) const {
 
 namespace {
 
-std::unique_ptr<Learner> load_learner(const std::string& path) {
-  // An SSGP model says so in its first bytes; anything else is LWPR's (its reader names the file
-  // and what is wrong with it).
-  std::ifstream in(path, std::ios::binary);
-  std::string head(16, '\0');
-  if (in) {
-    in.read(head.data(), static_cast<std::streamsize>(head.size()));
-    head.resize(static_cast<std::size_t>(in.gcount()));
-  }
-  if (io::is_gzip(head)) head = io::read_text(path).substr(0, 16);  // stored compressed (output.compress_model)
-  if (ssgp::Model::looks_like(head)) return std::make_unique<SsgpLearner>(ssgp::Model::load(path));
-  return std::make_unique<LwprLearner>(lwpr::Model::load_any(path));
+// The model's text, read once (inflated where it is stored compressed, output.compress_model): an
+// SSGP model says so in its first bytes; anything else is LWPR's (its reader names the file and
+// what is wrong with it).
+std::unique_ptr<Learner> load_learner(const std::string& text, const std::string& path) {
+  if (ssgp::Model::looks_like(text)) return std::make_unique<SsgpLearner>(ssgp::Model::from_text(text, path));
+  return std::make_unique<LwprLearner>(lwpr::Model::from_text(text, path));
 }
 
 }  // namespace
 
 std::unique_ptr<Learner> load(const std::string& path) {
-  std::unique_ptr<Learner> inner = load_learner(path);
+  std::string text;
+  try {
+    text = io::read_text(path);
+  } catch (const std::runtime_error& e) {
+    throw lwpr::Error(e.what());  // as LWPR's reader says it: a file missing, unreadable or a damaged gzip
+  }
+  std::unique_ptr<Learner> inner = load_learner(text, path);
   const std::string scale = novelty_path(path);
   std::error_code ec;
   if (!std::filesystem::exists(scale, ec)) return inner;
-  return NoveltyScaled::read(std::move(inner), scale, io::read_text(path));  // the scale's checksum is of the model's text
+  return NoveltyScaled::read(std::move(inner), scale, text);  // the scale's checksum is of the model's text
 }
 
 }  // namespace alm::learn
