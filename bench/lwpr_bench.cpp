@@ -8,7 +8,9 @@
 //   predict      prediction alone
 //   predict_after_snapshot  the first prediction after a snapshot made on another thread,
 //                against the next one (cold_us, warm_us), and after the snapshot was read once
-//                on this thread (Model::warm: warmed_us, the read itself warm_pass_us)
+//                on this thread (Model::warm: warmed_us, the read itself warm_pass_us), or after
+//                a prediction at the state a 1 kHz tick earlier (Learner::warm_near: near_us,
+//                that prediction near_pass_us)
 //
 // Counters: us_per_sample (wall-clock microseconds per sample), nmse (mean over outputs, on the
 // test set, after one pass), rfs (receptive fields, all outputs); floor_us, the call's arithmetic
@@ -224,12 +226,14 @@ void predict(benchmark::State& state, const std::string& name, bool with_conf, b
 
 // The first prediction after a snapshot (a copy of the trained model assigned into the one the
 // reader holds, made on another thread, as the asynchronous learner's publish does) against the
-// next one at the same query: cold_us and warm_us, medians over the iterations, and their ratio.
+// next one at the same query: cold_us and warm_us, medians over the iterations, and their ratio;
+// warmed_us and near_us after the two ways of warming it (snapshot_timing.hpp).
 void predict_after_snapshot(benchmark::State& state, const std::string& name) {
   const Model& m = trained(name);
   const Data& d = data(name);
   std::vector<double> y(static_cast<std::size_t>(d.test.n_out)), conf(y.size());
-  alm::bench::time_predictions_after_snapshot(state, m, d.test, [&](const Model& s, std::span<const double> x) {
+  static const auto queries = alm::bench::queries_with_previous(d.test.n_out, 1, kRows);
+  alm::bench::time_predictions_after_snapshot(state, m, queries, d.test.n_in, [&](const Model& s, std::span<const double> x) {
     s.predict(x, y, conf);
     benchmark::DoNotOptimize(y.data());
   });

@@ -9,6 +9,8 @@
 //   predict_after_snapshot/S/D the first prediction after the model was copied on another thread
 //                   (cold_us) against the next one at the same query (warm_us), and after the
 //                   copy was read once on this thread (Model::warm: warmed_us; the read warm_pass_us)
+//                   or after a prediction at the state a 1 kHz tick earlier (Learner::warm_near:
+//                   near_us; that prediction near_pass_us)
 //   update_paced/S/D/L the same pass fed as a 1 kHz control loop feeds it (each sample at the
 //                   next millisecond), refit_lag L (0: each fit inside the update that makes it
 //                   due; -1: hyper-parameters never fitted, the loop's own floor): worst_update_us, p999_us and over_200us (updates slower than 200 us) of
@@ -244,7 +246,8 @@ void predict_after_snapshot(benchmark::State& state, const std::string& name) {
   const Model& m = trained(name, static_cast<int>(state.range(0)));
   const Data& d = data(name);
   std::vector<double> y(static_cast<std::size_t>(d.test.n_out)), sd(y.size());
-  alm::bench::time_predictions_after_snapshot(state, m, d.test, [&](const Model& s, std::span<const double> x) {
+  static const auto queries = alm::bench::queries_with_previous(d.test.n_out, 1, kRows);
+  alm::bench::time_predictions_after_snapshot(state, m, queries, d.test.n_in, [&](const Model& s, std::span<const double> x) {
     s.predict(x, y, sd);
     benchmark::DoNotOptimize(y.data());
   });

@@ -3,6 +3,7 @@
 #include <alm/learn/async_learner.hpp>
 #include <alm/learn/lwpr_learner.hpp>
 #include <alm/learn/nmse.hpp>
+#include <alm/learn/novelty_scale.hpp>
 #include <alm/learn/ssgp_learner.hpp>
 
 #include <gtest/gtest.h>
@@ -290,6 +291,104 @@ TEST(AsyncLearner, WarmNextTakesTheNewSnapshotsAndModelServesWhatItTook) {
   EXPECT_EQ(async.model().predict(x).y[0], async.learned().predict(x).y[0]);
   EXPECT_NE(async.model().predict(x).y[0], before);
   EXPECT_FALSE(async.warm_next());  // nothing newer since
+}
+
+// A learner that only records where it was asked to predict and whether it was read whole:
+// what warm_near and warm_next(near) do, seen from the learner.
+class WhereAsked final : public alm::learn::Learner {
+ public:
+  std::string kind() const override { return "where-asked"; }
+  int n_in() const override { return 2; }
+  int n_out() const override { return 3; }
+  Eigen::VectorXd update(const Eigen::VectorXd&, const Eigen::VectorXd&) override { return Eigen::VectorXd::Zero(3); }
+  alm::learn::Prediction predict(const Eigen::VectorXd& x) const override {
+    asked->push_back({x[0], x[1]});
+    return {Eigen::VectorXd::Zero(3), Eigen::VectorXd::Ones(3)};
+  }
+  void warm() const override { ++*whole_reads; }
+  std::vector<int> size() const override { return {0, 0, 0}; }
+  int total_size() const override { return 0; }
+  std::string size_unit() const override { return "nothing"; }
+  alm::learn::Diagnostics diagnostics() const override { return {}; }
+  void save(const std::string&, const std::string&) const override {}
+  std::vector<std::pair<std::string, std::string>> formats() const override { return {}; }
+  std::unique_ptr<Learner> clone() const override { return std::make_unique<WhereAsked>(*this); }
+  std::vector<alm::learn::InformationGain> information_gain(const std::vector<alm::learn::Samples>&, const Eigen::MatrixXd&) const override { return {}; }
+  std::shared_ptr<std::vector<std::array<double, 2>>> asked = std::make_shared<std::vector<std::array<double, 2>>>();
+  std::shared_ptr<int> whole_reads = std::make_shared<int>(0);
+};
+
+// warm_near predicts once, at the point given, with the bound; a wrong size or a non-finite
+// point reads nothing (and throws nothing: it runs in a control loop's slack). warm_next(near)
+// takes a newer snapshot as warm_next() does and predicts from it at near instead of reading it
+// whole; a near of another size is taken as none.
+TEST(AsyncLearner, WarmNearPredictsFromTheNewSnapshotAtTheLastQuery) {
+  const WhereAsked learner;
+  const double x[2] = {0.25, -0.5}, wrong[3] = {0, 0, 0}, nan[2] = {0.1, std::nan("")};
+  learner.warm_near(x);
+  ASSERT_EQ(learner.asked->size(), 1u);
+  EXPECT_EQ((*learner.asked)[0], (std::array<double, 2>{0.25, -0.5}));
+  learner.warm_near(wrong);
+  learner.warm_near(nan);
+  EXPECT_EQ(learner.asked->size(), 1u);
+  EXPECT_EQ(*learner.whole_reads, 0);
+
+  auto owned = std::make_unique<WhereAsked>();
+  const auto asked = owned->asked;
+  const auto whole = owned->whole_reads;
+  alm::learn::AsyncLearner async(std::move(owned), {.capacity = 64, .max_lag = 64, .publish_every = 1, .min_interval = 0});
+  EXPECT_FALSE(async.warm_next(x));  // nothing newer than the start's snapshot: nothing read
+  EXPECT_TRUE(asked->empty());
+  auto publish = [&] {
+    const double xy[2] = {0, 0}, y[3] = {0, 0, 0};
+    ASSERT_TRUE(async.push(xy, y));
+    async.drain();
+  };
+  publish();
+  EXPECT_TRUE(async.warm_next(x));
+  ASSERT_EQ(asked->size(), 1u);  // the snapshots share the record with the learner they copy
+  EXPECT_EQ(asked->back(), (std::array<double, 2>{0.25, -0.5}));
+  EXPECT_EQ(*whole, 0);
+  publish();
+  EXPECT_TRUE(async.warm_next(wrong));  // another size: read whole
+  EXPECT_EQ(asked->size(), 1u);
+  EXPECT_EQ(*whole, 1);
+  publish();
+  EXPECT_TRUE(async.warm_next());
+  EXPECT_EQ(*whole, 2);
+}
+
+// Warming near a point changes no prediction, bit for bit, for either learner and the
+// novelty-scaled one.
+TEST(AsyncLearner, WarmNearChangesNothing) {
+  std::vector<std::unique_ptr<alm::learn::Learner>> learners;
+  learners.push_back(std::make_unique<LwprLearner>(params()));
+  alm::ssgp::Params sp;
+  sp.n_in = 2;
+  sp.n_out = 1;
+  sp.features = 40;
+  sp.init_samples = 50;
+  sp.refit_until = 200;
+  learners.push_back(std::make_unique<alm::learn::SsgpLearner>(sp));
+  alm::learn::NoveltyParams np;
+  np.rate = 0.05;
+  np.segment = 50;
+  learners.push_back(std::make_unique<alm::learn::NoveltyScaled>(std::make_unique<LwprLearner>(params()), np));
+  std::mt19937_64 g(9);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (auto& l : learners) {
+    for (int i = 0; i < 400; ++i) {
+      const Eigen::Vector2d x(u(g), u(g));
+      l->update(x, Eigen::VectorXd::Constant(1, target(x[0], x[1])));
+    }
+    const Eigen::Vector2d probe(0.2, 0.1), near(0.21, 0.1);
+    const auto before = l->predict(probe);
+    l->warm_near(std::span<const double>(near.data(), 2));
+    const auto after = l->predict(probe);
+    EXPECT_EQ(before.y[0], after.y[0]) << l->kind();
+    EXPECT_EQ(before.conf[0], after.conf[0]) << l->kind();
+    EXPECT_TRUE(std::isfinite(after.conf[0])) << l->kind() << ": a bound to compare";
+  }
 }
 
 TEST(AsyncLearner, FallingBehindDropsAndCountsAndTheReaderNeverWaits) {

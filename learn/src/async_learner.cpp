@@ -25,11 +25,14 @@ const Learner& AsyncLearner::model() {
   return *slots_[front_];
 }
 
-bool AsyncLearner::warm_next() {
+bool AsyncLearner::warm_next(std::span<const double> near) {
   warming_ = true;
   if (!(middle_.load(std::memory_order_acquire) & kNew)) return false;
   front_ = middle_.exchange(front_, std::memory_order_acq_rel) & ~kNew;
-  slots_[front_]->warm();
+  if (static_cast<int>(near.size()) == n_in_)
+    slots_[front_]->warm_near(near);
+  else
+    slots_[front_]->warm();
   return true;
 }
 

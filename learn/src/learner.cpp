@@ -6,6 +6,8 @@
 #include <alm/io/atomic_file.hpp>
 #include <alm/io/gzip.hpp>
 
+#include <array>
+#include <cmath>
 #include <filesystem>
 #include <stdexcept>
 
@@ -25,6 +27,24 @@ void Learner::predict(std::span<const double> x, std::span<double> y, std::span<
   const Prediction p = predict(Eigen::Map<const Eigen::VectorXd>(x.data(), static_cast<Eigen::Index>(x.size())));
   for (std::size_t i = 0; i < y.size() && i < static_cast<std::size_t>(p.y.size()); ++i) y[i] = p.y[static_cast<Eigen::Index>(i)];
   for (std::size_t i = 0; i < conf.size() && i < static_cast<std::size_t>(p.conf.size()); ++i) conf[i] = p.conf[static_cast<Eigen::Index>(i)];
+}
+
+void Learner::warm_near(std::span<const double> x) const {
+  if (static_cast<int>(x.size()) != n_in()) return;
+  for (double v : x)
+    if (!std::isfinite(v)) return;
+  constexpr std::size_t kStack = 64;  // outputs on the stack; more on the heap (a slack's call, not a tick's)
+  const auto M = static_cast<std::size_t>(n_out());
+  std::array<double, 2 * kStack> stack{};
+  std::vector<double> heap;
+  double* buf = stack.data();
+  if (M > kStack) {
+    heap.resize(2 * M);
+    buf = heap.data();
+  }
+  predict(x, std::span<double>(buf, M), std::span<double>(buf + M, M));
+  volatile double sink = buf[0];  // the prediction is the point, not its numbers
+  (void)sink;
 }
 
 void Learner::novelty(std::span<const double> x, std::span<double> out) const {

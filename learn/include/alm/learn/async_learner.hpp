@@ -67,8 +67,12 @@ class AsyncLearner {
   /// published snapshot, if there is a newer one, and reads it once (Learner::warm), so that
   /// model() then serves it with its numbers in this thread's caches instead of the learner
   /// thread's: the first prediction from it costs about what the next ones do. Returns whether it
-  /// took one. Wait-free like model(); the read costs O(the snapshot's size).
-  bool warm_next();
+  /// took one. Wait-free like model(); the read costs O(the snapshot's size). With `near` (N
+  /// numbers: where the loop last predicted, so near where it predicts next) it reads instead what
+  /// a prediction there reads (Learner::warm_near): one prediction's cost, and the next
+  /// prediction's numbers are the ones in this thread's caches (lwpr_bench's and ssgp_bench's
+  /// predict_after_snapshot). A `near` of another size than N is taken as none.
+  bool warm_next(std::span<const double> near = {});
   /// Hands one sample (x: n_in, y: n_out) to the learner; false if it was dropped.
   bool push(std::span<const double> x, std::span<const double> y);
 

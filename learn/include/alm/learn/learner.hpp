@@ -100,6 +100,12 @@ class Learner {
   /// Reads, once, what a prediction may read, so that a model made on another thread is in this
   /// thread's caches before its first prediction (AsyncLearner::warm_next). Changes nothing.
   virtual void warm() const {}
+  /// Reads what a prediction near x (N) reads, by predicting at x (its result dropped): for a
+  /// control thread that knows where it will query next (its last state, a tick ago). A
+  /// prediction near x then finds its fields (LWPR) or its features (SSGP) in this thread's
+  /// caches, at the cost of one prediction instead of warm()'s read of the whole model. Changes
+  /// nothing; a wrong size or a non-finite x reads nothing.
+  void warm_near(std::span<const double> x) const;
 
   /// The caller starts another movement (a trial): a learner that scores itself on data new to
   /// it may take its copy here (NoveltyScaled with segment 0). The default: nothing.
