@@ -155,6 +155,10 @@ add_executable(learn_test learn_test.cpp)
 target_link_libraries(learn_test PRIVATE alm::learn alm_test_support GTest::gtest_main alm_warnings)
 gtest_discover_tests(learn_test DISCOVERY_TIMEOUT 60)
 
+add_executable(async_learner_test async_learner_test.cpp)
+target_link_libraries(async_learner_test PRIVATE alm::learn alm_test_support GTest::gtest_main alm_warnings)
+gtest_discover_tests(async_learner_test DISCOVERY_TIMEOUT 60)
+
 add_executable(fuzz_replay_test fuzz_replay_test.cpp)
 target_link_libraries(fuzz_replay_test PRIVATE alm::experiment alm_io GTest::gtest_main alm_warnings)
 target_compile_definitions(fuzz_replay_test PRIVATE ALM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
