@@ -17,16 +17,17 @@
 // wakes late (wake_late_us_max); work_over_period counts the ticks whose work alone took longer
 // than the period, and missed_by_work (_pct: of the ticks) the missed deadlines of ticks that
 // woke in time (before the next deadline) and ended after it: those the work itself made late,
-// counted on the same ticks rather than against the idle loop's. Beside the working loop the same loop runs for as long without its work
-// (idle_*: the machine's own floor of late wake-ups, measured in the same invocation), in blocks
-// of --block seconds (default 1) alternating with the working loop's, so that a stretch of the
-// machine's own noise falls on both (--block 0: the whole idle loop first, before any learning;
-// otherwise the learner's thread may still be learning during an idle block), and added_misses_pp is the working loop's share of missed deadlines less the idle
-// loop's, in percentage points: what learning and control cost the loop. --idle runs the idle
-// loop alone. --fifo sets the loop up as real-time
-// loops are: memory locked (mlockall), no heap trimming, SCHED_FIFO for the control thread (root
-// only; refused quietly otherwise, said in the JSON) and, with two CPUs or more, the control
-// thread on the last CPU only and the learner's threads on the others ("pinned"; --no-pin: not).
+// counted on the same ticks rather than against the idle loop's. Beside the working loop the
+// same loop runs for as long without its work (idle_*: the machine's own floor of late wake-ups,
+// measured in the same invocation), in blocks of --block seconds (default 1) alternating with the
+// working loop's, so that a stretch of the machine's own noise falls on both (--block 0: the
+// whole idle loop first, before any learning; otherwise the learner's thread may still be
+// learning during an idle block), and added_misses_pp is the working loop's share of missed
+// deadlines less the idle loop's, in percentage points: what learning and control cost the loop.
+// --idle runs the idle loop alone. --fifo sets the loop up as real-time loops are: memory locked
+// (mlockall), no heap trimming, SCHED_FIFO for the control thread (root only; refused quietly
+// otherwise, said in the JSON) and, with two CPUs or more, the control thread on the last CPU
+// only and the learner's threads on the others ("pinned"; --no-pin: not).
 // --publish-interval: the least time between
 // two snapshots of the model (each is a full copy, made on the learner thread), default 0.05 s.
 // --warm: after each tick's work, in its slack, the loop takes a newer snapshot if there is one
@@ -67,9 +68,9 @@ struct Options {
   bool fifo = false;
   bool idle = false;  // the idle loop alone (the loop without its work: the machine's own floor of late wake-ups)
   bool warm = false;       // warm new snapshots in the slack (AsyncLearner::warm_next)
-  bool warm_read = false;
+  bool warm_read = false;  // ... by reading the whole snapshot, not by a prediction near the last query
   double block = 1;  // seconds of the idle loop and of the working loop, alternating (0: the whole idle loop first)
-  bool pin = true;  // with --fifo: the control thread on a CPU of its own (--no-pin: wherever the kernel puts it)  // ... by reading the whole snapshot, not by a prediction near the last query
+  bool pin = true;         // with --fifo: the control thread on a CPU of its own (--no-pin: wherever the kernel puts it)
 };
 
 Options parse(int argc, char** argv) {
@@ -139,7 +140,8 @@ struct LoopStats {
   long work_caused = 0;  // missed although the loop woke before the next deadline: the work made it miss
   double wake_max = 0;
   std::vector<double> control_us;
-  double missed_pct() const { return ticks ? 100.0 * static_cast<double>(misses) / static_cast<double>(ticks) : 0.0; }
+  double pct(long n) const { return ticks ? 100.0 * static_cast<double>(n) / static_cast<double>(ticks) : 0.0; }
+  double missed_pct() const { return pct(misses); }
   void add(const LoopStats& o) {
     ticks += o.ticks, misses += o.misses, work_misses += o.work_misses, work_caused += o.work_caused;
     wake_max = std::max(wake_max, o.wake_max);
@@ -189,7 +191,7 @@ int main(int argc, char** argv) try {
   const int n = plant->dof();
   learn::AsyncLearner::Options ao;
   ao.min_interval = o.publish_interval;
-  // --fifo: the learner's threads on every CPU but the last, the control thread alone on the last
+  // --fifo: the learner's threads on every CPU but the last, the control thread on the last
   // (threads inherit their creator's CPUs: the learner is started while this thread has the others)
   const long cpus = sysconf(_SC_NPROCESSORS_ONLN);
   const bool pin = o.fifo && o.pin && cpus >= 2 && cpus <= CPU_SETSIZE;
@@ -312,7 +314,7 @@ int main(int argc, char** argv) try {
       "\"predict_us_max\": %.1f, \"predict_us_p50\": %s, \"first_predict_us_p50\": %s, \"first_over_p50\": %s, \"step_us_max\": %.1f, \"wake_late_us_max\": %.1f, \"snapshots_published\": %ld, \"fields\": %d, \"trials\": %ld, "
       "\"samples_high_gain\": %ld, \"idle_ticks\": %ld, \"idle_deadline_misses\": %ld, \"idle_deadline_misses_pct\": %.4f, \"idle_control_us_p99\": %.1f, "
       "\"idle_wake_late_us_max\": %.1f, \"added_misses_pp\": %.4f, \"warm\": \"%s\", \"warm_us_max\": %.1f, \"sched_fifo\": %s, \"mlockall\": %s, \"pinned\": %s}\n",
-      o.config.c_str(), o.rate, o.seconds, run.ticks, run.misses, run.missed_pct(), run.work_misses, run.work_caused, run.ticks ? 100.0 * static_cast<double>(run.work_caused) / static_cast<double>(run.ticks) : 0.0, percentile(run.control_us, 0.5),
+      o.config.c_str(), o.rate, o.seconds, run.ticks, run.misses, run.missed_pct(), run.work_misses, run.work_caused, run.pct(run.work_caused), percentile(run.control_us, 0.5),
       percentile(run.control_us, 0.99), *std::max_element(run.control_us.begin(), run.control_us.end()), c.applied, c.dropped_full + c.dropped_lag, c.pushed,
       predict_max, json_number(percentile(predict_rest_us, 0.5)).c_str(), json_number(percentile(predict_first_us, 0.5)).c_str(),
       json_number(percentile(predict_first_us, 0.5) / percentile(predict_rest_us, 0.5)).c_str(), step_max, run.wake_max, c.published, learner.model().total_size(), trials, high_gain, idle.ticks, idle.misses, idle.missed_pct(),
