@@ -137,6 +137,10 @@ bool compact_run(const SweepPlan& plan, std::size_t index, const nlohmann::json&
   if (first_seed) return false;  // alm plot draws a group's first run
   const fs::path steps = fs::path(r.out_dir) / "steps.csv";
   if (!fs::exists(steps)) return false;
+  // The new manifest hashes the files as they are: a run damaged since its own manifest (a file
+  // edited, cut short) would be taken in as whole. Such a run stays as it is, for the next check
+  // to name its damage.
+  if (check_run(r.out_dir).state != RunCheck::verified) return false;
   bool trusted = false;
   const auto states = steps_states(steps.string(), kPerRun, &trusted);
   if (states.empty()) return false;
