@@ -84,6 +84,18 @@ void visit_alm_model_fields(Model::State& m, V&& v) {
   v.integer("rejected_updates", m.rejected_updates);
 }
 
+/// The extrapolation term's linear prior (version 4 on, where it is on: conf_extrapolation > 0
+/// and N <= 64; linear_prior.hpp).
+template <class V>
+void visit_linear_prior(Model::State& m, V&& v) {
+  LinearPrior& l = m.lin;
+  const int n1 = static_cast<int>(l.P.rows()), M = m.params.n_out;
+  v.integer("linear_n", l.n);
+  v.matrix("linear_P", l.P, n1, n1);
+  v.matrix("linear_W", l.W, n1, M);
+  v.vector("linear_sse", l.sse, M);
+}
+
 template <class V>
 void visit_alm_field_fields(Field& f, V&& v) {
   v.scalar("err_s2", f.err_s2);

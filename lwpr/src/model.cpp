@@ -52,7 +52,17 @@ Model::State::State(const Params& p) : params(p) {
   ws.dx.resize(n);
   for (auto* v : {&ws.yres, &ws.ytarget, &ws.e_cv, &ws.Ps, &ws.Pse}) v->resize(n);
   for (auto* m : {&ws.dwdM, &ws.dJ2dM, &ws.ddwdMdM, &ws.ddJ2dMdM}) m->setZero(n, n);
+  ws.lin_g.resize(n + 1);
+  ws.lin_e.resize(p.n_out);
   derive();
+  reset_linear_prior();
+}
+
+void Model::State::reset_linear_prior() {
+  if (params.conf_extrapolation > 0.0 && params.confidence_model == ConfidenceModel::calibrated)
+    lin.reset(params.n_in, params.n_out);
+  else
+    lin.clear();
 }
 
 void Model::State::derive() {
@@ -87,8 +97,13 @@ void Model::set_params(const Params& p) {
       for (const auto& f : o.fields)
         if (!f.D.isDiagonal(0.0)) throw Error("lwpr: cannot turn diag_only on: fields have full metrics");
   }
+  // the linear prior learns in the normalised inputs: it starts afresh when they change, or when
+  // the extrapolation term is switched on; it is dropped when the term is switched off
+  const bool restart = (p.conf_extrapolation > 0.0) != (old.conf_extrapolation > 0.0) || p.norm_in != old.norm_in ||
+                       p.confidence_model != old.confidence_model;
   s_->params = p;
   s_->derive();
+  if (restart) s_->reset_linear_prior();
   s_->init_M = p.init_D.llt().matrixU();
   detail::rebuild_geometry(*s_);
 }
@@ -364,6 +379,7 @@ void Model::update(std::span<const double> x, std::span<const double> y, std::sp
   running(m.mean_x, m.var_x, x);
   running(m.mean_y, m.var_y, y);
   ++m.n_data;
+  if (m.lin.on() && !m.lin.update(m.ws.xn.data(), y, m.ws.lin_g, m.ws.lin_e)) ++m.rejected_updates;
 
   for (int d = 0; d < p.n_out; ++d) {
     Output& o = m.outputs[static_cast<std::size_t>(d)];
@@ -418,6 +434,36 @@ double prior_bound(std::int64_t n_data, double mean_y, double var_y, double yhat
 // The prediction where no field predicts: 0 (the reference's), or with the extrapolation prior
 // the outputs' mean so far (0 before any sample).
 double prior_mean(const Model::State& m, double a, int d) { return a > 0.0 ? m.mean_y[d] : 0.0; }
+
+// Where no field predicts and the linear prior is ready (linear_prior.hpp), the prediction and
+// bound are those of the narrower of the two priors: the linear prior's y_lin with its predictive
+// sigma_lin^2 = s^2 (1 + z^T P z) where sigma_lin is below the outputs' spread s_y, else the
+// outputs' mean and spread as before (a linear model of one movement is sure only along that
+// movement). Tried and left out: a cap on the fields' bounds as well, sqrt((yhat - y_lin)^2 +
+// sigma_lin^2), which where a field's prediction errs far from y_lin is its error's root mean
+// square rather than its 68 % quantile: the bounds on new movements of the joints streams came
+// out narrow, 0.22-0.59 within 1 sigma after one or five trajectories, against 0.47-0.77.
+struct LinearAt {
+  const double* ylin = nullptr;   // (M) y_lin
+  const double* sigma = nullptr;  // (M) sigma_lin (+inf where not a positive number)
+  const double* pz = nullptr;     // (N+1) P z
+  bool uses(const Model::State& m, std::size_t d) const { return sigma && sigma[d] < std::sqrt(m.var_y[static_cast<Eigen::Index>(d)]); }
+};
+// in `buf` (N+1+2M)
+LinearAt linear_at(const Model::State& m, const double* xn, double* buf) {
+  const detail::LinearPrior& lin = m.lin;
+  const Eigen::Index M = lin.W.cols(), N1 = lin.P.rows();
+  double* pz = buf;
+  double* ylin = buf + N1;
+  double* sigma = ylin + M;
+  const double lev = lin.leverage(xn, pz);
+  for (Eigen::Index d = 0; d < M; ++d) {
+    ylin[d] = lin.mean(xn, d);
+    const double s = std::sqrt(lin.residual_variance(d) * (1.0 + lev));
+    sigma[d] = s > 0.0 && std::isfinite(s) ? s : std::numeric_limits<double>::infinity();
+  }
+  return {ylin, sigma, pz};
+}
 }  // namespace
 
 void Model::predict(std::span<const double> x, std::span<double> y, std::span<double> conf, std::span<double> max_w, double cutoff) const {
@@ -438,12 +484,15 @@ void Model::predict(std::span<const double> x, std::span<double> y, std::span<do
   // PLS residual for two local predictions at once where that stays on the stack, so that
   // without the term predict() stays on the stack up to N = 2048)
   const bool extrapolate = want_conf && a > 0.0;
+  const bool linear = a > 0.0 && m.lin.ready();
   const bool pairs = 3 * static_cast<std::size_t>(n) <= Scratch::kOnStack;
   Scratch scratch(extrapolate || pairs ? 3 * static_cast<std::size_t>(n) : 2 * static_cast<std::size_t>(n));
   double* xn = scratch.data();
   double* xu = xn + n;  // PLS residual
   double* sv = xu + n;
   for (int i = 0; i < n; ++i) xn[i] = x[i] / p.norm_in[i];
+  Scratch lin_scratch(linear ? static_cast<std::size_t>(n + 1 + 2 * p.n_out) : 0);
+  const LinearAt lin = linear ? linear_at(m, xn, lin_scratch.data()) : LinearAt{};
   const double q_cut = generous(detail::q_limit(p.kernel, cutoff));
 
   // a field near x: its index and squared distance
@@ -516,9 +565,10 @@ void Model::predict(std::span<const double> x, std::span<double> y, std::span<do
     const std::size_t K = o.fields.size();
     const double no = p.norm_out[d];
     const double sum_w = sums.sum_w, spread = sums.spread, sum_wvar = sums.sum_wvar, sum_wext = sums.sum_wext;
-    y[d] = sum_w > 0.0 ? sums.mean * no : prior_mean(m, a, d);
+    const bool by_linear = !(sum_w > 0.0) && lin.uses(m, static_cast<std::size_t>(d));
+    y[d] = sum_w > 0.0 ? sums.mean * no : by_linear ? lin.ylin[d] : prior_mean(m, a, d);
     if (want_conf) {
-      if (!(sum_w > 0.0)) conf[d] = std::numeric_limits<double>::infinity();
+      if (!(sum_w > 0.0)) conf[d] = by_linear ? lin.sigma[d] : std::numeric_limits<double>::infinity();
       // calibrated: sigma^2 = kappa^2 (sum w (y - y_k)^2 + sum w t_k^2 s_k^2 (1 + w sS2)) / (S min(S, 1))
       else if (calibrated && sum_wext > 0.0)  // ... + a sum w tau_k^2 max(0, |x_R|^2 - V_k) / (S min(S, 1))
         conf[d] = no * std::sqrt((o.kappa * o.kappa * std::abs(spread + sum_wvar) + a * sum_wext) / (sum_w * std::min(sum_w, 1.0)));
@@ -668,6 +718,9 @@ void Model::predict_jacobian(std::span<const double> x, std::span<double> y, std
   Scratch ext(a_ext > 0.0 ? 2 * N : 0);
   double* A5 = ext.data();      // (N) dE/dx
   double* dres = A5 + N;        // (N) d|x_R|^2/dx of the current field
+  const bool linear = a_prior > 0.0 && m.lin.ready();
+  Scratch lin_scratch(linear ? N + 1 + 2 * M : 0);
+  const LinearAt lin = linear ? linear_at(m, xn, lin_scratch.data()) : LinearAt{};
 
   for (std::size_t d = 0; d < M; ++d) {
     const Output& o = m.outputs[d];
@@ -782,12 +835,17 @@ void Model::predict_jacobian(std::span<const double> x, std::span<double> y, std
         }
       }
     } else {
-      y[d] = prior_mean(m, a_prior, static_cast<int>(d));
-      for (int i = 0; i < n; ++i) J[d + i * M] = 0.0;
+      // the prior's (predict's): the linear prior's y_lin = W^T z, dy_lin/dx_i = W_id / norm_in_i,
+      // where it is the narrower
+      const bool by_linear = lin.uses(m, d);
+      y[d] = by_linear ? lin.ylin[d] : prior_mean(m, a_prior, static_cast<int>(d));
+      for (int i = 0; i < n; ++i) J[d + i * M] = by_linear ? m.lin.W(i, static_cast<Eigen::Index>(d)) / p.norm_in[i] : 0.0;
       if (want_conf) {
-        conf[d] = std::numeric_limits<double>::infinity();
+        // sigma_lin^2 = s^2 (1 + z^T P z): dsigma_lin/dx_i = s^2 (P z)_i / (norm_in_i sigma_lin)
+        conf[d] = by_linear ? lin.sigma[d] : std::numeric_limits<double>::infinity();
+        const double s2 = by_linear ? m.lin.residual_variance(static_cast<Eigen::Index>(d)) : 0.0;
         if (!J_conf.empty())
-          for (int i = 0; i < n; ++i) J_conf[d + i * M] = 0.0;
+          for (int i = 0; i < n; ++i) J_conf[d + i * M] = by_linear ? s2 * lin.pz[i] / (p.norm_in[i] * conf[d]) : 0.0;
       }
     }
   }

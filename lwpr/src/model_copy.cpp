@@ -60,6 +60,7 @@ void Model::copy_for_prediction(Model& into) const {
   t.var_x = m.var_x;
   t.mean_y = m.mean_y;
   t.var_y = m.var_y;
+  t.lin = m.lin;
   t.rejected_updates = m.rejected_updates;
   t.kappa_up = m.kappa_up;
   t.kappa_down = m.kappa_down;

@@ -83,6 +83,13 @@ void finish_load(Model::State& m, const std::string& where) {
   visit_alm_model_fields(m, FiniteCheck{where, ""});
   if (!(m.var_y.array() >= 0).all()) throw Error(where + ": 'var_y' must be >= 0");
   if (m.rejected_updates < 0) throw Error(where + ": 'rejected_updates' is negative");
+  if (m.lin.on()) {
+    visit_linear_prior(m, FiniteCheck{where, ""});
+    if (m.lin.n < 0) throw Error(where + ": 'linear_n' is negative");
+    if (!(m.lin.sse.array() >= 0).all()) throw Error(where + ": 'linear_sse' must be >= 0");
+    if (!(m.lin.P.diagonal().array() > 0).all() || m.lin.P != m.lin.P.transpose())
+      throw Error(where + ": 'linear_P' must be symmetric with a positive diagonal");
+  }
   const int n = m.params.n_in;
   for (std::size_t d = 0; d < m.outputs.size(); ++d) {
     Output& o = m.outputs[d];
@@ -142,9 +149,11 @@ std::string read_file(const std::string& path) {
 namespace {
 
 constexpr const char* kMagic = "alm-lwpr";
-// Version 3 is version 2 with the line conf_extrapolation after confidence_model; a model
-// without the extrapolation term (conf_extrapolation = 0) is written as version 2, as before.
-constexpr int kVersion = 3;
+// Version 3 is version 2 with the line conf_extrapolation after confidence_model; version 4 adds
+// the linear prior after the model's statistics (linear_n, linear_P, linear_W, linear_sse; none at
+// N > 64, where the prior is off). A model without the extrapolation term (conf_extrapolation = 0)
+// is written as version 2, as before; one of version 3 is read with its linear prior empty.
+constexpr int kVersion = 4;
 
 constexpr std::uint64_t kFnvBasis = 1469598103934665603ull;
 
@@ -378,6 +387,7 @@ void produce_text(Model::State& m, std::size_t piece, const std::function<void(s
   if (extrapolates) w.scalar("conf_extrapolation", m.params.conf_extrapolation);
   visit_model_fields(m, w);
   visit_alm_model_fields(m, w);
+  if (m.lin.on()) visit_linear_prior(m, w);
   for (std::size_t d = 0; d < m.outputs.size(); ++d) {
     Output& o = m.outputs[d];
     out += "output " + std::to_string(d) + " " + std::to_string(o.fields.size()) + "\n";
@@ -416,6 +426,7 @@ std::string Model::to_text() const {
   SizeBound bound;
   visit_model_fields(m, bound);
   visit_alm_model_fields(m, bound);
+  if (m.lin.on()) visit_linear_prior(m, bound);
   for (Output& o : m.outputs)
     for (Field& f : o.fields) {
       double act = 0.0;
@@ -470,6 +481,8 @@ Model Model::load_alm_text(const std::string& text, const std::string& path) {
   st->name = name;
   visit_model_fields(*st, rd);
   if (alm_fields) visit_alm_model_fields(*st, rd);
+  // a model of format 3 starts its linear prior afresh (as one whose term was just switched on)
+  if (version >= 4 && st->lin.on()) visit_linear_prior(*st, rd);
   for (int d = 0; d < n_out; ++d) {
     rd.next("output");
     const int dd = rd.number<int>("output");

@@ -7,6 +7,7 @@
 
 #include "alm/lwpr.hpp"
 #include "geometry.hpp"
+#include "linear_prior.hpp"
 
 #include <Eigen/Core>
 
@@ -216,6 +217,7 @@ struct Workspace {
   std::vector<int> learned;                        ///< (<= K) fields that learned the sample
   std::vector<double> learned_w;                   ///< their activations
   FieldSnapshot snapshot;                          ///< the field being updated, as it was (guard.hpp)
+  Eigen::VectorXd lin_g, lin_e;                    ///< (N+1), (M) scratch of the linear prior's update
 };
 
 }  // namespace alm::lwpr::detail
@@ -233,6 +235,7 @@ struct Model::State {
   Eigen::VectorXd var_y;                ///< (M) variance of all outputs
   std::int64_t rejected_updates = 0;    ///< see Diagnostics
   std::vector<detail::Output> outputs;  ///< (M)
+  detail::LinearPrior lin;              ///< on while conf_extrapolation > 0 and N <= 64 (linear_prior.hpp)
   detail::Workspace ws;
   double kappa_up = 1, kappa_down = 1;  ///< exp(eta (1 - 0.3173)), exp(-eta 0.3173): kappa's steps
   double q_rank = 0;                    ///< beyond it a field is activated at most 0.1 w_gen and w_prune
@@ -241,6 +244,8 @@ struct Model::State {
   explicit State(const Params& p);
   /// Recomputes what follows from the parameters (kappa's steps); after any change of them.
   void derive();
+  /// Starts the linear prior afresh where conf_extrapolation > 0 (and N <= 64), drops it where not.
+  void reset_linear_prior();
 };
 
 }  // namespace alm::lwpr

@@ -110,8 +110,11 @@ struct Params {
   /// predicting projections, x_R the part of x they leave unexplained and V_k its mean over the
   /// field's samples (docs/confidence.md, "Extrapolation"); 1: slopes there like those seen.
   /// With a > 0 the bound also never exceeds the outputs' spread about the prediction, and
-  /// where no field predicts the prediction is the outputs' mean so far and the bound their
-  /// spread. Calibrated bound only; not in the reference's XML format.
+  /// where no field predicts the prediction is a global linear model's (recursive least squares
+  /// of y on x / norm_in and 1 over every sample learned since the term was switched on, once it
+  /// has seen more than 2 (N + 1); at N <= 64) with its Bayesian predictive bound, or before
+  /// that the outputs' mean so far with their spread. Calibrated bound only; not in the
+  /// reference's XML format.
   double conf_extrapolation = 0;
 
   /// Throws Error naming the first parameter that is out of range.
@@ -191,7 +194,8 @@ class Model {
   /// y: (M). conf: (M) or empty, one standard deviation of eq. 4.4, +infinity where no field
   /// is trustworthy and active. max_w: (M) or empty, the largest activation of any field of that
   /// output (trustworthy or not). Outputs with no active field predict 0 (with
-  /// conf_extrapolation > 0: the outputs' mean so far, with their spread as the bound).
+  /// conf_extrapolation > 0: the global linear model's prediction, or the outputs' mean so far
+  /// until it has enough samples, with the prior's bound; see Params::conf_extrapolation).
   void predict(std::span<const double> x, std::span<double> y, std::span<double> conf = {}, std::span<double> max_w = {},
                double cutoff = 0.001) const;
 
