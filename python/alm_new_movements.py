@@ -4,7 +4,7 @@
     alm_new_movements.py ALM_BINARY OUT_DIR [--learner lwpr|ssgp] [--set KEY=VALUE ...]
                          [--lwpr-set KEY=VALUE ...] [--ssgp-set KEY=VALUE ...] [--streams NAME ...]
 
-Each learner (`alm fit`, LWPR and SSGP) is trained on 20,000 samples of a joints-J stream, either
+Each learner (`alm fit`, LWPR and SSGP, and beside them a linear least-squares fit, the baseline) is trained on 20,000 samples of a joints-J stream, either
 of one excitation trajectory (seed 1) or of five (seeds 1, 3, 4, 5, 6; 4,000 samples each, one
 after the other, as a curriculum practises one movement after another), and scored on the
 noise-free test rows of three trajectories it never saw (seeds 2, 7, 8) and on those of the
@@ -73,6 +73,39 @@ def fit(alm, work, name, learner, seeds, test_seed, ssgp_sets=(), lwpr_sets=(), 
     return j
 
 
+def load_rows(path):
+    return np.loadtxt(path, delimiter=",", comments="#", ndmin=2)
+
+
+def fit_linear(alm, work, name, seeds, test_seed):
+    """The strongest simple baseline: one linear model of the inputs and a constant, fitted to the
+    same training rows by least squares (a ridge of 1e-3, as LWPR's linear prior), with its Bayesian
+    predictive bound s^2 (1 + z^T P z), P = (1e-3 I + Z^T Z)^-1 and s^2 the residuals' mean square;
+    scored as `alm fit` scores a learner."""
+    n_in, n_out, _ = STREAMS[name]
+    train = load_rows(training(alm, work, name, seeds))
+    test = load_rows(stream(alm, work, name, test_seed, 20000, test=True))
+    x, y = train[:, :n_in], train[:, n_in:n_in + n_out]
+    z = np.hstack([x, np.ones((len(x), 1))])
+    info = z.T @ z + 1e-3 * np.eye(n_in + 1)
+    w = np.linalg.solve(info, z.T @ y)
+    s2 = ((y - z @ w) ** 2).sum(axis=0) / (len(x) - (n_in + 1))
+    zt = np.hstack([test[:, :n_in], np.ones((len(test), 1))])
+    yt = test[:, n_in:n_in + n_out]
+    yp = zt @ w
+    lev = np.einsum("ij,ij->i", zt, np.linalg.solve(info, zt.T).T)
+    sigma = np.sqrt(s2[None, :] * (1.0 + lev[:, None]))
+    err = np.abs(yt - yp)
+    var = yt.var(axis=0)
+    j = {"nmse": [float(v) for v in ((yt - yp) ** 2).mean(axis=0) / np.where(var > 0, var, 1.0)],
+         "conf_finite": 1.0,
+         "coverage_1sigma": [float(v) for v in (err <= sigma).mean(axis=0)],
+         "coverage_2sigma": [float(v) for v in (err <= 2 * sigma).mean(axis=0)]}
+    with open(os.path.join(work, "fits.jsonl"), "a") as f:
+        f.write(json.dumps({"stream": name, "learner": "linear", "train": seeds, "test": test_seed, **j}) + "\n")
+    return j
+
+
 def median(values, form=".2f"):
     """The median over the outputs that have a value (an output without a finite bound has none): —
     where none has."""
@@ -84,7 +117,8 @@ def main(argv):
     p = argparse.ArgumentParser(description=__doc__.strip().splitlines()[0])
     p.add_argument("alm", metavar="ALM_BINARY")
     p.add_argument("out", metavar="OUT_DIR")
-    p.add_argument("--learner", choices=("lwpr", "ssgp"), help="keep one learner (default: both)")
+    p.add_argument("--learner", choices=("lwpr", "ssgp", "linear"),
+                   help="keep one learner (default: all three; linear: a least-squares fit, the baseline)")
     p.add_argument("--streams", nargs="+", choices=sorted(STREAMS), default=DEFAULT_STREAMS,
                    help="the streams (default: " + " ".join(DEFAULT_STREAMS) + ")")
     def key_value(option):
@@ -97,7 +131,7 @@ def main(argv):
                    help="a parameter for every SSGP fit, e.g. noise_std_min=0.2")
     a = p.parse_args(argv[1:])
     alm, out, ssgp_sets = a.alm, a.out, a.ssgp_set
-    learners = [a.learner] if a.learner else ["lwpr", "ssgp"]
+    learners = [a.learner] if a.learner else ["lwpr", "ssgp", "linear"]
     work = os.path.join(out, "work")
     os.makedirs(work, exist_ok=True)
     if os.path.exists(os.path.join(work, "fits.jsonl")):
@@ -107,9 +141,10 @@ def main(argv):
         for learner in learners:
             for label, seeds in (("one trajectory", ONE), ("five trajectories", FIVE)):
                 for t in [1] + NEW:
-                    j = fit(alm, work, name, learner, seeds, t, ssgp_sets, a.lwpr_set, a.all_set)
+                    j = (fit_linear(alm, work, name, seeds, t) if learner == "linear" else
+                         fit(alm, work, name, learner, seeds, t, ssgp_sets, a.lwpr_set, a.all_set))
                     where = "seed 1 (trained on)" if t == 1 else f"seed {t} (new)"
-                    rows.append(f"| {name} | {learner.upper()} | {label} | {where} | {median(j['nmse'], '.3g')} | {j['conf_finite']:.2f} | "
+                    rows.append(f"| {name} | {learner.upper() if learner != 'linear' else 'linear'} | {label} | {where} | {median(j['nmse'], '.3g')} | {j['conf_finite']:.2f} | "
                                 f"{median(j['coverage_1sigma'])} | {median(j['coverage_2sigma'])} |")
                     print(rows[-1], flush=True)
     with open(os.path.join(out, "table.md.part"), "w") as f:

@@ -252,6 +252,7 @@ class PyLwpr : public PyLearner<LwprKind> {
     d["conf_lambda"] = p.conf_lambda;
     d["conf_rate"] = p.conf_rate;
     d["conf_extrapolation"] = p.conf_extrapolation;
+    d["linear_blend"] = p.linear_blend;
     return d;
   }
 

@@ -335,3 +335,92 @@ TEST(LwprLinearPrior, ASampleItCannotTakeIsCountedAndLeftOut) {
 }
 
 }  // namespace
+
+namespace {
+
+// linear_blend: where fields predict, the product of their prediction and the linear prior's,
+// each weighted by its inverse variance, then capped by the outputs' spread as every bound is;
+// checked against the model without the blend and the batch solution, with its Jacobians by
+// central differences, the prediction the same whether the bound is asked for or not, and files
+// of format 5 bit for bit.
+TEST(LwprLinearPrior, TheBlendIsTheProductOfTheFieldsAndTheLinearPrior) {
+  const int N = 3, M = 2;
+  Linear L = learned(N, M, 3000, 4.0, 13);
+  Model blended = Model::from_text(L.model.to_text(), "mem");
+  Params p = blended.params();
+  p.linear_blend = true;
+  blended.set_params(p);
+  const Batch B = batch(L, Eigen::VectorXd::Ones(N));
+  const auto diag = L.model.diagnostics();
+  std::mt19937_64 rng(17);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  int compared = 0, moved = 0;
+  for (int q = 0; q < 200; ++q) {
+    Eigen::VectorXd x(N);
+    for (int i = 0; i < N; ++i) x[i] = u(rng) * (1.0 + i);
+    if (no_field(L.model, x)) continue;
+    const auto f = L.model.predict(x), b = blended.predict(x);
+    const Eigen::VectorXd z = z_of(x, Eigen::VectorXd::Ones(N));
+    const double lev = z.dot(B.P * z);
+    for (int d = 0; d < M; ++d) {
+      const double e0 = f.y[d] - diag.mean_y[d];
+      if (!(f.conf[d] < std::sqrt(e0 * e0 + diag.var_y[d]) * (1 - 1e-9))) continue;  // the spread decided: not this check's case
+      const double vf = f.conf[d] * f.conf[d], vl = B.sse[d] / (3000.0 - (N + 1)) * (1.0 + lev), S = vf + vl;
+      const double yb = (f.y[d] * vl + B.mean(z, d) * vf) / S, e = yb - diag.mean_y[d];
+      const double sb = std::min(std::sqrt(vf * vl / S), std::sqrt(e * e + diag.var_y[d]));
+      EXPECT_NEAR(b.y[d], yb, 1e-9 * (1 + std::abs(yb))) << "query " << q << " output " << d;
+      EXPECT_NEAR(b.conf[d], sb, 1e-9 * sb) << "query " << q << " output " << d;
+      moved += std::abs(b.y[d] - f.y[d]) > 1e-6 * (1 + std::abs(f.y[d]));
+      ++compared;
+    }
+    std::vector<double> y_only(M), xs(x.data(), x.data() + N);
+    blended.predict(xs, y_only);
+    EXPECT_EQ(Eigen::Map<Eigen::VectorXd>(y_only.data(), M), b.y) << "the prediction does not depend on whether the bound is asked for";
+  }
+  EXPECT_GT(compared, 100);
+  EXPECT_GT(moved, compared / 4) << "the blend should move the fields' predictions";
+
+  // Jacobians, inside the box (fields and the blend) and outside (the linear prior alone)
+  for (const Eigen::Vector3d& xq : {Eigen::Vector3d(0.3, -0.7, 1.1), Eigen::Vector3d(-0.8, 1.5, -2.2), Eigen::Vector3d(2.0, -4.0, 6.0)}) {
+    std::vector<double> x(xq.data(), xq.data() + N), y(M), J(M * N), c(M), Jc(M * N), yp(M), cp(M), y2(M), J2(M * N);
+    blended.predict_jacobian(x, y, J, c, Jc);
+    blended.predict(x, yp, cp);
+    blended.predict_jacobian(x, y2, J2);
+    for (int d = 0; d < M; ++d) {
+      EXPECT_NEAR(y[d], yp[d], 1e-12 * (1 + std::abs(yp[d])));
+      EXPECT_NEAR(c[d], cp[d], 1e-12 * (1 + cp[d]));
+      EXPECT_EQ(y2[d], y[d]) << "the same with and without the bound";
+      for (int i = 0; i < N; ++i) {
+        EXPECT_EQ(J2[d + i * M], J[d + i * M]);
+        const double h = 1e-5;
+        std::vector<double> xp = x, xm = x, y1(M), c1(M), ym(M), cm(M);
+        xp[i] += h;
+        xm[i] -= h;
+        blended.predict(xp, y1, c1);
+        blended.predict(xm, ym, cm);
+        const double fy = (y1[d] - ym[d]) / (2 * h), fc = (c1[d] - cm[d]) / (2 * h);
+        EXPECT_NEAR(J[d + i * M], fy, 1e-5 * (1 + std::abs(fy))) << "J, output " << d << ", input " << i;
+        EXPECT_NEAR(Jc[d + i * M], fc, 1e-5 * (1 + std::abs(fc))) << "J_conf, output " << d << ", input " << i;
+      }
+    }
+  }
+
+  const std::string text = blended.to_text();
+  EXPECT_EQ(text.rfind("alm-lwpr 5\n", 0), 0u);
+  EXPECT_NE(text.find("\nlinear_blend 1\n"), std::string::npos);
+  const Model back = Model::from_text(text, "mem");
+  EXPECT_TRUE(back.params().linear_blend);
+  EXPECT_EQ(back.to_text(), text);
+  EXPECT_EQ(L.model.to_text().rfind("alm-lwpr 4\n", 0), 0u) << "without the blend, format 4";
+
+  Params bad(2, 1);
+  bad.linear_blend = true;
+  try {
+    bad.validate();
+    ADD_FAILURE() << "linear_blend without conf_extrapolation was accepted";
+  } catch (const alm::lwpr::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("linear_blend"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace

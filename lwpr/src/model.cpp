@@ -464,6 +464,20 @@ LinearAt linear_at(const Model::State& m, const double* xn, double* buf) {
   }
   return {ylin, sigma, pz};
 }
+
+// linear_blend: the product of the fields' prediction (y, s) and the linear prior's (yl, sl),
+// each weighted by its inverse variance; the linear prior's where the fields' bound is infinite,
+// the fields' where the linear prior's is or both are 0.
+void blend_into(double& y, double& s, double yl, double sl) {
+  const double vf = s * s, vl = sl * sl, S = vf + vl;
+  if (!std::isfinite(vl) || !(S > 0.0)) return;
+  if (!std::isfinite(vf)) {
+    y = yl, s = sl;
+    return;
+  }
+  y = (y * vl + yl * vf) / S;
+  s = std::sqrt(vf * vl / S);
+}
 }  // namespace
 
 void Model::predict(std::span<const double> x, std::span<double> y, std::span<double> conf, std::span<double> max_w, double cutoff) const {
@@ -477,21 +491,25 @@ void Model::predict(std::span<const double> x, std::span<double> y, std::span<do
   check_optional("predict: conf", conf, static_cast<std::size_t>(p.n_out));
   check_optional("predict: max_w", max_w, static_cast<std::size_t>(p.n_out));
 
-  const bool want_conf = !conf.empty();
   const bool calibrated = p.confidence_model == ConfidenceModel::calibrated;
   const double a = calibrated ? p.conf_extrapolation : 0.0;
+  const bool linear = a > 0.0 && m.lin.ready();
+  // with the blend the fields' bound weighs their prediction: computed even where not asked for
+  const bool blend = linear && p.linear_blend;
+  const auto M_out = static_cast<std::size_t>(p.n_out);
+  Scratch lin_scratch(linear ? static_cast<std::size_t>(n) + 1 + 3 * M_out : 0);
+  if (blend && conf.empty()) conf = std::span<double>(lin_scratch.data() + n + 1 + 2 * M_out, M_out);
+  const bool want_conf = !conf.empty();
   // (N) each: xn, xu and sv (the projections with the extrapolation term; without it, a second
   // PLS residual for two local predictions at once where that stays on the stack, so that
   // without the term predict() stays on the stack up to N = 2048)
   const bool extrapolate = want_conf && a > 0.0;
-  const bool linear = a > 0.0 && m.lin.ready();
   const bool pairs = 3 * static_cast<std::size_t>(n) <= Scratch::kOnStack;
   Scratch scratch(extrapolate || pairs ? 3 * static_cast<std::size_t>(n) : 2 * static_cast<std::size_t>(n));
   double* xn = scratch.data();
   double* xu = xn + n;  // PLS residual
   double* sv = xu + n;
   for (int i = 0; i < n; ++i) xn[i] = x[i] / p.norm_in[i];
-  Scratch lin_scratch(linear ? static_cast<std::size_t>(n + 1 + 2 * p.n_out) : 0);
   const LinearAt lin = linear ? linear_at(m, xn, lin_scratch.data()) : LinearAt{};
   const double q_cut = generous(detail::q_limit(p.kernel, cutoff));
 
@@ -577,6 +595,7 @@ void Model::predict(std::span<const double> x, std::span<double> y, std::span<do
       // eq. 4.4: sigma^2 = (sum w (y - y_k)^2 + sum w sigma_k^2) / (sum w)^2
       else
         conf[d] = no * std::sqrt(std::abs(spread + sum_wvar)) / sum_w;
+      if (blend && sum_w > 0.0) blend_into(y[d], conf[d], lin.ylin[d], lin.sigma[d]);
     }
     if (!max_w.empty()) {
       // The screen leaves out only fields with q >= q_cut: below it, q_min is every field's.
@@ -693,6 +712,12 @@ void Model::predict_jacobian(std::span<const double> x, std::span<double> y, std
   check_optional("predict_jacobian: conf", conf, M);
   check_optional("predict_jacobian: J_conf", J_conf, M * static_cast<std::size_t>(n));
   if (!J_conf.empty() && conf.empty()) throw Error("lwpr: predict_jacobian: J_conf needs conf");
+  // with the blend, the fields' bound and its gradient weigh their prediction (predict's blend)
+  const bool blend = p.linear_blend && p.confidence_model == ConfidenceModel::calibrated && p.conf_extrapolation > 0.0 && m.lin.ready();
+  Scratch own(blend ? 2 * M + M * static_cast<std::size_t>(n) : 0);
+  double* predicted = own.data();  // (M) 1 where fields predict output d
+  if (blend && conf.empty()) conf = std::span<double>(own.data() + M, M);
+  if (blend && J_conf.empty()) J_conf = std::span<double>(own.data() + 2 * M, M * static_cast<std::size_t>(n));
   const bool want_conf = !conf.empty();
   const bool calibrated = p.confidence_model == ConfidenceModel::calibrated;
 
@@ -797,6 +822,7 @@ void Model::predict_jacobian(std::span<const double> x, std::span<double> y, std
         A4[i] += w * slope[i];
       }
     }
+    if (blend) predicted[d] = sum_w > 0.0 ? 1.0 : 0.0;
     if (sum_w > 0.0) {
       const double yh = sum_wy / sum_w;
       y[d] = yh * no;
@@ -849,6 +875,33 @@ void Model::predict_jacobian(std::span<const double> x, std::span<double> y, std
       }
     }
   }
+  // the blend (predict's blend_into) and its gradient: with v = sigma^2, S = v_f + v_l,
+  //   y = (y_f v_l + y_l v_f) / S,  dy = (dy_f v_l + dy_l v_f + (y_f - y) dv_l + (y_l - y) dv_f) / S,
+  //   sigma^2 = v_f v_l / S,  dsigma^2 = (dv_f v_l^2 + dv_l v_f^2) / S^2,
+  // dv_f = 2 sigma_f dsigma_f, dv_l/dx_i = 2 s^2 (P z)_i / norm_in_i, dy_l/dx_i = W_id / norm_in_i
+  if (blend)
+    for (std::size_t d = 0; d < M; ++d) {
+      if (!(predicted[d] > 0.0)) continue;
+      const auto k = static_cast<Eigen::Index>(d);
+      const double yf = y[d], cf = conf[d], yl = lin.ylin[d], sl = lin.sigma[d], s2 = m.lin.residual_variance(k);
+      const double vf = cf * cf, vl = sl * sl, S = vf + vl;
+      if (!std::isfinite(vl) || !(S > 0.0)) continue;
+      if (!std::isfinite(vf)) {
+        y[d] = yl, conf[d] = sl;
+        for (int i = 0; i < n; ++i) {
+          J[d + i * M] = m.lin.W(i, k) / p.norm_in[i];
+          J_conf[d + i * M] = s2 * lin.pz[i] / (p.norm_in[i] * sl);
+        }
+        continue;
+      }
+      const double yb = (yf * vl + yl * vf) / S, sb = std::sqrt(vf * vl / S);
+      for (int i = 0; i < n; ++i) {
+        const double dvf = 2.0 * cf * J_conf[d + i * M], dvl = 2.0 * s2 * lin.pz[i] / p.norm_in[i];
+        J[d + i * M] = (J[d + i * M] * vl + m.lin.W(i, k) / p.norm_in[i] * vf + (yf - yb) * dvl + (yl - yb) * dvf) / S;
+        J_conf[d + i * M] = sb > 0.0 ? (dvf * vl * vl + dvl * vf * vf) / (S * S * 2.0 * sb) : 0.0;
+      }
+      y[d] = yb, conf[d] = sb;
+    }
   if (a_ext > 0.0)
     for (std::size_t d = 0; d < M; ++d) {
       const auto k = static_cast<Eigen::Index>(d);

@@ -157,13 +157,14 @@ void Params::validate() const {
   check_range("conf_extrapolation", conf_extrapolation, 0, kMaxPenalty, false, false);
   if (conf_extrapolation > 0 && confidence_model != ConfidenceModel::calibrated)
     bad("conf_extrapolation", "applies to the calibrated bound only (confidence_model = calibrated)");
+  if (linear_blend && !(conf_extrapolation > 0)) bad("linear_blend", "needs the linear prior of conf_extrapolation > 0");
 }
 
 const std::vector<std::string>& Params::names() {
   static const std::vector<std::string> n = {"norm_in",   "norm_out",      "init_D", "init_alpha",       "w_gen",       "w_prune",      "penalty",
                                              "diag_only", "update_D",      "meta",   "meta_rate",        "init_lambda", "final_lambda", "tau_lambda",
                                              "init_S2",   "add_threshold", "kernel", "confidence_model", "conf_prior",  "conf_lambda",  "conf_rate",
-                                             "conf_extrapolation"};
+                                             "conf_extrapolation", "linear_blend"};
   return n;
 }
 
@@ -223,6 +224,8 @@ void Params::set(std::string_view key_view, std::string_view value) {
     conf_rate = parse_scalar(key, value);
   else if (key == "conf_extrapolation")
     conf_extrapolation = parse_scalar(key, value);
+  else if (key == "linear_blend")
+    linear_blend = parse_flag(key, value);
   else {
     std::string known;
     for (const auto& n : names()) known += (known.empty() ? "" : ", ") + n;

@@ -116,6 +116,12 @@ struct Params {
   /// that the outputs' mean so far with their spread. Calibrated bound only; not in the
   /// reference's XML format.
   double conf_extrapolation = 0;
+  /// With conf_extrapolation > 0: where fields predict as well, the prediction and bound are the
+  /// product of the fields' and the linear prior's (each output's two predictions weighted by
+  /// their inverse variances: y = (y_f s_l^2 + y_l s_f^2) / (s_f^2 + s_l^2), sigma^2 = s_f^2 s_l^2 /
+  /// (s_f^2 + s_l^2)), so that where the fields' bound is wide the linear prior decides (off:
+  /// the fields' prediction, as LWPR's; docs/confidence.md, "Extrapolation").
+  bool linear_blend = false;
 
   /// Throws Error naming the first parameter that is out of range.
   void validate() const;

@@ -105,7 +105,7 @@ class LwprRegressor(_AlmRegressor):
     init_D times the identity; n_features numbers: a diagonal; or a matrix), init_alpha, w_gen,
     w_prune, penalty, diag_only, update_D, meta, meta_rate, init_lambda, final_lambda,
     tau_lambda, init_S2, add_threshold, kernel ("gaussian" or "bisquare"), confidence_model
-    ("calibrated" or "reference"), conf_prior, conf_lambda, conf_rate, conf_extrapolation; and
+    ("calibrated" or "reference"), conf_prior, conf_lambda, conf_rate, conf_extrapolation, linear_blend; and
     cutoff, the activation below which a field is left out of a prediction.
 
     LWPR learns incrementally and locally: the size of new receptive fields (init_D) is in the
@@ -145,6 +145,7 @@ class LwprRegressor(_AlmRegressor):
         conf_lambda=0.999,
         conf_rate=0.01,
         conf_extrapolation=0.0,
+        linear_blend=False,
         cutoff=0.001,
     ):
         self.norm_in = norm_in
@@ -169,6 +170,7 @@ class LwprRegressor(_AlmRegressor):
         self.conf_lambda = conf_lambda
         self.conf_rate = conf_rate
         self.conf_extrapolation = conf_extrapolation
+        self.linear_blend = linear_blend
         self.cutoff = cutoff
 
     def _predict_batch(self, X):
