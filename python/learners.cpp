@@ -253,6 +253,7 @@ class PyLwpr : public PyLearner<LwprKind> {
     d["conf_rate"] = p.conf_rate;
     d["conf_extrapolation"] = p.conf_extrapolation;
     d["linear_blend"] = p.linear_blend;
+    d["linear_residual"] = p.linear_residual;
     return d;
   }
 

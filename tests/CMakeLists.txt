@@ -33,6 +33,7 @@ alm_test(lwpr_robustness_test lwpr_robustness_test.cpp)
 alm_test(lwpr_calibration_test lwpr_calibration_test.cpp)
 alm_test(lwpr_extrapolation_test lwpr_extrapolation_test.cpp)
 alm_test(lwpr_linear_prior_test lwpr_linear_prior_test.cpp)
+alm_test(lwpr_linear_residual_test lwpr_linear_residual_test.cpp)
 alm_test(lwpr_screen_test lwpr_screen_test.cpp)
 target_include_directories(lwpr_screen_test PRIVATE ${PROJECT_SOURCE_DIR}/lwpr/src)  # the test hooks of geometry.hpp
 alm_test(io_test io_test.cpp)

@@ -135,7 +135,7 @@ TEST(LwprInput, SetByNameParsesEveryParameterAndRefusesUnknownKeys) {
   EXPECT_FALSE(p.update_D);
   EXPECT_EQ(p.kernel, alm::lwpr::Kernel::bisquare);
   EXPECT_NO_THROW(p.validate());
-  EXPECT_EQ(Params::names().size(), 23u);
+  EXPECT_EQ(Params::names().size(), 24u);
 
   EXPECT_NE(error_of([&] { p.set("init_d", "1"); }).find("unknown parameter 'init_d'"), std::string::npos);
   EXPECT_NE(error_of([&] { p.set("w_gen", "abc"); }).find("w_gen"), std::string::npos);

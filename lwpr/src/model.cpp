@@ -54,6 +54,7 @@ Model::State::State(const Params& p) : params(p) {
   for (auto* m : {&ws.dwdM, &ws.dJ2dM, &ws.ddwdMdM, &ws.ddJ2dMdM}) m->setZero(n, n);
   ws.lin_g.resize(n + 1);
   ws.lin_e.resize(p.n_out);
+  ws.lin_y.resize(p.n_out);
   derive();
   reset_linear_prior();
 }
@@ -101,6 +102,11 @@ void Model::set_params(const Params& p) {
   // the extrapolation term is switched on; it is dropped when the term is switched off
   const bool restart = (p.conf_extrapolation > 0.0) != (old.conf_extrapolation > 0.0) || p.norm_in != old.norm_in ||
                        p.confidence_model != old.confidence_model;
+  // with linear_residual the fields learn what the linear prior leaves: neither can change alone
+  if ((p.linear_residual || old.linear_residual) && s_->n_data > 0 && (p.linear_residual != old.linear_residual || restart)) {
+    throw Error("lwpr: set_params cannot switch linear_residual, or restart its linear prior (norm_in, confidence_model, conf_extrapolation on/off), on a model that has learned " +
+                std::to_string(s_->n_data) + " samples: its fields learn " + (old.linear_residual ? "the residual of that prior" : "the outputs themselves"));
+  }
   s_->params = p;
   s_->derive();
   if (restart) s_->reset_linear_prior();
@@ -379,15 +385,28 @@ void Model::update(std::span<const double> x, std::span<const double> y, std::sp
   running(m.mean_x, m.var_x, x);
   running(m.mean_y, m.var_y, y);
   ++m.n_data;
+  // linear_residual: the fields learn y - y_lin(x), y_lin as it stood before this sample (so
+  // that, as for the fields, the residual is one of a prediction made without the sample), and
+  // their prior on a field's error variance is the linear prior's residual variance once it is
+  // ready rather than the outputs' variance
+  const bool residual = p.linear_residual && m.lin.on();
+  const bool residual_ready = residual && m.lin.ready();
+  if (residual)
+    for (int d = 0; d < p.n_out; ++d) m.ws.lin_y[d] = m.lin.mean(m.ws.xn.data(), d);
   if (m.lin.on() && !m.lin.update(m.ws.xn.data(), y, m.ws.lin_g, m.ws.lin_e)) ++m.rejected_updates;
 
   for (int d = 0; d < p.n_out; ++d) {
     Output& o = m.outputs[static_cast<std::size_t>(d)];
     const double no = p.norm_out[d];
-    const double yn = y[d] / no;
-    const double s0_sq = m.var_y[d] / (no * no);  // the prior's error variance, normalised
-    const double yp = detail::with_dimension(n, [&](auto Nc) { return update_output<Nc.value>(m, o, yn, s0_sq); });
-    if (!y_pred.empty()) y_pred[d] = yp * no;
+    const double yn = residual ? (y[d] - m.ws.lin_y[d]) / no : y[d] / no;
+    const double var0 = residual_ready ? m.lin.residual_variance(d) : m.var_y[d];
+    const double s0_sq = var0 / (no * no);  // the prior's error variance, normalised
+    double yp = 0.0;
+    if (std::isfinite(yn))
+      yp = detail::with_dimension(n, [&](auto Nc) { return update_output<Nc.value>(m, o, yn, s0_sq); });
+    else
+      ++m.rejected_updates;  // a residual that overflows (never the outputs themselves: checked above)
+    if (!y_pred.empty()) y_pred[d] = residual ? yp * no + m.ws.lin_y[d] : yp * no;
   }
 }
 
@@ -443,11 +462,18 @@ double prior_mean(const Model::State& m, double a, int d) { return a > 0.0 ? m.m
 // sigma_lin^2), which where a field's prediction errs far from y_lin is its error's root mean
 // square rather than its 68 % quantile: the bounds on new movements of the joints streams came
 // out narrow, 0.22-0.59 within 1 sigma after one or five trajectories, against 0.47-0.77.
+// With linear_residual, where the fields predict y - y_lin, where none does the prediction is
+// y_lin whatever its bound (the fields' residual taken as 0), with sigma_lin under the outputs'
+// spread about it (prior_bound).
 struct LinearAt {
   const double* ylin = nullptr;   // (M) y_lin
   const double* sigma = nullptr;  // (M) sigma_lin (+inf where not a positive number)
   const double* pz = nullptr;     // (N+1) P z
-  bool uses(const Model::State& m, std::size_t d) const { return sigma && sigma[d] < std::sqrt(m.var_y[static_cast<Eigen::Index>(d)]); }
+  bool ready = false;             // the prior predicts (linear_residual reads y_lin before)
+  bool residual = false;          // linear_residual: where no field predicts, y_lin whatever its bound
+  bool uses(const Model::State& m, std::size_t d) const {
+    return ready && (residual || sigma[d] < std::sqrt(m.var_y[static_cast<Eigen::Index>(d)]));
+  }
 };
 // in `buf` (N+1+2M)
 LinearAt linear_at(const Model::State& m, const double* xn, double* buf) {
@@ -462,7 +488,7 @@ LinearAt linear_at(const Model::State& m, const double* xn, double* buf) {
     const double s = std::sqrt(lin.residual_variance(d) * (1.0 + lev));
     sigma[d] = s > 0.0 && std::isfinite(s) ? s : std::numeric_limits<double>::infinity();
   }
-  return {ylin, sigma, pz};
+  return {ylin, sigma, pz, lin.ready(), m.params.linear_residual};
 }
 
 // linear_blend: the product of the fields' prediction (y, s) and the linear prior's (yl, sl),
@@ -496,8 +522,10 @@ void Model::predict(std::span<const double> x, std::span<double> y, std::span<do
   const bool linear = a > 0.0 && m.lin.ready();
   // with the blend the fields' bound weighs their prediction: computed even where not asked for
   const bool blend = linear && p.linear_blend;
+  // linear_residual: the fields predict y - y_lin, from the first sample on
+  const bool residual = p.linear_residual && m.lin.on();
   const auto M_out = static_cast<std::size_t>(p.n_out);
-  Scratch lin_scratch(linear ? static_cast<std::size_t>(n) + 1 + 3 * M_out : 0);
+  Scratch lin_scratch(linear || residual ? static_cast<std::size_t>(n) + 1 + 3 * M_out : 0);
   if (blend && conf.empty()) conf = std::span<double>(lin_scratch.data() + n + 1 + 2 * M_out, M_out);
   const bool want_conf = !conf.empty();
   // (N) each: xn, xu and sv (the projections with the extrapolation term; without it, a second
@@ -510,7 +538,7 @@ void Model::predict(std::span<const double> x, std::span<double> y, std::span<do
   double* xu = xn + n;  // PLS residual
   double* sv = xu + n;
   for (int i = 0; i < n; ++i) xn[i] = x[i] / p.norm_in[i];
-  const LinearAt lin = linear ? linear_at(m, xn, lin_scratch.data()) : LinearAt{};
+  const LinearAt lin = linear || residual ? linear_at(m, xn, lin_scratch.data()) : LinearAt{};
   const double q_cut = generous(detail::q_limit(p.kernel, cutoff));
 
   // a field near x: its index and squared distance
@@ -584,7 +612,7 @@ void Model::predict(std::span<const double> x, std::span<double> y, std::span<do
     const double no = p.norm_out[d];
     const double sum_w = sums.sum_w, spread = sums.spread, sum_wvar = sums.sum_wvar, sum_wext = sums.sum_wext;
     const bool by_linear = !(sum_w > 0.0) && lin.uses(m, static_cast<std::size_t>(d));
-    y[d] = sum_w > 0.0 ? sums.mean * no : by_linear ? lin.ylin[d] : prior_mean(m, a, d);
+    y[d] = sum_w > 0.0 ? (residual ? sums.mean * no + lin.ylin[d] : sums.mean * no) : by_linear ? lin.ylin[d] : prior_mean(m, a, d);
     if (want_conf) {
       if (!(sum_w > 0.0)) conf[d] = by_linear ? lin.sigma[d] : std::numeric_limits<double>::infinity();
       // calibrated: sigma^2 = kappa^2 (sum w (y - y_k)^2 + sum w t_k^2 s_k^2 (1 + w sS2)) / (S min(S, 1))
@@ -744,8 +772,9 @@ void Model::predict_jacobian(std::span<const double> x, std::span<double> y, std
   double* A5 = ext.data();      // (N) dE/dx
   double* dres = A5 + N;        // (N) d|x_R|^2/dx of the current field
   const bool linear = a_prior > 0.0 && m.lin.ready();
-  Scratch lin_scratch(linear ? N + 1 + 2 * M : 0);
-  const LinearAt lin = linear ? linear_at(m, xn, lin_scratch.data()) : LinearAt{};
+  const bool residual = p.linear_residual && m.lin.on();  // predict's: y = y_lin + the fields' residual
+  Scratch lin_scratch(linear || residual ? N + 1 + 2 * M : 0);
+  const LinearAt lin = linear || residual ? linear_at(m, xn, lin_scratch.data()) : LinearAt{};
 
   for (std::size_t d = 0; d < M; ++d) {
     const Output& o = m.outputs[d];
@@ -827,6 +856,10 @@ void Model::predict_jacobian(std::span<const double> x, std::span<double> y, std
       const double yh = sum_wy / sum_w;
       y[d] = yh * no;
       for (int i = 0; i < n; ++i) J[d + i * M] = (A2[i] + A4[i] - yh * A3[i]) / sum_w * no / p.norm_in[i];
+      if (residual) {  // + y_lin = W^T z: dy_lin/dx_i = W_id / norm_in_i
+        y[d] += lin.ylin[d];
+        for (int i = 0; i < n; ++i) J[d + i * M] += m.lin.W(i, static_cast<Eigen::Index>(d)) / p.norm_in[i];
+      }
       if (want_conf) {
         const double R = std::max(0.0, sum_R - sum_w * yh * yh);
         // reference: conf = sqrt(R) / S; calibrated: conf = kappa sqrt(R / (S min(S, 1))), that is

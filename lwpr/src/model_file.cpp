@@ -154,8 +154,9 @@ constexpr const char* kMagic = "alm-lwpr";
 // N > 64, where the prior is off). A model without the extrapolation term (conf_extrapolation = 0)
 // is written as version 2, as before; one of version 3 is read with its linear prior empty.
 // Version 5 is version 4 with the line linear_blend after conf_extrapolation, written only where
-// it is on.
-constexpr int kVersion = 5;
+// it is on. Version 6 is version 5 with the line linear_residual after linear_blend, written only
+// where linear_residual is on (its fields hold the linear prior's residual).
+constexpr int kVersion = 6;
 
 constexpr std::uint64_t kFnvBasis = 1469598103934665603ull;
 
@@ -379,8 +380,8 @@ void produce_text(Model::State& m, std::size_t piece, const std::function<void(s
     out.clear();
   };
   const bool extrapolates = m.params.conf_extrapolation != 0.0;
-  const bool blends = m.params.linear_blend;
-  out += std::string(kMagic) + " " + std::to_string(blends ? 5 : extrapolates ? 4 : 2) + "\n";
+  const bool blends = m.params.linear_blend, residual = m.params.linear_residual;
+  out += std::string(kMagic) + " " + std::to_string(residual ? 6 : blends ? 5 : extrapolates ? 4 : 2) + "\n";
   out += "name " + encode_name(m.name) + "\n";
   out += "n_in " + std::to_string(m.params.n_in) + "\n";
   out += "n_out " + std::to_string(m.params.n_out) + "\n";
@@ -388,7 +389,8 @@ void produce_text(Model::State& m, std::size_t piece, const std::function<void(s
   out += std::string("confidence_model ") + (m.params.confidence_model == ConfidenceModel::calibrated ? "calibrated" : "reference") + "\n";
   Writer w{out};
   if (extrapolates) w.scalar("conf_extrapolation", m.params.conf_extrapolation);
-  if (blends) w.flag("linear_blend", m.params.linear_blend);
+  if (blends || residual) w.flag("linear_blend", m.params.linear_blend);
+  if (residual) w.flag("linear_residual", m.params.linear_residual);
   visit_model_fields(m, w);
   visit_alm_model_fields(m, w);
   if (m.lin.on()) visit_linear_prior(m, w);
@@ -481,6 +483,7 @@ Model Model::load_alm_text(const std::string& text, const std::string& path) {
   }
   if (version >= 3) rd.scalar("conf_extrapolation", p.conf_extrapolation);
   if (version >= 5) rd.flag("linear_blend", p.linear_blend);
+  if (version >= 6) rd.flag("linear_residual", p.linear_residual);
 
   auto st = std::make_unique<State>(p);
   st->name = name;

@@ -1,5 +1,6 @@
 // Hyper-parameters: defaults of the reference library, validation, setting by name.
 #include "alm/lwpr.hpp"
+#include "linear_prior.hpp"
 
 #include <Eigen/Cholesky>
 
@@ -158,13 +159,19 @@ void Params::validate() const {
   if (conf_extrapolation > 0 && confidence_model != ConfidenceModel::calibrated)
     bad("conf_extrapolation", "applies to the calibrated bound only (confidence_model = calibrated)");
   if (linear_blend && !(conf_extrapolation > 0)) bad("linear_blend", "needs the linear prior of conf_extrapolation > 0");
+  if (linear_residual) {
+    if (!(conf_extrapolation > 0)) bad("linear_residual", "needs the linear prior of conf_extrapolation > 0");
+    if (linear_blend) bad("linear_residual", "cannot be on with linear_blend (one of the two)");
+    if (n_in > detail::LinearPrior::kMaxInputs)
+      bad("linear_residual", "needs n_in <= " + std::to_string(detail::LinearPrior::kMaxInputs) + " (the linear prior is off above; n_in is " + std::to_string(n_in) + ")");
+  }
 }
 
 const std::vector<std::string>& Params::names() {
   static const std::vector<std::string> n = {"norm_in",   "norm_out",      "init_D", "init_alpha",       "w_gen",       "w_prune",      "penalty",
                                              "diag_only", "update_D",      "meta",   "meta_rate",        "init_lambda", "final_lambda", "tau_lambda",
                                              "init_S2",   "add_threshold", "kernel", "confidence_model", "conf_prior",  "conf_lambda",  "conf_rate",
-                                             "conf_extrapolation", "linear_blend"};
+                                             "conf_extrapolation", "linear_blend", "linear_residual"};
   return n;
 }
 
@@ -226,6 +233,8 @@ void Params::set(std::string_view key_view, std::string_view value) {
     conf_extrapolation = parse_scalar(key, value);
   else if (key == "linear_blend")
     linear_blend = parse_flag(key, value);
+  else if (key == "linear_residual")
+    linear_residual = parse_flag(key, value);
   else {
     std::string known;
     for (const auto& n : names()) known += (known.empty() ? "" : ", ") + n;

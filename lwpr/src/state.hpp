@@ -218,6 +218,7 @@ struct Workspace {
   std::vector<double> learned_w;                   ///< their activations
   FieldSnapshot snapshot;                          ///< the field being updated, as it was (guard.hpp)
   Eigen::VectorXd lin_g, lin_e;                    ///< (N+1), (M) scratch of the linear prior's update
+  Eigen::VectorXd lin_y;                           ///< (M) linear_residual: y_lin(x) before the update
 };
 
 }  // namespace alm::lwpr::detail

@@ -203,6 +203,8 @@ using namespace detail;
 void Model::save_xml(const std::string& path) const {
   State& m = *s_;  // visitors take references; the writer only reads
   if (m.predicts_only) throw Error("lwpr: cannot write a copy made for prediction only (copy_for_prediction)");
+  if (m.params.linear_residual)
+    throw Error("lwpr: cannot write " + path + " in the reference's XML format: with linear_residual the fields hold the linear prior's residual, which that format cannot carry (save it in ALM's format)");
   const int n = m.params.n_in;
   std::string out = "<?xml version='1.0' encoding='US-ASCII' ?>\n<LWPR";
   if (!m.name.empty()) out += " name='" + xml_escape(m.name) + "'";

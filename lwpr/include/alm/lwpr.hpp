@@ -122,6 +122,14 @@ struct Params {
   /// (s_f^2 + s_l^2)), so that where the fields' bound is wide the linear prior decides (off:
   /// the fields' prediction, as LWPR's; docs/confidence.md, "Extrapolation").
   bool linear_blend = false;
+  /// With conf_extrapolation > 0 (at N <= 64; not with linear_blend): the fields learn what the
+  /// linear prior leaves, y - y_lin(x) with y_lin the prior as it stood before the sample, and
+  /// where fields predict the prediction is y_lin(x) plus theirs, the bound theirs (of the
+  /// residual). Off a movement the fields' local models then extrapolate a residual rather than
+  /// the torque itself (docs/confidence.md, "Extrapolation"). Where no field predicts, as
+  /// without it. Fixed once the model has learned: set_params refuses to switch it, or to
+  /// restart the linear prior, on a model with data; not in the reference's XML format.
+  bool linear_residual = false;
 
   /// Throws Error naming the first parameter that is out of range.
   void validate() const;

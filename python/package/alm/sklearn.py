@@ -105,7 +105,8 @@ class LwprRegressor(_AlmRegressor):
     init_D times the identity; n_features numbers: a diagonal; or a matrix), init_alpha, w_gen,
     w_prune, penalty, diag_only, update_D, meta, meta_rate, init_lambda, final_lambda,
     tau_lambda, init_S2, add_threshold, kernel ("gaussian" or "bisquare"), confidence_model
-    ("calibrated" or "reference"), conf_prior, conf_lambda, conf_rate, conf_extrapolation, linear_blend; and
+    ("calibrated" or "reference"), conf_prior, conf_lambda, conf_rate, conf_extrapolation, linear_blend,
+    linear_residual; and
     cutoff, the activation below which a field is left out of a prediction.
 
     LWPR learns incrementally and locally: the size of new receptive fields (init_D) is in the
@@ -146,6 +147,7 @@ class LwprRegressor(_AlmRegressor):
         conf_rate=0.01,
         conf_extrapolation=0.0,
         linear_blend=False,
+        linear_residual=False,
         cutoff=0.001,
     ):
         self.norm_in = norm_in
@@ -171,6 +173,7 @@ class LwprRegressor(_AlmRegressor):
         self.conf_rate = conf_rate
         self.conf_extrapolation = conf_extrapolation
         self.linear_blend = linear_blend
+        self.linear_residual = linear_residual
         self.cutoff = cutoff
 
     def _predict_batch(self, X):
