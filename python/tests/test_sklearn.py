@@ -162,6 +162,11 @@ class Parameters(unittest.TestCase):
             LwprRegressor(w_gen=2.0).fit(X, Y)
         with self.assertRaisesRegex(ValueError, "features"):
             SsgpRegressor(features=3).fit(X, Y)
+        r = LwprRegressor(norm_in=[1, 1, 3, 3, 10, 10], conf_extrapolation=4.0, linear_residual=True).fit(X, Y)
+        self.assertTrue(r.model_.params["linear_residual"])
+        self.assertTrue(np.all(np.isfinite(r.predict(X[:5]))))
+        with self.assertRaisesRegex(ValueError, "linear_residual"):
+            LwprRegressor(linear_residual=True).fit(X, Y)  # needs the linear prior of conf_extrapolation > 0
         with self.assertRaises(ValueError):
             LwprRegressor().fit(np.where(X > 1, np.nan, X), Y)
 
