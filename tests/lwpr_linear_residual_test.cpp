@@ -181,6 +181,39 @@ TEST(LwprLinearResidual, ItsBoundIsCalibratedOnFreshSamples) {
   EXPECT_GT(in2 / double(T), 0.9);
 }
 
+// Trained where x_2 never moves, the linear fit cannot know y's slope along it: off that plane,
+// near fields that predict, the error is about that slope times x_2, and the bound (the fields'
+// and the uncertainty of the fit's weights, s^2 z^T P z) covers it; the fields' alone would not.
+TEST(LwprLinearResidual, ItsBoundCoversWhatTheLinearFitCannotKnow) {
+  const int N = 3, M = 1;
+  Function fn = function(N, M, 21);
+  fn.A(0, 2) = 2.0;
+  Params p = residual_params(N, M);
+  p.init_D = Eigen::MatrixXd::Identity(N, N) * 2.0;
+  Model m(p);
+  std::mt19937_64 rng(22);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::normal_distribution<double> noise(0.0, 0.02);
+  for (int s = 0; s < 4000; ++s) {
+    const Eigen::Vector3d x(u(rng), u(rng), 0.0);
+    m.update(x, Eigen::VectorXd::Constant(1, fn(x)[0] + noise(rng)));
+  }
+  int covered = 0, predicted = 0;
+  double min_error = INFINITY;
+  for (int q = 0; q < 200; ++q) {
+    const Eigen::Vector3d x(0.8 * u(rng), 0.8 * u(rng), 0.4);
+    if (no_field(m, x, 0)) continue;
+    const auto pr = m.predict(x);
+    const double e = std::abs(pr.y[0] - fn(x)[0]);
+    min_error = std::min(min_error, e);
+    covered += e <= 2.0 * pr.conf[0];
+    ++predicted;
+  }
+  EXPECT_GT(predicted, 150);
+  EXPECT_GT(min_error, 0.2) << "the case: the fit's weight along x_2 is unknown, the error is large";
+  EXPECT_GE(covered, 0.9 * predicted) << "within 2 sigma";
+}
+
 TEST(LwprLinearResidual, TheJacobiansMatchCentralDifferences) {
   const int N = 3, M = 2;
   const Function fn = function(N, M, 11);

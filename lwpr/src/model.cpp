@@ -471,6 +471,7 @@ struct LinearAt {
   const double* pz = nullptr;     // (N+1) P z
   bool ready = false;             // the prior predicts (linear_residual reads y_lin before)
   bool residual = false;          // linear_residual: where no field predicts, y_lin whatever its bound
+  double lev = 0.0;               // z^T P z
   bool uses(const Model::State& m, std::size_t d) const {
     return ready && (residual || sigma[d] < std::sqrt(m.var_y[static_cast<Eigen::Index>(d)]));
   }
@@ -488,7 +489,16 @@ LinearAt linear_at(const Model::State& m, const double* xn, double* buf) {
     const double s = std::sqrt(lin.residual_variance(d) * (1.0 + lev));
     sigma[d] = s > 0.0 && std::isfinite(s) ? s : std::numeric_limits<double>::infinity();
   }
-  return {ylin, sigma, pz, lin.ready(), m.params.linear_residual};
+  return {ylin, sigma, pz, lin.ready(), m.params.linear_residual, lev};
+}
+
+// linear_residual, where fields predict: their bound is one of the residual about y_lin, which
+// leaves out the uncertainty of y_lin's weights, s^2 z^T P z (small along the movements seen,
+// large along directions they never spanned); the two errors are taken as independent,
+// sigma^2 = sigma_f^2 + s^2 z^T P z (added, so never narrower than the fields').
+double residual_bound(const Model::State& m, const LinearAt& lin, std::size_t d, double sigma_f) {
+  const double s2 = m.lin.residual_variance(static_cast<Eigen::Index>(d));
+  return std::sqrt(sigma_f * sigma_f + s2 * lin.lev);
 }
 
 // linear_blend: the product of the fields' prediction (y, s) and the linear prior's (yl, sl),
@@ -624,6 +634,7 @@ void Model::predict(std::span<const double> x, std::span<double> y, std::span<do
       else
         conf[d] = no * std::sqrt(std::abs(spread + sum_wvar)) / sum_w;
       if (blend && sum_w > 0.0) blend_into(y[d], conf[d], lin.ylin[d], lin.sigma[d]);
+      if (residual && lin.ready && sum_w > 0.0) conf[d] = residual_bound(m, lin, static_cast<std::size_t>(d), conf[d]);
     }
     if (!max_w.empty()) {
       // The screen leaves out only fields with q >= q_cut: below it, q_min is every field's.
@@ -742,7 +753,8 @@ void Model::predict_jacobian(std::span<const double> x, std::span<double> y, std
   if (!J_conf.empty() && conf.empty()) throw Error("lwpr: predict_jacobian: J_conf needs conf");
   // with the blend, the fields' bound and its gradient weigh their prediction (predict's blend)
   const bool blend = p.linear_blend && p.confidence_model == ConfidenceModel::calibrated && p.conf_extrapolation > 0.0 && m.lin.ready();
-  Scratch own(blend ? 2 * M + M * static_cast<std::size_t>(n) : 0);
+  const bool residual = p.linear_residual && m.lin.on();  // predict's: y = y_lin + the fields' residual
+  Scratch own(blend || residual ? 2 * M + M * static_cast<std::size_t>(n) : 0);
   double* predicted = own.data();  // (M) 1 where fields predict output d
   if (blend && conf.empty()) conf = std::span<double>(own.data() + M, M);
   if (blend && J_conf.empty()) J_conf = std::span<double>(own.data() + 2 * M, M * static_cast<std::size_t>(n));
@@ -772,7 +784,6 @@ void Model::predict_jacobian(std::span<const double> x, std::span<double> y, std
   double* A5 = ext.data();      // (N) dE/dx
   double* dres = A5 + N;        // (N) d|x_R|^2/dx of the current field
   const bool linear = a_prior > 0.0 && m.lin.ready();
-  const bool residual = p.linear_residual && m.lin.on();  // predict's: y = y_lin + the fields' residual
   Scratch lin_scratch(linear || residual ? N + 1 + 2 * M : 0);
   const LinearAt lin = linear || residual ? linear_at(m, xn, lin_scratch.data()) : LinearAt{};
 
@@ -851,7 +862,7 @@ void Model::predict_jacobian(std::span<const double> x, std::span<double> y, std
         A4[i] += w * slope[i];
       }
     }
-    if (blend) predicted[d] = sum_w > 0.0 ? 1.0 : 0.0;
+    if (blend || residual) predicted[d] = sum_w > 0.0 ? 1.0 : 0.0;
     if (sum_w > 0.0) {
       const double yh = sum_wy / sum_w;
       y[d] = yh * no;
@@ -934,6 +945,16 @@ void Model::predict_jacobian(std::span<const double> x, std::span<double> y, std
         J_conf[d + i * M] = sb > 0.0 ? (dvf * vl * vl + dvl * vf * vf) / (S * S * 2.0 * sb) : 0.0;
       }
       y[d] = yb, conf[d] = sb;
+    }
+  // linear_residual's bound where fields predict (predict's residual_bound) and its gradient:
+  // dsigma/dx_i = (sigma_f dsigma_f/dx_i + s^2 (P z)_i / norm_in_i) / sigma
+  if (residual && lin.ready && want_conf)
+    for (std::size_t d = 0; d < M; ++d) {
+      if (!(predicted[d] > 0.0)) continue;
+      const double cf = conf[d], c = residual_bound(m, lin, d, cf), s2 = m.lin.residual_variance(static_cast<Eigen::Index>(d));
+      if (!J_conf.empty())
+        for (int i = 0; i < n; ++i) J_conf[d + i * M] = c > 0.0 ? (cf * J_conf[d + i * M] + s2 * lin.pz[i] / p.norm_in[i]) / c : 0.0;
+      conf[d] = c;
     }
   if (a_ext > 0.0)
     for (std::size_t d = 0; d < M; ++d) {
