@@ -14,6 +14,7 @@
 #include <cstdio>
 #include <random>
 #include <string>
+#include <tuple>
 #include <vector>
 
 namespace {
@@ -279,6 +280,23 @@ TEST(LwprLinearPrior, FilesAndCopiesKeepItBitForBit) {
     ADD_FAILURE() << "a negative linear_n was accepted";
   } catch (const alm::lwpr::Error& e) {
     EXPECT_NE(std::string(e.what()).find("linear_n"), std::string::npos) << e.what();
+  }
+  // ... and so are a negative residual sum and an asymmetric P: the line's k-th number replaced
+  auto damaged = [&](const std::string& key, int k, const std::string& value) {
+    std::string t = text;
+    const std::size_t at = t.find("\n" + key + " ") + key.size() + 2;
+    std::size_t b = at;
+    for (int i = 0; i < k; ++i) b = t.find(' ', b) + 1;
+    const std::size_t e = t.find_first_of(" \n", b);
+    return resigned(t.replace(b, e - b, value));
+  };
+  for (const auto& [key, k, value] : {std::tuple<std::string, int, std::string>{"linear_sse", 1, "-1"}, {"linear_P", 1, "12345"}}) {
+    try {
+      (void)Model::from_text(damaged(key, k, value), "m.alm");
+      ADD_FAILURE() << key << " damaged was accepted";
+    } catch (const alm::lwpr::Error& e) {
+      EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
+    }
   }
 }
 
