@@ -61,7 +61,9 @@ Function function(int N, int M, unsigned seed) {
 }
 
 // The fields of a residual model are those of a plain model fed y - y_lin(x), y_lin the ridge
-// solution of the samples before; its prediction is theirs plus the final y_lin.
+// solution of the samples before: the same fields, made and pruned at the same samples, with the
+// same centres, metrics, projections and sample counts. (Its predictions are not theirs plus the
+// final y_lin: each field's residual is corrected for how the prior moved since; the next test.)
 TEST(LwprLinearResidual, TheFieldsLearnWhatTheLinearPriorLeaves) {
   const int N = 3, M = 2, S = 2500;
   const Function fn = function(N, M, 5);
@@ -75,7 +77,7 @@ TEST(LwprLinearResidual, TheFieldsLearnWhatTheLinearPriorLeaves) {
   std::mt19937_64 rng(9);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   std::normal_distribution<double> noise(0.0, 0.05);
-  double max_pred_gap = 0.0;
+  int same_count = 0;
   for (int s = 0; s < S; ++s) {
     Eigen::VectorXd x(N);
     for (int i = 0; i < N; ++i) x[i] = u(rng) * (1.0 + 0.5 * i);
@@ -84,31 +86,91 @@ TEST(LwprLinearResidual, TheFieldsLearnWhatTheLinearPriorLeaves) {
     Eigen::VectorXd z(N + 1);
     z << x, 1.0;
     const Eigen::MatrixXd W = G.ldlt().solve(Zy);  // the ridge solution of the samples before
-    const Eigen::VectorXd ylin = W.transpose() * z;
-    const Eigen::VectorXd yp_res = residual.update(x, y);
-    const Eigen::VectorXd yp_plain = plain.update(x, Eigen::VectorXd(y - ylin));
-    // update's prediction before the sample: the plain model's of the residual plus y_lin
-    max_pred_gap = std::max(max_pred_gap, (yp_res - (yp_plain + ylin)).cwiseAbs().maxCoeff() / (1.0 + y.cwiseAbs().maxCoeff()));
+    residual.update(x, y);
+    plain.update(x, Eigen::VectorXd(y - W.transpose() * z));
+    same_count += residual.num_fields() == plain.num_fields();
     G += z * z.transpose();
     Zy += z * y.transpose();
   }
-  EXPECT_LT(max_pred_gap, 1e-7);
-  EXPECT_EQ(residual.num_fields(), plain.num_fields());
-  const Eigen::MatrixXd W = G.ldlt().solve(Zy);
-  int predicted = 0;
-  for (int q = 0; q < 300; ++q) {
-    Eigen::VectorXd x(N);
-    for (int i = 0; i < N; ++i) x[i] = u(rng) * (1.0 + 0.5 * i);
-    Eigen::VectorXd z(N + 1);
-    z << x, 1.0;
-    const auto a = residual.predict(x), b = plain.predict(x);
-    for (int d = 0; d < M; ++d) {
-      if (no_field(plain, x, d) || !std::isfinite(b.conf[d])) continue;
-      EXPECT_NEAR(a.y[d], b.y[d] + W.col(d).dot(z), 1e-7 * (1.0 + std::abs(a.y[d]))) << "query " << q << " output " << d;
-      ++predicted;
+  EXPECT_EQ(same_count, S);
+  ASSERT_EQ(residual.num_fields(), plain.num_fields());
+  int fields = 0;
+  for (int d = 0; d < M; ++d) {
+    const int K = residual.num_fields(d);
+    ASSERT_EQ(K, plain.num_fields(d));
+    for (int k = 0; k < K; ++k, ++fields) {
+      const auto a = residual.field(d, k), b = plain.field(d, k);
+      EXPECT_LT((a.centre - b.centre).cwiseAbs().maxCoeff(), 1e-9) << "output " << d << " field " << k;
+      EXPECT_LT((a.metric - b.metric).cwiseAbs().maxCoeff(), 1e-6 * (1.0 + b.metric.cwiseAbs().maxCoeff()));
+      EXPECT_EQ(a.pls_dim, b.pls_dim);
+      EXPECT_NEAR(a.n_data, b.n_data, 1e-9 * b.n_data);
+      EXPECT_EQ(a.trustworthy, b.trustworthy);
     }
   }
-  EXPECT_GT(predicted, 400);
+  EXPECT_GT(fields, 20);
+}
+
+// Along one movement a linear fit is poor and moves as it learns: each field's samples carry
+// residuals about the prior as it stood then. The fields correct for it (model.cpp,
+// residual_correction): on the movement the model is about as accurate as fields fitted to the
+// residuals of the final prior (an oracle), where without the correction it was several times
+// worse. Eight seeds of the movement.
+TEST(LwprLinearResidual, ItsFieldsFollowThePriorAsItMoves) {
+  const int N = 3;
+  std::vector<double> ratios;
+  for (unsigned seed : {1u, 2u, 3u, 4u, 5u, 6u, 7u, 8u}) {
+    std::mt19937_64 rng(seed);
+    std::uniform_real_distribution<double> u(0.5, 1.5);
+    std::normal_distribution<double> noise(0.0, 0.02);
+    const double f1 = u(rng), f2 = u(rng), ph = 3.0 * u(rng);
+    // a movement through the input space, its torque-like output far from linear along it
+    auto at = [&](double t) { return Eigen::Vector3d(std::sin(f1 * t), std::cos(f2 * t + ph), 0.3 * std::sin(0.5 * t)); };
+    auto g = [](const Eigen::Vector3d& x) { return 2.0 * std::sin(2.0 * x[0]) + x[1] * x[1] - 1.5 * x[0] * x[2]; };
+    const int S = 6000;
+    std::vector<Eigen::Vector3d> X;
+    std::vector<double> Y;
+    for (int s = 0; s < S; ++s) {
+      X.push_back(at(0.004 * s));
+      Y.push_back(g(X.back()) + noise(rng));
+    }
+    Params p = residual_params(N, 1);
+    p.init_D = Eigen::MatrixXd::Identity(N, N) * 25.0;
+    Model residual(p);
+    for (int s = 0; s < S; ++s) residual.update(X[s], Eigen::VectorXd::Constant(1, Y[s]));
+    // the oracle: the final prior's residuals (the batch ridge solution of every sample)
+    Eigen::Matrix4d G = kLambda * Eigen::Matrix4d::Identity();
+    Eigen::Vector4d zy = Eigen::Vector4d::Zero();
+    for (int s = 0; s < S; ++s) {
+      const Eigen::Vector4d z(X[s][0], X[s][1], X[s][2], 1.0);
+      G += z * z.transpose();
+      zy += z * Y[s];
+    }
+    const Eigen::Vector4d w = G.ldlt().solve(zy);
+    auto lin = [&](const Eigen::Vector3d& x) { return w.dot(Eigen::Vector4d(x[0], x[1], x[2], 1.0)); };
+    Params pp = p;
+    pp.linear_residual = false;
+    pp.conf_extrapolation = 0;
+    Model oracle(pp);
+    for (int s = 0; s < S; ++s) oracle.update(X[s], Eigen::VectorXd::Constant(1, Y[s] - lin(X[s])));
+    double se_r = 0.0, se_o = 0.0, se_l = 0.0, sum = 0.0, sq = 0.0;
+    int n = 0;
+    for (int s = 0; s < S; s += 7) {
+      const Eigen::Vector3d x = at(0.004 * s + 0.002);
+      const double y = g(x);
+      se_r += std::pow(residual.predict(x).y[0] - y, 2);
+      se_o += std::pow(oracle.predict(x).y[0] + lin(x) - y, 2);
+      se_l += std::pow(lin(x) - y, 2);
+      sum += y, sq += y * y, ++n;
+    }
+    const double var = sq / n - (sum / n) * (sum / n);
+    const double nmse_r = se_r / n / var, nmse_o = se_o / n / var, nmse_l = se_l / n / var;
+    EXPECT_GT(nmse_l, 0.05) << "seed " << seed << ": the case: a linear fit of the movement is poor";
+    EXPECT_LT(nmse_r, 4.0 * nmse_o + 0.01) << "seed " << seed << ": oracle " << nmse_o << ", linear fit " << nmse_l;
+    ratios.push_back(nmse_r / nmse_o);
+  }
+  // measured: 0.16-3.2 times the oracle's, median 1.6; without the correction 0.33-60, median 4.7
+  std::nth_element(ratios.begin(), ratios.begin() + 4, ratios.end());
+  EXPECT_LT(ratios[4], 2.5);
 }
 
 // On a movement it never practised (joints-2: trained on one trajectory, scored on another) a
@@ -266,8 +328,9 @@ TEST(LwprLinearResidual, FilesKeepItAndTheReferenceFormatRefusesIt) {
     m.update(x, fn(x));
   }
   const std::string text = m.to_text();
-  EXPECT_EQ(text.rfind("alm-lwpr 6\n", 0), 0u);
+  EXPECT_EQ(text.rfind("alm-lwpr 7\n", 0), 0u);
   EXPECT_NE(text.find("\nlinear_residual 1\n"), std::string::npos);
+  EXPECT_NE(text.find("\nlin_beta "), std::string::npos);
   Model back = Model::from_text(text, "mem");
   EXPECT_TRUE(back.params().linear_residual);
   EXPECT_EQ(back.to_text(), text);

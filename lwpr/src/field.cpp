@@ -25,6 +25,7 @@ void resize_projections(Field& f, int n_in, int r) {
   for (auto* v : {&f.beta, &f.SSs2, &f.SSYres, &f.H, &f.r, &f.sum_w, &f.sum_e_cv2, &f.n_data, &f.lambda, &f.s}) {
     grow_v(*v);
   }
+  if (f.lin_beta.size() > 0) grow_v(f.lin_beta);  // linear_residual's
   f.n_reg = r;
 }
 

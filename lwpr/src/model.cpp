@@ -5,6 +5,7 @@
 // is over 400 lines on purpose. Its parts live beside it: regression.hpp (the local PLS update),
 // distance_metric.hpp (the metric's gradient), guard.hpp (the numerical guard).
 #include "distance_metric.hpp"
+#include "fields.hpp"
 #include "guard.hpp"
 #include "regression.hpp"
 #include "state.hpp"
@@ -55,6 +56,9 @@ Model::State::State(const Params& p) : params(p) {
   ws.lin_g.resize(n + 1);
   ws.lin_e.resize(p.n_out);
   ws.lin_y.resize(p.n_out);
+  ws.lin_xu.resize(p.n_in);
+  ws.lin_s.resize(p.n_in);
+  ws.s_before.resize(p.n_in);
   derive();
   reset_linear_prior();
 }
@@ -170,6 +174,77 @@ class Scratch {
 
 namespace {
 
+// linear_residual: a field learns r = y - y_lin(x) with y_lin the linear prior as it stood at
+// each of its samples, and the prior moves as it learns (early on, along one movement, by far
+// more than the residual it leaves). So each field also regresses, beside its residual and
+// through the same PLS projections, the prior's own prediction at its samples: lin0 (as beta0)
+// and lin_beta (as beta), a second output of the field that learns y_lin(x) as it stood. The
+// field's samples were y = r + y_lin(x) as it stood; about the prior as it stands now, y_lin,
+// their residuals are r + (y_lin(x) as it stood) - y_lin(x). The PLS regression of a linear
+// function g^T x over the field's projections has the coefficients g^T p_r (beta_r = sum w s_r
+// g^T x_{r-1} / SSs2_r with p_r = sum w x_{r-1} s_r / SSs2_r, and what is left of g after r
+// projections is g^T x_r), so the field predicts the residual about the prior as it stands as
+//   r_k(x) + lin0_k - y_lin(mean_x_k) + sum_r (lin_beta_r - w^T p_r) s_r(x)
+// (w: the prior's slopes, normalised) over its predicting projections s_r(x): in the directions
+// the field has learned, what the prior's drift did to its samples is taken out; in the others
+// the prior as it stands decides. Under a prior that never moved the correction is about 0
+// (the directions and lin_beta are learned incrementally, as beta is).
+double prior_along(const Model::State& m, const Field& f, int d, int r);
+double residual_correction(const Model::State& m, const Field& f, int d, const double* s, int R) {
+  const double inv_no = 1.0 / m.params.norm_out[d];
+  double c = f.lin0 - m.lin.mean(f.mean_x.data(), d) * inv_no;
+  for (int r = 0; r < R; ++r) c += (f.lin_beta[r] - prior_along(m, f, d, r) * inv_no) * s[r];
+  return c;
+}
+
+// w^T p_r: the prior's slopes (output d, caller units) along the field's input reduction p_r.
+double prior_along(const Model::State& m, const Field& f, int d, int r) {
+  const double* w = m.lin.W.col(d).data();
+  const double* pr = f.P.col(r).data();
+  double wp = 0.0;
+  for (int i = 0; i < m.params.n_in; ++i) wp += w[i] * pr[i];
+  return wp;
+}
+
+// The coefficient of s_r in the field's prediction with the correction: beta_r + lin_beta_r -
+// w^T p_r (the local slope's, for the Jacobian).
+double corrected_beta(const Model::State& m, const Field& f, int d, int r) {
+  return f.beta[r] + f.lin_beta[r] - prior_along(m, f, d, r) / m.params.norm_out[d];
+}
+
+}  // namespace
+
+// lin0 and lin_beta of a prior that never moved: the correction's two terms computed as
+// residual_correction computes them, so that each is 0 exactly.
+namespace detail {
+void residual_as_if_unmoved(Model::State& m) {
+  for (int d = 0; d < m.params.n_out; ++d) {
+    const double inv_no = 1.0 / m.params.norm_out[d];
+    for (Field& f : m.outputs[static_cast<std::size_t>(d)].fields) {
+      f.lin0 = m.lin.mean(f.mean_x.data(), d) * inv_no;
+      f.lin_beta.resize(f.n_reg);
+      for (int r = 0; r < f.n_reg; ++r) f.lin_beta[r] = prior_along(m, f, d, r) * inv_no;
+    }
+  }
+}
+}  // namespace detail
+
+namespace {
+
+// The same before an update, at the normalised input xn (xu, s: scratch of N).
+double residual_correction_at(const Model::State& m, const Field& f, int d, const double* xn, double* xu, double* s) {
+  const int R = f.predict_local(xn, m.params.n_in, xu, s).R;
+  return residual_correction(m, f, d, s, R);
+}
+
+// What update_output needs to know of linear_residual for output d: on, and ln = y_lin(x) /
+// norm_out, the prior's prediction at the sample as it stood before it.
+struct ResidualTarget {
+  bool on = false;
+  int d = 0;
+  double ln = 0.0;
+};
+
 // One output's part of an update: every field activated above 0.001 learns the sample, then a
 // field is created or pruned. Nc: the input dimension if known at compile time (0: run time).
 // Returns the prediction for x made before the update (normalised output units).
@@ -181,7 +256,7 @@ namespace {
 // (docs/confidence.md): every field that learned the sample adds w r^2 to E_k and w to W_k, and
 // the output's online scale kappa moves towards the 68.3 % quantile of |r| / sigma_before.
 template <int Nc>
-double update_output(Model::State& m, Output& o, double yn, double s0_sq) {
+double update_output(Model::State& m, Output& o, double yn, double s0_sq, const ResidualTarget& rt) {
   const Params& p = m.params;
   auto& ws = m.ws;
   const double* xn = ws.xn.data();
@@ -235,16 +310,18 @@ double update_output(Model::State& m, Output& o, double yn, double s0_sq) {
     detail::save_snapshot<Nc>(f, p.n_in, p.diag_only, ws.snapshot);
     const bool trusted = f.trustworthy;
     const double beta0_before = f.beta0;
+    // linear_residual: the prediction's correction before update_means moves mean_x
+    const double corr = rt.on && trusted ? residual_correction_at(m, f, rt.d, xn, ws.lin_xu.data(), ws.lin_s.data()) : 0.0;
     const double swl = f.sum_w[0] * f.lambda[0];
     const double gamma_before = calibrate && trusted ? f.calibrated_variance(s0_sq) : 0.0;
     const double ymz = detail::update_means<Nc>(f, ws.xn, yn, kv.w, ws.xmz);
-    const auto err = detail::update_regression<Nc>(f, ws.xmz, ymz, kv.w, ws, calibrate && trusted);
+    const auto err = detail::update_regression<Nc>(f, ws.xmz, ymz, kv.w, ws, calibrate && trusted, rt.on ? ws.s_before.data() : nullptr);
     if (trusted && swl > 0.0) {
       // The prediction before this update, as predict(x, 0.001) gives it. The regression's first
       // pass projected x - mean_new = (x - mean_old) swl / (swl + w) with the old directions,
       // and projections are linear, so the old prediction costs nothing more.
       const double scale = (swl + kv.w) / swl;
-      const double yk = beta0_before + err.yres_before * scale;
+      const double yk = beta0_before + err.yres_before * scale + corr;
       sum_w += kv.w;
       const double delta = yk - yp;
       yp += delta * (kv.w / sum_w);
@@ -261,6 +338,27 @@ double update_output(Model::State& m, Output& o, double yn, double s0_sq) {
       continue;
     }
     if (p.update_D) o.geo.set_metric<Nc>(k, f.D);
+    if (rt.on) {
+      // the prior's prediction as the field's second output: lin0 as update_means's beta0, then
+      // lin_beta as update_regression's beta (its target after r projections, with the
+      // coefficients before, times the projection before, over SSs2 after)
+      // coefficients before, times the projection before, over SSs2 after); kept only if finite
+      const double lin0 = (swl * f.lin0 + kv.w * rt.ln) / (swl + kv.w);
+      double res = rt.ln - lin0, all = lin0;
+      double* nb = ws.lin_s.data();
+      for (int r = 0; r < f.n_reg; ++r) {
+        const double sr = ws.s_before[r], b = f.lin_beta[r];
+        nb[r] = b + kv.w * sr * (res - b * sr) / f.SSs2[r];
+        res -= b * sr;
+        all += nb[r] - nb[r];
+      }
+      if (std::isfinite(all)) {
+        f.lin0 = lin0;
+        for (int r = 0; r < f.n_reg; ++r) f.lin_beta[r] = nb[r];
+      } else {
+        ++m.rejected_updates;
+      }
+    }
     f.w = kv.w;
     f.w_at = m.n_data;
     if (f.n_reg < p.n_in) detail::maybe_add_projection(p, f);
@@ -320,6 +418,10 @@ double update_output(Model::State& m, Output& o, double yn, double s0_sq) {
       tmpl = &o.fields[static_cast<std::size_t>(ind_max)];
     }
     Field f = detail::make_field(m, tmpl, ws.xn, yn);
+    if (rt.on) {  // beside beta0: the template's, or this sample's
+      f.lin0 = tmpl ? tmpl->lin0 : rt.ln;
+      f.lin_beta = Eigen::VectorXd::Zero(f.n_reg);  // as beta
+    }
     o.fields.push_back(std::move(f));
     o.geo.set(K, o.fields[K].c, o.fields[K].D);
   } else if (w_sec > p.w_prune) {
@@ -393,7 +495,6 @@ void Model::update(std::span<const double> x, std::span<const double> y, std::sp
   const bool residual_ready = residual && m.lin.ready();
   if (residual)
     for (int d = 0; d < p.n_out; ++d) m.ws.lin_y[d] = m.lin.mean(m.ws.xn.data(), d);
-  if (m.lin.on() && !m.lin.update(m.ws.xn.data(), y, m.ws.lin_g, m.ws.lin_e)) ++m.rejected_updates;
 
   for (int d = 0; d < p.n_out; ++d) {
     Output& o = m.outputs[static_cast<std::size_t>(d)];
@@ -402,12 +503,15 @@ void Model::update(std::span<const double> x, std::span<const double> y, std::sp
     const double var0 = residual_ready ? m.lin.residual_variance(d) : m.var_y[d];
     const double s0_sq = var0 / (no * no);  // the prior's error variance, normalised
     double yp = 0.0;
-    if (std::isfinite(yn))
-      yp = detail::with_dimension(n, [&](auto Nc) { return update_output<Nc.value>(m, o, yn, s0_sq); });
+    const ResidualTarget rt{residual, d, residual ? m.ws.lin_y[d] / no : 0.0};
+    if (std::isfinite(yn) && std::isfinite(rt.ln))
+      yp = detail::with_dimension(n, [&](auto Nc) { return update_output<Nc.value>(m, o, yn, s0_sq, rt); });
     else
       ++m.rejected_updates;  // a residual that overflows (never the outputs themselves: checked above)
     if (!y_pred.empty()) y_pred[d] = residual ? yp * no + m.ws.lin_y[d] : yp * no;
   }
+  // the prior learns the sample after the fields, which predicted with it as it stood before
+  if (m.lin.on() && !m.lin.update(m.ws.xn.data(), y, m.ws.lin_g, m.ws.lin_e)) ++m.rejected_updates;
 }
 
 Eigen::VectorXd Model::update(const Eigen::VectorXd& x, const Eigen::VectorXd& y) {
@@ -543,7 +647,7 @@ void Model::predict(std::span<const double> x, std::span<double> y, std::span<do
   // without the term predict() stays on the stack up to N = 2048)
   const bool extrapolate = want_conf && a > 0.0;
   const bool pairs = 3 * static_cast<std::size_t>(n) <= Scratch::kOnStack;
-  Scratch scratch(extrapolate || pairs ? 3 * static_cast<std::size_t>(n) : 2 * static_cast<std::size_t>(n));
+  Scratch scratch(extrapolate || pairs || residual ? 3 * static_cast<std::size_t>(n) : 2 * static_cast<std::size_t>(n));
   double* xn = scratch.data();
   double* xu = xn + n;  // PLS residual
   double* sv = xu + n;
@@ -564,7 +668,7 @@ void Model::predict(std::span<const double> x, std::span<double> y, std::span<do
   };
   // field f (activated w) with its local prediction
   auto add_local = [&](int d, Sums& sums, const Field& f, double w, const Field::Local& local) {
-    const double yk = local.y;
+    const double yk = residual ? local.y + residual_correction(m, f, d, sv, local.R) : local.y;
     if (want_conf) {
       const double no = p.norm_out[d];
       const double s0_sq = m.var_y[d] / (no * no);
@@ -584,13 +688,13 @@ void Model::predict(std::span<const double> x, std::span<double> y, std::span<do
     if (!f.trustworthy) return;
     const double w = detail::kernel(p.kernel, q).w;
     if (!(w > cutoff)) return;
-    add_local(d, sums, f, w, f.predict_local(xn, n, xu, extrapolate ? sv : nullptr));
+    add_local(d, sums, f, w, f.predict_local(xn, n, xu, extrapolate || residual ? sv : nullptr));
   };
   // The same for the listed near fields of output d, in order; without the extrapolation term
   // (which reads what predict_local leaves in xu) the local predictions two fields at a time.
   auto add_all = [&](int d, const Near* list, std::size_t count) {
     Sums sums;
-    if (extrapolate || !pairs) {
+    if (extrapolate || !pairs || residual) {  // (linear_residual's correction reads the projections)
       for (std::size_t j = 0; j < count; ++j) add(d, sums, list[j].k, list[j].q);
       return sums;
     }
@@ -806,7 +910,7 @@ void Model::predict_jacobian(std::span<const double> x, std::span<double> y, std
       o.geo.metric_times(k, xn, Dx);
       const auto local = f.predict_local(xn, n, xu, sv);
       const int R = local.R;
-      const double yk = local.y, sS2 = local.sS2;
+      const double yk = residual ? local.y + residual_correction(m, f, static_cast<int>(d), sv, local.R) : local.y, sS2 = local.sS2;
       // Reverse: the gradient of sum_r c_r s_r through the recursion is g_0, where g_R = 0,
       // a_r = c_r - p_r^T g_{r+1}, g_r = g_{r+1} + a_r u_r. With c = beta it is the local slope,
       // with c_r = 2 s_r / SSs2_r it is the gradient of sS2.
@@ -821,7 +925,11 @@ void Model::predict_jacobian(std::span<const double> x, std::span<double> y, std
           for (int i = 0; i < n; ++i) g[i] += a * u[i];
         }
       };
-      gradient([&](int r) { return f.beta[r]; }, slope);
+      if (residual) {  // the correction's coefficients (residual_correction) beside beta
+        gradient([&](int r) { return corrected_beta(m, f, static_cast<int>(d), r); }, slope);
+      } else {
+        gradient([&](int r) { return f.beta[r]; }, slope);
+      }
       double gamma = 0.0;
       if (want_conf) {
         gradient([&](int r) { return 2.0 * sv[r] / f.SSs2[r]; }, ds);

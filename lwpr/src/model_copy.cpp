@@ -25,7 +25,7 @@ Model& Model::operator=(const Model& o) {
 }
 // A member added to Field (or to State) must be copied by copy_for_prediction if anything it
 // keeps (predict, predict_jacobian, novelty, activations, field, diagnostics) reads it.
-static_assert(sizeof(void*) != 8 || sizeof(Field) == 496, "Field changed: does copy_for_prediction copy the new member?");
+static_assert(sizeof(void*) != 8 || sizeof(Field) == 520, "Field changed: does copy_for_prediction copy the new member?");
 
 void Model::warm() const {
   const State& m = *s_;
@@ -35,7 +35,7 @@ void Model::warm() const {
     s += o.geo.touch();
     for (const auto& f : o.fields) {
       const Eigen::Index R = f.n_reg;
-      s += f.beta0 + f.err_s2 + f.err_w + f.prior_w + f.SSp + f.sum_e2 + f.mean_x.head(n).sum();
+      s += f.beta0 + f.lin0 + f.err_s2 + f.err_w + f.prior_w + f.SSp + f.sum_e2 + f.mean_x.head(n).sum();
       s += f.U.leftCols(R).sum() + f.P.leftCols(R).sum() + f.beta.head(R).sum() + f.SSs2.head(R).sum() + f.n_data.head(R).sum() +
            f.sum_w.head(R).sum() + f.sum_e_cv2.head(R).sum();
     }
@@ -89,6 +89,8 @@ void Model::copy_for_prediction(Model& into) const {
       g.err_s2 = f.err_s2;
       g.err_w = f.err_w;
       g.prior_w = f.prior_w;
+      g.lin0 = f.lin0;
+      g.lin_beta = f.lin_beta;
       g.mean_x = f.mean_x;
       g.U = f.U;
       g.P = f.P;

@@ -101,6 +101,7 @@ void finish_load(Model::State& m, const std::string& where) {
       const std::string scope = "output " + std::to_string(d) + ", field " + std::to_string(k) + ": ";
       visit_field_fields(f, n, f.w, FiniteCheck{where, scope});
       visit_alm_field_fields(f, FiniteCheck{where, scope});
+      if (m.params.linear_residual) visit_residual_field_fields(f, FiniteCheck{where, scope});
       if (f.err_s2 < 0 || f.err_w < 0 || f.prior_w < 0 || !(f.err_w + f.prior_w > 0)) {
         throw Error(where + ": " + scope + "'err_s2', 'err_w', 'prior_w' must be >= 0, and 'err_w' + 'prior_w' > 0");
       }
@@ -155,8 +156,10 @@ constexpr const char* kMagic = "alm-lwpr";
 // is written as version 2, as before; one of version 3 is read with its linear prior empty.
 // Version 5 is version 4 with the line linear_blend after conf_extrapolation, written only where
 // it is on. Version 6 is version 5 with the line linear_residual after linear_blend, written only
-// where linear_residual is on (its fields hold the linear prior's residual).
-constexpr int kVersion = 6;
+// where linear_residual is on (its fields hold the linear prior's residual). Version 7 is version
+// 6 with each field's lin0 and lin_beta after its calibration statistics, where linear_residual
+// is on; one of version 6 is read as if its prior had never moved (residual_as_if_unmoved).
+constexpr int kVersion = 7;
 
 constexpr std::uint64_t kFnvBasis = 1469598103934665603ull;
 
@@ -381,7 +384,7 @@ void produce_text(Model::State& m, std::size_t piece, const std::function<void(s
   };
   const bool extrapolates = m.params.conf_extrapolation != 0.0;
   const bool blends = m.params.linear_blend, residual = m.params.linear_residual;
-  out += std::string(kMagic) + " " + std::to_string(residual ? 6 : blends ? 5 : extrapolates ? 4 : 2) + "\n";
+  out += std::string(kMagic) + " " + std::to_string(residual ? 7 : blends ? 5 : extrapolates ? 4 : 2) + "\n";
   out += "name " + encode_name(m.name) + "\n";
   out += "n_in " + std::to_string(m.params.n_in) + "\n";
   out += "n_out " + std::to_string(m.params.n_out) + "\n";
@@ -404,6 +407,7 @@ void produce_text(Model::State& m, std::size_t piece, const std::function<void(s
       double act = last_activation(f, m.n_data);
       visit_field_fields(f, m.params.n_in, act, w);
       visit_alm_field_fields(f, w);
+      if (residual) visit_residual_field_fields(f, w);
       if (out.size() >= piece) flush();
     }
   }
@@ -438,6 +442,7 @@ std::string Model::to_text() const {
       double act = 0.0;
       visit_field_fields(f, m.params.n_in, act, bound);
       visit_alm_field_fields(f, bound);
+      if (m.params.linear_residual) visit_residual_field_fields(f, bound);
       bound.line(1);
     }
   std::string text;
@@ -510,6 +515,7 @@ Model Model::load_alm_text(const std::string& text, const std::string& path) {
       Field f = blank_field(n_in, R);
       visit_field_fields(f, n_in, f.w, rd);
       if (alm_fields) visit_alm_field_fields(f, rd);
+      if (version >= 7 && p.linear_residual) visit_residual_field_fields(f, rd);
       o.fields.push_back(std::move(f));
     }
   }
@@ -520,6 +526,7 @@ Model Model::load_alm_text(const std::string& text, const std::string& path) {
   if (rd.rest() != sum) rd.fail("checksum mismatch: the file was altered or damaged");
 
   if (!alm_fields) estimate_calibration(*st);
+  if (version < 7 && p.linear_residual && st->lin.on()) residual_as_if_unmoved(*st);
   finish_load(*st, path);
   Model model(st->params);
   model.s_ = std::move(st);

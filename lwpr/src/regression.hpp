@@ -22,8 +22,10 @@ inline double dot(const double* a, const double* b, int n) {
 
 /// leverage: also compute RegressionResult::sS2_before (the calibrated bound's online scale needs
 /// it for trustworthy fields only).
+/// s_before (R, may be null): the sample's projections with the statistics before the update.
 template <int Nc>
-RegressionResult update_regression(Field& f, const Eigen::VectorXd& xmz_v, double ymz, double w, Workspace& ws, bool leverage) {
+RegressionResult update_regression(Field& f, const Eigen::VectorXd& xmz_v, double ymz, double w, Workspace& ws, bool leverage,
+                                   double* s_before = nullptr) {
   const int n = Nc > 0 ? Nc : static_cast<int>(xmz_v.size());
   const int R = f.n_reg;
   // Every array is distinct: say so, so that the compiler may keep values in registers.
@@ -54,6 +56,8 @@ RegressionResult update_regression(Field& f, const Eigen::VectorXd& xmz_v, doubl
     for (int i = 0; i < n; ++i) xj1[i] = xj[i] - pj[i] * sj;
   }
   s[R - 1] = dot<Nc>(U + (R - 1) * n, xres + (R - 1) * n, n);
+  if (s_before)
+    for (int j = 0; j < R; ++j) s_before[j] = s[j];
 
   yres[0] = beta[0] * s[0];
   for (int j = 1; j < R; ++j) yres[j] = beta[j] * s[j] + yres[j - 1];

@@ -35,6 +35,9 @@ struct Field {
   double err_w = 0;          ///< W_k: sum of w over the same samples, same forgetting
   double prior_w = 0;        ///< weight left of the prior on the error variance: conf_prior, forgotten
                              ///< like E_k and W_k (conf_prior conf_lambda^n after n residuals)
+  double lin0 = 0;           ///< linear_residual: weighted mean, like beta0, of the linear prior's
+                             ///< (normalised) prediction y_lin(x) as it stood at each sample learned
+                             ///< (model.cpp, residual_correction)
 
   // What a prediction reads comes first, so that it shares the field's first cache lines.
   Eigen::VectorXd mean_x;     ///< (N) weighted mean of the inputs
@@ -45,6 +48,8 @@ struct Field {
   Eigen::VectorXd n_data;     ///< (R) forgetting-weighted number of samples
   Eigen::VectorXd sum_w;      ///< (R) forgetting-weighted sum of activations
   Eigen::VectorXd sum_e_cv2;  ///< (R) forgetting-weighted sum of w e_cv^2 (leave-one-out errors)
+  Eigen::VectorXd lin_beta;   ///< (R; empty without linear_residual) PLS regression coefficients,
+                              ///< like beta, of the linear prior's prediction at each sample learned
 
   Eigen::MatrixXd D;       ///< (N x N) distance metric, D = M^T M
   Eigen::MatrixXd M;       ///< (N x N) upper-triangular Cholesky factor of D
@@ -219,6 +224,8 @@ struct Workspace {
   FieldSnapshot snapshot;                          ///< the field being updated, as it was (guard.hpp)
   Eigen::VectorXd lin_g, lin_e;                    ///< (N+1), (M) scratch of the linear prior's update
   Eigen::VectorXd lin_y;                           ///< (M) linear_residual: y_lin(x) before the update
+  Eigen::VectorXd lin_xu, lin_s;                   ///< (N) linear_residual: a field's correction's scratch
+  Eigen::VectorXd s_before;                        ///< (N) linear_residual: a field's projections before its update
 };
 
 }  // namespace alm::lwpr::detail
