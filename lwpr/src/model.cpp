@@ -341,7 +341,6 @@ double update_output(Model::State& m, Output& o, double yn, double s0_sq, const 
     if (rt.on) {
       // the prior's prediction as the field's second output: lin0 as update_means's beta0, then
       // lin_beta as update_regression's beta (its target after r projections, with the
-      // coefficients before, times the projection before, over SSs2 after)
       // coefficients before, times the projection before, over SSs2 after); kept only if finite
       const double lin0 = (swl * f.lin0 + kv.w * rt.ln) / (swl + kv.w);
       double res = rt.ln - lin0, all = lin0;
