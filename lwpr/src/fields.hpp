@@ -104,16 +104,12 @@ void visit_alm_field_fields(Field& f, V&& v) {
 }
 
 /// linear_residual's per field (version 7 on, where it is on): the prior's own prediction as the
-/// field's second output (model.cpp, residual_correction).
+/// field's second output (linear_residual.hpp).
 template <class V>
 void visit_residual_field_fields(Field& f, V&& v) {
   v.scalar("lin0", f.lin0);
   v.vector("lin_beta", f.lin_beta, f.n_reg);
 }
-
-/// For a model of format 6 with linear_residual (before the fields followed the prior): lin0 and
-/// lin_beta as if the prior had never moved, which leaves every prediction as that format's.
-void residual_as_if_unmoved(Model::State& m);
 
 /// For a model read from a file without them (the reference's XML, ALM format 1): estimates the
 /// calibrated bound's statistics from the reference's (docs/confidence.md, "Files").

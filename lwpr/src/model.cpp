@@ -7,6 +7,7 @@
 #include "distance_metric.hpp"
 #include "fields.hpp"
 #include "guard.hpp"
+#include "linear_residual.hpp"
 #include "regression.hpp"
 #include "state.hpp"
 
@@ -56,7 +57,6 @@ Model::State::State(const Params& p) : params(p) {
   ws.lin_g.resize(n + 1);
   ws.lin_e.resize(p.n_out);
   ws.lin_y.resize(p.n_out);
-  ws.lin_xu.resize(p.n_in);
   ws.lin_s.resize(p.n_in);
   ws.s_before.resize(p.n_in);
   derive();
@@ -174,69 +174,6 @@ class Scratch {
 
 namespace {
 
-// linear_residual: a field learns r = y - y_lin(x) with y_lin the linear prior as it stood at
-// each of its samples, and the prior moves as it learns (early on, along one movement, by far
-// more than the residual it leaves). So each field also regresses, beside its residual and
-// through the same PLS projections, the prior's own prediction at its samples: lin0 (as beta0)
-// and lin_beta (as beta), a second output of the field that learns y_lin(x) as it stood. The
-// field's samples were y = r + y_lin(x) as it stood; about the prior as it stands now, y_lin,
-// their residuals are r + (y_lin(x) as it stood) - y_lin(x). The PLS regression of a linear
-// function g^T x over the field's projections has the coefficients g^T p_r (beta_r = sum w s_r
-// g^T x_{r-1} / SSs2_r with p_r = sum w x_{r-1} s_r / SSs2_r, and what is left of g after r
-// projections is g^T x_r), so the field predicts the residual about the prior as it stands as
-//   r_k(x) + lin0_k - y_lin(mean_x_k) + sum_r (lin_beta_r - w^T p_r) s_r(x)
-// (w: the prior's slopes, normalised) over its predicting projections s_r(x): in the directions
-// the field has learned, what the prior's drift did to its samples is taken out; in the others
-// the prior as it stands decides. Under a prior that never moved the correction is about 0
-// (the directions and lin_beta are learned incrementally, as beta is).
-double prior_along(const Model::State& m, const Field& f, int d, int r);
-double residual_correction(const Model::State& m, const Field& f, int d, const double* s, int R) {
-  const double inv_no = 1.0 / m.params.norm_out[d];
-  double c = f.lin0 - m.lin.mean(f.mean_x.data(), d) * inv_no;
-  for (int r = 0; r < R; ++r) c += (f.lin_beta[r] - prior_along(m, f, d, r) * inv_no) * s[r];
-  return c;
-}
-
-// w^T p_r: the prior's slopes (output d, caller units) along the field's input reduction p_r.
-double prior_along(const Model::State& m, const Field& f, int d, int r) {
-  const double* w = m.lin.W.col(d).data();
-  const double* pr = f.P.col(r).data();
-  double wp = 0.0;
-  for (int i = 0; i < m.params.n_in; ++i) wp += w[i] * pr[i];
-  return wp;
-}
-
-// The coefficient of s_r in the field's prediction with the correction: beta_r + lin_beta_r -
-// w^T p_r (the local slope's, for the Jacobian).
-double corrected_beta(const Model::State& m, const Field& f, int d, int r) {
-  return f.beta[r] + f.lin_beta[r] - prior_along(m, f, d, r) / m.params.norm_out[d];
-}
-
-}  // namespace
-
-// lin0 and lin_beta of a prior that never moved: the correction's two terms computed as
-// residual_correction computes them, so that each is 0 exactly.
-namespace detail {
-void residual_as_if_unmoved(Model::State& m) {
-  for (int d = 0; d < m.params.n_out; ++d) {
-    const double inv_no = 1.0 / m.params.norm_out[d];
-    for (Field& f : m.outputs[static_cast<std::size_t>(d)].fields) {
-      f.lin0 = m.lin.mean(f.mean_x.data(), d) * inv_no;
-      f.lin_beta.resize(f.n_reg);
-      for (int r = 0; r < f.n_reg; ++r) f.lin_beta[r] = prior_along(m, f, d, r) * inv_no;
-    }
-  }
-}
-}  // namespace detail
-
-namespace {
-
-// The same before an update, at the normalised input xn (xu, s: scratch of N).
-double residual_correction_at(const Model::State& m, const Field& f, int d, const double* xn, double* xu, double* s) {
-  const int R = f.predict_local(xn, m.params.n_in, xu, s).R;
-  return residual_correction(m, f, d, s, R);
-}
-
 // What update_output needs to know of linear_residual for output d: on, and ln = y_lin(x) /
 // norm_out, the prior's prediction at the sample as it stood before it.
 struct ResidualTarget {
@@ -311,7 +248,7 @@ double update_output(Model::State& m, Output& o, double yn, double s0_sq, const 
     const bool trusted = f.trustworthy;
     const double beta0_before = f.beta0;
     // linear_residual: the prediction's correction before update_means moves mean_x
-    const double corr = rt.on && trusted ? residual_correction_at(m, f, rt.d, xn, ws.lin_xu.data(), ws.lin_s.data()) : 0.0;
+    const double corr = rt.on && trusted ? detail::residual_correction_at(m, f, rt.d, xn, ws.xu.data(), ws.lin_s.data()) : 0.0;
     const double swl = f.sum_w[0] * f.lambda[0];
     const double gamma_before = calibrate && trusted ? f.calibrated_variance(s0_sq) : 0.0;
     const double ymz = detail::update_means<Nc>(f, ws.xn, yn, kv.w, ws.xmz);
@@ -338,26 +275,8 @@ double update_output(Model::State& m, Output& o, double yn, double s0_sq, const 
       continue;
     }
     if (p.update_D) o.geo.set_metric<Nc>(k, f.D);
-    if (rt.on) {
-      // the prior's prediction as the field's second output: lin0 as update_means's beta0, then
-      // lin_beta as update_regression's beta (its target after r projections, with the
-      // coefficients before, times the projection before, over SSs2 after); kept only if finite
-      const double lin0 = (swl * f.lin0 + kv.w * rt.ln) / (swl + kv.w);
-      double res = rt.ln - lin0, all = lin0;
-      double* nb = ws.lin_s.data();
-      for (int r = 0; r < f.n_reg; ++r) {
-        const double sr = ws.s_before[r], b = f.lin_beta[r];
-        nb[r] = b + kv.w * sr * (res - b * sr) / f.SSs2[r];
-        res -= b * sr;
-        all += nb[r] - nb[r];
-      }
-      if (std::isfinite(all)) {
-        f.lin0 = lin0;
-        for (int r = 0; r < f.n_reg; ++r) f.lin_beta[r] = nb[r];
-      } else {
-        ++m.rejected_updates;
-      }
-    }
+    // the prior's prediction as the field's second output (linear_residual.hpp)
+    if (rt.on && !detail::learn_prior_prediction(f, swl, kv.w, rt.ln, ws.s_before.data(), ws.lin_s.data())) ++m.rejected_updates;
     f.w = kv.w;
     f.w_at = m.n_data;
     if (f.n_reg < p.n_in) detail::maybe_add_projection(p, f);
@@ -667,7 +586,7 @@ void Model::predict(std::span<const double> x, std::span<double> y, std::span<do
   };
   // field f (activated w) with its local prediction
   auto add_local = [&](int d, Sums& sums, const Field& f, double w, const Field::Local& local) {
-    const double yk = residual ? local.y + residual_correction(m, f, d, sv, local.R) : local.y;
+    const double yk = residual ? local.y + detail::residual_correction(m, f, d, sv, local.R) : local.y;
     if (want_conf) {
       const double no = p.norm_out[d];
       const double s0_sq = m.var_y[d] / (no * no);
@@ -909,7 +828,7 @@ void Model::predict_jacobian(std::span<const double> x, std::span<double> y, std
       o.geo.metric_times(k, xn, Dx);
       const auto local = f.predict_local(xn, n, xu, sv);
       const int R = local.R;
-      const double yk = residual ? local.y + residual_correction(m, f, static_cast<int>(d), sv, local.R) : local.y, sS2 = local.sS2;
+      const double yk = residual ? local.y + detail::residual_correction(m, f, static_cast<int>(d), sv, local.R) : local.y, sS2 = local.sS2;
       // Reverse: the gradient of sum_r c_r s_r through the recursion is g_0, where g_R = 0,
       // a_r = c_r - p_r^T g_{r+1}, g_r = g_{r+1} + a_r u_r. With c = beta it is the local slope,
       // with c_r = 2 s_r / SSs2_r it is the gradient of sS2.
@@ -925,7 +844,7 @@ void Model::predict_jacobian(std::span<const double> x, std::span<double> y, std
         }
       };
       if (residual) {  // the correction's coefficients (residual_correction) beside beta
-        gradient([&](int r) { return corrected_beta(m, f, static_cast<int>(d), r); }, slope);
+        gradient([&](int r) { return detail::corrected_beta(m, f, static_cast<int>(d), r); }, slope);
       } else {
         gradient([&](int r) { return f.beta[r]; }, slope);
       }

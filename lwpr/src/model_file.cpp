@@ -22,6 +22,7 @@
 // Version 1 (before the calibrated bound) had no confidence_model, ALM model fields, kappa
 // or ALM field fields; such files still load, with those estimated (estimate_calibration).
 #include "fields.hpp"
+#include "linear_residual.hpp"
 
 #include <alm/io/atomic_file.hpp>
 #include <alm/io/excerpt.hpp>

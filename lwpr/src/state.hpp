@@ -37,7 +37,7 @@ struct Field {
                              ///< like E_k and W_k (conf_prior conf_lambda^n after n residuals)
   double lin0 = 0;           ///< linear_residual: weighted mean, like beta0, of the linear prior's
                              ///< (normalised) prediction y_lin(x) as it stood at each sample learned
-                             ///< (model.cpp, residual_correction)
+                             ///< (linear_residual.hpp)
 
   // What a prediction reads comes first, so that it shares the field's first cache lines.
   Eigen::VectorXd mean_x;     ///< (N) weighted mean of the inputs
@@ -224,7 +224,7 @@ struct Workspace {
   FieldSnapshot snapshot;                          ///< the field being updated, as it was (guard.hpp)
   Eigen::VectorXd lin_g, lin_e;                    ///< (N+1), (M) scratch of the linear prior's update
   Eigen::VectorXd lin_y;                           ///< (M) linear_residual: y_lin(x) before the update
-  Eigen::VectorXd lin_xu, lin_s;                   ///< (N) linear_residual: a field's correction's scratch
+  Eigen::VectorXd lin_s;                           ///< (N) linear_residual: a field's correction's scratch
   Eigen::VectorXd s_before;                        ///< (N) linear_residual: a field's projections before its update
 };
 
