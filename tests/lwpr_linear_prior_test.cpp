@@ -7,6 +7,8 @@
 #include <alm/lwpr.hpp>
 #include <alm/lwpr_streams.hpp>
 
+#include "test_support.hpp"
+
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
 
@@ -34,16 +36,7 @@ bool no_field(const Model& m, const Eigen::VectorXd& x) {
   return true;
 }
 
-// The text with its last line's checksum made again (FNV-1a 64 of everything before "end"), so
-// that what is refused is the value changed, not the checksum.
-std::string resigned(const std::string& text) {
-  const std::string body = text.substr(0, text.rfind("end "));
-  std::uint64_t h = 1469598103934665603ull;
-  for (unsigned char c : body) h = (h ^ c) * 1099511628211ull;
-  char sum[32];
-  std::snprintf(sum, sizeof sum, "%016llx", static_cast<unsigned long long>(h));
-  return body + "end " + sum + "\n";
-}
+using alm::test::resigned;
 
 // Samples of y = A x + b + noise in a box, learned by a model with the term; the same samples
 // kept for the batch solution.

@@ -8,6 +8,8 @@
 #include <alm/lwpr.hpp>
 #include <alm/lwpr_streams.hpp>
 
+#include "test_support.hpp"
+
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
 
@@ -331,6 +333,13 @@ TEST(LwprLinearResidual, FilesKeepItAndTheReferenceFormatRefusesIt) {
   EXPECT_EQ(text.rfind("alm-lwpr 7\n", 0), 0u);
   EXPECT_NE(text.find("\nlinear_residual 1\n"), std::string::npos);
   EXPECT_NE(text.find("\nlin_beta "), std::string::npos);
+  {  // a damaged lin_beta is refused naming the key
+    std::string bad = text;
+    const std::size_t at = bad.find("\nlin_beta ") + 10;
+    bad.replace(at, bad.find_first_of(" \n", at) - at, "nan");
+    const std::string why = alm::test::error_of([&] { (void)Model::from_text(alm::test::resigned(bad), "m.alm"); });
+    EXPECT_NE(why.find("lin_beta"), std::string::npos) << why;
+  }
   Model back = Model::from_text(text, "mem");
   EXPECT_TRUE(back.params().linear_residual);
   EXPECT_EQ(back.to_text(), text);
