@@ -190,7 +190,7 @@ TEST(LwprExtrapolation, FilesKeepItAndOldFilesReadAsBefore) {
   p.conf_extrapolation = 4;
   m.set_params(p);
   const std::string text = m.to_text();
-  EXPECT_EQ(text.rfind("alm-lwpr 4\n", 0), 0u);
+  EXPECT_EQ(text.rfind("alm-lwpr 8\n", 0), 0u);
   EXPECT_NE(text.find("\nconf_extrapolation 4\n"), std::string::npos);
   const Model back = Model::from_text(text, "mem");
   EXPECT_EQ(back.params().conf_extrapolation, 4.0);

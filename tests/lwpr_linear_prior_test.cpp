@@ -24,7 +24,8 @@ namespace {
 using alm::lwpr::Model;
 using alm::lwpr::Params;
 
-constexpr double kLambda = 1e-3;  // the prior's ridge, in the normalised inputs (linear_prior.hpp)
+// the prior's ridges, in the normalised inputs (linear_prior.hpp): the bound's P, the weights'
+constexpr double kLambda = 1e-3, kMeanLambda = 1.0;
 
 // No field of any output reaches x.
 bool no_field(const Model& m, const Eigen::VectorXd& x) {
@@ -72,12 +73,18 @@ Linear learned(int N, int M, int S, double a, unsigned seed, const std::vector<d
   return L;
 }
 
-// The batch ridge solution with z = [x / norm_in, 1]: W, P = (lambda I + Z^T Z)^-1 and the
-// penalised residual sums, in long double to be a reference for the recursion.
+// The batch ridge solutions with z = [x / norm_in, 1]: W = (lambda_mean I + Z^T Z)^-1 Z^T Y
+// with its residuals' sums of squares, and the bound's P = (lambda I + Z^T Z)^-1, a reference
+// for the recursion.
 struct Batch {
-  Eigen::MatrixXd W, P;
-  Eigen::VectorXd sse;
+  Eigen::MatrixXd W, P, Ww;  // Ww: the weak ridge's weights (lambda, P's)
+  Eigen::VectorXd rss;
   double mean(const Eigen::VectorXd& z, int d) const { return W.col(d).dot(z); }
+  // sigma_lin^2 = s^2 (1 + z^T P z) + (z^T (Ww - W))^2, s^2 = rss / (S - (N + 1))
+  double var(const Eigen::VectorXd& z, int d, int S) const {
+    const double gap = (Ww.col(d) - W.col(d)).dot(z);
+    return rss[d] / (S - static_cast<double>(z.size())) * (1.0 + z.dot(P * z)) + gap * gap;
+  }
 };
 Batch batch(const Linear& L, const Eigen::VectorXd& norm_in) {
   const int S = static_cast<int>(L.X.rows()), N1 = L.N + 1;
@@ -86,11 +93,12 @@ Batch batch(const Linear& L, const Eigen::VectorXd& norm_in) {
     for (int i = 0; i < L.N; ++i) Z(s, i) = L.X(s, i) / norm_in[i];
     Z(s, L.N) = 1.0;
   }
-  const Eigen::MatrixXd G = Z.transpose() * Z + kLambda * Eigen::MatrixXd::Identity(N1, N1);
+  const Eigen::MatrixXd ZZ = Z.transpose() * Z, I = Eigen::MatrixXd::Identity(N1, N1);
   Batch B;
-  B.P = G.inverse();
-  B.W = G.ldlt().solve(Z.transpose() * L.Y);
-  B.sse = ((L.Y - Z * B.W).colwise().squaredNorm() + kLambda * B.W.colwise().squaredNorm()).transpose();
+  B.P = (ZZ + kLambda * I).inverse();
+  B.W = (ZZ + kMeanLambda * I).ldlt().solve(Z.transpose() * L.Y);
+  B.Ww = (ZZ + kLambda * I).ldlt().solve(Z.transpose() * L.Y);
+  B.rss = (L.Y - Z * B.W).colwise().squaredNorm().transpose();
   return B;
 }
 
@@ -102,7 +110,8 @@ Eigen::VectorXd z_of(const Eigen::VectorXd& x, const Eigen::VectorXd& norm_in) {
 }
 
 // Far from every sample no field predicts: the prediction is the batch solution's, and the bound
-// s^2 (1 + z^T P z) with s^2 = sse / (S - (N + 1)), capped by the outputs' spread about it.
+// s^2 (1 + z^T P z) + (z^T (Ww - W))^2 with s^2 = rss / (S - (N + 1)), capped by the outputs'
+// spread about it.
 TEST(LwprLinearPrior, WhereNoFieldPredictsItIsTheBatchRidgeSolution) {
   for (int N : {2, 6, 21}) {
     SCOPED_TRACE(N);
@@ -124,11 +133,9 @@ TEST(LwprLinearPrior, WhereNoFieldPredictsItIsTheBatchRidgeSolution) {
         if (!no_field(L.model, x)) continue;  // a field reaches it: not this test's case
         ++far;
         const Eigen::VectorXd z = z_of(x, ni);
-        const double lev = z.dot(B.P * z);
         for (int d = 0; d < 3; ++d) {
           const double ylin = B.mean(z, d);
-          const double s2 = B.sse[d] / (3000.0 - (N + 1));
-          const double sl = std::sqrt(s2 * (1.0 + lev)), sy = std::sqrt(diag.var_y[d]);
+          const double sl = std::sqrt(B.var(z, d, 3000)), sy = std::sqrt(diag.var_y[d]);
           if (sl < sy) {
             EXPECT_NEAR(pr.y[d], ylin, 1e-8 * (1.0 + std::abs(ylin))) << "query " << q << " output " << d;
             EXPECT_NEAR(pr.conf[d], sl, 1e-7 * sl) << "query " << q << " output " << d;
@@ -241,13 +248,15 @@ TEST(LwprLinearPrior, TheJacobiansMatchCentralDifferences) {
   EXPECT_GE(far, 2);
 }
 
-// Files (format 4) keep the prior bit for bit; a copy for prediction predicts as the model does;
+// Files (format 8) keep the prior bit for bit; a copy for prediction predicts as the model does;
 // a loaded model goes on learning as the saved one.
 TEST(LwprLinearPrior, FilesAndCopiesKeepItBitForBit) {
   Linear L = learned(6, 2, 1500, 4.0, 21);
   const std::string text = L.model.to_text();
-  EXPECT_EQ(text.rfind("alm-lwpr 4\n", 0), 0u);
+  EXPECT_EQ(text.rfind("alm-lwpr 8\n", 0), 0u);
   EXPECT_NE(text.find("\nlinear_n 1500\n"), std::string::npos);
+  EXPECT_NE(text.find("\nlinear_Pm "), std::string::npos);
+  EXPECT_NE(text.find("\nlinear_Ww "), std::string::npos);
   Model back = Model::from_text(text, "mem");
   EXPECT_EQ(back.to_text(), text);
   Model copy(L.model.params());
@@ -274,7 +283,8 @@ TEST(LwprLinearPrior, FilesAndCopiesKeepItBitForBit) {
   } catch (const alm::lwpr::Error& e) {
     EXPECT_NE(std::string(e.what()).find("linear_n"), std::string::npos) << e.what();
   }
-  // ... and so are a negative residual sum and an asymmetric P: the line's k-th number replaced
+  // ... and so are a negative residual sum, an asymmetric P or Pm and a weak weight that is not
+  // a number: the line's k-th number replaced
   auto damaged = [&](const std::string& key, int k, const std::string& value) {
     std::string t = text;
     const std::size_t at = t.find("\n" + key + " ") + key.size() + 2;
@@ -283,7 +293,7 @@ TEST(LwprLinearPrior, FilesAndCopiesKeepItBitForBit) {
     const std::size_t e = t.find_first_of(" \n", b);
     return resigned(t.replace(b, e - b, value));
   };
-  for (const auto& [key, k, value] : {std::tuple<std::string, int, std::string>{"linear_sse", 1, "-1"}, {"linear_P", 1, "12345"}}) {
+  for (const auto& [key, k, value] : {std::tuple<std::string, int, std::string>{"linear_sse", 1, "-1"}, {"linear_P", 1, "12345"}, {"linear_Pm", 1, "12345"}, {"linear_Ww", 2, "nan"}}) {
     try {
       (void)Model::from_text(damaged(key, k, value), "m.alm");
       ADD_FAILURE() << key << " damaged was accepted";
@@ -306,16 +316,23 @@ TEST(LwprLinearPrior, SwitchingTheTermOnStartsItAfreshAndWideInputsLeaveItOff) {
   EXPECT_EQ(L.model.predict(far).y[0], L.model.diagnostics().mean_y[0]);
   std::mt19937_64 rng(1);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
-  auto learn = [&] {  // y = 2 x0 - x1 + 0.5, nearly exactly: the linear prior is narrow
-    const Eigen::Vector2d x(u(rng), 2 * u(rng));
-    L.model.update(x, Eigen::VectorXd::Constant(1, 2.0 * x[0] - x[1] + 0.5 + 1e-4 * u(rng)));
+  Eigen::Matrix3d G = kMeanLambda * Eigen::Matrix3d::Identity();  // the ridge solution's sums
+  Eigen::Vector3d Zy = Eigen::Vector3d::Zero();
+  auto learn = [&] {  // y = 2 x0 - x1 + 0.5, nearly exactly, over a wide box: the linear prior is narrow
+    const Eigen::Vector2d x(10 * u(rng), 20 * u(rng));
+    const double y = 2.0 * x[0] - x[1] + 0.5 + 1e-4 * u(rng);
+    const Eigen::Vector3d z(x[0], x[1], 1.0);
+    G += z * z.transpose(), Zy += z * y;
+    L.model.update(x, Eigen::VectorXd::Constant(1, y));
   };
   // at (4, -7) no field reaches, and 7 samples pin the prior more tightly than the outputs' spread
   const Eigen::Vector2d out(4.0, -7.0);
   for (int s = 0; s < 6; ++s) learn();
   EXPECT_EQ(L.model.predict(out).y[0], L.model.diagnostics().mean_y[0]) << "6 samples after: not yet";
   learn();
-  EXPECT_NEAR(L.model.predict(out).y[0], 15.5, 0.1) << "7 samples after: the linear prior";
+  const double ridge = Eigen::Vector3d(out[0], out[1], 1.0).dot(G.ldlt().solve(Zy));
+  EXPECT_NEAR(L.model.predict(out).y[0], ridge, 1e-9 * (1.0 + std::abs(ridge))) << "7 samples after: the linear prior";
+  EXPECT_NEAR(ridge, 15.5, 1.0) << "the truth, less what the weights' ridge of one sample's worth holds back";
   p.conf_extrapolation = 0;
   L.model.set_params(p);
   EXPECT_EQ(L.model.to_text().rfind("alm-lwpr 2\n", 0), 0u);
@@ -372,11 +389,10 @@ TEST(LwprLinearPrior, TheBlendIsTheProductOfTheFieldsAndTheLinearPrior) {
     if (no_field(L.model, x)) continue;
     const auto f = L.model.predict(x), b = blended.predict(x);
     const Eigen::VectorXd z = z_of(x, Eigen::VectorXd::Ones(N));
-    const double lev = z.dot(B.P * z);
     for (int d = 0; d < M; ++d) {
       const double e0 = f.y[d] - diag.mean_y[d];
       if (!(f.conf[d] < std::sqrt(e0 * e0 + diag.var_y[d]) * (1 - 1e-9))) continue;  // the spread decided: not this check's case
-      const double vf = f.conf[d] * f.conf[d], vl = B.sse[d] / (3000.0 - (N + 1)) * (1.0 + lev), S = vf + vl;
+      const double vf = f.conf[d] * f.conf[d], vl = B.var(z, d, 3000), S = vf + vl;
       const double yb = (f.y[d] * vl + B.mean(z, d) * vf) / S, e = yb - diag.mean_y[d];
       const double sb = std::min(std::sqrt(vf * vl / S), std::sqrt(e * e + diag.var_y[d]));
       EXPECT_NEAR(b.y[d], yb, 1e-9 * (1 + std::abs(yb))) << "query " << q << " output " << d;
@@ -417,12 +433,12 @@ TEST(LwprLinearPrior, TheBlendIsTheProductOfTheFieldsAndTheLinearPrior) {
   }
 
   const std::string text = blended.to_text();
-  EXPECT_EQ(text.rfind("alm-lwpr 5\n", 0), 0u);
+  EXPECT_EQ(text.rfind("alm-lwpr 8\n", 0), 0u);
   EXPECT_NE(text.find("\nlinear_blend 1\n"), std::string::npos);
   const Model back = Model::from_text(text, "mem");
   EXPECT_TRUE(back.params().linear_blend);
   EXPECT_EQ(back.to_text(), text);
-  EXPECT_EQ(L.model.to_text().rfind("alm-lwpr 4\n", 0), 0u) << "without the blend, format 4";
+  EXPECT_NE(L.model.to_text().find("\nlinear_blend 0\n"), std::string::npos) << "without the blend";
 
   Params bad(2, 1);
   bad.linear_blend = true;

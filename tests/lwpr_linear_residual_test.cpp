@@ -25,7 +25,7 @@ namespace {
 using alm::lwpr::Model;
 using alm::lwpr::Params;
 
-constexpr double kLambda = 1e-3;  // the linear prior's ridge (linear_prior.hpp)
+constexpr double kMeanLambda = 1.0;  // the linear prior's weights' ridge (linear_prior.hpp)
 
 Params residual_params(int N, int M) {
   Params p(N, M);
@@ -75,7 +75,7 @@ TEST(LwprLinearResidual, TheFieldsLearnWhatTheLinearPriorLeaves) {
   pp.linear_residual = false;
   pp.conf_extrapolation = 0;
   Model residual(pr), plain(pp);
-  Eigen::MatrixXd G = kLambda * Eigen::MatrixXd::Identity(N + 1, N + 1), Zy = Eigen::MatrixXd::Zero(N + 1, M);
+  Eigen::MatrixXd G = kMeanLambda * Eigen::MatrixXd::Identity(N + 1, N + 1), Zy = Eigen::MatrixXd::Zero(N + 1, M);
   std::mt19937_64 rng(9);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   std::normal_distribution<double> noise(0.0, 0.05);
@@ -140,7 +140,7 @@ TEST(LwprLinearResidual, ItsFieldsFollowThePriorAsItMoves) {
     Model residual(p);
     for (int s = 0; s < S; ++s) residual.update(X[s], Eigen::VectorXd::Constant(1, Y[s]));
     // the oracle: the final prior's residuals (the batch ridge solution of every sample)
-    Eigen::Matrix4d G = kLambda * Eigen::Matrix4d::Identity();
+    Eigen::Matrix4d G = kMeanLambda * Eigen::Matrix4d::Identity();
     Eigen::Vector4d zy = Eigen::Vector4d::Zero();
     for (int s = 0; s < S; ++s) {
       const Eigen::Vector4d z(X[s][0], X[s][1], X[s][2], 1.0);
@@ -330,7 +330,7 @@ TEST(LwprLinearResidual, FilesKeepItAndTheReferenceFormatRefusesIt) {
     m.update(x, fn(x));
   }
   const std::string text = m.to_text();
-  EXPECT_EQ(text.rfind("alm-lwpr 7\n", 0), 0u);
+  EXPECT_EQ(text.rfind("alm-lwpr 8\n", 0), 0u);
   EXPECT_NE(text.find("\nlinear_residual 1\n"), std::string::npos);
   EXPECT_NE(text.find("\nlin_beta "), std::string::npos);
   {  // a damaged lin_beta is refused naming the key

@@ -87,12 +87,14 @@ void visit_alm_model_fields(Model::State& m, V&& v) {
 /// The extrapolation term's linear prior (version 4 on, where it is on: conf_extrapolation > 0
 /// and N <= 64; linear_prior.hpp).
 template <class V>
-void visit_linear_prior(Model::State& m, V&& v) {
+void visit_linear_prior(Model::State& m, V&& v, bool two_ridges = true) {
   LinearPrior& l = m.lin;
   const int n1 = static_cast<int>(l.P.rows()), M = m.params.n_out;
   v.integer("linear_n", l.n);
   v.matrix("linear_P", l.P, n1, n1);
+  if (two_ridges) v.matrix("linear_Pm", l.Pm, n1, n1);  // format 8 on
   v.matrix("linear_W", l.W, n1, M);
+  if (two_ridges) v.matrix("linear_Ww", l.Ww, n1, M);  // format 8 on
   v.vector("linear_sse", l.sse, M);
 }
 

@@ -55,7 +55,8 @@ Model::State::State(const Params& p) : params(p) {
   for (auto* v : {&ws.yres, &ws.ytarget, &ws.e_cv, &ws.Ps, &ws.Pse}) v->resize(n);
   for (auto* m : {&ws.dwdM, &ws.dJ2dM, &ws.ddwdMdM, &ws.ddJ2dMdM}) m->setZero(n, n);
   ws.lin_g.resize(n + 1);
-  ws.lin_e.resize(p.n_out);
+  ws.lin_gm.resize(n + 1);
+  ws.lin_e.resize(2 * p.n_out);
   ws.lin_y.resize(p.n_out);
   ws.lin_s.resize(p.n_in);
   ws.s_before.resize(p.n_in);
@@ -429,7 +430,7 @@ void Model::update(std::span<const double> x, std::span<const double> y, std::sp
     if (!y_pred.empty()) y_pred[d] = residual ? yp * no + m.ws.lin_y[d] : yp * no;
   }
   // the prior learns the sample after the fields, which predicted with it as it stood before
-  if (m.lin.on() && !m.lin.update(m.ws.xn.data(), y, m.ws.lin_g, m.ws.lin_e)) ++m.rejected_updates;
+  if (m.lin.on() && !m.lin.update(m.ws.xn.data(), y, m.ws.lin_g, m.ws.lin_gm, m.ws.lin_e)) ++m.rejected_updates;
 }
 
 Eigen::VectorXd Model::update(const Eigen::VectorXd& x, const Eigen::VectorXd& y) {
@@ -490,6 +491,7 @@ double prior_mean(const Model::State& m, double a, int d) { return a > 0.0 ? m.m
 struct LinearAt {
   const double* ylin = nullptr;   // (M) y_lin
   const double* sigma = nullptr;  // (M) sigma_lin (+inf where not a positive number)
+  const double* gap = nullptr;    // (M) the weak ridge's prediction less y_lin (linear_prior.hpp)
   const double* pz = nullptr;     // (N+1) P z
   bool ready = false;             // the prior predicts (linear_residual reads y_lin before)
   bool residual = false;          // linear_residual: where no field predicts, y_lin whatever its bound
@@ -498,20 +500,29 @@ struct LinearAt {
     return ready && (residual || sigma[d] < std::sqrt(m.var_y[static_cast<Eigen::Index>(d)]));
   }
 };
-// in `buf` (N+1+2M)
+// in `buf` (N+1+3M): sigma_lin^2 = s^2 (1 + z^T P z) + gap^2
 LinearAt linear_at(const Model::State& m, const double* xn, double* buf) {
   const detail::LinearPrior& lin = m.lin;
   const Eigen::Index M = lin.W.cols(), N1 = lin.P.rows();
   double* pz = buf;
   double* ylin = buf + N1;
   double* sigma = ylin + M;
+  double* gap = sigma + M;
   const double lev = lin.leverage(xn, pz);
   for (Eigen::Index d = 0; d < M; ++d) {
     ylin[d] = lin.mean(xn, d);
-    const double s = std::sqrt(lin.residual_variance(d) * (1.0 + lev));
+    gap[d] = lin.weak_mean(xn, d) - ylin[d];
+    const double s = std::sqrt(lin.residual_variance(d) * (1.0 + lev) + gap[d] * gap[d]);
     sigma[d] = s > 0.0 && std::isfinite(s) ? s : std::numeric_limits<double>::infinity();
   }
-  return {ylin, sigma, pz, lin.ready(), m.params.linear_residual, lev};
+  return {ylin, sigma, gap, pz, lin.ready(), m.params.linear_residual, lev};
+}
+
+// d(sigma_lin^2)/dx_i / 2 = (s^2 (P z)_i + gap (Ww - W)_id) / norm_in_i
+double sigma_lin_slope(const Model::State& m, const LinearAt& lin, std::size_t d, int i) {
+  const auto k = static_cast<Eigen::Index>(d);
+  const double s2 = m.lin.residual_variance(k);
+  return (s2 * lin.pz[i] + lin.gap[d] * (m.lin.Ww(i, k) - m.lin.W(i, k))) / m.params.norm_in[i];
 }
 
 // linear_residual, where fields predict: their bound is one of the residual about y_lin, which
@@ -557,8 +568,8 @@ void Model::predict(std::span<const double> x, std::span<double> y, std::span<do
   // linear_residual: the fields predict y - y_lin, from the first sample on
   const bool residual = p.linear_residual && m.lin.on();
   const auto M_out = static_cast<std::size_t>(p.n_out);
-  Scratch lin_scratch(linear || residual ? static_cast<std::size_t>(n) + 1 + 3 * M_out : 0);
-  if (blend && conf.empty()) conf = std::span<double>(lin_scratch.data() + n + 1 + 2 * M_out, M_out);
+  Scratch lin_scratch(linear || residual ? static_cast<std::size_t>(n) + 1 + 4 * M_out : 0);
+  if (blend && conf.empty()) conf = std::span<double>(lin_scratch.data() + n + 1 + 3 * M_out, M_out);
   const bool want_conf = !conf.empty();
   // (N) each: xn, xu and sv (the projections with the extrapolation term; without it, a second
   // PLS residual for two local predictions at once where that stays on the stack, so that
@@ -806,7 +817,7 @@ void Model::predict_jacobian(std::span<const double> x, std::span<double> y, std
   double* A5 = ext.data();      // (N) dE/dx
   double* dres = A5 + N;        // (N) d|x_R|^2/dx of the current field
   const bool linear = a_prior > 0.0 && m.lin.ready();
-  Scratch lin_scratch(linear || residual ? N + 1 + 2 * M : 0);
+  Scratch lin_scratch(linear || residual ? N + 1 + 3 * M : 0);
   const LinearAt lin = linear || residual ? linear_at(m, xn, lin_scratch.data()) : LinearAt{};
 
   for (std::size_t d = 0; d < M; ++d) {
@@ -937,36 +948,35 @@ void Model::predict_jacobian(std::span<const double> x, std::span<double> y, std
       y[d] = by_linear ? lin.ylin[d] : prior_mean(m, a_prior, static_cast<int>(d));
       for (int i = 0; i < n; ++i) J[d + i * M] = by_linear ? m.lin.W(i, static_cast<Eigen::Index>(d)) / p.norm_in[i] : 0.0;
       if (want_conf) {
-        // sigma_lin^2 = s^2 (1 + z^T P z): dsigma_lin/dx_i = s^2 (P z)_i / (norm_in_i sigma_lin)
+        // dsigma_lin/dx_i = sigma_lin_slope / sigma_lin
         conf[d] = by_linear ? lin.sigma[d] : std::numeric_limits<double>::infinity();
-        const double s2 = by_linear ? m.lin.residual_variance(static_cast<Eigen::Index>(d)) : 0.0;
         if (!J_conf.empty())
-          for (int i = 0; i < n; ++i) J_conf[d + i * M] = by_linear ? s2 * lin.pz[i] / (p.norm_in[i] * conf[d]) : 0.0;
+          for (int i = 0; i < n; ++i) J_conf[d + i * M] = by_linear ? sigma_lin_slope(m, lin, d, i) / conf[d] : 0.0;
       }
     }
   }
   // the blend (predict's blend_into) and its gradient: with v = sigma^2, S = v_f + v_l,
   //   y = (y_f v_l + y_l v_f) / S,  dy = (dy_f v_l + dy_l v_f + (y_f - y) dv_l + (y_l - y) dv_f) / S,
   //   sigma^2 = v_f v_l / S,  dsigma^2 = (dv_f v_l^2 + dv_l v_f^2) / S^2,
-  // dv_f = 2 sigma_f dsigma_f, dv_l/dx_i = 2 s^2 (P z)_i / norm_in_i, dy_l/dx_i = W_id / norm_in_i
+  // dv_f = 2 sigma_f dsigma_f, dv_l/dx_i = 2 sigma_lin_slope, dy_l/dx_i = W_id / norm_in_i
   if (blend)
     for (std::size_t d = 0; d < M; ++d) {
       if (!(predicted[d] > 0.0)) continue;
       const auto k = static_cast<Eigen::Index>(d);
-      const double yf = y[d], cf = conf[d], yl = lin.ylin[d], sl = lin.sigma[d], s2 = m.lin.residual_variance(k);
+      const double yf = y[d], cf = conf[d], yl = lin.ylin[d], sl = lin.sigma[d];
       const double vf = cf * cf, vl = sl * sl, S = vf + vl;
       if (!std::isfinite(vl) || !(S > 0.0)) continue;
       if (!std::isfinite(vf)) {
         y[d] = yl, conf[d] = sl;
         for (int i = 0; i < n; ++i) {
           J[d + i * M] = m.lin.W(i, k) / p.norm_in[i];
-          J_conf[d + i * M] = s2 * lin.pz[i] / (p.norm_in[i] * sl);
+          J_conf[d + i * M] = sigma_lin_slope(m, lin, d, i) / sl;
         }
         continue;
       }
       const double yb = (yf * vl + yl * vf) / S, sb = std::sqrt(vf * vl / S);
       for (int i = 0; i < n; ++i) {
-        const double dvf = 2.0 * cf * J_conf[d + i * M], dvl = 2.0 * s2 * lin.pz[i] / p.norm_in[i];
+        const double dvf = 2.0 * cf * J_conf[d + i * M], dvl = 2.0 * sigma_lin_slope(m, lin, d, i);
         J[d + i * M] = (J[d + i * M] * vl + m.lin.W(i, k) / p.norm_in[i] * vf + (yf - yb) * dvl + (yl - yb) * dvf) / S;
         J_conf[d + i * M] = sb > 0.0 ? (dvf * vl * vl + dvl * vf * vf) / (S * S * 2.0 * sb) : 0.0;
       }

@@ -90,6 +90,8 @@ void finish_load(Model::State& m, const std::string& where) {
     if (!(m.lin.sse.array() >= 0).all()) throw Error(where + ": 'linear_sse' must be >= 0");
     if (!(m.lin.P.diagonal().array() > 0).all() || m.lin.P != m.lin.P.transpose())
       throw Error(where + ": 'linear_P' must be symmetric with a positive diagonal");
+    if (!(m.lin.Pm.diagonal().array() > 0).all() || m.lin.Pm != m.lin.Pm.transpose())
+      throw Error(where + ": 'linear_Pm' must be symmetric with a positive diagonal");
   }
   const int n = m.params.n_in;
   for (std::size_t d = 0; d < m.outputs.size(); ++d) {
@@ -160,9 +162,32 @@ constexpr const char* kMagic = "alm-lwpr";
 // where linear_residual is on (its fields hold the linear prior's residual). Version 7 is version
 // 6 with each field's lin0 and lin_beta after its calibration statistics, where linear_residual
 // is on; one of version 6 is read as if its prior had never moved (residual_as_if_unmoved).
-constexpr int kVersion = 7;
+// Version 8 is version 7 with linear_Pm after linear_P and linear_Ww after linear_W (the
+// prediction's weights have their own ridge; linear_prior.hpp), written for every model with the
+// extrapolation term, with its lines conf_extrapolation, linear_blend and linear_residual; one of
+// versions 4 to 7 is read with Pm derived from P (mean_inverse_from) and Ww = W.
+constexpr int kVersion = 8;
 
 constexpr std::uint64_t kFnvBasis = 1469598103934665603ull;
+
+// Pm from P, for a linear prior learned before its weights had their own ridge (formats 4 to 7):
+// P^-1 = lambda I + sum z z^T, so Pm = (P^-1 + (lambda_mean - lambda) I)^-1, made symmetric bit
+// for bit as the recursion keeps it. The weights stay those of the weak ridge and act from then
+// on as the recursion's prior mean. False where P is not positive definite.
+bool mean_inverse_from(const Eigen::MatrixXd& P, Eigen::MatrixXd& Pm) {
+  using LP = detail::LinearPrior;
+  const Eigen::Index N1 = P.rows();
+  const Eigen::LLT<Eigen::MatrixXd> llt(P);
+  if (llt.info() != Eigen::Success) return false;
+  Eigen::MatrixXd G = llt.solve(Eigen::MatrixXd::Identity(N1, N1));
+  G = 0.5 * (G + G.transpose());
+  G.diagonal().array() += LP::kMeanLambda - LP::kLambda;
+  const Eigen::LLT<Eigen::MatrixXd> g(G);
+  if (g.info() != Eigen::Success) return false;
+  Pm = g.solve(Eigen::MatrixXd::Identity(N1, N1));
+  Pm = (0.5 * (Pm + Pm.transpose())).eval();
+  return Pm.allFinite() && (Pm.diagonal().array() > 0).all();
+}
 
 // FNV-1a over s, continuing from h (kFnvBasis to start): the checksum of a text made in pieces.
 std::uint64_t fnv1a(std::uint64_t h, std::string_view s) {
@@ -384,8 +409,8 @@ void produce_text(Model::State& m, std::size_t piece, const std::function<void(s
     out.clear();
   };
   const bool extrapolates = m.params.conf_extrapolation != 0.0;
-  const bool blends = m.params.linear_blend, residual = m.params.linear_residual;
-  out += std::string(kMagic) + " " + std::to_string(residual ? 7 : blends ? 5 : extrapolates ? 4 : 2) + "\n";
+  const bool residual = m.params.linear_residual;
+  out += std::string(kMagic) + " " + std::to_string(extrapolates ? 8 : 2) + "\n";
   out += "name " + encode_name(m.name) + "\n";
   out += "n_in " + std::to_string(m.params.n_in) + "\n";
   out += "n_out " + std::to_string(m.params.n_out) + "\n";
@@ -393,8 +418,8 @@ void produce_text(Model::State& m, std::size_t piece, const std::function<void(s
   out += std::string("confidence_model ") + (m.params.confidence_model == ConfidenceModel::calibrated ? "calibrated" : "reference") + "\n";
   Writer w{out};
   if (extrapolates) w.scalar("conf_extrapolation", m.params.conf_extrapolation);
-  if (blends || residual) w.flag("linear_blend", m.params.linear_blend);
-  if (residual) w.flag("linear_residual", m.params.linear_residual);
+  if (extrapolates) w.flag("linear_blend", m.params.linear_blend);
+  if (extrapolates) w.flag("linear_residual", m.params.linear_residual);
   visit_model_fields(m, w);
   visit_alm_model_fields(m, w);
   if (m.lin.on()) visit_linear_prior(m, w);
@@ -496,7 +521,16 @@ Model Model::load_alm_text(const std::string& text, const std::string& path) {
   visit_model_fields(*st, rd);
   if (alm_fields) visit_alm_model_fields(*st, rd);
   // a model of format 3 starts its linear prior afresh (as one whose term was just switched on)
-  if (version >= 4 && st->lin.on()) visit_linear_prior(*st, rd);
+  if (version >= 4 && st->lin.on()) {
+    visit_linear_prior(*st, rd, version >= 8);
+    if (version < 8) {
+      if (!mean_inverse_from(st->lin.P, st->lin.Pm)) rd.fail("'linear_P' is not positive definite");
+      // residual_variance takes the weights' penalty off the objective: add it, so that what is
+      // left is the objective as before
+      for (Eigen::Index d = 0; d < st->lin.W.cols(); ++d) st->lin.sse[d] += detail::LinearPrior::kMeanLambda * st->lin.W.col(d).squaredNorm();
+      st->lin.Ww = st->lin.W;  // the weak ridge's weights: no bias term until it learns again
+    }
+  }
   for (int d = 0; d < n_out; ++d) {
     rd.next("output");
     const int dd = rd.number<int>("output");

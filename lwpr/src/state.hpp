@@ -222,7 +222,7 @@ struct Workspace {
   std::vector<int> learned;                        ///< (<= K) fields that learned the sample
   std::vector<double> learned_w;                   ///< their activations
   FieldSnapshot snapshot;                          ///< the field being updated, as it was (guard.hpp)
-  Eigen::VectorXd lin_g, lin_e;                    ///< (N+1), (M) scratch of the linear prior's update
+  Eigen::VectorXd lin_g, lin_gm, lin_e;            ///< (N+1), (N+1), (2 M) scratch of the linear prior's update
   Eigen::VectorXd lin_y;                           ///< (M) linear_residual: y_lin(x) before the update
   Eigen::VectorXd lin_s;                           ///< (N) linear_residual: a field's correction's scratch
   Eigen::VectorXd s_before;                        ///< (N) linear_residual: a field's projections before its update
