@@ -527,11 +527,12 @@ double sigma_lin_slope(const Model::State& m, const LinearAt& lin, std::size_t d
 
 // linear_residual, where fields predict: their bound is one of the residual about y_lin, which
 // leaves out the uncertainty of y_lin's weights, s^2 z^T P z (small along the movements seen,
-// large along directions they never spanned); the two errors are taken as independent,
-// sigma^2 = sigma_f^2 + s^2 z^T P z (added, so never narrower than the fields').
+// large along directions they never spanned), and what its ridge holds back, gap^2; the errors
+// are taken as independent, sigma^2 = sigma_f^2 + s^2 z^T P z + gap^2 (added, so never narrower
+// than the fields').
 double residual_bound(const Model::State& m, const LinearAt& lin, std::size_t d, double sigma_f) {
   const double s2 = m.lin.residual_variance(static_cast<Eigen::Index>(d));
-  return std::sqrt(sigma_f * sigma_f + s2 * lin.lev);
+  return std::sqrt(sigma_f * sigma_f + s2 * lin.lev + lin.gap[d] * lin.gap[d]);
 }
 
 // linear_blend: the product of the fields' prediction (y, s) and the linear prior's (yl, sl),
@@ -983,13 +984,13 @@ void Model::predict_jacobian(std::span<const double> x, std::span<double> y, std
       y[d] = yb, conf[d] = sb;
     }
   // linear_residual's bound where fields predict (predict's residual_bound) and its gradient:
-  // dsigma/dx_i = (sigma_f dsigma_f/dx_i + s^2 (P z)_i / norm_in_i) / sigma
+  // dsigma/dx_i = (sigma_f dsigma_f/dx_i + sigma_lin_slope) / sigma
   if (residual && lin.ready && want_conf)
     for (std::size_t d = 0; d < M; ++d) {
       if (!(predicted[d] > 0.0)) continue;
-      const double cf = conf[d], c = residual_bound(m, lin, d, cf), s2 = m.lin.residual_variance(static_cast<Eigen::Index>(d));
+      const double cf = conf[d], c = residual_bound(m, lin, d, cf);
       if (!J_conf.empty())
-        for (int i = 0; i < n; ++i) J_conf[d + i * M] = c > 0.0 ? (cf * J_conf[d + i * M] + s2 * lin.pz[i] / p.norm_in[i]) / c : 0.0;
+        for (int i = 0; i < n; ++i) J_conf[d + i * M] = c > 0.0 ? (cf * J_conf[d + i * M] + sigma_lin_slope(m, lin, d, i)) / c : 0.0;
       conf[d] = c;
     }
   if (a_ext > 0.0)
