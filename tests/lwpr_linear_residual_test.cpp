@@ -170,7 +170,8 @@ TEST(LwprLinearResidual, ItsFieldsFollowThePriorAsItMoves) {
     EXPECT_LT(nmse_r, 4.0 * nmse_o + 0.01) << "seed " << seed << ": oracle " << nmse_o << ", linear fit " << nmse_l;
     ratios.push_back(nmse_r / nmse_o);
   }
-  // measured: 0.16-3.2 times the oracle's, median 1.6; without the correction 0.33-60, median 4.7
+  // measured: 0.15-2.6 times the oracle's, median 1.6 (with the prior's single weak ridge 0.16-3.2,
+  // median 1.6; without the correction 0.33-60, median 4.7)
   std::nth_element(ratios.begin(), ratios.begin() + 4, ratios.end());
   EXPECT_LT(ratios[4], 2.5);
 }
