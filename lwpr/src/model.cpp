@@ -492,6 +492,7 @@ struct LinearAt {
   const double* ylin = nullptr;   // (M) y_lin
   const double* sigma = nullptr;  // (M) sigma_lin (+inf where not a positive number)
   const double* gap = nullptr;    // (M) the weak ridge's prediction less y_lin (linear_prior.hpp)
+  const double* s2 = nullptr;     // (M) the prior's residual variance s^2
   const double* pz = nullptr;     // (N+1) P z
   bool ready = false;             // the prior predicts (linear_residual reads y_lin before)
   bool residual = false;          // linear_residual: where no field predicts, y_lin whatever its bound
@@ -500,7 +501,8 @@ struct LinearAt {
     return ready && (residual || sigma[d] < std::sqrt(m.var_y[static_cast<Eigen::Index>(d)]));
   }
 };
-// in `buf` (N+1+3M): sigma_lin^2 = s^2 (1 + z^T P z) + gap^2
+// in `buf` (linear_at_size): sigma_lin^2 = s^2 (1 + z^T P z) + gap^2
+constexpr std::size_t linear_at_size(std::size_t n_in, std::size_t n_out) { return n_in + 1 + 4 * n_out; }
 LinearAt linear_at(const Model::State& m, const double* xn, double* buf) {
   const detail::LinearPrior& lin = m.lin;
   const Eigen::Index M = lin.W.cols(), N1 = lin.P.rows();
@@ -508,21 +510,22 @@ LinearAt linear_at(const Model::State& m, const double* xn, double* buf) {
   double* ylin = buf + N1;
   double* sigma = ylin + M;
   double* gap = sigma + M;
+  double* s2 = gap + M;
   const double lev = lin.leverage(xn, pz);
   for (Eigen::Index d = 0; d < M; ++d) {
     ylin[d] = lin.mean(xn, d);
     gap[d] = lin.weak_mean(xn, d) - ylin[d];
-    const double s = std::sqrt(lin.residual_variance(d) * (1.0 + lev) + gap[d] * gap[d]);
+    s2[d] = lin.residual_variance(d);
+    const double s = std::sqrt(s2[d] * (1.0 + lev) + gap[d] * gap[d]);
     sigma[d] = s > 0.0 && std::isfinite(s) ? s : std::numeric_limits<double>::infinity();
   }
-  return {ylin, sigma, gap, pz, lin.ready(), m.params.linear_residual, lev};
+  return {ylin, sigma, gap, s2, pz, lin.ready(), m.params.linear_residual, lev};
 }
 
 // d(sigma_lin^2)/dx_i / 2 = (s^2 (P z)_i + gap (Ww - W)_id) / norm_in_i
 double sigma_lin_slope(const Model::State& m, const LinearAt& lin, std::size_t d, int i) {
   const auto k = static_cast<Eigen::Index>(d);
-  const double s2 = m.lin.residual_variance(k);
-  return (s2 * lin.pz[i] + lin.gap[d] * (m.lin.Ww(i, k) - m.lin.W(i, k))) / m.params.norm_in[i];
+  return (lin.s2[d] * lin.pz[i] + lin.gap[d] * (m.lin.Ww(i, k) - m.lin.W(i, k))) / m.params.norm_in[i];
 }
 
 // linear_residual, where fields predict: their bound is one of the residual about y_lin, which
@@ -530,9 +533,8 @@ double sigma_lin_slope(const Model::State& m, const LinearAt& lin, std::size_t d
 // large along directions they never spanned), and what its ridge holds back, gap^2; the errors
 // are taken as independent, sigma^2 = sigma_f^2 + s^2 z^T P z + gap^2 (added, so never narrower
 // than the fields').
-double residual_bound(const Model::State& m, const LinearAt& lin, std::size_t d, double sigma_f) {
-  const double s2 = m.lin.residual_variance(static_cast<Eigen::Index>(d));
-  return std::sqrt(sigma_f * sigma_f + s2 * lin.lev + lin.gap[d] * lin.gap[d]);
+double residual_bound(const LinearAt& lin, std::size_t d, double sigma_f) {
+  return std::sqrt(sigma_f * sigma_f + lin.s2[d] * lin.lev + lin.gap[d] * lin.gap[d]);
 }
 
 // linear_blend: the product of the fields' prediction (y, s) and the linear prior's (yl, sl),
@@ -569,8 +571,9 @@ void Model::predict(std::span<const double> x, std::span<double> y, std::span<do
   // linear_residual: the fields predict y - y_lin, from the first sample on
   const bool residual = p.linear_residual && m.lin.on();
   const auto M_out = static_cast<std::size_t>(p.n_out);
-  Scratch lin_scratch(linear || residual ? static_cast<std::size_t>(n) + 1 + 4 * M_out : 0);
-  if (blend && conf.empty()) conf = std::span<double>(lin_scratch.data() + n + 1 + 3 * M_out, M_out);
+  const std::size_t at_size = linear_at_size(static_cast<std::size_t>(n), M_out);
+  Scratch lin_scratch(linear || residual ? at_size + M_out : 0);
+  if (blend && conf.empty()) conf = std::span<double>(lin_scratch.data() + at_size, M_out);
   const bool want_conf = !conf.empty();
   // (N) each: xn, xu and sv (the projections with the extrapolation term; without it, a second
   // PLS residual for two local predictions at once where that stays on the stack, so that
@@ -668,7 +671,7 @@ void Model::predict(std::span<const double> x, std::span<double> y, std::span<do
       else
         conf[d] = no * std::sqrt(std::abs(spread + sum_wvar)) / sum_w;
       if (blend && sum_w > 0.0) blend_into(y[d], conf[d], lin.ylin[d], lin.sigma[d]);
-      if (residual && lin.ready && sum_w > 0.0) conf[d] = residual_bound(m, lin, static_cast<std::size_t>(d), conf[d]);
+      if (residual && lin.ready && sum_w > 0.0) conf[d] = residual_bound(lin, static_cast<std::size_t>(d), conf[d]);
     }
     if (!max_w.empty()) {
       // The screen leaves out only fields with q >= q_cut: below it, q_min is every field's.
@@ -818,7 +821,7 @@ void Model::predict_jacobian(std::span<const double> x, std::span<double> y, std
   double* A5 = ext.data();      // (N) dE/dx
   double* dres = A5 + N;        // (N) d|x_R|^2/dx of the current field
   const bool linear = a_prior > 0.0 && m.lin.ready();
-  Scratch lin_scratch(linear || residual ? N + 1 + 3 * M : 0);
+  Scratch lin_scratch(linear || residual ? linear_at_size(N, M) : 0);
   const LinearAt lin = linear || residual ? linear_at(m, xn, lin_scratch.data()) : LinearAt{};
 
   for (std::size_t d = 0; d < M; ++d) {
@@ -988,7 +991,7 @@ void Model::predict_jacobian(std::span<const double> x, std::span<double> y, std
   if (residual && lin.ready && want_conf)
     for (std::size_t d = 0; d < M; ++d) {
       if (!(predicted[d] > 0.0)) continue;
-      const double cf = conf[d], c = residual_bound(m, lin, d, cf);
+      const double cf = conf[d], c = residual_bound(lin, d, cf);
       if (!J_conf.empty())
         for (int i = 0; i < n; ++i) J_conf[d + i * M] = c > 0.0 ? (cf * J_conf[d + i * M] + sigma_lin_slope(m, lin, d, i)) / c : 0.0;
       conf[d] = c;
