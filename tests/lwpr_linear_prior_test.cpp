@@ -2,8 +2,10 @@
 // "Extrapolation"): where no field reaches a query, LWPR predicts by one linear model of every
 // sample learned, fitted by recursive least squares, with its Bayesian predictive variance as the
 // bound. Checked against the batch ridge solution computed here from the same samples, with
-// central differences for the Jacobians; files keep it bit for bit, a copy for prediction
-// predicts as the model does, switching the term on starts it afresh, and wide inputs leave it off.
+// central differences for the Jacobians; files keep it bit for bit, a file of one ridge is read
+// with the second derived, a copy for prediction predicts as the model does, switching the term
+// on starts it afresh, and wide inputs leave it off. One file over 400 lines: every test here
+// shares the batch references (Linear, Batch) that make the prior checkable.
 #include <alm/lwpr.hpp>
 #include <alm/lwpr_streams.hpp>
 
@@ -15,6 +17,7 @@
 #include <cmath>
 #include <cstdio>
 #include <random>
+#include <sstream>
 #include <string>
 #include <tuple>
 #include <vector>
@@ -301,6 +304,37 @@ TEST(LwprLinearPrior, FilesAndCopiesKeepItBitForBit) {
       EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
     }
   }
+}
+
+// A file of formats 4-7 has one ridge: its Pm is derived from P on load, (P^-1 + (1 - 1e-3) I)^-1.
+// A model's own file with linear_Pm and linear_Ww taken out (and marked format 7) is read with the
+// Pm the recursion made from the same samples, to rounding, W_w = W, and the same predictions.
+TEST(LwprLinearPrior, AFileWithOneRidgeIsReadWithTheSecondDerived) {
+  Linear L = learned(6, 2, 1500, 4.0, 23);
+  const std::string text = L.model.to_text();
+  auto line = [](const std::string& t, const std::string& key) {
+    const std::size_t at = t.find("\n" + key + " ") + 1;
+    return t.substr(at, t.find('\n', at) + 1 - at);
+  };
+  auto numbers = [&](const std::string& t, const std::string& key) {
+    std::istringstream in(line(t, key).substr(key.size() + 1));
+    std::vector<double> v;
+    for (double x; in >> x;) v.push_back(x);
+    return v;
+  };
+  std::string old = text;
+  for (const std::string key : {"linear_Pm", "linear_Ww"}) old.erase(old.find(line(old, key)), line(old, key).size());
+  old.replace(0, std::string("alm-lwpr 8").size(), "alm-lwpr 7");
+  const Model back = Model::from_text(resigned(old), "old.alm");
+  const std::string again = back.to_text();
+  const auto want = numbers(text, "linear_Pm"), got = numbers(again, "linear_Pm");
+  ASSERT_EQ(got.size(), want.size());
+  ASSERT_EQ(want.size(), 49u);
+  for (std::size_t i = 0; i < want.size(); ++i) EXPECT_NEAR(got[i], want[i], 1e-9 * (1.0 + std::abs(want[i]))) << "Pm entry " << i;
+  EXPECT_EQ(numbers(again, "linear_Ww"), numbers(text, "linear_W"));
+  const Eigen::VectorXd x = Eigen::VectorXd::LinSpaced(6, -9.0, 14.0);
+  EXPECT_TRUE(no_field(L.model, x));
+  EXPECT_EQ(back.predict(x).y, L.model.predict(x).y);
 }
 
 // Switching the term on starts the prior afresh: until it has seen 2 (N + 1) samples the prediction
