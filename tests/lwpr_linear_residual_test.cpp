@@ -4,7 +4,8 @@
 // batch ridge solution of the samples before, which the recursion equals), on a movement the
 // model never saw (where a plain model's local models extrapolate the torque itself), with
 // central differences for the Jacobians; files keep it, and what would change the fields' meaning
-// under them is refused.
+// under them is refused. One file over 400 lines: the tests share the test function, the batch
+// ridge reference and the residual model's parameters.
 #include <alm/lwpr.hpp>
 #include <alm/lwpr_streams.hpp>
 
